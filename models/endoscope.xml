@@ -1,0 +1,20 @@
+<!--
+  The endoscope: a rigid 6 mm-radius column from its port at (0, -0.1299, 0.075), 60 deg from
+  vertical, toward the workspace centre, its tip 0.08 m from the origin; the camera "endoscope"
+  sits at the tip and looks along the column. The capsule segment stops one radius short of
+  0.08 m so that its rounded end is the tip. Loads on its own; the scene copies the marked part.
+-->
+<mujoco model="endoscope">
+  <compiler angle="radian" autolimits="true"/>
+  <worldbody>
+    <light directional="true" pos="0 0 1" dir="0 0 -1"/>
+    <!-- BEGIN BODY -->
+    <body name="endoscope_column">
+      <geom name="endoscope_shaft" type="capsule" size="0.006" rgba="0.2 0.2 0.22 1"
+            fromto="0 -0.07447818472546173 0.043 0 -0.17320508075688773 0.1"/>
+      <camera name="endoscope" pos="0 -0.06884901214085283 0.03975" fovy="60"
+              xyaxes="1 0 0 0 0.5 0.8660254037844386"/>
+    </body>
+    <!-- END BODY -->
+  </worldbody>
+</mujoco>

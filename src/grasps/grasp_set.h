@@ -1,0 +1,55 @@
+// Owns the discrete set of needle grasps: each grasp is the needle frame expressed in the tool-tip
+// frame, made from four parameters (depth, tilt, plane angle, arc angle), with the arc sector it
+// occupies. The default set is the paper's 148; the grid is data so finer sets can be tried.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <vector>
+
+namespace nr {
+
+constexpr double kNeedleRadius = 0.012;
+
+struct GraspParams {
+  double depth = 0.003;  // m behind the tip where the wire sits
+  double tilt = 0.0;     // a: tilt in the tip x-z plane
+  double plane = 0.0;    // b: rotation of the needle plane about its tangent
+  double arc = 0.0833;   // t: where on the arc (rad from the needle's x axis)
+};
+
+struct Grasp {
+  GraspParams params;
+  Eigen::Isometry3d needle_in_tip;  // G: T_world_needle = T_world_tip * G
+  int sector = 0;                   // 0, 1, 2 by arc angle thirds
+};
+
+// The grid the paper's planner enumerates: every depth x plane step x arc step, then one nominal.
+struct GraspGrid {
+  std::vector<double> depths{0.002, 0.003, 0.004};
+  double tilt = 0.0;
+  double plane_start = -3.1415, plane_step = 1.04716;
+  int plane_count = 7;
+  double arc_start = 0.0833, arc_step = 0.44025;
+  int arc_count = 7;
+  bool append_nominal = true;
+  GraspParams nominal{};
+};
+
+class GraspSet {
+ public:
+  explicit GraspSet(const GraspGrid& grid = GraspGrid{});
+  static const GraspSet& paper();  // the default 148
+
+  int size() const { return static_cast<int>(grasps_.size()); }
+  const Grasp& operator[](int i) const { return grasps_.at(static_cast<size_t>(i)); }
+  int sector(int i) const { return (*this)[i].sector; }
+  bool contains(int i) const { return i >= 0 && i < size(); }
+
+  static Eigen::Isometry3d transform(const GraspParams& p);
+  static int sectorOf(double arc);
+
+ private:
+  std::vector<Grasp> grasps_;
+};
+
+}  // namespace nr

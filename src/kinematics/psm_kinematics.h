@@ -1,0 +1,46 @@
+// Owns the kinematics of one dVRK Patient Side Manipulator in its own base frame (the remote
+// centre of motion): modified-DH forward kinematics to the tool-tip frame, the closed-form
+// inverse that the RCM structure allows, and the joint limits the planner uses.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <string>
+
+namespace nr {
+
+// Outer yaw, outer pitch, insertion (m), tool roll, wrist pitch, wrist yaw. The jaw is separate.
+using Joints = Eigen::Matrix<double, 6, 1>;
+
+enum class IkStatus { kOk, kOutOfReach, kPastLimits };
+
+struct IkResult {
+  IkStatus status = IkStatus::kOutOfReach;
+  Joints q = Joints::Zero();
+  int violated_joint = -1;  // with kPastLimits, the first joint (0-based) outside its limits
+  bool ok() const { return status == IkStatus::kOk; }
+};
+
+class PsmKinematics {
+ public:
+  static constexpr int kDof = 6;
+  static constexpr double kJawOpen = 1.0;  // jaw angle used to approach and release (rad)
+
+  static const Joints& lowerLimits();
+  static const Joints& upperLimits();
+  static const char* jointName(int j);  // "outer_yaw", ... as in the MJCF after "psmN_"
+  static Joints home();
+  static bool withinLimits(const Joints& q, int* violated = nullptr);
+
+  // Tool-tip frame in the base (RCM) frame.
+  static Eigen::Isometry3d forward(const Joints& q);
+
+  // Closed-form inverse. `near` picks the tool-roll branch (roll is unwrapped to the value
+  // nearest near[3]). Every returned solution is re-checked with forward kinematics, so a pose
+  // the structure cannot reach is reported, never answered wrongly.
+  static IkResult inverse(const Eigen::Isometry3d& tip, const Joints& near = home());
+};
+
+std::string describe(const IkResult& r);
+
+}  // namespace nr

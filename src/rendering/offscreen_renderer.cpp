@@ -1,0 +1,109 @@
+#include "rendering/offscreen_renderer.h"
+
+#include <stdexcept>
+
+namespace nr {
+
+OffscreenRenderer::OffscreenRenderer(std::shared_ptr<const SceneModel> scene, int width, int height)
+    : scene_(std::move(scene)), width_(width), height_(height) {
+  if (width <= 0 || height <= 0 || width > 8192 || height > 8192)
+    throw std::invalid_argument("image size must be between 1x1 and 8192x8192");
+  model_ = mj_copyModel(nullptr, scene_->model());
+  model_->vis.global.offwidth = width;
+  model_->vis.global.offheight = height;
+  model_->vis.quality.offsamples = 0;
+
+  gl_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 8, nullptr);
+  if (!gl_) {
+    mj_deleteModel(model_);
+    throw std::runtime_error("OSMesa context creation failed");
+  }
+  // OSMesa needs a default framebuffer to make the context current; MuJoCo then draws into its
+  // own off-screen framebuffer of the asked size.
+  gl_buffer_.resize(static_cast<size_t>(width) * static_cast<size_t>(height) * 4);
+  if (!OSMesaMakeCurrent(gl_, gl_buffer_.data(), GL_UNSIGNED_BYTE, width, height)) {
+    OSMesaDestroyContext(gl_);
+    mj_deleteModel(model_);
+    throw std::runtime_error("OSMesaMakeCurrent failed");
+  }
+  mjv_defaultScene(&scn_);
+  mjv_defaultOption(&opt_);
+  mjv_defaultCamera(&cam_);
+  mjr_defaultContext(&con_);
+  mjv_makeScene(model_, &scn_, 2000);
+  mjr_makeContext(model_, &con_, mjFONTSCALE_100);
+  mjr_setBuffer(mjFB_OFFSCREEN, &con_);
+  if (con_.currentBuffer != mjFB_OFFSCREEN) {
+    mjr_freeContext(&con_);
+    mjv_freeScene(&scn_);
+    OSMesaDestroyContext(gl_);
+    mj_deleteModel(model_);
+    throw std::runtime_error("off-screen framebuffer not supported");
+  }
+  pixels_.resize(static_cast<size_t>(width) * static_cast<size_t>(height) * 3);
+  frame_ = mj_makeData(model_);
+}
+
+OffscreenRenderer::~OffscreenRenderer() {
+  OSMesaMakeCurrent(gl_, gl_buffer_.data(), GL_UNSIGNED_BYTE, width_, height_);
+  mjr_freeContext(&con_);
+  mjv_freeScene(&scn_);
+  OSMesaDestroyContext(gl_);
+  mj_deleteData(frame_);
+  mj_deleteModel(model_);
+}
+
+void OffscreenRenderer::draw(const mjData* d, const std::string& camera, bool segment) {
+  const int cam = mj_name2id(model_, mjOBJ_CAMERA, camera.c_str());
+  if (cam < 0) throw std::invalid_argument("no camera named " + camera + " in the scene");
+  OSMesaMakeCurrent(gl_, gl_buffer_.data(), GL_UNSIGNED_BYTE, width_, height_);
+  mjr_setBuffer(mjFB_OFFSCREEN, &con_);
+  cam_.type = mjCAMERA_FIXED;
+  cam_.fixedcamid = cam;
+  scn_.flags[mjRND_SEGMENT] = segment ? 1 : 0;
+  scn_.flags[mjRND_IDCOLOR] = segment ? 1 : 0;
+  scn_.flags[mjRND_SHADOW] = segment ? 0 : 1;
+  // Camera and light frames come from mj_camlight, which a kinematics-only query never runs:
+  // pose a private copy of the configuration fully instead of trusting the caller's mjData.
+  mju_copy(frame_->qpos, d->qpos, model_->nq);
+  mj_kinematics(model_, frame_);
+  mj_comPos(model_, frame_);
+  mj_camlight(model_, frame_);
+  mjv_updateScene(model_, frame_, &opt_, nullptr, &cam_, mjCAT_ALL, &scn_);
+  const mjrRect viewport{0, 0, width_, height_};
+  mjr_render(viewport, &scn_, &con_);
+  mjr_readPixels(pixels_.data(), nullptr, viewport, &con_);
+}
+
+Image OffscreenRenderer::render(const mjData* d, const std::string& camera) {
+  draw(d, camera, false);
+  Image img;
+  img.width = width_;
+  img.height = height_;
+  img.rgb.resize(pixels_.size());
+  const size_t row = static_cast<size_t>(width_) * 3;
+  // GL rows come bottom-up.
+  for (int y = 0; y < height_; ++y)
+    std::copy_n(pixels_.data() + static_cast<size_t>(height_ - 1 - y) * row, row,
+                img.rgb.data() + static_cast<size_t>(y) * row);
+  return img;
+}
+
+std::vector<int> OffscreenRenderer::renderGeomIds(const mjData* d, const std::string& camera) {
+  draw(d, camera, true);
+  std::vector<int> ids(static_cast<size_t>(width_) * static_cast<size_t>(height_), -1);
+  for (int y = 0; y < height_; ++y) {
+    for (int x = 0; x < width_; ++x) {
+      const unsigned char* p = pixels_.data() + 3 * (static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x));
+      // IDCOLOR paints scene geom i as i + 1 in little-endian RGB.
+      const int seg = (p[0] | (p[1] << 8) | (p[2] << 16)) - 1;
+      int id = -1;
+      if (seg >= 0 && seg < scn_.ngeom && scn_.geoms[seg].objtype == mjOBJ_GEOM)
+        id = scn_.geoms[seg].objid;
+      ids[static_cast<size_t>(height_ - 1 - y) * static_cast<size_t>(width_) + static_cast<size_t>(x)] = id;
+    }
+  }
+  return ids;
+}
+
+}  // namespace nr

@@ -1,0 +1,49 @@
+// Owns off-screen pictures of the world: an OSMesa GL context, MuJoCo's renderer on it, and
+// frames from a named camera as RGB images, or as per-pixel geom ids (segmentation) for tests
+// that ask what is visible. One renderer per thread: the GL context is current on its thread.
+#pragma once
+
+#include <GL/osmesa.h>
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rendering/png_io.h"
+#include "simulation/scene_model.h"
+
+namespace nr {
+
+class OffscreenRenderer {
+ public:
+  // Throws std::runtime_error when no GL context can be made.
+  OffscreenRenderer(std::shared_ptr<const SceneModel> scene, int width = 640, int height = 480);
+  ~OffscreenRenderer();
+  OffscreenRenderer(const OffscreenRenderer&) = delete;
+  OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
+
+  // Throws std::invalid_argument for an unknown camera.
+  Image render(const mjData* d, const std::string& camera);
+  // Model geom id under every pixel, -1 where nothing is; row-major, top row first.
+  std::vector<int> renderGeomIds(const mjData* d, const std::string& camera);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  void draw(const mjData* d, const std::string& camera, bool segment);
+  std::shared_ptr<const SceneModel> scene_;
+  mjModel* model_ = nullptr;  // a copy whose off-screen buffer fits the asked size
+  mjData* frame_ = nullptr;   // the configuration being drawn
+  int width_, height_;
+  OSMesaContext gl_ = nullptr;
+  std::vector<unsigned char> gl_buffer_;
+  mjvScene scn_;
+  mjvOption opt_;
+  mjvCamera cam_;
+  mjrContext con_;
+  std::vector<unsigned char> pixels_;
+};
+
+}  // namespace nr

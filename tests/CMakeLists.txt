@@ -1,0 +1,38 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(nr_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE needle_regrasp GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+nr_test(test_kinematics)
+nr_test(test_scene)
+nr_test(test_rendering)
+
+# The shipped scene must be what the generator makes from models/.
+add_test(NAME scene_is_generated_from_models
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/generated_scene.xml
+          -P ${CMAKE_SOURCE_DIR}/scripts/generate_scene.cmake)
+add_test(NAME scene_matches_shipped
+  COMMAND ${CMAKE_COMMAND} -E compare_files ${CMAKE_BINARY_DIR}/generated_scene.xml
+          ${CMAKE_SOURCE_DIR}/scenes/dual_psm_needle.xml)
+set_tests_properties(scene_matches_shipped PROPERTIES DEPENDS scene_is_generated_from_models)
+
+# MuJoCo's own compiler accepts every model and the scene.
+find_program(MUJOCO_COMPILE mujoco-compile)
+if(MUJOCO_COMPILE)
+  foreach(xml scenes/dual_psm_needle.xml models/psm.xml models/needle.xml models/endoscope.xml)
+    string(MAKE_C_IDENTIFIER ${xml} id)
+    add_test(NAME mujoco_compile_${id}
+      COMMAND ${CMAKE_COMMAND} -E env sh -c "yes | ${MUJOCO_COMPILE} ${CMAKE_SOURCE_DIR}/${xml} ${CMAKE_BINARY_DIR}/${id}.mjb")
+    set_tests_properties(mujoco_compile_${id} PROPERTIES PASS_REGULAR_EXPRESSION "Done")
+  endforeach()
+endif()
+
+if(NR_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_scene_query bench_scene_query.cpp)
+  target_link_libraries(bench_scene_query PRIVATE needle_regrasp benchmark::benchmark)
+endif()

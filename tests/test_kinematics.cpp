@@ -1,0 +1,118 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "io/paths.h"
+#include "kinematics/psm_kinematics.h"
+#include "simulation/scene_query.h"
+
+namespace nr {
+namespace {
+
+Joints randomJoints(std::mt19937& rng) {
+  Joints q;
+  for (int j = 0; j < 6; ++j) {
+    std::uniform_real_distribution<double> u(PsmKinematics::lowerLimits()[j],
+                                             PsmKinematics::upperLimits()[j]);
+    q[j] = u(rng);
+  }
+  return q;
+}
+
+TEST(PsmKinematics, MatchesTheDesignCheckValues) {
+  Joints q = Joints::Zero();
+  Eigen::Isometry3d t = PsmKinematics::forward(q);
+  EXPECT_NEAR((t.translation() - Eigen::Vector3d(0, 0, -0.0037)).norm(), 0, 1e-12);
+  Eigen::Matrix3d r;
+  r << 0, 1, 0, 1, 0, 0, 0, 0, -1;
+  EXPECT_NEAR((t.linear() - r).norm(), 0, 1e-12);
+  q[2] = 0.1656;
+  EXPECT_NEAR((PsmKinematics::forward(q).translation() - Eigen::Vector3d(0, 0, -0.1693)).norm(), 0,
+              1e-12);
+  q[0] = 0.2;  // q1 > 0 swings toward base +x
+  EXPECT_GT(PsmKinematics::forward(q).translation().x(), 0.01);
+  q[0] = 0;
+  q[1] = 0.2;  // q2 > 0 swings toward base -y
+  EXPECT_LT(PsmKinematics::forward(q).translation().y(), -0.01);
+}
+
+// 1e-9: both are double-precision products of the same six transforms; their difference is
+// rounding, around 1e-15.
+TEST(PsmKinematics, MujocoToolTipSiteEqualsForwardKinematics) {
+  auto scene = SceneModel::load(defaultScenePath());
+  SceneQuery query(scene);
+  std::mt19937 rng(7);
+  for (int i = 0; i < 1000; ++i) {
+    SceneConfig c;
+    c.q[0] = randomJoints(rng);
+    c.q[1] = randomJoints(rng);
+    query.set(c);
+    for (int arm = 1; arm <= 2; ++arm) {
+      const Pose expected = scene->arm(arm).base * PsmKinematics::forward(c.q[arm - 1]);
+      const Pose got = query.tipPose(arm);
+      ASSERT_LT(translationDistance(expected, got), 1e-9) << "arm " << arm << " q " << c.q[arm - 1].transpose();
+      ASSERT_LT(rotationDistance(expected, got), 1e-9);
+      ASSERT_LT((expected.linear() - got.linear()).norm(), 1e-9);
+    }
+  }
+}
+
+TEST(PsmKinematics, BasesArePlacedAsTheDesignSays) {
+  auto scene = SceneModel::load(defaultScenePath());
+  for (int arm = 1; arm <= 2; ++arm) {
+    const Pose base = scene->arm(arm).base;
+    EXPECT_NEAR(base.translation().norm(), 0.15, 1e-12);
+    EXPECT_NEAR(base.translation().x(), arm == 1 ? 0.075 : -0.075, 1e-12);
+    // At zero joints with insertion 0.1656 the wrist pitch axis is at the origin.
+    Joints q = Joints::Zero();
+    q[2] = 0.1656;
+    const Eigen::Vector3d tip = base * PsmKinematics::forward(q).translation();
+    EXPECT_NEAR(tip.norm(), 0.0193, 1e-9);  // 9.1 mm + 10.2 mm beyond the pitch axis
+  }
+}
+
+TEST(PsmKinematics, InverseRecoversJointsOnTenThousandSamples) {
+  std::mt19937 rng(11);
+  for (int i = 0; i < 10000; ++i) {
+    const Joints q = randomJoints(rng);
+    const Eigen::Isometry3d tip = PsmKinematics::forward(q);
+    const IkResult r = PsmKinematics::inverse(tip, q);
+    ASSERT_TRUE(r.ok()) << describe(r) << " for " << q.transpose();
+    // 1e-8 rad: the closed form is exact up to rounding (~1e-12); the bound leaves room for
+    // the atan2 conditioning near wrist singularities.
+    ASSERT_LT((r.q - q).norm(), 1e-8) << q.transpose() << " -> " << r.q.transpose();
+    const Eigen::Isometry3d back = PsmKinematics::forward(r.q);
+    ASSERT_LT((back.translation() - tip.translation()).norm(), 1e-10);
+  }
+}
+
+TEST(PsmKinematics, UnreachablePosesAreReported) {
+  // Past the insertion limit: straight down, 0.3 m from the RCM.
+  Joints q = Joints::Zero();
+  q[2] = 0.3;
+  IkResult r = PsmKinematics::inverse(PsmKinematics::forward(q));
+  EXPECT_EQ(r.status, IkStatus::kPastLimits);
+  EXPECT_EQ(r.violated_joint, 2);
+  EXPECT_NE(describe(r).find("insertion"), std::string::npos);
+  // Past the outer pitch limit.
+  q << 0, 1.0, 0.15, 0, 0, 0;
+  r = PsmKinematics::inverse(PsmKinematics::forward(q));
+  EXPECT_EQ(r.status, IkStatus::kPastLimits);
+  EXPECT_EQ(r.violated_joint, 1);
+  // Past the wrist yaw limit.
+  q << 0, 0, 0.15, 0, 0, 1.5;
+  r = PsmKinematics::inverse(PsmKinematics::forward(q));
+  EXPECT_EQ(r.status, IkStatus::kPastLimits);
+  EXPECT_EQ(r.violated_joint, 5);
+  // A pose the RCM structure cannot take: tip far away, tool pointing back at the base.
+  Eigen::Isometry3d bad = Eigen::Isometry3d::Identity();
+  bad.translation() << 0.0, 0.0, -0.15;
+  r = PsmKinematics::inverse(bad);
+  EXPECT_FALSE(r.ok());
+  // NaN input.
+  bad.translation() << std::nan(""), 0, 0;
+  EXPECT_EQ(PsmKinematics::inverse(bad).status, IkStatus::kOutOfReach);
+}
+
+}  // namespace
+}  // namespace nr

@@ -1,0 +1,110 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "grasps/grasp_set.h"
+#include "io/input_error.h"
+#include "io/paths.h"
+#include "simulation/scene_query.h"
+
+namespace nr {
+namespace {
+
+class SceneQueryTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scene = SceneModel::load(defaultScenePath());
+    query = std::make_unique<SceneQuery>(scene);
+    away.needle.translation() << 0.05, 0.05, -0.03;  // clear of both arms and the endoscope
+  }
+  static bool hasPair(const std::vector<ContactPair>& why, const std::string& a,
+                      const std::string& b) {
+    return std::any_of(why.begin(), why.end(), [&](const ContactPair& p) {
+      return (p.body1 == a && p.body2 == b) || (p.body1 == b && p.body2 == a);
+    });
+  }
+  // The needle held by `arm` at `grasp` with that arm at q.
+  SceneConfig holding(int arm, const Joints& q, int grasp) const {
+    SceneConfig c;
+    c.q[arm - 1] = q;
+    c.needle = scene->arm(arm).base * PsmKinematics::forward(q) * GraspSet::paper()[grasp].needle_in_tip;
+    return c;
+  }
+  std::shared_ptr<const SceneModel> scene;
+  std::unique_ptr<SceneQuery> query;
+  SceneConfig away;
+};
+
+TEST_F(SceneQueryTest, HomeIsCollisionFree) {
+  std::vector<ContactPair> why;
+  EXPECT_FALSE(query->inCollision(away, {}, &why)) << (why.empty() ? "" : why[0].body1 + " " + why[0].body2);
+}
+
+TEST_F(SceneQueryTest, ShaftIntoEndoscopeIsReportedByName) {
+  SceneConfig c = away;
+  c.q[0] << -0.2, 0.6, 0.2, 0, 0, 0;
+  std::vector<ContactPair> why;
+  ASSERT_TRUE(query->inCollision(c, {}, &why));
+  EXPECT_TRUE(hasPair(why, "psm1_tool_roll_link", "endoscope_column"));
+  // The same pose with the arm withdrawn is free: it is the shaft that hits.
+  c.q[0][2] = 0.05;
+  EXPECT_FALSE(query->inCollision(c, {}));
+}
+
+TEST_F(SceneQueryTest, ShaftIntoOtherShaftIsReportedByName) {
+  SceneConfig c = away;
+  c.q[0] << 0, 0, 0.17, 0, 0, 0;
+  c.q[1] << 0, 0, 0.17, 0, 0, 0;
+  std::vector<ContactPair> why;
+  ASSERT_TRUE(query->inCollision(c, {}, &why));
+  EXPECT_TRUE(hasPair(why, "psm1_tool_roll_link", "psm2_tool_roll_link"));
+}
+
+TEST_F(SceneQueryTest, HeldNeedleTouchingItsJawsIsAllowedOnlyForTheHolder) {
+  Joints q;
+  q << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
+  SceneConfig c = holding(1, q, 147);
+  std::vector<ContactPair> why;
+  EXPECT_FALSE(query->inCollision(c, AllowedContacts::holding(1), &why))
+      << (why.empty() ? "" : why[0].body1 + " " + why[0].body2);
+  // Press the wire 0.3 mm toward jaw 1 (tip +y): a real jaw-needle contact.
+  const Pose tip = scene->arm(1).base * PsmKinematics::forward(q);
+  c.needle.pretranslate(tip.linear() * Eigen::Vector3d(0, 0.0003, 0));
+  why.clear();
+  ASSERT_TRUE(query->inCollision(c, {}, &why));
+  EXPECT_TRUE(hasPair(why, "psm1_jaw1_link", "needle"));
+  EXPECT_FALSE(query->inCollision(c, AllowedContacts::holding(1)));
+  // Allowing the other arm's jaws does not excuse these.
+  EXPECT_TRUE(query->inCollision(c, AllowedContacts::holding(2)));
+}
+
+TEST_F(SceneQueryTest, NeedlePushedThroughTheOtherShaftIsReported) {
+  Joints q;
+  q << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
+  SceneConfig c = holding(1, q, 147);
+  // Drive PSM2's shaft through the needle's centre of mass.
+  const Eigen::Vector3d target = c.needle * Eigen::Vector3d(0, 0.012, 0);
+  const Pose base2 = scene->arm(2).base;
+  const Eigen::Vector3d local = base2.inverse() * target;
+  Joints q2 = PsmKinematics::home();
+  q2[0] = std::atan2(local.x(), -local.z());
+  q2[1] = -std::atan2(local.y(), std::hypot(local.x(), local.z()));
+  q2[2] = local.norm() + 0.03;  // wrist 15 mm past the needle: the shaft crosses it
+  c.q[1] = q2;
+  std::vector<ContactPair> why;
+  ASSERT_TRUE(query->inCollision(c, AllowedContacts::holding(1), &why));
+  EXPECT_TRUE(hasPair(why, "psm2_tool_roll_link", "needle"));
+}
+
+TEST(SceneModel, MissingFileAndMissingNamesAreInputErrors) {
+  EXPECT_THROW(SceneModel::load("/nonexistent/scene.xml"), InputError);
+  try {
+    SceneModel::load(sourceDir() + "/models/needle.xml");
+    FAIL() << "a scene without PSMs loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("psm1_outer_yaw"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace nr
