@@ -43,6 +43,10 @@ add_library(needle_regrasp
   src/rendering/offscreen_renderer.cpp
   src/rendering/png_io.cpp
   src/io/atomic_file.cpp
+  src/planning/motion_primitives.cpp
+  src/planning/hybrid_state_space.cpp
+  src/planning/regrasp_checkers.cpp
+  src/planning/regrasp_planner.cpp
 )
 target_include_directories(needle_regrasp PUBLIC ${CMAKE_SOURCE_DIR}/src ${OMPL_INCLUDE_DIRS}
   ${OSMESA_INCLUDE_DIR})

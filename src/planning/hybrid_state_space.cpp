@@ -1,0 +1,129 @@
+#include "planning/hybrid_state_space.h"
+
+namespace nr {
+namespace ob = ompl::base;
+
+HybridStateSpace::HybridStateSpace(const RegraspContext& ctx, HybridSpaceParams params)
+    : ctx_(ctx), params_(params) {
+  setName("HybridNeedleSpace");
+  auto se3 = std::make_shared<ob::SE3StateSpace>();
+  // Wide enough for every pose either arm can hold the needle at (insertion <= 0.23 m from an
+  // RCM 0.15 m from the origin, plus the needle's size).
+  ob::RealVectorBounds bounds(3);
+  bounds.setLow(-0.4);
+  bounds.setHigh(0.4);
+  se3->setBounds(bounds);
+  addSubspace(se3, 1.0);
+  addSubspace(std::make_shared<ob::DiscreteStateSpace>(1, 2), 0.0);
+  addSubspace(std::make_shared<ob::DiscreteStateSpace>(0, ctx.grasps.size() - 1), 0.0);
+  lock();
+}
+
+Pose HybridStateSpace::pose(const ob::State* s) {
+  const auto* se3 = s->as<StateType>()->as<ob::SE3StateSpace::StateType>(0);
+  const auto& r = se3->rotation();
+  return toPose(Eigen::Vector3d(se3->getX(), se3->getY(), se3->getZ()),
+                Eigen::Quaterniond(r.w, r.x, r.y, r.z));
+}
+
+HeldBy HybridStateSpace::heldBy(const ob::State* s) {
+  const auto* c = s->as<StateType>();
+  return HeldBy{c->as<ob::DiscreteStateSpace::StateType>(1)->value,
+                c->as<ob::DiscreteStateSpace::StateType>(2)->value};
+}
+
+void HybridStateSpace::set(ob::State* s, const Pose& pose, const HeldBy& held) {
+  auto* c = s->as<StateType>();
+  auto* se3 = c->as<ob::SE3StateSpace::StateType>(0);
+  se3->setXYZ(pose.translation().x(), pose.translation().y(), pose.translation().z());
+  Eigen::Quaterniond q(pose.linear());
+  q.normalize();
+  se3->rotation().w = q.w();
+  se3->rotation().x = q.x();
+  se3->rotation().y = q.y();
+  se3->rotation().z = q.z();
+  c->as<ob::DiscreteStateSpace::StateType>(1)->value = held.arm;
+  c->as<ob::DiscreteStateSpace::StateType>(2)->value = held.grasp;
+}
+
+double HybridStateSpace::distance(const ob::State* a, const ob::State* b) const {
+  const double se3 = getSubspace(0)->distance(a->as<StateType>()->components[0],
+                                              b->as<StateType>()->components[0]);
+  return se3 + params_.mu * handoffCount(ctx_.grasps, heldBy(a), heldBy(b));
+}
+
+void HybridStateSpace::interpolate(const ob::State* from, const ob::State* to, double t,
+                                   ob::State* state) const {
+  const HeldBy a = heldBy(from), b = heldBy(to);
+  auto moveThePose = [&] {
+    // Transfer step: carry the needle toward the target pose with the grasp unchanged.
+    getSubspace(0)->interpolate(from->as<StateType>()->components[0],
+                                to->as<StateType>()->components[0], t,
+                                state->as<StateType>()->components[0]);
+    state->as<StateType>()->as<ob::DiscreteStateSpace::StateType>(1)->value = a.arm;
+    state->as<StateType>()->as<ob::DiscreteStateSpace::StateType>(2)->value = a.grasp;
+  };
+  if (a == b) return moveThePose();
+  std::vector<HeldBy> candidates = nextHandoffCandidates(ctx_.grasps, a, b);
+  const Pose here = pose(from);
+  if (params_.candidates_must_be_valid && hold_test_) {
+    std::vector<HeldBy> valid;
+    for (const HeldBy& c : candidates)
+      if (hold_test_(here, c)) valid.push_back(c);
+    candidates.swap(valid);
+  }
+  bool transfer;
+  int pick = 0;
+  {
+    std::lock_guard<std::mutex> lock(rng_mutex_);
+    transfer = rng_.uniform01() < params_.transfer_probability;
+    if (!transfer && !candidates.empty())
+      pick = rng_.uniformInt(0, static_cast<int>(candidates.size()) - 1);
+  }
+  // With no candidate that can hold here, a handoff step cannot make progress: move instead.
+  if (transfer || candidates.empty()) return moveThePose();
+  // Handoff step: the needle stays, the holder changes one handoff toward the target.
+  copyState(state, from);
+  state->as<StateType>()->as<ob::DiscreteStateSpace::StateType>(1)->value =
+      candidates[static_cast<size_t>(pick)].arm;
+  state->as<StateType>()->as<ob::DiscreteStateSpace::StateType>(2)->value =
+      candidates[static_cast<size_t>(pick)].grasp;
+}
+
+ob::StateSamplerPtr HybridStateSpace::allocDefaultStateSampler() const {
+  return std::make_shared<HybridStateSampler>(this, sampler_seed_++);
+}
+
+HybridStateSampler::HybridStateSampler(const HybridStateSpace* space, std::uint_fast32_t seed)
+    : ob::StateSampler(space), hybrid_(space) {
+  rng_.setLocalSeed(seed);
+}
+
+void HybridStateSampler::sampleUniform(ob::State* state) {
+  // Paper eq. 3: a random arm's random joint vector within limits, a random grasp, and the
+  // needle where that grasp puts it.
+  const RegraspContext& ctx = hybrid_->context();
+  const int arm = rng_.uniformInt(1, 2);
+  const int grasp = rng_.uniformInt(0, ctx.grasps.size() - 1);
+  Joints q;
+  for (int j = 0; j < 6; ++j)
+    q[j] = rng_.uniformReal(PsmKinematics::lowerLimits()[j], PsmKinematics::upperLimits()[j]);
+  HybridStateSpace::set(state, ctx.needleFromJoints(arm, q, grasp), HeldBy{arm, grasp});
+}
+
+void HybridStateSampler::sampleUniformNear(ob::State* state, const ob::State* near,
+                                           double distance) {
+  space_->copyState(state, near);
+  space_->as<HybridStateSpace>()->getSubspace(0)->allocDefaultStateSampler()->sampleUniformNear(
+      state->as<HybridStateSpace::StateType>()->components[0],
+      near->as<HybridStateSpace::StateType>()->components[0], distance);
+}
+
+void HybridStateSampler::sampleGaussian(ob::State* state, const ob::State* mean, double stdDev) {
+  space_->copyState(state, mean);
+  space_->as<HybridStateSpace>()->getSubspace(0)->allocDefaultStateSampler()->sampleGaussian(
+      state->as<HybridStateSpace::StateType>()->components[0],
+      mean->as<HybridStateSpace::StateType>()->components[0], stdDev);
+}
+
+}  // namespace nr

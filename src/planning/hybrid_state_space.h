@@ -1,0 +1,79 @@
+// Owns the paper's hybrid object state space on OMPL: needle pose in SE(3) x holding arm x grasp
+// index, with the distance d_SE3 + mu * N (N the handoff count of Table I) and the stochastic
+// interpolation of Table II: a pure transfer step with probability p, otherwise one handoff
+// toward the target. The sampler draws an arm's joint vector and a grasp and maps them through
+// forward kinematics (paper eq. 3).
+#pragma once
+
+#include <ompl/base/StateSampler.h>
+#include <ompl/base/spaces/DiscreteStateSpace.h>
+#include <ompl/base/spaces/SE3StateSpace.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <functional>
+#include <mutex>
+
+#include "planning/regrasp_context.h"
+
+namespace nr {
+
+struct HybridSpaceParams {
+  double mu = 100.0;                 // weight of one handoff in the distance
+  double transfer_probability = 0.4;  // Table II
+  // How a handoff step picks among the candidate (arm, grasp) pairs: uniformly among all of
+  // them (the paper), or uniformly among those the receiving arm can really hold at this pose.
+  bool candidates_must_be_valid = false;
+};
+
+class HybridStateSpace : public ompl::base::CompoundStateSpace {
+ public:
+  using StateType = ompl::base::CompoundStateSpace::StateType;
+  // Decides whether (pose, held) is a valid state; used to pre-filter handoff candidates.
+  using HoldTest = std::function<bool(const Pose&, const HeldBy&)>;
+
+  HybridStateSpace(const RegraspContext& ctx, HybridSpaceParams params);
+
+  static Pose pose(const ompl::base::State* s);
+  static HeldBy heldBy(const ompl::base::State* s);
+  static void set(ompl::base::State* s, const Pose& pose, const HeldBy& held);
+
+  double distance(const ompl::base::State* a, const ompl::base::State* b) const override;
+  void interpolate(const ompl::base::State* from, const ompl::base::State* to, double t,
+                   ompl::base::State* state) const override;
+  bool isMetricSpace() const override { return false; }
+  bool hasSymmetricInterpolate() const override { return false; }
+  ompl::base::StateSamplerPtr allocDefaultStateSampler() const override;
+
+  void setHoldTest(HoldTest test) { hold_test_ = std::move(test); }
+  // Seeds the interpolation and every sampler allocated from now on: the same seed, the same plan.
+  void setSeed(std::uint_fast32_t seed) {
+    rng_.setLocalSeed(seed);
+    sampler_seed_ = seed * 2654435761u + 1;
+  }
+  const RegraspContext& context() const { return ctx_; }
+  const HybridSpaceParams& params() const { return params_; }
+
+ private:
+  const RegraspContext& ctx_;
+  HybridSpaceParams params_;
+  HoldTest hold_test_;
+  // interpolate() is const and may run on several threads.
+  mutable std::mutex rng_mutex_;
+  mutable ompl::RNG rng_;
+  mutable std::uint_fast32_t sampler_seed_ = 1;
+};
+
+class HybridStateSampler : public ompl::base::StateSampler {
+ public:
+  HybridStateSampler(const HybridStateSpace* space, std::uint_fast32_t seed);
+  void sampleUniform(ompl::base::State* state) override;
+  void sampleUniformNear(ompl::base::State* state, const ompl::base::State* near,
+                         double distance) override;
+  void sampleGaussian(ompl::base::State* state, const ompl::base::State* mean,
+                      double stdDev) override;
+
+ private:
+  const HybridStateSpace* hybrid_;
+};
+
+}  // namespace nr

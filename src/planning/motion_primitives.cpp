@@ -1,0 +1,132 @@
+#include "planning/motion_primitives.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace nr {
+
+IkResult MotionPrimitives::holdingJoints(int arm, const Pose& needle, int grasp) const {
+  // The roll range is narrower than a turn, so IK has one answer within limits: no seed
+  // dependence, and the same pose always gives the same joints.
+  return PsmKinematics::inverse(ctx_.tipInBase(arm, needle, grasp));
+}
+
+bool MotionPrimitives::continuous(const Joints& a, const Joints& b) const {
+  for (int j = 0; j < 6; ++j) {
+    const double limit = j == 2 ? res_.max_insertion_jump_m : res_.max_joint_jump_rad;
+    if (std::abs(a[j] - b[j]) > limit) return false;
+  }
+  return true;
+}
+
+bool MotionPrimitives::jointPath(const Joints& a, const Joints& b, std::vector<Joints>* out) const {
+  int n = 1;
+  for (int j = 0; j < 6; ++j) {
+    const double step = j == 2 ? res_.max_step_m : res_.max_step_rad;
+    n = std::max(n, static_cast<int>(std::ceil(std::abs(b[j] - a[j]) / step)));
+  }
+  for (int i = 0; i <= n; ++i) out->push_back(a + (b - a) * (double(i) / n));
+  return true;
+}
+
+bool MotionPrimitives::cartesianPath(int arm, const Pose& a, const Pose& b,
+                                     std::vector<Joints>* out) const {
+  const int n = std::max(1, static_cast<int>(std::ceil(std::max(
+                                translationDistance(a, b) / res_.max_step_m,
+                                rotationDistance(a, b) / res_.max_step_rad))));
+  const Pose base_inv = ctx_.base(arm).inverse();
+  for (int i = 0; i <= n; ++i) {
+    const IkResult ik = PsmKinematics::inverse(base_inv * interpolate(a, b, double(i) / n));
+    if (!ik.ok()) return false;
+    if (!out->empty() && i > 0 && !continuous(out->back(), ik.q)) return false;
+    out->push_back(ik.q);
+  }
+  return true;
+}
+
+MotionFailure MotionPrimitives::transfer(const Pose& a, const Pose& b, const HeldBy& held,
+                                         std::vector<WorldSample>* out) const {
+  const int n = std::max(1, static_cast<int>(std::ceil(std::max(
+                                translationDistance(a, b) / res_.max_step_m,
+                                rotationDistance(a, b) / res_.max_step_rad))));
+  const int h = held.arm - 1;
+  const size_t first = out->size();
+  for (int i = 0; i <= n; ++i) {
+    WorldSample s;
+    s.needle = interpolate(a, b, double(i) / n);
+    const IkResult ik = holdingJoints(held.arm, s.needle, held.grasp);
+    if (!ik.ok()) return MotionFailure::kUnreachable;
+    if (out->size() > first && !continuous(out->back().q[h], ik.q)) return MotionFailure::kJointJump;
+    s.q[h] = ik.q;
+    s.grasp[h] = held.grasp;
+    out->push_back(s);
+  }
+  return MotionFailure::kNone;
+}
+
+MotionFailure MotionPrimitives::handoff(const Pose& needle, const HeldBy& giver,
+                                        const HeldBy& receiver,
+                                        std::vector<WorldSample>* out) const {
+  if (!isLegalHandoff(ctx_.grasps, giver, receiver)) return MotionFailure::kIllegalHandoff;
+  const IkResult gq = holdingJoints(giver.arm, needle, giver.grasp);
+  const IkResult rq = holdingJoints(receiver.arm, needle, receiver.grasp);
+  if (!gq.ok() || !rq.ok()) return MotionFailure::kUnreachable;
+
+  // One arm's way from home to its grasp: home -> (joint space) pre-grasp -> (straight line
+  // along the tool axis) grasp. Retreat is the same way backwards.
+  auto approach = [&](const HeldBy& who, const Joints& at_grasp, std::vector<Joints>* path) {
+    const Pose tip_world = ctx_.base(who.arm) * PsmKinematics::forward(at_grasp);
+    const Pose pre_world = tip_world * Eigen::Translation3d(0, 0, -res_.pregrasp_back_m);
+    const IkResult pre = PsmKinematics::inverse(ctx_.base(who.arm).inverse() * pre_world);
+    if (!pre.ok()) return false;
+    jointPath(PsmKinematics::home(), pre.q, path);
+    path->pop_back();
+    return cartesianPath(who.arm, pre_world, tip_world, path) &&
+           continuous(path->back(), at_grasp);
+  };
+  std::vector<Joints> in, outpath;
+  if (!approach(receiver, rq.q, &in) || !approach(giver, gq.q, &outpath))
+    return MotionFailure::kUnreachable;
+  std::reverse(outpath.begin(), outpath.end());
+
+  const int g = giver.arm - 1, r = receiver.arm - 1;
+  const double open = PsmKinematics::kJawOpen;
+  const int jaw_steps = std::max(1, static_cast<int>(std::ceil(open / res_.max_jaw_step)));
+  WorldSample s;
+  s.needle = needle;
+  s.q[g] = gq.q;
+  s.grasp[g] = giver.grasp;
+  s.q[r] = PsmKinematics::home();
+  out->push_back(s);
+  // Receiver opens at home, comes in open, closes on the wire.
+  for (int i = 1; i <= jaw_steps; ++i) {
+    s.jaw[r] = open * i / jaw_steps;
+    out->push_back(s);
+  }
+  for (const Joints& q : in) {
+    s.q[r] = q;
+    out->push_back(s);
+  }
+  for (int i = 1; i <= jaw_steps; ++i) {
+    s.jaw[r] = open * (jaw_steps - i) / jaw_steps;
+    if (i == jaw_steps) s.grasp[r] = receiver.grasp;  // both hold from here
+    out->push_back(s);
+  }
+  // Giver lets go, backs out open, goes home and closes.
+  s.grasp[g] = -1;
+  for (int i = 1; i <= jaw_steps; ++i) {
+    s.jaw[g] = open * i / jaw_steps;
+    out->push_back(s);
+  }
+  for (const Joints& q : outpath) {
+    s.q[g] = q;
+    out->push_back(s);
+  }
+  for (int i = 1; i <= jaw_steps; ++i) {
+    s.jaw[g] = open * (jaw_steps - i) / jaw_steps;
+    out->push_back(s);
+  }
+  return MotionFailure::kNone;
+}
+
+}  // namespace nr

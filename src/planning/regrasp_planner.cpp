@@ -1,0 +1,121 @@
+#include "planning/regrasp_planner.h"
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/datastructures/NearestNeighborsLinear.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/Time.h>
+
+#include "planning/regrasp_checkers.h"
+
+namespace nr {
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+PlannerConfig PlannerConfig::paper() {
+  PlannerConfig c;
+  c.name = "paper";
+  c.space.mu = 100;
+  c.space.transfer_probability = 0.4;
+  c.space.candidates_must_be_valid = false;
+  c.range = 100;
+  c.simplify = false;
+  return c;
+}
+
+PlannerConfig PlannerConfig::defaults() {
+  PlannerConfig c;
+  c.name = "default";
+  c.space.candidates_must_be_valid = true;
+  c.simplify = true;
+  return c;
+}
+
+int PlanningResult::handoffs() const {
+  int n = 0;
+  for (size_t i = 1; i < path.size(); ++i)
+    if (!(path[i].held == path[i - 1].held)) ++n;
+  return n;
+}
+
+RegraspPlanner::RegraspPlanner(const RegraspContext& ctx, PlannerConfig config)
+    : ctx_(ctx), config_(std::move(config)), primitives_(ctx, config_.resolution) {}
+
+namespace {
+
+// Drops intermediate transfer waypoints when the direct transfer is valid: RRT-Connect leaves
+// chains of partial transfer steps. Handoffs are never added, removed or moved.
+void dropRedundantTransfers(const RegraspMotionValidator& mv, std::vector<HybridWaypoint>& path) {
+  if (path.size() < 3) return;
+  std::vector<HybridWaypoint> out{path.front()};
+  size_t i = 0;
+  while (i + 1 < path.size()) {
+    // The furthest waypoint that the same holder reaches from i with one valid transfer.
+    size_t same_end = i;
+    while (same_end + 1 < path.size() && path[same_end + 1].held == path[i].held) ++same_end;
+    size_t next = i + 1;
+    for (size_t k = same_end; k > i + 1; --k) {
+      if (mv.check(path[i].needle, path[i].held, path[k].needle, path[k].held)) {
+        next = k;
+        break;
+      }
+    }
+    out.push_back(path[next]);
+    i = next;
+  }
+  path.swap(out);
+}
+
+}  // namespace
+
+PlanningResult RegraspPlanner::solve(const HybridWaypoint& start, const HybridWaypoint& goal,
+                                     double time_limit_s, unsigned seed) const {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  auto space = std::make_shared<HybridStateSpace>(ctx_, config_.space);
+  space->setSeed(seed);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  CheckCounters counters;
+  auto checker = std::make_shared<RegraspStateValidityChecker>(si, primitives_, counters);
+  auto validator = std::make_shared<RegraspMotionValidator>(si, primitives_, counters);
+  si->setStateValidityChecker(checker);
+  si->setMotionValidator(validator);
+  space->setHoldTest([checker](const Pose& p, const HeldBy& h) { return checker->isValid(p, h); });
+  si->setup();
+
+  ob::ScopedState<> s(space), g(space);
+  HybridStateSpace::set(s.get(), start.needle, start.held);
+  HybridStateSpace::set(g.get(), goal.needle, goal.held);
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  pdef->setStartAndGoalStates(s, g, 1e-9);
+
+  auto planner = std::make_shared<og::RRTConnect>(si);
+  planner->setRange(config_.range);
+  planner->setProblemDefinition(pdef);
+  // Trees are small (tens to hundreds of nodes) and linear search is deterministic. This also
+  // runs the planner's setup.
+  planner->setNearestNeighbors<ompl::NearestNeighborsLinear>();
+
+  PlanningResult r;
+  const auto t0 = ompl::time::now();
+  const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(time_limit_s));
+  r.solved = status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
+  if (r.solved) {
+    auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
+    for (const ob::State* st : path->getStates())
+      r.path.push_back(HybridWaypoint{HybridStateSpace::pose(st), HybridStateSpace::heldBy(st)});
+    if (config_.simplify) dropRedundantTransfers(*validator, r.path);
+  }
+  r.time_s = ompl::time::seconds(ompl::time::now() - t0);
+  ob::PlannerData data(si);
+  planner->getPlannerData(data);
+  r.tree_nodes = static_cast<int>(data.numVertices());
+  r.state_checks = counters.state_checks;
+  r.motion_checks = counters.motion_checks;
+  r.samples_checked = counters.samples_checked;
+  return r;
+}
+
+}  // namespace nr

@@ -1,0 +1,52 @@
+// Owns one regrasp query on OMPL: builds the hybrid space, its checkers and OMPL's own
+// RRT-Connect, solves within a time limit from a seed, and returns the hybrid path with what the
+// solve cost. Configurations: the paper's settings, and the project's default.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "planning/hybrid_state_space.h"
+#include "planning/motion_primitives.h"
+
+namespace nr {
+
+struct HybridWaypoint {
+  Pose needle = Pose::Identity();
+  HeldBy held;
+};
+
+struct PlannerConfig {
+  std::string name = "default";
+  HybridSpaceParams space;
+  double range = 100.0;  // RRT-Connect step, in the units of the hybrid distance
+  bool simplify = true;  // drop redundant transfers after solving
+  MotionResolution resolution;
+  static PlannerConfig paper();
+  static PlannerConfig defaults();
+};
+
+struct PlanningResult {
+  bool solved = false;
+  double time_s = 0;
+  int tree_nodes = 0;
+  long state_checks = 0, motion_checks = 0, samples_checked = 0;
+  std::vector<HybridWaypoint> path;
+  int handoffs() const;
+};
+
+class RegraspPlanner {
+ public:
+  RegraspPlanner(const RegraspContext& ctx, PlannerConfig config = PlannerConfig::defaults());
+  PlanningResult solve(const HybridWaypoint& start, const HybridWaypoint& goal,
+                       double time_limit_s, unsigned seed) const;
+  const MotionPrimitives& primitives() const { return primitives_; }
+  const PlannerConfig& config() const { return config_; }
+
+ private:
+  const RegraspContext& ctx_;
+  PlannerConfig config_;
+  MotionPrimitives primitives_;
+};
+
+}  // namespace nr
