@@ -47,6 +47,15 @@ add_library(needle_regrasp
   src/planning/hybrid_state_space.cpp
   src/planning/regrasp_checkers.cpp
   src/planning/regrasp_planner.cpp
+  src/planning/plan_builder.cpp
+  src/planning/plan_checker.cpp
+  src/planning/problem_states.cpp
+  src/io/json_fields.cpp
+  src/io/problem_file.cpp
+  src/io/plan_file.cpp
+  src/io/report_file.cpp
+  src/simulation/executor.cpp
+  src/simulation/verifier.cpp
 )
 target_include_directories(needle_regrasp PUBLIC ${CMAKE_SOURCE_DIR}/src ${OMPL_INCLUDE_DIRS}
   ${OSMESA_INCLUDE_DIR})

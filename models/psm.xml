@@ -64,17 +64,18 @@
                   <!-- tool tip: x = -z6 (needle wire), y = -x6 (jaws close), z = y6 (distal) -->
                   <site name="psm_tool_tip" pos="0 0.0102 0" xyaxes="0 0 -1 -1 0 0" size="0.001"
                         rgba="0 1 0 1"/>
-                  <!-- Closed jaws leave 0.1 mm either side of the 0.5 mm wire: the weld holds the
+                  <!-- Closed jaws leave 0.25 mm either side of the 0.5 mm wire, more than the servos'
+                       tracking error: the weld holds the
                        needle, so the jaws never need to press on it. -->
                   <body name="psm_jaw1_link">
                     <joint name="psm_jaw1" axis="0 0 1" range="0 0.5"/>
-                    <inertial pos="-0.0011 0.0056 0" mass="0.001" diaginertia="1e-8 1e-8 1e-8"/>
-                    <geom name="psm_jaw1" type="box" pos="-0.0011 0.0056 0" size="0.0005 0.0046 0.001"/>
+                    <inertial pos="-0.00125 0.0056 0" mass="0.001" diaginertia="1e-8 1e-8 1e-8"/>
+                    <geom name="psm_jaw1" type="box" pos="-0.00125 0.0056 0" size="0.0005 0.0046 0.001"/>
                   </body>
                   <body name="psm_jaw2_link">
                     <joint name="psm_jaw2" axis="0 0 1" range="-0.5 0"/>
-                    <inertial pos="0.0011 0.0056 0" mass="0.001" diaginertia="1e-8 1e-8 1e-8"/>
-                    <geom name="psm_jaw2" type="box" pos="0.0011 0.0056 0" size="0.0005 0.0046 0.001"/>
+                    <inertial pos="0.00125 0.0056 0" mass="0.001" diaginertia="1e-8 1e-8 1e-8"/>
+                    <geom name="psm_jaw2" type="box" pos="0.00125 0.0056 0" size="0.0005 0.0046 0.001"/>
                   </body>
                 </body>
               </body>

@@ -38,7 +38,7 @@
     <!-- tissue backdrop, visual only -->
     <geom name="tissue" type="box" pos="0 0 -0.06" size="0.2 0.2 0.002" rgba="0.72 0.42 0.4 1"
           contype="0" conaffinity="0" group="1"/>
-    <camera name="overview" pos="0 -0.32 0.3" xyaxes="1 0 0 0 0.6840 0.7294" fovy="45"/>
+    <camera name="overview" pos="0 -0.22 0.2" xyaxes="1 0 0 0 0.6727 0.7399" fovy="45"/>
     <body name="psm1_base" pos="0.075 0 0.12990381056766580" euler="0 0.52359877559829887 0" childclass="dvrk">
       <site name="psm1_rcm" size="0.002" rgba="1 0 0 1"/>
       <!-- the parallelogram and carriage stay outside the patient: visual only -->
@@ -69,17 +69,18 @@
                   <!-- tool tip: x = -z6 (needle wire), y = -x6 (jaws close), z = y6 (distal) -->
                   <site name="psm1_tool_tip" pos="0 0.0102 0" xyaxes="0 0 -1 -1 0 0" size="0.001"
                         rgba="0 1 0 1"/>
-                  <!-- Closed jaws leave 0.1 mm either side of the 0.5 mm wire: the weld holds the
+                  <!-- Closed jaws leave 0.25 mm either side of the 0.5 mm wire, more than the servos'
+                       tracking error: the weld holds the
                        needle, so the jaws never need to press on it. -->
                   <body name="psm1_jaw1_link">
                     <joint name="psm1_jaw1" axis="0 0 1" range="0 0.5"/>
-                    <inertial pos="-0.0011 0.0056 0" mass="0.001" diaginertia="1e-8 1e-8 1e-8"/>
-                    <geom name="psm1_jaw1" type="box" pos="-0.0011 0.0056 0" size="0.0005 0.0046 0.001"/>
+                    <inertial pos="-0.00125 0.0056 0" mass="0.001" diaginertia="1e-8 1e-8 1e-8"/>
+                    <geom name="psm1_jaw1" type="box" pos="-0.00125 0.0056 0" size="0.0005 0.0046 0.001"/>
                   </body>
                   <body name="psm1_jaw2_link">
                     <joint name="psm1_jaw2" axis="0 0 1" range="-0.5 0"/>
-                    <inertial pos="0.0011 0.0056 0" mass="0.001" diaginertia="1e-8 1e-8 1e-8"/>
-                    <geom name="psm1_jaw2" type="box" pos="0.0011 0.0056 0" size="0.0005 0.0046 0.001"/>
+                    <inertial pos="0.00125 0.0056 0" mass="0.001" diaginertia="1e-8 1e-8 1e-8"/>
+                    <geom name="psm1_jaw2" type="box" pos="0.00125 0.0056 0" size="0.0005 0.0046 0.001"/>
                   </body>
                 </body>
               </body>
@@ -118,17 +119,18 @@
                   <!-- tool tip: x = -z6 (needle wire), y = -x6 (jaws close), z = y6 (distal) -->
                   <site name="psm2_tool_tip" pos="0 0.0102 0" xyaxes="0 0 -1 -1 0 0" size="0.001"
                         rgba="0 1 0 1"/>
-                  <!-- Closed jaws leave 0.1 mm either side of the 0.5 mm wire: the weld holds the
+                  <!-- Closed jaws leave 0.25 mm either side of the 0.5 mm wire, more than the servos'
+                       tracking error: the weld holds the
                        needle, so the jaws never need to press on it. -->
                   <body name="psm2_jaw1_link">
                     <joint name="psm2_jaw1" axis="0 0 1" range="0 0.5"/>
-                    <inertial pos="-0.0011 0.0056 0" mass="0.001" diaginertia="1e-8 1e-8 1e-8"/>
-                    <geom name="psm2_jaw1" type="box" pos="-0.0011 0.0056 0" size="0.0005 0.0046 0.001"/>
+                    <inertial pos="-0.00125 0.0056 0" mass="0.001" diaginertia="1e-8 1e-8 1e-8"/>
+                    <geom name="psm2_jaw1" type="box" pos="-0.00125 0.0056 0" size="0.0005 0.0046 0.001"/>
                   </body>
                   <body name="psm2_jaw2_link">
                     <joint name="psm2_jaw2" axis="0 0 1" range="-0.5 0"/>
-                    <inertial pos="0.0011 0.0056 0" mass="0.001" diaginertia="1e-8 1e-8 1e-8"/>
-                    <geom name="psm2_jaw2" type="box" pos="0.0011 0.0056 0" size="0.0005 0.0046 0.001"/>
+                    <inertial pos="0.00125 0.0056 0" mass="0.001" diaginertia="1e-8 1e-8 1e-8"/>
+                    <geom name="psm2_jaw2" type="box" pos="0.00125 0.0056 0" size="0.0005 0.0046 0.001"/>
                   </body>
                 </body>
               </body>

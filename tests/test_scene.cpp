@@ -67,9 +67,9 @@ TEST_F(SceneQueryTest, HeldNeedleTouchingItsJawsIsAllowedOnlyForTheHolder) {
   std::vector<ContactPair> why;
   EXPECT_FALSE(query->inCollision(c, AllowedContacts::holding(1), &why))
       << (why.empty() ? "" : why[0].body1 + " " + why[0].body2);
-  // Press the wire 0.3 mm toward jaw 1 (tip +y): a real jaw-needle contact.
+  // Press the wire 0.4 mm toward jaw 1 (tip +y): a real jaw-needle contact.
   const Pose tip = scene->arm(1).base * PsmKinematics::forward(q);
-  c.needle.pretranslate(tip.linear() * Eigen::Vector3d(0, 0.0003, 0));
+  c.needle.pretranslate(tip.linear() * Eigen::Vector3d(0, 0.0004, 0));
   why.clear();
   ASSERT_TRUE(query->inCollision(c, {}, &why));
   EXPECT_TRUE(hasPair(why, "psm1_jaw1_link", "needle"));

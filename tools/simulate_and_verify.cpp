@@ -1,1 +1,176 @@
-int main() { return 0; }
+// simulate-and-verify: plans a needle regrasp (or loads a plan), re-checks it, executes it in
+// MuJoCo dynamics, verifies the run and renders key frames. Exit status: 0 verified, 1 executed
+// but verification failed, 2 bad input, 3 no plan within the time limit.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+#include "io/atomic_file.h"
+#include "io/input_error.h"
+#include "io/paths.h"
+#include "io/plan_file.h"
+#include "io/problem_file.h"
+#include "io/report_file.h"
+#include "planning/plan_builder.h"
+#include "planning/plan_checker.h"
+#include "planning/problem_states.h"
+#include "rendering/offscreen_renderer.h"
+#include "simulation/executor.h"
+#include "simulation/verifier.h"
+
+namespace fs = std::filesystem;
+using namespace nr;
+
+namespace {
+
+constexpr int kVerified = 0, kNotVerified = 1, kBadInput = 2, kNoPlan = 3;
+
+void prepareOutput(const std::string& out, bool render) {
+  std::error_code ec;
+  fs::create_directories(render ? fs::path(out) / "frames" : fs::path(out), ec);
+  if (ec) throw InputError(out, "--out", "cannot create the directory: " + ec.message());
+  // Creating is not writing: prove it can hold a file before hours of work are lost.
+  const std::string probe = (fs::path(out) / ".write_test").string();
+  try {
+    writeFileAtomically(probe, "");
+  } catch (const std::exception&) {
+    throw InputError(out, "--out", "directory is not writable");
+  }
+  fs::remove(probe, ec);
+}
+
+std::string resolveAgainst(const std::string& file, const std::string& path) {
+  fs::path p(path);
+  if (p.is_relative()) p = fs::path(file).parent_path() / p;
+  return p.lexically_normal().string();
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"Plan a dual-arm needle regrasp, execute it in MuJoCo, verify it, render key frames."};
+  std::string problem_path = defaultProblemPath(), plan_path, out = "out";
+  std::optional<unsigned> seed;
+  std::optional<double> time_limit;
+  bool no_render = false;
+  app.add_option("--problem", problem_path, "problem file (JSON)")->capture_default_str();
+  app.add_option("--plan", plan_path, "skip planning: execute and verify this plan file");
+  app.add_option("--out", out, "directory for plan.json, report.json and frames/")->capture_default_str();
+  app.add_option("--seed", seed, "override the problem's seed");
+  app.add_option("--time-limit", time_limit, "override the problem's time limit (s)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--no-render", no_render, "skip the PNG key frames");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kBadInput;
+  }
+  const bool problem_given = app.count("--problem") > 0;
+
+  // Inputs first: everything that can be refused is refused before any work.
+  std::optional<Problem> problem;
+  if (!plan_path.empty() && !problem_given) {
+    // Replaying a plan alone: the goal is its last waypoint.
+  } else {
+    problem = loadProblem(problem_path, GraspSet::paper().size());
+    if (seed) problem->seed = *seed;
+    if (time_limit) problem->time_limit_s = *time_limit;
+  }
+  std::optional<Plan> loaded;
+  std::string scene_path = problem ? problem->scene : defaultScenePath();
+  if (!plan_path.empty()) {
+    loaded = loadPlan(plan_path, GraspSet::paper().size());
+    if (!problem && !loaded->scene.empty()) scene_path = resolveAgainst(plan_path, loaded->scene);
+  }
+  auto scene = SceneModel::load(scene_path);
+  RegraspContext ctx(scene, GraspSet::paper());
+  prepareOutput(out, !no_render);
+
+  Report report;
+  Plan plan;
+  HeldBy goal;
+  if (loaded) {
+    plan = *loaded;
+    if (plan.waypoints.size() < 1) throw InputError(plan_path, "waypoints", "is empty");
+    goal = problem ? HeldBy{problem->goal.arm, problem->goal.grasp} : plan.waypoints.back().held;
+    report.solved = plan.solved;
+    report.planning_time_s = plan.planning_time_s;
+    report.tree_nodes = plan.tree_nodes;
+  } else {
+    const HybridWaypoint start = resolveState(ctx, problem->start, problem->file, "start");
+    const HybridWaypoint goal_state = resolveState(ctx, problem->goal, problem->file, "goal");
+    goal = goal_state.held;
+    std::cerr << "planning (seed " << problem->seed << ", limit " << problem->time_limit_s << " s)...\n";
+    RegraspPlanner planner(ctx);
+    const PlanningResult result = planner.solve(start, goal_state, problem->time_limit_s, problem->seed);
+    report.solved = result.solved;
+    report.planning_time_s = result.time_s;
+    report.tree_nodes = result.tree_nodes;
+    report.state_checks = result.state_checks;
+    report.motion_checks = result.motion_checks;
+    if (!result.solved) {
+      report.failures.push_back("no plan found within " + std::to_string(problem->time_limit_s) + " s");
+      saveReport((fs::path(out) / "report.json").string(), report);
+      std::cerr << "no plan found within the time limit\n";
+      return kNoPlan;
+    }
+    plan = buildPlan(planner.primitives(), result, fs::relative(fs::absolute(scene_path), fs::absolute(out)).string());
+    savePlan((fs::path(out) / "plan.json").string(), plan);
+  }
+  report.handoffs = plan.handoffs;
+  report.motions = static_cast<int>(plan.motions.size());
+  std::cerr << "plan: " << plan.handoffs << " handoffs, " << plan.motions.size() << " motions, planned in "
+            << report.planning_time_s << " s\n";
+
+  // Independent dense re-check of every trajectory sample.
+  const PlanCheck check = checkPlan(ctx, plan);
+  report.plan_samples_checked = check.samples;
+  for (const std::string& f : check.failures) report.failures.push_back("plan check: " + f);
+
+  std::unique_ptr<OffscreenRenderer> renderer;
+  if (!no_render) renderer = std::make_unique<OffscreenRenderer>(scene, 640, 480);
+  FrameHook frames;
+  if (renderer) {
+    frames = [&](const std::string& label, const mjData* d) {
+      for (const char* cam : {"endoscope", "overview"}) {
+        const std::string rel = "frames/" + label + "_" + cam + ".png";
+        writePng((fs::path(out) / rel).string(), renderer->render(d, cam));
+        report.frames.push_back(rel);
+      }
+    };
+  }
+  std::cerr << "executing in MuJoCo...\n";
+  Executor executor(scene);
+  const ExecutionTrace trace = executor.run(plan, ctx.grasps, frames);
+  const Verdict verdict = verify(trace, goal, ctx.grasps);
+  for (const std::string& f : verdict.failures) report.failures.push_back(f);
+  report.execution = verdict;
+  saveReport((fs::path(out) / "report.json").string(), report);
+
+  std::cerr << "simulated " << verdict.sim_time_s << " s: tracking error " << verdict.max_tracking_error_mm
+            << " mm, needle error " << verdict.max_needle_error_mm << " mm / " << verdict.max_needle_error_deg
+            << " deg, final grasp error " << verdict.final_grasp_error_mm << " mm / "
+            << verdict.final_grasp_error_deg << " deg\n";
+  if (!report.failures.empty()) {
+    std::cerr << "NOT VERIFIED:\n";
+    for (const std::string& f : report.failures) std::cerr << "  - " << f << "\n";
+    return kNotVerified;
+  }
+  std::cerr << "verified; wrote " << out << "/plan.json, report.json"
+            << (renderer ? " and " + std::to_string(report.frames.size()) + " frames" : "") << "\n";
+  return kVerified;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kBadInput;
+  }
+}

@@ -41,7 +41,7 @@ struct MotionResolution {
   double pregrasp_back_m = 0.012;              // pre-grasp distance back along tip -z
   // An IK branch change shows as a joint jump; more than this between adjacent samples is not
   // a motion the arm can make.
-  double max_joint_jump_rad = 0.15, max_insertion_jump_m = 0.005;
+  double max_joint_jump_rad = 0.1, max_insertion_jump_m = 0.0025;
 };
 
 enum class MotionFailure { kNone, kUnreachable, kJointJump, kIllegalHandoff, kPoseMismatch };

@@ -1,0 +1,49 @@
+#include "io/report_file.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "io/atomic_file.h"
+
+namespace nr {
+
+using nlohmann::json;
+
+namespace {
+// JSON has no NaN: an unmeasured number is null.
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+}  // namespace
+
+std::string reportToJson(const Report& r) {
+  json j{{"format", "needle-regrasp-report/1"},
+         {"planning",
+          {{"solved", r.solved},
+           {"time_s", r.planning_time_s},
+           {"handoffs", r.handoffs},
+           {"motions", r.motions},
+           {"tree_nodes", r.tree_nodes},
+           {"state_checks", r.state_checks},
+           {"motion_checks", r.motion_checks},
+           {"plan_samples_rechecked", r.plan_samples_checked}}},
+         {"frames", r.frames},
+         {"failures", r.failures}};
+  if (r.execution) {
+    const Verdict& v = *r.execution;
+    j["execution"] = {{"verified", v.verified},
+                      {"needle_dropped", v.needle_dropped},
+                      {"max_tracking_error_mm", num(v.max_tracking_error_mm)},
+                      {"max_needle_error_mm", num(v.max_needle_error_mm)},
+                      {"max_needle_error_deg", num(v.max_needle_error_deg)},
+                      {"final_grasp_error_mm", num(v.final_grasp_error_mm)},
+                      {"final_grasp_error_deg", num(v.final_grasp_error_deg)},
+                      {"unexpected_contacts", v.unexpected_contacts},
+                      {"sim_time_s", v.sim_time_s}};
+  } else {
+    j["execution"] = nullptr;
+  }
+  return j.dump(2) + "\n";
+}
+
+void saveReport(const std::string& path, const Report& r) { writeFileAtomically(path, reportToJson(r)); }
+
+}  // namespace nr

@@ -1,0 +1,76 @@
+#include "planning/plan_builder.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace nr {
+
+std::vector<TrajectorySample> timeSamples(const std::vector<WorldSample>& samples, double t0,
+                                          const VelocityLimits& limits) {
+  // At least 2 ms between samples so the servos' velocity feed-forward stays bounded.
+  constexpr double kMinStep = 0.002;
+  std::vector<TrajectorySample> out;
+  out.reserve(samples.size());
+  double t = t0;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const WorldSample& s = samples[i];
+    if (i > 0) {
+      const WorldSample& p = samples[i - 1];
+      double dt = kMinStep;
+      for (int a = 0; a < 2; ++a) {
+        for (int j = 0; j < 6; ++j) dt = std::max(dt, std::abs(s.q[a][j] - p.q[a][j]) / limits.of(j));
+        dt = std::max(dt, std::abs(s.jaw[a] - p.jaw[a]) / limits.jaw);
+      }
+      t += dt;
+    }
+    TrajectorySample ts;
+    ts.t = t;
+    for (int a = 0; a < 2; ++a) {
+      ts.q[a] = s.q[a];
+      ts.jaw[a] = s.jaw[a];
+      ts.grasp[a] = s.grasp[a];
+    }
+    out.push_back(ts);
+  }
+  return out;
+}
+
+Plan buildPlan(const MotionPrimitives& mp, const PlanningResult& result, const std::string& scene,
+               const VelocityLimits& limits) {
+  Plan plan;
+  plan.scene = scene;
+  plan.solved = result.solved;
+  plan.planning_time_s = result.time_s;
+  plan.tree_nodes = result.tree_nodes;
+  plan.handoffs = result.handoffs();
+  for (const HybridWaypoint& w : result.path) plan.waypoints.push_back(PlanWaypoint{w.held, w.needle});
+  double t = 0;
+  std::vector<WorldSample> samples;
+  for (size_t i = 1; i < result.path.size(); ++i) {
+    const HybridWaypoint& a = result.path[i - 1];
+    const HybridWaypoint& b = result.path[i];
+    Motion m;
+    m.from = static_cast<int>(i - 1);
+    m.to = static_cast<int>(i);
+    samples.clear();
+    MotionFailure f;
+    if (a.held == b.held) {
+      m.type = Motion::Type::kTransfer;
+      m.held = a.held;
+      f = mp.transfer(a.needle, b.needle, a.held, &samples);
+    } else {
+      m.type = Motion::Type::kHandoff;
+      m.giver = a.held;
+      m.receiver = b.held;
+      f = mp.handoff(a.needle, a.held, b.held, &samples);
+    }
+    if (f != MotionFailure::kNone)
+      throw std::runtime_error("step " + std::to_string(i) + " of the path is not a valid motion");
+    m.trajectory = timeSamples(samples, t, limits);
+    t = m.trajectory.back().t;
+    plan.motions.push_back(std::move(m));
+  }
+  return plan;
+}
+
+}  // namespace nr

@@ -1,0 +1,27 @@
+// Owns turning a hybrid path into an executable plan: each step becomes a transfer or a handoff
+// whose world samples (from MotionPrimitives) are timed under per-joint velocity limits.
+#pragma once
+
+#include "io/plan.h"
+#include "planning/motion_primitives.h"
+#include "planning/regrasp_planner.h"
+
+namespace nr {
+
+// Velocity limits the trajectories respect (rad/s, m/s). The dVRK's own are higher; these
+// keep the executed motion well inside what the servos track closely.
+struct VelocityLimits {
+  double outer = 0.5, insertion = 0.05, wrist = 1.5, jaw = 2.0;
+  double of(int joint) const { return joint <= 1 ? outer : joint == 2 ? insertion : wrist; }
+};
+
+// Throws std::runtime_error when a step of the path cannot be made into a motion (the path did
+// not come from a successful check with the same primitives).
+Plan buildPlan(const MotionPrimitives& mp, const PlanningResult& result, const std::string& scene,
+               const VelocityLimits& limits = {});
+
+// Adds time stamps to world samples, starting at t0; returns the samples as trajectory samples.
+std::vector<TrajectorySample> timeSamples(const std::vector<WorldSample>& samples, double t0,
+                                          const VelocityLimits& limits = {});
+
+}  // namespace nr
