@@ -50,6 +50,7 @@ add_library(needle_regrasp
   src/planning/plan_builder.cpp
   src/planning/plan_checker.cpp
   src/planning/problem_states.cpp
+  src/planning/problem_generator.cpp
   src/io/json_fields.cpp
   src/io/problem_file.cpp
   src/io/plan_file.cpp

@@ -10,6 +10,9 @@ endfunction()
 nr_test(test_kinematics)
 nr_test(test_scene)
 nr_test(test_rendering)
+nr_test(test_grasps)
+nr_test(test_planning)
+nr_test(test_execution)
 
 # The shipped scene must be what the generator makes from models/.
 add_test(NAME scene_is_generated_from_models
@@ -36,3 +39,7 @@ if(NR_BUILD_BENCHMARKS)
   add_executable(bench_scene_query bench_scene_query.cpp)
   target_link_libraries(bench_scene_query PRIVATE needle_regrasp benchmark::benchmark)
 endif()
+
+nr_test(test_tools)
+target_compile_definitions(test_tools PRIVATE NR_TOOL_DIR="$<TARGET_FILE_DIR:simulate-and-verify>")
+add_dependencies(test_tools simulate-and-verify)

@@ -40,10 +40,21 @@ void prepareOutput(const std::string& out, bool render) {
   fs::remove(probe, ec);
 }
 
-std::string resolveAgainst(const std::string& file, const std::string& path) {
-  fs::path p(path);
-  if (p.is_relative()) p = fs::path(file).parent_path() / p;
-  return p.lexically_normal().string();
+// Plans name their scene relative to the project (as "scenes/dual_psm_needle.xml") when it is a
+// shipped one, else by absolute path; a relative name is also tried against the plan's folder.
+std::string sceneNameForPlan(const std::string& scene) {
+  const fs::path abs = fs::absolute(scene).lexically_normal();
+  const fs::path rel = abs.lexically_relative(fs::path(sourceDir()).lexically_normal());
+  if (!rel.empty() && *rel.begin() != "..") return rel.string();
+  return abs.string();
+}
+
+std::string sceneOfPlan(const std::string& plan_file, const std::string& scene) {
+  fs::path p(scene);
+  if (p.is_absolute()) return p.string();
+  const fs::path beside = (fs::path(plan_file).parent_path() / p).lexically_normal();
+  if (fs::exists(beside)) return beside.string();
+  return (fs::path(sourceDir()) / p).lexically_normal().string();
 }
 
 int run(int argc, char** argv) {
@@ -80,7 +91,7 @@ int run(int argc, char** argv) {
   std::string scene_path = problem ? problem->scene : defaultScenePath();
   if (!plan_path.empty()) {
     loaded = loadPlan(plan_path, GraspSet::paper().size());
-    if (!problem && !loaded->scene.empty()) scene_path = resolveAgainst(plan_path, loaded->scene);
+    if (!problem && !loaded->scene.empty()) scene_path = sceneOfPlan(plan_path, loaded->scene);
   }
   auto scene = SceneModel::load(scene_path);
   RegraspContext ctx(scene, GraspSet::paper());
@@ -114,7 +125,7 @@ int run(int argc, char** argv) {
       std::cerr << "no plan found within the time limit\n";
       return kNoPlan;
     }
-    plan = buildPlan(planner.primitives(), result, fs::relative(fs::absolute(scene_path), fs::absolute(out)).string());
+    plan = buildPlan(planner.primitives(), result, sceneNameForPlan(scene_path));
     savePlan((fs::path(out) / "plan.json").string(), plan);
   }
   report.handoffs = plan.handoffs;

@@ -52,6 +52,10 @@ double HybridStateSpace::distance(const ob::State* a, const ob::State* b) const 
   return se3 + params_.mu * handoffCount(ctx_.grasps, heldBy(a), heldBy(b));
 }
 
+double HybridStateSpace::getMaximumExtent() const {
+  return getSubspace(0)->getMaximumExtent() + 3.0 * params_.mu;
+}
+
 void HybridStateSpace::interpolate(const ob::State* from, const ob::State* to, double t,
                                    ob::State* state) const {
   const HeldBy a = heldBy(from), b = heldBy(to);

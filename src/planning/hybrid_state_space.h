@@ -40,6 +40,8 @@ class HybridStateSpace : public ompl::base::CompoundStateSpace {
   double distance(const ompl::base::State* a, const ompl::base::State* b) const override;
   void interpolate(const ompl::base::State* from, const ompl::base::State* to, double t,
                    ompl::base::State* state) const override;
+  // The SE(3) part's extent plus three handoffs, the most Table I ever asks.
+  double getMaximumExtent() const override;
   bool isMetricSpace() const override { return false; }
   bool hasSymmetricInterpolate() const override { return false; }
   ompl::base::StateSamplerPtr allocDefaultStateSampler() const override;

@@ -1,0 +1,54 @@
+#include "planning/problem_generator.h"
+
+#include <stdexcept>
+
+#include "io/paths.h"
+
+namespace nr {
+
+ProblemGenerator::ProblemGenerator(const RegraspContext& ctx, unsigned seed, GeneratorParams params)
+    : ctx_(ctx), rng_(seed), params_(params) {}
+
+StateSpec ProblemGenerator::drawState(int arm, const std::function<bool(int)>& grasp_ok) {
+  std::uniform_int_distribution<int> grasp_dist(0, ctx_.grasps.size() - 1);
+  for (int draw = 0; draw < params_.max_draws; ++draw) {
+    int grasp;
+    do grasp = grasp_dist(rng_);
+    while (!grasp_ok(grasp));
+    Joints q;
+    for (int j = 0; j < 6; ++j) {
+      std::uniform_real_distribution<double> u(PsmKinematics::lowerLimits()[j], PsmKinematics::upperLimits()[j]);
+      q[j] = u(rng_);
+    }
+    const Pose needle = ctx_.needleFromJoints(arm, q, grasp);
+    if (needle.translation().norm() > params_.workspace_radius_m) continue;
+    SceneConfig c;
+    c.q[arm - 1] = q;
+    c.needle = needle;
+    if (ctx_.queries.local().inCollision(c, AllowedContacts::holding(arm))) continue;
+    StateSpec s;
+    s.arm = arm;
+    s.grasp = grasp;
+    s.joints = q;
+    return s;
+  }
+  throw std::runtime_error("problem generator: no valid state found in the workspace");
+}
+
+Problem ProblemGenerator::generate(int handoffs) {
+  if (handoffs < 1 || handoffs > 3) throw std::invalid_argument("handoffs must be 1, 2 or 3");
+  Problem p;
+  p.scene = ctx_.scene->path();
+  const int start_arm = std::uniform_int_distribution<int>(1, 2)(rng_);
+  p.start = drawState(start_arm, [](int) { return true; });
+  const int s_sector = ctx_.grasps.sector(p.start.grasp);
+  const int goal_arm = handoffs == 2 ? start_arm : otherArm(start_arm);
+  p.goal = drawState(goal_arm, [&](int g) {
+    const int s = ctx_.grasps.sector(g);
+    return handoffs == 3 ? s == s_sector : s != s_sector;
+  });
+  p.seed = static_cast<unsigned>(rng_());
+  return p;
+}
+
+}  // namespace nr

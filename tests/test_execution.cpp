@@ -1,0 +1,155 @@
+#include <gtest/gtest.h>
+
+#include "io/paths.h"
+#include "planning/plan_builder.h"
+#include "planning/plan_checker.h"
+#include "planning/problem_generator.h"
+#include "planning/problem_states.h"
+#include "rendering/offscreen_renderer.h"
+#include "simulation/executor.h"
+#include "simulation/verifier.h"
+
+namespace nr {
+
+class ExecutionTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scene_ = SceneModel::load(defaultScenePath());
+    ctx_ = std::make_unique<RegraspContext>(scene_, GraspSet::paper());
+  }
+  static void TearDownTestSuite() {
+    ctx_.reset();
+    scene_.reset();
+  }
+  const RegraspContext& ctx() const { return *ctx_; }
+  Plan planFor(const Problem& p, HeldBy* goal) const {
+    const HybridWaypoint s = resolveState(ctx(), p.start, "t", "start");
+    const HybridWaypoint g = resolveState(ctx(), p.goal, "t", "goal");
+    *goal = g.held;
+    RegraspPlanner planner(ctx());
+    const PlanningResult r = planner.solve(s, g, 30.0, p.seed);
+    EXPECT_TRUE(r.solved);
+    return buildPlan(planner.primitives(), r, "s");
+  }
+  static bool mentions(const Verdict& v, const std::string& what) {
+    for (const std::string& f : v.failures)
+      if (f.find(what) != std::string::npos) return true;
+    return false;
+  }
+  static std::shared_ptr<const SceneModel> scene_;
+  static std::unique_ptr<RegraspContext> ctx_;
+};
+std::shared_ptr<const SceneModel> ExecutionTest::scene_;
+std::unique_ptr<RegraspContext> ExecutionTest::ctx_;
+
+// Regression on executed grasps: fixed-seed problems needing 1, 2, 3 handoffs and the paper
+// example execute in dynamics and verify; the final grasp is the goal grasp within 0.5 mm / 1 deg.
+TEST_F(ExecutionTest, PlansForOneTwoThreeHandoffsAndThePaperExampleExecuteAndVerify) {
+  std::vector<std::pair<std::string, Problem>> problems;
+  problems.emplace_back("paper example", loadProblem(defaultProblemPath(), ctx().grasps.size()));
+  for (int n = 1; n <= 3; ++n) {
+    ProblemGenerator gen(ctx(), 100 + static_cast<unsigned>(n));
+    problems.emplace_back(std::to_string(n) + " handoffs", gen.generate(n));
+  }
+  Executor executor(scene_);
+  for (const auto& [name, problem] : problems) {
+    HeldBy goal;
+    const Plan plan = planFor(problem, &goal);
+    const ExecutionTrace trace = executor.run(plan, ctx().grasps);
+    const Verdict v = verify(trace, goal, ctx().grasps);
+    EXPECT_TRUE(v.verified) << name << ": " << (v.failures.empty() ? "" : v.failures[0]);
+    EXPECT_FALSE(v.needle_dropped) << name;
+    EXPECT_LT(v.final_grasp_error_mm, 0.5) << name;
+    EXPECT_LT(v.final_grasp_error_deg, 1.0) << name;
+    EXPECT_GT(v.final_grasp_error_mm, 0.0) << name << ": measured, not copied from the plan";
+    EXPECT_EQ(v.unexpected_contacts, 0) << name;
+    EXPECT_NEAR(v.sim_time_s, plan.motions.back().trajectory.back().t + executor.settleTime(), 0.01);
+    std::printf("[ note ] %s: %d handoffs, sim %.2f s, tracking %.3f mm, needle %.3f mm / %.3f deg, final %.4f mm / %.4f deg\n",
+                name.c_str(), plan.handoffs, v.sim_time_s, v.max_tracking_error_mm, v.max_needle_error_mm,
+                v.max_needle_error_deg, v.final_grasp_error_mm, v.final_grasp_error_deg);
+  }
+}
+
+TEST_F(ExecutionTest, VerifierCatchesAReceiverThatClosesAfterTheGiverLetsGo) {
+  HeldBy goal;
+  const Plan good = planFor(loadProblem(defaultProblemPath(), ctx().grasps.size()), &goal);
+  Plan bad = good;
+  // In the first handoff the receiver takes hold only once the giver has backed away.
+  for (Motion& m : bad.motions) {
+    if (m.type != Motion::Type::kHandoff) continue;
+    const int r = m.receiver.arm - 1, g = m.giver.arm - 1;
+    size_t released = 0;
+    for (size_t i = 0; i < m.trajectory.size(); ++i)
+      if (m.trajectory[i].grasp[g] < 0 && released == 0) released = i;
+    for (size_t i = 0; i < m.trajectory.size(); ++i)
+      if (i < released + 60) m.trajectory[i].grasp[r] = -1;
+    break;
+  }
+  Executor executor(scene_);
+  const Verdict v = verify(executor.run(bad, ctx().grasps), goal, ctx().grasps);
+  EXPECT_FALSE(v.verified);
+  EXPECT_TRUE(v.needle_dropped);
+  EXPECT_TRUE(mentions(v, "needle dropped"));
+  EXPECT_TRUE(mentions(v, "no gripper held the needle"));
+}
+
+TEST_F(ExecutionTest, VerifierCatchesATransferPushedThroughTheEndoscope) {
+  Joints q;
+  q << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
+  Joints qe;
+  qe << -0.2, 0.6, 0.2, 0.3, 0.0, 0.2;
+  const HeldBy held{1, 147};
+  MotionPrimitives mp(ctx());
+  std::vector<WorldSample> samples;
+  ASSERT_EQ(mp.transfer(ctx().needleFromJoints(1, q, 147), ctx().needleFromJoints(1, qe, 147), held, &samples),
+            MotionFailure::kNone);
+  Plan plan;
+  plan.waypoints = {PlanWaypoint{held, ctx().needleFromJoints(1, q, 147)},
+                    PlanWaypoint{held, ctx().needleFromJoints(1, qe, 147)}};
+  Motion m;
+  m.held = held;
+  m.trajectory = timeSamples(samples, 0.0);
+  plan.motions.push_back(m);
+  EXPECT_FALSE(checkPlan(ctx(), plan).ok) << "the independent re-check sees it too";
+  Executor executor(scene_);
+  const Verdict v = verify(executor.run(plan, ctx().grasps), held, ctx().grasps);
+  EXPECT_FALSE(v.verified);
+  EXPECT_GE(v.unexpected_contacts, 1);
+  EXPECT_TRUE(mentions(v, "endoscope_column"));
+}
+
+TEST_F(ExecutionTest, VerifierCatchesAPlanEndingInTheWrongGrasp) {
+  HeldBy goal;
+  const Plan plan = planFor(loadProblem(defaultProblemPath(), ctx().grasps.size()), &goal);
+  Executor executor(scene_);
+  const ExecutionTrace trace = executor.run(plan, ctx().grasps);
+  ASSERT_TRUE(verify(trace, goal, ctx().grasps).verified);
+  const HeldBy wrong{goal.arm, goal.grasp == 147 ? 146 : 147};
+  const Verdict v = verify(trace, wrong, ctx().grasps);
+  EXPECT_FALSE(v.verified);
+  EXPECT_TRUE(mentions(v, "final grasp is off the goal grasp"));
+  const Verdict other_arm = verify(trace, HeldBy{otherArm(goal.arm), goal.grasp}, ctx().grasps);
+  EXPECT_TRUE(mentions(other_arm, "does not hold the needle at the end"));
+}
+
+TEST_F(ExecutionTest, KeyFramesShowTheNeedleInTheEndoscope) {
+  HeldBy goal;
+  const Plan plan = planFor(loadProblem(defaultProblemPath(), ctx().grasps.size()), &goal);
+  OffscreenRenderer renderer(scene_, 320, 240);
+  std::vector<std::string> labels;
+  int frames_with_needle = 0;
+  Executor executor(scene_);
+  executor.run(plan, ctx().grasps, [&](const std::string& label, const mjData* d) {
+    labels.push_back(label);
+    int n = 0;
+    for (int id : renderer.renderGeomIds(d, "endoscope"))
+      if (id >= 0 && scene_->isNeedleGeom(id)) ++n;
+    if (n > 20) ++frames_with_needle;
+  });
+  ASSERT_EQ(labels.size(), plan.motions.size() + 2);
+  EXPECT_EQ(labels.front(), "000_start");
+  EXPECT_NE(labels.back().find("_end"), std::string::npos);
+  EXPECT_EQ(frames_with_needle, static_cast<int>(labels.size()));
+}
+
+}  // namespace nr

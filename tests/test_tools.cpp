@@ -1,0 +1,188 @@
+// The executables as a user runs them: exit codes, files written whole, messages that name the
+// field, and report numbers equal to what an in-process execution measures.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "io/paths.h"
+#include "io/plan_file.h"
+#include "rendering/png_io.h"
+#include "simulation/executor.h"
+#include "simulation/verifier.h"
+
+namespace nr {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct ToolRun {
+  int code;
+  std::string err;
+};
+
+ToolRun runTool(const std::string& args, const std::string& tag) {
+  const std::string err = "tool_" + tag + ".stderr";
+  const std::string cmd = std::string(NR_TOOL_DIR) + "/simulate-and-verify " + args + " > /dev/null 2> " + err;
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(err);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ToolRun{WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
+}
+
+json readJson(const fs::path& p) {
+  std::ifstream in(p);
+  return json::parse(in);
+}
+
+void writeText(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+class ToolTest : public ::testing::Test {
+ protected:
+  // One planned run of the paper example shared by the tests: they read or edit its plan.
+  // CTest runs each test in its own process, possibly two at once: one folder per process.
+  static void SetUpTestSuite() {
+    out_ = "tool_test_out_" + std::to_string(::getpid());
+    fs::remove_all(out_);
+    first_ = runTool("--out " + out_.string(), "default");
+  }
+  static fs::path out_;
+  static ToolRun first_;
+};
+fs::path ToolTest::out_;
+ToolRun ToolTest::first_;
+
+TEST_F(ToolTest, DefaultRunPlansExecutesVerifiesAndWritesEverything) {
+  ASSERT_EQ(first_.code, 0) << first_.err;
+  const json report = readJson(out_ / "report.json");
+  EXPECT_EQ(report["format"], "needle-regrasp-report/1");
+  EXPECT_TRUE(report["planning"]["solved"].get<bool>());
+  EXPECT_EQ(report["planning"]["handoffs"], 3);
+  EXPECT_TRUE(report["execution"]["verified"].get<bool>());
+  EXPECT_TRUE(report["failures"].empty());
+  const json plan = readJson(out_ / "plan.json");
+  EXPECT_EQ(plan["format"], "needle-regrasp-plan/1");
+  EXPECT_EQ(plan["motions"].size(), report["planning"]["motions"].get<size_t>());
+  // Frames: listed, present, decodable, not blank, the asked size.
+  ASSERT_GE(report["frames"].size(), 4u);
+  for (const auto& f : report["frames"]) {
+    const Image img = readPng((out_ / f.get<std::string>()).string());
+    EXPECT_EQ(img.width, 640);
+    EXPECT_EQ(img.height, 480);
+    long distinct = 0;
+    for (size_t i = 3; i < img.rgb.size(); i += 3) distinct += img.rgb[i] != img.rgb[0];
+    EXPECT_GT(distinct, 1000) << f;
+  }
+  for (const auto& e : fs::recursive_directory_iterator(out_))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left a temporary file";
+}
+
+TEST_F(ToolTest, ReportNumbersAreTheMeasuredOnes) {
+  ASSERT_EQ(first_.code, 0) << first_.err;
+  auto scene = SceneModel::load(defaultScenePath());
+  const Plan plan = loadPlan((out_ / "plan.json").string(), GraspSet::paper().size());
+  Executor executor(scene);
+  const Verdict v = verify(executor.run(plan, GraspSet::paper()), plan.waypoints.back().held, GraspSet::paper());
+  const json e = readJson(out_ / "report.json")["execution"];
+  // The plan file rounds nothing that matters (doubles printed in full), and execution is
+  // deterministic: the same numbers to 1e-9.
+  EXPECT_NEAR(e["final_grasp_error_mm"].get<double>(), v.final_grasp_error_mm, 1e-9);
+  EXPECT_NEAR(e["max_tracking_error_mm"].get<double>(), v.max_tracking_error_mm, 1e-9);
+  EXPECT_NEAR(e["sim_time_s"].get<double>(), v.sim_time_s, 1e-9);
+}
+
+TEST_F(ToolTest, ReplayingTheSavedPlanVerifies) {
+  ASSERT_EQ(first_.code, 0);
+  const ToolRun r = runTool("--plan " + (out_ / "plan.json").string() + " --no-render --out tool_replay", "replay");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists("tool_replay/frames"));
+}
+
+TEST_F(ToolTest, BadPlansFailVerificationWithExitOneAndTheRightSentence) {
+  ASSERT_EQ(first_.code, 0);
+  const json plan = readJson(out_ / "plan.json");
+  {
+    // The receiver never closes before the giver lets go.
+    json bad = plan;
+    for (auto& m : bad["motions"]) {
+      if (m["type"] != "handoff") continue;
+      const std::string r = "psm" + std::to_string(m["receiver"].get<int>()) + "_grasp";
+      const std::string g = "psm" + std::to_string(m["giver"].get<int>()) + "_grasp";
+      int after_release = -1;
+      for (auto& s : m["trajectory"]) {
+        if (s[g].is_null() && after_release < 0) after_release = 0;
+        if (after_release >= 0 && after_release++ > 60) break;
+        s[r] = nullptr;
+      }
+      break;
+    }
+    writeText("tool_late_receiver.json", bad.dump());
+    const ToolRun run = runTool("--plan tool_late_receiver.json --no-render --out tool_bad1", "late");
+    EXPECT_EQ(run.code, 1) << run.err;
+    const json rep = readJson("tool_bad1/report.json");
+    EXPECT_FALSE(rep["execution"]["verified"].get<bool>());
+    EXPECT_TRUE(rep["execution"]["needle_dropped"].get<bool>());
+    EXPECT_NE(rep["failures"].dump().find("needle dropped"), std::string::npos) << rep["failures"].dump();
+  }
+  {
+    // The plan ends in the wrong grasp.
+    json bad = plan;
+    bad["waypoints"].back()["grasp"] = 146;
+    writeText("tool_wrong_goal.json", bad.dump());
+    const ToolRun run = runTool("--plan tool_wrong_goal.json --no-render --out tool_bad2", "wrong");
+    EXPECT_EQ(run.code, 1) << run.err;
+    EXPECT_NE(readJson("tool_bad2/report.json")["failures"].dump().find("final grasp is off"), std::string::npos);
+  }
+}
+
+TEST_F(ToolTest, BadInputExitsTwoNamingFileAndField) {
+  const fs::path dir = "tool_bad_inputs";
+  fs::create_directories(dir);
+  json p = readJson(defaultProblemPath());
+  p["scene"] = defaultScenePath();
+  auto expectRefused = [&](const json& problem, const std::string& tag, const std::string& field) {
+    const fs::path f = dir / (tag + ".json");
+    writeText(f, problem.dump());
+    const ToolRun r = runTool("--problem " + f.string() + " --no-render --out " + (dir / "out").string(), tag);
+    EXPECT_EQ(r.code, 2) << tag << ": " << r.err;
+    EXPECT_NE(r.err.find(f.string()), std::string::npos) << tag << " names the file: " << r.err;
+    EXPECT_NE(r.err.find(field), std::string::npos) << tag << " names " << field << ": " << r.err;
+  };
+  json q = p;
+  q["start"]["arm"] = 3;
+  expectRefused(q, "arm3", "start.arm");
+  q = p;
+  q["goal"]["grasp"] = 148;
+  expectRefused(q, "grasp148", "goal.grasp");
+  q = p;
+  q["start"]["needle"]["orientation_wxyz"] = {0, 0, 0, 0};
+  expectRefused(q, "zeroquat", "start.needle.orientation_wxyz");
+  q = p;
+  q["scene"] = "no_such_scene.xml";
+  expectRefused(q, "noscene", "scene");
+  q = p;
+  q["start"]["needle"]["position"] = {0, 0, -0.5};
+  expectRefused(q, "unreachable", "start.needle");
+  q = p;
+  q["goal"]["joints"] = {-0.2, 0.6, 0.2, 0, 0, 0};
+  expectRefused(q, "collision", "endoscope_column");
+  const ToolRun help = runTool("--help", "help");
+  EXPECT_EQ(help.code, 0);
+  const ToolRun flag = runTool("--no-such-flag", "flag");
+  EXPECT_EQ(flag.code, 2);
+}
+
+TEST_F(ToolTest, NoPlanWithinTheTimeLimitExitsThree) {
+  const ToolRun r = runTool("--time-limit 0.000001 --no-render --out tool_noplan", "noplan");
+  EXPECT_EQ(r.code, 3) << r.err;
+  const json rep = readJson("tool_noplan/report.json");
+  EXPECT_FALSE(rep["planning"]["solved"].get<bool>());
+  EXPECT_FALSE(rep["failures"].empty());
+}
+
+}  // namespace nr
