@@ -47,6 +47,7 @@ add_library(needle_regrasp
   src/planning/hybrid_state_space.cpp
   src/planning/regrasp_checkers.cpp
   src/planning/regrasp_planner.cpp
+  src/planning/hybrid_path_simplifier.cpp
   src/planning/plan_builder.cpp
   src/planning/plan_checker.cpp
   src/planning/problem_states.cpp
@@ -57,6 +58,8 @@ add_library(needle_regrasp
   src/io/report_file.cpp
   src/simulation/executor.cpp
   src/simulation/verifier.cpp
+  src/benchmark/bench_runner.cpp
+  src/benchmark/bench_report.cpp
 )
 target_include_directories(needle_regrasp PUBLIC ${CMAKE_SOURCE_DIR}/src ${OMPL_INCLUDE_DIRS}
   ${OSMESA_INCLUDE_DIR})
@@ -65,6 +68,9 @@ target_link_libraries(needle_regrasp PUBLIC mujoco::mujoco Eigen3::Eigen nlohman
 
 add_executable(simulate-and-verify tools/simulate_and_verify.cpp)
 target_link_libraries(simulate-and-verify PRIVATE needle_regrasp CLI11::CLI11)
+
+add_executable(regrasp-bench tools/regrasp_bench.cpp)
+target_link_libraries(regrasp-bench PRIVATE needle_regrasp CLI11::CLI11)
 
 if(NR_BUILD_TESTS)
   enable_testing()

@@ -52,6 +52,23 @@ double HybridStateSpace::distance(const ob::State* a, const ob::State* b) const 
   return se3 + params_.mu * handoffCount(ctx_.grasps, heldBy(a), heldBy(b));
 }
 
+void HybridStateSpace::setRoute(const HeldBy& start, const HeldBy& goal) {
+  has_route_ = true;
+  route_start_ = start;
+  route_goal_ = goal;
+  route_holders_.clear();
+  for (int arm = 1; arm <= 2; ++arm)
+    for (int g = 0; g < ctx_.grasps.size(); ++g)
+      if (onRoute(HeldBy{arm, g})) route_holders_.push_back(HeldBy{arm, g});
+}
+
+bool HybridStateSpace::onRoute(const HeldBy& h) const {
+  if (!has_route_) return true;
+  const GraspSet& g = ctx_.grasps;
+  return handoffCount(g, route_start_, h) + handoffCount(g, h, route_goal_) ==
+         handoffCount(g, route_start_, route_goal_);
+}
+
 double HybridStateSpace::getMaximumExtent() const {
   return getSubspace(0)->getMaximumExtent() + 3.0 * params_.mu;
 }
@@ -70,11 +87,13 @@ void HybridStateSpace::interpolate(const ob::State* from, const ob::State* to, d
   if (a == b) return moveThePose();
   std::vector<HeldBy> candidates = nextHandoffCandidates(ctx_.grasps, a, b);
   const Pose here = pose(from);
-  if (params_.candidates_must_be_valid && hold_test_) {
-    std::vector<HeldBy> valid;
+  if (params_.route_only || (params_.candidates_must_be_valid && hold_test_)) {
+    std::vector<HeldBy> kept;
     for (const HeldBy& c : candidates)
-      if (hold_test_(here, c)) valid.push_back(c);
-    candidates.swap(valid);
+      if ((!params_.route_only || onRoute(c)) &&
+          (!params_.candidates_must_be_valid || !hold_test_ || hold_test_(here, c)))
+        kept.push_back(c);
+    candidates.swap(kept);
   }
   bool transfer;
   int pick = 0;
@@ -107,8 +126,14 @@ void HybridStateSampler::sampleUniform(ob::State* state) {
   // Paper eq. 3: a random arm's random joint vector within limits, a random grasp, and the
   // needle where that grasp puts it.
   const RegraspContext& ctx = hybrid_->context();
-  const int arm = rng_.uniformInt(1, 2);
-  const int grasp = rng_.uniformInt(0, ctx.grasps.size() - 1);
+  int arm = rng_.uniformInt(1, 2);
+  int grasp = rng_.uniformInt(0, ctx.grasps.size() - 1);
+  if (hybrid_->params().route_only && !hybrid_->routeHolders().empty()) {
+    const auto& holders = hybrid_->routeHolders();
+    const HeldBy h = holders[static_cast<size_t>(rng_.uniformInt(0, static_cast<int>(holders.size()) - 1))];
+    arm = h.arm;
+    grasp = h.grasp;
+  }
   Joints q;
   for (int j = 0; j < 6; ++j)
     q[j] = rng_.uniformReal(PsmKinematics::lowerLimits()[j], PsmKinematics::upperLimits()[j]);

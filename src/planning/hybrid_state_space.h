@@ -23,6 +23,9 @@ struct HybridSpaceParams {
   // How a handoff step picks among the candidate (arm, grasp) pairs: uniformly among all of
   // them (the paper), or uniformly among those the receiving arm can really hold at this pose.
   bool candidates_must_be_valid = false;
+  // Goal-directed: sample and step only through holders on a shortest handoff route from the
+  // start holder to the goal holder (N(start, h) + N(h, goal) = N(start, goal)).
+  bool route_only = false;
 };
 
 class HybridStateSpace : public ompl::base::CompoundStateSpace {
@@ -47,6 +50,10 @@ class HybridStateSpace : public ompl::base::CompoundStateSpace {
   ompl::base::StateSamplerPtr allocDefaultStateSampler() const override;
 
   void setHoldTest(HoldTest test) { hold_test_ = std::move(test); }
+  // The start and goal holders; with route_only, every holder used lies on a shortest route.
+  void setRoute(const HeldBy& start, const HeldBy& goal);
+  bool onRoute(const HeldBy& h) const;
+  const std::vector<HeldBy>& routeHolders() const { return route_holders_; }
   // Seeds the interpolation and every sampler allocated from now on: the same seed, the same plan.
   void setSeed(std::uint_fast32_t seed) {
     rng_.setLocalSeed(seed);
@@ -59,6 +66,9 @@ class HybridStateSpace : public ompl::base::CompoundStateSpace {
   const RegraspContext& ctx_;
   HybridSpaceParams params_;
   HoldTest hold_test_;
+  bool has_route_ = false;
+  HeldBy route_start_, route_goal_;
+  std::vector<HeldBy> route_holders_;
   // interpolate() is const and may run on several threads.
   mutable std::mutex rng_mutex_;
   mutable ompl::RNG rng_;

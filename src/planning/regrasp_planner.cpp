@@ -9,6 +9,7 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/Time.h>
 
+#include "planning/hybrid_path_simplifier.h"
 #include "planning/regrasp_checkers.h"
 
 namespace nr {
@@ -30,6 +31,7 @@ PlannerConfig PlannerConfig::defaults() {
   PlannerConfig c;
   c.name = "default";
   c.space.candidates_must_be_valid = true;
+  c.space.route_only = true;
   c.simplify = true;
   return c;
 }
@@ -44,38 +46,13 @@ int PlanningResult::handoffs() const {
 RegraspPlanner::RegraspPlanner(const RegraspContext& ctx, PlannerConfig config)
     : ctx_(ctx), config_(std::move(config)), primitives_(ctx, config_.resolution) {}
 
-namespace {
-
-// Drops intermediate transfer waypoints when the direct transfer is valid: RRT-Connect leaves
-// chains of partial transfer steps. Handoffs are never added, removed or moved.
-void dropRedundantTransfers(const RegraspMotionValidator& mv, std::vector<HybridWaypoint>& path) {
-  if (path.size() < 3) return;
-  std::vector<HybridWaypoint> out{path.front()};
-  size_t i = 0;
-  while (i + 1 < path.size()) {
-    // The furthest waypoint that the same holder reaches from i with one valid transfer.
-    size_t same_end = i;
-    while (same_end + 1 < path.size() && path[same_end + 1].held == path[i].held) ++same_end;
-    size_t next = i + 1;
-    for (size_t k = same_end; k > i + 1; --k) {
-      if (mv.check(path[i].needle, path[i].held, path[k].needle, path[k].held)) {
-        next = k;
-        break;
-      }
-    }
-    out.push_back(path[next]);
-    i = next;
-  }
-  path.swap(out);
-}
-
-}  // namespace
-
 PlanningResult RegraspPlanner::solve(const HybridWaypoint& start, const HybridWaypoint& goal,
-                                     double time_limit_s, unsigned seed) const {
+                                     double time_limit_s, unsigned seed,
+                                     const std::atomic<bool>* stop) const {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   auto space = std::make_shared<HybridStateSpace>(ctx_, config_.space);
   space->setSeed(seed);
+  space->setRoute(start.held, goal.held);
   auto si = std::make_shared<ob::SpaceInformation>(space);
   CheckCounters counters;
   auto checker = std::make_shared<RegraspStateValidityChecker>(si, primitives_, counters);
@@ -100,13 +77,21 @@ PlanningResult RegraspPlanner::solve(const HybridWaypoint& start, const HybridWa
 
   PlanningResult r;
   const auto t0 = ompl::time::now();
-  const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(time_limit_s));
+  ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(time_limit_s);
+  if (stop)
+    ptc = ob::plannerOrTerminationCondition(
+        ptc, ob::PlannerTerminationCondition([stop] { return stop->load(); }));
+  const ob::PlannerStatus status = planner->solve(ptc);
   r.solved = status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
   if (r.solved) {
     auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
     for (const ob::State* st : path->getStates())
       r.path.push_back(HybridWaypoint{HybridStateSpace::pose(st), HybridStateSpace::heldBy(st)});
-    if (config_.simplify) dropRedundantTransfers(*validator, r.path);
+    if (config_.simplify) {
+      HybridPathSimplifier simplifier(ctx_, *checker, *validator);
+      simplifier.reduceHandoffs(r.path);
+      simplifier.mergeTransfers(r.path);
+    }
   }
   r.time_s = ompl::time::seconds(ompl::time::now() - t0);
   ob::PlannerData data(si);

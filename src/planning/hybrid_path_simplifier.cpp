@@ -1,0 +1,96 @@
+#include "planning/hybrid_path_simplifier.h"
+
+namespace nr {
+
+int countHandoffs(const std::vector<HybridWaypoint>& path) {
+  int n = 0;
+  for (size_t i = 1; i < path.size(); ++i) n += !(path[i].held == path[i - 1].held);
+  return n;
+}
+
+bool HybridPathSimplifier::transfer(const HybridWaypoint& a, const HybridWaypoint& b) const {
+  if (translationDistance(a.needle, b.needle) == 0 && rotationDistance(a.needle, b.needle) == 0) return true;
+  return motions_.check(a.needle, a.held, b.needle, a.held);
+}
+
+bool HybridPathSimplifier::chainAt(const Pose& pose, const HeldBy& from, const HeldBy& to,
+                                   std::vector<HybridWaypoint>* out) const {
+  // Depth-first over Table II's candidates; few candidates are valid at one pose, so the
+  // search is small. Each stage tries a bounded number of candidates.
+  constexpr int kTriesPerStage = 6;
+  if (from == to) return true;
+  int tries = 0;
+  for (const HeldBy& c : nextHandoffCandidates(ctx_.grasps, from, to)) {
+    if (!states_.isValid(pose, c)) continue;
+    if (++tries > kTriesPerStage) break;
+    if (!motions_.check(pose, from, pose, c)) continue;
+    const size_t mark = out->size();
+    out->push_back(HybridWaypoint{pose, c});
+    if (chainAt(pose, c, to, out)) return true;
+    out->resize(mark);
+  }
+  return false;
+}
+
+bool HybridPathSimplifier::reduceHandoffs(std::vector<HybridWaypoint>& path) const {
+  bool changed = false;
+  // Widest segments first: the whole path, then shorter ones.
+  for (size_t span = path.size() - 1; span >= 1; --span) {
+    for (size_t i = 0; i + span < path.size(); ++i) {
+      const size_t j = i + span;
+      std::vector<HybridWaypoint> seg(path.begin() + static_cast<long>(i), path.begin() + static_cast<long>(j) + 1);
+      const int spent = countHandoffs(seg);
+      const int needed = handoffCount(ctx_.grasps, path[i].held, path[j].held);
+      if (spent <= needed) continue;
+      // Try to do the needed handoffs at one of the segment's poses.
+      for (size_t k = i; k <= j; ++k) {
+        const Pose& at = path[k].needle;
+        if (!states_.isValid(at, path[i].held) || !states_.isValid(at, path[j].held)) continue;
+        const HybridWaypoint there{at, path[i].held};
+        if (!transfer(path[i], there)) continue;
+        std::vector<HybridWaypoint> chain;
+        if (!chainAt(at, path[i].held, path[j].held, &chain)) continue;
+        if (!transfer(HybridWaypoint{at, path[j].held}, path[j])) continue;
+        // i -> there (transfer), the chain at `there`, -> j (transfer); every piece checked.
+        std::vector<HybridWaypoint> repl{path[i]};
+        if (k != i) repl.push_back(there);
+        repl.insert(repl.end(), chain.begin(), chain.end());
+        if (k != j) repl.push_back(path[j]);
+        else if (!(repl.back().held == path[j].held) || translationDistance(repl.back().needle, path[j].needle) != 0)
+          repl.push_back(path[j]);
+        path.erase(path.begin() + static_cast<long>(i), path.begin() + static_cast<long>(j) + 1);
+        path.insert(path.begin() + static_cast<long>(i), repl.begin(), repl.end());
+        changed = true;
+        // The path changed shape: start over on it (each pass removes a handoff, so this ends).
+        return reduceHandoffs(path) || true;
+      }
+    }
+    if (span == 1) break;
+  }
+  return changed;
+}
+
+bool HybridPathSimplifier::mergeTransfers(std::vector<HybridWaypoint>& path) const {
+  if (path.size() < 3) return false;
+  const size_t before = path.size();
+  std::vector<HybridWaypoint> out{path.front()};
+  size_t i = 0;
+  while (i + 1 < path.size()) {
+    // The furthest waypoint that the same holder reaches from i with one valid transfer.
+    size_t same_end = i;
+    while (same_end + 1 < path.size() && path[same_end + 1].held == path[i].held) ++same_end;
+    size_t next = i + 1;
+    for (size_t k = same_end; k > i + 1; --k) {
+      if (motions_.check(path[i].needle, path[i].held, path[k].needle, path[k].held)) {
+        next = k;
+        break;
+      }
+    }
+    out.push_back(path[next]);
+    i = next;
+  }
+  path.swap(out);
+  return path.size() != before;
+}
+
+}  // namespace nr

@@ -1,0 +1,37 @@
+// Owns shortening solved hybrid paths without ever adding a handoff: a segment whose holders are
+// fewer handoffs apart (Table I) than the path spends between them is replaced, when the motions
+// check, by a transfer to one of its poses, the minimal chain of handoffs there, and a transfer
+// on; then chains of transfers under one holder are merged into one. Every new motion is
+// checked by the same motion validator as the planner's.
+#pragma once
+
+#include <vector>
+
+#include "planning/regrasp_checkers.h"
+#include "planning/regrasp_planner.h"
+
+namespace nr {
+
+class HybridPathSimplifier {
+ public:
+  HybridPathSimplifier(const RegraspContext& ctx, const RegraspStateValidityChecker& states,
+                       const RegraspMotionValidator& motions)
+      : ctx_(ctx), states_(states), motions_(motions) {}
+
+  // Returns true when the path changed. The result starts and ends where the input did.
+  bool reduceHandoffs(std::vector<HybridWaypoint>& path) const;
+  bool mergeTransfers(std::vector<HybridWaypoint>& path) const;
+
+ private:
+  // The minimal holder chain from `from` to `to` at `pose`, each step a checked handoff.
+  bool chainAt(const Pose& pose, const HeldBy& from, const HeldBy& to,
+               std::vector<HybridWaypoint>* out) const;
+  bool transfer(const HybridWaypoint& a, const HybridWaypoint& b) const;
+  const RegraspContext& ctx_;
+  const RegraspStateValidityChecker& states_;
+  const RegraspMotionValidator& motions_;
+};
+
+int countHandoffs(const std::vector<HybridWaypoint>& path);
+
+}  // namespace nr

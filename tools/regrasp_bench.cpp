@@ -1,0 +1,174 @@
+// regrasp-bench: the paper's Table IV on seeded random problems, for the paper's settings and
+// the project's default side by side, with an OMPL benchmark log, a results JSON and a figure.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <csignal>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <sstream>
+
+#include "benchmark/bench_report.h"
+#include "io/atomic_file.h"
+#include "io/input_error.h"
+#include "io/paths.h"
+
+using namespace nr;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+void onSigint(int) {
+  g_stop = true;
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends at once
+}
+
+std::string machineDescription() {
+  char host[256] = "unknown";
+  gethostname(host, sizeof(host) - 1);
+  std::ifstream cpu("/proc/cpuinfo");
+  std::string line, model = "unknown CPU";
+  while (std::getline(cpu, line))
+    if (line.rfind("model name", 0) == 0) {
+      model = line.substr(line.find(':') + 2);
+      break;
+    }
+  return std::string(host) + ", " + model + ", " + std::to_string(std::thread::hardware_concurrency()) + " threads";
+}
+
+// Microseconds per scene query on configurations like the planner's (one arm holding the
+// needle somewhere in reach), measured in this run so the cost model uses this machine's speed.
+double measureQueryMicros(const RegraspContext& ctx) {
+  std::mt19937 rng(12345);
+  std::vector<SceneConfig> configs;
+  for (int i = 0; i < 2000; ++i) {
+    SceneConfig c;
+    const int arm = 1 + static_cast<int>(rng() % 2);
+    Joints q;
+    for (int j = 0; j < 6; ++j)
+      q[j] = std::uniform_real_distribution<double>(PsmKinematics::lowerLimits()[j], PsmKinematics::upperLimits()[j])(rng);
+    c.q[arm - 1] = q;
+    c.needle = ctx.needleFromJoints(arm, q, 147);
+    configs.push_back(c);
+  }
+  SceneQuery& query = ctx.queries.local();
+  const auto t0 = std::chrono::steady_clock::now();
+  int hits = 0;
+  for (int rep = 0; rep < 5; ++rep)
+    for (const SceneConfig& c : configs) hits += query.inCollision(c, AllowedContacts::holding(1));
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s * 1e6 / (5.0 * static_cast<double>(configs.size())) + 0.0 * hits;
+}
+
+std::vector<int> parseCases(const std::string& text) {
+  std::vector<int> cases;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item != "1" && item != "2" && item != "3")
+      throw InputError("--handoffs", "", "each case must be 1, 2 or 3, got \"" + item + "\"");
+    cases.push_back(std::stoi(item));
+  }
+  if (cases.empty()) throw InputError("--handoffs", "", "no cases given");
+  return cases;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"Benchmark the regrasp planner on random problems (the paper's Table IV)."};
+  std::string handoffs = "1,2,3", config = "default", out, ompl_log, plot, problems_dir;
+  BenchSettings s;
+  app.add_option("--handoffs", handoffs, "which cases, comma-separated")->capture_default_str();
+  app.add_option("--trials", s.trials, "(start, goal) pairs per case")->capture_default_str()->check(CLI::Range(1, 1000000));
+  app.add_option("--seed", s.seed, "seed of the problem generator")->capture_default_str();
+  app.add_option("--time-limit", s.time_limit_s, "seconds per solve")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--threads", s.threads, "worker threads, each with its own MuJoCo data")
+      ->capture_default_str()->check(CLI::Range(1, 256));
+  app.add_option("--config", config, "paper | default | both (side by side on the same problems)")
+      ->capture_default_str()->check(CLI::IsMember({"paper", "default", "both"}));
+  app.add_flag("--execute", s.execute, "also execute and verify every plan in simulation");
+  app.add_option("--out", out, "results JSON");
+  app.add_option("--ompl-log", ompl_log, "OMPL benchmark log (ompl_benchmark_statistics reads it)");
+  app.add_option("--plot", plot, "SVG figure of the planning-time distributions");
+  app.add_option("--write-problems", problems_dir, "save every generated problem file in this folder");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  s.cases = parseCases(handoffs);
+  s.write_problems_dir = problems_dir;
+  if (config == "paper" || config == "both") s.configs.push_back(PlannerConfig::paper());
+  if (config == "default" || config == "both") s.configs.push_back(PlannerConfig::defaults());
+  // Refuse unwritable outputs before the run, not after it.
+  for (const std::string& f : {out, ompl_log, plot})
+    if (!f.empty()) writeFileAtomically(f + ".probe", ""), std::remove((f + ".probe").c_str());
+
+  auto scene = SceneModel::load(defaultScenePath());
+  RegraspContext ctx(scene, GraspSet::paper());
+  const double query_us = measureQueryMicros(ctx);
+  const std::string machine = machineDescription();
+  std::signal(SIGINT, onSigint);
+  const bool tty = isatty(2);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::time_t started = std::time(nullptr);
+  BenchRunner runner(ctx, s);
+  const std::vector<TrialResult> results = runner.run(g_stop, [&](int done, int total) {
+    if (!tty) return;
+    const int w = 40, filled = w * done / total;
+    std::cerr << "\r[" << std::string(static_cast<size_t>(filled), '#') << std::string(static_cast<size_t>(w - filled), ' ')
+              << "] " << done << "/" << total << " trials" << std::flush;
+  });
+  if (tty) std::cerr << "\n";
+  const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (g_stop) std::cerr << "interrupted: writing the finished trials\n";
+
+  const std::vector<CaseStats> stats = summarize(results);
+  std::cout << "machine: " << machine << "\nseed " << s.seed << ", " << s.trials << " trials per case, limit "
+            << s.time_limit_s << " s, " << s.threads << " thread(s)\n\n";
+  printTable(std::cout, stats, s.execute);
+  std::cout << "\ncost model (scene query " << query_us << " us, measured now):\n";
+  for (const CaseStats& c : stats)
+    std::cout << "  " << c.config << ", " << c.handoffs << " handoffs: " << c.mean_queries << " queries/solve x "
+              << query_us << " us = " << c.mean_queries * query_us * 1e-3 << " ms floor; measured mean "
+              << c.mean_s * 1e3 << " ms\n";
+  if (config == "both") {
+    std::cout << "\npaper / default:\n";
+    for (const CaseStats& p : stats)
+      for (const CaseStats& d : stats)
+        if (p.config == "paper" && d.config == "default" && p.handoffs == d.handoffs)
+          std::cout << "  " << p.handoffs << " handoffs: mean " << p.mean_s / d.mean_s << "x, median "
+                    << p.median_s / d.median_s << "x\n";
+  }
+  if (!out.empty()) writeFileAtomically(out, benchJson(stats, results, config, s.seed, machine, query_us));
+  if (!ompl_log.empty()) {
+    OmplLogInfo info;
+    info.host = machine.substr(0, machine.find(','));
+    info.cpu = machine;
+    info.setup = "needle regrasp, configs " + config + ", cases " + handoffs;
+    char when[32];
+    std::strftime(when, sizeof(when), "%Y-%m-%dT%H:%M:%S", std::gmtime(&started));
+    info.start_time = when;
+    info.seed = s.seed;
+    info.time_limit_s = s.time_limit_s;
+    info.total_s = total_s;
+    info.runs_per_planner = s.trials;
+    writeFileAtomically(ompl_log, omplBenchmarkLog(results, info));
+  }
+  if (!plot.empty()) writeFileAtomically(plot, planningTimeSvg(results, s.time_limit_s));
+  return g_stop ? 130 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+}
