@@ -13,6 +13,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(NR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(NR_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(NR_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+option(NR_FUZZ "Build only the libFuzzer targets for the file readers (needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(NR_SANITIZE)
@@ -20,18 +21,34 @@ if(NR_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(mujoco 2.2.2 REQUIRED)
-find_package(ompl 1.5 REQUIRED)
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+
 # The shipped scene and problems are found relative to the source tree unless told otherwise.
 add_compile_definitions(NR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+if(NR_FUZZ)
+  # The readers and what they use, nothing else: no MuJoCo, OMPL or GL in the fuzz build.
+  set(NR_IO_SOURCES src/io/json_fields.cpp src/io/problem_file.cpp src/io/plan_file.cpp
+      src/io/atomic_file.cpp src/kinematics/se3.cpp src/kinematics/psm_kinematics.cpp)
+  foreach(target fuzz_problem_file fuzz_plan_file)
+    add_executable(${target} tests/fuzz/${target}.cpp ${NR_IO_SOURCES})
+    target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+    target_compile_options(${target} PRIVATE -g -fsanitize=fuzzer,address,undefined)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(${target} PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
+  endforeach()
+  return()
+endif()
+
+find_package(mujoco 2.2.2 REQUIRED)
+find_package(ompl 1.5 REQUIRED)
 
 add_library(needle_regrasp
   src/kinematics/psm_kinematics.cpp

@@ -22,12 +22,14 @@
         <geom contype="0" conaffinity="0" group="1" rgba="0.35 0.35 0.4 1"/>
       </default>
     </default>
+    <!-- Force limits well above what tracking the plans needs (gravity is fed forward), so that
+         a servo at its limit means something went wrong; the verifier reports it. -->
     <default class="dvrk_servo">
-      <position kp="1000"/>
-      <velocity kv="6"/>
+      <position kp="1000" forcelimited="true" forcerange="-20 20"/>
+      <velocity kv="6" forcelimited="true" forcerange="-20 20"/>
     </default>
     <default class="dvrk_jaw_servo">
-      <position kp="20"/>
+      <position kp="20" forcelimited="true" forcerange="-1 1"/>
     </default>
   </default>
   <!-- END DEFAULTS -->

@@ -8,7 +8,11 @@ pkgs=(build-essential cmake pkg-config
       libmujoco-samples
       # libompl-dev links these without depending on their -dev packages; mujoco's CMake
       # config names the qhull headers directory.
-      libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libqhull-dev)
+      libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libqhull-dev
+      # ompl_benchmark_statistics: the tests read the benchmark log back with OMPL's own reader
+      ompl-demos
+      # the fuzz build (libFuzzer)
+      clang-14 libclang-rt-14-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

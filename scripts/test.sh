@@ -1,8 +1,21 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds, and runs every test (CTest). Used by .ci/run.
+# Installs what is missing, builds, and runs every test: the suite (CTest), the suite again
+# under AddressSanitizer + UndefinedBehaviorSanitizer, and a bounded fuzz run of the file
+# readers. Used by .ci/run. FUZZ_SECONDS (default 60) bounds each fuzz target.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j2
 ctest --test-dir build --output-on-failure -j2
+
+echo "== sanitizers (address, undefined) =="
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNR_SANITIZE=ON -DNR_BUILD_BENCHMARKS=OFF
+cmake --build build-asan -j2
+ASAN_OPTIONS=detect_leaks=1:suppressions=$PWD/tests/lsan.supp LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --test-dir build-asan --output-on-failure -j2
+
+echo "== fuzzing the problem and plan readers =="
+cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DNR_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+cmake --build build-fuzz -j2
+bash scripts/fuzz.sh "${FUZZ_SECONDS:-60}"

@@ -132,6 +132,46 @@ TEST_F(ExecutionTest, VerifierCatchesAPlanEndingInTheWrongGrasp) {
   EXPECT_TRUE(mentions(other_arm, "does not hold the needle at the end"));
 }
 
+// Faults in execution: the verifier catches each one on an otherwise good plan.
+TEST_F(ExecutionTest, VerifierCatchesAReceivingWeldThatFails) {
+  HeldBy goal;
+  const Plan plan = planFor(loadProblem(defaultProblemPath(), ctx().grasps.size()), &goal);
+  ExecutionFaults faults;
+  faults.disable_weld_of_arm = plan.motions.front().receiver.arm;  // the first receiver
+  ASSERT_EQ(plan.motions.front().type, Motion::Type::kHandoff);
+  Executor executor(scene_);
+  const Verdict v = verify(executor.run(plan, ctx().grasps, {}, faults), goal, ctx().grasps);
+  EXPECT_FALSE(v.verified);
+  EXPECT_TRUE(mentions(v, "grasp weld failed to engage"));
+  EXPECT_TRUE(v.needle_dropped);
+}
+
+TEST_F(ExecutionTest, VerifierCatchesAnActuatorThatSaturates) {
+  HeldBy goal;
+  const Plan plan = planFor(loadProblem(defaultProblemPath(), ctx().grasps.size()), &goal);
+  ExecutionFaults faults;
+  faults.weaken_servos_of_arm = 1;
+  Executor executor(scene_);
+  const Verdict v = verify(executor.run(plan, ctx().grasps, {}, faults), goal, ctx().grasps);
+  EXPECT_FALSE(v.verified);
+  EXPECT_TRUE(mentions(v, "saturated")) << (v.failures.empty() ? "" : v.failures[0]);
+  // The same executor, fault cleared, runs the plan clean again.
+  EXPECT_TRUE(verify(executor.run(plan, ctx().grasps), goal, ctx().grasps).verified);
+}
+
+TEST_F(ExecutionTest, VerifierCatchesTheNeedleKnockedByTheRestingArm) {
+  HeldBy goal;
+  const Plan plan = planFor(loadProblem(defaultProblemPath(), ctx().grasps.size()), &goal);
+  ExecutionFaults faults;
+  faults.knock_with_resting_arm = true;
+  faults.knock_at_s = 0.5;
+  Executor executor(scene_);
+  const Verdict v = verify(executor.run(plan, ctx().grasps, {}, faults), goal, ctx().grasps);
+  EXPECT_FALSE(v.verified);
+  EXPECT_TRUE(mentions(v, "unexpected contact")) << (v.failures.empty() ? "" : v.failures[0]);
+  EXPECT_TRUE(mentions(v, "needle"));
+}
+
 TEST_F(ExecutionTest, KeyFramesShowTheNeedleInTheEndoscope) {
   HeldBy goal;
   const Plan plan = planFor(loadProblem(defaultProblemPath(), ctx().grasps.size()), &goal);

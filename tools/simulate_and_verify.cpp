@@ -93,7 +93,13 @@ int run(int argc, char** argv) {
     loaded = loadPlan(plan_path, GraspSet::paper().size());
     if (!problem && !loaded->scene.empty()) scene_path = sceneOfPlan(plan_path, loaded->scene);
   }
-  auto scene = SceneModel::load(scene_path);
+  std::shared_ptr<const SceneModel> scene;
+  try {
+    scene = SceneModel::load(scene_path);
+  } catch (const InputError& e) {
+    // Name the file that pointed at the scene as well as the scene's own fault.
+    throw InputError(problem ? problem->file : plan_path, "scene", e.what());
+  }
   RegraspContext ctx(scene, GraspSet::paper());
   prepareOutput(out, !no_render);
 

@@ -1,5 +1,6 @@
 #include "io/json_fields.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -13,8 +14,27 @@ json JsonReader::parseFile() const {
   if (!in) fail("", "file not found or unreadable");
   std::stringstream ss;
   ss << in.rdbuf();
+  return parseText(ss.str());
+}
+
+json JsonReader::parseText(const std::string& text) const {
   try {
-    return json::parse(ss.str());
+    // Nesting is bounded so that hostile input cannot exhaust the stack.
+    int depth = 0, max_depth = 0;
+    bool in_string = false, escaped = false;
+    for (char c : text) {
+      if (in_string) {
+        if (escaped) escaped = false;
+        else if (c == '\\') escaped = true;
+        else if (c == '"') in_string = false;
+        continue;
+      }
+      if (c == '"') in_string = true;
+      else if (c == '[' || c == '{') max_depth = std::max(max_depth, ++depth);
+      else if (c == ']' || c == '}') --depth;
+    }
+    if (max_depth > 64) fail("", "JSON nested deeper than 64 levels");
+    return json::parse(text);
   } catch (const json::parse_error& e) {
     fail("", std::string("not valid JSON: ") + e.what());
   }

@@ -19,6 +19,7 @@ class JsonReader {
 
   // Parses a whole file; throws InputError for a missing file or a syntax error with its place.
   nlohmann::json parseFile() const;
+  nlohmann::json parseText(const std::string& text) const;
 
   const nlohmann::json& object(const nlohmann::json& j, const std::string& path) const;
   const nlohmann::json& array(const nlohmann::json& j, const std::string& path, size_t size) const;

@@ -16,6 +16,9 @@ struct TrajectorySample {
   Joints q[2] = {PsmKinematics::home(), PsmKinematics::home()};
   double jaw[2] = {0, 0};
   int grasp[2] = {-1, -1};  // -1: that arm does not hold the needle
+  // That arm is grasping or releasing (final approach, closing, opening, retreat): its jaws
+  // may touch the needle.
+  bool at_needle[2] = {false, false};
 };
 
 struct Motion {

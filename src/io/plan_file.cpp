@@ -17,6 +17,7 @@ json sampleJson(const TrajectorySample& s) {
     const std::string arm = "psm" + std::to_string(a + 1);
     j[arm] = q;
     j[arm + "_grasp"] = s.grasp[a] >= 0 ? json(s.grasp[a]) : json(nullptr);
+    if (s.at_needle[a]) j[arm + "_at_needle"] = true;
   }
   return j;
 }
@@ -56,9 +57,19 @@ std::string planToJson(const Plan& plan) {
 
 void savePlan(const std::string& path, const Plan& plan) { writeFileAtomically(path, planToJson(plan)); }
 
+static Plan planFromJson(const JsonReader& r, const json& j, int grasp_count);
+
 Plan loadPlan(const std::string& path, int grasp_count) {
   JsonReader r(path);
-  const json j = r.parseFile();
+  return planFromJson(r, r.parseFile(), grasp_count);
+}
+
+Plan parsePlan(const std::string& text, const std::string& path, int grasp_count) {
+  JsonReader r(path);
+  return planFromJson(r, r.parseText(text), grasp_count);
+}
+
+static Plan planFromJson(const JsonReader& r, const json& j, int grasp_count) {
   r.object(j, "");
   if (r.string(r.field(j, "", "format"), "format") != kPlanFormat)
     r.fail("format", std::string("must be \"") + kPlanFormat + "\"");
@@ -131,6 +142,8 @@ Plan loadPlan(const std::string& path, int grasp_count) {
         const json& g = r.field(sj, sat, key + "_grasp");
         s.grasp[a] = g.is_null() ? -1
                                  : static_cast<int>(r.integer(g, sat + "." + key + "_grasp", 0, grasp_count - 1));
+        if (sj.contains(key + "_at_needle"))
+          s.at_needle[a] = r.boolean(sj[key + "_at_needle"], sat + "." + key + "_at_needle");
       }
       m.trajectory.push_back(s);
     }

@@ -14,5 +14,6 @@ inline constexpr const char* kPlanFormat = "needle-regrasp-plan/1";
 std::string planToJson(const Plan& plan);
 void savePlan(const std::string& path, const Plan& plan);
 Plan loadPlan(const std::string& path, int grasp_count);
+Plan parsePlan(const std::string& text, const std::string& path, int grasp_count);
 
 }  // namespace nr

@@ -27,9 +27,20 @@ StateSpec readState(const JsonReader& r, const json& j, const std::string& path,
 
 }  // namespace
 
+static Problem parseProblemJson(const JsonReader& r, const json& j, int grasp_count);
+
 Problem loadProblem(const std::string& path, int grasp_count) {
   JsonReader r(path);
-  const json j = r.parseFile();
+  return parseProblemJson(r, r.parseFile(), grasp_count);
+}
+
+Problem parseProblem(const std::string& text, const std::string& path, int grasp_count) {
+  JsonReader r(path);
+  return parseProblemJson(r, r.parseText(text), grasp_count);
+}
+
+static Problem parseProblemJson(const JsonReader& r, const json& j, int grasp_count) {
+  const std::string& path = r.file();
   r.object(j, "");
   r.onlyKnownKeys(j, "", {"scene", "start", "goal", "time_limit_s", "seed"});
   Problem p;
@@ -40,7 +51,8 @@ Problem loadProblem(const std::string& path, int grasp_count) {
     if (scene.empty()) r.fail("scene", "is empty");
     if (scene.is_relative()) scene = std::filesystem::path(path).parent_path() / scene;
     p.scene = scene.lexically_normal().string();
-    if (!std::filesystem::is_regular_file(p.scene)) r.fail("scene", "no such file: " + p.scene);
+    std::error_code ec;  // a hostile name (too long, bad bytes) is an answer, not an exception
+    if (!std::filesystem::is_regular_file(p.scene, ec)) r.fail("scene", "no such file: " + p.scene);
   }
   p.start = readState(r, r.field(j, "", "start"), "start", grasp_count);
   p.goal = readState(r, r.field(j, "", "goal"), "goal", grasp_count);

@@ -28,6 +28,9 @@ struct Problem {
 // Throws InputError naming the file, the field and the reason. `grasp_count` bounds the grasp
 // indices.
 Problem loadProblem(const std::string& path, int grasp_count);
+// The same checks on text already in memory; `path` names it in errors and anchors a relative
+// scene path.
+Problem parseProblem(const std::string& text, const std::string& path, int grasp_count);
 
 // Writes a problem file whole or not at all (scene written as given).
 void saveProblem(const std::string& path, const Problem& p);

@@ -73,21 +73,26 @@ MotionFailure MotionPrimitives::handoff(const Pose& needle, const HeldBy& giver,
   if (!gq.ok() || !rq.ok()) return MotionFailure::kUnreachable;
 
   // One arm's way from home to its grasp: home -> (joint space) pre-grasp -> (straight line
-  // along the tool axis) grasp. Retreat is the same way backwards.
-  auto approach = [&](const HeldBy& who, const Joints& at_grasp, std::vector<Joints>* path) {
+  // along the tool axis) grasp. Retreat is the same way backwards. `zone` is where the
+  // straight line starts: from there on the jaws are at the needle.
+  auto approach = [&](const HeldBy& who, const Joints& at_grasp, std::vector<Joints>* path, size_t* zone) {
     const Pose tip_world = ctx_.base(who.arm) * PsmKinematics::forward(at_grasp);
     const Pose pre_world = tip_world * Eigen::Translation3d(0, 0, -res_.pregrasp_back_m);
     const IkResult pre = PsmKinematics::inverse(ctx_.base(who.arm).inverse() * pre_world);
     if (!pre.ok()) return false;
     jointPath(PsmKinematics::home(), pre.q, path);
     path->pop_back();
+    *zone = path->size();
     return cartesianPath(who.arm, pre_world, tip_world, path) &&
            continuous(path->back(), at_grasp);
   };
   std::vector<Joints> in, outpath;
-  if (!approach(receiver, rq.q, &in) || !approach(giver, gq.q, &outpath))
+  size_t in_zone = 0, out_zone = 0;
+  if (!approach(receiver, rq.q, &in, &in_zone) || !approach(giver, gq.q, &outpath, &out_zone))
     return MotionFailure::kUnreachable;
+  // Backwards, the zone is the first part.
   std::reverse(outpath.begin(), outpath.end());
+  out_zone = outpath.size() - out_zone;
 
   const int g = giver.arm - 1, r = receiver.arm - 1;
   const double open = PsmKinematics::kJawOpen;
@@ -103,23 +108,29 @@ MotionFailure MotionPrimitives::handoff(const Pose& needle, const HeldBy& giver,
     s.jaw[r] = open * i / jaw_steps;
     out->push_back(s);
   }
-  for (const Joints& q : in) {
-    s.q[r] = q;
+  for (size_t i = 0; i < in.size(); ++i) {
+    s.q[r] = in[i];
+    s.at_needle[r] = i >= in_zone;
     out->push_back(s);
   }
   for (int i = 1; i <= jaw_steps; ++i) {
     s.jaw[r] = open * (jaw_steps - i) / jaw_steps;
-    if (i == jaw_steps) s.grasp[r] = receiver.grasp;  // both hold from here
+    if (i == jaw_steps) {
+      s.grasp[r] = receiver.grasp;  // both hold from here
+      s.at_needle[r] = false;
+    }
     out->push_back(s);
   }
   // Giver lets go, backs out open, goes home and closes.
   s.grasp[g] = -1;
+  s.at_needle[g] = true;
   for (int i = 1; i <= jaw_steps; ++i) {
     s.jaw[g] = open * i / jaw_steps;
     out->push_back(s);
   }
-  for (const Joints& q : outpath) {
-    s.q[g] = q;
+  for (size_t i = 0; i < outpath.size(); ++i) {
+    s.q[g] = outpath[i];
+    s.at_needle[g] = i < out_zone;
     out->push_back(s);
   }
   for (int i = 1; i <= jaw_steps; ++i) {

@@ -16,6 +16,7 @@ struct WorldSample {
   Joints q[2] = {PsmKinematics::home(), PsmKinematics::home()};
   double jaw[2] = {0, 0};
   int grasp[2] = {-1, -1};
+  bool at_needle[2] = {false, false};  // in its grasp zone: jaws may touch the needle
   Pose needle = Pose::Identity();
   SceneConfig config() const {
     SceneConfig c;
@@ -28,8 +29,8 @@ struct WorldSample {
   }
   AllowedContacts allowed() const {
     AllowedContacts a;
-    a.jaws_needle[0] = grasp[0] >= 0;
-    a.jaws_needle[1] = grasp[1] >= 0;
+    a.jaws_needle[0] = grasp[0] >= 0 || at_needle[0];
+    a.jaws_needle[1] = grasp[1] >= 0 || at_needle[1];
     return a;
   }
 };

@@ -29,6 +29,7 @@ std::vector<TrajectorySample> timeSamples(const std::vector<WorldSample>& sample
       ts.q[a] = s.q[a];
       ts.jaw[a] = s.jaw[a];
       ts.grasp[a] = s.grasp[a];
+      ts.at_needle[a] = s.at_needle[a];
     }
     out.push_back(ts);
   }

@@ -69,6 +69,14 @@ ExecutionTrace Executor::run(const Plan& plan, const GraspSet& grasps, const Fra
   mjData* d = data_;
   mj_resetData(m, d);
   const SceneModel& sc = *scene_;
+  // The copy is reused across runs: restore what a fault may have changed.
+  mju_copy(model_->actuator_forcerange, scene_->model()->actuator_forcerange, 2 * m->nu);
+  if (faults.weaken_servos_of_arm != 0) {
+    const ArmIndex& arm = sc.arm(faults.weaken_servos_of_arm);
+    for (int j = 0; j < 6; ++j)
+      for (int act : {arm.pos_actuator[static_cast<size_t>(j)], arm.vel_actuator[static_cast<size_t>(j)]})
+        for (int k = 0; k < 2; ++k) model_->actuator_forcerange[2 * act + k] *= 1e-3;
+  }
   const int needle = sc.needleBody();
 
   auto plannedNeedle = [&](const TrajectorySample& s, const Joints q[2], Pose* out) {
@@ -134,6 +142,17 @@ ExecutionTrace Executor::run(const Plan& plan, const GraspSet& grasps, const Fra
       q_des[a] = s0.q[a] + alpha * (s1.q[a] - s0.q[a]);
       v_des[a] = last || span <= 0 ? Joints::Zero() : Joints((s1.q[a] - s0.q[a]) / span);
       jaw_des[a] = s0.jaw[a] + alpha * (s1.jaw[a] - s0.jaw[a]);
+      if (faults.knock_with_resting_arm && t >= faults.knock_at_s && s0.grasp[a] < 0 && s0.grasp[1 - a] >= 0) {
+        // Aim the shaft through the needle's centre and push 20 mm past it.
+        const Eigen::Vector3d c = sc.arm(a + 1).base.inverse() * bodyPose(d, needle).translation();
+        Joints knock = PsmKinematics::home();
+        knock[0] = std::atan2(c.x(), -c.z());
+        knock[1] = -std::atan2(c.y(), std::hypot(c.x(), c.z()));
+        knock[2] = std::min(PsmKinematics::upperLimits()[2], c.norm() + 0.02);
+        const double f = std::min(1.0, t - faults.knock_at_s);
+        q_des[a] = q_des[a] + f * (knock - q_des[a]);
+        v_des[a] = Joints::Zero();
+      }
       const ArmIndex& arm = sc.arm(a + 1);
       for (int j = 0; j < 6; ++j) {
         d->ctrl[arm.pos_actuator[static_cast<size_t>(j)]] = q_des[a][j];
@@ -150,9 +169,6 @@ ExecutionTrace Executor::run(const Plan& plan, const GraspSet& grasps, const Fra
       for (int dof : arm.dof) d->qfrc_applied[dof] = d->qfrc_bias[dof];
       for (int dof : arm.jaw_dof) d->qfrc_applied[dof] = d->qfrc_bias[dof];
     }
-    mju_zero(d->xfrc_applied, 6 * m->nbody);
-    if (faults.push_needle_N != 0 && t >= faults.push_from_s)
-      d->xfrc_applied[6 * needle + 1] = faults.push_needle_N;
 
     mj_step(m, d);
 
@@ -183,7 +199,7 @@ ExecutionTrace Executor::run(const Plan& plan, const GraspSet& grasps, const Fra
       const mjContact& c = d->contact[i];
       const int jaw_arm = sc.jawArmOfGeom(c.geom1) | sc.jawArmOfGeom(c.geom2);
       const bool with_needle = sc.isNeedleGeom(c.geom1) || sc.isNeedleGeom(c.geom2);
-      if (with_needle && jaw_arm != 0 && welded[jaw_arm - 1] >= 0) continue;
+      if (with_needle && jaw_arm != 0 && (welded[jaw_arm - 1] >= 0 || s0.at_needle[jaw_arm - 1])) continue;
       bad_contact = true;
       std::string b1 = sc.bodyName(m->geom_bodyid[c.geom1]), b2 = sc.bodyName(m->geom_bodyid[c.geom2]);
       if (b2 < b1) std::swap(b1, b2);

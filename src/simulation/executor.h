@@ -45,9 +45,10 @@ struct ExecutionTrace {
 
 // Faults to inject, for showing that the verifier catches them. All off by default.
 struct ExecutionFaults {
-  int disable_weld_of_arm = 0;        // that arm's weld never switches on
-  double push_needle_N = 0;           // a constant force on the needle from this time on
-  double push_from_s = 0;
+  int disable_weld_of_arm = 0;     // that arm's grasp weld never switches on (1 or 2)
+  int weaken_servos_of_arm = 0;    // that arm's servos get 1/1000 of their force range
+  bool knock_with_resting_arm = false;  // from knock_at_s the arm not holding drives its
+  double knock_at_s = 0;                // shaft through the needle over one second
 };
 
 // Called at the start, at the end of every motion and at the very end, with a label.

@@ -24,6 +24,7 @@ void warnToStderr(const char* msg) { std::fprintf(stderr, "MuJoCo warning: %s\n"
 
 SceneModel::~SceneModel() {
   if (model_) mj_deleteModel(model_);
+  if (planning_model_) mj_deleteModel(planning_model_);
 }
 
 std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
@@ -36,6 +37,8 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
   std::shared_ptr<SceneModel> s(new SceneModel());
   s->model_ = m;
   s->path_ = path;
+  s->planning_model_ = mj_copyModel(nullptr, m);
+  for (int g = 0; g < m->ngeom; ++g) s->planning_model_->geom_margin[g] = kPlanningClearance;
 
   for (int a = 1; a <= 2; ++a) {
     ArmIndex& arm = s->arms_[static_cast<size_t>(a - 1)];

@@ -32,7 +32,13 @@ class SceneModel {
   SceneModel(const SceneModel&) = delete;
   SceneModel& operator=(const SceneModel&) = delete;
 
+  // The physical model: dynamics and rendering.
   const mjModel* model() const { return model_; }
+  // The same model with every geom's margin set to the planning clearance, so that collision
+  // queries report pairs closer than that: executed motion deviates from the plan by a few
+  // tenths of a millimetre, and a plan must keep its distance by more.
+  const mjModel* planningModel() const { return planning_model_; }
+  static constexpr double kPlanningClearance = 0.001;
   const std::string& path() const { return path_; }
   const ArmIndex& arm(int arm) const { return arms_.at(static_cast<size_t>(arm - 1)); }
   int needleBody() const { return needle_body_; }
@@ -52,6 +58,7 @@ class SceneModel {
   enum Role { kOther = 0, kNeedle, kJaw1, kJaw2 };
   SceneModel() = default;
   mjModel* model_ = nullptr;
+  mjModel* planning_model_ = nullptr;
   std::string path_;
   std::array<ArmIndex, 2> arms_;
   int needle_body_ = -1, needle_qpos_ = -1, needle_dof_ = -1;

@@ -30,20 +30,20 @@ void writeConfig(const SceneModel& scene, const SceneConfig& c, double* qpos) {
 }
 
 SceneQuery::SceneQuery(std::shared_ptr<const SceneModel> scene)
-    : scene_(std::move(scene)), data_(mj_makeData(scene_->model())) {}
+    : scene_(std::move(scene)), data_(mj_makeData(scene_->planningModel())) {}
 
 SceneQuery::~SceneQuery() { mj_deleteData(data_); }
 
 void SceneQuery::set(const SceneConfig& c) {
   writeConfig(*scene_, c, data_->qpos);
-  mj_kinematics(scene_->model(), data_);
+  mj_kinematics(scene_->planningModel(), data_);
 }
 
 bool SceneQuery::inCollision(const SceneConfig& c, const AllowedContacts& allowed,
                              std::vector<ContactPair>* why) {
   ++queries_;
   set(c);
-  const mjModel* m = scene_->model();
+  const mjModel* m = scene_->planningModel();
   mj_collision(m, data_);
   bool hit = false;
   for (int i = 0; i < data_->ncon; ++i) {

@@ -1,6 +1,7 @@
 // Owns geometric questions about one configuration of the world: both arms' joints and jaws and
 // the needle pose go in, MuJoCo's kinematics and collision detection (no dynamics) run, and the
-// answer is whether anything touches that may not, with the offending bodies by name. One
+// answer is whether anything comes closer than the planning clearance (1 mm) that may not, with
+// the offending bodies by name. One
 // SceneQuery owns one mjData: give each thread its own; the SceneModel is shared.
 #pragma once
 
@@ -18,7 +19,8 @@ struct SceneConfig {
   Pose needle = Pose::Identity();
 };
 
-// Contacts that are expected and not collisions: the jaws of an arm that holds the needle.
+// Contacts that are expected and not collisions: the jaws of an arm that holds the needle, or
+// that is grasping or releasing it (its final approach, closing, opening and retreat).
 struct AllowedContacts {
   bool jaws_needle[2] = {false, false};
   static AllowedContacts holding(int arm) {
@@ -30,7 +32,7 @@ struct AllowedContacts {
 
 struct ContactPair {
   std::string body1, body2;
-  double distance = 0;  // negative: penetration depth
+  double distance = 0;  // negative: penetration depth; positive: closer than the clearance
 };
 
 class SceneQuery {

@@ -1,0 +1,136 @@
+// regrasp-bench as a user runs it: a few trials per case, its JSON, OMPL log (read back by
+// OMPL's own ompl_benchmark_statistics when installed), figure and problem files; the same
+// results with one thread or two; Ctrl-C keeps the finished trials. No timing assertions.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "grasps/handoff_rules.h"
+#include "io/problem_file.h"
+
+namespace nr {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string bench() { return std::string(NR_TOOL_DIR) + "/regrasp-bench"; }
+
+int sh(const std::string& cmd) {
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+json readJson(const std::string& p) {
+  std::ifstream in(p);
+  return json::parse(in);
+}
+
+TEST(RegraspBench, SmallRunWritesWellFormedResultsLogFigureAndProblems) {
+  fs::remove_all("bench_small");
+  fs::create_directories("bench_small");
+  ASSERT_EQ(sh(bench() + " --trials 2 --handoffs 1,3 --config both --seed 4 --out bench_small/r.json"
+                         " --ompl-log bench_small/r.log --plot bench_small/r.svg --write-problems bench_small/problems"
+                         " > bench_small/stdout.txt 2>&1"),
+            0);
+  const json r = readJson("bench_small/r.json");
+  EXPECT_EQ(r["format"], "needle-regrasp-bench/1");
+  EXPECT_EQ(r["config"], "both");
+  EXPECT_EQ(r["seed"], 4);
+  ASSERT_EQ(r["cases"].size(), 4u);  // 2 configs x 2 cases
+  for (const auto& c : r["cases"]) {
+    EXPECT_EQ(c["trials"], 2);
+    for (const char* k : {"handoffs", "successes", "mean_s", "std_s", "min_s", "median_s", "p95_s", "max_s",
+                          "mean_tree_nodes", "mean_validity_checks", "executed_ok"})
+      EXPECT_TRUE(c.contains(k)) << k;
+    EXPECT_LE(c["successes"].get<int>(), 2);
+  }
+  EXPECT_EQ(r["trials"].size(), 8u);
+  std::ifstream svg("bench_small/r.svg");
+  std::stringstream ss;
+  ss << svg.rdbuf();
+  EXPECT_NE(ss.str().find("<svg"), std::string::npos);
+  EXPECT_NE(ss.str().find("</svg>"), std::string::npos);
+  // Problem files written by the generator load and need exactly their case's handoffs.
+  int files = 0;
+  for (const auto& e : fs::directory_iterator("bench_small/problems")) {
+    const Problem p = loadProblem(e.path().string(), GraspSet::paper().size());
+    const int n = e.path().filename().string()[8] - '0';  // "handoffsN_..."
+    EXPECT_EQ(handoffCount(GraspSet::paper(), {p.start.arm, p.start.grasp}, {p.goal.arm, p.goal.grasp}), n);
+    ++files;
+  }
+  EXPECT_EQ(files, 4);
+  // The OMPL log: structure, and OMPL's own reader when it is installed.
+  std::ifstream log("bench_small/r.log");
+  std::string first;
+  std::getline(log, first);
+  EXPECT_EQ(first, "OMPL version 1.5.2");
+  if (fs::exists("/usr/bin/ompl_benchmark_statistics")) {
+    fs::remove("bench_small/r.db");
+    ASSERT_EQ(sh("ompl_benchmark_statistics bench_small/r.log -d bench_small/r.db > bench_small/stats.txt 2>&1"), 0)
+        << "OMPL's reader rejected the log";
+    ASSERT_EQ(sh("python3 -c \"import sqlite3,sys; c=sqlite3.connect('bench_small/r.db');"
+                 "n=c.execute('select count(*) from runs').fetchone()[0];"
+                 "p=c.execute('select count(*) from plannerConfigs').fetchone()[0];"
+                 "sys.exit(0 if (n,p)==(8,4) else 1)\""),
+              0)
+        << "8 runs of 4 planner entries in the database";
+  } else {
+    GTEST_LOG_(WARNING) << "ompl_benchmark_statistics not installed: log checked structurally only";
+  }
+}
+
+TEST(RegraspBench, BadFlagsAreRefused) {
+  EXPECT_EQ(sh(bench() + " --handoffs 4 > /dev/null 2>&1"), 2);
+  EXPECT_EQ(sh(bench() + " --config fast > /dev/null 2>&1"), 2);
+  EXPECT_EQ(sh(bench() + " --trials 0 > /dev/null 2>&1"), 2);
+  EXPECT_EQ(sh(bench() + " --trials 1 --out /nonexistent/dir/r.json > /dev/null 2>&1"), 2);
+  EXPECT_EQ(sh(bench() + " --help > /dev/null 2>&1"), 0);
+}
+
+TEST(RegraspBench, TwoThreadsGiveTheSameResultsAsOneApartFromTiming) {
+  fs::create_directories("bench_threads");
+  const std::string common = " --trials 3 --config default --seed 9 --execute";
+  ASSERT_EQ(sh(bench() + common + " --threads 1 --out bench_threads/t1.json > /dev/null 2>&1"), 0);
+  ASSERT_EQ(sh(bench() + common + " --threads 2 --out bench_threads/t2.json > /dev/null 2>&1"), 0);
+  json a = readJson("bench_threads/t1.json")["trials"], b = readJson("bench_threads/t2.json")["trials"];
+  ASSERT_EQ(a.size(), 9u);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    a[i].erase("time_s");
+    b[i].erase("time_s");
+    EXPECT_EQ(a[i], b[i]) << i;
+  }
+}
+
+TEST(RegraspBench, CtrlCStopsCleanlyAndKeepsTheFinishedTrials) {
+  fs::create_directories("bench_sigint");
+  fs::remove("bench_sigint/r.json");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string b = bench();
+    execl(b.c_str(), b.c_str(), "--trials", "100000", "--out", "bench_sigint/r.json", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Let it finish some trials (each takes milliseconds), then interrupt.
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const json r = readJson("bench_sigint/r.json");  // whole, valid JSON
+  EXPECT_GT(r["trials"].size(), 0u);
+  EXPECT_LT(r["trials"].size(), 300000u);
+  for (const auto& t : r["trials"]) EXPECT_TRUE(t.contains("solved"));
+}
+
+}  // namespace nr
