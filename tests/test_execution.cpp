@@ -99,10 +99,16 @@ TEST_F(ExecutionTest, VerifierCatchesATransferPushedThroughTheEndoscope) {
   Joints qe;
   qe << -0.2, 0.6, 0.2, 0.3, 0.0, 0.2;
   const HeldBy held{1, 147};
-  MotionPrimitives mp(ctx());
+  // Joint-space interpolation straight into the column: a plan no checker made.
   std::vector<WorldSample> samples;
-  ASSERT_EQ(mp.transfer(ctx().needleFromJoints(1, q, 147), ctx().needleFromJoints(1, qe, 147), held, &samples),
-            MotionFailure::kNone);
+  const int n = 200;
+  for (int i = 0; i <= n; ++i) {
+    WorldSample s;
+    s.q[0] = q + (qe - q) * (double(i) / n);
+    s.grasp[0] = 147;
+    s.needle = ctx().needleFromJoints(1, s.q[0], 147);
+    samples.push_back(s);
+  }
   Plan plan;
   plan.waypoints = {PlanWaypoint{held, ctx().needleFromJoints(1, q, 147)},
                     PlanWaypoint{held, ctx().needleFromJoints(1, qe, 147)}};
@@ -137,8 +143,12 @@ TEST_F(ExecutionTest, VerifierCatchesAReceivingWeldThatFails) {
   HeldBy goal;
   const Plan plan = planFor(loadProblem(defaultProblemPath(), ctx().grasps.size()), &goal);
   ExecutionFaults faults;
-  faults.disable_weld_of_arm = plan.motions.front().receiver.arm;  // the first receiver
-  ASSERT_EQ(plan.motions.front().type, Motion::Type::kHandoff);
+  for (const Motion& m : plan.motions)
+    if (m.type == Motion::Type::kHandoff) {
+      faults.disable_weld_of_arm = m.receiver.arm;  // the first receiver
+      break;
+    }
+  ASSERT_NE(faults.disable_weld_of_arm, 0);
   Executor executor(scene_);
   const Verdict v = verify(executor.run(plan, ctx().grasps, {}, faults), goal, ctx().grasps);
   EXPECT_FALSE(v.verified);

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <ompl/base/ScopedState.h>
+
+#include <chrono>
 #include <ompl/base/SpaceInformation.h>
 
 #include "io/input_error.h"
@@ -236,10 +238,16 @@ TEST_F(PlanningTest, UnreachableGoalEndsAtTheTimeLimitWithNoPlan) {
   g.held = HeldBy{1, 147};
   g.needle.translation() << 0, 0, -0.5;  // no arm reaches here
   RegraspPlanner planner(ctx());
+  const auto t0 = std::chrono::steady_clock::now();
   const PlanningResult r = planner.solve(s, g, 0.5, 1);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_FALSE(r.solved);
-  // No wall-clock assertion beyond "it returned": the limit is OMPL's termination condition.
   EXPECT_TRUE(r.path.empty());
+  // Past the limit only by the iteration under way (a few motion checks, milliseconds). The
+  // bound is 1 s so that a loaded machine cannot fail it; missing it means a solve that does
+  // not stop, not a slow one. regrasp-bench reports the measured overshoot.
+  EXPECT_LT(elapsed, 0.5 + 1.0);
+  EXPECT_GE(r.time_s, 0.5);
 }
 
 TEST_F(PlanningTest, InvalidStartsAreRefusedWithTheReason) {

@@ -135,6 +135,16 @@ int run(int argc, char** argv) {
     std::cout << "  " << c.config << ", " << c.handoffs << " handoffs: " << c.mean_queries << " queries/solve x "
               << query_us << " us = " << c.mean_queries * query_us * 1e-3 << " ms floor; measured mean "
               << c.mean_s * 1e3 << " ms\n";
+  int at_limit = 0;
+  double overshoot = 0;
+  for (const TrialResult& r : results)
+    if (r.finished && !r.solved) {
+      ++at_limit;
+      overshoot = std::max(overshoot, r.time_s - s.time_limit_s);
+    }
+  if (at_limit > 0)
+    std::cout << "\n" << at_limit << " solves ended at the time limit; the most any ran past it: "
+              << overshoot * 1e3 << " ms\n";
   if (config == "both") {
     std::cout << "\npaper / default:\n";
     for (const CaseStats& p : stats)

@@ -1,5 +1,7 @@
 #include "planning/hybrid_path_simplifier.h"
 
+#include <algorithm>
+
 namespace nr {
 
 int countHandoffs(const std::vector<HybridWaypoint>& path) {
@@ -17,10 +19,11 @@ bool HybridPathSimplifier::chainAt(const Pose& pose, const HeldBy& from, const H
                                    std::vector<HybridWaypoint>* out) const {
   // Depth-first over Table II's candidates; few candidates are valid at one pose, so the
   // search is small. Each stage tries a bounded number of candidates.
-  constexpr int kTriesPerStage = 6;
+  constexpr int kTriesPerStage = 3;
   if (from == to) return true;
   int tries = 0;
   for (const HeldBy& c : nextHandoffCandidates(ctx_.grasps, from, to)) {
+    if (late()) return false;
     if (!states_.isValid(pose, c)) continue;
     if (++tries > kTriesPerStage) break;
     if (!motions_.check(pose, from, pose, c)) continue;
@@ -39,11 +42,16 @@ bool HybridPathSimplifier::reduceHandoffs(std::vector<HybridWaypoint>& path) con
     for (size_t i = 0; i + span < path.size(); ++i) {
       const size_t j = i + span;
       std::vector<HybridWaypoint> seg(path.begin() + static_cast<long>(i), path.begin() + static_cast<long>(j) + 1);
+      if (late()) return changed;
       const int spent = countHandoffs(seg);
       const int needed = handoffCount(ctx_.grasps, path[i].held, path[j].held);
       if (spent <= needed) continue;
-      // Try to do the needed handoffs at one of the segment's poses.
-      for (size_t k = i; k <= j; ++k) {
+      // Try to do the needed handoffs at one of the segment's poses (at most kPoses of them,
+      // spread along it, ends included).
+      constexpr size_t kPoses = 6;
+      const size_t stride = std::max<size_t>(1, (j - i + kPoses - 1) / kPoses);
+      for (size_t k = i; k <= j; k = (k + stride > j && k != j) ? j : k + stride) {
+        if (late()) return changed;
         const Pose& at = path[k].needle;
         if (!states_.isValid(at, path[i].held) || !states_.isValid(at, path[j].held)) continue;
         const HybridWaypoint there{at, path[i].held};
@@ -76,6 +84,10 @@ bool HybridPathSimplifier::mergeTransfers(std::vector<HybridWaypoint>& path) con
   std::vector<HybridWaypoint> out{path.front()};
   size_t i = 0;
   while (i + 1 < path.size()) {
+    if (late()) {
+      out.insert(out.end(), path.begin() + static_cast<long>(i) + 1, path.end());
+      break;
+    }
     // The furthest waypoint that the same holder reaches from i with one valid transfer.
     size_t same_end = i;
     while (same_end + 1 < path.size() && path[same_end + 1].held == path[i].held) ++same_end;

@@ -5,6 +5,7 @@
 // checked by the same motion validator as the planner's.
 #pragma once
 
+#include <chrono>
 #include <vector>
 
 #include "planning/regrasp_checkers.h"
@@ -14,9 +15,12 @@ namespace nr {
 
 class HybridPathSimplifier {
  public:
+  // `deadline` bounds the work: past it no new replacement is started (each one is whole and
+  // checked, so stopping between them leaves a valid path).
   HybridPathSimplifier(const RegraspContext& ctx, const RegraspStateValidityChecker& states,
-                       const RegraspMotionValidator& motions)
-      : ctx_(ctx), states_(states), motions_(motions) {}
+                       const RegraspMotionValidator& motions,
+                       std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max())
+      : ctx_(ctx), states_(states), motions_(motions), deadline_(deadline) {}
 
   // Returns true when the path changed. The result starts and ends where the input did.
   bool reduceHandoffs(std::vector<HybridWaypoint>& path) const;
@@ -30,6 +34,8 @@ class HybridPathSimplifier {
   const RegraspContext& ctx_;
   const RegraspStateValidityChecker& states_;
   const RegraspMotionValidator& motions_;
+  std::chrono::steady_clock::time_point deadline_;
+  bool late() const { return std::chrono::steady_clock::now() > deadline_; }
 };
 
 int countHandoffs(const std::vector<HybridWaypoint>& path);

@@ -60,6 +60,12 @@ void HybridStateSpace::setRoute(const HeldBy& start, const HeldBy& goal) {
   for (int arm = 1; arm <= 2; ++arm)
     for (int g = 0; g < ctx_.grasps.size(); ++g)
       if (onRoute(HeldBy{arm, g})) route_holders_.push_back(HeldBy{arm, g});
+  route_steps_.clear();
+  for (const HeldBy& a : route_holders_)
+    for (const HeldBy& b : route_holders_)
+      if (isLegalHandoff(ctx_.grasps, a, b) &&
+          handoffCount(ctx_.grasps, start, b) == handoffCount(ctx_.grasps, start, a) + 1)
+        route_steps_.emplace_back(a, b);
 }
 
 bool HybridStateSpace::onRoute(const HeldBy& h) const {
@@ -87,13 +93,21 @@ void HybridStateSpace::interpolate(const ob::State* from, const ob::State* to, d
   if (a == b) return moveThePose();
   std::vector<HeldBy> candidates = nextHandoffCandidates(ctx_.grasps, a, b);
   const Pose here = pose(from);
-  if (params_.route_only || (params_.candidates_must_be_valid && hold_test_)) {
-    std::vector<HeldBy> kept;
+  if (params_.candidates_must_be_valid && hold_test_) {
+    std::vector<HeldBy> valid;
     for (const HeldBy& c : candidates)
-      if ((!params_.route_only || onRoute(c)) &&
-          (!params_.candidates_must_be_valid || !hold_test_ || hold_test_(here, c)))
-        kept.push_back(c);
-    candidates.swap(kept);
+      if (hold_test_(here, c)) valid.push_back(c);
+    // With none valid keep them all: the step then fails its check and the tree stops
+    // extending here. Forcing a transfer instead would creep toward the target pose without
+    // ever reaching it, and RRT-Connect's connect loop would never end.
+    if (!valid.empty()) candidates.swap(valid);
+  }
+  if (params_.route_only) {
+    // On-route candidates first; the others only when no on-route one can hold here.
+    std::vector<HeldBy> on;
+    for (const HeldBy& c : candidates)
+      if (onRoute(c)) on.push_back(c);
+    if (!on.empty()) candidates.swap(on);
   }
   bool transfer;
   int pick = 0;
@@ -103,7 +117,6 @@ void HybridStateSpace::interpolate(const ob::State* from, const ob::State* to, d
     if (!transfer && !candidates.empty())
       pick = rng_.uniformInt(0, static_cast<int>(candidates.size()) - 1);
   }
-  // With no candidate that can hold here, a handoff step cannot make progress: move instead.
   if (transfer || candidates.empty()) return moveThePose();
   // Handoff step: the needle stays, the holder changes one handoff toward the target.
   copyState(state, from);
@@ -126,9 +139,12 @@ void HybridStateSampler::sampleUniform(ob::State* state) {
   // Paper eq. 3: a random arm's random joint vector within limits, a random grasp, and the
   // needle where that grasp puts it.
   const RegraspContext& ctx = hybrid_->context();
+  const HybridSpaceParams& params = hybrid_->params();
+  if (params.bridge_probability > 0 && rng_.uniform01() < params.bridge_probability && sampleBridge(state))
+    return;
   int arm = rng_.uniformInt(1, 2);
   int grasp = rng_.uniformInt(0, ctx.grasps.size() - 1);
-  if (hybrid_->params().route_only && !hybrid_->routeHolders().empty()) {
+  if (params.route_only && !hybrid_->routeHolders().empty() && rng_.uniform01() >= params.off_route_probability) {
     const auto& holders = hybrid_->routeHolders();
     const HeldBy h = holders[static_cast<size_t>(rng_.uniformInt(0, static_cast<int>(holders.size()) - 1))];
     arm = h.arm;
@@ -138,6 +154,27 @@ void HybridStateSampler::sampleUniform(ob::State* state) {
   for (int j = 0; j < 6; ++j)
     q[j] = rng_.uniformReal(PsmKinematics::lowerLimits()[j], PsmKinematics::upperLimits()[j]);
   HybridStateSpace::set(state, ctx.needleFromJoints(arm, q, grasp), HeldBy{arm, grasp});
+}
+
+bool HybridStateSampler::sampleBridge(ob::State* state) {
+  // Rejection sampling of poses where a step of the route can happen: a random joint vector of
+  // the first holder's arm, kept when the second holder can hold the needle there too.
+  const auto& steps = hybrid_->routeSteps();
+  const auto& test = hybrid_->holdTest();
+  if (steps.empty() || !test) return false;
+  const RegraspContext& ctx = hybrid_->context();
+  constexpr int kAttempts = 20;
+  for (int attempt = 0; attempt < kAttempts; ++attempt) {
+    const auto& step = steps[static_cast<size_t>(rng_.uniformInt(0, static_cast<int>(steps.size()) - 1))];
+    Joints q;
+    for (int j = 0; j < 6; ++j)
+      q[j] = rng_.uniformReal(PsmKinematics::lowerLimits()[j], PsmKinematics::upperLimits()[j]);
+    const Pose pose = ctx.needleFromJoints(step.first.arm, q, step.first.grasp);
+    if (!test(pose, step.first) || !test(pose, step.second)) continue;
+    HybridStateSpace::set(state, pose, rng_.uniform01() < 0.5 ? step.first : step.second);
+    return true;
+  }
+  return false;
 }
 
 void HybridStateSampler::sampleUniformNear(ob::State* state, const ob::State* near,

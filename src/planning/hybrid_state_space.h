@@ -23,9 +23,14 @@ struct HybridSpaceParams {
   // How a handoff step picks among the candidate (arm, grasp) pairs: uniformly among all of
   // them (the paper), or uniformly among those the receiving arm can really hold at this pose.
   bool candidates_must_be_valid = false;
-  // Goal-directed: sample and step only through holders on a shortest handoff route from the
-  // start holder to the goal holder (N(start, h) + N(h, goal) = N(start, goal)).
+  // Goal-directed: prefer holders on a shortest handoff route from the start holder to the goal
+  // holder (N(start, h) + N(h, goal) = N(start, goal)). Table I's N is a lower bound, so some
+  // samples still use any holder: a problem whose shortest route cannot be driven stays solvable.
   bool route_only = false;
+  double off_route_probability = 0.05;
+  // Goal-directed: the share of samples drawn where two consecutive holders of the route can
+  // both hold the needle, i.e. where a handoff can happen.
+  double bridge_probability = 0.0;
 };
 
 class HybridStateSpace : public ompl::base::CompoundStateSpace {
@@ -54,6 +59,9 @@ class HybridStateSpace : public ompl::base::CompoundStateSpace {
   void setRoute(const HeldBy& start, const HeldBy& goal);
   bool onRoute(const HeldBy& h) const;
   const std::vector<HeldBy>& routeHolders() const { return route_holders_; }
+  // Legal one-handoff steps between route holders, one level further from the start.
+  const std::vector<std::pair<HeldBy, HeldBy>>& routeSteps() const { return route_steps_; }
+  const HoldTest& holdTest() const { return hold_test_; }
   // Seeds the interpolation and every sampler allocated from now on: the same seed, the same plan.
   void setSeed(std::uint_fast32_t seed) {
     rng_.setLocalSeed(seed);
@@ -69,6 +77,7 @@ class HybridStateSpace : public ompl::base::CompoundStateSpace {
   bool has_route_ = false;
   HeldBy route_start_, route_goal_;
   std::vector<HeldBy> route_holders_;
+  std::vector<std::pair<HeldBy, HeldBy>> route_steps_;
   // interpolate() is const and may run on several threads.
   mutable std::mutex rng_mutex_;
   mutable ompl::RNG rng_;
@@ -85,6 +94,7 @@ class HybridStateSampler : public ompl::base::StateSampler {
                       double stdDev) override;
 
  private:
+  bool sampleBridge(ompl::base::State* state);
   const HybridStateSpace* hybrid_;
 };
 

@@ -54,6 +54,7 @@ MotionFailure MotionPrimitives::transfer(const Pose& a, const Pose& b, const Hel
   for (int i = 0; i <= n; ++i) {
     WorldSample s;
     s.needle = interpolate(a, b, double(i) / n);
+    if (!ctx_.needleInView(s.needle)) return MotionFailure::kUnreachable;
     const IkResult ik = holdingJoints(held.arm, s.needle, held.grasp);
     if (!ik.ok()) return MotionFailure::kUnreachable;
     if (out->size() > first && !continuous(out->back().q[h], ik.q)) return MotionFailure::kJointJump;

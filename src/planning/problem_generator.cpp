@@ -21,7 +21,7 @@ StateSpec ProblemGenerator::drawState(int arm, const std::function<bool(int)>& g
       q[j] = u(rng_);
     }
     const Pose needle = ctx_.needleFromJoints(arm, q, grasp);
-    if (needle.translation().norm() > params_.workspace_radius_m) continue;
+    if (needle.translation().norm() > params_.workspace_radius_m || !ctx_.needleInView(needle)) continue;
     SceneConfig c;
     c.q[arm - 1] = q;
     c.needle = needle;

@@ -32,6 +32,8 @@ HybridWaypoint resolveState(const RegraspContext& ctx, const StateSpec& spec, co
   if (ctx.queries.local().inCollision(c, AllowedContacts::holding(spec.arm), &why))
     throw InputError(file, field, "state is in collision: " + why.front().body1 + " touches " +
                                       why.front().body2);
+  if (!ctx.needleInView(w.needle))
+    throw InputError(file, field, "the needle is outside the endoscope's view (planning keeps it in view)");
   return w;
 }
 

@@ -41,6 +41,7 @@ bool RegraspStateValidityChecker::isValid(const ob::State* state) const {
 bool RegraspStateValidityChecker::isValid(const Pose& needle, const HeldBy& held) const {
   ++counters_.state_checks;
   if (!mp_.context().grasps.contains(held.grasp) || (held.arm != 1 && held.arm != 2)) return false;
+  if (!mp_.context().needleInView(needle)) return false;
   const IkResult ik = mp_.holdingJoints(held.arm, needle, held.grasp);
   if (!ik.ok()) return false;
   SceneConfig c;

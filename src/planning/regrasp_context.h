@@ -3,6 +3,7 @@
 // validity checks from several threads and each mjData must have one user.
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -50,6 +51,16 @@ struct RegraspContext {
   }
   Pose needleFromJoints(int arm, const Joints& q, int grasp) const {
     return base(arm) * PsmKinematics::forward(q) * grasps[grasp].needle_in_tip;
+  }
+  // The surgeon must see the needle: its centre inside the endoscope's view cone (kViewMargin
+  // of the half field of view) and at least kViewMinDistance ahead of the lens.
+  static constexpr double kViewMargin = 1.0, kViewMinDistance = 0.015;
+  bool needleInView(const Pose& needle) const {
+    const Pose& cam = scene->endoscopeCamera();
+    const Eigen::Vector3d v = cam.inverse() * needle.translation();
+    const double ahead = -v.z();
+    if (ahead < kViewMinDistance) return false;
+    return std::atan2(v.head<2>().norm(), ahead) <= kViewMargin * 0.5 * scene->endoscopeFovyRad();
   }
 };
 

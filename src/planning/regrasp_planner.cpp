@@ -9,6 +9,9 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/Time.h>
 
+#include <algorithm>
+#include <chrono>
+
 #include "planning/hybrid_path_simplifier.h"
 #include "planning/regrasp_checkers.h"
 
@@ -32,6 +35,7 @@ PlannerConfig PlannerConfig::defaults() {
   c.name = "default";
   c.space.candidates_must_be_valid = true;
   c.space.route_only = true;
+  c.space.bridge_probability = 0.5;
   c.simplify = true;
   return c;
 }
@@ -88,7 +92,14 @@ PlanningResult RegraspPlanner::solve(const HybridWaypoint& start, const HybridWa
     for (const ob::State* st : path->getStates())
       r.path.push_back(HybridWaypoint{HybridStateSpace::pose(st), HybridStateSpace::heldBy(st)});
     if (config_.simplify) {
-      HybridPathSimplifier simplifier(ctx_, *checker, *validator);
+      // Simplifying shares the solve's time limit, and takes at most kSimplifyBudget of it: it
+      // is a polish, not a second search.
+      constexpr double kSimplifyBudget = 0.2;
+      const double left = std::max(0.0, time_limit_s - ompl::time::seconds(ompl::time::now() - t0));
+      const auto deadline = std::chrono::steady_clock::now() +
+                            std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                std::chrono::duration<double>(std::min(left, kSimplifyBudget)));
+      HybridPathSimplifier simplifier(ctx_, *checker, *validator, deadline);
       simplifier.reduceHandoffs(r.path);
       simplifier.mergeTransfers(r.path);
     }

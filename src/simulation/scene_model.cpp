@@ -72,7 +72,7 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
     throw InputError(path, "needle_free", "is not a free joint");
   s->needle_qpos_ = m->jnt_qposadr[free_joint];
   s->needle_dof_ = m->jnt_dofadr[free_joint];
-  require(m, path, mjOBJ_CAMERA, "endoscope", "camera");
+  const int endoscope_cam = require(m, path, mjOBJ_CAMERA, "endoscope", "camera");
   require(m, path, mjOBJ_CAMERA, "overview", "camera");
 
   // Which arm each body is on: walk up to the body whose parent is the world.
@@ -114,6 +114,11 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
     base.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
     arm.base = base;
   }
+  mj_forward(m, d);  // camera frames need mj_camlight
+  s->endoscope_.translation() = Eigen::Map<const Eigen::Vector3d>(d->cam_xpos + 3 * endoscope_cam);
+  s->endoscope_.linear() =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->cam_xmat + 9 * endoscope_cam);
+  s->endoscope_fovy_ = m->cam_fovy[endoscope_cam] * 3.14159265358979323846 / 180.0;
   mj_deleteData(d);
   return s;
 }

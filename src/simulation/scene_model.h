@@ -51,6 +51,9 @@ class SceneModel {
     return r == kJaw1 ? 1 : r == kJaw2 ? 2 : 0;
   }
   std::string bodyName(int body) const;
+  // The endoscope camera in the world (looking along its -z) and its vertical field of view.
+  const Pose& endoscopeCamera() const { return endoscope_; }
+  double endoscopeFovyRad() const { return endoscope_fovy_; }
   // Which arm (1, 2) a body belongs to, 0 for neither.
   int armOfBody(int body) const;
 
@@ -64,6 +67,8 @@ class SceneModel {
   int needle_body_ = -1, needle_qpos_ = -1, needle_dof_ = -1;
   std::vector<int> geom_role_;
   std::vector<int> body_arm_;
+  Pose endoscope_ = Pose::Identity();
+  double endoscope_fovy_ = 1.0;
 };
 
 }  // namespace nr
