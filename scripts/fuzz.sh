@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 for target in problem_file plan_file; do
-  bin=build-fuzz/fuzz_$target
+  bin=build-fuzz/bin/fuzz_$target
   work=build-fuzz/corpus_$target
   mkdir -p "$work" build-fuzz/crashes
   cp tests/fuzz/corpus/$target/* "$work"/

@@ -12,7 +12,7 @@ ctest --test-dir build --output-on-failure -j2
 echo "== sanitizers (address, undefined) =="
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNR_SANITIZE=ON -DNR_BUILD_BENCHMARKS=OFF
 cmake --build build-asan -j2
-ASAN_OPTIONS=detect_leaks=1:suppressions=$PWD/tests/lsan.supp LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp \
+ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --test-dir build-asan --output-on-failure -j2
 
 echo "== fuzzing the problem and plan readers =="

@@ -23,7 +23,8 @@ void BM_SceneQueryHolding(benchmark::State& state) {
   SceneQuery query(scene);
   SceneConfig c;
   c.q[0] << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
-  c.needle = scene->arm(1).base * PsmKinematics::forward(c.q[0]) * GraspSet::paper()[147].needle_in_tip;
+  c.needle =
+      scene->arm(1).base * PsmKinematics::forward(c.q[0]) * GraspSet::paper()[147].needle_in_tip;
   const AllowedContacts allowed = AllowedContacts::holding(1);
   for (auto _ : state) benchmark::DoNotOptimize(query.inCollision(c, allowed));
 }

@@ -10,7 +10,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "io/input_error.h"
 #include "io/paths.h"
+#include "io/plan_file.h"
+#include "io/problem_file.h"
 
 namespace nr {
 namespace fs = std::filesystem;
@@ -34,7 +37,9 @@ Outcome run(const std::string& args, const std::string& tag) {
   return Outcome{WIFEXITED(status) ? WEXITSTATUS(status) : -1000 - WTERMSIG(status), ss.str()};
 }
 
-void write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
 
 json baseProblem() {
   std::ifstream in(defaultProblemPath());
@@ -59,13 +64,15 @@ std::string edit(const std::function<void(json&)>& f) {
 
 TEST(BadInputTable, ProblemFilesAreRefusedWithExitTwoNamingFileAndField) {
   fs::create_directories("bad_inputs");
-  write("bad_inputs/broken_scene.xml", "<mujoco><worldbody><body><geom type=\"nonsense\"/></body></worldbody></mujoco>");
+  write("bad_inputs/broken_scene.xml",
+        "<mujoco><worldbody><body><geom type=\"nonsense\"/></body></worldbody></mujoco>");
   const std::string broken_scene = fs::absolute("bad_inputs/broken_scene.xml").string();
   const std::vector<BadProblem> table = {
       {"truncated", [] { return baseProblem().dump().substr(0, 60); }, "not valid JSON"},
       {"empty", [] { return std::string(); }, "not valid JSON"},
       {"array", [] { return std::string("[1, 2, 3]"); }, "must be an object"},
-      {"nan_literal", [] { return edit([](json&) {}).replace(0, 1, "{\"seed\": NaN, "); }, "not valid JSON"},
+      {"nan_literal", [] { return edit([](json&) {}).replace(0, 1, "{\"seed\": NaN, "); },
+       "not valid JSON"},
       {"no_start", [] { return edit([](json& p) { p.erase("start"); }); }, "start"},
       {"no_goal", [] { return edit([](json& p) { p.erase("goal"); }); }, "goal"},
       {"no_arm", [] { return edit([](json& p) { p["start"].erase("arm"); }); }, "start.arm"},
@@ -73,36 +80,68 @@ TEST(BadInputTable, ProblemFilesAreRefusedWithExitTwoNamingFileAndField) {
       {"arm_0", [] { return edit([](json& p) { p["goal"]["arm"] = 0; }); }, "goal.arm"},
       {"arm_string", [] { return edit([](json& p) { p["start"]["arm"] = "1"; }); }, "start.arm"},
       {"arm_float", [] { return edit([](json& p) { p["start"]["arm"] = 1.5; }); }, "start.arm"},
-      {"grasp_minus1", [] { return edit([](json& p) { p["start"]["grasp"] = -1; }); }, "start.grasp"},
+      {"grasp_minus1", [] { return edit([](json& p) { p["start"]["grasp"] = -1; }); },
+       "start.grasp"},
       {"grasp_148", [] { return edit([](json& p) { p["goal"]["grasp"] = 148; }); }, "goal.grasp"},
-      {"grasp_huge", [] { return edit([](json& p) { p["goal"]["grasp"] = 18446744073709551615ull; }); }, "goal.grasp"},
+      {"grasp_huge",
+       [] { return edit([](json& p) { p["goal"]["grasp"] = 18446744073709551615ull; }); },
+       "goal.grasp"},
       {"both_needle_joints",
        [] { return edit([](json& p) { p["start"]["joints"] = {0, 0, 0.1, 0, 0, 0}; }); }, "start"},
       {"neither", [] { return edit([](json& p) { p["goal"].erase("joints"); }); }, "goal"},
-      {"position_short", [] { return edit([](json& p) { p["start"]["needle"]["position"] = {0, 0}; }); },
+      {"position_short",
+       [] { return edit([](json& p) {
+              p["start"]["needle"]["position"] = {0, 0};
+            }); },
        "start.needle.position"},
-      {"position_huge", [] { return edit([](json& p) { p["start"]["needle"]["position"] = {1e308, 0, 0}; }); },
+      {"position_huge",
+       [] { return edit([](json& p) {
+              p["start"]["needle"]["position"] = {1e308, 0, 0};
+            }); },
        "start.needle.position"},
-      {"position_string", [] { return edit([](json& p) { p["start"]["needle"]["position"][1] = "x"; }); },
+      {"position_string",
+       [] { return edit([](json& p) { p["start"]["needle"]["position"][1] = "x"; }); },
        "start.needle.position[1]"},
-      {"quat_zero", [] { return edit([](json& p) { p["start"]["needle"]["orientation_wxyz"] = {0, 0, 0, 0}; }); },
+      {"quat_zero",
+       [] {
+         return edit([](json& p) { p["start"]["needle"]["orientation_wxyz"] = {0, 0, 0, 0}; });
+       },
        "start.needle.orientation_wxyz"},
-      {"quat_short", [] { return edit([](json& p) { p["start"]["needle"]["orientation_wxyz"] = {1, 0, 0}; }); },
+      {"quat_short",
+       [] { return edit([](json& p) {
+              p["start"]["needle"]["orientation_wxyz"] = {1, 0, 0};
+            }); },
        "start.needle.orientation_wxyz"},
-      {"joints_short", [] { return edit([](json& p) { p["goal"]["joints"] = {0, 0, 0.1, 0, 0}; }); }, "goal.joints"},
-      {"joints_past_limits", [] { return edit([](json& p) { p["goal"]["joints"][2] = 0.5; }); }, "goal.joints[2]"},
-      {"unknown_field", [] { return edit([](json& p) { p["tiem_limit_s"] = 5; }); }, "tiem_limit_s"},
-      {"unknown_state_field", [] { return edit([](json& p) { p["start"]["grip"] = 1; }); }, "start.grip"},
-      {"time_negative", [] { return edit([](json& p) { p["time_limit_s"] = -1; }); }, "time_limit_s"},
-      {"time_string", [] { return edit([](json& p) { p["time_limit_s"] = "60"; }); }, "time_limit_s"},
+      {"joints_short",
+       [] { return edit([](json& p) {
+              p["goal"]["joints"] = {0, 0, 0.1, 0, 0};
+            }); },
+       "goal.joints"},
+      {"joints_past_limits", [] { return edit([](json& p) { p["goal"]["joints"][2] = 0.5; }); },
+       "goal.joints[2]"},
+      {"unknown_field", [] { return edit([](json& p) { p["tiem_limit_s"] = 5; }); },
+       "tiem_limit_s"},
+      {"unknown_state_field", [] { return edit([](json& p) { p["start"]["grip"] = 1; }); },
+       "start.grip"},
+      {"time_negative", [] { return edit([](json& p) { p["time_limit_s"] = -1; }); },
+       "time_limit_s"},
+      {"time_string", [] { return edit([](json& p) { p["time_limit_s"] = "60"; }); },
+       "time_limit_s"},
       {"seed_negative", [] { return edit([](json& p) { p["seed"] = -4; }); }, "seed"},
-      {"scene_missing", [] { return edit([](json& p) { p["scene"] = "/nonexistent/scene.xml"; }); }, "scene"},
-      {"scene_broken", [&] { return edit([&](json& p) { p["scene"] = broken_scene; }); }, "does not compile"},
+      {"scene_missing", [] { return edit([](json& p) { p["scene"] = "/nonexistent/scene.xml"; }); },
+       "scene"},
+      {"scene_broken", [&] { return edit([&](json& p) { p["scene"] = broken_scene; }); },
+       "does not compile"},
       {"scene_without_psms",
-       [] { return edit([](json& p) { p["scene"] = sourceDir() + "/models/needle.xml"; }); }, "psm1_outer_yaw"},
-      {"unreachable", [] { return edit([](json& p) { p["start"]["needle"]["position"] = {0, 0, -0.5}; }); },
+       [] { return edit([](json& p) { p["scene"] = sourceDir() + "/models/needle.xml"; }); },
+       "psm1_outer_yaw"},
+      {"unreachable",
+       [] { return edit([](json& p) {
+              p["start"]["needle"]["position"] = {0, 0, -0.5};
+            }); },
        "start.needle"},
-      {"in_collision", [] { return edit([](json& p) { p["goal"]["joints"] = {-0.2, 0.6, 0.2, 0, 0, 0}; }); },
+      {"in_collision",
+       [] { return edit([](json& p) { p["goal"]["joints"] = {-0.2, 0.6, 0.2, 0, 0, 0}; }); },
        "endoscope_column"},
   };
   ASSERT_GE(table.size(), 30u);
@@ -111,15 +150,20 @@ TEST(BadInputTable, ProblemFilesAreRefusedWithExitTwoNamingFileAndField) {
     write(f, b.text());
     const Outcome o = run("--problem " + f.string(), b.name);
     EXPECT_EQ(o.code, 2) << b.name << ": " << o.err;
-    EXPECT_NE(o.err.find(f.string()), std::string::npos) << b.name << " must name the file: " << o.err;
-    EXPECT_NE(o.err.find(b.field), std::string::npos) << b.name << " must name " << b.field << ": " << o.err;
+    EXPECT_NE(o.err.find(f.string()), std::string::npos)
+        << b.name << " must name the file: " << o.err;
+    EXPECT_NE(o.err.find(b.field), std::string::npos)
+        << b.name << " must name " << b.field << ": " << o.err;
   }
   EXPECT_EQ(run("--problem bad_inputs/does_not_exist.json", "missing").code, 2);
 }
 
 TEST(BadInputTable, PlanFilesAreRefusedOrFailVerification) {
   fs::create_directories("bad_plans");
-  ASSERT_EQ(std::system((std::string(NR_TOOL_DIR) + "/simulate-and-verify --no-render --out bad_plans/good > /dev/null 2>&1").c_str()), 0);
+  ASSERT_EQ(std::system((std::string(NR_TOOL_DIR) +
+                         "/simulate-and-verify --no-render --out bad_plans/good > /dev/null 2>&1")
+                            .c_str()),
+            0);
   std::ifstream in("bad_plans/good/plan.json");
   const json good = json::parse(in);
   struct BadPlan {
@@ -137,10 +181,12 @@ TEST(BadInputTable, PlanFilesAreRefusedOrFailVerification) {
        "motions[0].trajectory[3].psm1[1]"},
       {"jaw_past_limit", [](json& p) { p["motions"][0]["trajectory"][3]["psm2"][6] = 3.0; }, 2,
        "motions[0].trajectory[3].psm2[6]"},
-      {"time_backwards", [](json& p) { p["motions"][0]["trajectory"][3]["t"] = -1.0; }, 2, "time goes backwards"},
-      {"grasp_out_of_range", [](json& p) { p["motions"][0]["trajectory"][0]["psm2_grasp"] = 200; }, 2,
-       "psm2_grasp"},
-      {"sample_not_object", [](json& p) { p["motions"][0]["trajectory"][1] = 5; }, 2, "trajectory[1]"},
+      {"time_backwards", [](json& p) { p["motions"][0]["trajectory"][3]["t"] = -1.0; }, 2,
+       "time goes backwards"},
+      {"grasp_out_of_range", [](json& p) { p["motions"][0]["trajectory"][0]["psm2_grasp"] = 200; },
+       2, "psm2_grasp"},
+      {"sample_not_object", [](json& p) { p["motions"][0]["trajectory"][1] = 5; }, 2,
+       "trajectory[1]"},
       {"jump", [](json& p) { p["motions"][0]["trajectory"][20]["psm2"][0] = 0.9; }, 1, "jumps"},
   };
   for (const BadPlan& b : table) {
@@ -159,7 +205,8 @@ TEST(BadInputTable, PlanFilesAreRefusedOrFailVerification) {
       ss << r.rdbuf();
       return ss.str();
     }();
-    EXPECT_NE(where.find(b.says), std::string::npos) << b.name << " must say " << b.says << ": " << where;
+    EXPECT_NE(where.find(b.says), std::string::npos)
+        << b.name << " must say " << b.says << ": " << where;
   }
   write("bad_plans/truncated.json", good.dump().substr(0, 200));
   EXPECT_EQ(run("--plan bad_plans/truncated.json", "plan_truncated").code, 2);
@@ -172,9 +219,10 @@ TEST(BadInputTable, FlagsAndOutputDirectories) {
   EXPECT_EQ(run("--frobnicate", "unknown_flag").code, 2);
   // A directory that cannot be written: a path under a regular file.
   write("bad_inputs_file", "x");
-  const int status = std::system((std::string(NR_TOOL_DIR) +
-                                  "/simulate-and-verify --no-render --out bad_inputs_file/sub > /dev/null 2> bad_outdir.stderr")
-                                     .c_str());
+  const int status = std::system(
+      (std::string(NR_TOOL_DIR) + "/simulate-and-verify --no-render --out bad_inputs_file/sub > "
+                                  "/dev/null 2> bad_outdir.stderr")
+          .c_str());
   EXPECT_EQ(WEXITSTATUS(status), 2);
   std::ifstream in("bad_outdir.stderr");
   std::stringstream ss;
@@ -182,4 +230,26 @@ TEST(BadInputTable, FlagsAndOutputDirectories) {
   EXPECT_NE(ss.str().find("--out"), std::string::npos) << ss.str();
 }
 
+}  // namespace nr
+
+namespace nr {
+// Inputs the fuzzers once crashed on stay refused with InputError (no other exception).
+TEST(FuzzRegressions, KeptInputsAreRefusedCleanly) {
+  int n = 0;
+  for (const char* kind : {"problem_file", "plan_file"}) {
+    const fs::path dir = fs::path(sourceDir()) / "tests/fuzz/regressions" / kind;
+    if (!fs::exists(dir)) continue;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      std::ifstream in(e.path(), std::ios::binary);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      if (std::string(kind) == "problem_file")
+        EXPECT_THROW(parseProblem(ss.str(), e.path().string(), 148), InputError) << e.path();
+      else
+        EXPECT_THROW(parsePlan(ss.str(), e.path().string(), 148), InputError) << e.path();
+      ++n;
+    }
+  }
+  EXPECT_GE(n, 1);
+}
 }  // namespace nr

@@ -36,10 +36,12 @@ json readJson(const std::string& p) {
 TEST(RegraspBench, SmallRunWritesWellFormedResultsLogFigureAndProblems) {
   fs::remove_all("bench_small");
   fs::create_directories("bench_small");
-  ASSERT_EQ(sh(bench() + " --trials 2 --handoffs 1,3 --config both --seed 4 --out bench_small/r.json"
-                         " --ompl-log bench_small/r.log --plot bench_small/r.svg --write-problems bench_small/problems"
-                         " > bench_small/stdout.txt 2>&1"),
-            0);
+  ASSERT_EQ(
+      sh(bench() + " --trials 2 --handoffs 1,3 --config both --seed 4 --out bench_small/r.json"
+                   " --ompl-log bench_small/r.log --plot bench_small/r.svg --write-problems "
+                   "bench_small/problems"
+                   " > bench_small/stdout.txt 2>&1"),
+      0);
   const json r = readJson("bench_small/r.json");
   EXPECT_EQ(r["format"], "needle-regrasp-bench/1");
   EXPECT_EQ(r["config"], "both");
@@ -47,8 +49,8 @@ TEST(RegraspBench, SmallRunWritesWellFormedResultsLogFigureAndProblems) {
   ASSERT_EQ(r["cases"].size(), 4u);  // 2 configs x 2 cases
   for (const auto& c : r["cases"]) {
     EXPECT_EQ(c["trials"], 2);
-    for (const char* k : {"handoffs", "successes", "mean_s", "std_s", "min_s", "median_s", "p95_s", "max_s",
-                          "mean_tree_nodes", "mean_validity_checks", "executed_ok"})
+    for (const char* k : {"handoffs", "successes", "mean_s", "std_s", "min_s", "median_s", "p95_s",
+                          "max_s", "mean_tree_nodes", "mean_validity_checks", "executed_ok"})
       EXPECT_TRUE(c.contains(k)) << k;
     EXPECT_LE(c["successes"].get<int>(), 2);
   }
@@ -63,7 +65,9 @@ TEST(RegraspBench, SmallRunWritesWellFormedResultsLogFigureAndProblems) {
   for (const auto& e : fs::directory_iterator("bench_small/problems")) {
     const Problem p = loadProblem(e.path().string(), GraspSet::paper().size());
     const int n = e.path().filename().string()[8] - '0';  // "handoffsN_..."
-    EXPECT_EQ(handoffCount(GraspSet::paper(), {p.start.arm, p.start.grasp}, {p.goal.arm, p.goal.grasp}), n);
+    EXPECT_EQ(
+        handoffCount(GraspSet::paper(), {p.start.arm, p.start.grasp}, {p.goal.arm, p.goal.grasp}),
+        n);
     ++files;
   }
   EXPECT_EQ(files, 4);
@@ -74,7 +78,9 @@ TEST(RegraspBench, SmallRunWritesWellFormedResultsLogFigureAndProblems) {
   EXPECT_EQ(first, "OMPL version 1.5.2");
   if (fs::exists("/usr/bin/ompl_benchmark_statistics")) {
     fs::remove("bench_small/r.db");
-    ASSERT_EQ(sh("ompl_benchmark_statistics bench_small/r.log -d bench_small/r.db > bench_small/stats.txt 2>&1"), 0)
+    ASSERT_EQ(sh("ompl_benchmark_statistics bench_small/r.log -d bench_small/r.db > "
+                 "bench_small/stats.txt 2>&1"),
+              0)
         << "OMPL's reader rejected the log";
     ASSERT_EQ(sh("python3 -c \"import sqlite3,sys; c=sqlite3.connect('bench_small/r.db');"
                  "n=c.execute('select count(*) from runs').fetchone()[0];"
@@ -100,7 +106,8 @@ TEST(RegraspBench, TwoThreadsGiveTheSameResultsAsOneApartFromTiming) {
   const std::string common = " --trials 3 --config default --seed 9 --execute";
   ASSERT_EQ(sh(bench() + common + " --threads 1 --out bench_threads/t1.json > /dev/null 2>&1"), 0);
   ASSERT_EQ(sh(bench() + common + " --threads 2 --out bench_threads/t2.json > /dev/null 2>&1"), 0);
-  json a = readJson("bench_threads/t1.json")["trials"], b = readJson("bench_threads/t2.json")["trials"];
+  json a = readJson("bench_threads/t1.json")["trials"],
+       b = readJson("bench_threads/t2.json")["trials"];
   ASSERT_EQ(a.size(), 9u);
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i) {
@@ -117,7 +124,8 @@ TEST(RegraspBench, CtrlCStopsCleanlyAndKeepsTheFinishedTrials) {
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     const std::string b = bench();
-    execl(b.c_str(), b.c_str(), "--trials", "100000", "--out", "bench_sigint/r.json", static_cast<char*>(nullptr));
+    execl(b.c_str(), b.c_str(), "--trials", "100000", "--out", "bench_sigint/r.json",
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   // Let it finish some trials (each takes milliseconds), then interrupt.

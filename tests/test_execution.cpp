@@ -63,10 +63,13 @@ TEST_F(ExecutionTest, PlansForOneTwoThreeHandoffsAndThePaperExampleExecuteAndVer
     EXPECT_LT(v.final_grasp_error_deg, 1.0) << name;
     EXPECT_GT(v.final_grasp_error_mm, 0.0) << name << ": measured, not copied from the plan";
     EXPECT_EQ(v.unexpected_contacts, 0) << name;
-    EXPECT_NEAR(v.sim_time_s, plan.motions.back().trajectory.back().t + executor.settleTime(), 0.01);
-    std::printf("[ note ] %s: %d handoffs, sim %.2f s, tracking %.3f mm, needle %.3f mm / %.3f deg, final %.4f mm / %.4f deg\n",
-                name.c_str(), plan.handoffs, v.sim_time_s, v.max_tracking_error_mm, v.max_needle_error_mm,
-                v.max_needle_error_deg, v.final_grasp_error_mm, v.final_grasp_error_deg);
+    EXPECT_NEAR(v.sim_time_s, plan.motions.back().trajectory.back().t + executor.settleTime(),
+                0.01);
+    std::printf(
+        "[ note ] %s: %d handoffs, sim %.2f s, tracking %.3f mm, needle %.3f mm / %.3f deg, final "
+        "%.4f mm / %.4f deg\n",
+        name.c_str(), plan.handoffs, v.sim_time_s, v.max_tracking_error_mm, v.max_needle_error_mm,
+        v.max_needle_error_deg, v.final_grasp_error_mm, v.final_grasp_error_deg);
   }
 }
 

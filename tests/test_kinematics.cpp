@@ -50,7 +50,8 @@ TEST(PsmKinematics, MujocoToolTipSiteEqualsForwardKinematics) {
     for (int arm = 1; arm <= 2; ++arm) {
       const Pose expected = scene->arm(arm).base * PsmKinematics::forward(c.q[arm - 1]);
       const Pose got = query.tipPose(arm);
-      ASSERT_LT(translationDistance(expected, got), 1e-9) << "arm " << arm << " q " << c.q[arm - 1].transpose();
+      ASSERT_LT(translationDistance(expected, got), 1e-9)
+          << "arm " << arm << " q " << c.q[arm - 1].transpose();
       ASSERT_LT(rotationDistance(expected, got), 1e-9);
       ASSERT_LT((expected.linear() - got.linear()).norm(), 1e-9);
     }

@@ -1,9 +1,8 @@
 #include <gtest/gtest.h>
-
 #include <ompl/base/ScopedState.h>
+#include <ompl/base/SpaceInformation.h>
 
 #include <chrono>
-#include <ompl/base/SpaceInformation.h>
 
 #include "io/input_error.h"
 #include "io/paths.h"
@@ -40,10 +39,11 @@ TEST_F(PlanningTest, StateSpacePassesOmplSanityChecksForANonMetricSpace) {
   space->setSeed(3);
   // Not checked: the triangle inequality and interpolation along a geodesic, which a
   // hybrid space with stochastic handoff steps does not have.
-  const int flags = ob::StateSpace::STATESPACE_DISTANCE_DIFFERENT_STATES |
-                    ob::StateSpace::STATESPACE_DISTANCE_SYMMETRIC |
-                    ob::StateSpace::STATESPACE_DISTANCE_BOUND | ob::StateSpace::STATESPACE_RESPECT_BOUNDS |
-                    ob::StateSpace::STATESPACE_ENFORCE_BOUNDS_NO_OP | ob::StateSpace::STATESPACE_SERIALIZATION;
+  const int flags =
+      ob::StateSpace::STATESPACE_DISTANCE_DIFFERENT_STATES |
+      ob::StateSpace::STATESPACE_DISTANCE_SYMMETRIC | ob::StateSpace::STATESPACE_DISTANCE_BOUND |
+      ob::StateSpace::STATESPACE_RESPECT_BOUNDS | ob::StateSpace::STATESPACE_ENFORCE_BOUNDS_NO_OP |
+      ob::StateSpace::STATESPACE_SERIALIZATION;
   EXPECT_NO_THROW(space->sanityChecks(1e-9, 1e-6, flags));
 }
 
@@ -98,7 +98,8 @@ TEST_F(PlanningTest, SamplerDrawsThroughForwardKinematics) {
   for (int i = 0; i < 500; ++i) {
     sampler->sampleUniform(s.get());
     const HeldBy h = HybridStateSpace::heldBy(s.get());
-    const IkResult ik = PsmKinematics::inverse(ctx().tipInBase(h.arm, HybridStateSpace::pose(s.get()), h.grasp));
+    const IkResult ik =
+        PsmKinematics::inverse(ctx().tipInBase(h.arm, HybridStateSpace::pose(s.get()), h.grasp));
     ASSERT_TRUE(ik.ok()) << "every sample is reachable by its arm within limits";
   }
 }
@@ -199,14 +200,18 @@ TEST_P(SolveTest, GeneratedProblemIsSolvedAndPassesTheIndependentRecheck) {
     const PlanCheck check = checkPlan(ctx(), plan);
     EXPECT_TRUE(check.ok) << cfg.name << ": " << (check.failures.empty() ? "" : check.failures[0]);
     EXPECT_GT(check.samples, 50);
-    std::printf("[ note ] %s, %d handoffs needed: %.4f s, %d tree nodes, %ld state checks, %ld motion checks, %d handoffs in plan\n",
-                cfg.name.c_str(), GetParam().handoffs, r.time_s, r.tree_nodes, r.state_checks, r.motion_checks,
-                r.handoffs());
+    std::printf(
+        "[ note ] %s, %d handoffs needed: %.4f s, %d tree nodes, %ld state checks, %ld motion "
+        "checks, %d handoffs in plan\n",
+        cfg.name.c_str(), GetParam().handoffs, r.time_s, r.tree_nodes, r.state_checks,
+        r.motion_checks, r.handoffs());
   }
 }
 INSTANTIATE_TEST_SUITE_P(Handoffs, SolveTest,
                          ::testing::Values(Case{1, 101}, Case{2, 102}, Case{3, 103}),
-                         [](const auto& info) { return "N" + std::to_string(info.param.handoffs); });
+                         [](const auto& info) {
+                           return "N" + std::to_string(info.param.handoffs);
+                         });
 
 TEST_F(PlanningTest, PaperExampleIsSolvedAndTheSameSeedGivesTheSamePlan) {
   const Problem p = loadProblem(defaultProblemPath(), ctx().grasps.size());
@@ -221,8 +226,10 @@ TEST_F(PlanningTest, PaperExampleIsSolvedAndTheSameSeedGivesTheSamePlan) {
   const PlanningResult b = planner.solve(s, g, 30.0, p.seed);
   ASSERT_TRUE(a.solved);
   EXPECT_TRUE(checkPlan(ctx(), buildPlan(planner.primitives(), a, "s")).ok);
-  std::printf("[ note ] paper example: %.4f s, %d tree nodes, %ld state checks, %ld motion checks, %d handoffs\n",
-              a.time_s, a.tree_nodes, a.state_checks, a.motion_checks, a.handoffs());
+  std::printf(
+      "[ note ] paper example: %.4f s, %d tree nodes, %ld state checks, %ld motion checks, %d "
+      "handoffs\n",
+      a.time_s, a.tree_nodes, a.state_checks, a.motion_checks, a.handoffs());
   ASSERT_EQ(a.path.size(), b.path.size());
   for (size_t i = 0; i < a.path.size(); ++i) {
     EXPECT_TRUE(a.path[i].held == b.path[i].held);
@@ -240,7 +247,8 @@ TEST_F(PlanningTest, UnreachableGoalEndsAtTheTimeLimitWithNoPlan) {
   RegraspPlanner planner(ctx());
   const auto t0 = std::chrono::steady_clock::now();
   const PlanningResult r = planner.solve(s, g, 0.5, 1);
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_FALSE(r.solved);
   EXPECT_TRUE(r.path.empty());
   // Past the limit only by the iteration under way (a few motion checks, milliseconds). The

@@ -27,7 +27,8 @@ class SceneQueryTest : public ::testing::Test {
   SceneConfig holding(int arm, const Joints& q, int grasp) const {
     SceneConfig c;
     c.q[arm - 1] = q;
-    c.needle = scene->arm(arm).base * PsmKinematics::forward(q) * GraspSet::paper()[grasp].needle_in_tip;
+    c.needle =
+        scene->arm(arm).base * PsmKinematics::forward(q) * GraspSet::paper()[grasp].needle_in_tip;
     return c;
   }
   std::shared_ptr<const SceneModel> scene;
@@ -37,7 +38,8 @@ class SceneQueryTest : public ::testing::Test {
 
 TEST_F(SceneQueryTest, HomeIsCollisionFree) {
   std::vector<ContactPair> why;
-  EXPECT_FALSE(query->inCollision(away, {}, &why)) << (why.empty() ? "" : why[0].body1 + " " + why[0].body2);
+  EXPECT_FALSE(query->inCollision(away, {}, &why))
+      << (why.empty() ? "" : why[0].body1 + " " + why[0].body2);
 }
 
 TEST_F(SceneQueryTest, ShaftIntoEndoscopeIsReportedByName) {

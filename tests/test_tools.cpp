@@ -1,7 +1,6 @@
 // The executables as a user runs them: exit codes, files written whole, messages that name the
 // field, and report numbers equal to what an in-process execution measures.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cstdlib>
@@ -27,7 +26,8 @@ struct ToolRun {
 
 ToolRun runTool(const std::string& args, const std::string& tag) {
   const std::string err = "tool_" + tag + ".stderr";
-  const std::string cmd = std::string(NR_TOOL_DIR) + "/simulate-and-verify " + args + " > /dev/null 2> " + err;
+  const std::string cmd =
+      std::string(NR_TOOL_DIR) + "/simulate-and-verify " + args + " > /dev/null 2> " + err;
   const int status = std::system(cmd.c_str());
   std::ifstream in(err);
   std::stringstream ss;
@@ -87,7 +87,8 @@ TEST_F(ToolTest, ReportNumbersAreTheMeasuredOnes) {
   auto scene = SceneModel::load(defaultScenePath());
   const Plan plan = loadPlan((out_ / "plan.json").string(), GraspSet::paper().size());
   Executor executor(scene);
-  const Verdict v = verify(executor.run(plan, GraspSet::paper()), plan.waypoints.back().held, GraspSet::paper());
+  const Verdict v =
+      verify(executor.run(plan, GraspSet::paper()), plan.waypoints.back().held, GraspSet::paper());
   const json e = readJson(out_ / "report.json")["execution"];
   // The plan file rounds nothing that matters (doubles printed in full), and execution is
   // deterministic: the same numbers to 1e-9.
@@ -98,7 +99,8 @@ TEST_F(ToolTest, ReportNumbersAreTheMeasuredOnes) {
 
 TEST_F(ToolTest, ReplayingTheSavedPlanVerifies) {
   ASSERT_EQ(first_.code, 0);
-  const ToolRun r = runTool("--plan " + (out_ / "plan.json").string() + " --no-render --out tool_replay", "replay");
+  const ToolRun r = runTool(
+      "--plan " + (out_ / "plan.json").string() + " --no-render --out tool_replay", "replay");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_FALSE(fs::exists("tool_replay/frames"));
 }
@@ -122,12 +124,14 @@ TEST_F(ToolTest, BadPlansFailVerificationWithExitOneAndTheRightSentence) {
       break;
     }
     writeText("tool_late_receiver.json", bad.dump());
-    const ToolRun run = runTool("--plan tool_late_receiver.json --no-render --out tool_bad1", "late");
+    const ToolRun run =
+        runTool("--plan tool_late_receiver.json --no-render --out tool_bad1", "late");
     EXPECT_EQ(run.code, 1) << run.err;
     const json rep = readJson("tool_bad1/report.json");
     EXPECT_FALSE(rep["execution"]["verified"].get<bool>());
     EXPECT_TRUE(rep["execution"]["needle_dropped"].get<bool>());
-    EXPECT_NE(rep["failures"].dump().find("needle dropped"), std::string::npos) << rep["failures"].dump();
+    EXPECT_NE(rep["failures"].dump().find("needle dropped"), std::string::npos)
+        << rep["failures"].dump();
   }
   {
     // The plan ends in the wrong grasp.
@@ -136,7 +140,8 @@ TEST_F(ToolTest, BadPlansFailVerificationWithExitOneAndTheRightSentence) {
     writeText("tool_wrong_goal.json", bad.dump());
     const ToolRun run = runTool("--plan tool_wrong_goal.json --no-render --out tool_bad2", "wrong");
     EXPECT_EQ(run.code, 1) << run.err;
-    EXPECT_NE(readJson("tool_bad2/report.json")["failures"].dump().find("final grasp is off"), std::string::npos);
+    EXPECT_NE(readJson("tool_bad2/report.json")["failures"].dump().find("final grasp is off"),
+              std::string::npos);
   }
 }
 
@@ -148,7 +153,8 @@ TEST_F(ToolTest, BadInputExitsTwoNamingFileAndField) {
   auto expectRefused = [&](const json& problem, const std::string& tag, const std::string& field) {
     const fs::path f = dir / (tag + ".json");
     writeText(f, problem.dump());
-    const ToolRun r = runTool("--problem " + f.string() + " --no-render --out " + (dir / "out").string(), tag);
+    const ToolRun r =
+        runTool("--problem " + f.string() + " --no-render --out " + (dir / "out").string(), tag);
     EXPECT_EQ(r.code, 2) << tag << ": " << r.err;
     EXPECT_NE(r.err.find(f.string()), std::string::npos) << tag << " names the file: " << r.err;
     EXPECT_NE(r.err.find(field), std::string::npos) << tag << " names " << field << ": " << r.err;

@@ -37,7 +37,8 @@ std::string machineDescription() {
       model = line.substr(line.find(':') + 2);
       break;
     }
-  return std::string(host) + ", " + model + ", " + std::to_string(std::thread::hardware_concurrency()) + " threads";
+  return std::string(host) + ", " + model + ", " +
+         std::to_string(std::thread::hardware_concurrency()) + " threads";
 }
 
 // Microseconds per scene query on configurations like the planner's (one arm holding the
@@ -50,7 +51,8 @@ double measureQueryMicros(const RegraspContext& ctx) {
     const int arm = 1 + static_cast<int>(rng() % 2);
     Joints q;
     for (int j = 0; j < 6; ++j)
-      q[j] = std::uniform_real_distribution<double>(PsmKinematics::lowerLimits()[j], PsmKinematics::upperLimits()[j])(rng);
+      q[j] = std::uniform_real_distribution<double>(PsmKinematics::lowerLimits()[j],
+                                                    PsmKinematics::upperLimits()[j])(rng);
     c.q[arm - 1] = q;
     c.needle = ctx.needleFromJoints(arm, q, 147);
     configs.push_back(c);
@@ -82,18 +84,25 @@ int run(int argc, char** argv) {
   std::string handoffs = "1,2,3", config = "default", out, ompl_log, plot, problems_dir;
   BenchSettings s;
   app.add_option("--handoffs", handoffs, "which cases, comma-separated")->capture_default_str();
-  app.add_option("--trials", s.trials, "(start, goal) pairs per case")->capture_default_str()->check(CLI::Range(1, 1000000));
+  app.add_option("--trials", s.trials, "(start, goal) pairs per case")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
   app.add_option("--seed", s.seed, "seed of the problem generator")->capture_default_str();
-  app.add_option("--time-limit", s.time_limit_s, "seconds per solve")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--time-limit", s.time_limit_s, "seconds per solve")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--threads", s.threads, "worker threads, each with its own MuJoCo data")
-      ->capture_default_str()->check(CLI::Range(1, 256));
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
   app.add_option("--config", config, "paper | default | both (side by side on the same problems)")
-      ->capture_default_str()->check(CLI::IsMember({"paper", "default", "both"}));
+      ->capture_default_str()
+      ->check(CLI::IsMember({"paper", "default", "both"}));
   app.add_flag("--execute", s.execute, "also execute and verify every plan in simulation");
   app.add_option("--out", out, "results JSON");
   app.add_option("--ompl-log", ompl_log, "OMPL benchmark log (ompl_benchmark_statistics reads it)");
   app.add_option("--plot", plot, "SVG figure of the planning-time distributions");
-  app.add_option("--write-problems", problems_dir, "save every generated problem file in this folder");
+  app.add_option("--write-problems", problems_dir,
+                 "save every generated problem file in this folder");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -119,22 +128,25 @@ int run(int argc, char** argv) {
   const std::vector<TrialResult> results = runner.run(g_stop, [&](int done, int total) {
     if (!tty) return;
     const int w = 40, filled = w * done / total;
-    std::cerr << "\r[" << std::string(static_cast<size_t>(filled), '#') << std::string(static_cast<size_t>(w - filled), ' ')
-              << "] " << done << "/" << total << " trials" << std::flush;
+    std::cerr << "\r[" << std::string(static_cast<size_t>(filled), '#')
+              << std::string(static_cast<size_t>(w - filled), ' ') << "] " << done << "/" << total
+              << " trials" << std::flush;
   });
   if (tty) std::cerr << "\n";
-  const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double total_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (g_stop) std::cerr << "interrupted: writing the finished trials\n";
 
   const std::vector<CaseStats> stats = summarize(results);
-  std::cout << "machine: " << machine << "\nseed " << s.seed << ", " << s.trials << " trials per case, limit "
-            << s.time_limit_s << " s, " << s.threads << " thread(s)\n\n";
+  std::cout << "machine: " << machine << "\nseed " << s.seed << ", " << s.trials
+            << " trials per case, limit " << s.time_limit_s << " s, " << s.threads
+            << " thread(s)\n\n";
   printTable(std::cout, stats, s.execute);
   std::cout << "\ncost model (scene query " << query_us << " us, measured now):\n";
   for (const CaseStats& c : stats)
-    std::cout << "  " << c.config << ", " << c.handoffs << " handoffs: " << c.mean_queries << " queries/solve x "
-              << query_us << " us = " << c.mean_queries * query_us * 1e-3 << " ms floor; measured mean "
-              << c.mean_s * 1e3 << " ms\n";
+    std::cout << "  " << c.config << ", " << c.handoffs << " handoffs: " << c.mean_queries
+              << " queries/solve x " << query_us << " us = " << c.mean_queries * query_us * 1e-3
+              << " ms floor; measured mean " << c.mean_s * 1e3 << " ms\n";
   int at_limit = 0;
   double overshoot = 0;
   for (const TrialResult& r : results)
@@ -143,17 +155,20 @@ int run(int argc, char** argv) {
       overshoot = std::max(overshoot, r.time_s - s.time_limit_s);
     }
   if (at_limit > 0)
-    std::cout << "\n" << at_limit << " solves ended at the time limit; the most any ran past it: "
-              << overshoot * 1e3 << " ms\n";
+    std::cout << "\n"
+              << at_limit
+              << " solves ended at the time limit; the most any ran past it: " << overshoot * 1e3
+              << " ms\n";
   if (config == "both") {
     std::cout << "\npaper / default:\n";
     for (const CaseStats& p : stats)
       for (const CaseStats& d : stats)
         if (p.config == "paper" && d.config == "default" && p.handoffs == d.handoffs)
-          std::cout << "  " << p.handoffs << " handoffs: mean " << p.mean_s / d.mean_s << "x, median "
-                    << p.median_s / d.median_s << "x\n";
+          std::cout << "  " << p.handoffs << " handoffs: mean " << p.mean_s / d.mean_s
+                    << "x, median " << p.median_s / d.median_s << "x\n";
   }
-  if (!out.empty()) writeFileAtomically(out, benchJson(stats, results, config, s.seed, machine, query_us));
+  if (!out.empty())
+    writeFileAtomically(out, benchJson(stats, results, config, s.seed, machine, query_us));
   if (!ompl_log.empty()) {
     OmplLogInfo info;
     info.host = machine.substr(0, machine.find(','));

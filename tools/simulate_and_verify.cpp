@@ -58,14 +58,16 @@ std::string sceneOfPlan(const std::string& plan_file, const std::string& scene) 
 }
 
 int run(int argc, char** argv) {
-  CLI::App app{"Plan a dual-arm needle regrasp, execute it in MuJoCo, verify it, render key frames."};
+  CLI::App app{
+      "Plan a dual-arm needle regrasp, execute it in MuJoCo, verify it, render key frames."};
   std::string problem_path = defaultProblemPath(), plan_path, out = "out";
   std::optional<unsigned> seed;
   std::optional<double> time_limit;
   bool no_render = false;
   app.add_option("--problem", problem_path, "problem file (JSON)")->capture_default_str();
   app.add_option("--plan", plan_path, "skip planning: execute and verify this plan file");
-  app.add_option("--out", out, "directory for plan.json, report.json and frames/")->capture_default_str();
+  app.add_option("--out", out, "directory for plan.json, report.json and frames/")
+      ->capture_default_str();
   app.add_option("--seed", seed, "override the problem's seed");
   app.add_option("--time-limit", time_limit, "override the problem's time limit (s)")
       ->check(CLI::PositiveNumber);
@@ -117,16 +119,19 @@ int run(int argc, char** argv) {
     const HybridWaypoint start = resolveState(ctx, problem->start, problem->file, "start");
     const HybridWaypoint goal_state = resolveState(ctx, problem->goal, problem->file, "goal");
     goal = goal_state.held;
-    std::cerr << "planning (seed " << problem->seed << ", limit " << problem->time_limit_s << " s)...\n";
+    std::cerr << "planning (seed " << problem->seed << ", limit " << problem->time_limit_s
+              << " s)...\n";
     RegraspPlanner planner(ctx);
-    const PlanningResult result = planner.solve(start, goal_state, problem->time_limit_s, problem->seed);
+    const PlanningResult result =
+        planner.solve(start, goal_state, problem->time_limit_s, problem->seed);
     report.solved = result.solved;
     report.planning_time_s = result.time_s;
     report.tree_nodes = result.tree_nodes;
     report.state_checks = result.state_checks;
     report.motion_checks = result.motion_checks;
     if (!result.solved) {
-      report.failures.push_back("no plan found within " + std::to_string(problem->time_limit_s) + " s");
+      report.failures.push_back("no plan found within " + std::to_string(problem->time_limit_s) +
+                                " s");
       saveReport((fs::path(out) / "report.json").string(), report);
       std::cerr << "no plan found within the time limit\n";
       return kNoPlan;
@@ -136,8 +141,8 @@ int run(int argc, char** argv) {
   }
   report.handoffs = plan.handoffs;
   report.motions = static_cast<int>(plan.motions.size());
-  std::cerr << "plan: " << plan.handoffs << " handoffs, " << plan.motions.size() << " motions, planned in "
-            << report.planning_time_s << " s\n";
+  std::cerr << "plan: " << plan.handoffs << " handoffs, " << plan.motions.size()
+            << " motions, planned in " << report.planning_time_s << " s\n";
 
   // Independent dense re-check of every trajectory sample.
   const PlanCheck check = checkPlan(ctx, plan);
@@ -164,10 +169,11 @@ int run(int argc, char** argv) {
   report.execution = verdict;
   saveReport((fs::path(out) / "report.json").string(), report);
 
-  std::cerr << "simulated " << verdict.sim_time_s << " s: tracking error " << verdict.max_tracking_error_mm
-            << " mm, needle error " << verdict.max_needle_error_mm << " mm / " << verdict.max_needle_error_deg
-            << " deg, final grasp error " << verdict.final_grasp_error_mm << " mm / "
-            << verdict.final_grasp_error_deg << " deg\n";
+  std::cerr << "simulated " << verdict.sim_time_s << " s: tracking error "
+            << verdict.max_tracking_error_mm << " mm, needle error " << verdict.max_needle_error_mm
+            << " mm / " << verdict.max_needle_error_deg << " deg, final grasp error "
+            << verdict.final_grasp_error_mm << " mm / " << verdict.final_grasp_error_deg
+            << " deg\n";
   if (!report.failures.empty()) {
     std::cerr << "NOT VERIFIED:\n";
     for (const std::string& f : report.failures) std::cerr << "  - " << f << "\n";

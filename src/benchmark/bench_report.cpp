@@ -81,23 +81,25 @@ std::vector<CaseStats> summarize(const std::vector<TrialResult>& results) {
 }
 
 void printTable(std::ostream& out, const std::vector<CaseStats>& stats, bool executed) {
-  out << std::left << std::setw(9) << "config" << std::setw(11) << "case" << std::right << std::setw(9)
-      << "success" << std::setw(10) << "mean s" << std::setw(10) << "std s" << std::setw(10) << "min s"
-      << std::setw(10) << "median s" << std::setw(10) << "p95 s" << std::setw(10) << "max s" << std::setw(8)
-      << "nodes" << std::setw(9) << "checks" << std::setw(8) << ">N";
+  out << std::left << std::setw(9) << "config" << std::setw(11) << "case" << std::right
+      << std::setw(9) << "success" << std::setw(10) << "mean s" << std::setw(10) << "std s"
+      << std::setw(10) << "min s" << std::setw(10) << "median s" << std::setw(10) << "p95 s"
+      << std::setw(10) << "max s" << std::setw(8) << "nodes" << std::setw(9) << "checks"
+      << std::setw(8) << ">N";
   if (executed) out << std::setw(10) << "executed";
   out << "\n";
   for (const CaseStats& s : stats) {
     std::ostringstream c, ok;
     c << s.handoffs << (s.handoffs == 1 ? " handoff" : " handoffs");
     ok << s.successes << "/" << s.trials;
-    out << std::left << std::setw(9) << s.config << std::setw(11) << c.str() << std::right << std::setw(9)
-        << ok.str() << std::fixed << std::setprecision(4) << std::setw(10) << s.mean_s << std::setw(10)
-        << s.std_s << std::setw(10) << s.min_s << std::setw(10) << s.median_s << std::setw(10) << s.p95_s
-        << std::setw(10) << s.max_s << std::setprecision(1) << std::setw(8) << s.mean_tree_nodes
-        << std::setprecision(0) << std::setw(9) << s.mean_validity_checks << std::setw(8)
-        << s.extra_handoff_plans;
-    if (executed) out << std::setw(10) << (std::to_string(s.executed_ok) + "/" + std::to_string(s.executed));
+    out << std::left << std::setw(9) << s.config << std::setw(11) << c.str() << std::right
+        << std::setw(9) << ok.str() << std::fixed << std::setprecision(4) << std::setw(10)
+        << s.mean_s << std::setw(10) << s.std_s << std::setw(10) << s.min_s << std::setw(10)
+        << s.median_s << std::setw(10) << s.p95_s << std::setw(10) << s.max_s
+        << std::setprecision(1) << std::setw(8) << s.mean_tree_nodes << std::setprecision(0)
+        << std::setw(9) << s.mean_validity_checks << std::setw(8) << s.extra_handoff_plans;
+    if (executed)
+      out << std::setw(10) << (std::to_string(s.executed_ok) + "/" + std::to_string(s.executed));
     out << "\n";
   }
   out.unsetf(std::ios::fixed);
@@ -129,9 +131,15 @@ std::string benchJson(const std::vector<CaseStats>& stats, const std::vector<Tri
   json trials = json::array();
   for (const TrialResult& r : results) {
     if (!r.finished) continue;
-    json t{{"config", r.config},     {"handoffs_needed", r.handoffs_needed}, {"trial", r.trial},
-           {"problem_seed", r.problem_seed}, {"solved", r.solved},          {"time_s", r.time_s},
-           {"tree_nodes", r.tree_nodes}, {"state_checks", r.state_checks}, {"motion_checks", r.motion_checks},
+    json t{{"config", r.config},
+           {"handoffs_needed", r.handoffs_needed},
+           {"trial", r.trial},
+           {"problem_seed", r.problem_seed},
+           {"solved", r.solved},
+           {"time_s", r.time_s},
+           {"tree_nodes", r.tree_nodes},
+           {"state_checks", r.state_checks},
+           {"motion_checks", r.motion_checks},
            {"plan_handoffs", r.plan_handoffs}};
     if (r.executed) {
       t["executed_ok"] = r.executed_ok;
@@ -156,7 +164,8 @@ std::string omplBenchmarkLog(const std::vector<TrialResult>& results, const Ompl
   std::vector<std::string> order;
   for (const TrialResult& r : results) {
     if (!r.finished) continue;
-    const std::string name = "RRTConnect_" + r.config + "_" + std::to_string(r.handoffs_needed) + "handoffs";
+    const std::string name =
+        "RRTConnect_" + r.config + "_" + std::to_string(r.handoffs_needed) + "handoffs";
     if (!planners.count(name)) order.push_back(name);
     planners[name].push_back(&r);
   }
@@ -175,23 +184,33 @@ std::string omplBenchmarkLog(const std::vector<TrialResult>& results, const Ompl
   o << info.total_s << " seconds spent to collect the data\n";
   o << "1 enum type\nstatus";
   for (int i = 0; i < ompl::base::PlannerStatus::TYPE_COUNT; ++i)
-    o << '|' << ompl::base::PlannerStatus(static_cast<ompl::base::PlannerStatus::StatusType>(i)).asString();
+    o << '|'
+      << ompl::base::PlannerStatus(static_cast<ompl::base::PlannerStatus::StatusType>(i))
+             .asString();
   o << "\n" << order.size() << " planners\n";
-  const bool executed = std::any_of(results.begin(), results.end(), [](const TrialResult& r) { return r.executed; });
+  const bool executed =
+      std::any_of(results.begin(), results.end(), [](const TrialResult& r) { return r.executed; });
   for (const std::string& name : order) {
     o << name << "\n";
-    o << "1 common properties\nhandoffs needed = " << planners[name].front()->handoffs_needed << "\n";
-    std::vector<std::string> props = {"graph states INTEGER", "handoffs INTEGER", "motion checks INTEGER",
-                                      "solved BOOLEAN",       "state checks INTEGER", "status ENUM",
+    o << "1 common properties\nhandoffs needed = " << planners[name].front()->handoffs_needed
+      << "\n";
+    std::vector<std::string> props = {"graph states INTEGER",
+                                      "handoffs INTEGER",
+                                      "motion checks INTEGER",
+                                      "solved BOOLEAN",
+                                      "state checks INTEGER",
+                                      "status ENUM",
                                       "time REAL"};
     if (executed) props.push_back("verified BOOLEAN");
     o << props.size() << " properties for each run\n";
     for (const std::string& p : props) o << p << "\n";
     o << planners[name].size() << " runs\n";
     for (const TrialResult* r : planners[name]) {
-      const int status = r->solved ? ompl::base::PlannerStatus::EXACT_SOLUTION : ompl::base::PlannerStatus::TIMEOUT;
-      o << r->tree_nodes << "; " << r->plan_handoffs << "; " << r->motion_checks << "; " << (r->solved ? 1 : 0)
-        << "; " << r->state_checks << "; " << status << "; " << r->time_s << "; ";
+      const int status = r->solved ? ompl::base::PlannerStatus::EXACT_SOLUTION
+                                   : ompl::base::PlannerStatus::TIMEOUT;
+      o << r->tree_nodes << "; " << r->plan_handoffs << "; " << r->motion_checks << "; "
+        << (r->solved ? 1 : 0) << "; " << r->state_checks << "; " << status << "; " << r->time_s
+        << "; ";
       if (executed) o << (r->executed_ok ? 1 : 0) << "; ";
       o << "\n";
     }
@@ -204,7 +223,8 @@ std::string planningTimeSvg(const std::vector<TrialResult>& results, double time
   // One row per (config, case): every solved trial a dot, the median a bar; log-scale time.
   std::vector<std::pair<std::string, int>> rows;
   for (const TrialResult& r : results)
-    if (r.finished && std::find(rows.begin(), rows.end(), std::make_pair(r.config, r.handoffs_needed)) == rows.end())
+    if (r.finished && std::find(rows.begin(), rows.end(),
+                                std::make_pair(r.config, r.handoffs_needed)) == rows.end())
       rows.emplace_back(r.config, r.handoffs_needed);
   double tmin = 1e9, tmax = 0;
   for (const TrialResult& r : results)
@@ -218,39 +238,45 @@ std::string planningTimeSvg(const std::vector<TrialResult>& results, double time
   const int left = 190, width = 620, top = 40, row_h = 44;
   const int height = top + row_h * static_cast<int>(rows.size()) + 60;
   auto x = [&](double t) {
-    return left + width * (std::log10(std::max(t, lo)) - std::log10(lo)) / (std::log10(hi) - std::log10(lo));
+    return left + width * (std::log10(std::max(t, lo)) - std::log10(lo)) /
+                      (std::log10(hi) - std::log10(lo));
   };
   std::ostringstream o;
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << left + width + 30 << "\" height=\"" << height
-    << "\" font-family=\"sans-serif\" font-size=\"13\">\n";
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << left + width + 30 << "\" height=\""
+    << height << "\" font-family=\"sans-serif\" font-size=\"13\">\n";
   o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  o << "<text x=\"" << left << "\" y=\"22\" font-size=\"15\">Planning time per trial (log scale), solved trials</text>\n";
+  o << "<text x=\"" << left
+    << "\" y=\"22\" font-size=\"15\">Planning time per trial (log scale), solved trials</text>\n";
   for (double d = lo; d <= hi * 1.0001; d *= 10) {
-    o << "<line x1=\"" << x(d) << "\" y1=\"" << top << "\" x2=\"" << x(d) << "\" y2=\"" << height - 50
-      << "\" stroke=\"#ccc\"/>\n";
+    o << "<line x1=\"" << x(d) << "\" y1=\"" << top << "\" x2=\"" << x(d) << "\" y2=\""
+      << height - 50 << "\" stroke=\"#ccc\"/>\n";
     std::ostringstream label;
     label << d << " s";
-    o << "<text x=\"" << x(d) << "\" y=\"" << height - 32 << "\" text-anchor=\"middle\">" << label.str() << "</text>\n";
+    o << "<text x=\"" << x(d) << "\" y=\"" << height - 32 << "\" text-anchor=\"middle\">"
+      << label.str() << "</text>\n";
   }
   for (size_t i = 0; i < rows.size(); ++i) {
     const int y = top + row_h * static_cast<int>(i) + row_h / 2;
     const bool paper = rows[i].first == "paper";
     const char* colour = paper ? "#c0392b" : "#2471a3";
-    o << "<text x=\"" << left - 10 << "\" y=\"" << y + 4 << "\" text-anchor=\"end\">" << rows[i].first << ", "
-      << rows[i].second << (rows[i].second == 1 ? " handoff" : " handoffs") << "</text>\n";
+    o << "<text x=\"" << left - 10 << "\" y=\"" << y + 4 << "\" text-anchor=\"end\">"
+      << rows[i].first << ", " << rows[i].second << (rows[i].second == 1 ? " handoff" : " handoffs")
+      << "</text>\n";
     std::vector<double> t;
     int k = 0;
     for (const TrialResult& r : results) {
-      if (!r.finished || !r.solved || r.config != rows[i].first || r.handoffs_needed != rows[i].second) continue;
+      if (!r.finished || !r.solved || r.config != rows[i].first ||
+          r.handoffs_needed != rows[i].second)
+        continue;
       t.push_back(r.time_s);
       const double jitter = ((k++ * 7919) % 21 - 10) * 1.2;
-      o << "<circle cx=\"" << x(r.time_s) << "\" cy=\"" << y + jitter << "\" r=\"2.5\" fill=\"" << colour
-        << "\" fill-opacity=\"0.5\"/>\n";
+      o << "<circle cx=\"" << x(r.time_s) << "\" cy=\"" << y + jitter << "\" r=\"2.5\" fill=\""
+        << colour << "\" fill-opacity=\"0.5\"/>\n";
     }
     if (!t.empty()) {
       const double m = quantile(t, 0.5);
-      o << "<line x1=\"" << x(m) << "\" y1=\"" << y - 16 << "\" x2=\"" << x(m) << "\" y2=\"" << y + 16
-        << "\" stroke=\"black\" stroke-width=\"2\"/>\n";
+      o << "<line x1=\"" << x(m) << "\" y1=\"" << y - 16 << "\" x2=\"" << x(m) << "\" y2=\""
+        << y + 16 << "\" stroke=\"black\" stroke-width=\"2\"/>\n";
     }
   }
   o << "<text x=\"" << left + width / 2 << "\" y=\"" << height - 10

@@ -15,19 +15,22 @@
 
 namespace nr {
 
-BenchRunner::BenchRunner(const RegraspContext& ctx, BenchSettings settings) : ctx_(ctx), s_(std::move(settings)) {}
+BenchRunner::BenchRunner(const RegraspContext& ctx, BenchSettings settings)
+    : ctx_(ctx), s_(std::move(settings)) {}
 
 unsigned BenchRunner::problemSeed(unsigned seed, int handoffs, int trial) {
   // A fixed mix (splitmix-style) so neighbouring trials get unrelated generators.
   unsigned long long x = (static_cast<unsigned long long>(seed) << 32) ^
-                         (static_cast<unsigned long long>(handoffs) << 24) ^ static_cast<unsigned>(trial);
+                         (static_cast<unsigned long long>(handoffs) << 24) ^
+                         static_cast<unsigned>(trial);
   x += 0x9E3779B97F4A7C15ull;
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
   return static_cast<unsigned>(x ^ (x >> 31));
 }
 
-std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop, const ProgressFn& progress) {
+std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop,
+                                          const ProgressFn& progress) {
   struct Job {
     size_t config;
     int handoffs, trial;
@@ -38,7 +41,8 @@ std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop, const P
       for (int t = 0; t < s_.trials; ++t) jobs.push_back(Job{c, n, t});
   std::vector<TrialResult> results(jobs.size());
   std::vector<std::unique_ptr<RegraspPlanner>> planners;
-  for (const PlannerConfig& c : s_.configs) planners.push_back(std::make_unique<RegraspPlanner>(ctx_, c));
+  for (const PlannerConfig& c : s_.configs)
+    planners.push_back(std::make_unique<RegraspPlanner>(ctx_, c));
   if (!s_.write_problems_dir.empty()) std::filesystem::create_directories(s_.write_problems_dir);
 
   std::atomic<size_t> next{0};
@@ -80,8 +84,10 @@ std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop, const P
         const Verdict v = verify(executor->run(plan, ctx_.grasps), goal.held, ctx_.grasps);
         r.executed = true;
         r.executed_ok = check.ok && v.verified;
-        if (!check.ok) r.failure = "plan check: " + check.failures.front();
-        else if (!v.verified) r.failure = v.failures.front();
+        if (!check.ok)
+          r.failure = "plan check: " + check.failures.front();
+        else if (!v.verified)
+          r.failure = v.failures.front();
       }
       // An interrupted solve is not a result.
       r.finished = !(stop && !pr.solved);

@@ -24,18 +24,25 @@ json JsonReader::parseText(const std::string& text) const {
     bool in_string = false, escaped = false;
     for (char c : text) {
       if (in_string) {
-        if (escaped) escaped = false;
-        else if (c == '\\') escaped = true;
-        else if (c == '"') in_string = false;
+        if (escaped)
+          escaped = false;
+        else if (c == '\\')
+          escaped = true;
+        else if (c == '"')
+          in_string = false;
         continue;
       }
-      if (c == '"') in_string = true;
-      else if (c == '[' || c == '{') max_depth = std::max(max_depth, ++depth);
-      else if (c == ']' || c == '}') --depth;
+      if (c == '"')
+        in_string = true;
+      else if (c == '[' || c == '{')
+        max_depth = std::max(max_depth, ++depth);
+      else if (c == ']' || c == '}')
+        --depth;
     }
     if (max_depth > 64) fail("", "JSON nested deeper than 64 levels");
     return json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for numbers past double's range (found by the fuzzer).
     fail("", std::string("not valid JSON: ") + e.what());
   }
 }
@@ -80,7 +87,8 @@ bool JsonReader::boolean(const json& j, const std::string& path) const {
   return j.get<bool>();
 }
 
-const json& JsonReader::field(const json& obj, const std::string& path, const std::string& key) const {
+const json& JsonReader::field(const json& obj, const std::string& path,
+                              const std::string& key) const {
   const std::string full = path.empty() ? key : path + "." + key;
   auto it = obj.find(key);
   if (it == obj.end()) fail(full, "is missing");
@@ -97,7 +105,8 @@ void JsonReader::onlyKnownKeys(const json& obj, const std::string& path,
 Joints JsonReader::joints(const json& j, const std::string& path) const {
   array(j, path, 6);
   Joints q;
-  for (int i = 0; i < 6; ++i) q[i] = number(j[static_cast<size_t>(i)], path + "[" + std::to_string(i) + "]");
+  for (int i = 0; i < 6; ++i)
+    q[i] = number(j[static_cast<size_t>(i)], path + "[" + std::to_string(i) + "]");
   return q;
 }
 
@@ -107,7 +116,8 @@ PoseData JsonReader::pose(const json& j, const std::string& path) const {
   PoseData p;
   const json& pos = array(field(j, path, "position"), path + ".position", 3);
   for (int i = 0; i < 3; ++i)
-    p.position[i] = number(pos[static_cast<size_t>(i)], path + ".position[" + std::to_string(i) + "]");
+    p.position[i] =
+        number(pos[static_cast<size_t>(i)], path + ".position[" + std::to_string(i) + "]");
   const json& q = array(field(j, path, "orientation_wxyz"), path + ".orientation_wxyz", 4);
   for (int i = 0; i < 4; ++i)
     p.orientation_wxyz[i] =
@@ -123,7 +133,8 @@ PoseData JsonReader::pose(const json& j, const std::string& path) const {
 json toJson(const PoseData& p) {
   return json{{"position", {p.position[0], p.position[1], p.position[2]}},
               {"orientation_wxyz",
-               {p.orientation_wxyz[0], p.orientation_wxyz[1], p.orientation_wxyz[2], p.orientation_wxyz[3]}}};
+               {p.orientation_wxyz[0], p.orientation_wxyz[1], p.orientation_wxyz[2],
+                p.orientation_wxyz[3]}}};
 }
 
 json toJson(const Joints& q) {

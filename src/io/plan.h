@@ -24,9 +24,9 @@ struct TrajectorySample {
 struct Motion {
   enum class Type { kTransfer, kHandoff };
   Type type = Type::kTransfer;
-  int from = 0, to = 1;       // waypoint indices
-  HeldBy held;                // transfer: the holder
-  HeldBy giver, receiver;     // handoff
+  int from = 0, to = 1;    // waypoint indices
+  HeldBy held;             // transfer: the holder
+  HeldBy giver, receiver;  // handoff
   std::vector<TrajectorySample> trajectory;
 };
 

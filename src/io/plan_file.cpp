@@ -25,25 +25,30 @@ json sampleJson(const TrajectorySample& s) {
 }  // namespace
 
 std::string planToJson(const Plan& plan) {
-  json j{{"format", kPlanFormat},
-         {"scene", plan.scene},
-         {"solved", plan.solved},
-         {"planning_time_s", plan.planning_time_s},
-         {"tree_nodes", plan.tree_nodes},
-         {"handoffs", plan.handoffs}};
+  json j{{"format", kPlanFormat},         {"scene", plan.scene},
+         {"solved", plan.solved},         {"planning_time_s", plan.planning_time_s},
+         {"tree_nodes", plan.tree_nodes}, {"handoffs", plan.handoffs}};
   json wps = json::array();
   for (const PlanWaypoint& w : plan.waypoints)
-    wps.push_back({{"arm", w.held.arm}, {"grasp", w.held.grasp}, {"needle", toJson(toPoseData(w.needle))}});
+    wps.push_back(
+        {{"arm", w.held.arm}, {"grasp", w.held.grasp}, {"needle", toJson(toPoseData(w.needle))}});
   j["waypoints"] = wps;
   json ms = json::array();
   for (const Motion& m : plan.motions) {
     json mj;
     if (m.type == Motion::Type::kTransfer) {
-      mj = {{"type", "transfer"}, {"from", m.from}, {"to", m.to}, {"arm", m.held.arm}, {"grasp", m.held.grasp}};
+      mj = {{"type", "transfer"},
+            {"from", m.from},
+            {"to", m.to},
+            {"arm", m.held.arm},
+            {"grasp", m.held.grasp}};
     } else {
-      mj = {{"type", "handoff"},        {"from", m.from},
-            {"to", m.to},               {"giver", m.giver.arm},
-            {"receiver", m.receiver.arm}, {"giver_grasp", m.giver.grasp},
+      mj = {{"type", "handoff"},
+            {"from", m.from},
+            {"to", m.to},
+            {"giver", m.giver.arm},
+            {"receiver", m.receiver.arm},
+            {"giver_grasp", m.giver.grasp},
             {"receiver_grasp", m.receiver.grasp}};
     }
     json traj = json::array();
@@ -55,7 +60,9 @@ std::string planToJson(const Plan& plan) {
   return j.dump(1) + "\n";
 }
 
-void savePlan(const std::string& path, const Plan& plan) { writeFileAtomically(path, planToJson(plan)); }
+void savePlan(const std::string& path, const Plan& plan) {
+  writeFileAtomically(path, planToJson(plan));
+}
 
 static Plan planFromJson(const JsonReader& r, const json& j, int grasp_count);
 
@@ -76,9 +83,12 @@ static Plan planFromJson(const JsonReader& r, const json& j, int grasp_count) {
   Plan p;
   if (j.contains("scene")) p.scene = r.string(j["scene"], "scene");
   if (j.contains("solved")) p.solved = r.boolean(j["solved"], "solved");
-  if (j.contains("planning_time_s")) p.planning_time_s = r.number(j["planning_time_s"], "planning_time_s");
-  if (j.contains("tree_nodes")) p.tree_nodes = static_cast<int>(r.integer(j["tree_nodes"], "tree_nodes", 0, 1L << 40));
-  if (j.contains("handoffs")) p.handoffs = static_cast<int>(r.integer(j["handoffs"], "handoffs", 0, 1L << 40));
+  if (j.contains("planning_time_s"))
+    p.planning_time_s = r.number(j["planning_time_s"], "planning_time_s");
+  if (j.contains("tree_nodes"))
+    p.tree_nodes = static_cast<int>(r.integer(j["tree_nodes"], "tree_nodes", 0, 1L << 40));
+  if (j.contains("handoffs"))
+    p.handoffs = static_cast<int>(r.integer(j["handoffs"], "handoffs", 0, 1L << 40));
   const json& wps = r.array(r.field(j, "", "waypoints"), "waypoints", 0);
   if (wps.empty()) r.fail("waypoints", "is empty");
   for (size_t i = 0; i < wps.size(); ++i) {
@@ -86,7 +96,8 @@ static Plan planFromJson(const JsonReader& r, const json& j, int grasp_count) {
     r.object(wps[i], at);
     PlanWaypoint w;
     w.held.arm = static_cast<int>(r.integer(r.field(wps[i], at, "arm"), at + ".arm", 1, 2));
-    w.held.grasp = static_cast<int>(r.integer(r.field(wps[i], at, "grasp"), at + ".grasp", 0, grasp_count - 1));
+    w.held.grasp = static_cast<int>(
+        r.integer(r.field(wps[i], at, "grasp"), at + ".grasp", 0, grasp_count - 1));
     w.needle = toPose(r.pose(r.field(wps[i], at, "needle"), at + ".needle"));
     p.waypoints.push_back(w);
   }
@@ -113,7 +124,8 @@ static Plan planFromJson(const JsonReader& r, const json& j, int grasp_count) {
       m.type = Motion::Type::kHandoff;
       m.giver = HeldBy{arm("giver"), grasp("giver_grasp")};
       m.receiver = HeldBy{arm("receiver"), grasp("receiver_grasp")};
-      if (m.giver.arm == m.receiver.arm) r.fail(at + ".receiver", "must be the other arm than the giver");
+      if (m.giver.arm == m.receiver.arm)
+        r.fail(at + ".receiver", "must be the other arm than the giver");
     } else {
       r.fail(at + ".type", "must be \"transfer\" or \"handoff\"");
     }
@@ -131,7 +143,8 @@ static Plan planFromJson(const JsonReader& r, const json& j, int grasp_count) {
         const std::string key = "psm" + std::to_string(a + 1);
         const json& qj = r.array(r.field(sj, sat, key), sat + "." + key, 7);
         for (int q = 0; q < 6; ++q)
-          s.q[a][q] = r.number(qj[static_cast<size_t>(q)], sat + "." + key + "[" + std::to_string(q) + "]");
+          s.q[a][q] =
+              r.number(qj[static_cast<size_t>(q)], sat + "." + key + "[" + std::to_string(q) + "]");
         s.jaw[a] = r.number(qj[6], sat + "." + key + "[6]");
         int bad = -1;
         if (!PsmKinematics::withinLimits(s.q[a], &bad))
@@ -140,8 +153,10 @@ static Plan planFromJson(const JsonReader& r, const json& j, int grasp_count) {
         if (s.jaw[a] < 0 || s.jaw[a] > PsmKinematics::kJawOpen + 1e-9)
           r.fail(sat + "." + key + "[6]", "jaw must be in [0, 1]");
         const json& g = r.field(sj, sat, key + "_grasp");
-        s.grasp[a] = g.is_null() ? -1
-                                 : static_cast<int>(r.integer(g, sat + "." + key + "_grasp", 0, grasp_count - 1));
+        s.grasp[a] =
+            g.is_null()
+                ? -1
+                : static_cast<int>(r.integer(g, sat + "." + key + "_grasp", 0, grasp_count - 1));
         if (sj.contains(key + "_at_needle"))
           s.at_needle[a] = r.boolean(sj[key + "_at_needle"], sat + "." + key + "_at_needle");
       }

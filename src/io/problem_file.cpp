@@ -17,7 +17,8 @@ StateSpec readState(const JsonReader& r, const json& j, const std::string& path,
   r.onlyKnownKeys(j, path, {"arm", "grasp", "needle", "joints"});
   StateSpec s;
   s.arm = static_cast<int>(r.integer(r.field(j, path, "arm"), path + ".arm", 1, 2));
-  s.grasp = static_cast<int>(r.integer(r.field(j, path, "grasp"), path + ".grasp", 0, grasp_count - 1));
+  s.grasp =
+      static_cast<int>(r.integer(r.field(j, path, "grasp"), path + ".grasp", 0, grasp_count - 1));
   const bool has_needle = j.contains("needle"), has_joints = j.contains("joints");
   if (has_needle == has_joints) r.fail(path, "must give exactly one of \"needle\" or \"joints\"");
   if (has_needle) s.needle = r.pose(j["needle"], path + ".needle");
@@ -58,9 +59,11 @@ static Problem parseProblemJson(const JsonReader& r, const json& j, int grasp_co
   p.goal = readState(r, r.field(j, "", "goal"), "goal", grasp_count);
   if (j.contains("time_limit_s")) {
     p.time_limit_s = r.number(j["time_limit_s"], "time_limit_s");
-    if (!(p.time_limit_s > 0 && p.time_limit_s <= 86400)) r.fail("time_limit_s", "must be in (0, 86400] s");
+    if (!(p.time_limit_s > 0 && p.time_limit_s <= 86400))
+      r.fail("time_limit_s", "must be in (0, 86400] s");
   }
-  if (j.contains("seed")) p.seed = static_cast<unsigned>(r.integer(j["seed"], "seed", 0, 4294967295L));
+  if (j.contains("seed"))
+    p.seed = static_cast<unsigned>(r.integer(j["seed"], "seed", 0, 4294967295L));
   return p;
 }
 

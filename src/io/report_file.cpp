@@ -44,6 +44,8 @@ std::string reportToJson(const Report& r) {
   return j.dump(2) + "\n";
 }
 
-void saveReport(const std::string& path, const Report& r) { writeFileAtomically(path, reportToJson(r)); }
+void saveReport(const std::string& path, const Report& r) {
+  writeFileAtomically(path, reportToJson(r));
+}
 
 }  // namespace nr

@@ -22,12 +22,9 @@ struct DhRow {
   bool prismatic;
 };
 const DhRow kDh[6] = {
-    {kHalfPi, 0, 0, kHalfPi, false},
-    {-kHalfPi, 0, 0, -kHalfPi, false},
-    {kHalfPi, 0, kInsertionOffset, 0, true},
-    {0, 0, kToolLength, 0, false},
-    {-kHalfPi, 0, 0, -kHalfPi, false},
-    {-kHalfPi, kPitchToYaw, 0, -kHalfPi, false},
+    {kHalfPi, 0, 0, kHalfPi, false},         {-kHalfPi, 0, 0, -kHalfPi, false},
+    {kHalfPi, 0, kInsertionOffset, 0, true}, {0, 0, kToolLength, 0, false},
+    {-kHalfPi, 0, 0, -kHalfPi, false},       {-kHalfPi, kPitchToYaw, 0, -kHalfPi, false},
 };
 
 Eigen::Matrix3d toolOffsetRotation() {
@@ -62,7 +59,7 @@ const Joints& PsmKinematics::upperLimits() {
 }
 
 const char* PsmKinematics::jointName(int j) {
-  static const char* names[6] = {"outer_yaw",  "outer_pitch", "insertion",
+  static const char* names[6] = {"outer_yaw", "outer_pitch", "insertion",
                                  "tool_roll", "wrist_pitch", "wrist_yaw"};
   return names[j];
 }

@@ -11,7 +11,8 @@ int countHandoffs(const std::vector<HybridWaypoint>& path) {
 }
 
 bool HybridPathSimplifier::transfer(const HybridWaypoint& a, const HybridWaypoint& b) const {
-  if (translationDistance(a.needle, b.needle) == 0 && rotationDistance(a.needle, b.needle) == 0) return true;
+  if (translationDistance(a.needle, b.needle) == 0 && rotationDistance(a.needle, b.needle) == 0)
+    return true;
   return motions_.check(a.needle, a.held, b.needle, a.held);
 }
 
@@ -41,7 +42,8 @@ bool HybridPathSimplifier::reduceHandoffs(std::vector<HybridWaypoint>& path) con
   for (size_t span = path.size() - 1; span >= 1; --span) {
     for (size_t i = 0; i + span < path.size(); ++i) {
       const size_t j = i + span;
-      std::vector<HybridWaypoint> seg(path.begin() + static_cast<long>(i), path.begin() + static_cast<long>(j) + 1);
+      std::vector<HybridWaypoint> seg(path.begin() + static_cast<long>(i),
+                                      path.begin() + static_cast<long>(j) + 1);
       if (late()) return changed;
       const int spent = countHandoffs(seg);
       const int needed = handoffCount(ctx_.grasps, path[i].held, path[j].held);
@@ -63,8 +65,10 @@ bool HybridPathSimplifier::reduceHandoffs(std::vector<HybridWaypoint>& path) con
         std::vector<HybridWaypoint> repl{path[i]};
         if (k != i) repl.push_back(there);
         repl.insert(repl.end(), chain.begin(), chain.end());
-        if (k != j) repl.push_back(path[j]);
-        else if (!(repl.back().held == path[j].held) || translationDistance(repl.back().needle, path[j].needle) != 0)
+        if (k != j)
+          repl.push_back(path[j]);
+        else if (!(repl.back().held == path[j].held) ||
+                 translationDistance(repl.back().needle, path[j].needle) != 0)
           repl.push_back(path[j]);
         path.erase(path.begin() + static_cast<long>(i), path.begin() + static_cast<long>(j) + 1);
         path.insert(path.begin() + static_cast<long>(i), repl.begin(), repl.end());

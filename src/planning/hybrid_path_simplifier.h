@@ -17,9 +17,10 @@ class HybridPathSimplifier {
  public:
   // `deadline` bounds the work: past it no new replacement is started (each one is whole and
   // checked, so stopping between them leaves a valid path).
-  HybridPathSimplifier(const RegraspContext& ctx, const RegraspStateValidityChecker& states,
-                       const RegraspMotionValidator& motions,
-                       std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max())
+  HybridPathSimplifier(
+      const RegraspContext& ctx, const RegraspStateValidityChecker& states,
+      const RegraspMotionValidator& motions,
+      std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max())
       : ctx_(ctx), states_(states), motions_(motions), deadline_(deadline) {}
 
   // Returns true when the path changed. The result starts and ends where the input did.

@@ -140,13 +140,16 @@ void HybridStateSampler::sampleUniform(ob::State* state) {
   // needle where that grasp puts it.
   const RegraspContext& ctx = hybrid_->context();
   const HybridSpaceParams& params = hybrid_->params();
-  if (params.bridge_probability > 0 && rng_.uniform01() < params.bridge_probability && sampleBridge(state))
+  if (params.bridge_probability > 0 && rng_.uniform01() < params.bridge_probability &&
+      sampleBridge(state))
     return;
   int arm = rng_.uniformInt(1, 2);
   int grasp = rng_.uniformInt(0, ctx.grasps.size() - 1);
-  if (params.route_only && !hybrid_->routeHolders().empty() && rng_.uniform01() >= params.off_route_probability) {
+  if (params.route_only && !hybrid_->routeHolders().empty() &&
+      rng_.uniform01() >= params.off_route_probability) {
     const auto& holders = hybrid_->routeHolders();
-    const HeldBy h = holders[static_cast<size_t>(rng_.uniformInt(0, static_cast<int>(holders.size()) - 1))];
+    const HeldBy h =
+        holders[static_cast<size_t>(rng_.uniformInt(0, static_cast<int>(holders.size()) - 1))];
     arm = h.arm;
     grasp = h.grasp;
   }
@@ -165,7 +168,8 @@ bool HybridStateSampler::sampleBridge(ob::State* state) {
   const RegraspContext& ctx = hybrid_->context();
   constexpr int kAttempts = 20;
   for (int attempt = 0; attempt < kAttempts; ++attempt) {
-    const auto& step = steps[static_cast<size_t>(rng_.uniformInt(0, static_cast<int>(steps.size()) - 1))];
+    const auto& step =
+        steps[static_cast<size_t>(rng_.uniformInt(0, static_cast<int>(steps.size()) - 1))];
     Joints q;
     for (int j = 0; j < 6; ++j)
       q[j] = rng_.uniformReal(PsmKinematics::lowerLimits()[j], PsmKinematics::upperLimits()[j]);

@@ -18,7 +18,7 @@
 namespace nr {
 
 struct HybridSpaceParams {
-  double mu = 100.0;                 // weight of one handoff in the distance
+  double mu = 100.0;                  // weight of one handoff in the distance
   double transfer_probability = 0.4;  // Table II
   // How a handoff step picks among the candidate (arm, grasp) pairs: uniformly among all of
   // them (the paper), or uniformly among those the receiving arm can really hold at this pose.

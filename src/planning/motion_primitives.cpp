@@ -31,9 +31,9 @@ bool MotionPrimitives::jointPath(const Joints& a, const Joints& b, std::vector<J
 
 bool MotionPrimitives::cartesianPath(int arm, const Pose& a, const Pose& b,
                                      std::vector<Joints>* out) const {
-  const int n = std::max(1, static_cast<int>(std::ceil(std::max(
-                                translationDistance(a, b) / res_.max_step_m,
-                                rotationDistance(a, b) / res_.max_step_rad))));
+  const int n = std::max(
+      1, static_cast<int>(std::ceil(std::max(translationDistance(a, b) / res_.max_step_m,
+                                             rotationDistance(a, b) / res_.max_step_rad))));
   const Pose base_inv = ctx_.base(arm).inverse();
   for (int i = 0; i <= n; ++i) {
     const IkResult ik = PsmKinematics::inverse(base_inv * interpolate(a, b, double(i) / n));
@@ -46,9 +46,9 @@ bool MotionPrimitives::cartesianPath(int arm, const Pose& a, const Pose& b,
 
 MotionFailure MotionPrimitives::transfer(const Pose& a, const Pose& b, const HeldBy& held,
                                          std::vector<WorldSample>* out) const {
-  const int n = std::max(1, static_cast<int>(std::ceil(std::max(
-                                translationDistance(a, b) / res_.max_step_m,
-                                rotationDistance(a, b) / res_.max_step_rad))));
+  const int n = std::max(
+      1, static_cast<int>(std::ceil(std::max(translationDistance(a, b) / res_.max_step_m,
+                                             rotationDistance(a, b) / res_.max_step_rad))));
   const int h = held.arm - 1;
   const size_t first = out->size();
   for (int i = 0; i <= n; ++i) {
@@ -57,7 +57,8 @@ MotionFailure MotionPrimitives::transfer(const Pose& a, const Pose& b, const Hel
     if (!ctx_.needleInView(s.needle)) return MotionFailure::kUnreachable;
     const IkResult ik = holdingJoints(held.arm, s.needle, held.grasp);
     if (!ik.ok()) return MotionFailure::kUnreachable;
-    if (out->size() > first && !continuous(out->back().q[h], ik.q)) return MotionFailure::kJointJump;
+    if (out->size() > first && !continuous(out->back().q[h], ik.q))
+      return MotionFailure::kJointJump;
     s.q[h] = ik.q;
     s.grasp[h] = held.grasp;
     out->push_back(s);
@@ -76,7 +77,8 @@ MotionFailure MotionPrimitives::handoff(const Pose& needle, const HeldBy& giver,
   // One arm's way from home to its grasp: home -> (joint space) pre-grasp -> (straight line
   // along the tool axis) grasp. Retreat is the same way backwards. `zone` is where the
   // straight line starts: from there on the jaws are at the needle.
-  auto approach = [&](const HeldBy& who, const Joints& at_grasp, std::vector<Joints>* path, size_t* zone) {
+  auto approach = [&](const HeldBy& who, const Joints& at_grasp, std::vector<Joints>* path,
+                      size_t* zone) {
     const Pose tip_world = ctx_.base(who.arm) * PsmKinematics::forward(at_grasp);
     const Pose pre_world = tip_world * Eigen::Translation3d(0, 0, -res_.pregrasp_back_m);
     const IkResult pre = PsmKinematics::inverse(ctx_.base(who.arm).inverse() * pre_world);
@@ -84,8 +86,7 @@ MotionFailure MotionPrimitives::handoff(const Pose& needle, const HeldBy& giver,
     jointPath(PsmKinematics::home(), pre.q, path);
     path->pop_back();
     *zone = path->size();
-    return cartesianPath(who.arm, pre_world, tip_world, path) &&
-           continuous(path->back(), at_grasp);
+    return cartesianPath(who.arm, pre_world, tip_world, path) && continuous(path->back(), at_grasp);
   };
   std::vector<Joints> in, outpath;
   size_t in_zone = 0, out_zone = 0;

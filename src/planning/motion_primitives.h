@@ -36,10 +36,10 @@ struct WorldSample {
 };
 
 struct MotionResolution {
-  double max_step_m = 0.001;                   // translation per sample, transfer and approach
+  double max_step_m = 0.001;                    // translation per sample, transfer and approach
   double max_step_rad = 0.0174532925199432958;  // rotation / revolute joint per sample (1 deg)
-  double max_jaw_step = 0.1;                   // jaw per sample (rad)
-  double pregrasp_back_m = 0.012;              // pre-grasp distance back along tip -z
+  double max_jaw_step = 0.1;                    // jaw per sample (rad)
+  double pregrasp_back_m = 0.012;               // pre-grasp distance back along tip -z
   // An IK branch change shows as a joint jump; more than this between adjacent samples is not
   // a motion the arm can make.
   double max_joint_jump_rad = 0.1, max_insertion_jump_m = 0.0025;

@@ -18,7 +18,8 @@ std::vector<TrajectorySample> timeSamples(const std::vector<WorldSample>& sample
       const WorldSample& p = samples[i - 1];
       double dt = kMinStep;
       for (int a = 0; a < 2; ++a) {
-        for (int j = 0; j < 6; ++j) dt = std::max(dt, std::abs(s.q[a][j] - p.q[a][j]) / limits.of(j));
+        for (int j = 0; j < 6; ++j)
+          dt = std::max(dt, std::abs(s.q[a][j] - p.q[a][j]) / limits.of(j));
         dt = std::max(dt, std::abs(s.jaw[a] - p.jaw[a]) / limits.jaw);
       }
       t += dt;
@@ -44,7 +45,8 @@ Plan buildPlan(const MotionPrimitives& mp, const PlanningResult& result, const s
   plan.planning_time_s = result.time_s;
   plan.tree_nodes = result.tree_nodes;
   plan.handoffs = result.handoffs();
-  for (const HybridWaypoint& w : result.path) plan.waypoints.push_back(PlanWaypoint{w.held, w.needle});
+  for (const HybridWaypoint& w : result.path)
+    plan.waypoints.push_back(PlanWaypoint{w.held, w.needle});
   double t = 0;
   std::vector<WorldSample> samples;
   for (size_t i = 1; i < result.path.size(); ++i) {

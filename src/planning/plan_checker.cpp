@@ -67,8 +67,8 @@ PlanCheck checkPlan(const RegraspContext& ctx, const Plan& plan, const PlanCheck
       allowed.jaws_needle[1] = s.grasp[1] >= 0 || s.at_needle[1];
       std::vector<ContactPair> why;
       if (query.inCollision(c, allowed, &why))
-        fail("collision", at.str() + ": " + why.front().body1 + " comes within the 1 mm clearance of " +
-                              why.front().body2);
+        fail("collision", at.str() + ": " + why.front().body1 +
+                              " comes within the 1 mm clearance of " + why.front().body2);
     }
   }
   if (plan.motions.empty() && plan.waypoints.size() > 1) fail("empty", "the plan has no motions");

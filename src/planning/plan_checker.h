@@ -26,6 +26,7 @@ struct PlanCheckTolerances {
   double agree_m = 1e-6, agree_rad = 1e-5;
 };
 
-PlanCheck checkPlan(const RegraspContext& ctx, const Plan& plan, const PlanCheckTolerances& tol = {});
+PlanCheck checkPlan(const RegraspContext& ctx, const Plan& plan,
+                    const PlanCheckTolerances& tol = {});
 
 }  // namespace nr

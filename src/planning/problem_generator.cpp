@@ -17,11 +17,13 @@ StateSpec ProblemGenerator::drawState(int arm, const std::function<bool(int)>& g
     while (!grasp_ok(grasp));
     Joints q;
     for (int j = 0; j < 6; ++j) {
-      std::uniform_real_distribution<double> u(PsmKinematics::lowerLimits()[j], PsmKinematics::upperLimits()[j]);
+      std::uniform_real_distribution<double> u(PsmKinematics::lowerLimits()[j],
+                                               PsmKinematics::upperLimits()[j]);
       q[j] = u(rng_);
     }
     const Pose needle = ctx_.needleFromJoints(arm, q, grasp);
-    if (needle.translation().norm() > params_.workspace_radius_m || !ctx_.needleInView(needle)) continue;
+    if (needle.translation().norm() > params_.workspace_radius_m || !ctx_.needleInView(needle))
+      continue;
     SceneConfig c;
     c.q[arm - 1] = q;
     c.needle = needle;

@@ -4,8 +4,8 @@
 
 namespace nr {
 
-HybridWaypoint resolveState(const RegraspContext& ctx, const StateSpec& spec, const std::string& file,
-                            const std::string& field) {
+HybridWaypoint resolveState(const RegraspContext& ctx, const StateSpec& spec,
+                            const std::string& file, const std::string& field) {
   HybridWaypoint w;
   w.held = HeldBy{spec.arm, spec.grasp};
   Joints q;
@@ -21,7 +21,8 @@ HybridWaypoint resolveState(const RegraspContext& ctx, const StateSpec& spec, co
     const IkResult ik = PsmKinematics::inverse(ctx.tipInBase(spec.arm, w.needle, spec.grasp));
     if (!ik.ok())
       throw InputError(file, field + ".needle",
-                       "PSM" + std::to_string(spec.arm) + " cannot hold the needle there with grasp " +
+                       "PSM" + std::to_string(spec.arm) +
+                           " cannot hold the needle there with grasp " +
                            std::to_string(spec.grasp) + ": " + describe(ik));
     q = ik.q;
   }
@@ -30,10 +31,12 @@ HybridWaypoint resolveState(const RegraspContext& ctx, const StateSpec& spec, co
   c.needle = w.needle;
   std::vector<ContactPair> why;
   if (ctx.queries.local().inCollision(c, AllowedContacts::holding(spec.arm), &why))
-    throw InputError(file, field, "state is in collision: " + why.front().body1 + " touches " +
-                                      why.front().body2);
+    throw InputError(
+        file, field,
+        "state is in collision: " + why.front().body1 + " touches " + why.front().body2);
   if (!ctx.needleInView(w.needle))
-    throw InputError(file, field, "the needle is outside the endoscope's view (planning keeps it in view)");
+    throw InputError(file, field,
+                     "the needle is outside the endoscope's view (planning keeps it in view)");
   return w;
 }
 

@@ -7,7 +7,7 @@
 
 namespace nr {
 
-HybridWaypoint resolveState(const RegraspContext& ctx, const StateSpec& spec, const std::string& file,
-                            const std::string& field);
+HybridWaypoint resolveState(const RegraspContext& ctx, const StateSpec& spec,
+                            const std::string& file, const std::string& field);
 
 }  // namespace nr

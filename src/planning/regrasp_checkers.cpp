@@ -65,7 +65,8 @@ bool RegraspMotionValidator::check(const Pose& a, const HeldBy& ha, const Pose& 
     // bit-identical samples and cannot disagree on a borderline contact.
     const Eigen::Vector3d& ta = a.translation();
     const Eigen::Vector3d& tb = b.translation();
-    const bool swap = std::lexicographical_compare(tb.data(), tb.data() + 3, ta.data(), ta.data() + 3);
+    const bool swap =
+        std::lexicographical_compare(tb.data(), tb.data() + 3, ta.data(), ta.data() + 3);
     f = swap ? mp_.transfer(b, a, ha, &samples) : mp_.transfer(a, b, ha, &samples);
   } else {
     // A handoff leaves the needle where it is.

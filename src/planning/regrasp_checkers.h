@@ -1,7 +1,7 @@
 // Owns validity on OMPL's terms: a StateValidityChecker (the needle in the endoscope's view,
 // the holder reaches it within joint limits, the other arm is at home, nothing collides but the
-// holder's jaws with the needle) and a MotionValidator that checks every sample of a transfer or handoff from
-// MotionPrimitives. Both are thread-safe: scene queries come from a per-thread pool.
+// holder's jaws with the needle) and a MotionValidator that checks every sample of a transfer or
+// handoff from MotionPrimitives. Both are thread-safe: scene queries come from a per-thread pool.
 #pragma once
 
 #include <ompl/base/MotionValidator.h>

@@ -40,9 +40,8 @@ class RegraspPlanner {
  public:
   RegraspPlanner(const RegraspContext& ctx, PlannerConfig config = PlannerConfig::defaults());
   // Ends at the time limit, or early when `stop` becomes true (Ctrl-C in the benchmark).
-  PlanningResult solve(const HybridWaypoint& start, const HybridWaypoint& goal,
-                       double time_limit_s, unsigned seed,
-                       const std::atomic<bool>* stop = nullptr) const;
+  PlanningResult solve(const HybridWaypoint& start, const HybridWaypoint& goal, double time_limit_s,
+                       unsigned seed, const std::atomic<bool>* stop = nullptr) const;
   const MotionPrimitives& primitives() const { return primitives_; }
   const PlannerConfig& config() const { return config_; }
 

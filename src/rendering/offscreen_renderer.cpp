@@ -94,13 +94,16 @@ std::vector<int> OffscreenRenderer::renderGeomIds(const mjData* d, const std::st
   std::vector<int> ids(static_cast<size_t>(width_) * static_cast<size_t>(height_), -1);
   for (int y = 0; y < height_; ++y) {
     for (int x = 0; x < width_; ++x) {
-      const unsigned char* p = pixels_.data() + 3 * (static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x));
+      const unsigned char* p =
+          pixels_.data() +
+          3 * (static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x));
       // IDCOLOR paints scene geom i as i + 1 in little-endian RGB.
       const int seg = (p[0] | (p[1] << 8) | (p[2] << 16)) - 1;
       int id = -1;
       if (seg >= 0 && seg < scn_.ngeom && scn_.geoms[seg].objtype == mjOBJ_GEOM)
         id = scn_.geoms[seg].objid;
-      ids[static_cast<size_t>(height_ - 1 - y) * static_cast<size_t>(width_) + static_cast<size_t>(x)] = id;
+      ids[static_cast<size_t>(height_ - 1 - y) * static_cast<size_t>(width_) +
+          static_cast<size_t>(x)] = id;
     }
   }
   return ids;

@@ -11,7 +11,8 @@ struct Image {
   int width = 0, height = 0;
   std::vector<uint8_t> rgb;  // width * height * 3, first row is the top of the picture
   const uint8_t* pixel(int x, int y) const {
-    return rgb.data() + 3 * (static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x));
+    return rgb.data() +
+           3 * (static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x));
   }
 };
 

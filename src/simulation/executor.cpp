@@ -74,7 +74,8 @@ ExecutionTrace Executor::run(const Plan& plan, const GraspSet& grasps, const Fra
   if (faults.weaken_servos_of_arm != 0) {
     const ArmIndex& arm = sc.arm(faults.weaken_servos_of_arm);
     for (int j = 0; j < 6; ++j)
-      for (int act : {arm.pos_actuator[static_cast<size_t>(j)], arm.vel_actuator[static_cast<size_t>(j)]})
+      for (int act :
+           {arm.pos_actuator[static_cast<size_t>(j)], arm.vel_actuator[static_cast<size_t>(j)]})
         for (int k = 0; k < 2; ++k) model_->actuator_forcerange[2 * act + k] *= 1e-3;
   }
   const int needle = sc.needleBody();
@@ -109,7 +110,8 @@ ExecutionTrace Executor::run(const Plan& plan, const GraspSet& grasps, const Fra
       if (s.grasp[a] >= 0) {
         if (faults.disable_weld_of_arm == a + 1 ||
             !switchWeldOn(m, d, arm.grasp_weld, arm.wrist_yaw_body, needle)) {
-          tr.failed_grasps.push_back("PSM" + std::to_string(a + 1) + " at t = " + std::to_string(d->time) + " s");
+          tr.failed_grasps.push_back("PSM" + std::to_string(a + 1) +
+                                     " at t = " + std::to_string(d->time) + " s");
           m->eq_active[arm.grasp_weld] = 0;
         }
       } else {
@@ -142,7 +144,8 @@ ExecutionTrace Executor::run(const Plan& plan, const GraspSet& grasps, const Fra
       q_des[a] = s0.q[a] + alpha * (s1.q[a] - s0.q[a]);
       v_des[a] = last || span <= 0 ? Joints::Zero() : Joints((s1.q[a] - s0.q[a]) / span);
       jaw_des[a] = s0.jaw[a] + alpha * (s1.jaw[a] - s0.jaw[a]);
-      if (faults.knock_with_resting_arm && t >= faults.knock_at_s && s0.grasp[a] < 0 && s0.grasp[1 - a] >= 0) {
+      if (faults.knock_with_resting_arm && t >= faults.knock_at_s && s0.grasp[a] < 0 &&
+          s0.grasp[1 - a] >= 0) {
         // Aim the shaft through the needle's centre and push 20 mm past it.
         const Eigen::Vector3d c = sc.arm(a + 1).base.inverse() * bodyPose(d, needle).translation();
         Joints knock = PsmKinematics::home();
@@ -183,15 +186,18 @@ ExecutionTrace Executor::run(const Plan& plan, const GraspSet& grasps, const Fra
     if (plannedNeedle(s0, q_des, &planned)) {
       const Pose actual = bodyPose(d, needle);
       const double e = translationDistance(planned, actual);
-      tr.max_needle_error_rad = std::max(tr.max_needle_error_rad, rotationDistance(planned, actual));
+      tr.max_needle_error_rad =
+          std::max(tr.max_needle_error_rad, rotationDistance(planned, actual));
       if (e > tr.max_needle_error_m) {
         tr.max_needle_error_m = e;
         tr.worst_needle_time_s = d->time;
       }
     }
     for (int a = 1; a <= 2; ++a) {
-      const Eigen::Vector3d cmd = sc.arm(a).base * PsmKinematics::forward(q_des[a - 1]).translation();
-      const Eigen::Vector3d got = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * sc.arm(a).tip_site);
+      const Eigen::Vector3d cmd =
+          sc.arm(a).base * PsmKinematics::forward(q_des[a - 1]).translation();
+      const Eigen::Vector3d got =
+          Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * sc.arm(a).tip_site);
       tr.max_tracking_error_m = std::max(tr.max_tracking_error_m, (cmd - got).norm());
     }
     bool bad_contact = false;
@@ -199,9 +205,11 @@ ExecutionTrace Executor::run(const Plan& plan, const GraspSet& grasps, const Fra
       const mjContact& c = d->contact[i];
       const int jaw_arm = sc.jawArmOfGeom(c.geom1) | sc.jawArmOfGeom(c.geom2);
       const bool with_needle = sc.isNeedleGeom(c.geom1) || sc.isNeedleGeom(c.geom2);
-      if (with_needle && jaw_arm != 0 && (welded[jaw_arm - 1] >= 0 || s0.at_needle[jaw_arm - 1])) continue;
+      if (with_needle && jaw_arm != 0 && (welded[jaw_arm - 1] >= 0 || s0.at_needle[jaw_arm - 1]))
+        continue;
       bad_contact = true;
-      std::string b1 = sc.bodyName(m->geom_bodyid[c.geom1]), b2 = sc.bodyName(m->geom_bodyid[c.geom2]);
+      std::string b1 = sc.bodyName(m->geom_bodyid[c.geom1]),
+                  b2 = sc.bodyName(m->geom_bodyid[c.geom2]);
       if (b2 < b1) std::swap(b1, b2);
       const std::pair<std::string, std::string> pair(b1, b2);
       if (seen_pairs.insert(pair).second)
@@ -217,7 +225,8 @@ ExecutionTrace Executor::run(const Plan& plan, const GraspSet& grasps, const Fra
         }
       }
     }
-    while (frames && next_frame < tl.motion_ends.size() && d->time >= tl.motion_ends[next_frame].first) {
+    while (frames && next_frame < tl.motion_ends.size() &&
+           d->time >= tl.motion_ends[next_frame].first) {
       frames(tl.motion_ends[next_frame].second, d);
       ++next_frame;
     }
@@ -225,7 +234,8 @@ ExecutionTrace Executor::run(const Plan& plan, const GraspSet& grasps, const Fra
   tr.sim_time_s = d->time;
   for (int a = 1; a <= 2; ++a) {
     tr.holding_at_end[a - 1] = m->eq_active[sc.arm(a).grasp_weld];
-    tr.needle_in_tip_at_end[a - 1] = sitePose(d, sc.arm(a).tip_site).inverse() * bodyPose(d, needle);
+    tr.needle_in_tip_at_end[a - 1] =
+        sitePose(d, sc.arm(a).tip_site).inverse() * bodyPose(d, needle);
   }
   if (frames) {
     char label[32];

@@ -40,13 +40,14 @@ struct ExecutionTrace {
   std::vector<std::string> failed_grasps;
   // At the end: which welds are on, and the needle in each tool-tip frame.
   bool holding_at_end[2] = {false, false};
-  Eigen::Isometry3d needle_in_tip_at_end[2] = {Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity()};
+  Eigen::Isometry3d needle_in_tip_at_end[2] = {Eigen::Isometry3d::Identity(),
+                                               Eigen::Isometry3d::Identity()};
 };
 
 // Faults to inject, for showing that the verifier catches them. All off by default.
 struct ExecutionFaults {
-  int disable_weld_of_arm = 0;     // that arm's grasp weld never switches on (1 or 2)
-  int weaken_servos_of_arm = 0;    // that arm's servos get 1/1000 of their force range
+  int disable_weld_of_arm = 0;          // that arm's grasp weld never switches on (1 or 2)
+  int weaken_servos_of_arm = 0;         // that arm's servos get 1/1000 of their force range
   bool knock_with_resting_arm = false;  // from knock_at_s the arm not holding drives its
   double knock_at_s = 0;                // shaft through the needle over one second
 };

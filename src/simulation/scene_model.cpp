@@ -12,7 +12,8 @@ namespace {
 int require(const mjModel* m, const std::string& file, mjtObj type, const std::string& name,
             const char* what) {
   const int id = mj_name2id(m, type, name.c_str());
-  if (id < 0) throw InputError(file, name, std::string("the scene has no ") + what + " of that name");
+  if (id < 0)
+    throw InputError(file, name, std::string("the scene has no ") + what + " of that name");
   return id;
 }
 
@@ -99,7 +100,8 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
     }
     for (int a = 1; a <= 2; ++a)
       for (int k = 0; k < 2; ++k)
-        if (b == s->arm(a).jaw_body[k]) s->geom_role_[static_cast<size_t>(g)] = a == 1 ? kJaw1 : kJaw2;
+        if (b == s->arm(a).jaw_body[k])
+          s->geom_role_[static_cast<size_t>(g)] = a == 1 ? kJaw1 : kJaw2;
   }
   if (needle_geoms == 0) throw InputError(path, "needle", "body has no collision geoms");
 
@@ -111,13 +113,14 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
     const int site = arm.rcm_site;
     Pose base = Pose::Identity();
     base.translation() = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
-    base.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
+    base.linear() =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
     arm.base = base;
   }
   mj_forward(m, d);  // camera frames need mj_camlight
   s->endoscope_.translation() = Eigen::Map<const Eigen::Vector3d>(d->cam_xpos + 3 * endoscope_cam);
-  s->endoscope_.linear() =
-      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->cam_xmat + 9 * endoscope_cam);
+  s->endoscope_.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
+      d->cam_xmat + 9 * endoscope_cam);
   s->endoscope_fovy_ = m->cam_fovy[endoscope_cam] * 3.14159265358979323846 / 180.0;
   mj_deleteData(d);
   return s;

@@ -5,7 +5,8 @@ namespace nr {
 Pose sitePose(const mjData* d, int site) {
   Pose p = Pose::Identity();
   p.translation() = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
-  p.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
+  p.linear() =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
   return p;
 }
 

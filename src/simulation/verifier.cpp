@@ -24,20 +24,21 @@ Verdict verify(const ExecutionTrace& tr, const HeldBy& goal, const GraspSet& gra
   v.max_needle_error_deg = tr.max_needle_error_rad * kRadToDeg;
   v.unexpected_contacts = static_cast<int>(tr.unexpected_contacts.size());
 
-  v.needle_dropped = tr.max_needle_error_m > tol.needle_m || v.max_needle_error_deg > tol.needle_deg;
+  v.needle_dropped =
+      tr.max_needle_error_m > tol.needle_m || v.max_needle_error_deg > tol.needle_deg;
   if (v.needle_dropped)
-    v.failures.push_back("needle dropped: it left its planned pose by " + fmt(v.max_needle_error_mm) +
-                         " mm / " + fmt(v.max_needle_error_deg) + " deg (limit " + fmt(tol.needle_m * 1000) +
-                         " mm / " + fmt(tol.needle_deg) + " deg), worst at t = " +
-                         fmt(tr.worst_needle_time_s, 4) + " s");
+    v.failures.push_back(
+        "needle dropped: it left its planned pose by " + fmt(v.max_needle_error_mm) + " mm / " +
+        fmt(v.max_needle_error_deg) + " deg (limit " + fmt(tol.needle_m * 1000) + " mm / " +
+        fmt(tol.needle_deg) + " deg), worst at t = " + fmt(tr.worst_needle_time_s, 4) + " s");
   if (tr.first_time_without_grasp_s >= 0)
     v.failures.push_back("no gripper held the needle for " + fmt(tr.time_without_grasp_s, 3) +
                          " s, first at t = " + fmt(tr.first_time_without_grasp_s, 4) + " s");
   for (const std::string& g : tr.failed_grasps)
     v.failures.push_back("grasp weld failed to engage: " + g);
   for (const ContactEvent& c : tr.unexpected_contacts)
-    v.failures.push_back("unexpected contact between " + c.body1 + " and " + c.body2 + " at t = " +
-                         fmt(c.t, 4) + " s");
+    v.failures.push_back("unexpected contact between " + c.body1 + " and " + c.body2 +
+                         " at t = " + fmt(c.t, 4) + " s");
   if (tr.saturated_steps > 0)
     v.failures.push_back("actuator " + tr.first_saturated_actuator + " saturated (" +
                          std::to_string(tr.saturated_steps) + " steps at its force limit)");
@@ -50,11 +51,13 @@ Verdict verify(const ExecutionTrace& tr, const HeldBy& goal, const GraspSet& gra
     const Eigen::Isometry3d& want = grasps[goal.grasp].needle_in_tip;
     const Eigen::Isometry3d& got = tr.needle_in_tip_at_end[g];
     v.final_grasp_error_mm = (want.translation() - got.translation()).norm() * 1000;
-    v.final_grasp_error_deg = Eigen::AngleAxisd(want.linear().transpose() * got.linear()).angle() * kRadToDeg;
+    v.final_grasp_error_deg =
+        Eigen::AngleAxisd(want.linear().transpose() * got.linear()).angle() * kRadToDeg;
     if (v.final_grasp_error_mm > tol.final_m * 1000 || v.final_grasp_error_deg > tol.final_deg)
-      v.failures.push_back("final grasp is off the goal grasp " + std::to_string(goal.grasp) + " by " +
-                           fmt(v.final_grasp_error_mm) + " mm / " + fmt(v.final_grasp_error_deg) +
-                           " deg (limit " + fmt(tol.final_m * 1000) + " mm / " + fmt(tol.final_deg) + " deg)");
+      v.failures.push_back("final grasp is off the goal grasp " + std::to_string(goal.grasp) +
+                           " by " + fmt(v.final_grasp_error_mm) + " mm / " +
+                           fmt(v.final_grasp_error_deg) + " deg (limit " + fmt(tol.final_m * 1000) +
+                           " mm / " + fmt(tol.final_deg) + " deg)");
   }
   v.verified = v.failures.empty();
   return v;

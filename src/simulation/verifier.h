@@ -1,8 +1,8 @@
 // Owns the judgement of a simulated run against its plan and goal: the needle never dropped
 // (within 1 mm and 2 deg of its planned pose throughout), no contact but the jaws of an arm that
-// holds, grasps or releases the needle with the needle, a weld on at every instant, no servo saturated, every grasp taken, and the final
-// needle-in-gripper transform equal to the goal grasp within 0.5 mm and 1 deg. Every failed
-// check is one sentence.
+// holds, grasps or releases the needle with the needle, a weld on at every instant, no servo
+// saturated, every grasp taken, and the final needle-in-gripper transform equal to the goal grasp
+// within 0.5 mm and 1 deg. Every failed check is one sentence.
 #pragma once
 
 #include <string>

@@ -9,7 +9,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
-    nr::parseProblem(std::string(reinterpret_cast<const char*>(data), size), "fuzz/problem.json", 148);
+    nr::parseProblem(std::string(reinterpret_cast<const char*>(data), size), "fuzz/problem.json",
+                     148);
   } catch (const nr::InputError&) {
   }
   return 0;
