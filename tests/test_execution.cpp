@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "io/paths.h"
+#include "scene_fixture.h"
 #include "planning/plan_builder.h"
 #include "planning/plan_checker.h"
 #include "planning/problem_generator.h"
@@ -11,17 +12,8 @@
 
 namespace nr {
 
-class ExecutionTest : public ::testing::Test {
+class ExecutionTest : public SceneFixture {
  protected:
-  static void SetUpTestSuite() {
-    scene_ = SceneModel::load(defaultScenePath());
-    ctx_ = std::make_unique<RegraspContext>(scene_, GraspSet::paper());
-  }
-  static void TearDownTestSuite() {
-    ctx_.reset();
-    scene_.reset();
-  }
-  const RegraspContext& ctx() const { return *ctx_; }
   Plan planFor(const Problem& p, HeldBy* goal) const {
     const HybridWaypoint s = resolveState(ctx(), p.start, "t", "start");
     const HybridWaypoint g = resolveState(ctx(), p.goal, "t", "goal");
@@ -36,11 +28,7 @@ class ExecutionTest : public ::testing::Test {
       if (f.find(what) != std::string::npos) return true;
     return false;
   }
-  static std::shared_ptr<const SceneModel> scene_;
-  static std::unique_ptr<RegraspContext> ctx_;
 };
-std::shared_ptr<const SceneModel> ExecutionTest::scene_;
-std::unique_ptr<RegraspContext> ExecutionTest::ctx_;
 
 // Regression on executed grasps: fixed-seed problems needing 1, 2, 3 handoffs and the paper
 // example execute in dynamics and verify; the final grasp is the goal grasp within 0.5 mm / 1 deg.

@@ -6,6 +6,7 @@
 
 #include "io/input_error.h"
 #include "io/paths.h"
+#include "scene_fixture.h"
 #include "planning/plan_builder.h"
 #include "planning/plan_checker.h"
 #include "planning/problem_generator.h"
@@ -15,24 +16,11 @@
 namespace nr {
 namespace ob = ompl::base;
 
-class PlanningTest : public ::testing::Test {
+class PlanningTest : public SceneFixture {
  protected:
-  static void SetUpTestSuite() {
-    scene_ = SceneModel::load(defaultScenePath());
-    ctx_ = std::make_unique<RegraspContext>(scene_, GraspSet::paper());
-  }
-  static void TearDownTestSuite() {
-    ctx_.reset();
-    scene_.reset();
-  }
-  const RegraspContext& ctx() const { return *ctx_; }
   HybridWaypoint state(const StateSpec& s) const { return resolveState(ctx(), s, "test", "state"); }
 
-  static std::shared_ptr<const SceneModel> scene_;
-  static std::unique_ptr<RegraspContext> ctx_;
 };
-std::shared_ptr<const SceneModel> PlanningTest::scene_;
-std::unique_ptr<RegraspContext> PlanningTest::ctx_;
 
 TEST_F(PlanningTest, StateSpacePassesOmplSanityChecksForANonMetricSpace) {
   auto space = std::make_shared<HybridStateSpace>(ctx(), HybridSpaceParams{});

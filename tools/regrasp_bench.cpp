@@ -7,6 +7,7 @@
 #include <csignal>
 #include <ctime>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <random>
 #include <sstream>
@@ -142,7 +143,8 @@ int run(int argc, char** argv) {
             << " trials per case, limit " << s.time_limit_s << " s, " << s.threads
             << " thread(s)\n\n";
   printTable(std::cout, stats, s.execute);
-  std::cout << "\ncost model (scene query " << query_us << " us, measured now):\n";
+  std::cout << std::fixed << std::setprecision(2) << "\ncost model (scene query " << query_us
+            << " us, measured now):\n";
   for (const CaseStats& c : stats)
     std::cout << "  " << c.config << ", " << c.handoffs << " handoffs: " << c.mean_queries
               << " queries/solve x " << query_us << " us = " << c.mean_queries * query_us * 1e-3
