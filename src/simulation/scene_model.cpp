@@ -5,6 +5,7 @@
 #include <mutex>
 
 #include "io/input_error.h"
+#include "simulation/scene_query.h"
 
 namespace nr {
 namespace {
@@ -108,15 +109,7 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
   // Base frames are fixed: read them once at the reference configuration.
   mjData* d = mj_makeData(m);
   mj_kinematics(m, d);
-  for (int a = 1; a <= 2; ++a) {
-    ArmIndex& arm = s->arms_[static_cast<size_t>(a - 1)];
-    const int site = arm.rcm_site;
-    Pose base = Pose::Identity();
-    base.translation() = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
-    base.linear() =
-        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
-    arm.base = base;
-  }
+  for (ArmIndex& arm : s->arms_) arm.base = sitePose(d, arm.rcm_site);
   mj_forward(m, d);  // camera frames need mj_camlight
   s->endoscope_.translation() = Eigen::Map<const Eigen::Vector3d>(d->cam_xpos + 3 * endoscope_cam);
   s->endoscope_.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
