@@ -1,12 +1,13 @@
 #include <gtest/gtest.h>
 
+#include "benchmark/bench_runner.h"
 #include "io/paths.h"
-#include "scene_fixture.h"
 #include "planning/plan_builder.h"
 #include "planning/plan_checker.h"
 #include "planning/problem_generator.h"
 #include "planning/problem_states.h"
 #include "rendering/offscreen_renderer.h"
+#include "scene_fixture.h"
 #include "simulation/executor.h"
 #include "simulation/verifier.h"
 
@@ -59,6 +60,29 @@ TEST_F(ExecutionTest, PlansForOneTwoThreeHandoffsAndThePaperExampleExecuteAndVer
         name.c_str(), plan.handoffs, v.sim_time_s, v.max_tracking_error_mm, v.max_needle_error_mm,
         v.max_needle_error_deg, v.final_grasp_error_mm, v.final_grasp_error_deg);
   }
+}
+
+// Regression on an executed grasp: trial 12 of the seed-1 one-handoff benchmark hands over
+// between grasps one arc step (5.3 mm) apart, across a sector boundary. When the jaws came in
+// wide open from home, no direct handoff existed and the plan took 3; it now takes the one
+// Table I says and executes.
+TEST_F(ExecutionTest, AdjacentGraspsAreHandedOverDirectlyAndVerify) {
+  ProblemGenerator gen(ctx(), BenchRunner::problemSeed(1, 1, 12));
+  const Problem p = gen.generate(1);
+  const double arc_gap =
+      std::abs(ctx().grasps[p.start.grasp].params.arc - ctx().grasps[p.goal.grasp].params.arc);
+  ASSERT_NEAR(arc_gap, GraspGrid{}.arc_step, 1e-9) << "the premise: neighbouring grasps";
+  const HybridWaypoint s = resolveState(ctx(), p.start, "t", "start");
+  const HybridWaypoint g = resolveState(ctx(), p.goal, "t", "goal");
+  RegraspPlanner planner(ctx());
+  const PlanningResult r = planner.solve(s, g, 30.0, p.seed);
+  ASSERT_TRUE(r.solved);
+  EXPECT_EQ(r.handoffs(), 1);
+  Executor executor(scene_);
+  const Verdict v = verify(executor.run(buildPlan(planner.primitives(), r, "s"), ctx().grasps),
+                           g.held, ctx().grasps);
+  EXPECT_TRUE(v.verified) << (v.failures.empty() ? "" : v.failures[0]);
+  EXPECT_EQ(v.unexpected_contacts, 0);
 }
 
 TEST_F(ExecutionTest, VerifierCatchesAReceiverThatClosesAfterTheGiverLetsGo) {

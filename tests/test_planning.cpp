@@ -3,15 +3,16 @@
 #include <ompl/base/SpaceInformation.h>
 
 #include <chrono>
+#include <random>
 
 #include "io/input_error.h"
 #include "io/paths.h"
-#include "scene_fixture.h"
 #include "planning/plan_builder.h"
 #include "planning/plan_checker.h"
 #include "planning/problem_generator.h"
 #include "planning/problem_states.h"
 #include "planning/regrasp_checkers.h"
+#include "scene_fixture.h"
 
 namespace nr {
 namespace ob = ompl::base;
@@ -19,7 +20,6 @@ namespace ob = ompl::base;
 class PlanningTest : public SceneFixture {
  protected:
   HybridWaypoint state(const StateSpec& s) const { return resolveState(ctx(), s, "test", "state"); }
-
 };
 
 TEST_F(PlanningTest, StateSpacePassesOmplSanityChecksForANonMetricSpace) {
@@ -160,6 +160,58 @@ TEST_F(PlanningTest, MotionValidatorCatchesBadMotionsAndAgreesBothWays) {
   }
   EXPECT_GT(valid_transfers, 0);
   EXPECT_GT(valid_handoffs, 0) << "some handoffs are possible, else the comparison says nothing";
+}
+
+// Open jaws are wider than the wrist: they open only at the pre-grasp, 12 mm from the wire, and
+// are closed whenever the arm moves in joint space, so they never sweep the other instrument.
+TEST_F(PlanningTest, HandoffOpensTheJawsOnlyInTheGraspZone) {
+  MotionPrimitives mp(ctx());
+  // The first of a fixed-seed stream of PSM1 poses that PSM2 reaches too.
+  std::mt19937 rng(5);
+  std::vector<WorldSample> samples;
+  for (int draw = 0; draw < 10000 && samples.empty(); ++draw) {
+    Joints q;
+    for (int j = 0; j < 6; ++j)
+      q[j] = std::uniform_real_distribution<double>(PsmKinematics::lowerLimits()[j],
+                                                    PsmKinematics::upperLimits()[j])(rng);
+    if (mp.handoff(ctx().needleFromJoints(1, q, 147), {1, 147}, {2, 3}, &samples) !=
+        MotionFailure::kNone)
+      samples.clear();
+  }
+  ASSERT_FALSE(samples.empty()) << "no pose both arms reach";
+  int open_samples = 0;
+  for (const WorldSample& s : samples)
+    for (int a = 0; a < 2; ++a) {
+      EXPECT_LE(s.jaw[a], PsmKinematics::kJawApproach + 1e-12);
+      if (s.jaw[a] > 0) {
+        ++open_samples;
+        EXPECT_TRUE(s.at_needle[a]) << "arm " << a + 1 << " open outside its grasp zone";
+        EXPECT_LT(s.grasp[a], 0) << "open jaws do not hold";
+      }
+    }
+  EXPECT_GT(open_samples, 0) << "both arms open at the needle";
+  EXPECT_EQ(samples.back().jaw[0], 0.0);
+  EXPECT_EQ(samples.back().jaw[1], 0.0);
+}
+
+// The approach opening clears the wire by more than the 1 mm planning clearance at every grasp
+// depth, so a receiver coming in open does not push the needle; closed, the jaws are within it.
+TEST_F(PlanningTest, ApproachOpeningClearsTheWireAtEveryDepth) {
+  Joints q;
+  q << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
+  SceneQuery& query = ctx().queries.local();
+  for (int grasp : {0, 49, 98}) {  // depth 2, 3, 4 mm
+    SceneConfig c;
+    c.q[0] = q;
+    c.needle = ctx().needleFromJoints(1, q, grasp);
+    const AllowedContacts none;
+    c.jaw[0] = PsmKinematics::kJawApproach;
+    std::vector<ContactPair> why;
+    EXPECT_FALSE(query.inCollision(c, none, &why))
+        << "grasp " << grasp << ": " << (why.empty() ? "" : why[0].body1 + "-" + why[0].body2);
+    c.jaw[0] = 0;
+    EXPECT_TRUE(query.inCollision(c, none)) << "grasp " << grasp << ": closed jaws hold the wire";
+  }
 }
 
 struct Case {

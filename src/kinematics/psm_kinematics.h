@@ -24,7 +24,11 @@ struct IkResult {
 class PsmKinematics {
  public:
   static constexpr int kDof = 6;
-  static constexpr double kJawOpen = 1.0;  // jaw angle used to approach and release (rad)
+  static constexpr double kJawOpen = 1.0;  // widest jaw angle (rad), the MJCF's range
+  // Jaw angle used to approach and release the needle. Wide enough that the open jaws clear
+  // the wire by at least 1.2 mm a side (over twice the executed deviation); wider jaws sweep
+  // into the other instrument when the two grasps are a few millimetres apart on the arc.
+  static constexpr double kJawApproach = 0.3;
 
   static const Joints& lowerLimits();
   static const Joints& upperLimits();

@@ -97,7 +97,9 @@ MotionFailure MotionPrimitives::handoff(const Pose& needle, const HeldBy& giver,
   out_zone = outpath.size() - out_zone;
 
   const int g = giver.arm - 1, r = receiver.arm - 1;
-  const double open = PsmKinematics::kJawOpen;
+  // Jaws open only at the pre-grasp and close again there on the way out: open jaws are wider
+  // than the wrist, and moving them through the workspace only risks the other instrument.
+  const double open = PsmKinematics::kJawApproach;
   const int jaw_steps = std::max(1, static_cast<int>(std::ceil(open / res_.max_jaw_step)));
   WorldSample s;
   s.needle = needle;
@@ -105,15 +107,16 @@ MotionFailure MotionPrimitives::handoff(const Pose& needle, const HeldBy& giver,
   s.grasp[g] = giver.grasp;
   s.q[r] = PsmKinematics::home();
   out->push_back(s);
-  // Receiver opens at home, comes in open, closes on the wire.
-  for (int i = 1; i <= jaw_steps; ++i) {
-    s.jaw[r] = open * i / jaw_steps;
-    out->push_back(s);
-  }
+  // Receiver comes in closed, opens at the pre-grasp, approaches open, closes on the wire.
   for (size_t i = 0; i < in.size(); ++i) {
     s.q[r] = in[i];
     s.at_needle[r] = i >= in_zone;
     out->push_back(s);
+    if (i == in_zone)
+      for (int k = 1; k <= jaw_steps; ++k) {
+        s.jaw[r] = open * k / jaw_steps;
+        out->push_back(s);
+      }
   }
   for (int i = 1; i <= jaw_steps; ++i) {
     s.jaw[r] = open * (jaw_steps - i) / jaw_steps;
@@ -123,7 +126,7 @@ MotionFailure MotionPrimitives::handoff(const Pose& needle, const HeldBy& giver,
     }
     out->push_back(s);
   }
-  // Giver lets go, backs out open, goes home and closes.
+  // Giver lets go, backs out open to its pre-grasp, closes there and goes home.
   s.grasp[g] = -1;
   s.at_needle[g] = true;
   for (int i = 1; i <= jaw_steps; ++i) {
@@ -133,10 +136,11 @@ MotionFailure MotionPrimitives::handoff(const Pose& needle, const HeldBy& giver,
   for (size_t i = 0; i < outpath.size(); ++i) {
     s.q[g] = outpath[i];
     s.at_needle[g] = i < out_zone;
-    out->push_back(s);
-  }
-  for (int i = 1; i <= jaw_steps; ++i) {
-    s.jaw[g] = open * (jaw_steps - i) / jaw_steps;
+    if (i + 1 == out_zone)
+      for (int k = 1; k <= jaw_steps; ++k) {
+        out->push_back(s);
+        s.jaw[g] = open * (jaw_steps - k) / jaw_steps;
+      }
     out->push_back(s);
   }
   return MotionFailure::kNone;
