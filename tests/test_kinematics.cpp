@@ -9,16 +9,6 @@
 namespace nr {
 namespace {
 
-Joints randomJoints(std::mt19937& rng) {
-  Joints q;
-  for (int j = 0; j < 6; ++j) {
-    std::uniform_real_distribution<double> u(PsmKinematics::lowerLimits()[j],
-                                             PsmKinematics::upperLimits()[j]);
-    q[j] = u(rng);
-  }
-  return q;
-}
-
 TEST(PsmKinematics, MatchesTheDesignCheckValues) {
   Joints q = Joints::Zero();
   Eigen::Isometry3d t = PsmKinematics::forward(q);
@@ -44,8 +34,8 @@ TEST(PsmKinematics, MujocoToolTipSiteEqualsForwardKinematics) {
   std::mt19937 rng(7);
   for (int i = 0; i < 1000; ++i) {
     SceneConfig c;
-    c.q[0] = randomJoints(rng);
-    c.q[1] = randomJoints(rng);
+    c.q[0] = PsmKinematics::uniformWithinLimits(rng);
+    c.q[1] = PsmKinematics::uniformWithinLimits(rng);
     query.set(c);
     for (int arm = 1; arm <= 2; ++arm) {
       const Pose expected = scene->arm(arm).base * PsmKinematics::forward(c.q[arm - 1]);
@@ -75,7 +65,7 @@ TEST(PsmKinematics, BasesArePlacedAsTheDesignSays) {
 TEST(PsmKinematics, InverseRecoversJointsOnTenThousandSamples) {
   std::mt19937 rng(11);
   for (int i = 0; i < 10000; ++i) {
-    const Joints q = randomJoints(rng);
+    const Joints q = PsmKinematics::uniformWithinLimits(rng);
     const Eigen::Isometry3d tip = PsmKinematics::forward(q);
     const IkResult r = PsmKinematics::inverse(tip, q);
     ASSERT_TRUE(r.ok()) << describe(r) << " for " << q.transpose();

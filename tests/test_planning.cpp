@@ -170,10 +170,7 @@ TEST_F(PlanningTest, HandoffOpensTheJawsOnlyInTheGraspZone) {
   std::mt19937 rng(5);
   std::vector<WorldSample> samples;
   for (int draw = 0; draw < 10000 && samples.empty(); ++draw) {
-    Joints q;
-    for (int j = 0; j < 6; ++j)
-      q[j] = std::uniform_real_distribution<double>(PsmKinematics::lowerLimits()[j],
-                                                    PsmKinematics::upperLimits()[j])(rng);
+    const Joints q = PsmKinematics::uniformWithinLimits(rng);
     if (mp.handoff(ctx().needleFromJoints(1, q, 147), {1, 147}, {2, 3}, &samples) !=
         MotionFailure::kNone)
       samples.clear();

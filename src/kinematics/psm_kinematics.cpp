@@ -58,6 +58,13 @@ const Joints& PsmKinematics::upperLimits() {
   return u;
 }
 
+Joints PsmKinematics::uniformWithinLimits(std::mt19937& rng) {
+  Joints q;
+  for (int j = 0; j < kDof; ++j)
+    q[j] = std::uniform_real_distribution<double>(lowerLimits()[j], upperLimits()[j])(rng);
+  return q;
+}
+
 const char* PsmKinematics::jointName(int j) {
   static const char* names[6] = {"outer_yaw", "outer_pitch", "insertion",
                                  "tool_roll", "wrist_pitch", "wrist_yaw"};

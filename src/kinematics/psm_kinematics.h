@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <random>
 #include <string>
 
 namespace nr {
@@ -35,6 +36,9 @@ class PsmKinematics {
   static const char* jointName(int j);  // "outer_yaw", ... as in the MJCF after "psmN_"
   static Joints home();
   static bool withinLimits(const Joints& q, int* violated = nullptr);
+  // A joint vector drawn uniformly within the limits, one draw per joint in order, so a seeded
+  // generator gives the same vector everywhere.
+  static Joints uniformWithinLimits(std::mt19937& rng);
 
   // Tool-tip frame in the base (RCM) frame.
   static Eigen::Isometry3d forward(const Joints& q);

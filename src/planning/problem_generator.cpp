@@ -15,12 +15,7 @@ StateSpec ProblemGenerator::drawState(int arm, const std::function<bool(int)>& g
     int grasp;
     do grasp = grasp_dist(rng_);
     while (!grasp_ok(grasp));
-    Joints q;
-    for (int j = 0; j < 6; ++j) {
-      std::uniform_real_distribution<double> u(PsmKinematics::lowerLimits()[j],
-                                               PsmKinematics::upperLimits()[j]);
-      q[j] = u(rng_);
-    }
+    const Joints q = PsmKinematics::uniformWithinLimits(rng_);
     const Pose needle = ctx_.needleFromJoints(arm, q, grasp);
     if (needle.translation().norm() > params_.workspace_radius_m || !ctx_.needleInView(needle))
       continue;
