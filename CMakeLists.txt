@@ -33,16 +33,43 @@ find_package(nlohmann_json 3 REQUIRED)
 # The shipped scene and problems are found relative to the source tree unless told otherwise.
 add_compile_definitions(NR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# The layers of docs/DESIGN.md, each its own library that links only the layers below it, so the
+# linker keeps the arrows pointing down (scripts/check_layers.cmake holds the includes to it):
+#   core        kinematics, SE(3), grasps, handoff rules, plain data: no MuJoCo, OMPL or JSON
+#   io          problem, plan, report and benchmark files (nlohmann-json), atomic writes
+#   world       the MuJoCo scene, queries, the one validity rule, motion samples and checks
+#   planning    the hybrid state space on OMPL        simulation  executor, monitors, verifier
+#   rendering   OSMesa frames and PNG files
+#   pipeline    validate -> plan -> re-check -> execute -> verify, shared by both tools
+#   benchmark   regrasp-bench's trials and what they print
 if(NR_FUZZ)
-  # The readers and what they use, nothing else: no MuJoCo, OMPL or GL in the fuzz build.
-  set(NR_IO_SOURCES src/io/json_fields.cpp src/io/problem_file.cpp src/io/plan_file.cpp
-      src/io/atomic_file.cpp src/kinematics/se3.cpp src/kinematics/psm_kinematics.cpp)
+  # The fuzz build is io and what it stands on, instrumented, and nothing else.
+  add_compile_options(-g -fsanitize=fuzzer-no-link,address,undefined)
+endif()
+
+add_library(nr_core STATIC
+  src/kinematics/psm_kinematics.cpp
+  src/kinematics/se3.cpp
+  src/grasps/grasp_set.cpp
+  src/grasps/handoff_rules.cpp
+  src/core/bench_results.cpp)
+target_include_directories(nr_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(nr_core PUBLIC Eigen3::Eigen)
+
+add_library(nr_io STATIC
+  src/io/atomic_file.cpp
+  src/io/json_fields.cpp
+  src/io/problem_file.cpp
+  src/io/plan_file.cpp
+  src/io/report_file.cpp
+  src/io/bench_file.cpp)
+target_link_libraries(nr_io PUBLIC nr_core nlohmann_json::nlohmann_json)
+
+if(NR_FUZZ)
   foreach(target fuzz_problem_file fuzz_plan_file)
-    add_executable(${target} tests/fuzz/${target}.cpp ${NR_IO_SOURCES})
-    target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR}/src)
-    target_compile_options(${target} PRIVATE -g -fsanitize=fuzzer,address,undefined)
+    add_executable(${target} tests/fuzz/${target}.cpp)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
-    target_link_libraries(${target} PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
+    target_link_libraries(${target} PRIVATE nr_io)
   endforeach()
   return()
 endif()
@@ -50,44 +77,54 @@ endif()
 find_package(mujoco 2.2.2 REQUIRED)
 find_package(ompl 1.5 REQUIRED)
 
-add_library(needle_regrasp
-  src/kinematics/psm_kinematics.cpp
-  src/kinematics/se3.cpp
-  src/grasps/grasp_set.cpp
-  src/grasps/handoff_rules.cpp
-  src/simulation/scene_model.cpp
-  src/simulation/scene_query.cpp
-  src/rendering/offscreen_renderer.cpp
-  src/rendering/png_io.cpp
-  src/io/atomic_file.cpp
-  src/planning/motion_primitives.cpp
+add_library(nr_world STATIC
+  src/world/scene_model.cpp
+  src/world/scene_query.cpp
+  src/world/world.cpp
+  src/world/motion_primitives.cpp
+  src/world/motion_check.cpp
+  src/world/plan_checker.cpp
+  src/world/problem_states.cpp
+  src/world/problem_generator.cpp)
+target_link_libraries(nr_world PUBLIC nr_core mujoco::mujoco)
+
+add_library(nr_planning STATIC
   src/planning/hybrid_state_space.cpp
   src/planning/regrasp_checkers.cpp
   src/planning/regrasp_planner.cpp
   src/planning/hybrid_path_simplifier.cpp
-  src/planning/plan_builder.cpp
-  src/planning/plan_checker.cpp
-  src/planning/problem_states.cpp
-  src/planning/problem_generator.cpp
-  src/io/json_fields.cpp
-  src/io/problem_file.cpp
-  src/io/plan_file.cpp
-  src/io/report_file.cpp
+  src/planning/plan_builder.cpp)
+target_include_directories(nr_planning PUBLIC ${OMPL_INCLUDE_DIRS})
+target_link_libraries(nr_planning PUBLIC nr_world ${OMPL_LIBRARIES} Threads::Threads)
+
+add_library(nr_simulation STATIC
+  src/simulation/timeline.cpp
+  src/simulation/controller.cpp
+  src/simulation/grasp_welds.cpp
+  src/simulation/monitors.cpp
   src/simulation/executor.cpp
-  src/simulation/verifier.cpp
+  src/simulation/verifier.cpp)
+target_link_libraries(nr_simulation PUBLIC nr_world)
+
+add_library(nr_rendering STATIC
+  src/rendering/offscreen_renderer.cpp
+  src/rendering/png_io.cpp)
+target_include_directories(nr_rendering PUBLIC ${OSMESA_INCLUDE_DIR})
+target_link_libraries(nr_rendering PUBLIC nr_world nr_io PNG::PNG ${OSMESA_LIBRARY})
+
+add_library(nr_pipeline STATIC src/pipeline/pipeline.cpp)
+target_link_libraries(nr_pipeline PUBLIC nr_planning nr_simulation nr_io)
+
+add_library(nr_benchmark STATIC
   src/benchmark/bench_runner.cpp
-  src/benchmark/bench_report.cpp
-)
-target_include_directories(needle_regrasp PUBLIC ${CMAKE_SOURCE_DIR}/src ${OMPL_INCLUDE_DIRS}
-  ${OSMESA_INCLUDE_DIR})
-target_link_libraries(needle_regrasp PUBLIC mujoco::mujoco Eigen3::Eigen nlohmann_json::nlohmann_json
-  ${OMPL_LIBRARIES} PNG::PNG ${OSMESA_LIBRARY} Threads::Threads)
+  src/benchmark/bench_report.cpp)
+target_link_libraries(nr_benchmark PUBLIC nr_pipeline)
 
 add_executable(simulate-and-verify tools/simulate_and_verify.cpp)
-target_link_libraries(simulate-and-verify PRIVATE needle_regrasp CLI11::CLI11)
+target_link_libraries(simulate-and-verify PRIVATE nr_pipeline nr_rendering CLI11::CLI11)
 
 add_executable(regrasp-bench tools/regrasp_bench.cpp)
-target_link_libraries(regrasp-bench PRIVATE needle_regrasp CLI11::CLI11)
+target_link_libraries(regrasp-bench PRIVATE nr_benchmark CLI11::CLI11)
 
 if(NR_BUILD_TESTS)
   enable_testing()

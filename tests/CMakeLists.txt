@@ -3,7 +3,7 @@ include(GoogleTest)
 
 function(nr_test name)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE needle_regrasp GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE nr_benchmark nr_rendering GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -13,6 +13,14 @@ nr_test(test_rendering)
 nr_test(test_grasps)
 nr_test(test_planning)
 nr_test(test_execution)
+
+# Every include of src/ points down the layers; and the check does refuse a tree that does not.
+add_test(NAME layers_include_graph
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}/src -P ${CMAKE_SOURCE_DIR}/scripts/check_layers.cmake)
+add_test(NAME layers_check_refuses_an_upward_include
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}/tests/layers_fixture/src
+          -P ${CMAKE_SOURCE_DIR}/scripts/check_layers.cmake)
+set_tests_properties(layers_check_refuses_an_upward_include PROPERTIES WILL_FAIL TRUE)
 
 # The shipped scene must be what the generator makes from models/.
 add_test(NAME scene_is_generated_from_models
@@ -37,7 +45,7 @@ endif()
 if(NR_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(bench_scene_query bench_scene_query.cpp)
-  target_link_libraries(bench_scene_query PRIVATE needle_regrasp benchmark::benchmark)
+  target_link_libraries(bench_scene_query PRIVATE nr_world benchmark::benchmark)
 endif()
 
 nr_test(test_tools)

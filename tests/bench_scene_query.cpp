@@ -3,7 +3,7 @@
 
 #include "grasps/grasp_set.h"
 #include "io/paths.h"
-#include "simulation/scene_query.h"
+#include "world/scene_query.h"
 
 namespace nr {
 namespace {
@@ -11,9 +11,9 @@ namespace {
 void BM_SceneQueryHome(benchmark::State& state) {
   auto scene = SceneModel::load(defaultScenePath());
   SceneQuery query(scene);
-  SceneConfig c;
+  WorldSample c;
   c.needle.translation() << 0.05, 0.05, -0.03;
-  for (auto _ : state) benchmark::DoNotOptimize(query.inCollision(c, {}));
+  for (auto _ : state) benchmark::DoNotOptimize(query.inCollision(c));
 }
 BENCHMARK(BM_SceneQueryHome);
 
@@ -21,12 +21,12 @@ BENCHMARK(BM_SceneQueryHome);
 void BM_SceneQueryHolding(benchmark::State& state) {
   auto scene = SceneModel::load(defaultScenePath());
   SceneQuery query(scene);
-  SceneConfig c;
+  WorldSample c;
   c.q[0] << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
+  c.grasp[0] = 147;
   c.needle =
       scene->arm(1).base * PsmKinematics::forward(c.q[0]) * GraspSet::paper()[147].needle_in_tip;
-  const AllowedContacts allowed = AllowedContacts::holding(1);
-  for (auto _ : state) benchmark::DoNotOptimize(query.inCollision(c, allowed));
+  for (auto _ : state) benchmark::DoNotOptimize(query.inCollision(c));
 }
 BENCHMARK(BM_SceneQueryHolding);
 

@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "io/paths.h"
-#include "planning/regrasp_context.h"
+#include "world/world.h"
 
 namespace nr {
 
@@ -14,16 +14,16 @@ class SceneFixture : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     scene_ = SceneModel::load(defaultScenePath());
-    ctx_ = std::make_unique<RegraspContext>(scene_, GraspSet::paper());
+    ctx_ = std::make_unique<World>(scene_, GraspSet::paper());
   }
   static void TearDownTestSuite() {
     ctx_.reset();
     scene_.reset();
   }
-  const RegraspContext& ctx() const { return *ctx_; }
+  const World& ctx() const { return *ctx_; }
 
   static inline std::shared_ptr<const SceneModel> scene_;
-  static inline std::unique_ptr<RegraspContext> ctx_;
+  static inline std::unique_ptr<World> ctx_;
 };
 
 }  // namespace nr

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "io/input_error.h"
+#include "core/input_error.h"
 #include "io/paths.h"
 #include "io/plan_file.h"
 #include "io/problem_file.h"
@@ -219,10 +219,10 @@ TEST(BadInputTable, FlagsAndOutputDirectories) {
   EXPECT_EQ(run("--frobnicate", "unknown_flag").code, 2);
   // A directory that cannot be written: a path under a regular file.
   write("bad_inputs_file", "x");
-  const int status = std::system(
-      (std::string(NR_TOOL_DIR) + "/simulate-and-verify --no-render --out bad_inputs_file/sub > "
+  const int status = std::system((std::string(NR_TOOL_DIR) +
+                                  "/simulate-and-verify --no-render --out bad_inputs_file/sub > "
                                   "/dev/null 2> bad_outdir.stderr")
-          .c_str());
+                                     .c_str());
   EXPECT_EQ(WEXITSTATUS(status), 2);
   std::ifstream in("bad_outdir.stderr");
   std::stringstream ss;

@@ -2,6 +2,7 @@
 // OMPL's own ompl_benchmark_statistics when installed), figure and problem files; the same
 // results with one thread or two; Ctrl-C keeps the finished trials. No timing assertions.
 #include <gtest/gtest.h>
+#include <ompl/config.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -75,7 +76,10 @@ TEST(RegraspBench, SmallRunWritesWellFormedResultsLogFigureAndProblems) {
   std::ifstream log("bench_small/r.log");
   std::string first;
   std::getline(log, first);
-  EXPECT_EQ(first, "OMPL version 1.5.2");
+  // The version of the OMPL this was built with, not a number written into the writer.
+  EXPECT_EQ(first, "OMPL version " + std::to_string(OMPL_MAJOR_VERSION) + "." +
+                       std::to_string(OMPL_MINOR_VERSION) + "." +
+                       std::to_string(OMPL_PATCH_VERSION));
   if (fs::exists("/usr/bin/ompl_benchmark_statistics")) {
     fs::remove("bench_small/r.db");
     ASSERT_EQ(sh("ompl_benchmark_statistics bench_small/r.log -d bench_small/r.db > "

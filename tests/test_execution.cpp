@@ -2,22 +2,75 @@
 
 #include "benchmark/bench_runner.h"
 #include "io/paths.h"
+#include "io/problem_file.h"
 #include "planning/plan_builder.h"
-#include "planning/plan_checker.h"
-#include "planning/problem_generator.h"
-#include "planning/problem_states.h"
 #include "rendering/offscreen_renderer.h"
 #include "scene_fixture.h"
-#include "simulation/executor.h"
 #include "simulation/verifier.h"
+#include "world/plan_checker.h"
+#include "world/problem_generator.h"
+#include "world/problem_states.h"
+#include "world/scene_query.h"
 
 namespace nr {
+
+// The faults the verifier must catch, installed through the executor's fault hook.
+// The receiving weld of `arm` never engages.
+class WeldNeverEngages : public FaultHook {
+ public:
+  explicit WeldNeverEngages(int arm) : arm_(arm) {}
+  bool weldEngages(int arm, double) override { return arm != arm_; }
+
+ private:
+  int arm_;
+};
+
+// The servos of `arm` get 1/1000 of their force range.
+class WeakServos : public FaultHook {
+ public:
+  explicit WeakServos(int arm) : arm_(arm) {}
+  void prepare(mjModel* m, const SceneModel& scene) override {
+    const ArmIndex& arm = scene.arm(arm_);
+    for (size_t j = 0; j < 6; ++j)
+      for (int act : {arm.pos_actuator[j], arm.vel_actuator[j]})
+        for (int k = 0; k < 2; ++k) m->actuator_forcerange[2 * act + k] *= 1e-3;
+  }
+
+ private:
+  int arm_;
+};
+
+// From `at_s` the arm not holding drives its shaft through the needle's centre, 20 mm past it,
+// over one second.
+class KnockWithRestingArm : public FaultHook {
+ public:
+  explicit KnockWithRestingArm(double at_s) : at_s_(at_s) {}
+  void command(const mjData* d, const SceneModel& scene, const TrajectorySample& planned,
+               ArmCommand* cmd) override {
+    if (d->time < at_s_) return;
+    for (int a = 0; a < 2; ++a) {
+      if (planned.grasp[a] >= 0 || planned.grasp[1 - a] < 0) continue;
+      const Eigen::Vector3d c =
+          scene.arm(a + 1).base.inverse() * bodyPose(d, scene.needleBody()).translation();
+      Joints knock = PsmKinematics::home();
+      knock[0] = std::atan2(c.x(), -c.z());
+      knock[1] = -std::atan2(c.y(), std::hypot(c.x(), c.z()));
+      knock[2] = std::min(PsmKinematics::upperLimits()[2], c.norm() + 0.02);
+      const double f = std::min(1.0, d->time - at_s_);
+      cmd[a].q = cmd[a].q + f * (knock - cmd[a].q);
+      cmd[a].v = Joints::Zero();
+    }
+  }
+
+ private:
+  double at_s_;
+};
 
 class ExecutionTest : public SceneFixture {
  protected:
   Plan planFor(const Problem& p, HeldBy* goal) const {
-    const HybridWaypoint s = resolveState(ctx(), p.start, "t", "start");
-    const HybridWaypoint g = resolveState(ctx(), p.goal, "t", "goal");
+    const HybridState s = resolveState(ctx(), p.start, "t", "start");
+    const HybridState g = resolveState(ctx(), p.goal, "t", "goal");
     *goal = g.held;
     RegraspPlanner planner(ctx());
     const PlanningResult r = planner.solve(s, g, 30.0, p.seed);
@@ -44,8 +97,7 @@ TEST_F(ExecutionTest, PlansForOneTwoThreeHandoffsAndThePaperExampleExecuteAndVer
   for (const auto& [name, problem] : problems) {
     HeldBy goal;
     const Plan plan = planFor(problem, &goal);
-    const ExecutionTrace trace = executor.run(plan, ctx().grasps);
-    const Verdict v = verify(trace, goal, ctx().grasps);
+    const Verdict v = executeAndVerify(executor, plan, goal, ctx().grasps);
     EXPECT_TRUE(v.verified) << name << ": " << (v.failures.empty() ? "" : v.failures[0]);
     EXPECT_FALSE(v.needle_dropped) << name;
     EXPECT_LT(v.final_grasp_error_mm, 0.5) << name;
@@ -72,15 +124,15 @@ TEST_F(ExecutionTest, AdjacentGraspsAreHandedOverDirectlyAndVerify) {
   const double arc_gap =
       std::abs(ctx().grasps[p.start.grasp].params.arc - ctx().grasps[p.goal.grasp].params.arc);
   ASSERT_NEAR(arc_gap, GraspGrid{}.arc_step, 1e-9) << "the premise: neighbouring grasps";
-  const HybridWaypoint s = resolveState(ctx(), p.start, "t", "start");
-  const HybridWaypoint g = resolveState(ctx(), p.goal, "t", "goal");
+  const HybridState s = resolveState(ctx(), p.start, "t", "start");
+  const HybridState g = resolveState(ctx(), p.goal, "t", "goal");
   RegraspPlanner planner(ctx());
   const PlanningResult r = planner.solve(s, g, 30.0, p.seed);
   ASSERT_TRUE(r.solved);
   EXPECT_EQ(r.handoffs(), 1);
   Executor executor(scene_);
-  const Verdict v = verify(executor.run(buildPlan(planner.primitives(), r, "s"), ctx().grasps),
-                           g.held, ctx().grasps);
+  const Verdict v =
+      executeAndVerify(executor, buildPlan(planner.primitives(), r, "s"), g.held, ctx().grasps);
   EXPECT_TRUE(v.verified) << (v.failures.empty() ? "" : v.failures[0]);
   EXPECT_EQ(v.unexpected_contacts, 0);
 }
@@ -101,7 +153,7 @@ TEST_F(ExecutionTest, VerifierCatchesAReceiverThatClosesAfterTheGiverLetsGo) {
     break;
   }
   Executor executor(scene_);
-  const Verdict v = verify(executor.run(bad, ctx().grasps), goal, ctx().grasps);
+  const Verdict v = executeAndVerify(executor, bad, goal, ctx().grasps);
   EXPECT_FALSE(v.verified);
   EXPECT_TRUE(v.needle_dropped);
   EXPECT_TRUE(mentions(v, "needle dropped"));
@@ -125,15 +177,15 @@ TEST_F(ExecutionTest, VerifierCatchesATransferPushedThroughTheEndoscope) {
     samples.push_back(s);
   }
   Plan plan;
-  plan.waypoints = {PlanWaypoint{held, ctx().needleFromJoints(1, q, 147)},
-                    PlanWaypoint{held, ctx().needleFromJoints(1, qe, 147)}};
+  plan.waypoints = {HybridState{ctx().needleFromJoints(1, q, 147), held},
+                    HybridState{ctx().needleFromJoints(1, qe, 147), held}};
   Motion m;
   m.held = held;
   m.trajectory = timeSamples(samples, 0.0);
   plan.motions.push_back(m);
   EXPECT_FALSE(checkPlan(ctx(), plan).ok) << "the independent re-check sees it too";
   Executor executor(scene_);
-  const Verdict v = verify(executor.run(plan, ctx().grasps), held, ctx().grasps);
+  const Verdict v = executeAndVerify(executor, plan, held, ctx().grasps);
   EXPECT_FALSE(v.verified);
   EXPECT_GE(v.unexpected_contacts, 1);
   EXPECT_TRUE(mentions(v, "endoscope_column"));
@@ -143,13 +195,16 @@ TEST_F(ExecutionTest, VerifierCatchesAPlanEndingInTheWrongGrasp) {
   HeldBy goal;
   const Plan plan = planFor(loadProblem(defaultProblemPath(), ctx().grasps.size()), &goal);
   Executor executor(scene_);
-  const ExecutionTrace trace = executor.run(plan, ctx().grasps);
-  ASSERT_TRUE(verify(trace, goal, ctx().grasps).verified);
+  Verifier verifier;
+  const double t = executor.run(plan, ctx().grasps, verifier.monitors());
+  ASSERT_TRUE(verifier.verdict(goal, ctx().grasps, t).verified);
+  // The same run judged against goals it did not reach.
   const HeldBy wrong{goal.arm, goal.grasp == 147 ? 146 : 147};
-  const Verdict v = verify(trace, wrong, ctx().grasps);
+  const Verdict v = verifier.verdict(wrong, ctx().grasps, t);
   EXPECT_FALSE(v.verified);
   EXPECT_TRUE(mentions(v, "final grasp is off the goal grasp"));
-  const Verdict other_arm = verify(trace, HeldBy{otherArm(goal.arm), goal.grasp}, ctx().grasps);
+  const Verdict other_arm =
+      verifier.verdict(HeldBy{otherArm(goal.arm), goal.grasp}, ctx().grasps, t);
   EXPECT_TRUE(mentions(other_arm, "does not hold the needle at the end"));
 }
 
@@ -157,15 +212,16 @@ TEST_F(ExecutionTest, VerifierCatchesAPlanEndingInTheWrongGrasp) {
 TEST_F(ExecutionTest, VerifierCatchesAReceivingWeldThatFails) {
   HeldBy goal;
   const Plan plan = planFor(loadProblem(defaultProblemPath(), ctx().grasps.size()), &goal);
-  ExecutionFaults faults;
+  int receiver = 0;
   for (const Motion& m : plan.motions)
     if (m.type == Motion::Type::kHandoff) {
-      faults.disable_weld_of_arm = m.receiver.arm;  // the first receiver
+      receiver = m.receiver.arm;  // the first receiver
       break;
     }
-  ASSERT_NE(faults.disable_weld_of_arm, 0);
+  ASSERT_NE(receiver, 0);
+  WeldNeverEngages fault(receiver);
   Executor executor(scene_);
-  const Verdict v = verify(executor.run(plan, ctx().grasps, {}, faults), goal, ctx().grasps);
+  const Verdict v = executeAndVerify(executor, plan, goal, ctx().grasps, {}, &fault);
   EXPECT_FALSE(v.verified);
   EXPECT_TRUE(mentions(v, "grasp weld failed to engage"));
   EXPECT_TRUE(v.needle_dropped);
@@ -174,24 +230,21 @@ TEST_F(ExecutionTest, VerifierCatchesAReceivingWeldThatFails) {
 TEST_F(ExecutionTest, VerifierCatchesAnActuatorThatSaturates) {
   HeldBy goal;
   const Plan plan = planFor(loadProblem(defaultProblemPath(), ctx().grasps.size()), &goal);
-  ExecutionFaults faults;
-  faults.weaken_servos_of_arm = 1;
+  WeakServos fault(1);
   Executor executor(scene_);
-  const Verdict v = verify(executor.run(plan, ctx().grasps, {}, faults), goal, ctx().grasps);
+  const Verdict v = executeAndVerify(executor, plan, goal, ctx().grasps, {}, &fault);
   EXPECT_FALSE(v.verified);
   EXPECT_TRUE(mentions(v, "saturated")) << (v.failures.empty() ? "" : v.failures[0]);
   // The same executor, fault cleared, runs the plan clean again.
-  EXPECT_TRUE(verify(executor.run(plan, ctx().grasps), goal, ctx().grasps).verified);
+  EXPECT_TRUE(executeAndVerify(executor, plan, goal, ctx().grasps).verified);
 }
 
 TEST_F(ExecutionTest, VerifierCatchesTheNeedleKnockedByTheRestingArm) {
   HeldBy goal;
   const Plan plan = planFor(loadProblem(defaultProblemPath(), ctx().grasps.size()), &goal);
-  ExecutionFaults faults;
-  faults.knock_with_resting_arm = true;
-  faults.knock_at_s = 0.5;
+  KnockWithRestingArm fault(0.5);
   Executor executor(scene_);
-  const Verdict v = verify(executor.run(plan, ctx().grasps, {}, faults), goal, ctx().grasps);
+  const Verdict v = executeAndVerify(executor, plan, goal, ctx().grasps, {}, &fault);
   EXPECT_FALSE(v.verified);
   EXPECT_TRUE(mentions(v, "unexpected contact")) << (v.failures.empty() ? "" : v.failures[0]);
   EXPECT_TRUE(mentions(v, "needle"));
@@ -204,7 +257,7 @@ TEST_F(ExecutionTest, KeyFramesShowTheNeedleInTheEndoscope) {
   std::vector<std::string> labels;
   int frames_with_needle = 0;
   Executor executor(scene_);
-  executor.run(plan, ctx().grasps, [&](const std::string& label, const mjData* d) {
+  executor.run(plan, ctx().grasps, {}, [&](const std::string& label, const mjData* d) {
     labels.push_back(label);
     int n = 0;
     for (int id : renderer.renderGeomIds(d, "endoscope"))

@@ -4,7 +4,7 @@
 
 #include "io/paths.h"
 #include "kinematics/psm_kinematics.h"
-#include "simulation/scene_query.h"
+#include "world/scene_query.h"
 
 namespace nr {
 namespace {
@@ -33,7 +33,7 @@ TEST(PsmKinematics, MujocoToolTipSiteEqualsForwardKinematics) {
   SceneQuery query(scene);
   std::mt19937 rng(7);
   for (int i = 0; i < 1000; ++i) {
-    SceneConfig c;
+    WorldSample c;
     c.q[0] = PsmKinematics::uniformWithinLimits(rng);
     c.q[1] = PsmKinematics::uniformWithinLimits(rng);
     query.set(c);

@@ -5,21 +5,22 @@
 #include <chrono>
 #include <random>
 
-#include "io/input_error.h"
+#include "core/input_error.h"
 #include "io/paths.h"
+#include "io/problem_file.h"
 #include "planning/plan_builder.h"
-#include "planning/plan_checker.h"
-#include "planning/problem_generator.h"
-#include "planning/problem_states.h"
 #include "planning/regrasp_checkers.h"
 #include "scene_fixture.h"
+#include "world/plan_checker.h"
+#include "world/problem_generator.h"
+#include "world/problem_states.h"
 
 namespace nr {
 namespace ob = ompl::base;
 
 class PlanningTest : public SceneFixture {
  protected:
-  HybridWaypoint state(const StateSpec& s) const { return resolveState(ctx(), s, "test", "state"); }
+  HybridState state(const StateSpec& s) const { return resolveState(ctx(), s, "test", "state"); }
 };
 
 TEST_F(PlanningTest, StateSpacePassesOmplSanityChecksForANonMetricSpace) {
@@ -198,16 +199,15 @@ TEST_F(PlanningTest, ApproachOpeningClearsTheWireAtEveryDepth) {
   q << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
   SceneQuery& query = ctx().queries.local();
   for (int grasp : {0, 49, 98}) {  // depth 2, 3, 4 mm
-    SceneConfig c;
+    WorldSample c;                 // nobody's jaws allowed at the needle
     c.q[0] = q;
     c.needle = ctx().needleFromJoints(1, q, grasp);
-    const AllowedContacts none;
     c.jaw[0] = PsmKinematics::kJawApproach;
     std::vector<ContactPair> why;
-    EXPECT_FALSE(query.inCollision(c, none, &why))
+    EXPECT_FALSE(query.inCollision(c, &why))
         << "grasp " << grasp << ": " << (why.empty() ? "" : why[0].body1 + "-" + why[0].body2);
     c.jaw[0] = 0;
-    EXPECT_TRUE(query.inCollision(c, none)) << "grasp " << grasp << ": closed jaws hold the wire";
+    EXPECT_TRUE(query.inCollision(c)) << "grasp " << grasp << ": closed jaws hold the wire";
   }
 }
 
@@ -223,7 +223,7 @@ class SolveTest : public PlanningTest, public ::testing::WithParamInterface<Case
 TEST_P(SolveTest, GeneratedProblemIsSolvedAndPassesTheIndependentRecheck) {
   ProblemGenerator gen(ctx(), GetParam().seed);
   const Problem p = gen.generate(GetParam().handoffs);
-  const HybridWaypoint s = state(p.start), g = state(p.goal);
+  const HybridState s = state(p.start), g = state(p.goal);
   ASSERT_EQ(handoffCount(ctx().grasps, s.held, g.held), GetParam().handoffs);
   for (const PlannerConfig& cfg : {PlannerConfig::defaults(), PlannerConfig::paper()}) {
     RegraspPlanner planner(ctx(), cfg);
@@ -252,7 +252,7 @@ INSTANTIATE_TEST_SUITE_P(Handoffs, SolveTest,
 
 TEST_F(PlanningTest, PaperExampleIsSolvedAndTheSameSeedGivesTheSamePlan) {
   const Problem p = loadProblem(defaultProblemPath(), ctx().grasps.size());
-  const HybridWaypoint s = state(p.start), g = state(p.goal);
+  const HybridState s = state(p.start), g = state(p.goal);
   EXPECT_EQ(s.held.arm, 2);
   EXPECT_EQ(s.held.grasp, 0);
   EXPECT_EQ(g.held.arm, 1);
@@ -277,8 +277,8 @@ TEST_F(PlanningTest, PaperExampleIsSolvedAndTheSameSeedGivesTheSamePlan) {
 
 TEST_F(PlanningTest, UnreachableGoalEndsAtTheTimeLimitWithNoPlan) {
   const Problem p = loadProblem(defaultProblemPath(), ctx().grasps.size());
-  const HybridWaypoint s = state(p.start);
-  HybridWaypoint g = s;
+  const HybridState s = state(p.start);
+  HybridState g = s;
   g.held = HeldBy{1, 147};
   g.needle.translation() << 0, 0, -0.5;  // no arm reaches here
   RegraspPlanner planner(ctx());
@@ -328,7 +328,7 @@ TEST_F(PlanningTest, GeneratorGivesValidProblemsNeedingExactlyTheAskedHandoffs) 
   for (int n = 1; n <= 3; ++n) {
     for (int i = 0; i < 5; ++i) {
       const Problem p = gen.generate(n);
-      const HybridWaypoint s = state(p.start), g = state(p.goal);  // throws if invalid
+      const HybridState s = state(p.start), g = state(p.goal);  // throws if invalid
       EXPECT_EQ(handoffCount(ctx().grasps, s.held, g.held), n);
       EXPECT_LE(s.needle.translation().norm(), 0.05);
       EXPECT_LE(g.needle.translation().norm(), 0.05);

@@ -5,7 +5,7 @@
 
 #include "io/paths.h"
 #include "rendering/offscreen_renderer.h"
-#include "simulation/scene_query.h"
+#include "world/scene_query.h"
 
 namespace nr {
 namespace {
@@ -23,7 +23,7 @@ double stddev(const Image& img) {
 TEST(OffscreenRenderer, WritesBothCamerasAsDecodablePngsOfTheAskedSize) {
   auto scene = SceneModel::load(defaultScenePath());
   SceneQuery query(scene);
-  SceneConfig c;
+  WorldSample c;
   c.needle.translation() << 0, 0, 0.02;
   query.set(c);
   OffscreenRenderer renderer(scene, 320, 240);
@@ -45,7 +45,7 @@ TEST(OffscreenRenderer, NeedleIsVisibleInTheEndoscopeAndGoneWhenMovedAway) {
   SceneQuery query(scene);
   OffscreenRenderer renderer(scene, 320, 240);
   auto needlePixels = [&](const Eigen::Vector3d& where) {
-    SceneConfig c;
+    WorldSample c;
     c.needle.translation() = where;
     query.set(c);
     int n = 0;

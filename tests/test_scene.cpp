@@ -2,10 +2,10 @@
 
 #include <algorithm>
 
+#include "core/input_error.h"
 #include "grasps/grasp_set.h"
-#include "io/input_error.h"
 #include "io/paths.h"
-#include "simulation/scene_query.h"
+#include "world/scene_query.h"
 
 namespace nr {
 namespace {
@@ -24,66 +24,74 @@ class SceneQueryTest : public ::testing::Test {
     });
   }
   // The needle held by `arm` at `grasp` with that arm at q.
-  SceneConfig holding(int arm, const Joints& q, int grasp) const {
-    SceneConfig c;
+  WorldSample holding(int arm, const Joints& q, int grasp) const {
+    WorldSample c;
     c.q[arm - 1] = q;
+    c.grasp[arm - 1] = grasp;
     c.needle =
         scene->arm(arm).base * PsmKinematics::forward(q) * GraspSet::paper()[grasp].needle_in_tip;
     return c;
   }
+  // The same instant with nobody's jaws allowed at the needle, or only `arm`'s.
+  static WorldSample allowing(WorldSample c, int arm) {
+    c.grasp[0] = c.grasp[1] = -1;
+    if (arm != 0) c.at_needle[arm - 1] = true;
+    return c;
+  }
   std::shared_ptr<const SceneModel> scene;
   std::unique_ptr<SceneQuery> query;
-  SceneConfig away;
+  WorldSample away;
 };
 
 TEST_F(SceneQueryTest, HomeIsCollisionFree) {
   std::vector<ContactPair> why;
-  EXPECT_FALSE(query->inCollision(away, {}, &why))
+  EXPECT_FALSE(query->inCollision(away, &why))
       << (why.empty() ? "" : why[0].body1 + " " + why[0].body2);
 }
 
 TEST_F(SceneQueryTest, ShaftIntoEndoscopeIsReportedByName) {
-  SceneConfig c = away;
+  WorldSample c = away;
   c.q[0] << -0.2, 0.6, 0.2, 0, 0, 0;
   std::vector<ContactPair> why;
-  ASSERT_TRUE(query->inCollision(c, {}, &why));
+  ASSERT_TRUE(query->inCollision(c, &why));
   EXPECT_TRUE(hasPair(why, "psm1_tool_roll_link", "endoscope_column"));
   // The same pose with the arm withdrawn is free: it is the shaft that hits.
   c.q[0][2] = 0.05;
-  EXPECT_FALSE(query->inCollision(c, {}));
+  EXPECT_FALSE(query->inCollision(c));
 }
 
 TEST_F(SceneQueryTest, ShaftIntoOtherShaftIsReportedByName) {
-  SceneConfig c = away;
+  WorldSample c = away;
   c.q[0] << 0, 0, 0.17, 0, 0, 0;
   c.q[1] << 0, 0, 0.17, 0, 0, 0;
   std::vector<ContactPair> why;
-  ASSERT_TRUE(query->inCollision(c, {}, &why));
+  ASSERT_TRUE(query->inCollision(c, &why));
   EXPECT_TRUE(hasPair(why, "psm1_tool_roll_link", "psm2_tool_roll_link"));
 }
 
 TEST_F(SceneQueryTest, HeldNeedleTouchingItsJawsIsAllowedOnlyForTheHolder) {
   Joints q;
   q << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
-  SceneConfig c = holding(1, q, 147);
+  WorldSample c = holding(1, q, 147);
   std::vector<ContactPair> why;
-  EXPECT_FALSE(query->inCollision(c, AllowedContacts::holding(1), &why))
+  EXPECT_FALSE(query->inCollision(c, &why))
       << (why.empty() ? "" : why[0].body1 + " " + why[0].body2);
   // Press the wire 0.4 mm toward jaw 1 (tip +y): a real jaw-needle contact.
   const Pose tip = scene->arm(1).base * PsmKinematics::forward(q);
   c.needle.pretranslate(tip.linear() * Eigen::Vector3d(0, 0.0004, 0));
   why.clear();
-  ASSERT_TRUE(query->inCollision(c, {}, &why));
+  ASSERT_TRUE(query->inCollision(allowing(c, 0), &why));
   EXPECT_TRUE(hasPair(why, "psm1_jaw1_link", "needle"));
-  EXPECT_FALSE(query->inCollision(c, AllowedContacts::holding(1)));
+  EXPECT_FALSE(query->inCollision(c));
+  EXPECT_FALSE(query->inCollision(allowing(c, 1))) << "in its grasp zone, as holding";
   // Allowing the other arm's jaws does not excuse these.
-  EXPECT_TRUE(query->inCollision(c, AllowedContacts::holding(2)));
+  EXPECT_TRUE(query->inCollision(allowing(c, 2)));
 }
 
 TEST_F(SceneQueryTest, NeedlePushedThroughTheOtherShaftIsReported) {
   Joints q;
   q << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
-  SceneConfig c = holding(1, q, 147);
+  WorldSample c = holding(1, q, 147);
   // Drive PSM2's shaft through the needle's centre of mass.
   const Eigen::Vector3d target = c.needle * Eigen::Vector3d(0, 0.012, 0);
   const Pose base2 = scene->arm(2).base;
@@ -94,7 +102,7 @@ TEST_F(SceneQueryTest, NeedlePushedThroughTheOtherShaftIsReported) {
   q2[2] = local.norm() + 0.03;  // wrist 15 mm past the needle: the shaft crosses it
   c.q[1] = q2;
   std::vector<ContactPair> why;
-  ASSERT_TRUE(query->inCollision(c, AllowedContacts::holding(1), &why));
+  ASSERT_TRUE(query->inCollision(c, &why));
   EXPECT_TRUE(hasPair(why, "psm2_tool_roll_link", "needle"));
 }
 

@@ -12,7 +12,6 @@
 #include "io/paths.h"
 #include "io/plan_file.h"
 #include "rendering/png_io.h"
-#include "simulation/executor.h"
 #include "simulation/verifier.h"
 
 namespace nr {
@@ -87,8 +86,7 @@ TEST_F(ToolTest, ReportNumbersAreTheMeasuredOnes) {
   auto scene = SceneModel::load(defaultScenePath());
   const Plan plan = loadPlan((out_ / "plan.json").string(), GraspSet::paper().size());
   Executor executor(scene);
-  const Verdict v =
-      verify(executor.run(plan, GraspSet::paper()), plan.waypoints.back().held, GraspSet::paper());
+  const Verdict v = executeAndVerify(executor, plan, plan.waypoints.back().held, GraspSet::paper());
   const json e = readJson(out_ / "report.json")["execution"];
   // The plan file rounds nothing that matters (doubles printed in full), and execution is
   // deterministic: the same numbers to 1e-9.

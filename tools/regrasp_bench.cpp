@@ -1,5 +1,6 @@
 // regrasp-bench: the paper's Table IV on seeded random problems, for the paper's settings and
 // the project's default side by side, with an OMPL benchmark log, a results JSON and a figure.
+#include <ompl/util/Console.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -9,13 +10,15 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <random>
 #include <sstream>
 
 #include "benchmark/bench_report.h"
+#include "benchmark/bench_runner.h"
+#include "core/input_error.h"
 #include "io/atomic_file.h"
-#include "io/input_error.h"
+#include "io/bench_file.h"
 #include "io/paths.h"
+#include "pipeline/pipeline.h"
 
 using namespace nr;
 
@@ -40,31 +43,6 @@ std::string machineDescription() {
     }
   return std::string(host) + ", " + model + ", " +
          std::to_string(std::thread::hardware_concurrency()) + " threads";
-}
-
-// Microseconds per scene query on configurations like the planner's (one arm holding the
-// needle somewhere in reach), measured in this run so the cost model uses this machine's speed.
-double measureQueryMicros(const RegraspContext& ctx) {
-  std::mt19937 rng(12345);
-  std::vector<SceneConfig> configs;
-  for (int i = 0; i < 2000; ++i) {
-    SceneConfig c;
-    const int arm = 1 + static_cast<int>(rng() % 2);
-    Joints q;
-    for (int j = 0; j < 6; ++j)
-      q[j] = std::uniform_real_distribution<double>(PsmKinematics::lowerLimits()[j],
-                                                    PsmKinematics::upperLimits()[j])(rng);
-    c.q[arm - 1] = q;
-    c.needle = ctx.needleFromJoints(arm, q, 147);
-    configs.push_back(c);
-  }
-  SceneQuery& query = ctx.queries.local();
-  const auto t0 = std::chrono::steady_clock::now();
-  int hits = 0;
-  for (int rep = 0; rep < 5; ++rep)
-    for (const SceneConfig& c : configs) hits += query.inCollision(c, AllowedContacts::holding(1));
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return s * 1e6 / (5.0 * static_cast<double>(configs.size())) + 0.0 * hits;
 }
 
 std::vector<int> parseCases(const std::string& text) {
@@ -107,7 +85,7 @@ int run(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    return app.exit(e) == 0 ? 0 : kExitBadInput;
   }
   s.cases = parseCases(handoffs);
   s.write_problems_dir = problems_dir;
@@ -115,11 +93,19 @@ int run(int argc, char** argv) {
   if (config == "default" || config == "both") s.configs.push_back(PlannerConfig::defaults());
   // Refuse unwritable outputs before the run, not after it.
   for (const std::string& f : {out, ompl_log, plot})
-    if (!f.empty()) writeFileAtomically(f + ".probe", ""), std::remove((f + ".probe").c_str());
+    if (!f.empty()) {
+      try {
+        writeFileAtomically(f + ".probe", "");
+      } catch (const std::exception&) {
+        throw InputError(f, "", "cannot be written (its directory is missing or read-only)");
+      }
+      std::remove((f + ".probe").c_str());
+    }
 
   auto scene = SceneModel::load(defaultScenePath());
-  RegraspContext ctx(scene, GraspSet::paper());
-  const double query_us = measureQueryMicros(ctx);
+  World ctx(scene, GraspSet::paper());
+  const QueryCost cost = measureQueryCost(ctx, costModelSamples(ctx, 2000, 12345));
+  const double query_us = cost.scene_query_us;
   const std::string machine = machineDescription();
   std::signal(SIGINT, onSigint);
   const bool tty = isatty(2);
@@ -144,11 +130,12 @@ int run(int argc, char** argv) {
             << " thread(s)\n\n";
   printTable(std::cout, stats, s.execute);
   std::cout << std::fixed << std::setprecision(2) << "\ncost model (scene query " << query_us
-            << " us, measured now):\n";
+            << " us, full-model query " << cost.full_query_us << " us, measured now):\n";
   for (const CaseStats& c : stats)
-    std::cout << "  " << c.config << ", " << c.handoffs << " handoffs: " << c.mean_queries
-              << " queries/solve x " << query_us << " us = " << c.mean_queries * query_us * 1e-3
-              << " ms floor; measured mean " << c.mean_s * 1e3 << " ms\n";
+    std::cout << "  " << c.config << ", " << c.handoffs << " handoffs: " << c.mean_scene_queries
+              << " queries/solve x " << query_us
+              << " us = " << c.mean_scene_queries * query_us * 1e-3 << " ms floor; measured mean "
+              << c.mean_s * 1e3 << " ms\n";
   int at_limit = 0;
   double overshoot = 0;
   for (const TrialResult& r : results)
@@ -169,8 +156,15 @@ int run(int argc, char** argv) {
           std::cout << "  " << p.handoffs << " handoffs: mean " << p.mean_s / d.mean_s
                     << "x, median " << p.median_s / d.median_s << "x\n";
   }
-  if (!out.empty())
-    writeFileAtomically(out, benchJson(stats, results, config, s.seed, machine, query_us));
+  if (!out.empty()) {
+    BenchRunInfo info;
+    info.configs = config;
+    info.seed = s.seed;
+    info.machine = machine;
+    info.scene_query_us = cost.scene_query_us;
+    info.full_query_us = cost.full_query_us;
+    writeFileAtomically(out, benchJson(stats, results, info));
+  }
   if (!ompl_log.empty()) {
     OmplLogInfo info;
     info.host = machine.substr(0, machine.find(','));
@@ -186,16 +180,12 @@ int run(int argc, char** argv) {
     writeFileAtomically(ompl_log, omplBenchmarkLog(results, info));
   }
   if (!plot.empty()) writeFileAtomically(plot, planningTimeSvg(results, s.time_limit_s));
-  return g_stop ? 130 : 0;
+  return g_stop ? kExitInterrupted : 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  }
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  return runGuarded([&] { return run(argc, argv); }, std::cerr);
 }

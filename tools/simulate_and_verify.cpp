@@ -1,30 +1,26 @@
 // simulate-and-verify: plans a needle regrasp (or loads a plan), re-checks it, executes it in
 // MuJoCo dynamics, verifies the run and renders key frames. Exit status: 0 verified, 1 executed
-// but verification failed, 2 bad input, 3 no plan within the time limit.
+// but verification failed, 2 bad input, 3 no plan within the time limit, 4 internal error.
+#include <ompl/util/Console.h>
+
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
 #include <optional>
 
+#include "core/input_error.h"
 #include "io/atomic_file.h"
-#include "io/input_error.h"
 #include "io/paths.h"
 #include "io/plan_file.h"
 #include "io/problem_file.h"
 #include "io/report_file.h"
-#include "planning/plan_builder.h"
-#include "planning/plan_checker.h"
-#include "planning/problem_states.h"
+#include "pipeline/pipeline.h"
 #include "rendering/offscreen_renderer.h"
-#include "simulation/executor.h"
-#include "simulation/verifier.h"
 
 namespace fs = std::filesystem;
 using namespace nr;
 
 namespace {
-
-constexpr int kVerified = 0, kNotVerified = 1, kBadInput = 2, kNoPlan = 3;
 
 void prepareOutput(const std::string& out, bool render) {
   std::error_code ec;
@@ -72,11 +68,14 @@ int run(int argc, char** argv) {
   app.add_option("--time-limit", time_limit, "override the problem's time limit (s)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--no-render", no_render, "skip the PNG key frames");
+  app.footer(
+      "Exit status: 0 verified, 1 executed but not verified, 2 bad input, 3 no plan within the "
+      "time limit, 4 internal error.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
-    return code == 0 ? 0 : kBadInput;
+    return code == 0 ? 0 : kExitBadInput;
   }
   const bool problem_given = app.count("--problem") > 0;
 
@@ -102,73 +101,55 @@ int run(int argc, char** argv) {
     // Name the file that pointed at the scene as well as the scene's own fault.
     throw InputError(problem ? problem->file : plan_path, "scene", e.what());
   }
-  RegraspContext ctx(scene, GraspSet::paper());
+  World world(scene, GraspSet::paper());
   prepareOutput(out, !no_render);
-
-  Report report;
-  Plan plan;
-  HeldBy goal;
-  if (loaded) {
-    plan = *loaded;
-    if (plan.waypoints.size() < 1) throw InputError(plan_path, "waypoints", "is empty");
-    goal = problem ? HeldBy{problem->goal.arm, problem->goal.grasp} : plan.waypoints.back().held;
-    report.solved = plan.solved;
-    report.planning_time_s = plan.planning_time_s;
-    report.tree_nodes = plan.tree_nodes;
-  } else {
-    const HybridWaypoint start = resolveState(ctx, problem->start, problem->file, "start");
-    const HybridWaypoint goal_state = resolveState(ctx, problem->goal, problem->file, "goal");
-    goal = goal_state.held;
-    std::cerr << "planning (seed " << problem->seed << ", limit " << problem->time_limit_s
-              << " s)...\n";
-    RegraspPlanner planner(ctx);
-    const PlanningResult result =
-        planner.solve(start, goal_state, problem->time_limit_s, problem->seed);
-    report.solved = result.solved;
-    report.planning_time_s = result.time_s;
-    report.tree_nodes = result.tree_nodes;
-    report.state_checks = result.state_checks;
-    report.motion_checks = result.motion_checks;
-    if (!result.solved) {
-      report.failures.push_back("no plan found within " + std::to_string(problem->time_limit_s) +
-                                " s");
-      saveReport((fs::path(out) / "report.json").string(), report);
-      std::cerr << "no plan found within the time limit\n";
-      return kNoPlan;
-    }
-    plan = buildPlan(planner.primitives(), result, sceneNameForPlan(scene_path));
-    savePlan((fs::path(out) / "plan.json").string(), plan);
-  }
-  report.handoffs = plan.handoffs;
-  report.motions = static_cast<int>(plan.motions.size());
-  std::cerr << "plan: " << plan.handoffs << " handoffs, " << plan.motions.size()
-            << " motions, planned in " << report.planning_time_s << " s\n";
-
-  // Independent dense re-check of every trajectory sample.
-  const PlanCheck check = checkPlan(ctx, plan);
-  report.plan_samples_checked = check.samples;
-  for (const std::string& f : check.failures) report.failures.push_back("plan check: " + f);
 
   std::unique_ptr<OffscreenRenderer> renderer;
   if (!no_render) renderer = std::make_unique<OffscreenRenderer>(scene, 640, 480);
-  FrameHook frames;
+  std::vector<std::string> frames;
+  PipelineHooks hooks;
   if (renderer) {
-    frames = [&](const std::string& label, const mjData* d) {
+    hooks.frames = [&](const std::string& label, const mjData* d) {
       for (const char* cam : {"endoscope", "overview"}) {
         const std::string rel = "frames/" + label + "_" + cam + ".png";
         writePng((fs::path(out) / rel).string(), renderer->render(d, cam));
-        report.frames.push_back(rel);
+        frames.push_back(rel);
       }
     };
   }
-  std::cerr << "executing in MuJoCo...\n";
-  Executor executor(scene);
-  const ExecutionTrace trace = executor.run(plan, ctx.grasps, frames);
-  const Verdict verdict = verify(trace, goal, ctx.grasps);
-  for (const std::string& f : verdict.failures) report.failures.push_back(f);
-  report.execution = verdict;
+  hooks.planned = [&](const Plan& plan) {
+    if (!loaded) savePlan((fs::path(out) / "plan.json").string(), plan);
+    std::cerr << "plan: " << plan.handoffs << " handoffs, " << plan.motions.size()
+              << " motions, planned in " << plan.planning_time_s << " s\n";
+    std::cerr << "re-checking and executing in MuJoCo...\n";
+  };
+
+  Pipeline pipeline(world, PlannerConfig::defaults());
+  PipelineRun run;
+  if (loaded) {
+    if (loaded->waypoints.empty()) throw InputError(plan_path, "waypoints", "is empty");
+    const HeldBy goal =
+        problem ? HeldBy{problem->goal.arm, problem->goal.grasp} : loaded->waypoints.back().held;
+    hooks.planned(*loaded);
+    run = pipeline.replay(*loaded, goal, hooks);
+  } else {
+    pipeline.validate(*problem);  // refused before the planning message
+    std::cerr << "planning (seed " << problem->seed << ", limit " << problem->time_limit_s
+              << " s)...\n";
+    run = pipeline.run(*problem, sceneNameForPlan(scene_path), hooks);
+  }
+  Report report = run.report();
+  report.frames = frames;
+  if (!run.plan) {
+    report.failures.push_back("no plan found within " + std::to_string(problem->time_limit_s) +
+                              " s");
+    saveReport((fs::path(out) / "report.json").string(), report);
+    std::cerr << "no plan found within the time limit\n";
+    return kExitNoPlan;
+  }
   saveReport((fs::path(out) / "report.json").string(), report);
 
+  const Verdict& verdict = *run.verdict;
   std::cerr << "simulated " << verdict.sim_time_s << " s: tracking error "
             << verdict.max_tracking_error_mm << " mm, needle error " << verdict.max_needle_error_mm
             << " mm / " << verdict.max_needle_error_deg << " deg, final grasp error "
@@ -177,23 +158,16 @@ int run(int argc, char** argv) {
   if (!report.failures.empty()) {
     std::cerr << "NOT VERIFIED:\n";
     for (const std::string& f : report.failures) std::cerr << "  - " << f << "\n";
-    return kNotVerified;
+    return kExitNotVerified;
   }
-  std::cerr << "verified; wrote " << out << "/plan.json, report.json"
+  std::cerr << "verified; wrote " << out << "/" << (loaded ? "" : "plan.json, ") << "report.json"
             << (renderer ? " and " + std::to_string(report.frames.size()) + " frames" : "") << "\n";
-  return kVerified;
+  return kExitVerified;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kBadInput;
-  }
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  return runGuarded([&] { return run(argc, argv); }, std::cerr);
 }

@@ -1,84 +1,15 @@
 #include "benchmark/bench_report.h"
 
 #include <ompl/base/PlannerStatus.h>
+#include <ompl/config.h>
 
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 namespace nr {
-
-namespace {
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  // Linear interpolation between closest ranks.
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(pos));
-  const size_t hi = std::min(v.size() - 1, lo + 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
-}  // namespace
-
-std::vector<CaseStats> summarize(const std::vector<TrialResult>& results) {
-  std::vector<CaseStats> out;
-  std::map<std::pair<std::string, int>, size_t> index;
-  std::vector<std::vector<double>> times;
-  for (const TrialResult& r : results) {
-    if (!r.finished) continue;
-    auto key = std::make_pair(r.config, r.handoffs_needed);
-    if (!index.count(key)) {
-      index[key] = out.size();
-      CaseStats s;
-      s.config = r.config;
-      s.handoffs = r.handoffs_needed;
-      out.push_back(s);
-      times.emplace_back();
-    }
-    const size_t i = index[key];
-    CaseStats& s = out[i];
-    ++s.trials;
-    s.mean_tree_nodes += r.tree_nodes;
-    s.mean_validity_checks += static_cast<double>(r.state_checks + r.motion_checks);
-    s.mean_queries += static_cast<double>(r.state_checks + r.samples_checked);
-    if (r.solved) {
-      ++s.successes;
-      times[i].push_back(r.time_s);
-      if (r.plan_handoffs > r.handoffs_needed) ++s.extra_handoff_plans;
-    }
-    if (r.executed) ++s.executed;
-    if (r.executed_ok) ++s.executed_ok;
-  }
-  for (size_t i = 0; i < out.size(); ++i) {
-    CaseStats& s = out[i];
-    const std::vector<double>& t = times[i];
-    if (s.trials > 0) {
-      s.mean_tree_nodes /= s.trials;
-      s.mean_validity_checks /= s.trials;
-      s.mean_queries /= s.trials;
-    }
-    if (t.empty()) {
-      s.mean_s = s.std_s = s.min_s = s.median_s = s.p95_s = s.max_s = std::nan("");
-      continue;
-    }
-    double sum = 0;
-    for (double x : t) sum += x;
-    s.mean_s = sum / static_cast<double>(t.size());
-    double var = 0;
-    for (double x : t) var += (x - s.mean_s) * (x - s.mean_s);
-    s.std_s = t.size() > 1 ? std::sqrt(var / static_cast<double>(t.size() - 1)) : 0.0;
-    s.min_s = *std::min_element(t.begin(), t.end());
-    s.max_s = *std::max_element(t.begin(), t.end());
-    s.median_s = quantile(t, 0.5);
-    s.p95_s = quantile(t, 0.95);
-  }
-  return out;
-}
 
 void printTable(std::ostream& out, const std::vector<CaseStats>& stats, bool executed) {
   out << std::left << std::setw(9) << "config" << std::setw(11) << "case" << std::right
@@ -105,58 +36,6 @@ void printTable(std::ostream& out, const std::vector<CaseStats>& stats, bool exe
   out.unsetf(std::ios::fixed);
 }
 
-std::string benchJson(const std::vector<CaseStats>& stats, const std::vector<TrialResult>& results,
-                      const std::string& configs, unsigned seed, const std::string& machine,
-                      double query_us) {
-  using nlohmann::json;
-  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
-  json cases = json::array();
-  for (const CaseStats& s : stats)
-    cases.push_back({{"config", s.config},
-                     {"handoffs", s.handoffs},
-                     {"trials", s.trials},
-                     {"successes", s.successes},
-                     {"mean_s", num(s.mean_s)},
-                     {"std_s", num(s.std_s)},
-                     {"min_s", num(s.min_s)},
-                     {"median_s", num(s.median_s)},
-                     {"p95_s", num(s.p95_s)},
-                     {"max_s", num(s.max_s)},
-                     {"mean_tree_nodes", s.mean_tree_nodes},
-                     {"mean_validity_checks", s.mean_validity_checks},
-                     {"mean_scene_queries", s.mean_queries},
-                     {"cost_floor_s", s.mean_queries * query_us * 1e-6},
-                     {"extra_handoff_plans", s.extra_handoff_plans},
-                     {"executed_ok", s.executed_ok}});
-  json trials = json::array();
-  for (const TrialResult& r : results) {
-    if (!r.finished) continue;
-    json t{{"config", r.config},
-           {"handoffs_needed", r.handoffs_needed},
-           {"trial", r.trial},
-           {"problem_seed", r.problem_seed},
-           {"solved", r.solved},
-           {"time_s", r.time_s},
-           {"tree_nodes", r.tree_nodes},
-           {"state_checks", r.state_checks},
-           {"motion_checks", r.motion_checks},
-           {"plan_handoffs", r.plan_handoffs}};
-    if (r.executed) {
-      t["executed_ok"] = r.executed_ok;
-      if (!r.failure.empty()) t["failure"] = r.failure;
-    }
-    trials.push_back(t);
-  }
-  json j{{"format", "needle-regrasp-bench/1"},
-         {"config", configs},
-         {"seed", seed},
-         {"machine", machine},
-         {"scene_query_us", query_us},
-         {"cases", cases},
-         {"trials", trials}};
-  return j.dump(2) + "\n";
-}
-
 std::string omplBenchmarkLog(const std::vector<TrialResult>& results, const OmplLogInfo& info) {
   // The text format of ompl::tools::Benchmark::saveResultsToStream (OMPL 1.5), one experiment
   // with one "planner" per configuration and handoff case.
@@ -171,7 +50,9 @@ std::string omplBenchmarkLog(const std::vector<TrialResult>& results, const Ompl
   }
   std::ostringstream o;
   o.precision(10);
-  o << "OMPL version 1.5.2\n";
+  // Debian's ompl/config.h leaves OMPL_VERSION empty; the numbers are in its parts.
+  o << "OMPL version " << OMPL_MAJOR_VERSION << "." << OMPL_MINOR_VERSION << "."
+    << OMPL_PATCH_VERSION << "\n";
   o << "Experiment needle-regrasp\n";
   o << "Running on " << (info.host.empty() ? "UNKNOWN" : info.host) << "\n";
   o << "Starting at " << info.start_time << "\n";

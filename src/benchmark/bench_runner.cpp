@@ -1,22 +1,20 @@
 #include "benchmark/bench_runner.h"
 
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <random>
 #include <thread>
 
 #include "io/problem_file.h"
-#include "planning/plan_builder.h"
-#include "planning/plan_checker.h"
-#include "planning/problem_generator.h"
-#include "planning/problem_states.h"
-#include "simulation/executor.h"
-#include "simulation/verifier.h"
+#include "pipeline/pipeline.h"
+#include "world/problem_generator.h"
 
 namespace nr {
 
-BenchRunner::BenchRunner(const RegraspContext& ctx, BenchSettings settings)
-    : ctx_(ctx), s_(std::move(settings)) {}
+BenchRunner::BenchRunner(const World& world, BenchSettings settings)
+    : world_(world), s_(std::move(settings)) {}
 
 unsigned BenchRunner::problemSeed(unsigned seed, int handoffs, int trial) {
   // A fixed mix (splitmix-style) so neighbouring trials get unrelated generators.
@@ -40,16 +38,16 @@ std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop,
     for (int n : s_.cases)
       for (int t = 0; t < s_.trials; ++t) jobs.push_back(Job{c, n, t});
   std::vector<TrialResult> results(jobs.size());
-  std::vector<std::unique_ptr<RegraspPlanner>> planners;
-  for (const PlannerConfig& c : s_.configs)
-    planners.push_back(std::make_unique<RegraspPlanner>(ctx_, c));
   if (!s_.write_problems_dir.empty()) std::filesystem::create_directories(s_.write_problems_dir);
 
   std::atomic<size_t> next{0};
   std::atomic<int> done{0};
   std::mutex progress_mutex;
   auto worker = [&] {
-    std::unique_ptr<Executor> executor;
+    // One pipeline per configuration and thread: each owns its executor.
+    std::vector<std::unique_ptr<Pipeline>> pipelines;
+    for (const PlannerConfig& c : s_.configs)
+      pipelines.push_back(std::make_unique<Pipeline>(world_, c, s_.execute));
     while (!stop) {
       const size_t i = next++;
       if (i >= jobs.size()) break;
@@ -59,35 +57,28 @@ std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop,
       r.handoffs_needed = job.handoffs;
       r.trial = job.trial;
       r.problem_seed = problemSeed(s_.seed, job.handoffs, job.trial);
-      ProblemGenerator gen(ctx_, r.problem_seed);
-      const Problem problem = gen.generate(job.handoffs);
+      ProblemGenerator gen(world_, r.problem_seed);
+      Problem problem = gen.generate(job.handoffs);
+      problem.file = "generated";
+      problem.time_limit_s = s_.time_limit_s;
       if (!s_.write_problems_dir.empty() && job.config == 0) {
         char name[64];
         std::snprintf(name, sizeof(name), "/handoffs%d_trial%03d.json", job.handoffs, job.trial);
         saveProblem(s_.write_problems_dir + name, problem);
       }
-      const HybridWaypoint start = resolveState(ctx_, problem.start, "generated", "start");
-      const HybridWaypoint goal = resolveState(ctx_, problem.goal, "generated", "goal");
-      const RegraspPlanner& planner = *planners[job.config];
-      const PlanningResult pr = planner.solve(start, goal, s_.time_limit_s, problem.seed, &stop);
+      const PipelineRun run = pipelines[job.config]->run(problem, world_.scene->path(), {}, &stop);
+      const PlanningResult& pr = run.planning;
       r.solved = pr.solved;
       r.time_s = pr.time_s;
       r.tree_nodes = pr.tree_nodes;
       r.state_checks = pr.state_checks;
       r.motion_checks = pr.motion_checks;
-      r.samples_checked = pr.samples_checked;
+      r.scene_queries = pr.scene_queries;
       r.plan_handoffs = pr.handoffs();
-      if (pr.solved && s_.execute) {
-        if (!executor) executor = std::make_unique<Executor>(ctx_.scene);
-        const Plan plan = buildPlan(planner.primitives(), pr, ctx_.scene->path());
-        const PlanCheck check = checkPlan(ctx_, plan);
-        const Verdict v = verify(executor->run(plan, ctx_.grasps), goal.held, ctx_.grasps);
+      if (run.verdict) {
         r.executed = true;
-        r.executed_ok = check.ok && v.verified;
-        if (!check.ok)
-          r.failure = "plan check: " + check.failures.front();
-        else if (!v.verified)
-          r.failure = v.failures.front();
+        r.executed_ok = run.verified();
+        r.failure = run.firstFailure();
       }
       // An interrupted solve is not a result.
       r.finished = !(stop && !pr.solved);
@@ -103,6 +94,49 @@ std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop,
   worker();
   for (std::thread& t : pool) t.join();
   return results;
+}
+
+std::vector<WorldSample> costModelSamples(const World& world, int count, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::vector<WorldSample> samples;
+  while (static_cast<int>(samples.size()) < count) {
+    const HeldBy held{1 + static_cast<int>(rng() % 2), 147};
+    const Joints q = PsmKinematics::uniformWithinLimits(rng);
+    samples.push_back(world.holding(held, q, world.needleFromJoints(held.arm, q, held.grasp)));
+  }
+  return samples;
+}
+
+QueryCost measureQueryCost(const World& world, const std::vector<WorldSample>& samples) {
+  constexpr int kRepeats = 5;
+  using clock = std::chrono::steady_clock;
+  auto perQueryUs = [&](clock::duration d) {
+    return std::chrono::duration<double, std::micro>(d).count() /
+           (kRepeats * static_cast<double>(samples.size()));
+  };
+  QueryCost c;
+  SceneQuery& query = world.queries.local();
+  long hits = 0;
+  auto t0 = clock::now();
+  for (int rep = 0; rep < kRepeats; ++rep)
+    for (const WorldSample& s : samples) hits += query.inCollision(s);
+  c.scene_query_us = perQueryUs(clock::now() - t0);
+
+  const mjModel* m = world.scene->model();
+  mjData* d = mj_makeData(m);
+  t0 = clock::now();
+  for (int rep = 0; rep < kRepeats; ++rep)
+    for (const WorldSample& s : samples) {
+      writeSample(*world.scene, s, d->qpos);
+      mj_kinematics(m, d);
+      mj_collision(m, d);
+      hits += d->ncon;
+    }
+  c.full_query_us = perQueryUs(clock::now() - t0);
+  mj_deleteData(d);
+  // Keeps the loops from being optimised away.
+  if (hits < 0) c.scene_query_us = -1;
+  return c;
 }
 
 }  // namespace nr

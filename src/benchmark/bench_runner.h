@@ -1,7 +1,7 @@
 // Owns running benchmark trials like the paper's Table IV: for each configuration and handoff
-// case, seeded random problems (the same problems for every configuration), solved with a time
-// limit, optionally built into plans, re-checked and executed. Trials run on worker threads;
-// each result depends only on its seed, never on the schedule.
+// case, seeded random problems (the same problems for every configuration), each put through
+// the pipeline (plan; with execute also re-check, execute, verify). Trials run on worker
+// threads; each result depends only on its seed, never on the schedule.
 #pragma once
 
 #include <atomic>
@@ -9,24 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "core/bench_results.h"
 #include "planning/regrasp_planner.h"
 
 namespace nr {
-
-struct TrialResult {
-  std::string config;
-  int handoffs_needed = 0;
-  int trial = 0;
-  unsigned problem_seed = 0;
-  bool finished = false;  // false: not run (interrupted)
-  bool solved = false;
-  double time_s = 0;
-  int tree_nodes = 0;
-  long state_checks = 0, motion_checks = 0, samples_checked = 0;
-  int plan_handoffs = 0;
-  bool executed = false, executed_ok = false;
-  std::string failure;  // why execution or the re-check failed
-};
 
 struct BenchSettings {
   std::vector<PlannerConfig> configs;
@@ -43,15 +29,24 @@ using ProgressFn = std::function<void(int done, int total)>;
 
 class BenchRunner {
  public:
-  BenchRunner(const RegraspContext& ctx, BenchSettings settings);
+  BenchRunner(const World& world, BenchSettings settings);
   // Runs every trial; stops starting new ones once `stop` is set. Results are in a fixed order
   // (config, case, trial); unfinished ones have finished = false.
   std::vector<TrialResult> run(const std::atomic<bool>& stop, const ProgressFn& progress = {});
   static unsigned problemSeed(unsigned seed, int handoffs, int trial);
 
  private:
-  const RegraspContext& ctx_;
+  const World& world_;
   BenchSettings s_;
 };
+
+// The cost of one scene query, measured now on states like the planner's (one arm holding the
+// needle somewhere in reach, the other at home), each with its own allowed contacts.
+struct QueryCost {
+  double scene_query_us = 0;  // the planner's own query (planning model, contact filter)
+  double full_query_us = 0;   // plain mj_kinematics + mj_collision on the physics model
+};
+std::vector<WorldSample> costModelSamples(const World& world, int count, unsigned seed);
+QueryCost measureQueryCost(const World& world, const std::vector<WorldSample>& samples);
 
 }  // namespace nr

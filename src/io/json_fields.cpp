@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 namespace nr {
 
@@ -40,7 +41,36 @@ json JsonReader::parseText(const std::string& text) const {
         --depth;
     }
     if (max_depth > 64) fail("", "JSON nested deeper than 64 levels");
-    return json::parse(text);
+    // A key given twice in one object would otherwise keep one of the two silently.
+    std::vector<std::set<std::string>> seen;
+    std::vector<std::string> keys;  // the key path down to the object being read
+    const json::parser_callback_t refuse_duplicates = [&](int, json::parse_event_t event,
+                                                          json& parsed) {
+      switch (event) {
+        case json::parse_event_t::object_start:
+          seen.emplace_back();
+          keys.emplace_back();
+          break;
+        case json::parse_event_t::key: {
+          const std::string key = parsed.get<std::string>();
+          std::string path;
+          for (size_t i = 0; i + 1 < keys.size(); ++i)
+            if (!keys[i].empty()) path += keys[i] + ".";
+          path += key;
+          if (!seen.back().insert(key).second) fail(path, "is given twice");
+          keys.back() = key;
+          break;
+        }
+        case json::parse_event_t::object_end:
+          seen.pop_back();
+          keys.pop_back();
+          break;
+        default:
+          break;
+      }
+      return true;
+    };
+    return json::parse(text, refuse_duplicates);
   } catch (const json::exception& e) {
     // parse_error, and out_of_range for numbers past double's range (found by the fuzzer).
     fail("", std::string("not valid JSON: ") + e.what());

@@ -6,7 +6,7 @@
 #include <set>
 #include <string>
 
-#include "io/input_error.h"
+#include "core/input_error.h"
 #include "kinematics/psm_kinematics.h"
 #include "kinematics/se3.h"
 

@@ -29,7 +29,7 @@ std::string planToJson(const Plan& plan) {
          {"solved", plan.solved},         {"planning_time_s", plan.planning_time_s},
          {"tree_nodes", plan.tree_nodes}, {"handoffs", plan.handoffs}};
   json wps = json::array();
-  for (const PlanWaypoint& w : plan.waypoints)
+  for (const HybridState& w : plan.waypoints)
     wps.push_back(
         {{"arm", w.held.arm}, {"grasp", w.held.grasp}, {"needle", toJson(toPoseData(w.needle))}});
   j["waypoints"] = wps;
@@ -94,7 +94,7 @@ static Plan planFromJson(const JsonReader& r, const json& j, int grasp_count) {
   for (size_t i = 0; i < wps.size(); ++i) {
     const std::string at = "waypoints[" + std::to_string(i) + "]";
     r.object(wps[i], at);
-    PlanWaypoint w;
+    HybridState w;
     w.held.arm = static_cast<int>(r.integer(r.field(wps[i], at, "arm"), at + ".arm", 1, 2));
     w.held.grasp = static_cast<int>(
         r.integer(r.field(wps[i], at, "grasp"), at + ".grasp", 0, grasp_count - 1));

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "io/plan.h"
+#include "core/plan.h"
 
 namespace nr {
 

@@ -1,29 +1,12 @@
 // Owns the problem file (INTERFACES.md): reading and checking its syntax and types. Whether its
-// states are reachable and collision-free is decided against a scene (planning/problem_states.h).
+// states are reachable and collision-free is decided against a scene (world/problem_states.h).
 #pragma once
 
-#include <optional>
 #include <string>
 
-#include "kinematics/psm_kinematics.h"
-#include "kinematics/se3.h"
+#include "core/problem.h"
 
 namespace nr {
-
-struct StateSpec {
-  int arm = 1;
-  int grasp = 0;
-  std::optional<PoseData> needle;  // exactly one of needle / joints
-  std::optional<Joints> joints;
-};
-
-struct Problem {
-  std::string file;   // where it was read from ("" when made in memory)
-  std::string scene;  // resolved path
-  StateSpec start, goal;
-  double time_limit_s = 60;
-  unsigned seed = 1;
-};
 
 // Throws InputError naming the file, the field and the reason. `grasp_count` bounds the grasp
 // indices.

@@ -92,6 +92,28 @@ Eigen::Isometry3d PsmKinematics::forward(const Joints& q) {
   return t * tip;
 }
 
+Jacobian PsmKinematics::jacobian(const Joints& q) {
+  // Each modified-DH joint turns or slides about the z axis of its own frame T_0..T_i.
+  Eigen::Isometry3d frames[kDof];
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  for (int j = 0; j < kDof; ++j) {
+    t = t * dhTransform(kDh[j], q[j]);
+    frames[j] = t;
+  }
+  const Eigen::Vector3d tip = forward(q).translation();
+  Jacobian jac = Jacobian::Zero();
+  for (int j = 0; j < kDof; ++j) {
+    const Eigen::Vector3d z = frames[j].linear().col(2);
+    if (kDh[j].prismatic) {
+      jac.block<3, 1>(0, j) = z;
+    } else {
+      jac.block<3, 1>(0, j) = z.cross(tip - frames[j].translation());
+      jac.block<3, 1>(3, j) = z;
+    }
+  }
+  return jac;
+}
+
 IkResult PsmKinematics::inverse(const Eigen::Isometry3d& tip, const Joints& near) {
   IkResult r;
   const Eigen::Vector3d p = tip.translation();

@@ -12,6 +12,7 @@ namespace nr {
 
 // Outer yaw, outer pitch, insertion (m), tool roll, wrist pitch, wrist yaw. The jaw is separate.
 using Joints = Eigen::Matrix<double, 6, 1>;
+using Jacobian = Eigen::Matrix<double, 6, 6>;
 
 enum class IkStatus { kOk, kOutOfReach, kPastLimits };
 
@@ -42,6 +43,9 @@ class PsmKinematics {
 
   // Tool-tip frame in the base (RCM) frame.
   static Eigen::Isometry3d forward(const Joints& q);
+  // Geometric Jacobian of the tool tip in the base frame: rows 0-2 the tip's linear velocity,
+  // rows 3-5 its angular velocity, per unit rate of each joint (rad/s, m/s for insertion).
+  static Jacobian jacobian(const Joints& q);
 
   // Closed-form inverse. `near` picks the tool-roll branch (roll is unwrapped to the value
   // nearest near[3]). Every returned solution is re-checked with forward kinematics, so a pose

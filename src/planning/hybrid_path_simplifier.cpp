@@ -4,20 +4,14 @@
 
 namespace nr {
 
-int countHandoffs(const std::vector<HybridWaypoint>& path) {
-  int n = 0;
-  for (size_t i = 1; i < path.size(); ++i) n += !(path[i].held == path[i - 1].held);
-  return n;
-}
-
-bool HybridPathSimplifier::transfer(const HybridWaypoint& a, const HybridWaypoint& b) const {
+bool HybridPathSimplifier::transfer(const HybridState& a, const HybridState& b) const {
   if (translationDistance(a.needle, b.needle) == 0 && rotationDistance(a.needle, b.needle) == 0)
     return true;
   return motions_.check(a.needle, a.held, b.needle, a.held);
 }
 
 bool HybridPathSimplifier::chainAt(const Pose& pose, const HeldBy& from, const HeldBy& to,
-                                   std::vector<HybridWaypoint>* out) const {
+                                   std::vector<HybridState>* out) const {
   // Depth-first over Table II's candidates; few candidates are valid at one pose, so the
   // search is small. Each stage tries a bounded number of candidates.
   constexpr int kTriesPerStage = 3;
@@ -29,21 +23,21 @@ bool HybridPathSimplifier::chainAt(const Pose& pose, const HeldBy& from, const H
     if (++tries > kTriesPerStage) break;
     if (!motions_.check(pose, from, pose, c)) continue;
     const size_t mark = out->size();
-    out->push_back(HybridWaypoint{pose, c});
+    out->push_back(HybridState{pose, c});
     if (chainAt(pose, c, to, out)) return true;
     out->resize(mark);
   }
   return false;
 }
 
-bool HybridPathSimplifier::reduceHandoffs(std::vector<HybridWaypoint>& path) const {
+bool HybridPathSimplifier::reduceHandoffs(std::vector<HybridState>& path) const {
   bool changed = false;
   // Widest segments first: the whole path, then shorter ones.
   for (size_t span = path.size() - 1; span >= 1; --span) {
     for (size_t i = 0; i + span < path.size(); ++i) {
       const size_t j = i + span;
-      std::vector<HybridWaypoint> seg(path.begin() + static_cast<long>(i),
-                                      path.begin() + static_cast<long>(j) + 1);
+      std::vector<HybridState> seg(path.begin() + static_cast<long>(i),
+                                   path.begin() + static_cast<long>(j) + 1);
       if (late()) return changed;
       const int spent = countHandoffs(seg);
       const int needed = handoffCount(ctx_.grasps, path[i].held, path[j].held);
@@ -56,13 +50,13 @@ bool HybridPathSimplifier::reduceHandoffs(std::vector<HybridWaypoint>& path) con
         if (late()) return changed;
         const Pose& at = path[k].needle;
         if (!states_.isValid(at, path[i].held) || !states_.isValid(at, path[j].held)) continue;
-        const HybridWaypoint there{at, path[i].held};
+        const HybridState there{at, path[i].held};
         if (!transfer(path[i], there)) continue;
-        std::vector<HybridWaypoint> chain;
+        std::vector<HybridState> chain;
         if (!chainAt(at, path[i].held, path[j].held, &chain)) continue;
-        if (!transfer(HybridWaypoint{at, path[j].held}, path[j])) continue;
+        if (!transfer(HybridState{at, path[j].held}, path[j])) continue;
         // i -> there (transfer), the chain at `there`, -> j (transfer); every piece checked.
-        std::vector<HybridWaypoint> repl{path[i]};
+        std::vector<HybridState> repl{path[i]};
         if (k != i) repl.push_back(there);
         repl.insert(repl.end(), chain.begin(), chain.end());
         if (k != j)
@@ -82,10 +76,10 @@ bool HybridPathSimplifier::reduceHandoffs(std::vector<HybridWaypoint>& path) con
   return changed;
 }
 
-bool HybridPathSimplifier::mergeTransfers(std::vector<HybridWaypoint>& path) const {
+bool HybridPathSimplifier::mergeTransfers(std::vector<HybridState>& path) const {
   if (path.size() < 3) return false;
   const size_t before = path.size();
-  std::vector<HybridWaypoint> out{path.front()};
+  std::vector<HybridState> out{path.front()};
   size_t i = 0;
   while (i + 1 < path.size()) {
     if (late()) {

@@ -18,27 +18,25 @@ class HybridPathSimplifier {
   // `deadline` bounds the work: past it no new replacement is started (each one is whole and
   // checked, so stopping between them leaves a valid path).
   HybridPathSimplifier(
-      const RegraspContext& ctx, const RegraspStateValidityChecker& states,
+      const World& ctx, const RegraspStateValidityChecker& states,
       const RegraspMotionValidator& motions,
       std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max())
       : ctx_(ctx), states_(states), motions_(motions), deadline_(deadline) {}
 
   // Returns true when the path changed. The result starts and ends where the input did.
-  bool reduceHandoffs(std::vector<HybridWaypoint>& path) const;
-  bool mergeTransfers(std::vector<HybridWaypoint>& path) const;
+  bool reduceHandoffs(std::vector<HybridState>& path) const;
+  bool mergeTransfers(std::vector<HybridState>& path) const;
 
  private:
   // The minimal holder chain from `from` to `to` at `pose`, each step a checked handoff.
   bool chainAt(const Pose& pose, const HeldBy& from, const HeldBy& to,
-               std::vector<HybridWaypoint>* out) const;
-  bool transfer(const HybridWaypoint& a, const HybridWaypoint& b) const;
-  const RegraspContext& ctx_;
+               std::vector<HybridState>* out) const;
+  bool transfer(const HybridState& a, const HybridState& b) const;
+  const World& ctx_;
   const RegraspStateValidityChecker& states_;
   const RegraspMotionValidator& motions_;
   std::chrono::steady_clock::time_point deadline_;
   bool late() const { return std::chrono::steady_clock::now() > deadline_; }
 };
-
-int countHandoffs(const std::vector<HybridWaypoint>& path);
 
 }  // namespace nr

@@ -1,17 +1,18 @@
 #include "planning/hybrid_state_space.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace nr {
 namespace ob = ompl::base;
 
-HybridStateSpace::HybridStateSpace(const RegraspContext& ctx, HybridSpaceParams params)
+HybridStateSpace::HybridStateSpace(const World& ctx, HybridSpaceParams params)
     : ctx_(ctx), params_(params) {
   setName("HybridNeedleSpace");
   auto se3 = std::make_shared<ob::SE3StateSpace>();
-  // Wide enough for every pose either arm can hold the needle at (insertion <= 0.23 m from an
-  // RCM 0.15 m from the origin, plus the needle's size).
   ob::RealVectorBounds bounds(3);
-  bounds.setLow(-0.4);
-  bounds.setHigh(0.4);
+  bounds.setLow(-kPoseBound);
+  bounds.setHigh(kPoseBound);
   se3->setBounds(bounds);
   addSubspace(se3, 1.0);
   addSubspace(std::make_shared<ob::DiscreteStateSpace>(1, 2), 0.0);
@@ -127,18 +128,25 @@ void HybridStateSpace::interpolate(const ob::State* from, const ob::State* to, d
 }
 
 ob::StateSamplerPtr HybridStateSpace::allocDefaultStateSampler() const {
-  return std::make_shared<HybridStateSampler>(this, sampler_seed_++);
+  return std::make_shared<HybridStateSampler>(this, sampler_seed_.fetch_add(1));
 }
 
 HybridStateSampler::HybridStateSampler(const HybridStateSpace* space, std::uint_fast32_t seed)
-    : ob::StateSampler(space), hybrid_(space) {
+    : ob::StateSampler(space), hybrid_(space), seed_(seed) {
   rng_.setLocalSeed(seed);
+}
+
+Joints HybridStateSampler::uniformJoints() {
+  Joints q;
+  for (int j = 0; j < 6; ++j)
+    q[j] = rng_.uniformReal(PsmKinematics::lowerLimits()[j], PsmKinematics::upperLimits()[j]);
+  return q;
 }
 
 void HybridStateSampler::sampleUniform(ob::State* state) {
   // Paper eq. 3: a random arm's random joint vector within limits, a random grasp, and the
   // needle where that grasp puts it.
-  const RegraspContext& ctx = hybrid_->context();
+  const World& ctx = hybrid_->context();
   const HybridSpaceParams& params = hybrid_->params();
   if (params.bridge_probability > 0 && rng_.uniform01() < params.bridge_probability &&
       sampleBridge(state))
@@ -153,10 +161,8 @@ void HybridStateSampler::sampleUniform(ob::State* state) {
     arm = h.arm;
     grasp = h.grasp;
   }
-  Joints q;
-  for (int j = 0; j < 6; ++j)
-    q[j] = rng_.uniformReal(PsmKinematics::lowerLimits()[j], PsmKinematics::upperLimits()[j]);
-  HybridStateSpace::set(state, ctx.needleFromJoints(arm, q, grasp), HeldBy{arm, grasp});
+  HybridStateSpace::set(state, ctx.needleFromJoints(arm, uniformJoints(), grasp),
+                        HeldBy{arm, grasp});
 }
 
 bool HybridStateSampler::sampleBridge(ob::State* state) {
@@ -165,14 +171,12 @@ bool HybridStateSampler::sampleBridge(ob::State* state) {
   const auto& steps = hybrid_->routeSteps();
   const auto& test = hybrid_->holdTest();
   if (steps.empty() || !test) return false;
-  const RegraspContext& ctx = hybrid_->context();
+  const World& ctx = hybrid_->context();
   constexpr int kAttempts = 20;
   for (int attempt = 0; attempt < kAttempts; ++attempt) {
     const auto& step =
         steps[static_cast<size_t>(rng_.uniformInt(0, static_cast<int>(steps.size()) - 1))];
-    Joints q;
-    for (int j = 0; j < 6; ++j)
-      q[j] = rng_.uniformReal(PsmKinematics::lowerLimits()[j], PsmKinematics::upperLimits()[j]);
+    const Joints q = uniformJoints();
     const Pose pose = ctx.needleFromJoints(step.first.arm, q, step.first.grasp);
     if (!test(pose, step.first) || !test(pose, step.second)) continue;
     HybridStateSpace::set(state, pose, rng_.uniform01() < 0.5 ? step.first : step.second);
@@ -181,19 +185,40 @@ bool HybridStateSampler::sampleBridge(ob::State* state) {
   return false;
 }
 
+namespace {
+
+// Moves the SE(3) part of `state` (already a copy of its centre) by a random translation and
+// rotation: each coordinate by `step(rng)`, the rotation about a uniformly random axis by
+// `angle(rng)`. Drawn from the hybrid sampler's own seeded generator, so a seed gives the same
+// samples every time (a fresh OMPL sampler would draw from OMPL's global seed sequence).
+template <typename Step, typename Angle>
+void perturbPose(ob::State* state, ompl::RNG& rng, Step step, Angle angle) {
+  const Pose centre = HybridStateSpace::pose(state);
+  Pose p = centre;
+  for (int i = 0; i < 3; ++i)
+    p.translation()[i] = std::clamp(centre.translation()[i] + step(rng), -kPoseBound, kPoseBound);
+  Eigen::Vector3d axis(rng.gaussian01(), rng.gaussian01(), rng.gaussian01());
+  if (axis.norm() < 1e-12) axis = Eigen::Vector3d::UnitZ();
+  p.linear() =
+      Eigen::AngleAxisd(angle(rng), axis.normalized()).toRotationMatrix() * centre.linear();
+  HybridStateSpace::set(state, p, HybridStateSpace::heldBy(state));
+}
+
+}  // namespace
+
 void HybridStateSampler::sampleUniformNear(ob::State* state, const ob::State* near,
                                            double distance) {
   space_->copyState(state, near);
-  space_->as<HybridStateSpace>()->getSubspace(0)->allocDefaultStateSampler()->sampleUniformNear(
-      state->as<HybridStateSpace::StateType>()->components[0],
-      near->as<HybridStateSpace::StateType>()->components[0], distance);
+  perturbPose(
+      state, rng_, [distance](ompl::RNG& r) { return r.uniformReal(-distance, distance); },
+      [distance](ompl::RNG& r) { return distance * std::cbrt(r.uniform01()); });
 }
 
 void HybridStateSampler::sampleGaussian(ob::State* state, const ob::State* mean, double stdDev) {
   space_->copyState(state, mean);
-  space_->as<HybridStateSpace>()->getSubspace(0)->allocDefaultStateSampler()->sampleGaussian(
-      state->as<HybridStateSpace::StateType>()->components[0],
-      mean->as<HybridStateSpace::StateType>()->components[0], stdDev);
+  perturbPose(
+      state, rng_, [stdDev](ompl::RNG& r) { return r.gaussian(0.0, stdDev); },
+      [stdDev](ompl::RNG& r) { return r.gaussian(0.0, stdDev); });
 }
 
 }  // namespace nr

@@ -10,10 +10,11 @@
 #include <ompl/base/spaces/SE3StateSpace.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <atomic>
 #include <functional>
 #include <mutex>
 
-#include "planning/regrasp_context.h"
+#include "world/world.h"
 
 namespace nr {
 
@@ -39,7 +40,7 @@ class HybridStateSpace : public ompl::base::CompoundStateSpace {
   // Decides whether (pose, held) is a valid state; used to pre-filter handoff candidates.
   using HoldTest = std::function<bool(const Pose&, const HeldBy&)>;
 
-  HybridStateSpace(const RegraspContext& ctx, HybridSpaceParams params);
+  HybridStateSpace(const World& ctx, HybridSpaceParams params);
 
   static Pose pose(const ompl::base::State* s);
   static HeldBy heldBy(const ompl::base::State* s);
@@ -67,11 +68,11 @@ class HybridStateSpace : public ompl::base::CompoundStateSpace {
     rng_.setLocalSeed(seed);
     sampler_seed_ = seed * 2654435761u + 1;
   }
-  const RegraspContext& context() const { return ctx_; }
+  const World& context() const { return ctx_; }
   const HybridSpaceParams& params() const { return params_; }
 
  private:
-  const RegraspContext& ctx_;
+  const World& ctx_;
   HybridSpaceParams params_;
   HoldTest hold_test_;
   bool has_route_ = false;
@@ -81,12 +82,19 @@ class HybridStateSpace : public ompl::base::CompoundStateSpace {
   // interpolate() is const and may run on several threads.
   mutable std::mutex rng_mutex_;
   mutable ompl::RNG rng_;
-  mutable std::uint_fast32_t sampler_seed_ = 1;
+  // OMPL may allocate samplers from several threads.
+  mutable std::atomic<std::uint_fast32_t> sampler_seed_{1};
 };
+
+// Needle poses are drawn within this box (m) around the workspace centre: wide enough for every
+// pose either arm can hold the needle at (insertion <= 0.23 m from an RCM 0.15 m from the
+// origin, plus the needle's size).
+constexpr double kPoseBound = 0.4;
 
 class HybridStateSampler : public ompl::base::StateSampler {
  public:
   HybridStateSampler(const HybridStateSpace* space, std::uint_fast32_t seed);
+  std::uint_fast32_t seed() const { return seed_; }
   void sampleUniform(ompl::base::State* state) override;
   void sampleUniformNear(ompl::base::State* state, const ompl::base::State* near,
                          double distance) override;
@@ -95,7 +103,9 @@ class HybridStateSampler : public ompl::base::StateSampler {
 
  private:
   bool sampleBridge(ompl::base::State* state);
+  Joints uniformJoints();
   const HybridStateSpace* hybrid_;
+  std::uint_fast32_t seed_;
 };
 
 }  // namespace nr

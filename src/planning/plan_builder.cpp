@@ -25,13 +25,8 @@ std::vector<TrajectorySample> timeSamples(const std::vector<WorldSample>& sample
       t += dt;
     }
     TrajectorySample ts;
+    static_cast<ArmsState&>(ts) = s;
     ts.t = t;
-    for (int a = 0; a < 2; ++a) {
-      ts.q[a] = s.q[a];
-      ts.jaw[a] = s.jaw[a];
-      ts.grasp[a] = s.grasp[a];
-      ts.at_needle[a] = s.at_needle[a];
-    }
     out.push_back(ts);
   }
   return out;
@@ -45,13 +40,12 @@ Plan buildPlan(const MotionPrimitives& mp, const PlanningResult& result, const s
   plan.planning_time_s = result.time_s;
   plan.tree_nodes = result.tree_nodes;
   plan.handoffs = result.handoffs();
-  for (const HybridWaypoint& w : result.path)
-    plan.waypoints.push_back(PlanWaypoint{w.held, w.needle});
+  plan.waypoints = result.path;
   double t = 0;
   std::vector<WorldSample> samples;
   for (size_t i = 1; i < result.path.size(); ++i) {
-    const HybridWaypoint& a = result.path[i - 1];
-    const HybridWaypoint& b = result.path[i];
+    const HybridState& a = result.path[i - 1];
+    const HybridState& b = result.path[i];
     Motion m;
     m.from = static_cast<int>(i - 1);
     m.to = static_cast<int>(i);

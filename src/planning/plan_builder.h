@@ -2,9 +2,9 @@
 // whose world samples (from MotionPrimitives) are timed under per-joint velocity limits.
 #pragma once
 
-#include "io/plan.h"
-#include "planning/motion_primitives.h"
+#include "core/plan.h"
 #include "planning/regrasp_planner.h"
+#include "world/motion_primitives.h"
 
 namespace nr {
 

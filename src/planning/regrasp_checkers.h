@@ -1,7 +1,7 @@
-// Owns validity on OMPL's terms: a StateValidityChecker (the needle in the endoscope's view,
-// the holder reaches it within joint limits, the other arm is at home, nothing collides but the
-// holder's jaws with the needle) and a MotionValidator that checks every sample of a transfer or
-// handoff from MotionPrimitives. Both are thread-safe: scene queries come from a per-thread pool.
+// Owns validity on OMPL's terms, as thin adapters over the world's one rule: a
+// StateValidityChecker for hybrid states (World::checkState) and a MotionValidator that checks
+// the samples MotionPrimitives makes for a transfer or handoff (world/motion_check.h). Both are
+// thread-safe: scene queries come from the world's per-thread pool.
 #pragma once
 
 #include <ompl/base/MotionValidator.h>
@@ -10,13 +10,13 @@
 #include <atomic>
 
 #include "planning/hybrid_state_space.h"
-#include "planning/motion_primitives.h"
+#include "world/motion_primitives.h"
 
 namespace nr {
 
-// Counts what planning costs, for the notes and the benchmark's cost model.
+// Counts what planning asks, for the notes and the benchmark.
 struct CheckCounters {
-  std::atomic<long> state_checks{0}, motion_checks{0}, samples_checked{0};
+  std::atomic<long> state_checks{0}, motion_checks{0};
 };
 
 class RegraspStateValidityChecker : public ompl::base::StateValidityChecker {
@@ -46,10 +46,5 @@ class RegraspMotionValidator : public ompl::base::MotionValidator {
   const MotionPrimitives& mp_;
   CheckCounters& counters_;
 };
-
-// Every sample collision-free but for allowed contacts. Used by the motion validator and by
-// the independent re-check of finished plans.
-bool samplesCollisionFree(SceneQuery& query, const std::vector<WorldSample>& samples,
-                          long* checked = nullptr);
 
 }  // namespace nr

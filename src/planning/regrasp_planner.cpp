@@ -6,7 +6,6 @@
 #include <ompl/datastructures/NearestNeighborsLinear.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
-#include <ompl/util/Console.h>
 #include <ompl/util/Time.h>
 
 #include <algorithm>
@@ -40,20 +39,14 @@ PlannerConfig PlannerConfig::defaults() {
   return c;
 }
 
-int PlanningResult::handoffs() const {
-  int n = 0;
-  for (size_t i = 1; i < path.size(); ++i)
-    if (!(path[i].held == path[i - 1].held)) ++n;
-  return n;
-}
+int PlanningResult::handoffs() const { return countHandoffs(path); }
 
-RegraspPlanner::RegraspPlanner(const RegraspContext& ctx, PlannerConfig config)
+RegraspPlanner::RegraspPlanner(const World& ctx, PlannerConfig config)
     : ctx_(ctx), config_(std::move(config)), primitives_(ctx, config_.resolution) {}
 
-PlanningResult RegraspPlanner::solve(const HybridWaypoint& start, const HybridWaypoint& goal,
+PlanningResult RegraspPlanner::solve(const HybridState& start, const HybridState& goal,
                                      double time_limit_s, unsigned seed,
                                      const std::atomic<bool>* stop) const {
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   auto space = std::make_shared<HybridStateSpace>(ctx_, config_.space);
   space->setSeed(seed);
   space->setRoute(start.held, goal.held);
@@ -80,6 +73,8 @@ PlanningResult RegraspPlanner::solve(const HybridWaypoint& start, const HybridWa
   planner->setNearestNeighbors<ompl::NearestNeighborsLinear>();
 
   PlanningResult r;
+  SceneQuery& query = ctx_.queries.local();
+  const long queries0 = query.queries();
   const auto t0 = ompl::time::now();
   ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(time_limit_s);
   if (stop)
@@ -90,7 +85,7 @@ PlanningResult RegraspPlanner::solve(const HybridWaypoint& start, const HybridWa
   if (r.solved) {
     auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
     for (const ob::State* st : path->getStates())
-      r.path.push_back(HybridWaypoint{HybridStateSpace::pose(st), HybridStateSpace::heldBy(st)});
+      r.path.push_back(HybridState{HybridStateSpace::pose(st), HybridStateSpace::heldBy(st)});
     if (config_.simplify) {
       // Simplifying shares the solve's time limit, and takes at most kSimplifyBudget of it: it
       // is a polish, not a second search.
@@ -110,7 +105,7 @@ PlanningResult RegraspPlanner::solve(const HybridWaypoint& start, const HybridWa
   r.tree_nodes = static_cast<int>(data.numVertices());
   r.state_checks = counters.state_checks;
   r.motion_checks = counters.motion_checks;
-  r.samples_checked = counters.samples_checked;
+  r.scene_queries = query.queries() - queries0;
   return r;
 }
 

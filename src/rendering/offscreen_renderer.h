@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "rendering/png_io.h"
-#include "simulation/scene_model.h"
+#include "world/scene_model.h"
 
 namespace nr {
 

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-#include "io/input_error.h"
+#include "core/input_error.h"
 #include "io/problem_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

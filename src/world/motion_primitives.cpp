@@ -1,14 +1,46 @@
-#include "planning/motion_primitives.h"
+#include "world/motion_primitives.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace nr {
 
-IkResult MotionPrimitives::holdingJoints(int arm, const Pose& needle, int grasp) const {
-  // The roll range is narrower than a turn, so IK has one answer within limits: no seed
-  // dependence, and the same pose always gives the same joints.
-  return PsmKinematics::inverse(ctx_.tipInBase(arm, needle, grasp));
+bool MotionPrimitives::poseBefore(const Pose& a, const Pose& b) {
+  const PoseData pa = toPoseData(a), pb = toPoseData(b);
+  double x[7], y[7];
+  for (int i = 0; i < 3; ++i) x[i] = pa.position[i], y[i] = pb.position[i];
+  for (int i = 0; i < 4; ++i) x[3 + i] = pa.orientation_wxyz[i], y[3 + i] = pb.orientation_wxyz[i];
+  return std::lexicographical_compare(x, x + 7, y, y + 7);
+}
+
+namespace {
+// Appends samples made by `make` to `out`, reversed when `reverse`.
+template <typename Make>
+MotionFailure appendMaybeReversed(std::vector<WorldSample>* out, bool reverse, Make make) {
+  const size_t first = out->size();
+  const MotionFailure f = make();
+  if (f == MotionFailure::kNone && reverse)
+    std::reverse(out->begin() + static_cast<long>(first), out->end());
+  return f;
+}
+}  // namespace
+
+MotionFailure MotionPrimitives::transfer(const Pose& a, const Pose& b, const HeldBy& held,
+                                         std::vector<WorldSample>* out) const {
+  const bool reverse = poseBefore(b, a);
+  return appendMaybeReversed(out, reverse, [&] {
+    return reverse ? transferFrom(b, a, held, out) : transferFrom(a, b, held, out);
+  });
+}
+
+MotionFailure MotionPrimitives::handoff(const Pose& needle, const HeldBy& giver,
+                                        const HeldBy& receiver,
+                                        std::vector<WorldSample>* out) const {
+  const bool reverse = receiver.arm < giver.arm;
+  return appendMaybeReversed(out, reverse, [&] {
+    return reverse ? handoffFrom(needle, receiver, giver, out)
+                   : handoffFrom(needle, giver, receiver, out);
+  });
 }
 
 bool MotionPrimitives::continuous(const Joints& a, const Joints& b) const {
@@ -44,8 +76,8 @@ bool MotionPrimitives::cartesianPath(int arm, const Pose& a, const Pose& b,
   return true;
 }
 
-MotionFailure MotionPrimitives::transfer(const Pose& a, const Pose& b, const HeldBy& held,
-                                         std::vector<WorldSample>* out) const {
+MotionFailure MotionPrimitives::transferFrom(const Pose& a, const Pose& b, const HeldBy& held,
+                                             std::vector<WorldSample>* out) const {
   const int n = std::max(
       1, static_cast<int>(std::ceil(std::max(translationDistance(a, b) / res_.max_step_m,
                                              rotationDistance(a, b) / res_.max_step_rad))));
@@ -54,8 +86,7 @@ MotionFailure MotionPrimitives::transfer(const Pose& a, const Pose& b, const Hel
   for (int i = 0; i <= n; ++i) {
     WorldSample s;
     s.needle = interpolate(a, b, double(i) / n);
-    if (!ctx_.needleInView(s.needle)) return MotionFailure::kUnreachable;
-    const IkResult ik = holdingJoints(held.arm, s.needle, held.grasp);
+    const IkResult ik = ctx_.holdingJoints(held.arm, s.needle, held.grasp);
     if (!ik.ok()) return MotionFailure::kUnreachable;
     if (out->size() > first && !continuous(out->back().q[h], ik.q))
       return MotionFailure::kJointJump;
@@ -66,12 +97,12 @@ MotionFailure MotionPrimitives::transfer(const Pose& a, const Pose& b, const Hel
   return MotionFailure::kNone;
 }
 
-MotionFailure MotionPrimitives::handoff(const Pose& needle, const HeldBy& giver,
-                                        const HeldBy& receiver,
-                                        std::vector<WorldSample>* out) const {
+MotionFailure MotionPrimitives::handoffFrom(const Pose& needle, const HeldBy& giver,
+                                            const HeldBy& receiver,
+                                            std::vector<WorldSample>* out) const {
   if (!isLegalHandoff(ctx_.grasps, giver, receiver)) return MotionFailure::kIllegalHandoff;
-  const IkResult gq = holdingJoints(giver.arm, needle, giver.grasp);
-  const IkResult rq = holdingJoints(receiver.arm, needle, receiver.grasp);
+  const IkResult gq = ctx_.holdingJoints(giver.arm, needle, giver.grasp);
+  const IkResult rq = ctx_.holdingJoints(receiver.arm, needle, receiver.grasp);
   if (!gq.ok() || !rq.ok()) return MotionFailure::kUnreachable;
 
   // One arm's way from home to its grasp: home -> (joint space) pre-grasp -> (straight line

@@ -4,10 +4,11 @@
 // both valid and collision-free, both needle positions in the shared workspace.
 #pragma once
 
+#include <functional>
 #include <random>
 
-#include "io/problem_file.h"
-#include "planning/regrasp_context.h"
+#include "core/problem.h"
+#include "world/world.h"
 
 namespace nr {
 
@@ -19,13 +20,13 @@ struct GeneratorParams {
 
 class ProblemGenerator {
  public:
-  ProblemGenerator(const RegraspContext& ctx, unsigned seed, GeneratorParams params = {});
+  ProblemGenerator(const World& ctx, unsigned seed, GeneratorParams params = {});
   // A problem whose start and goal need exactly `handoffs` (1, 2 or 3) by Table I.
   Problem generate(int handoffs);
 
  private:
   StateSpec drawState(int arm, const std::function<bool(int)>& grasp_ok);
-  const RegraspContext& ctx_;
+  const World& ctx_;
   std::mt19937 rng_;
   GeneratorParams params_;
 };

@@ -1,11 +1,11 @@
-#include "simulation/scene_model.h"
+#include "world/scene_model.h"
 
 #include <cstdio>
 #include <fstream>
 #include <mutex>
 
-#include "io/input_error.h"
-#include "simulation/scene_query.h"
+#include "core/input_error.h"
+#include "world/scene_query.h"
 
 namespace nr {
 namespace {
@@ -48,6 +48,7 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
     for (int j = 0; j < 6; ++j) {
       const std::string jn = p + PsmKinematics::jointName(j);
       const int jid = require(m, path, mjOBJ_JOINT, jn, "joint");
+      arm.joint[j] = jid;
       arm.qpos[j] = m->jnt_qposadr[jid];
       arm.dof[j] = m->jnt_dofadr[jid];
       arm.pos_actuator[j] = require(m, path, mjOBJ_ACTUATOR, jn + "_pos", "actuator");
@@ -56,6 +57,7 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
     for (int k = 0; k < 2; ++k) {
       const std::string jn = p + "jaw" + std::to_string(k + 1);
       const int jid = require(m, path, mjOBJ_JOINT, jn, "joint");
+      arm.jaw_joint[k] = jid;
       arm.jaw_qpos[k] = m->jnt_qposadr[jid];
       arm.jaw_dof[k] = m->jnt_dofadr[jid];
       arm.jaw_actuator[k] = require(m, path, mjOBJ_ACTUATOR, jn + "_pos", "actuator");
@@ -105,6 +107,28 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
           s->geom_role_[static_cast<size_t>(g)] = a == 1 ? kJaw1 : kJaw2;
   }
   if (needle_geoms == 0) throw InputError(path, "needle", "body has no collision geoms");
+
+  // The collision geoms each joint carries: those of the bodies in the subtree of its body.
+  auto carried = [&](int joint) {
+    std::vector<int> geoms;
+    const int top = m->jnt_bodyid[joint];
+    for (int g = 0; g < m->ngeom; ++g) {
+      if (m->geom_contype[g] == 0 && m->geom_conaffinity[g] == 0) continue;
+      for (int b = m->geom_bodyid[g]; b > 0; b = m->body_parentid[b])
+        if (b == top) {
+          geoms.push_back(g);
+          break;
+        }
+    }
+    return geoms;
+  };
+  for (ArmIndex& arm : s->arms_) {
+    for (int j = 0; j < 6; ++j) arm.carried_geoms[static_cast<size_t>(j)] = carried(arm.joint[j]);
+    for (int k = 0; k < 2; ++k)
+      arm.jaw_carried_geoms[static_cast<size_t>(k)] = carried(arm.jaw_joint[k]);
+  }
+  for (int g = 0; g < m->ngeom; ++g)
+    if (s->isNeedleGeom(g)) s->needle_geoms_.push_back(g);
 
   // Base frames are fixed: read them once at the reference configuration.
   mjData* d = mj_makeData(m);

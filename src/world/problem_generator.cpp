@@ -1,12 +1,10 @@
-#include "planning/problem_generator.h"
+#include "world/problem_generator.h"
 
 #include <stdexcept>
 
-#include "io/paths.h"
-
 namespace nr {
 
-ProblemGenerator::ProblemGenerator(const RegraspContext& ctx, unsigned seed, GeneratorParams params)
+ProblemGenerator::ProblemGenerator(const World& ctx, unsigned seed, GeneratorParams params)
     : ctx_(ctx), rng_(seed), params_(params) {}
 
 StateSpec ProblemGenerator::drawState(int arm, const std::function<bool(int)>& grasp_ok) {
@@ -17,12 +15,8 @@ StateSpec ProblemGenerator::drawState(int arm, const std::function<bool(int)>& g
     while (!grasp_ok(grasp));
     const Joints q = PsmKinematics::uniformWithinLimits(rng_);
     const Pose needle = ctx_.needleFromJoints(arm, q, grasp);
-    if (needle.translation().norm() > params_.workspace_radius_m || !ctx_.needleInView(needle))
-      continue;
-    SceneConfig c;
-    c.q[arm - 1] = q;
-    c.needle = needle;
-    if (ctx_.queries.local().inCollision(c, AllowedContacts::holding(arm))) continue;
+    if (needle.translation().norm() > params_.workspace_radius_m) continue;
+    if (!ctx_.check(ctx_.holding(HeldBy{arm, grasp}, q, needle)).ok()) continue;
     StateSpec s;
     s.arm = arm;
     s.grasp = grasp;

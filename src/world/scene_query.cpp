@@ -1,4 +1,4 @@
-#include "simulation/scene_query.h"
+#include "world/scene_query.h"
 
 namespace nr {
 
@@ -17,7 +17,7 @@ Pose bodyPose(const mjData* d, int body) {
   return p;
 }
 
-void writeConfig(const SceneModel& scene, const SceneConfig& c, double* qpos) {
+void writeSample(const SceneModel& scene, const WorldSample& c, double* qpos) {
   for (int a = 1; a <= 2; ++a) {
     const ArmIndex& arm = scene.arm(a);
     for (int j = 0; j < 6; ++j) qpos[arm.qpos[static_cast<size_t>(j)]] = c.q[a - 1][j];
@@ -35,14 +35,14 @@ SceneQuery::SceneQuery(std::shared_ptr<const SceneModel> scene)
 
 SceneQuery::~SceneQuery() { mj_deleteData(data_); }
 
-void SceneQuery::set(const SceneConfig& c) {
-  writeConfig(*scene_, c, data_->qpos);
+void SceneQuery::set(const WorldSample& c) {
+  writeSample(*scene_, c, data_->qpos);
   mj_kinematics(scene_->planningModel(), data_);
 }
 
-bool SceneQuery::inCollision(const SceneConfig& c, const AllowedContacts& allowed,
-                             std::vector<ContactPair>* why) {
+bool SceneQuery::inCollision(const WorldSample& c, std::vector<ContactPair>* why) {
   ++queries_;
+  const AllowedContacts allowed = c.allowed();
   set(c);
   const mjModel* m = scene_->planningModel();
   mj_collision(m, data_);

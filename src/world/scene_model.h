@@ -16,8 +16,11 @@
 namespace nr {
 
 struct ArmIndex {
-  std::array<int, 6> qpos{}, dof{}, pos_actuator{}, vel_actuator{};
-  std::array<int, 2> jaw_qpos{}, jaw_dof{}, jaw_actuator{}, jaw_body{};
+  std::array<int, 6> joint{}, qpos{}, dof{}, pos_actuator{}, vel_actuator{};
+  std::array<int, 2> jaw_joint{}, jaw_qpos{}, jaw_dof{}, jaw_actuator{}, jaw_body{};
+  // The collision geoms each joint moves (those of the bodies below it), for motion bounds.
+  std::array<std::vector<int>, 6> carried_geoms;
+  std::array<std::vector<int>, 2> jaw_carried_geoms;
   int rcm_site = -1, tip_site = -1, wrist_yaw_body = -1, grasp_weld = -1;
   Pose base = Pose::Identity();  // the RCM frame in the world, read from the model
   std::vector<int> bodies;       // every body of this arm
@@ -45,6 +48,7 @@ class SceneModel {
   int needleQpos() const { return needle_qpos_; }
   int needleDof() const { return needle_dof_; }
   bool isNeedleGeom(int geom) const { return geom_role_[static_cast<size_t>(geom)] == kNeedle; }
+  const std::vector<int>& needleGeoms() const { return needle_geoms_; }
   // 1 or 2 when the geom is one of that arm's jaws, else 0.
   int jawArmOfGeom(int geom) const {
     const int r = geom_role_[static_cast<size_t>(geom)];
@@ -66,6 +70,7 @@ class SceneModel {
   std::array<ArmIndex, 2> arms_;
   int needle_body_ = -1, needle_qpos_ = -1, needle_dof_ = -1;
   std::vector<int> geom_role_;
+  std::vector<int> needle_geoms_;
   std::vector<int> body_arm_;
   Pose endoscope_ = Pose::Identity();
   double endoscope_fovy_ = 1.0;

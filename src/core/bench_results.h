@@ -1,0 +1,42 @@
+// Owns the results of benchmark trials as plain data, and their statistics per configuration
+// and handoff case: the paper's Table IV columns (mean, std, min, max) plus median and p95.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace nr {
+
+struct TrialResult {
+  std::string config;
+  int handoffs_needed = 0;
+  int trial = 0;
+  unsigned problem_seed = 0;
+  std::string problem_file;  // set when the problem came from a file
+  bool finished = false;     // false: not run (interrupted)
+  bool solved = false;
+  double time_s = 0;
+  int tree_nodes = 0;
+  long state_checks = 0, motion_checks = 0, scene_queries = 0;
+  int plan_handoffs = 0;
+  bool executed = false, executed_ok = false;
+  std::string failure;  // why execution or the re-check failed
+};
+
+struct CaseStats {
+  std::string config;
+  int handoffs = 0, trials = 0, successes = 0;
+  double mean_s = 0, std_s = 0, min_s = 0, median_s = 0, p95_s = 0, max_s = 0;
+  double mean_tree_nodes = 0, mean_validity_checks = 0, mean_scene_queries = 0;
+  int executed_ok = 0, executed = 0;
+  int extra_handoff_plans = 0;  // solved plans with more handoffs than Table I's N
+};
+
+// The q-quantile (0..1) with linear interpolation between closest ranks; NaN when empty.
+double quantile(std::vector<double> values, double q);
+
+// Over the finished trials of each (config, case), in order of first appearance; times of
+// solved trials only (NaN when none solved).
+std::vector<CaseStats> summarize(const std::vector<TrialResult>& results);
+
+}  // namespace nr

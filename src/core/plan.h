@@ -1,0 +1,63 @@
+// Owns the plan as plain data, as plan.json holds it: the hybrid waypoints (needle pose and
+// holder) and the motions between them, each with a dense, time-stamped trajectory of both arms.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "grasps/handoff_rules.h"
+#include "kinematics/psm_kinematics.h"
+#include "kinematics/se3.h"
+
+namespace nr {
+
+// Both arms at one instant: joints, jaws, which grasp each holds (-1: none) and whether it is
+// in its grasp zone (final approach, closing, opening, retreat), where its jaws may touch the
+// needle without holding it. The world's samples and the plan's samples share it.
+struct ArmsState {
+  Joints q[2] = {PsmKinematics::home(), PsmKinematics::home()};  // PSM1, PSM2
+  double jaw[2] = {0, 0};
+  int grasp[2] = {-1, -1};
+  bool at_needle[2] = {false, false};
+  // The first holding arm (1 or 2), 0 when nobody holds.
+  int holder() const { return grasp[0] >= 0 ? 1 : grasp[1] >= 0 ? 2 : 0; }
+};
+
+struct TrajectorySample : ArmsState {
+  double t = 0;  // seconds from the start of the plan
+};
+
+// A hybrid state of the paper's state space: where the needle is and who holds it how.
+struct HybridState {
+  Pose needle = Pose::Identity();
+  HeldBy held;
+};
+
+// Handoffs along a hybrid path: each change of holder is one.
+inline int countHandoffs(const std::vector<HybridState>& path) {
+  int n = 0;
+  for (size_t i = 1; i < path.size(); ++i) n += !(path[i].held == path[i - 1].held);
+  return n;
+}
+
+struct Motion {
+  enum class Type { kTransfer, kHandoff };
+  Type type = Type::kTransfer;
+  int from = 0, to = 1;    // waypoint indices
+  HeldBy held;             // transfer: the holder
+  HeldBy giver, receiver;  // handoff
+  std::vector<TrajectorySample> trajectory;
+  const char* typeName() const { return type == Type::kTransfer ? "transfer" : "handoff"; }
+};
+
+struct Plan {
+  std::string scene;
+  bool solved = false;
+  double planning_time_s = 0;
+  int tree_nodes = 0;
+  int handoffs = 0;
+  std::vector<HybridState> waypoints;
+  std::vector<Motion> motions;
+};
+
+}  // namespace nr

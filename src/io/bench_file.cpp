@@ -1,0 +1,63 @@
+#include "io/bench_file.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+namespace nr {
+
+std::string benchJson(const std::vector<CaseStats>& stats, const std::vector<TrialResult>& results,
+                      const BenchRunInfo& info) {
+  using nlohmann::json;
+  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  json cases = json::array();
+  for (const CaseStats& s : stats)
+    cases.push_back({{"config", s.config},
+                     {"handoffs", s.handoffs},
+                     {"trials", s.trials},
+                     {"successes", s.successes},
+                     {"mean_s", num(s.mean_s)},
+                     {"std_s", num(s.std_s)},
+                     {"min_s", num(s.min_s)},
+                     {"median_s", num(s.median_s)},
+                     {"p95_s", num(s.p95_s)},
+                     {"max_s", num(s.max_s)},
+                     {"mean_tree_nodes", s.mean_tree_nodes},
+                     {"mean_validity_checks", s.mean_validity_checks},
+                     {"mean_scene_queries", s.mean_scene_queries},
+                     {"cost_floor_s", s.mean_scene_queries * info.scene_query_us * 1e-6},
+                     {"extra_handoff_plans", s.extra_handoff_plans},
+                     {"executed_ok", s.executed_ok}});
+  json trials = json::array();
+  for (const TrialResult& r : results) {
+    if (!r.finished) continue;
+    json t{{"config", r.config},
+           {"handoffs_needed", r.handoffs_needed},
+           {"trial", r.trial},
+           {"problem_seed", r.problem_seed},
+           {"solved", r.solved},
+           {"time_s", r.time_s},
+           {"tree_nodes", r.tree_nodes},
+           {"state_checks", r.state_checks},
+           {"motion_checks", r.motion_checks},
+           {"scene_queries", r.scene_queries},
+           {"plan_handoffs", r.plan_handoffs}};
+    if (!r.problem_file.empty()) t["problem_file"] = r.problem_file;
+    if (r.executed) {
+      t["executed_ok"] = r.executed_ok;
+      if (!r.failure.empty()) t["failure"] = r.failure;
+    }
+    trials.push_back(t);
+  }
+  json j{{"format", "needle-regrasp-bench/1"},
+         {"config", info.configs},
+         {"seed", info.seed},
+         {"machine", info.machine},
+         {"scene_query_us", info.scene_query_us},
+         {"full_query_us", info.full_query_us},
+         {"cases", cases},
+         {"trials", trials}};
+  if (!info.problems_dir.empty()) j["problems"] = info.problems_dir;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace nr

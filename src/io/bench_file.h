@@ -1,0 +1,24 @@
+// Owns the benchmark results file (format "needle-regrasp-bench/1", INTERFACES.md): the
+// per-case statistics and every finished trial.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/bench_results.h"
+
+namespace nr {
+
+struct BenchRunInfo {
+  std::string configs;  // "paper", "default" or "both"
+  unsigned seed = 1;
+  std::string machine;
+  std::string problems_dir;   // set when the problems came from files
+  double scene_query_us = 0;  // one of the planner's own scene queries, measured in the run
+  double full_query_us = 0;   // mj_kinematics + mj_collision on the full physics model
+};
+
+std::string benchJson(const std::vector<CaseStats>& stats, const std::vector<TrialResult>& results,
+                      const BenchRunInfo& info);
+
+}  // namespace nr

@@ -1,0 +1,90 @@
+#include "pipeline/pipeline.h"
+
+#include "core/input_error.h"
+#include "planning/plan_builder.h"
+#include "world/problem_states.h"
+
+namespace nr {
+
+int runGuarded(const std::function<int()>& body, std::ostream& err) {
+  try {
+    return body();
+  } catch (const InputError& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    err << "internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+}
+
+int PipelineRun::exitCode() const {
+  if (!plan) return kExitNoPlan;
+  return verified() ? kExitVerified : kExitNotVerified;
+}
+
+std::string PipelineRun::firstFailure() const {
+  if (!plan) return "no plan found";
+  if (check && !check->ok) return "plan check: " + check->failures.front();
+  if (verdict && !verdict->verified) return verdict->failures.front();
+  return "";
+}
+
+Report PipelineRun::report() const {
+  Report r;
+  r.solved = plan && plan->solved;
+  r.planning_time_s = plan ? plan->planning_time_s : planning.time_s;
+  r.tree_nodes = plan ? plan->tree_nodes : planning.tree_nodes;
+  r.state_checks = planning.state_checks;
+  r.motion_checks = planning.motion_checks;
+  if (plan) {
+    r.handoffs = plan->handoffs;
+    r.motions = static_cast<int>(plan->motions.size());
+  }
+  if (check) {
+    r.plan_samples_checked = check->samples;
+    for (const std::string& f : check->failures) r.failures.push_back("plan check: " + f);
+  }
+  if (verdict) {
+    r.execution = *verdict;
+    for (const std::string& f : verdict->failures) r.failures.push_back(f);
+  }
+  return r;
+}
+
+Pipeline::Pipeline(const World& world, PlannerConfig config, bool execute)
+    : world_(world), planner_(world, std::move(config)), execute_(execute) {}
+
+std::pair<HybridState, HybridState> Pipeline::validate(const Problem& problem) const {
+  return {resolveState(world_, problem.start, problem.file, "start"),
+          resolveState(world_, problem.goal, problem.file, "goal")};
+}
+
+PipelineRun Pipeline::run(const Problem& problem, const std::string& scene_name,
+                          const PipelineHooks& hooks, const std::atomic<bool>* stop) {
+  PipelineRun r;
+  std::tie(r.start, r.goal) = validate(problem);
+  r.planning = planner_.solve(r.start, r.goal, problem.time_limit_s, problem.seed, stop);
+  if (!r.planning.solved) return r;
+  r.plan = buildPlan(planner_.primitives(), r.planning, scene_name);
+  if (hooks.planned) hooks.planned(*r.plan);
+  checkAndExecute(r, r.goal.held, hooks);
+  return r;
+}
+
+PipelineRun Pipeline::replay(const Plan& plan, const HeldBy& goal, const PipelineHooks& hooks) {
+  PipelineRun r;
+  r.plan = plan;
+  checkAndExecute(r, goal, hooks);
+  return r;
+}
+
+void Pipeline::checkAndExecute(PipelineRun& r, const HeldBy& goal, const PipelineHooks& hooks) {
+  r.check = checkPlan(world_, *r.plan);
+  if (!execute_) return;
+  if (!executor_) executor_ = std::make_unique<Executor>(world_.scene);
+  r.verdict =
+      executeAndVerify(*executor_, *r.plan, goal, world_.grasps, hooks.frames, hooks.faults);
+}
+
+}  // namespace nr

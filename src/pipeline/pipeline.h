@@ -1,0 +1,77 @@
+// Owns the one way a problem becomes a verified result, used by simulate-and-verify and by
+// regrasp-bench alike: validate the problem's states against the world, plan, build the
+// executable plan, re-check it independently, execute it in dynamics and verify it (rendering
+// happens through the frame hook while it executes). Also the exit codes both tools share, and
+// the guard that maps exceptions to them.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <string>
+
+#include "core/problem.h"
+#include "core/report.h"
+#include "planning/regrasp_planner.h"
+#include "simulation/verifier.h"
+#include "world/plan_checker.h"
+
+namespace nr {
+
+enum ExitCode : int {
+  kExitVerified = 0,     // planned (or loaded), executed and verified
+  kExitNotVerified = 1,  // executed, but a check failed
+  kExitBadInput = 2,     // a file, field or flag was refused
+  kExitNoPlan = 3,       // no plan within the time limit
+  kExitInternal = 4,     // a bug: an error that is not the input's fault
+  kExitInterrupted = 130,
+};
+
+// Runs `body`; an InputError becomes kExitBadInput with "error: <message>", any other exception
+// kExitInternal with "internal error: <message>", both on `err`.
+int runGuarded(const std::function<int()>& body, std::ostream& err);
+
+struct PipelineHooks {
+  std::function<void(const Plan&)> planned;  // the plan is built, before it is re-checked
+  FrameHook frames;                          // key frames while executing
+  FaultHook* faults = nullptr;               // tests only
+};
+
+struct PipelineRun {
+  HybridState start, goal;
+  PlanningResult planning;   // empty when the plan was given
+  std::optional<Plan> plan;  // absent when no plan was found
+  std::optional<PlanCheck> check;
+  std::optional<Verdict> verdict;  // absent when not executed
+  bool verified() const { return check && check->ok && verdict && verdict->verified; }
+  // The exit status this run earns.
+  int exitCode() const;
+  // One sentence for a failed run (the first failure), "" when verified.
+  std::string firstFailure() const;
+  // The report as report.json holds it.
+  Report report() const;
+};
+
+class Pipeline {
+ public:
+  Pipeline(const World& world, PlannerConfig config, bool execute = true);
+  // Throws InputError naming `problem.file` when a state is not valid in the world.
+  std::pair<HybridState, HybridState> validate(const Problem& problem) const;
+  // validate, plan, build, re-check, execute and verify. `scene_name` goes into the plan.
+  PipelineRun run(const Problem& problem, const std::string& scene_name,
+                  const PipelineHooks& hooks = {}, const std::atomic<bool>* stop = nullptr);
+  // A plan given whole: re-check, execute and verify against `goal`.
+  PipelineRun replay(const Plan& plan, const HeldBy& goal, const PipelineHooks& hooks = {});
+  const RegraspPlanner& planner() const { return planner_; }
+
+ private:
+  void checkAndExecute(PipelineRun& r, const HeldBy& goal, const PipelineHooks& hooks);
+  const World& world_;
+  RegraspPlanner planner_;
+  bool execute_;
+  std::unique_ptr<Executor> executor_;
+};
+
+}  // namespace nr

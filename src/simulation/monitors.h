@@ -1,0 +1,103 @@
+// Owns the verifier's checks, one small class each, watching every step of a run:
+//   NeedleMonitor      the needle stays within 1 mm / 2 deg of where the plan puts it (FK of the
+//                      commanded holder joints times its grasp), else it was dropped;
+//   HoldMonitor        a weld holds the needle at every instant, and every planned grasp takes;
+//   ContactMonitor     no contact but the needle with the jaws of an arm that holds it or is in
+//                      its grasp zone;
+//   SaturationMonitor  no servo at its force limit;
+//   TrackingMonitor    the commanded against the simulated tool tips (measured, not judged);
+//   FinalGraspMonitor  at the end, the goal arm holds the needle in the goal grasp, within
+//                      0.5 mm / 1 deg.
+#pragma once
+
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/report.h"
+#include "grasps/handoff_rules.h"
+#include "simulation/monitor.h"
+
+namespace nr {
+
+struct VerifyTolerances {
+  double needle_m = 0.001, needle_deg = 2.0;
+  double final_m = 0.0005, final_deg = 1.0;
+};
+
+class NeedleMonitor : public Monitor {
+ public:
+  explicit NeedleMonitor(const VerifyTolerances& tol) : tol_(tol) {}
+  void step(const StepView& v) override;
+  void judge(Verdict& v) const override;
+
+ private:
+  VerifyTolerances tol_;
+  double max_m_ = 0, max_rad_ = 0, worst_t_ = 0;
+};
+
+class HoldMonitor : public Monitor {
+ public:
+  void step(const StepView& v) override;
+  void weldFailed(int arm, double t) override;
+  void judge(Verdict& v) const override;
+
+ private:
+  double without_s_ = 0, first_without_ = -1;
+  std::vector<std::string> failed_;
+};
+
+class ContactMonitor : public Monitor {
+ public:
+  void step(const StepView& v) override;
+  void judge(Verdict& v) const override;
+
+ private:
+  struct Event {
+    double t;
+    std::string body1, body2;
+  };
+  std::vector<Event> events_;  // the first instant of every distinct pair
+  std::set<std::pair<std::string, std::string>> seen_;
+};
+
+class SaturationMonitor : public Monitor {
+ public:
+  void step(const StepView& v) override;
+  void judge(Verdict& v) const override;
+
+ private:
+  long steps_ = 0;
+  std::string first_;
+};
+
+class TrackingMonitor : public Monitor {
+ public:
+  void step(const StepView& v) override;
+  void judge(Verdict& v) const override;
+
+ private:
+  double max_m_ = 0;
+};
+
+class FinalGraspMonitor : public Monitor {
+ public:
+  explicit FinalGraspMonitor(const VerifyTolerances& tol) : tol_(tol) {}
+  void step(const StepView&) override {}
+  void finish(const StepView& v) override;
+  void judge(Verdict& v) const override;
+  void setGoal(const HeldBy& goal, const Pose& needle_in_tip) {
+    goal_ = goal;
+    want_ = needle_in_tip;
+  }
+
+ private:
+  VerifyTolerances tol_;
+  HeldBy goal_;
+  Pose want_ = Pose::Identity();
+  bool holding_[2] = {false, false};
+  Pose got_[2] = {Pose::Identity(), Pose::Identity()};
+};
+
+}  // namespace nr

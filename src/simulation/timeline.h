@@ -1,0 +1,21 @@
+// Owns the plan as the executor plays it: one time-ordered list of samples (motions share their
+// joining sample; one is kept) and the instants where each motion ends, with a label for its
+// key frame ("001_transfer", ...).
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/plan.h"
+
+namespace nr {
+
+struct Timeline {
+  std::vector<TrajectorySample> samples;
+  std::vector<std::pair<double, std::string>> motion_ends;  // time, label
+  std::vector<const Motion*> motion_of;                     // per sample: its motion
+  static Timeline of(const Plan& plan);
+};
+
+}  // namespace nr

@@ -1,0 +1,75 @@
+#include "world/plan_checker.h"
+
+#include <set>
+#include <sstream>
+
+#include "world/motion_check.h"
+
+namespace nr {
+
+WorldSample worldSampleOf(const World& world, const TrajectorySample& s) {
+  WorldSample w;
+  static_cast<ArmsState&>(w) = s;
+  const int h = s.holder();
+  if (h != 0 && world.grasps.contains(s.grasp[h - 1]))
+    w.needle = world.needleFromJoints(h, s.q[h - 1], s.grasp[h - 1]);
+  return w;
+}
+
+PlanCheck checkPlan(const World& world, const Plan& plan, const PlanCheckTolerances& tol) {
+  PlanCheck r;
+  std::set<std::string> kinds;
+  auto fail = [&](const std::string& kind, const std::string& sentence) {
+    r.ok = false;
+    if (kinds.insert(kind).second) r.failures.push_back(sentence);
+  };
+  const TrajectorySample* prev = nullptr;
+  WorldSample prev_world;
+  bool prev_ok = false;
+  auto kindOf = [](Fault f) { return "fault " + std::to_string(static_cast<int>(f)); };
+  for (size_t mi = 0; mi < plan.motions.size(); ++mi) {
+    for (const TrajectorySample& s : plan.motions[mi].trajectory) {
+      ++r.samples;
+      std::ostringstream at;
+      at << "motion " << mi << " at t = " << s.t << " s";
+      bool jumped = false;
+      if (prev) {
+        for (int a = 0; a < 2; ++a) {
+          for (int j = 0; j < 6; ++j) {
+            const double step = std::abs(s.q[a][j] - prev->q[a][j]);
+            if (step > (j == 2 ? tol.max_insertion_step_m : tol.max_joint_step_rad)) {
+              jumped = true;
+              fail("jump", at.str() + ": PSM" + std::to_string(a + 1) + " joint " +
+                               PsmKinematics::jointName(j) + " jumps by " + std::to_string(step));
+            }
+          }
+          if (std::abs(s.jaw[a] - prev->jaw[a]) > tol.max_jaw_step) {
+            jumped = true;
+            fail("jump", at.str() + ": PSM" + std::to_string(a + 1) + " jaw jumps");
+          }
+        }
+        if (s.t < prev->t) fail("time", at.str() + ": time goes backwards");
+      }
+      const WorldSample w = worldSampleOf(world, s);
+      ++r.queries;
+      const SampleCheck c = world.check(w, true);
+      if (!c.ok()) {
+        fail(kindOf(c.fault), at.str() + ": " + c.describe());
+      } else if (prev && prev_ok && !jumped) {
+        // The inside of the step from the previous sample (both ends valid).
+        const MotionCheck inside = checkStep(world, prev_world, w, true);
+        r.queries += inside.queries;
+        if (!inside.ok)
+          fail(kindOf(inside.why.fault),
+               at.str() + ", inside the step from the sample before: " + inside.why.describe());
+      }
+      prev = &s;
+      prev_world = w;
+      prev_ok = c.ok();
+    }
+  }
+  if (plan.motions.empty() && plan.waypoints.size() > 1) fail("empty", "the plan has no motions");
+  return r;
+}
+
+}  // namespace nr

@@ -1,0 +1,121 @@
+#include "world/world.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace nr {
+
+SceneQuery& SceneQueryPool::local() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto& q = queries_[std::this_thread::get_id()];
+  if (!q) q = std::make_unique<SceneQuery>(scene_);
+  return *q;
+}
+
+long SceneQueryPool::totalQueries() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  long n = 0;
+  for (const auto& kv : queries_) n += kv.second->queries();
+  return n;
+}
+
+bool World::needleInView(const Pose& needle) const {
+  const Pose& cam = scene->endoscopeCamera();
+  const Eigen::Vector3d v = cam.inverse() * needle.translation();
+  const double ahead = -v.z();
+  if (ahead < kViewMinDistance) return false;
+  return std::atan2(v.head<2>().norm(), ahead) <= kViewMargin * 0.5 * scene->endoscopeFovyRad();
+}
+
+std::string SampleCheck::describe() const {
+  std::ostringstream s;
+  switch (fault) {
+    case Fault::kNone:
+      return "valid";
+    case Fault::kNoHolder:
+      return "no arm holds the needle";
+    case Fault::kBadHolder:
+      return "the holder is not arm 1 or 2 with a grasp of the set";
+    case Fault::kUnreachable:
+      return "PSM" + std::to_string(arm) + " cannot hold the needle there: " + nr::describe(ik);
+    case Fault::kJointLimits:
+      s << "PSM" << arm << " joint " << PsmKinematics::jointName(joint) << " is outside its limits";
+      return s.str();
+    case Fault::kHoldersDisagree:
+      return "the needle poses implied by the two holding arms disagree";
+    case Fault::kSameSector:
+      return "both grippers hold the same arc sector";
+    case Fault::kOutOfView:
+      return "the needle is outside the endoscope's view";
+    case Fault::kCollision:
+      if (contacts.empty()) return "something comes within the planning clearance";
+      s << contacts.front().body1 << " comes within the " << SceneModel::kPlanningClearance * 1000
+        << " mm clearance of " << contacts.front().body2;
+      return s.str();
+  }
+  return "";
+}
+
+SampleCheck World::check(const WorldSample& s, bool explain) const {
+  SampleCheck r;
+  auto fail = [&r](Fault f) {
+    r.fault = f;
+    return r;
+  };
+  for (int a = 0; a < 2; ++a)
+    if (s.grasp[a] >= 0 && !grasps.contains(s.grasp[a])) return fail(Fault::kBadHolder);
+  if (s.holder() == 0) return fail(Fault::kNoHolder);
+  for (int a = 0; a < 2; ++a) {
+    if (!PsmKinematics::withinLimits(s.q[a], &r.joint)) {
+      r.arm = a + 1;
+      return fail(Fault::kJointLimits);
+    }
+  }
+  for (int a = 0; a < 2; ++a) {
+    if (s.grasp[a] < 0) continue;
+    const Pose implied = needleFromJoints(a + 1, s.q[a], s.grasp[a]);
+    if (translationDistance(implied, s.needle) > kAgreeM ||
+        rotationDistance(implied, s.needle) > kAgreeRad)
+      return fail(Fault::kHoldersDisagree);
+  }
+  if (s.grasp[0] >= 0 && s.grasp[1] >= 0 && grasps.sector(s.grasp[0]) == grasps.sector(s.grasp[1]))
+    return fail(Fault::kSameSector);
+  const bool in_view = needleInView(s.needle);
+  // Out of view is cheaper to see than a collision; explaining, a collision is the more useful
+  // of the two reasons, so it is looked for too.
+  if (!in_view && !explain) return fail(Fault::kOutOfView);
+  if (queries.local().inCollision(s, explain ? &r.contacts : nullptr))
+    return fail(Fault::kCollision);
+  if (!in_view) return fail(Fault::kOutOfView);
+  return r;
+}
+
+WorldSample World::holding(const HeldBy& held, const Joints& q, const Pose& needle) const {
+  WorldSample s;
+  s.q[held.arm - 1] = q;
+  s.grasp[held.arm - 1] = held.grasp;
+  s.needle = needle;
+  return s;
+}
+
+SampleCheck World::checkState(const Pose& needle, const HeldBy& held, bool explain,
+                              WorldSample* sample) const {
+  if ((held.arm != 1 && held.arm != 2) || !grasps.contains(held.grasp)) {
+    SampleCheck r;
+    r.fault = Fault::kBadHolder;
+    return r;
+  }
+  const IkResult ik = holdingJoints(held.arm, needle, held.grasp);
+  if (!ik.ok()) {
+    SampleCheck r;
+    r.fault = Fault::kUnreachable;
+    r.arm = held.arm;
+    r.ik = ik;
+    return r;
+  }
+  const WorldSample s = holding(held, ik.q, needle);
+  if (sample) *sample = s;
+  return check(s, explain);
+}
+
+}  // namespace nr

@@ -1,0 +1,99 @@
+// Owns the world that every check is asked against: the compiled scene (shared, read-only),
+// the grasp set, a pool of per-thread scene queries (OMPL may check from several threads, and
+// each mjData must have one user), and the one definition of a valid instant of the world.
+// Every caller that asks "is this valid?" (the planner's checkers, problem validation, the
+// problem generator, the plan checker) calls check() here, so a rule added here holds
+// everywhere at once.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <unordered_map>
+#include <vector>
+
+#include "grasps/grasp_set.h"
+#include "grasps/handoff_rules.h"
+#include "world/scene_query.h"
+
+namespace nr {
+
+class SceneQueryPool {
+ public:
+  explicit SceneQueryPool(std::shared_ptr<const SceneModel> scene) : scene_(std::move(scene)) {}
+  SceneQuery& local() const;
+  long totalQueries() const;
+
+ private:
+  std::shared_ptr<const SceneModel> scene_;
+  mutable std::mutex mutex_;
+  mutable std::unordered_map<std::thread::id, std::unique_ptr<SceneQuery>> queries_;
+};
+
+// Why an instant of the world is not valid; kNone when it is.
+enum class Fault {
+  kNone,
+  kNoHolder,         // nobody holds the needle
+  kBadHolder,        // an arm that is not 1 or 2, or a grasp outside the set
+  kUnreachable,      // the holder cannot take the tip pose the grasp needs (with checkState)
+  kJointLimits,      // a joint outside its limits
+  kHoldersDisagree,  // two holders put the needle in different places
+  kSameSector,       // both grippers hold one arc sector
+  kOutOfView,        // the needle outside the endoscope's view
+  kCollision,        // something comes within the planning clearance that may not
+};
+
+struct SampleCheck {
+  Fault fault = Fault::kNone;
+  int arm = 0, joint = -1;            // kJointLimits: which (arm 1/2, joint 0-5)
+  IkResult ik;                        // kUnreachable: the IK answer
+  std::vector<ContactPair> contacts;  // kCollision, when explained: every offending pair
+  bool ok() const { return fault == Fault::kNone; }
+  // One sentence, naming the joint or the bodies.
+  std::string describe() const;
+};
+
+struct World {
+  World(std::shared_ptr<const SceneModel> s, const GraspSet& g)
+      : scene(std::move(s)), grasps(g), queries(scene) {}
+  std::shared_ptr<const SceneModel> scene;
+  const GraspSet& grasps;
+  SceneQueryPool queries;
+
+  const Pose& base(int arm) const { return scene->arm(arm).base; }
+  // Tool-tip pose (in the arm's base frame) that holds the needle at `needle` with `grasp`.
+  Pose tipInBase(int arm, const Pose& needle, int grasp) const {
+    return base(arm).inverse() * needle * grasps[grasp].needle_in_tip.inverse();
+  }
+  Pose needleFromJoints(int arm, const Joints& q, int grasp) const {
+    return base(arm) * PsmKinematics::forward(q) * grasps[grasp].needle_in_tip;
+  }
+  // Joints for `arm` holding the needle at `needle` with `grasp`. The roll range is narrower
+  // than a turn, so IK has one answer within limits: the same pose always gives the same joints.
+  IkResult holdingJoints(int arm, const Pose& needle, int grasp) const {
+    return PsmKinematics::inverse(tipInBase(arm, needle, grasp));
+  }
+  // The surgeon must see the needle: its centre inside the endoscope's view cone (kViewMargin
+  // of the half field of view) and at least kViewMinDistance ahead of the lens.
+  static constexpr double kViewMargin = 1.0, kViewMinDistance = 0.015;
+  bool needleInView(const Pose& needle) const;
+  // Two holders' implied needle poses are the same pose up to IK rounding.
+  static constexpr double kAgreeM = 1e-6, kAgreeRad = 1e-5;
+
+  // The one rule. An instant of the world is valid when: someone holds the needle with a grasp
+  // of the set; every joint is within its limits; all holders put the needle where the sample
+  // says; two holders never share an arc sector; the needle is in the endoscope's view; nothing
+  // comes within the planning clearance of anything but the jaws of an arm that holds the
+  // needle or is in its grasp zone. Cheap rules first. With `explain`, a collision lists every
+  // offending pair (allocates); without, it stops at the first fault.
+  SampleCheck check(const WorldSample& s, bool explain = false) const;
+  // A hybrid state (needle pose, holder): the holder at the joints that hold the needle there
+  // (kUnreachable when none within limits), the other arm at home, then check().
+  SampleCheck checkState(const Pose& needle, const HeldBy& held, bool explain = false,
+                         WorldSample* sample = nullptr) const;
+  // The instant a hybrid state stands for: holder at `q`, the other arm at home.
+  WorldSample holding(const HeldBy& held, const Joints& q, const Pose& needle) const;
+};
+
+}  // namespace nr
