@@ -1,16 +1,25 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# nr_test(name [layer libraries]): a suite linking the layers it tests (default: all of them),
+# so a suite of a lower layer shows that layer stands alone.
 function(nr_test name)
+  set(libs ${ARGN})
+  if(NOT libs)
+    set(libs nr_benchmark nr_rendering)
+  endif()
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE nr_benchmark nr_rendering GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${libs} GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-nr_test(test_kinematics)
-nr_test(test_scene)
-nr_test(test_rendering)
-nr_test(test_grasps)
+nr_test(test_kinematics nr_world)
+nr_test(test_scene nr_world)
+nr_test(test_rendering nr_rendering)
+nr_test(test_grasps nr_core)
+nr_test(test_world nr_world)
+nr_test(test_core nr_core)
+nr_test(test_io nr_io)
 nr_test(test_planning)
 nr_test(test_execution)
 

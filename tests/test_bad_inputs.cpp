@@ -74,6 +74,14 @@ TEST(BadInputTable, ProblemFilesAreRefusedWithExitTwoNamingFileAndField) {
       {"nan_literal", [] { return edit([](json&) {}).replace(0, 1, "{\"seed\": NaN, "); },
        "not valid JSON"},
       {"no_start", [] { return edit([](json& p) { p.erase("start"); }); }, "start"},
+      {"duplicate_key", [] { return edit([](json&) {}).replace(0, 1, "{\"seed\": 5, "); },
+       "seed: is given twice"},
+      {"duplicate_nested_key",
+       [] {
+         std::string t = edit([](json&) {});
+         return t.replace(t.find("\"start\":{") + 9, 0, "\"arm\":1,");
+       },
+       "start.arm: is given twice"},
       {"no_goal", [] { return edit([](json& p) { p.erase("goal"); }); }, "goal"},
       {"no_arm", [] { return edit([](json& p) { p["start"].erase("arm"); }); }, "start.arm"},
       {"arm_3", [] { return edit([](json& p) { p["start"]["arm"] = 3; }); }, "start.arm"},

@@ -15,7 +15,9 @@
 #include <sstream>
 #include <thread>
 
+#include "benchmark/bench_runner.h"
 #include "grasps/handoff_rules.h"
+#include "io/paths.h"
 #include "io/problem_file.h"
 
 namespace nr {
@@ -143,6 +145,33 @@ TEST(RegraspBench, CtrlCStopsCleanlyAndKeepsTheFinishedTrials) {
   EXPECT_GT(r["trials"].size(), 0u);
   EXPECT_LT(r["trials"].size(), 300000u);
   for (const auto& t : r["trials"]) EXPECT_TRUE(t.contains("solved"));
+}
+
+// The cost model's states each carry their own allowed contacts: a state held by PSM2 is queried
+// with PSM2's jaws allowed at the needle (once, every state was queried as held by PSM1, so
+// nearly every PSM2 state "collided" at its own jaws and the query cost was that of an early
+// exit). Both holders' states are mostly collision-free, and the query agrees with the rule.
+TEST(CostModel, StatesAreQueriedWithTheirOwnHoldersContacts) {
+  auto scene = SceneModel::load(defaultScenePath());
+  World world(scene, GraspSet::paper());
+  const std::vector<WorldSample> samples = costModelSamples(world, 400, 12345);
+  int held[2] = {0, 0}, colliding[2] = {0, 0};
+  SceneQuery& query = world.queries.local();
+  for (const WorldSample& s : samples) {
+    const int h = s.holder();
+    ASSERT_NE(h, 0);
+    ++held[h - 1];
+    const bool hit = query.inCollision(s);
+    colliding[h - 1] += hit;
+    EXPECT_EQ(hit, world.check(s, true).fault == Fault::kCollision);
+  }
+  for (int a = 0; a < 2; ++a) {
+    EXPECT_GT(held[a], 100);
+    EXPECT_LT(colliding[a], held[a] / 2) << "PSM" << a + 1 << "'s states";
+  }
+  const QueryCost cost = measureQueryCost(world, samples);
+  EXPECT_GT(cost.scene_query_us, 0);
+  EXPECT_GT(cost.full_query_us, 0);
 }
 
 }  // namespace nr

@@ -107,3 +107,35 @@ TEST(PsmKinematics, UnreachablePosesAreReported) {
 
 }  // namespace
 }  // namespace nr
+
+namespace nr {
+namespace {
+
+// The tool-tip Jacobian against central differences of forward kinematics. 1e-6: the
+// differences' truncation error at h = 1e-6 is about h^2 times the third derivative (~1e-12),
+// and their rounding about 1e-16 / h (~1e-10); both far below.
+TEST(PsmKinematics, JacobianMatchesFiniteDifferencesOfForwardKinematics) {
+  std::mt19937 rng(23);
+  const double h = 1e-6;
+  for (int i = 0; i < 500; ++i) {
+    const Joints q = PsmKinematics::uniformWithinLimits(rng);
+    const Jacobian jac = PsmKinematics::jacobian(q);
+    const Eigen::Isometry3d t = PsmKinematics::forward(q);
+    for (int j = 0; j < 6; ++j) {
+      Joints qp = q, qm = q;
+      qp[j] += h;
+      qm[j] -= h;
+      const Eigen::Isometry3d tp = PsmKinematics::forward(qp), tm = PsmKinematics::forward(qm);
+      const Eigen::Vector3d v = (tp.translation() - tm.translation()) / (2 * h);
+      // Angular velocity from the rotation's derivative: [w]x = dR/dq R^T.
+      const Eigen::Matrix3d w = (tp.linear() - tm.linear()) / (2 * h) * t.linear().transpose();
+      const Eigen::Vector3d omega(w(2, 1), w(0, 2), w(1, 0));
+      ASSERT_LT((jac.block<3, 1>(0, j) - v).norm(), 1e-6)
+          << "joint " << j << " at " << q.transpose();
+      ASSERT_LT((jac.block<3, 1>(3, j) - omega).norm(), 1e-6) << "joint " << j;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace nr

@@ -1,13 +1,17 @@
 #include <gtest/gtest.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
+#include <ompl/util/Console.h>
 
 #include <chrono>
 #include <random>
+#include <set>
+#include <thread>
 
 #include "core/input_error.h"
 #include "io/paths.h"
 #include "io/problem_file.h"
+#include "planning/hybrid_path_simplifier.h"
 #include "planning/plan_builder.h"
 #include "planning/regrasp_checkers.h"
 #include "scene_fixture.h"
@@ -356,6 +360,224 @@ TEST_F(PlanningTest, PlanCheckerCatchesABadPlan) {
     for (auto& s : m.trajectory)
       if (s.grasp[0] >= 0 && s.grasp[1] >= 0) s.grasp[0] = (s.grasp[0] + 1) % 147;
   EXPECT_FALSE(checkPlan(ctx(), wrong_grasp).ok) << "holders' implied needle poses disagree";
+}
+
+}  // namespace nr
+
+namespace nr {
+
+// The planner leaves OMPL's global log level alone (the tools set it once, on their main
+// thread); setting it from every solve was a data race between benchmark worker threads.
+TEST_F(PlanningTest, SolvingDoesNotTouchOmplsLogLevel) {
+  const Problem p = loadProblem(defaultProblemPath(), ctx().grasps.size());
+  const ompl::msg::LogLevel before = ompl::msg::getLogLevel();
+  ompl::msg::setLogLevel(ompl::msg::LOG_DEBUG);
+  RegraspPlanner planner(ctx());
+  const PlanningResult r = planner.solve(state(p.start), state(p.goal), 30.0, p.seed);
+  EXPECT_EQ(ompl::msg::getLogLevel(), ompl::msg::LOG_DEBUG);
+  ompl::msg::setLogLevel(before);
+  EXPECT_TRUE(r.solved);
+}
+
+// OMPL may allocate samplers from several threads: every sampler gets its own seed.
+TEST_F(PlanningTest, SamplersAllocatedFromTwoThreadsGetDistinctSeeds) {
+  auto space = std::make_shared<HybridStateSpace>(ctx(), HybridSpaceParams{});
+  space->setSeed(4);
+  constexpr int kEach = 2000;
+  std::vector<std::uint_fast32_t> seeds[2];
+  auto allocate = [&](int t) {
+    for (int i = 0; i < kEach; ++i)
+      seeds[t].push_back(
+          std::static_pointer_cast<HybridStateSampler>(space->allocDefaultStateSampler())->seed());
+  };
+  std::thread other(allocate, 1);
+  allocate(0);
+  other.join();
+  std::set<std::uint_fast32_t> all(seeds[0].begin(), seeds[0].end());
+  all.insert(seeds[1].begin(), seeds[1].end());
+  EXPECT_EQ(all.size(), 2u * kEach);
+  EXPECT_EQ(*all.begin(), std::uint_fast32_t{4} * 2654435761u + 1)
+      << "the first seed follows from setSeed";
+}
+
+// Sampling near a state or around it draws from the sampler's own seeded generator: the same
+// seed, the same samples, however many samplers came before.
+TEST_F(PlanningTest, NearAndGaussianSamplingAreDeterministicPerSeed) {
+  auto draw = [&] {
+    auto space = std::make_shared<HybridStateSpace>(ctx(), HybridSpaceParams{});
+    space->setSeed(11);
+    auto sampler = space->allocDefaultStateSampler();
+    ob::ScopedState<> centre(space), s(space);
+    HybridStateSpace::set(centre.get(), ctx().needleFromJoints(1, PsmKinematics::home(), 147),
+                          {1, 147});
+    std::vector<Pose> out;
+    for (int i = 0; i < 20; ++i) {
+      sampler->sampleUniformNear(s.get(), centre.get(), 0.01);
+      out.push_back(HybridStateSpace::pose(s.get()));
+      EXPECT_LE(translationDistance(out.back(), HybridStateSpace::pose(centre.get())),
+                std::sqrt(3.0) * 0.01 + 1e-12);
+      EXPECT_TRUE(HybridStateSpace::heldBy(s.get()) == (HeldBy{1, 147})) << "holder kept";
+      sampler->sampleGaussian(s.get(), centre.get(), 0.01);
+      out.push_back(HybridStateSpace::pose(s.get()));
+    }
+    return out;
+  };
+  const std::vector<Pose> a = draw();
+  // Other samplers in between must not change what a fresh space with the same seed draws.
+  auto unrelated = std::make_shared<HybridStateSpace>(ctx(), HybridSpaceParams{});
+  for (int i = 0; i < 5; ++i) unrelated->allocDefaultStateSampler();
+  const std::vector<Pose> b = draw();
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(a[i].matrix() == b[i].matrix()) << i;
+  EXPECT_FALSE(a[0].matrix() == a[2].matrix()) << "the samples do vary";
+}
+
+// With route_only, the sampler draws holders on a shortest handoff route but for its small
+// off-route share; bridge samples sit where both holders of a route step can hold.
+TEST_F(PlanningTest, RouteAndBridgeSamplingDrawWhereTheRouteCanGo) {
+  HybridSpaceParams params;
+  params.route_only = true;
+  params.off_route_probability = 0.05;
+  auto space = std::make_shared<HybridStateSpace>(ctx(), params);
+  space->setSeed(2);
+  const HeldBy start{2, 0}, goal{1, 147};  // Table I: 3 handoffs
+  space->setRoute(start, goal);
+  for (const HeldBy& h : space->routeHolders()) EXPECT_TRUE(space->onRoute(h));
+  EXPECT_TRUE(space->onRoute(start));
+  EXPECT_TRUE(space->onRoute(goal));
+  EXPECT_FALSE(space->onRoute(HeldBy{2, 147})) << "same sector as the goal, other arm";
+  auto sampler = space->allocDefaultStateSampler();
+  ob::ScopedState<> s(space);
+  int off = 0;
+  const int n = 4000;
+  for (int i = 0; i < n; ++i) {
+    sampler->sampleUniform(s.get());
+    off += !space->onRoute(HybridStateSpace::heldBy(s.get()));
+  }
+  // Off-route draws: 5% of draws, of which the uniform holder is off the route about 2/3 of
+  // the time; Binomial(4000, ~0.034) has sd ~11.5: 6 sd either side of 136.
+  EXPECT_NEAR(off, 136, 70);
+
+  // Bridges: every one is a pose where both holders of some route step hold the needle.
+  MotionPrimitives mp(ctx());
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  CheckCounters counters;
+  auto checker = std::make_shared<RegraspStateValidityChecker>(si, mp, counters);
+  params.bridge_probability = 1.0;
+  auto bridging = std::make_shared<HybridStateSpace>(ctx(), params);
+  bridging->setSeed(3);
+  bridging->setRoute(start, goal);
+  bridging->setHoldTest([&](const Pose& p, const HeldBy& h) { return checker->isValid(p, h); });
+  auto bridgesAmong = [&](ob::StateSampler& from) {
+    int bridges = 0;
+    for (int i = 0; i < 200; ++i) {
+      from.sampleUniform(s.get());
+      const Pose p = HybridStateSpace::pose(s.get());
+      const HeldBy h = HybridStateSpace::heldBy(s.get());
+      for (const auto& step : bridging->routeSteps())
+        if ((step.first == h || step.second == h) && checker->isValid(p, step.first) &&
+            checker->isValid(p, step.second)) {
+          ++bridges;
+          break;
+        }
+    }
+    return bridges;
+  };
+  // A bridge draw gives up after 20 rejections and falls back to a plain draw, which is rarely
+  // a bridge: bridges must be far more common than among plain draws.
+  const int bridged = bridgesAmong(*bridging->allocDefaultStateSampler());
+  const int plain = bridgesAmong(*sampler);
+  std::printf("[ note ] bridges in 200 draws: %d with bridge sampling, %d without\n", bridged,
+              plain);
+  EXPECT_GT(bridged, 40);
+  EXPECT_GT(bridged, 4 * plain);
+}
+
+// Timing respects every joint's velocity limit and the 2 ms minimum step.
+TEST(PlanBuilder, TimingRespectsTheVelocityLimits) {
+  std::vector<WorldSample> s(4);
+  s[1] = s[0];
+  s[1].q[0][0] += 0.05;  // outer yaw 0.05 rad at 0.5 rad/s: 0.1 s
+  s[2] = s[1];
+  s[2].q[1][2] += 0.001;  // insertion 1 mm at 0.05 m/s: 0.02 s
+  s[2].q[1][4] += 0.06;   // wrist 0.06 rad at 1.5 rad/s: 0.04 s, the slower of the two
+  s[3] = s[2];            // no motion: the 2 ms minimum
+  s[3].jaw[0] = 0.01;     // jaw 0.01 at 2 rad/s: 5 ms
+  const VelocityLimits limits;
+  const std::vector<TrajectorySample> t = timeSamples(s, 1.0, limits);
+  ASSERT_EQ(t.size(), 4u);
+  EXPECT_DOUBLE_EQ(t[0].t, 1.0);
+  EXPECT_NEAR(t[1].t - t[0].t, 0.1, 1e-12);
+  EXPECT_NEAR(t[2].t - t[1].t, 0.04, 1e-12);
+  EXPECT_NEAR(t[3].t - t[2].t, 0.005, 1e-12);
+  std::vector<WorldSample> still(2);
+  EXPECT_NEAR(timeSamples(still, 0.0)[1].t, 0.002, 1e-12);
+  EXPECT_EQ(t[2].q[1], s[2].q[1]) << "the joints are the samples'";
+}
+
+class SimplifierTest : public PlanningTest {
+ protected:
+  void SetUp() override {
+    space_ = std::make_shared<HybridStateSpace>(ctx(), HybridSpaceParams{});
+    si_ = std::make_shared<ob::SpaceInformation>(space_);
+    checker_ = std::make_shared<RegraspStateValidityChecker>(si_, mp_, counters_);
+    validator_ = std::make_shared<RegraspMotionValidator>(si_, mp_, counters_);
+  }
+  MotionPrimitives mp_{ctx()};
+  CheckCounters counters_;
+  std::shared_ptr<HybridStateSpace> space_;
+  std::shared_ptr<ob::SpaceInformation> si_;
+  std::shared_ptr<RegraspStateValidityChecker> checker_;
+  std::shared_ptr<RegraspMotionValidator> validator_;
+};
+
+// A transfer that goes out of its way and back is merged into one straight transfer.
+TEST_F(SimplifierTest, ADetourIsRemoved) {
+  Joints q;
+  q << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
+  const HeldBy h{1, 147};
+  const Pose a = ctx().needleFromJoints(1, q, 147);
+  Pose detour = a, b = a;
+  detour.translation() += Eigen::Vector3d(0, 0.006, 0.004);
+  b.translation() += Eigen::Vector3d(0.006, 0, 0);
+  ASSERT_TRUE(validator_->check(a, h, detour, h) && validator_->check(detour, h, b, h));
+  ASSERT_TRUE(validator_->check(a, h, b, h)) << "the direct way is open";
+  std::vector<HybridState> path{{a, h}, {detour, h}, {b, h}};
+  HybridPathSimplifier simplifier(ctx(), *checker_, *validator_);
+  EXPECT_TRUE(simplifier.mergeTransfers(path));
+  ASSERT_EQ(path.size(), 2u);
+  EXPECT_TRUE(path.front().needle.matrix() == a.matrix());
+  EXPECT_TRUE(path.back().needle.matrix() == b.matrix());
+}
+
+// On paths the paper's settings plan (no simplification, often more handoffs than Table I's
+// N), simplifying never adds a handoff, keeps both ends, and leaves every motion valid.
+TEST_F(SimplifierTest, SimplifyingNeverAddsAHandoff) {
+  RegraspPlanner paper(ctx(), PlannerConfig::paper());
+  int reduced = 0;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    ProblemGenerator gen(ctx(), 200 + seed);
+    const Problem p = gen.generate(1 + static_cast<int>(seed % 3));
+    const HybridState s = state(p.start), g = state(p.goal);
+    const PlanningResult r = paper.solve(s, g, 30.0, p.seed);
+    ASSERT_TRUE(r.solved);
+    std::vector<HybridState> path = r.path;
+    HybridPathSimplifier simplifier(ctx(), *checker_, *validator_);
+    simplifier.reduceHandoffs(path);
+    simplifier.mergeTransfers(path);
+    EXPECT_LE(countHandoffs(path), countHandoffs(r.path)) << "seed " << seed;
+    EXPECT_GE(countHandoffs(path), handoffCount(ctx().grasps, s.held, g.held));
+    reduced += countHandoffs(path) < countHandoffs(r.path);
+    EXPECT_TRUE(path.front().held == s.held && path.back().held == g.held);
+    EXPECT_TRUE(path.front().needle.matrix() == r.path.front().needle.matrix());
+    EXPECT_TRUE(path.back().needle.matrix() == r.path.back().needle.matrix());
+    for (size_t i = 1; i < path.size(); ++i)
+      EXPECT_TRUE(
+          validator_->check(path[i - 1].needle, path[i - 1].held, path[i].needle, path[i].held))
+          << "seed " << seed << " step " << i;
+  }
+  std::printf("[ note ] simplification removed handoffs on %d of 4 paper-settings paths\n",
+              reduced);
 }
 
 }  // namespace nr

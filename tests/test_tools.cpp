@@ -9,8 +9,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/input_error.h"
 #include "io/paths.h"
 #include "io/plan_file.h"
+#include "pipeline/pipeline.h"
 #include "rendering/png_io.h"
 #include "simulation/verifier.h"
 
@@ -187,6 +189,23 @@ TEST_F(ToolTest, NoPlanWithinTheTimeLimitExitsThree) {
   const json rep = readJson("tool_noplan/report.json");
   EXPECT_FALSE(rep["planning"]["solved"].get<bool>());
   EXPECT_FALSE(rep["failures"].empty());
+}
+
+// Both tools' main runs through this guard: bad input is exit 2, anything else is a bug and
+// says so with exit 4, never passed off as bad input.
+TEST(RunGuarded, BadInputExitsTwoAndAnyOtherErrorIsAnInternalErrorExitingFour) {
+  std::ostringstream err;
+  EXPECT_EQ(runGuarded([] { return 0; }, err), 0);
+  EXPECT_EQ(runGuarded([] { return 3; }, err), 3);
+  EXPECT_EQ(err.str(), "");
+  EXPECT_EQ(runGuarded([]() -> int { throw InputError("p.json", "seed", "bad"); }, err),
+            kExitBadInput);
+  EXPECT_EQ(err.str(), "error: p.json: seed: bad\n");
+  err.str("");
+  EXPECT_EQ(runGuarded([]() -> int { throw std::runtime_error("step 3 is not a motion"); }, err),
+            kExitInternal);
+  EXPECT_EQ(err.str(), "internal error: step 3 is not a motion\n");
+  EXPECT_EQ(kExitInternal, 4);
 }
 
 }  // namespace nr

@@ -1,0 +1,125 @@
+// The io layer directly: the strict JSON reader (types, ranges, unknown and duplicate keys,
+// nesting) and files written whole or not at all.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/input_error.h"
+#include "io/atomic_file.h"
+#include "io/json_fields.h"
+#include "io/problem_file.h"
+
+namespace nr {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string messageOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(JsonReader, RefusesWrongTypesRangesAndNamesTheFileAndField) {
+  const JsonReader r("file.json");
+  const json j = r.parseText(R"({"a": 1, "b": 2.5, "s": "x", "t": true, "arr": [1, 2]})");
+  EXPECT_EQ(r.integer(j["a"], "a", 0, 5), 1);
+  EXPECT_DOUBLE_EQ(r.number(j["b"], "b"), 2.5);
+  EXPECT_EQ(r.string(j["s"], "s"), "x");
+  EXPECT_TRUE(r.boolean(j["t"], "t"));
+  EXPECT_EQ(messageOf([&] { r.integer(j["a"], "a", 2, 5); }),
+            "file.json: a: must be in [2, 5], is 1");
+  EXPECT_EQ(messageOf([&] { r.integer(j["b"], "b", 0, 5); }), "file.json: b: must be an integer");
+  EXPECT_EQ(messageOf([&] { r.number(j["s"], "s"); }), "file.json: s: must be a number");
+  EXPECT_EQ(messageOf([&] { r.array(j["arr"], "arr", 3); }),
+            "file.json: arr: must have 3 elements, has 2");
+  EXPECT_EQ(messageOf([&] { r.field(j, "", "missing"); }), "file.json: missing: is missing");
+  EXPECT_EQ(messageOf([&] {
+              r.onlyKnownKeys(j, "", {"a", "b", "s", "t"});
+            }),
+            "file.json: arr: is not a known field");
+}
+
+TEST(JsonReader, RefusesAKeyGivenTwiceNamingItsPath) {
+  const JsonReader r("p.json");
+  EXPECT_EQ(messageOf([&] { r.parseText(R"({"seed": 1, "seed": 2})"); }),
+            "p.json: seed: is given twice");
+  EXPECT_EQ(messageOf([&] { r.parseText(R"({"start": {"arm": 1, "grasp": 0, "arm": 2}})"); }),
+            "p.json: start.arm: is given twice");
+  // The same key in two different objects is fine.
+  EXPECT_NO_THROW(
+      r.parseText(R"({"start": {"arm": 1}, "goal": {"arm": 2}, "x": [{"a": 1}, {"a": 2}]})"));
+}
+
+TEST(JsonReader, RefusesBrokenOrDeeplyNestedText) {
+  const JsonReader r("p.json");
+  EXPECT_NE(messageOf([&] { r.parseText("{\"a\": "); }).find("not valid JSON"), std::string::npos);
+  EXPECT_NE(messageOf([&] {
+              r.parseText(std::string(100, '[') + std::string(100, ']'));
+            }).find("deeper than 64"),
+            std::string::npos);
+  EXPECT_NE(messageOf([&] { r.parseText("[1e999]"); }).find("not valid JSON"), std::string::npos);
+}
+
+TEST(JsonReader, ReadsPosesNormalisingTheQuaternion) {
+  const JsonReader r("p.json");
+  const PoseData p = r.pose(
+      r.parseText(R"({"position": [0.01, 0, 0], "orientation_wxyz": [2, 0, 0, 0]})"), "needle");
+  EXPECT_DOUBLE_EQ(p.orientation_wxyz[0], 1.0);
+  EXPECT_NE(messageOf([&] {
+              r.pose(r.parseText(R"({"position": [0, 0, 0], "orientation_wxyz": [0, 0, 0, 0]})"),
+                     "needle");
+            }).find("needle.orientation_wxyz: quaternion has zero length"),
+            std::string::npos);
+}
+
+TEST(ProblemFile, RefusesADuplicateKeyInAProblem) {
+  const std::string text = R"({"start": {"arm": 2, "grasp": 0, "joints": [0, 0, 0.1, 0, 0, 0]},
+    "goal": {"arm": 1, "grasp": 3, "joints": [0, 0, 0.1, 0, 0, 0]}, "seed": 1, "seed": 7})";
+  EXPECT_EQ(messageOf([&] { parseProblem(text, "dup.json", 148); }),
+            "dup.json: seed: is given twice");
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(AtomicFile, CommitReplacesTheFileWholeAndAnAbandonedWriteLeavesItAlone) {
+  const fs::path dir = "atomic_test_" + std::to_string(::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string path = (dir / "out.txt").string();
+  writeFileAtomically(path, "first");
+  EXPECT_EQ(slurp(path), "first");
+  {
+    AtomicFile f(path);
+    std::ofstream(f.tempPath()) << "half-written";
+    // Destroyed without commit(): as if the writer failed part-way.
+  }
+  EXPECT_EQ(slurp(path), "first") << "the old file is untouched";
+  size_t entries = 0;
+  for (auto it = fs::directory_iterator(dir); it != fs::directory_iterator(); ++it) ++entries;
+  EXPECT_EQ(entries, 1u) << "no temporary file left behind";
+  {
+    AtomicFile f(path);
+    std::ofstream(f.tempPath()) << "second";
+    f.commit();
+  }
+  EXPECT_EQ(slurp(path), "second");
+  EXPECT_THROW(writeFileAtomically((dir / "no_such_dir" / "x.txt").string(), "x"),
+               std::runtime_error);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace nr
