@@ -113,15 +113,15 @@ target_include_directories(nr_rendering PUBLIC ${OSMESA_INCLUDE_DIR})
 target_link_libraries(nr_rendering PUBLIC nr_world nr_io PNG::PNG ${OSMESA_LIBRARY})
 
 add_library(nr_pipeline STATIC src/pipeline/pipeline.cpp)
-target_link_libraries(nr_pipeline PUBLIC nr_planning nr_simulation nr_io)
+target_link_libraries(nr_pipeline PUBLIC nr_planning nr_simulation)
 
 add_library(nr_benchmark STATIC
   src/benchmark/bench_runner.cpp
   src/benchmark/bench_report.cpp)
-target_link_libraries(nr_benchmark PUBLIC nr_pipeline)
+target_link_libraries(nr_benchmark PUBLIC nr_pipeline nr_io)
 
 add_executable(simulate-and-verify tools/simulate_and_verify.cpp)
-target_link_libraries(simulate-and-verify PRIVATE nr_pipeline nr_rendering CLI11::CLI11)
+target_link_libraries(simulate-and-verify PRIVATE nr_pipeline nr_rendering nr_io CLI11::CLI11)
 
 add_executable(regrasp-bench tools/regrasp_bench.cpp)
 target_link_libraries(regrasp-bench PRIVATE nr_benchmark CLI11::CLI11)
