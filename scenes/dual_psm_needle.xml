@@ -23,6 +23,13 @@
       <default class="dvrk_visual">
         <geom contype="0" conaffinity="0" group="1" rgba="0.35 0.35 0.4 1"/>
       </default>
+      <!-- A capsule enclosing each jaw box, for planning only: it never collides in physics
+           and is not drawn (group 3). MuJoCo 2.2.2's box-box routine reports false penetration
+           when asked with a large margin, so planning asks jaw boxes against each other only
+           at the clearance, and takes the distance between jaws further apart from these. -->
+      <default class="dvrk_bound">
+        <geom type="capsule" contype="0" conaffinity="0" group="3" rgba="1 1 0 0.3"/>
+      </default>
     </default>
     <!-- Force limits well above what tracking the plans needs (gravity is fed forward), so that
          a servo at its limit means something went wrong; the verifier reports it. -->
@@ -58,8 +65,11 @@
             <body name="psm1_tool_roll_link" pos="0 0 0.4162">
               <joint name="psm1_tool_roll" axis="0 0 1" range="-3.0485 3.0485"/>
               <inertial pos="0 0 -0.1" mass="0.05" diaginertia="1e-4 1e-4 1e-5"/>
-              <!-- 8 mm instrument shaft, from outside the RCM down to the wrist pitch axis -->
-              <geom name="psm1_shaft" type="capsule" fromto="0 0 -0.3 0 0 -0.0045" size="0.004"/>
+              <!-- 8 mm instrument shaft, from outside the RCM down to the wrist pitch axis, as
+                   two capsules end to end (the same solid): planning asks the outer half,
+                   which swings furthest and is far from everything, to a larger distance -->
+              <geom name="psm1_shaft" type="capsule" fromto="0 0 -0.15 0 0 -0.0045" size="0.004"/>
+              <geom name="psm1_shaft_outer" type="capsule" fromto="0 0 -0.3 0 0 -0.15" size="0.004"/>
               <body name="psm1_wrist_pitch_link" euler="-1.5707963267948966 0 -1.5707963267948966">
                 <joint name="psm1_wrist_pitch" axis="0 0 1" range="-1.57 1.57"/>
                 <inertial pos="0.0045 0 0" mass="0.005" diaginertia="1e-6 1e-6 1e-6"/>
@@ -78,11 +88,15 @@
                     <joint name="psm1_jaw1" axis="0 0 1" range="0 0.5"/>
                     <inertial pos="-0.00125 0.0056 0" mass="0.001" diaginertia="1e-8 1e-8 1e-8"/>
                     <geom name="psm1_jaw1" type="box" pos="-0.00125 0.0056 0" size="0.0005 0.0046 0.001"/>
+                    <geom name="psm1_jaw1_bound" class="dvrk_bound" size="0.00112"
+                          fromto="-0.00125 0.001 0 -0.00125 0.0102 0"/>
                   </body>
                   <body name="psm1_jaw2_link">
                     <joint name="psm1_jaw2" axis="0 0 1" range="-0.5 0"/>
                     <inertial pos="0.00125 0.0056 0" mass="0.001" diaginertia="1e-8 1e-8 1e-8"/>
                     <geom name="psm1_jaw2" type="box" pos="0.00125 0.0056 0" size="0.0005 0.0046 0.001"/>
+                    <geom name="psm1_jaw2_bound" class="dvrk_bound" size="0.00112"
+                          fromto="0.00125 0.001 0 0.00125 0.0102 0"/>
                   </body>
                 </body>
               </body>
@@ -108,8 +122,11 @@
             <body name="psm2_tool_roll_link" pos="0 0 0.4162">
               <joint name="psm2_tool_roll" axis="0 0 1" range="-3.0485 3.0485"/>
               <inertial pos="0 0 -0.1" mass="0.05" diaginertia="1e-4 1e-4 1e-5"/>
-              <!-- 8 mm instrument shaft, from outside the RCM down to the wrist pitch axis -->
-              <geom name="psm2_shaft" type="capsule" fromto="0 0 -0.3 0 0 -0.0045" size="0.004"/>
+              <!-- 8 mm instrument shaft, from outside the RCM down to the wrist pitch axis, as
+                   two capsules end to end (the same solid): planning asks the outer half,
+                   which swings furthest and is far from everything, to a larger distance -->
+              <geom name="psm2_shaft" type="capsule" fromto="0 0 -0.15 0 0 -0.0045" size="0.004"/>
+              <geom name="psm2_shaft_outer" type="capsule" fromto="0 0 -0.3 0 0 -0.15" size="0.004"/>
               <body name="psm2_wrist_pitch_link" euler="-1.5707963267948966 0 -1.5707963267948966">
                 <joint name="psm2_wrist_pitch" axis="0 0 1" range="-1.57 1.57"/>
                 <inertial pos="0.0045 0 0" mass="0.005" diaginertia="1e-6 1e-6 1e-6"/>
@@ -128,11 +145,15 @@
                     <joint name="psm2_jaw1" axis="0 0 1" range="0 0.5"/>
                     <inertial pos="-0.00125 0.0056 0" mass="0.001" diaginertia="1e-8 1e-8 1e-8"/>
                     <geom name="psm2_jaw1" type="box" pos="-0.00125 0.0056 0" size="0.0005 0.0046 0.001"/>
+                    <geom name="psm2_jaw1_bound" class="dvrk_bound" size="0.00112"
+                          fromto="-0.00125 0.001 0 -0.00125 0.0102 0"/>
                   </body>
                   <body name="psm2_jaw2_link">
                     <joint name="psm2_jaw2" axis="0 0 1" range="-0.5 0"/>
                     <inertial pos="0.00125 0.0056 0" mass="0.001" diaginertia="1e-8 1e-8 1e-8"/>
                     <geom name="psm2_jaw2" type="box" pos="0.00125 0.0056 0" size="0.0005 0.0046 0.001"/>
+                    <geom name="psm2_jaw2_bound" class="dvrk_bound" size="0.00112"
+                          fromto="0.00125 0.001 0 0.00125 0.0102 0"/>
                   </body>
                 </body>
               </body>

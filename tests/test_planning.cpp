@@ -102,7 +102,7 @@ TEST_F(PlanningTest, ValidityCheckerRefusesUnreachableAndCollidingStates) {
   auto si = std::make_shared<ob::SpaceInformation>(space);
   MotionPrimitives mp(ctx());
   CheckCounters counters;
-  RegraspStateValidityChecker checker(si, mp, counters);
+  RegraspStateValidityChecker checker(si, mp, ctx().queries.local(), counters);
   Joints q;
   q << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
   const Pose held = ctx().needleFromJoints(1, q, 147);
@@ -123,7 +123,7 @@ TEST_F(PlanningTest, MotionValidatorCatchesBadMotionsAndAgreesBothWays) {
   auto si = std::make_shared<ob::SpaceInformation>(space);
   MotionPrimitives mp(ctx());
   CheckCounters counters;
-  RegraspMotionValidator mv(si, mp, counters);
+  RegraspMotionValidator mv(si, mp, ctx().queries.local(), counters);
   Joints q;
   q << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
   const Pose a = ctx().needleFromJoints(1, q, 147);
@@ -462,7 +462,8 @@ TEST_F(PlanningTest, RouteAndBridgeSamplingDrawWhereTheRouteCanGo) {
   MotionPrimitives mp(ctx());
   auto si = std::make_shared<ob::SpaceInformation>(space);
   CheckCounters counters;
-  auto checker = std::make_shared<RegraspStateValidityChecker>(si, mp, counters);
+  auto checker =
+      std::make_shared<RegraspStateValidityChecker>(si, mp, ctx().queries.local(), counters);
   params.bridge_probability = 1.0;
   auto bridging = std::make_shared<HybridStateSpace>(ctx(), params);
   bridging->setSeed(3);
@@ -520,8 +521,10 @@ class SimplifierTest : public PlanningTest {
   void SetUp() override {
     space_ = std::make_shared<HybridStateSpace>(ctx(), HybridSpaceParams{});
     si_ = std::make_shared<ob::SpaceInformation>(space_);
-    checker_ = std::make_shared<RegraspStateValidityChecker>(si_, mp_, counters_);
-    validator_ = std::make_shared<RegraspMotionValidator>(si_, mp_, counters_);
+    checker_ =
+        std::make_shared<RegraspStateValidityChecker>(si_, mp_, ctx().queries.local(), counters_);
+    validator_ =
+        std::make_shared<RegraspMotionValidator>(si_, mp_, ctx().queries.local(), counters_);
   }
   MotionPrimitives mp_{ctx()};
   CheckCounters counters_;

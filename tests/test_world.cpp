@@ -3,6 +3,7 @@
 // still refused when the straight step between two samples passes through the endoscope.
 #include <gtest/gtest.h>
 
+#include <map>
 #include <random>
 
 #include "scene_fixture.h"
@@ -230,6 +231,277 @@ TEST_F(WorldTest, MotionsAreTheSameSamplesBothWaysEvenForAPureRotation) {
     EXPECT_TRUE(x.needle.matrix() == y.needle.matrix()) << i;
   }
   EXPECT_NE(MotionPrimitives::poseBefore(a, b), MotionPrimitives::poseBefore(b, a));
+}
+
+}  // namespace
+}  // namespace nr
+
+namespace nr {
+namespace {
+
+// Independent geometry for the test below: exact segment-segment and point-to-box distances.
+double segmentSegment(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                      const Eigen::Vector3d& q0, const Eigen::Vector3d& q1) {
+  // Dense parameter search refined by the closed form for one parameter: exact enough for a
+  // 0.01 mm tolerance on segments up to 0.3 m.
+  double best = 1e9;
+  const Eigen::Vector3d u = p1 - p0, v = q1 - q0;
+  for (int i = 0; i <= 2000; ++i) {
+    const Eigen::Vector3d p = p0 + u * (i / 2000.0);
+    const double t =
+        v.squaredNorm() > 0 ? std::clamp((p - q0).dot(v) / v.squaredNorm(), 0.0, 1.0) : 0.0;
+    best = std::min(best, (p - (q0 + t * v)).norm());
+  }
+  return best;
+}
+double pointBox(const Eigen::Vector3d& p, const Eigen::Vector3d& c, const Eigen::Matrix3d& r,
+                const Eigen::Vector3d& half) {
+  const Eigen::Vector3d l = r.transpose() * (p - c);
+  return (l.cwiseAbs() - half).cwiseMax(0.0).norm();
+}
+std::vector<Eigen::Vector3d> boxSurface(const Eigen::Vector3d& c, const Eigen::Matrix3d& r,
+                                        const Eigen::Vector3d& half, double h) {
+  std::vector<Eigen::Vector3d> pts;
+  for (int f = 0; f < 3; ++f)
+    for (int s = -1; s <= 1; s += 2) {
+      const int a = (f + 1) % 3, b = (f + 2) % 3;
+      const int na = std::max(1, static_cast<int>(2 * half[a] / h)),
+                nb = std::max(1, static_cast<int>(2 * half[b] / h));
+      for (int i = 0; i <= na; ++i)
+        for (int j = 0; j <= nb; ++j) {
+          Eigen::Vector3d l;
+          l[f] = s * half[f];
+          l[a] = half[a] * (2.0 * i / na - 1);
+          l[b] = half[b] * (2.0 * j / nb - 1);
+          pts.push_back(c + r * l);
+        }
+    }
+  return pts;
+}
+
+// Conservative advancement trusts the distances MuJoCo reports within the query margin. On
+// random close configurations of both instruments and the needle, every pair the planning
+// model asks is held against independent geometry: a reported distance is never above the true
+// one (beyond the 0.05 mm sampling of box surfaces), and a pair not reported is truly no closer
+// than its margin; the jaws' enclosing capsules are never further than the boxes they enclose.
+TEST_F(WorldTest, ReportedDistancesAreNeverAboveTheTrueOnes) {
+  mjData* d = mj_makeData(scene_->planningModel());
+  const mjModel* m = nullptr;
+  std::mt19937 rng(8);
+  const double h = 0.00005;
+  int pairs_tested = 0, boxes_tested = 0;
+  auto segment = [&](int g, Eigen::Vector3d* a, Eigen::Vector3d* b) {
+    const Eigen::Vector3d c = Eigen::Map<const Eigen::Vector3d>(d->geom_xpos + 3 * g);
+    const Eigen::Vector3d z(d->geom_xmat[9 * g + 2], d->geom_xmat[9 * g + 5],
+                            d->geom_xmat[9 * g + 8]);
+    *a = c - m->geom_size[3 * g + 1] * z;
+    *b = c + m->geom_size[3 * g + 1] * z;
+  };
+  auto frame = [&](int g) {
+    return Eigen::Matrix3d(
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * g));
+  };
+  for (int trial = 0; trial < 400 && pairs_tested < 4000; ++trial) {
+    // PSM1 holds the needle; PSM2 is put near it by pointing its tool at the needle.
+    WorldSample s = held(PsmKinematics::uniformWithinLimits(rng));
+    m = scene_->planningModel(SceneQuery::variantOf(s));  // what the planner would ask
+    const IkResult ik =
+        ctx().holdingJoints(2, s.needle, std::uniform_int_distribution<int>(0, 146)(rng));
+    if (!ik.ok()) continue;
+    s.q[1] = ik.q;
+    s.q[1][2] -= std::uniform_real_distribution<double>(0.0, 0.02)(rng);  // back off 0-20 mm
+    writeSample(*scene_, s, d->qpos);
+    mj_kinematics(m, d);
+    mj_collision(m, d);
+    std::map<std::pair<int, int>, double> reported;
+    bool touching = false;
+    for (int i = 0; i < d->ncon; ++i) {
+      const auto key = std::minmax(d->contact[i].geom1, d->contact[i].geom2);
+      auto it = reported.find(key);
+      reported[key] =
+          it == reported.end() ? d->contact[i].dist : std::min(it->second, d->contact[i].dist);
+      touching = touching || d->contact[i].dist < 0.0005;
+    }
+    if (touching) continue;  // surface distances say nothing of penetration
+    for (int g1 = 0; g1 < m->ngeom; ++g1)
+      for (int g2 = g1 + 1; g2 < m->ngeom; ++g2) {
+        const bool asked = (m->geom_contype[g1] & m->geom_conaffinity[g2]) ||
+                           (m->geom_contype[g2] & m->geom_conaffinity[g1]);
+        if (!asked || m->geom_bodyid[g1] == m->geom_bodyid[g2]) continue;
+        const int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
+        if (m->body_parentid[b1] == b2 || m->body_parentid[b2] == b1) continue;
+        if (scene_->armOfBody(b1) != 0 && scene_->armOfBody(b1) == scene_->armOfBody(b2))
+          continue;  // within one arm: excluded by construction
+        double truth;
+        const int t1 = m->geom_type[g1], t2 = m->geom_type[g2];
+        if (t1 == mjGEOM_CAPSULE && t2 == mjGEOM_CAPSULE) {
+          Eigen::Vector3d a0, a1, b0, b1v;
+          segment(g1, &a0, &a1);
+          segment(g2, &b0, &b1v);
+          truth = segmentSegment(a0, a1, b0, b1v) - m->geom_size[3 * g1] - m->geom_size[3 * g2];
+        } else {
+          const int box = t1 == mjGEOM_BOX ? g1 : g2, other = box == g1 ? g2 : g1;
+          const Eigen::Vector3d c = Eigen::Map<const Eigen::Vector3d>(d->geom_xpos + 3 * box);
+          const Eigen::Vector3d half(m->geom_size[3 * box], m->geom_size[3 * box + 1],
+                                     m->geom_size[3 * box + 2]);
+          const std::vector<Eigen::Vector3d> pts = boxSurface(c, frame(box), half, h);
+          truth = 1e9;
+          if (m->geom_type[other] == mjGEOM_BOX) {
+            const Eigen::Vector3d co = Eigen::Map<const Eigen::Vector3d>(d->geom_xpos + 3 * other);
+            const Eigen::Vector3d ho(m->geom_size[3 * other], m->geom_size[3 * other + 1],
+                                     m->geom_size[3 * other + 2]);
+            for (const Eigen::Vector3d& p : pts)
+              truth = std::min(truth, pointBox(p, co, frame(other), ho));
+            ++boxes_tested;
+          } else {
+            Eigen::Vector3d a0, a1;
+            segment(other, &a0, &a1);
+            for (const Eigen::Vector3d& p : pts) {
+              const Eigen::Vector3d v = a1 - a0;
+              const double t = std::clamp((p - a0).dot(v) / v.squaredNorm(), 0.0, 1.0);
+              truth = std::min(truth, (p - (a0 + t * v)).norm() - m->geom_size[3 * other]);
+            }
+          }
+          truth -= 0.0;  // truth is now an upper bound of the true distance, within h of it
+        }
+        const double margin = std::max(m->geom_margin[g1], m->geom_margin[g2]);
+        const auto it = reported.find(std::minmax(g1, g2));
+        ++pairs_tested;
+        if (it != reported.end())
+          ASSERT_LE(it->second, truth + 1e-5)
+              << mj_id2name(m, mjOBJ_GEOM, g1) << " - " << mj_id2name(m, mjOBJ_GEOM, g2);
+        else
+          ASSERT_GE(truth + 2 * h, margin) << "missed: " << mj_id2name(m, mjOBJ_GEOM, g1) << " - "
+                                           << mj_id2name(m, mjOBJ_GEOM, g2);
+      }
+  }
+  mj_deleteData(d);
+  EXPECT_GT(pairs_tested, 1000);
+  EXPECT_GT(boxes_tested, 20) << "jaw against jaw was tested too";
+}
+
+}  // namespace
+}  // namespace nr
+
+namespace nr {
+namespace {
+
+// Two parts on one arm move together but for the joints that carry only one of them: the
+// needle and its holder's wrist and shaft. On random steps of the holder, the path of the
+// needle's tracked points seen from the other part's body never exceeds their approach bound.
+TEST_F(WorldTest, ApproachOfPartsOnOneArmBoundsTheirRelativeTravel) {
+  std::mt19937 rng(12);
+  const MotionBound bound(*scene_);
+  const mjModel* m = scene_->planningModel();
+  SceneQuery query(scene_);
+  std::normal_distribution<double> step(0, 0.05);
+  const int needle = scene_->needleCollisionPart();
+  const std::vector<CollisionPart>& parts = scene_->collisionParts();
+  int pairs = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const WorldSample a = held(PsmKinematics::uniformWithinLimits(rng));
+    WorldSample b = a;
+    for (int j = 0; j < 6; ++j) b.q[0][j] += (j == 2 ? 0.1 : 1.0) * step(rng);
+    b.needle = ctx().needleFromJoints(1, b.q[0], 147);
+    query.set(a);
+    const Reach reach = bound.reach(query.data(), a);
+    PathLength path;
+    path.add(a, b);
+    for (size_t p = 0; p < parts.size(); ++p) {
+      if (parts[p].arm != 1) continue;
+      const double limit = bound.approach(reach, needle, static_cast<int>(p), path);
+      const int body = parts[p].body;
+      auto inBody = [&](const mjData* d) {
+        const Pose frame = bodyPose(d, body).inverse();
+        std::vector<Eigen::Vector3d> pts;
+        for (int g : scene_->needleGeoms()) {
+          const Eigen::Vector3d c = Eigen::Map<const Eigen::Vector3d>(d->geom_xpos + 3 * g);
+          const Eigen::Vector3d z(d->geom_xmat[9 * g + 2], d->geom_xmat[9 * g + 5],
+                                  d->geom_xmat[9 * g + 8]);
+          for (double s : {-1.0, 0.0, 1.0})
+            pts.push_back(frame * (c + s * m->geom_size[3 * g + 1] * z));
+        }
+        return pts;
+      };
+      query.set(a);
+      std::vector<Eigen::Vector3d> last = inBody(query.data());
+      double most = 0;
+      std::vector<double> travelled(last.size(), 0.0);
+      for (int i = 1; i <= 100; ++i) {
+        query.set(between(ctx(), a, b, i / 100.0));
+        const std::vector<Eigen::Vector3d> now = inBody(query.data());
+        for (size_t k = 0; k < now.size(); ++k) {
+          travelled[k] += (now[k] - last[k]).norm();
+          most = std::max(most, travelled[k]);
+        }
+        last = now;
+      }
+      // 1e-9 m: the two bodies' poses come from different chains of products; where no joint
+      // moves one against the other (the jaws, welded to the same wrist) only rounding remains.
+      ASSERT_LE(most, limit + 1e-9) << "trial " << trial << ", part " << p;
+      ++pairs;
+    }
+  }
+  EXPECT_GT(pairs, 100);
+}
+
+// The motion check against a dense one on many motions: transfers and handoffs from random
+// valid states. Dense: every sample queried (the clearance) and twenty configurations inside
+// every step (half of it). Whatever the motion check passes, the dense check passes too, and it
+// asks far fewer queries.
+TEST_F(WorldTest, MotionCheckNeverPassesWhatADenseCheckRefuses) {
+  std::mt19937 rng(31);
+  const MotionPrimitives mp(ctx());
+  SceneQuery& query = ctx().queries.local();
+  int motions = 0, passed = 0, refused_by_both = 0;
+  long fast_queries = 0, dense_queries = 0;
+  std::uniform_int_distribution<int> grasp(0, 146);
+  for (int draw = 0; draw < 3000 && motions < 120; ++draw) {
+    const Joints q = PsmKinematics::uniformWithinLimits(rng);
+    const HeldBy h{1 + static_cast<int>(rng() % 2), grasp(rng)};
+    const Pose p = ctx().needleFromJoints(h.arm, q, h.grasp);
+    if (!ctx().checkState(p, h).ok()) continue;
+    std::vector<WorldSample> s;
+    if (rng() % 2) {
+      Pose to = p;
+      to.translation() += Eigen::Vector3d(std::normal_distribution<double>(0, 0.015)(rng),
+                                          std::normal_distribution<double>(0, 0.015)(rng),
+                                          std::normal_distribution<double>(0, 0.015)(rng));
+      if (mp.transfer(p, to, h, &s) != MotionFailure::kNone) continue;
+    } else {
+      const HeldBy r{otherArm(h.arm), grasp(rng)};
+      if (mp.handoff(p, h, r, &s) != MotionFailure::kNone) continue;
+    }
+    ++motions;
+    const long q0 = query.queries();
+    const MotionCheck fast = checkMotion(ctx(), query, s);
+    fast_queries += query.queries() - q0;
+    bool dense = true;
+    const long q1 = query.queries();
+    for (size_t i = 0; i < s.size() && dense; ++i) {
+      dense = ctx().check(query, s[i]).ok();
+      for (int k = 1; k < 20 && dense && i + 1 < s.size(); ++k)
+        dense = ctx()
+                    .check(query, between(ctx(), s[i], s[i + 1], k / 20.0), false,
+                           0.5 * SceneModel::kPlanningClearance)
+                    .ok();
+    }
+    dense_queries += query.queries() - q1;
+    if (fast.ok) {
+      ++passed;
+      ASSERT_TRUE(dense) << "motion " << motions << " passed but a dense check refuses it";
+    } else {
+      refused_by_both += !dense;
+    }
+  }
+  std::printf(
+      "[ note ] %d motions: %d passed; of the %d refused, %d refused densely too; %ld "
+      "queries against %ld dense\n",
+      motions, passed, motions - passed, refused_by_both, fast_queries, dense_queries);
+  EXPECT_GE(motions, 100);
+  EXPECT_GT(passed, 10) << "some valid motions, else the comparison says nothing";
+  EXPECT_GT(motions - passed, 10) << "some refused ones too";
+  EXPECT_LT(fast_queries * 10, dense_queries) << "the check asks far fewer queries";
 }
 
 }  // namespace

@@ -92,39 +92,72 @@ void HybridStateSpace::interpolate(const ob::State* from, const ob::State* to, d
     state->as<StateType>()->as<ob::DiscreteStateSpace::StateType>(2)->value = a.grasp;
   };
   if (a == b) return moveThePose();
-  std::vector<HeldBy> candidates = nextHandoffCandidates(ctx_.grasps, a, b);
-  const Pose here = pose(from);
-  if (params_.candidates_must_be_valid && hold_test_) {
-    std::vector<HeldBy> valid;
-    for (const HeldBy& c : candidates)
-      if (hold_test_(here, c)) valid.push_back(c);
-    // With none valid keep them all: the step then fails its check and the tree stops
-    // extending here. Forcing a transfer instead would creep toward the target pose without
-    // ever reaching it, and RRT-Connect's connect loop would never end.
-    if (!valid.empty()) candidates.swap(valid);
-  }
-  if (params_.route_only) {
-    // On-route candidates first; the others only when no on-route one can hold here.
-    std::vector<HeldBy> on;
-    for (const HeldBy& c : candidates)
-      if (onRoute(c)) on.push_back(c);
-    if (!on.empty()) candidates.swap(on);
-  }
-  bool transfer;
-  int pick = 0;
   {
     std::lock_guard<std::mutex> lock(rng_mutex_);
-    transfer = rng_.uniform01() < params_.transfer_probability;
-    if (!transfer && !candidates.empty())
-      pick = rng_.uniformInt(0, static_cast<int>(candidates.size()) - 1);
+    if (rng_.uniform01() < params_.transfer_probability) return moveThePose();
   }
-  if (transfer || candidates.empty()) return moveThePose();
   // Handoff step: the needle stays, the holder changes one handoff toward the target.
+  const HeldBy next = pickHandoff(from, a, b);
   copyState(state, from);
-  state->as<StateType>()->as<ob::DiscreteStateSpace::StateType>(1)->value =
-      candidates[static_cast<size_t>(pick)].arm;
-  state->as<StateType>()->as<ob::DiscreteStateSpace::StateType>(2)->value =
-      candidates[static_cast<size_t>(pick)].grasp;
+  state->as<StateType>()->as<ob::DiscreteStateSpace::StateType>(1)->value = next.arm;
+  state->as<StateType>()->as<ob::DiscreteStateSpace::StateType>(2)->value = next.grasp;
+}
+
+HeldBy HybridStateSpace::pickHandoff(const ob::State* from, const HeldBy& a,
+                                     const HeldBy& b) const {
+  thread_local std::vector<HeldBy> candidates;
+  candidates = nextHandoffCandidates(ctx_.grasps, a, b);
+  // On-route candidates first (the goal-directed setting), the others after them.
+  size_t on = candidates.size();
+  if (params_.route_only)
+    on = static_cast<size_t>(std::stable_partition(candidates.begin(), candidates.end(),
+                                                   [this](const HeldBy& c) { return onRoute(c); }) -
+                             candidates.begin());
+  auto uniformIn = [this](size_t lo, size_t hi) {  // an index in [lo, hi)
+    std::lock_guard<std::mutex> lock(rng_mutex_);
+    return lo + static_cast<size_t>(rng_.uniformInt(0, static_cast<int>(hi - lo) - 1));
+  };
+  if (params_.candidates_must_be_valid && hold_test_) {
+    // Uniformly among the candidates the receiver can hold here, on-route ones if any: draw
+    // without replacement and stop at the first that holds (about 1/p hold tests, not all).
+    const Pose here = pose(from);
+    for (const auto& [lo, hi] :
+         {std::make_pair(size_t{0}, on), std::make_pair(on, candidates.size())})
+      for (size_t i = lo; i < hi; ++i) {
+        std::swap(candidates[i], candidates[uniformIn(i, hi)]);
+        if (holds(from, here, candidates[i])) return candidates[i];
+      }
+    // None can hold: the step then fails its check and the tree stops extending here.
+    // Forcing a transfer instead would creep toward the target pose without ever reaching it,
+    // and RRT-Connect's connect loop would never end.
+  }
+  return candidates[uniformIn(0, on > 0 ? on : candidates.size())];
+}
+
+bool HybridStateSpace::holds(const ob::State* at, const Pose& here, const HeldBy& h) const {
+  // RRT-Connect extends from the same tree node many times: remember its answers.
+  const auto* se3 = at->as<StateType>()->as<ob::SE3StateSpace::StateType>(0);
+  const HoldKey key{{se3->getX(), se3->getY(), se3->getZ(), se3->rotation().w, se3->rotation().x,
+                     se3->rotation().y, se3->rotation().z},
+                    h.arm * 1000 + h.grasp};
+  {
+    std::lock_guard<std::mutex> lock(hold_mutex_);
+    const auto it = hold_cache_.find(key);
+    if (it != hold_cache_.end()) {
+      ++hold_cache_hits_;
+      return it->second;
+    }
+  }
+  const bool ok = hold_test_(here, h);
+  std::lock_guard<std::mutex> lock(hold_mutex_);
+  hold_cache_.emplace(key, ok);
+  return ok;
+}
+
+size_t HybridStateSpace::HoldKeyHash::operator()(const HoldKey& k) const {
+  size_t h = std::hash<int>()(k.holder);
+  for (double v : k.pose) h = h * 1000003u ^ std::hash<double>()(v);
+  return h;
 }
 
 ob::StateSamplerPtr HybridStateSpace::allocDefaultStateSampler() const {
@@ -178,7 +211,8 @@ bool HybridStateSampler::sampleBridge(ob::State* state) {
         steps[static_cast<size_t>(rng_.uniformInt(0, static_cast<int>(steps.size()) - 1))];
     const Joints q = uniformJoints();
     const Pose pose = ctx.needleFromJoints(step.first.arm, q, step.first.grasp);
-    if (!test(pose, step.first) || !test(pose, step.second)) continue;
+    // The second holder first: whether it reaches at all is the cheap question (no query).
+    if (!test(pose, step.second) || !test(pose, step.first)) continue;
     HybridStateSpace::set(state, pose, rng_.uniform01() < 0.5 ? step.first : step.second);
     return true;
   }

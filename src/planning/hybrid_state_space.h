@@ -10,9 +10,11 @@
 #include <ompl/base/spaces/SE3StateSpace.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <algorithm>
 #include <atomic>
 #include <functional>
 #include <mutex>
+#include <unordered_map>
 
 #include "world/world.h"
 
@@ -70,8 +72,22 @@ class HybridStateSpace : public ompl::base::CompoundStateSpace {
   }
   const World& context() const { return ctx_; }
   const HybridSpaceParams& params() const { return params_; }
+  // Hold tests answered from the per-solve cache (for the notes).
+  long holdCacheHits() const { return hold_cache_hits_; }
 
  private:
+  HeldBy pickHandoff(const ompl::base::State* from, const HeldBy& a, const HeldBy& b) const;
+  bool holds(const ompl::base::State* at, const Pose& here, const HeldBy& h) const;
+  struct HoldKey {
+    double pose[7];
+    int holder;
+    bool operator==(const HoldKey& o) const {
+      return holder == o.holder && std::equal(pose, pose + 7, o.pose);
+    }
+  };
+  struct HoldKeyHash {
+    size_t operator()(const HoldKey& k) const;
+  };
   const World& ctx_;
   HybridSpaceParams params_;
   HoldTest hold_test_;
@@ -82,6 +98,9 @@ class HybridStateSpace : public ompl::base::CompoundStateSpace {
   // interpolate() is const and may run on several threads.
   mutable std::mutex rng_mutex_;
   mutable ompl::RNG rng_;
+  mutable std::mutex hold_mutex_;
+  mutable std::unordered_map<HoldKey, bool, HoldKeyHash> hold_cache_;
+  mutable long hold_cache_hits_ = 0;
   // OMPL may allocate samplers from several threads.
   mutable std::atomic<std::uint_fast32_t> sampler_seed_{1};
 };

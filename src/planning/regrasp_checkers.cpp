@@ -2,6 +2,8 @@
 
 #include <ompl/base/SpaceInformation.h>
 
+#include <array>
+
 #include "world/motion_check.h"
 
 namespace nr {
@@ -9,8 +11,8 @@ namespace ob = ompl::base;
 
 RegraspStateValidityChecker::RegraspStateValidityChecker(const ob::SpaceInformationPtr& si,
                                                          const MotionPrimitives& mp,
-                                                         CheckCounters& counters)
-    : ob::StateValidityChecker(si), mp_(mp), counters_(counters) {}
+                                                         SceneQuery& query, CheckCounters& counters)
+    : ob::StateValidityChecker(si), mp_(mp), query_(query), counters_(counters) {}
 
 bool RegraspStateValidityChecker::isValid(const ob::State* state) const {
   return isValid(HybridStateSpace::pose(state), HybridStateSpace::heldBy(state));
@@ -18,28 +20,58 @@ bool RegraspStateValidityChecker::isValid(const ob::State* state) const {
 
 bool RegraspStateValidityChecker::isValid(const Pose& needle, const HeldBy& held) const {
   ++counters_.state_checks;
-  return mp_.world().checkState(needle, held).ok();
+  return mp_.world().checkState(query_, needle, held).ok();
 }
 
 RegraspMotionValidator::RegraspMotionValidator(const ob::SpaceInformationPtr& si,
-                                               const MotionPrimitives& mp, CheckCounters& counters)
-    : ob::MotionValidator(si), mp_(mp), counters_(counters) {}
+                                               const MotionPrimitives& mp, SceneQuery& query,
+                                               CheckCounters& counters)
+    : ob::MotionValidator(si), mp_(mp), query_(query), counters_(counters) {}
 
 bool RegraspMotionValidator::check(const Pose& a, const HeldBy& ha, const Pose& b,
                                    const HeldBy& hb) const {
   ++counters_.motion_checks;
+  // The key of the motion, its two ends in canonical order.
+  const bool swap = ha == hb ? MotionPrimitives::poseBefore(b, a) : hb.arm < ha.arm;
+  std::array<double, 16> key;
+  size_t k = 0;
+  for (const auto& [pose, held] : {swap ? std::make_pair(b, hb) : std::make_pair(a, ha),
+                                   swap ? std::make_pair(a, ha) : std::make_pair(b, hb)}) {
+    const PoseData p = toPoseData(pose);
+    for (int i = 0; i < 3; ++i) key[k++] = p.position[i];
+    for (int i = 0; i < 4; ++i) key[k++] = p.orientation_wxyz[i];
+    key[k++] = held.arm * 1000 + held.grasp;
+  }
+  {
+    std::lock_guard<std::mutex> lock(cache_mutex_);
+    const auto it = cache_.find(key);
+    if (it != cache_.end()) {
+      ++cache_hits_;
+      return it->second;
+    }
+  }
+  const bool ok = checkSamples(a, ha, b, hb);
+  std::lock_guard<std::mutex> lock(cache_mutex_);
+  cache_.emplace(key, ok);
+  return ok;
+}
+
+bool RegraspMotionValidator::checkSamples(const Pose& a, const HeldBy& ha, const Pose& b,
+                                          const HeldBy& hb) const {
   thread_local std::vector<WorldSample> samples;
   samples.clear();
   MotionFailure f;
   if (ha == hb) {
-    f = mp_.transfer(a, b, ha, &samples);
+    const bool swap = MotionPrimitives::poseBefore(b, a);
+    f = mp_.transfer(swap ? b : a, swap ? a : b, ha, &samples);
   } else {
     // A handoff leaves the needle where it is.
     if (translationDistance(a, b) > 1e-9 || rotationDistance(a, b) > 1e-9) return false;
-    f = mp_.handoff(a, ha, hb, &samples);
+    const bool swap = hb.arm < ha.arm;
+    f = mp_.handoff(a, swap ? hb : ha, swap ? ha : hb, &samples);
   }
   if (f != MotionFailure::kNone) return false;
-  return nr::checkMotion(mp_.world(), samples).ok;
+  return nr::checkMotion(mp_.world(), query_, samples).ok;
 }
 
 bool RegraspMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {

@@ -1,13 +1,16 @@
 // Owns validity on OMPL's terms, as thin adapters over the world's one rule: a
 // StateValidityChecker for hybrid states (World::checkState) and a MotionValidator that checks
-// the samples MotionPrimitives makes for a transfer or handoff (world/motion_check.h). Both are
-// thread-safe: scene queries come from the world's per-thread pool.
+// the samples MotionPrimitives makes for a transfer or handoff (world/motion_check.h). Each pair
+// of them serves one planner on one thread and asks its own scene query, given at construction
+// (OMPL's RRT-Connect checks from the thread that runs its solve).
 #pragma once
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/StateValidityChecker.h>
 
 #include <atomic>
+#include <map>
+#include <mutex>
 
 #include "planning/hybrid_state_space.h"
 #include "world/motion_primitives.h"
@@ -22,29 +25,39 @@ struct CheckCounters {
 class RegraspStateValidityChecker : public ompl::base::StateValidityChecker {
  public:
   RegraspStateValidityChecker(const ompl::base::SpaceInformationPtr& si, const MotionPrimitives& mp,
-                              CheckCounters& counters);
+                              SceneQuery& query, CheckCounters& counters);
   bool isValid(const ompl::base::State* state) const override;
   bool isValid(const Pose& needle, const HeldBy& held) const;
 
  private:
   const MotionPrimitives& mp_;
+  SceneQuery& query_;
   CheckCounters& counters_;
 };
 
 class RegraspMotionValidator : public ompl::base::MotionValidator {
  public:
   RegraspMotionValidator(const ompl::base::SpaceInformationPtr& si, const MotionPrimitives& mp,
-                         CheckCounters& counters);
+                         SceneQuery& query, CheckCounters& counters);
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override;
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
                    std::pair<ompl::base::State*, double>& lastValid) const override;
 
   // Checks a motion between two hybrid states given directly; the end states are checked too.
+  // Both directions check the same samples in the same order (the canonical one of
+  // MotionPrimitives), so they give the same answer; it is kept, since RRT-Connect and the
+  // simplifier ask some motions again.
   bool check(const Pose& a, const HeldBy& ha, const Pose& b, const HeldBy& hb) const;
+  long cacheHits() const { return cache_hits_; }
 
  private:
+  bool checkSamples(const Pose& a, const HeldBy& ha, const Pose& b, const HeldBy& hb) const;
   const MotionPrimitives& mp_;
+  SceneQuery& query_;
   CheckCounters& counters_;
+  mutable std::mutex cache_mutex_;
+  mutable std::map<std::array<double, 16>, bool> cache_;
+  mutable long cache_hits_ = 0;
 };
 
 }  // namespace nr

@@ -52,8 +52,10 @@ PlanningResult RegraspPlanner::solve(const HybridState& start, const HybridState
   space->setRoute(start.held, goal.held);
   auto si = std::make_shared<ob::SpaceInformation>(space);
   CheckCounters counters;
-  auto checker = std::make_shared<RegraspStateValidityChecker>(si, primitives_, counters);
-  auto validator = std::make_shared<RegraspMotionValidator>(si, primitives_, counters);
+  // This thread's query, looked up once: every check of this solve runs on it.
+  SceneQuery& query = ctx_.queries.local();
+  auto checker = std::make_shared<RegraspStateValidityChecker>(si, primitives_, query, counters);
+  auto validator = std::make_shared<RegraspMotionValidator>(si, primitives_, query, counters);
   si->setStateValidityChecker(checker);
   si->setMotionValidator(validator);
   space->setHoldTest([checker](const Pose& p, const HeldBy& h) { return checker->isValid(p, h); });
@@ -73,7 +75,6 @@ PlanningResult RegraspPlanner::solve(const HybridState& start, const HybridState
   planner->setNearestNeighbors<ompl::NearestNeighborsLinear>();
 
   PlanningResult r;
-  SceneQuery& query = ctx_.queries.local();
   const long queries0 = query.queries();
   const auto t0 = ompl::time::now();
   ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(time_limit_s);

@@ -5,8 +5,25 @@
 
 namespace nr {
 
-double MotionBound::reach(const mjData* d, int joint, const std::vector<int>& geoms,
-                          bool needle) const {
+PathLength PathLength::minus(const PathLength& o) const {
+  PathLength d;
+  for (int k = 0; k < 2; ++k) {
+    d.joint[k] = (joint[k] - o.joint[k]).cwiseMax(0.0);
+    d.jaw[k] = std::max(0.0, jaw[k] - o.jaw[k]);
+  }
+  return d;
+}
+
+void PathLength::add(const WorldSample& from, const WorldSample& to, double fraction) {
+  for (int k = 0; k < 2; ++k) {
+    joint[k] += fraction * (to.q[k] - from.q[k]).cwiseAbs();
+    // Each of the two jaws turns by half the jaw angle's change.
+    jaw[k] += fraction * 0.5 * std::abs(to.jaw[k] - from.jaw[k]);
+  }
+}
+
+double MotionBound::reachOf(const mjData* d, int joint, const std::vector<int>& geoms,
+                            bool needle) const {
   const Eigen::Vector3d x0 = Eigen::Map<const Eigen::Vector3d>(d->xanchor + 3 * joint);
   const Eigen::Vector3d u = Eigen::Map<const Eigen::Vector3d>(d->xaxis + 3 * joint);
   const mjModel* m = scene_.planningModel();
@@ -21,30 +38,86 @@ double MotionBound::reach(const mjData* d, int joint, const std::vector<int>& ge
   return r;
 }
 
-double MotionBound::operator()(const mjData* d, const WorldSample& a, const WorldSample& b) const {
-  const mjModel* m = scene_.planningModel();
-  double worst = 0;
-  for (int k = 0; k < 2; ++k) {
-    const ArmIndex& arm = scene_.arm(k + 1);
-    const bool needle = a.grasp[k] >= 0;
-    double s = 0;  // path length bound of everything below the current joint
-    const double djaw = 0.5 * std::abs(b.jaw[k] - a.jaw[k]);
-    if (djaw > 0)
-      for (int j = 0; j < 2; ++j)
-        s = std::max(s, djaw * reach(d, arm.jaw_joint[static_cast<size_t>(j)],
-                                     arm.jaw_carried_geoms[static_cast<size_t>(j)], false));
-    for (int j = 5; j >= 0; --j) {
-      const double dq = std::abs(b.q[k][j] - a.q[k][j]);
-      if (dq == 0) continue;
-      const size_t i = static_cast<size_t>(j);
-      if (m->jnt_type[arm.joint[i]] == mjJNT_SLIDE)
-        s += dq;
-      else
-        s += dq * (reach(d, arm.joint[i], arm.carried_geoms[i], needle) + s);
+Reach MotionBound::reach(const mjData* d, const WorldSample& at) const {
+  const std::vector<CollisionPart>& bodies = scene_.collisionParts();
+  Reach r;
+  r.bodies.resize(bodies.size());
+  const int holder = at.holder();
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    const CollisionPart& cb = bodies[i];
+    Reach::Body& out = r.bodies[i];
+    if (cb.arm == -1) {
+      if (holder == 0) continue;
+      out.arm = holder;  // welded to the holder's wrist: carried by all six of its joints
+      out.joints = 0x3f;
+    } else if (cb.arm == 0) {
+      continue;
+    } else {
+      out.arm = cb.arm;
+      for (int j = 0; j < 6; ++j)
+        if (cb.carried_by[j]) out.joints |= 1u << j;
+      out.jaw = cb.jaw;
     }
-    worst = std::max(worst, s);
+    const ArmIndex& arm = scene_.arm(out.arm);
+    // A body of one geom by that geom; the needle (and jaws: box and its capsule) by their
+    // bounding sphere, one distance per joint instead of one per geom.
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    double radius = 0;
+    if (cb.geoms.size() > 1) {
+      const Eigen::Matrix3d rot =
+          Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * cb.body);
+      centre = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * cb.body) + rot * cb.sphere_centre;
+      radius = cb.sphere_radius;
+    }
+    auto reachFrom = [&](int joint) {
+      if (cb.geoms.size() == 1) return reachOf(d, joint, cb.geoms, false);
+      const Eigen::Vector3d x0 = Eigen::Map<const Eigen::Vector3d>(d->xanchor + 3 * joint);
+      const Eigen::Vector3d u = Eigen::Map<const Eigen::Vector3d>(d->xaxis + 3 * joint);
+      const Eigen::Vector3d v = centre - x0;
+      return (v - v.dot(u) * u).norm() + radius;
+    };
+    for (size_t j = 0; j < 6; ++j)
+      if (out.joints & (1u << j)) out.r[j] = reachFrom(arm.joint[j]);
+    if (out.jaw >= 0) out.r[6] = reachFrom(arm.jaw_joint[static_cast<size_t>(out.jaw)]);
   }
-  return worst;
+  return r;
+}
+
+double MotionBound::travel(const Reach::Body& body, int shared, const PathLength& l) const {
+  if (body.arm == 0) return 0;
+  const int k = body.arm - 1;
+  const ArmIndex& arm = scene_.arm(body.arm);
+  const mjModel* m = scene_.planningModel();
+  double s = body.jaw >= 0 ? l.jaw[k] * body.r[6] : 0;  // path length bound below joint j
+  for (int j = 5; j >= shared; --j) {
+    if (!(body.joints & (1u << j))) continue;
+    const double dq = l.joint[k][j];
+    if (dq == 0) continue;
+    if (m->jnt_type[arm.joint[static_cast<size_t>(j)]] == mjJNT_SLIDE)
+      s += dq;
+    else
+      s += dq * (body.r[j] + s);
+  }
+  return s;
+}
+
+double MotionBound::approach(const Reach& r, int a, int b, const PathLength& l) const {
+  const Reach::Body& A = r.bodies[static_cast<size_t>(a)];
+  const Reach::Body& B = r.bodies[static_cast<size_t>(b)];
+  // The outer joints that carry both move them as one.
+  int shared = 0;
+  if (A.arm != 0 && A.arm == B.arm)
+    while (shared < 6 && (A.joints & B.joints & (1u << shared))) ++shared;
+  return travel(A, shared, l) + travel(B, shared, l);
+}
+
+double MotionBound::operator()(const mjData* d, const WorldSample& a, const WorldSample& b) const {
+  PathLength l;
+  l.add(a, b);
+  const Reach r = reach(d, a);
+  double most = 0;
+  for (const Reach::Body& body : r.bodies) most = std::max(most, travel(body, 0, l));
+  return most;
 }
 
 WorldSample between(const World& world, const WorldSample& a, const WorldSample& b, double f) {
@@ -65,7 +138,17 @@ WorldSample between(const World& world, const WorldSample& a, const WorldSample&
 
 namespace {
 
-constexpr int kMaxDepth = 24;  // pieces shrink by at least half per level; far beyond need
+constexpr double kClearance = SceneModel::kPlanningClearance;
+constexpr int kMaxDepth = 30;  // halving a step this often leaves pieces far below any need
+
+bool sameContacts(const WorldSample& x, const WorldSample& y) {
+  const AllowedContacts a = x.allowed(), b = y.allowed();
+  return a.jaws_needle[0] == b.jaws_needle[0] && a.jaws_needle[1] == b.jaws_needle[1];
+}
+
+bool sameRun(const WorldSample& x, const WorldSample& y) {
+  return sameContacts(x, y) && x.grasp[0] == y.grasp[0] && x.grasp[1] == y.grasp[1];
+}
 
 // Lexicographic order of the joints and jaws: the end a step is taken from.
 bool before(const WorldSample& x, const WorldSample& y) {
@@ -77,92 +160,228 @@ bool before(const WorldSample& x, const WorldSample& y) {
   return false;
 }
 
-bool checkInside(const World& world, const MotionBound& bound, const WorldSample& first,
-                 const WorldSample& second, bool explain, int depth, MotionCheck* out) {
-  const bool swap = before(second, first);
-  const WorldSample& a = swap ? second : first;
-  const WorldSample& b = swap ? first : second;
-  SceneQuery& query = world.queries.local();
-  query.set(a);
-  const double travel = bound(query.data(), a, b);
-  const double allowed = 0.5 * SceneModel::kPlanningClearance;
-  if (travel <= allowed) return true;
-  if (depth >= kMaxDepth) {
-    out->ok = false;
-    out->why.fault = Fault::kCollision;
+// The checks of one motion, sharing the query, the bound and where a fault was found.
+class Walk {
+ public:
+  Walk(const World& world, SceneQuery& query, bool explain)
+      : world_(world),
+        query_(query),
+        bound_(*world.scene),
+        explain_(explain),
+        n_(world.scene->collisionParts().size()) {}
+
+  // Queries s (valid with at least `required`): the body distances, or false with the fault.
+  bool query(const WorldSample& s, double required, PartDistances* distances) {
+    const SampleCheck c = world_.check(query_, s, explain_, required);
+    if (!c.ok()) {
+      out.ok = false;
+      out.why = c;
+      return false;
+    }
+    *distances = partDistances(query_);
+    return true;
+  }
+
+  // The body pairs that must keep apart where these contacts are allowed. (An arm at home is
+  // not asked against static geoms, being further than the query margin from them: their
+  // distance stands at the margin, and the pair still has to keep it once the arm moves.)
+  const std::vector<std::pair<int, int>>& pairsFor(const WorldSample& s) const {
+    const unsigned v =
+        SceneQuery::variantOf(s) & (SceneModel::kJaws1Allowed | SceneModel::kJaws2Allowed);
+    return world_.scene->askedPairs(v);
+  }
+
+  // Every pair's approach along `path` within what it has: the distance at the start less
+  // the clearance (one end known), or the two ends' distances less the clearance (both known:
+  // in between, the pair is then at least half the clearance apart).
+  bool within(const std::vector<std::pair<int, int>>& pairs, const Reach& reach,
+              const PathLength& path, const PartDistances& at_start,
+              const PartDistances* at_end) const {
+    for (const auto& [a, b] : pairs) {
+      const double approach = bound_.approach(reach, a, b, path);
+      if (approach == 0) continue;
+      const size_t ab = static_cast<size_t>(a) * n_ + static_cast<size_t>(b);
+      const double budget = at_start[ab] + (at_end ? (*at_end)[ab] : 0.0) - kClearance;
+      if (approach > budget) return false;
+    }
+    return true;
+  }
+
+  // The inside of the step first-second, whose ends' body distances are valid for the pairs
+  // its inside may not touch: true when every configuration in it keeps half the clearance.
+  bool inside(const WorldSample& first, const WorldSample& second, const PartDistances& d_first,
+              const PartDistances& d_second, int depth = 0) {
+    const bool swap = before(second, first);
+    const WorldSample& a = swap ? second : first;
+    const WorldSample& b = swap ? first : second;
+    const PartDistances& da = swap ? d_second : d_first;
+    const PartDistances& db = swap ? d_first : d_second;
+    const WorldSample m = between(world_, a, b, 0.5);  // the inside's flags
+    WorldSample a_inside = a;
+    for (int k = 0; k < 2; ++k) a_inside.grasp[k] = m.grasp[k];
+    query_.set(a);
+    const Reach reach = bound_.reach(query_.data(), a_inside);
+    PathLength path;
+    path.add(a, b);
+    if (within(pairsFor(m), reach, path, da, &db)) return true;
+    if (depth >= kMaxDepth) {
+      out.ok = false;
+      out.why.fault = Fault::kCollision;
+      out.why.required = 0.5 * kClearance;
+      return false;
+    }
+    PartDistances dm;
+    return query(m, 0.5 * kClearance, &dm) && inside(a, m, da, dm, depth + 1) &&
+           inside(m, b, dm, db, depth + 1);
+  }
+
+  // The inside of the step a-b where the contacts allowed change: its inside may touch only
+  // what both ends may, so the ends' own distances do not cover it; ask them again as the
+  // inside sees them (their configurations with the inside's grasp and contact flags).
+  bool insideWhereContactsChange(const WorldSample& a, const WorldSample& b) {
+    const WorldSample flags = between(world_, a, b, 0.5);
+    WorldSample ia = a, ib = b;
+    for (WorldSample* e : {&ia, &ib})
+      for (int k = 0; k < 2; ++k) {
+        e->grasp[k] = flags.grasp[k];
+        e->at_needle[k] = flags.at_needle[k];
+      }
+    PartDistances da, db;
+    return query(ia, 0.5 * kClearance, &da) && query(ib, 0.5 * kClearance, &db) &&
+           inside(ia, ib, da, db);
+  }
+
+  bool motion(const std::vector<WorldSample>& s) {
+    const size_t n = s.size();
+    if (n == 0) return true;
+    prefix_.resize(n);
+    prefix_[0] = PathLength();
+    for (size_t j = 1; j < n; ++j) {
+      prefix_[j] = prefix_[j - 1];
+      prefix_[j].add(s[j - 1], s[j]);
+    }
+    PartDistances di, dn;
+    if (n > 2 && !query(s[n / 2], kClearance, &di)) return fail(n / 2, false);
+    if (!query(s[0], kClearance, &di)) return fail(0, false);
+    size_t i = 0;
+    bool at_anchor = true;  // the query's data holds the anchor's kinematics
+    while (i + 1 < n) {
+      // Conservative advancement from the anchor i while its contacts and holders hold.
+      if (!at_anchor) query_.set(s[i]);
+      const Reach reach = bound_.reach(query_.data(), s[i]);
+      const std::vector<std::pair<int, int>>& pairs = pairsFor(s[i]);
+      // The run from the anchor; path lengths from it are differences of the prefix sums.
+      size_t end = i;
+      while (end + 1 < n && sameRun(s[end + 1], s[i])) ++end;
+      auto from = [&](size_t j) { return prefix_[j].minus(prefix_[i]); };
+      // The budget only shrinks along the run: the last sample within it by galloping, then
+      // halving (a few budget evaluations per anchor, not one per sample).
+      auto fits = [&](size_t j) { return within(pairs, reach, from(j), di, nullptr); };
+      size_t good = i, bad = end + 1;
+      for (size_t stride = 1; good + stride <= end; stride *= 2) {
+        if (!fits(good + stride)) {
+          bad = good + stride;
+          break;
+        }
+        good += stride;
+      }
+      while (bad - good > 1) {
+        const size_t mid = good + (bad - good) / 2;
+        (fits(mid) ? good : bad) = mid;
+      }
+      // Samples i+1 .. good are clear of everything without a query; the other rules are cheap
+      // and asked as always.
+      for (size_t j = i + 1; j <= good; ++j) {
+        const SampleCheck rules = world_.checkRules(s[j]);
+        if (!rules.ok()) {
+          out.ok = false;
+          out.why = rules;
+          return fail(j, false);
+        }
+      }
+      const size_t k = good;
+      const PathLength path = from(k);
+      if (k + 1 >= n) return true;
+      const size_t next = k + 1;
+      if (!query(s[next], kClearance, &dn)) return fail(next, false);
+      at_anchor = true;
+      if (!sameContacts(s[k], s[next])) {
+        at_anchor = false;
+        if (!insideWhereContactsChange(s[k], s[next])) return fail(k, true);
+      } else {
+        // From both ends: the anchor's reach covers the step too (what the holders carry only
+        // shrinks inside it).
+        PathLength to_next = path;
+        to_next.add(s[k], s[next]);
+        if (!within(pairs, reach, to_next, di, &dn)) {
+          // Sample k keeps at least what the anchor had less what the pair can have closed.
+          PartDistances dk = di;
+          for (const auto& [a, b] : pairs) {
+            const size_t ab = static_cast<size_t>(a) * n_ + static_cast<size_t>(b);
+            dk[ab] -= bound_.approach(reach, a, b, path);
+          }
+          at_anchor = false;
+          if (!inside(s[k], s[next], dk, dn)) return fail(k, true);
+        }
+      }
+      i = next;
+      di.swap(dn);
+    }
+    return true;
+  }
+
+  MotionCheck out;
+
+ private:
+  bool fail(size_t step, bool in) {
+    out.step = step;
+    out.inside = in;
     return false;
   }
-  const int pieces = std::max(2, static_cast<int>(std::ceil(travel / allowed)));
-  // The pieces' inner ends carry the step's inside flags; its outer ends are a and b.
-  WorldSample prev = a;
-  for (int i = 1; i <= pieces; ++i) {
-    const WorldSample next = i == pieces ? b : between(world, a, b, double(i) / pieces);
-    if (i < pieces) {
-      const SampleCheck c = world.check(next, explain);
-      if (!c.ok()) {
-        out->ok = false;
-        out->why = c;
-        return false;
-      }
-    }
-    if (!checkInside(world, bound, prev, next, explain, depth + 1, out)) return false;
-    prev = next;
-  }
-  return true;
-}
+  const World& world_;
+  SceneQuery& query_;
+  const MotionBound bound_;
+  bool explain_;
+  size_t n_;
+  std::vector<PathLength> prefix_;  // path lengths from the first sample
+};
 
 }  // namespace
 
-MotionCheck checkStep(const World& world, const WorldSample& a, const WorldSample& b,
-                      bool explain) {
-  MotionCheck r;
-  r.inside = true;
-  const long q0 = world.queries.local().queries();
-  checkInside(world, MotionBound(*world.scene), a, b, explain, 0, &r);
-  r.queries = world.queries.local().queries() - q0;
-  return r;
+PartDistances partDistances(const SceneQuery& query) {
+  const size_t n = query.scene().collisionParts().size();
+  PartDistances d(n * n);
+  for (size_t a = 0; a < n; ++a)
+    for (size_t b = 0; b < n; ++b)
+      d[a * n + b] = query.partDistance(static_cast<int>(a), static_cast<int>(b));
+  return d;
 }
 
-namespace {
-
-MotionCheck checkSamples(const World& world, const std::vector<WorldSample>& samples,
-                         bool explain) {
-  MotionCheck r;
-  const size_t n = samples.size();
-  thread_local std::vector<char> done;
-  done.assign(n, 0);
-  for (size_t stride = std::max<size_t>(1, n / 2); n > 0; stride /= 2) {
-    for (size_t i = 0; i < n; i += stride) {
-      if (done[i]) continue;
-      done[i] = 1;
-      const SampleCheck c = world.check(samples[i], explain);
-      if (!c.ok()) {
-        r.ok = false;
-        r.why = c;
-        r.step = i;
-        return r;
-      }
-    }
-    if (stride == 1) break;
-  }
-  const MotionBound bound(*world.scene);
-  for (size_t i = 0; i + 1 < n; ++i) {
-    if (!checkInside(world, bound, samples[i], samples[i + 1], explain, 0, &r)) {
-      r.step = i;
-      r.inside = true;
-      return r;
-    }
-  }
-  return r;
+MotionCheck checkMotion(const World& world, SceneQuery& query,
+                        const std::vector<WorldSample>& samples, bool explain) {
+  const long q0 = query.queries();
+  Walk walk(world, query, explain);
+  walk.motion(samples);
+  walk.out.queries = query.queries() - q0;
+  return walk.out;
 }
-
-}  // namespace
 
 MotionCheck checkMotion(const World& world, const std::vector<WorldSample>& samples, bool explain) {
-  const long q0 = world.queries.local().queries();
-  MotionCheck r = checkSamples(world, samples, explain);
-  r.queries = world.queries.local().queries() - q0;
-  return r;
+  return checkMotion(world, world.queries.local(), samples, explain);
+}
+
+MotionCheck checkStep(const World& world, SceneQuery& query, const WorldSample& a,
+                      const WorldSample& b, const PartDistances& at_a, const PartDistances& at_b,
+                      bool explain) {
+  const long q0 = query.queries();
+  Walk walk(world, query, explain);
+  walk.out.inside = true;
+  if (sameContacts(a, b))
+    walk.inside(a, b, at_a, at_b);
+  else
+    walk.insideWhereContactsChange(a, b);
+  walk.out.queries = query.queries() - q0;
+  return walk.out;
 }
 
 }  // namespace nr

@@ -1,11 +1,22 @@
 // Owns the one definition of a valid motion, given as the dense samples that will be executed
-// (the executor moves every joint on a straight line between consecutive samples): every
-// sample is valid by World::check, and nothing can hide between them. Between two checked
-// configurations no point of either instrument or of the needle travels more than half the
-// planning clearance c (MotionBound below); where a step between samples would move a point
-// further, configurations inside the step are checked too, until every piece is that short.
-// Since both ends of a piece keep the clearance c and no point travels more than c/2 along it,
-// every pair that may not touch stays at least c/2 apart everywhere on the executed path.
+// (the executor moves every joint on a straight line between consecutive samples), and checking
+// it with as few scene queries as that definition allows.
+//
+// A motion is valid when (1) every sample is valid by World::check, keeping the planning
+// clearance c from everything it may not touch, and (2) every configuration the executor passes
+// through between samples keeps at least c/2.
+//
+// How it is checked without querying everything: a query at a configuration a says how far the
+// nearest pair that may not touch is, d(a), up to the query margin. MotionBound bounds how far
+// any point of either arm (and the needle, carried by its holder) can travel along the path from
+// a; two points approach each other by at most the sum of both arms' travel B(a -> x). So every
+// configuration x after a with B(a -> x) <= d(a) - c keeps c: samples there need no query of
+// their own (conservative advancement). Where that runs out the next sample is queried, and the
+// stretch between is safe when B(a -> b) <= d(a) + d(b) - c (from both ends, the distance
+// anywhere between is at least (d(a) + d(b) - B) / 2 >= c/2); otherwise configurations inside
+// are queried too, halving until every piece is that short. The executed trajectory keeps its
+// dense samples; only the checking is sparser where the space is open. Allowed contacts or
+// holders change only at a few samples (grasping, releasing): the walk restarts there.
 #pragma once
 
 #include <vector>
@@ -14,18 +25,48 @@
 
 namespace nr {
 
-// A bound on the path length of any point of the moving geometry along a straight joint-space
-// step from a to b: for each arm, from the jaws inward, a joint that turns by dq carries every
-// geom below it (and the needle, when that arm holds it) along arcs no longer than dq times
-// their distance from its axis (measured at a, plus the most the joints below can have moved
-// them); the insertion slide moves them by its own travel. Needs kinematics at a in `d`.
+// At one configuration, for each collision body (SceneModel::collisionParts): what carries it
+// (its arm's DH joints, its jaw joint for a jaw body; the needle rides on its holder's wrist)
+// and, for each of those joints, the distance from the joint's axis to the body's furthest
+// point: the radius of the arcs its points travel when that joint turns.
+struct Reach {
+  struct Body {
+    int arm = 0;          // the arm that moves it, 0 for nothing (static, or a needle unheld)
+    unsigned joints = 0;  // bit j: DH joint j of that arm carries it
+    int jaw = -1;         // its jaw joint (0, 1), -1 if none
+    double r[7] = {};     // per DH joint, then the jaw joint
+  };
+  std::vector<Body> bodies;
+};
+
+// How far each joint and jaw moves along a path (sums of absolute changes).
+struct PathLength {
+  Joints joint[2] = {Joints::Zero(), Joints::Zero()};
+  double jaw[2] = {0, 0};
+  void add(const WorldSample& from, const WorldSample& to, double fraction = 1.0);
+  // The lengths from a point of a path to a later one, from their lengths from its start.
+  PathLength minus(const PathLength& earlier) const;
+};
+
+// Bounds on how far points travel along a path, from the reach at its start: a joint that
+// turns by L carries every point of a body it carries along an arc no longer than L times the
+// point's distance from its axis, which is at most the reach plus the most the joints below
+// can have moved the point; the insertion slide moves them by its own travel. Two bodies on
+// one arm move together by the joints that carry both: only the others bring them closer.
 class MotionBound {
  public:
   explicit MotionBound(const SceneModel& scene) : scene_(scene) {}
+  // Needs kinematics at `at` in `d`.
+  Reach reach(const mjData* d, const WorldSample& at) const;
+  // The most collision bodies a and b can approach each other along a path of these lengths.
+  double approach(const Reach& r, int a, int b, const PathLength& l) const;
+  // The longest path of any point of any collision body along the straight step a -> b
+  // (kinematics at a in d).
   double operator()(const mjData* d, const WorldSample& a, const WorldSample& b) const;
 
  private:
-  double reach(const mjData* d, int joint, const std::vector<int>& geoms, bool needle) const;
+  double travel(const Reach::Body& body, int shared, const PathLength& l) const;
+  double reachOf(const mjData* d, int joint, const std::vector<int>& geoms, bool needle) const;
   const SceneModel& scene_;
 };
 
@@ -44,14 +85,23 @@ struct MotionCheck {
   long queries = 0;     // scene queries spent
 };
 
-// Every sample checked (coarse to fine: the middle first, then quarters, ..., because a motion
-// that collides usually does so over a stretch), then every step between samples as above.
+// The motion as above. Probes the middle sample first: a motion that collides usually does so
+// over a stretch, and the middle finds it after one query.
+MotionCheck checkMotion(const World& world, SceneQuery& query,
+                        const std::vector<WorldSample>& samples, bool explain = false);
 MotionCheck checkMotion(const World& world, const std::vector<WorldSample>& samples,
                         bool explain = false);
 
-// The inside of one step only (its ends are checked by the caller). The step is taken from
-// its lexicographically smaller end, so a -> b and b -> a check bit-identical configurations.
-MotionCheck checkStep(const World& world, const WorldSample& a, const WorldSample& b,
+// How far apart each pair of collision bodies is at one configuration (SceneQuery's body
+// distances after the configuration was queried).
+using PartDistances = std::vector<double>;
+PartDistances partDistances(const SceneQuery& query);
+
+// The inside of one step only, given how far apart the bodies are at its two ends (each end
+// queried with the contacts the step allows). The step is taken from its lexicographically
+// smaller end, so a -> b and b -> a check bit-identical configurations.
+MotionCheck checkStep(const World& world, SceneQuery& query, const WorldSample& a,
+                      const WorldSample& b, const PartDistances& at_a, const PartDistances& at_b,
                       bool explain = false);
 
 }  // namespace nr

@@ -23,9 +23,12 @@ PlanCheck checkPlan(const World& world, const Plan& plan, const PlanCheckToleran
     r.ok = false;
     if (kinds.insert(kind).second) r.failures.push_back(sentence);
   };
+  SceneQuery& query = world.queries.local();
+  const long queries0 = query.queries();
   const TrajectorySample* prev = nullptr;
   WorldSample prev_world;
   bool prev_ok = false;
+  PartDistances prev_distances;
   auto kindOf = [](Fault f) { return "fault " + std::to_string(static_cast<int>(f)); };
   for (size_t mi = 0; mi < plan.motions.size(); ++mi) {
     for (const TrajectorySample& s : plan.motions[mi].trajectory) {
@@ -51,14 +54,15 @@ PlanCheck checkPlan(const World& world, const Plan& plan, const PlanCheckToleran
         if (s.t < prev->t) fail("time", at.str() + ": time goes backwards");
       }
       const WorldSample w = worldSampleOf(world, s);
-      ++r.queries;
-      const SampleCheck c = world.check(w, true);
+      const SampleCheck c = world.check(query, w, true);
+      PartDistances distances;
+      if (c.ok()) distances = partDistances(query);
       if (!c.ok()) {
         fail(kindOf(c.fault), at.str() + ": " + c.describe());
       } else if (prev && prev_ok && !jumped) {
         // The inside of the step from the previous sample (both ends valid).
-        const MotionCheck inside = checkStep(world, prev_world, w, true);
-        r.queries += inside.queries;
+        const MotionCheck inside =
+            checkStep(world, query, prev_world, w, prev_distances, distances, true);
         if (!inside.ok)
           fail(kindOf(inside.why.fault),
                at.str() + ", inside the step from the sample before: " + inside.why.describe());
@@ -66,9 +70,11 @@ PlanCheck checkPlan(const World& world, const Plan& plan, const PlanCheckToleran
       prev = &s;
       prev_world = w;
       prev_ok = c.ok();
+      prev_distances.swap(distances);
     }
   }
   if (plan.motions.empty() && plan.waypoints.size() > 1) fail("empty", "the plan has no motions");
+  r.queries = query.queries() - queries0;
   return r;
 }
 

@@ -1,7 +1,9 @@
 #include "world/scene_model.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <mutex>
 
 #include "core/input_error.h"
@@ -26,7 +28,8 @@ void warnToStderr(const char* msg) { std::fprintf(stderr, "MuJoCo warning: %s\n"
 
 SceneModel::~SceneModel() {
   if (model_) mj_deleteModel(model_);
-  if (planning_model_) mj_deleteModel(planning_model_);
+  for (mjModel* m : planning_models_)
+    if (m) mj_deleteModel(m);
 }
 
 std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
@@ -39,8 +42,6 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
   std::shared_ptr<SceneModel> s(new SceneModel());
   s->model_ = m;
   s->path_ = path;
-  s->planning_model_ = mj_copyModel(nullptr, m);
-  for (int g = 0; g < m->ngeom; ++g) s->planning_model_->geom_margin[g] = kPlanningClearance;
 
   for (int a = 1; a <= 2; ++a) {
     ArmIndex& arm = s->arms_[static_cast<size_t>(a - 1)];
@@ -107,6 +108,14 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
           s->geom_role_[static_cast<size_t>(g)] = a == 1 ? kJaw1 : kJaw2;
   }
   if (needle_geoms == 0) throw InputError(path, "needle", "body has no collision geoms");
+  for (int a = 1; a <= 2; ++a)
+    for (int k = 1; k <= 2; ++k) {
+      const std::string name = "psm" + std::to_string(a) + "_jaw" + std::to_string(k) + "_bound";
+      const int g = require(m, path, mjOBJ_GEOM, name, "geom");
+      if (m->geom_type[g] != mjGEOM_CAPSULE || m->geom_bodyid[g] != s->arm(a).jaw_body[k - 1])
+        throw InputError(path, name, "must be a capsule on its jaw's body");
+      s->geom_role_[static_cast<size_t>(g)] = a == 1 ? kJawBound1 : kJawBound2;
+    }
 
   // The collision geoms each joint carries: those of the bodies in the subtree of its body.
   auto carried = [&](int joint) {
@@ -129,7 +138,50 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
   }
   for (int g = 0; g < m->ngeom; ++g)
     if (s->isNeedleGeom(g)) s->needle_geoms_.push_back(g);
-
+  // Collision parts: each geom that collides is one, but the needle's capsules make one part
+  // and so do a jaw's box and its enclosing capsule (they move as one and answer as one).
+  s->geom_part_.assign(static_cast<size_t>(m->ngeom), -1);
+  for (int g = 0; g < m->ngeom; ++g) {
+    const bool collides = m->geom_contype[g] != 0 || m->geom_conaffinity[g] != 0;
+    if (!collides && s->jawBoundArmOfGeom(g) == 0) continue;
+    const int b = m->geom_bodyid[g];
+    const bool grouped =
+        b == s->needle_body_ || s->jawArmOfGeom(g) != 0 || s->jawBoundArmOfGeom(g) != 0;
+    int index = -1;
+    for (size_t i = 0; grouped && i < s->collision_parts_.size(); ++i)
+      if (s->collision_parts_[i].body == b) index = static_cast<int>(i);
+    if (index < 0) {
+      CollisionPart cb;
+      cb.body = b;
+      cb.arm = b == s->needle_body_ ? -1 : s->armOfBody(b);
+      if (cb.arm > 0) {
+        const ArmIndex& arm = s->arm(cb.arm);
+        for (int k = 0; k < 2; ++k)
+          if (arm.jaw_body[static_cast<size_t>(k)] == b) cb.jaw = k;
+        for (size_t j = 0; j < 6; ++j) {
+          const std::vector<int>& c = arm.carried_geoms[j];
+          cb.carried_by[j] = std::find(c.begin(), c.end(), g) != c.end() ||
+                             s->jawBoundArmOfGeom(g) != 0;  // bounds ride on the jaw bodies
+        }
+      }
+      index = static_cast<int>(s->collision_parts_.size());
+      s->collision_parts_.push_back(cb);
+    }
+    s->collision_parts_[static_cast<size_t>(index)].geoms.push_back(g);
+    s->geom_part_[static_cast<size_t>(g)] = index;
+    if (b == s->needle_body_) s->needle_part_ = index;
+  }
+  // Each part's bounding sphere, centred at the mean of its geoms' centres (body frame).
+  for (CollisionPart& cb : s->collision_parts_) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (int g : cb.geoms) c += Eigen::Map<const Eigen::Vector3d>(m->geom_pos + 3 * g);
+    c /= static_cast<double>(cb.geoms.size());
+    cb.sphere_centre = c;
+    for (int g : cb.geoms)
+      cb.sphere_radius = std::max(
+          cb.sphere_radius,
+          (Eigen::Map<const Eigen::Vector3d>(m->geom_pos + 3 * g) - c).norm() + m->geom_rbound[g]);
+  }
   // Base frames are fixed: read them once at the reference configuration.
   mjData* d = mj_makeData(m);
   mj_kinematics(m, d);
@@ -140,7 +192,112 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
       d->cam_xmat + 9 * endoscope_cam);
   s->endoscope_fovy_ = m->cam_fovy[endoscope_cam] * 3.14159265358979323846 / 180.0;
   mj_deleteData(d);
+  s->makePlanningModels();
+  s->home_clear_ = s->homeIsClearOfStaticGeoms();
+  if (s->home_clear_) s->makePlanningModels();
   return s;
+}
+
+bool SceneModel::homeIsClearOfStaticGeoms() const {
+  const mjModel* m = planning_models_[0];
+  mjData* d = mj_makeData(m);
+  mju_copy(d->qpos, m->qpos0, m->nq);  // arms at zero joints: home but for the insertion
+  for (const ArmIndex& arm : arms_)
+    for (int j = 0; j < 6; ++j)
+      d->qpos[arm.qpos[static_cast<size_t>(j)]] = PsmKinematics::home()[j];
+  d->qpos[needle_qpos_ + 2] = 10.0;  // the needle far away
+  mj_kinematics(m, d);
+  mj_collision(m, d);
+  bool clear = true;
+  for (int i = 0; i < d->ncon; ++i) {
+    const int b1 = m->geom_bodyid[d->contact[i].geom1], b2 = m->geom_bodyid[d->contact[i].geom2];
+    auto isStatic = [&](int b) { return armOfBody(b) == 0 && b != needle_body_; };
+    if ((isStatic(b1) && armOfBody(b2) != 0) || (isStatic(b2) && armOfBody(b1) != 0)) clear = false;
+  }
+  mj_deleteData(d);
+  return clear;
+}
+
+void SceneModel::makePlanningModels() {
+  far_geoms_.clear();
+  for (int a = 1; a <= 2; ++a) {
+    const int g =
+        mj_name2id(model_, mjOBJ_GEOM, ("psm" + std::to_string(a) + "_shaft_outer").c_str());
+    if (g >= 0) far_geoms_.insert(g);
+  }
+  for (mjModel*& old : planning_models_)
+    if (old) mj_deleteModel(old), old = nullptr;
+  // Each collision geom belongs to one group; a variant decides which groups collide.
+  enum Group { kStatic, kArm1, kJaw1, kArm2, kJaw2, kNeedleGroup, kBound1, kBound2, kGroups };
+  auto groupOf = [&](int g) {
+    if (isNeedleGeom(g)) return kNeedleGroup;
+    const int bound = jawBoundArmOfGeom(g);
+    if (bound != 0) return bound == 1 ? kBound1 : kBound2;
+    const int jaw = jawArmOfGeom(g);
+    if (jaw != 0) return jaw == 1 ? kJaw1 : kJaw2;
+    const int arm = armOfBody(model_->geom_bodyid[g]);
+    return arm == 0 ? kStatic : arm == 1 ? kArm1 : kArm2;
+  };
+  auto armOf = [](int group) {
+    return group == kArm1 || group == kJaw1 ? 1 : group == kArm2 || group == kJaw2 ? 2 : 0;
+  };
+  auto collide = [&](int a, int b, unsigned variant) {
+    if (a > b) std::swap(a, b);
+    // Jaw bounds stand in for the jaws against the other arm's jaws only.
+    if (a == kBound1 || a == kBound2 || b == kBound1 || b == kBound2)
+      return a == kBound1 && b == kBound2;
+    if (a == kStatic && b == kStatic) return false;
+    if (a == kStatic && armOf(b) != 0)
+      return !(variant & (armOf(b) == 1 ? kArm1Home : kArm2Home)) || !home_clear_;
+    if ((a == kJaw1 || a == kJaw2) && b == kNeedleGroup)
+      return !(variant & (a == kJaw1 ? kJaws1Allowed : kJaws2Allowed));
+    return true;
+  };
+  for (unsigned v = 0; v < kVariants; ++v) {
+    mjModel* p = mj_copyModel(nullptr, model_);
+    // Every pair within the margin becomes a contact: room for all of them.
+    p->nconmax = std::max(p->nconmax, 1000);
+    for (int g = 0; g < p->ngeom; ++g) {
+      // A pair is asked up to the larger of its two margins: jaw boxes only at the clearance,
+      // so that box-box pairs never are asked further (their bounds answer that).
+      p->geom_margin[g] = jawArmOfGeom(g) != 0  ? kPlanningClearance
+                          : far_geoms_.count(g) ? kFarQueryMargin
+                                                : kQueryMargin;
+      const bool collides = model_->geom_contype[g] != 0 || model_->geom_conaffinity[g] != 0;
+      if (!collides && jawBoundArmOfGeom(g) == 0) continue;
+      const int group = groupOf(g);
+      int affinity = 0;
+      for (int h = 0; h < kGroups; ++h)
+        if (collide(group, h, v)) affinity |= 1 << h;
+      p->geom_contype[g] = 1 << group;
+      p->geom_conaffinity[g] = affinity;
+    }
+    planning_models_[v] = p;
+    // Which body pairs this variant asks: a geom pair with compatible bits, not within one arm
+    // (excluded or parent and child by construction) and not within one body.
+    const size_t n = collision_parts_.size();
+    asked_[v].assign(n * n, false);
+    floor_[v].assign(n * n, std::numeric_limits<double>::infinity());
+    for (size_t a = 0; a < n; ++a)
+      for (size_t b = 0; b < n; ++b) {
+        const CollisionPart &ba = collision_parts_[a], &bb = collision_parts_[b];
+        if (a == b || (ba.arm == bb.arm && ba.arm != -1)) continue;
+        for (int g1 : ba.geoms)
+          for (int g2 : bb.geoms)
+            if ((p->geom_contype[g1] & p->geom_conaffinity[g2]) ||
+                (p->geom_contype[g2] & p->geom_conaffinity[g1])) {
+              asked_[v][a * n + b] = true;
+              if (jawArmOfGeom(g1) == 0 || jawArmOfGeom(g2) == 0)
+                floor_[v][a * n + b] = std::min(floor_[v][a * n + b],
+                                                std::max(p->geom_margin[g1], p->geom_margin[g2]));
+            }
+      }
+    asked_pairs_[v].clear();
+    for (size_t a = 0; a < n; ++a)
+      for (size_t b = a + 1; b < n; ++b)
+        if (asked_[v][a * n + b])
+          asked_pairs_[v].emplace_back(static_cast<int>(a), static_cast<int>(b));
+  }
 }
 
 std::string SceneModel::bodyName(int body) const {

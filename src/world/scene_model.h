@@ -7,6 +7,7 @@
 
 #include <array>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,20 @@ struct ArmIndex {
   std::vector<int> bodies;       // every body of this arm
 };
 
+// A body with collision geometry, as the motion checks see it: what moves it and which of its
+// geoms answer for it (a jaw body's enclosing capsule included).
+struct CollisionPart {
+  int body = -1;  // MuJoCo body id
+  // A sphere in the body's frame holding all its geoms: the reach of a many-geom body (the
+  // needle's sixteen capsules) from one distance instead of one per geom.
+  Eigen::Vector3d sphere_centre = Eigen::Vector3d::Zero();
+  double sphere_radius = 0;
+  int arm = 0;   // 1 or 2 for a link of that arm; 0 for a static body; -1 for the needle
+  int jaw = -1;  // 0 or 1 for that arm's jaw body, -1 otherwise
+  std::vector<int> geoms;
+  bool carried_by[6] = {};  // which of its arm's DH joints move it
+};
+
 class SceneModel {
  public:
   // Compiles the MJCF file. Throws InputError naming the file and what is wrong (compile error,
@@ -37,11 +52,27 @@ class SceneModel {
 
   // The physical model: dynamics and rendering.
   const mjModel* model() const { return model_; }
-  // The same model with every geom's margin set to the planning clearance, so that collision
-  // queries report pairs closer than that: executed motion deviates from the plan by a few
-  // tenths of a millimetre, and a plan must keep its distance by more.
-  const mjModel* planningModel() const { return planning_model_; }
+
+  // What planning keeps: nothing comes within kPlanningClearance of what it may not touch
+  // (executed motion deviates from the plan by a few tenths of a millimetre, and a plan must
+  // keep its distance by more).
   static constexpr double kPlanningClearance = 0.001;
+  // Planning queries ask MuJoCo for every pair closer than kQueryMargin (the geom margin of the
+  // planning models), so that a query also says how far the nearest pair is, up to this much:
+  // that distance lets a motion check skip configurations that cannot come close.
+  static constexpr double kQueryMargin = 0.02;
+  // ... and the outer half of each shaft (psmN_shaft_outer), which swings furthest when the
+  // outer joints turn and is far from everything, further still.
+  static constexpr double kFarQueryMargin = 0.06;
+  // The planning models: copies of the physical model with the query margin on every geom, one
+  // per variant of which pairs need asking, so that pairs whose answer is known never reach
+  // MuJoCo's narrow phase. Variant bits: kJaws1Allowed / kJaws2Allowed (that arm's jaws may
+  // touch the needle: it holds it, or is in its grasp zone), kArm1Home / kArm2Home (that arm is
+  // at home, where it is further than the query margin from every static geom, checked at
+  // load; otherwise those bits change nothing). All share one size of mjData.
+  enum Variant : unsigned { kJaws1Allowed = 1, kJaws2Allowed = 2, kArm1Home = 4, kArm2Home = 8 };
+  static constexpr unsigned kVariants = 16;
+  const mjModel* planningModel(unsigned variant = 0) const { return planning_models_[variant]; }
   const std::string& path() const { return path_; }
   const ArmIndex& arm(int arm) const { return arms_.at(static_cast<size_t>(arm - 1)); }
   int needleBody() const { return needle_body_; }
@@ -54,6 +85,31 @@ class SceneModel {
     const int r = geom_role_[static_cast<size_t>(geom)];
     return r == kJaw1 ? 1 : r == kJaw2 ? 2 : 0;
   }
+  // Every body with collision geometry; a geom's index into it (-1: none).
+  const std::vector<CollisionPart>& collisionParts() const { return collision_parts_; }
+  int collisionPartOfGeom(int geom) const { return geom_part_[static_cast<size_t>(geom)]; }
+  int needleCollisionPart() const { return needle_part_; }
+  // Whether a planning query of this variant asks any geom pair of two collision bodies, and
+  // every such pair (a < b).
+  bool asked(unsigned variant, int a, int b) const {
+    return asked_[variant]
+                 [static_cast<size_t>(a) * collision_parts_.size() + static_cast<size_t>(b)];
+  }
+  const std::vector<std::pair<int, int>>& askedPairs(unsigned variant) const {
+    return asked_pairs_[variant];
+  }
+  // How far apart two parts are at least when a query of this variant reports no contact
+  // between them: the smallest margin their asked geom pairs are asked to (jaw box against jaw
+  // box aside: their enclosing capsules answer for them).
+  double pairFloor(unsigned variant, int a, int b) const {
+    return floor_[variant]
+                 [static_cast<size_t>(a) * collision_parts_.size() + static_cast<size_t>(b)];
+  }
+  // 1 or 2 when the geom is the planning-only capsule enclosing one of that arm's jaws.
+  int jawBoundArmOfGeom(int geom) const {
+    const int r = geom_role_[static_cast<size_t>(geom)];
+    return r == kJawBound1 ? 1 : r == kJawBound2 ? 2 : 0;
+  }
   std::string bodyName(int body) const;
   // The endoscope camera in the world (looking along its -z) and its vertical field of view.
   const Pose& endoscopeCamera() const { return endoscope_; }
@@ -62,16 +118,26 @@ class SceneModel {
   int armOfBody(int body) const;
 
  private:
-  enum Role { kOther = 0, kNeedle, kJaw1, kJaw2 };
+  enum Role { kOther = 0, kNeedle, kJaw1, kJaw2, kJawBound1, kJawBound2 };
   SceneModel() = default;
+  void makePlanningModels();
+  bool homeIsClearOfStaticGeoms() const;
   mjModel* model_ = nullptr;
-  mjModel* planning_model_ = nullptr;
+  std::array<mjModel*, kVariants> planning_models_{};
   std::string path_;
   std::array<ArmIndex, 2> arms_;
   int needle_body_ = -1, needle_qpos_ = -1, needle_dof_ = -1;
   std::vector<int> geom_role_;
   std::vector<int> needle_geoms_;
+  std::vector<CollisionPart> collision_parts_;
+  std::vector<int> geom_part_;
+  std::array<std::vector<bool>, kVariants> asked_;
+  std::array<std::vector<std::pair<int, int>>, kVariants> asked_pairs_;
+  std::array<std::vector<double>, kVariants> floor_;
+  int needle_part_ = -1;
   std::vector<int> body_arm_;
+  bool home_clear_ = false;
+  std::set<int> far_geoms_;  // asked to kFarQueryMargin
   Pose endoscope_ = Pose::Identity();
   double endoscope_fovy_ = 1.0;
 };

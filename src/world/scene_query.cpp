@@ -1,5 +1,7 @@
 #include "world/scene_query.h"
 
+#include <algorithm>
+
 namespace nr {
 
 Pose sitePose(const mjData* d, int site) {
@@ -31,7 +33,10 @@ void writeSample(const SceneModel& scene, const WorldSample& c, double* qpos) {
 }
 
 SceneQuery::SceneQuery(std::shared_ptr<const SceneModel> scene)
-    : scene_(std::move(scene)), data_(mj_makeData(scene_->planningModel())) {}
+    : scene_(std::move(scene)),
+      data_(mj_makeData(scene_->planningModel())),
+      n_parts_(scene_->collisionParts().size()),
+      part_distance_(n_parts_ * n_parts_, SceneModel::kQueryMargin) {}
 
 SceneQuery::~SceneQuery() { mj_deleteData(data_); }
 
@@ -40,24 +45,45 @@ void SceneQuery::set(const WorldSample& c) {
   mj_kinematics(scene_->planningModel(), data_);
 }
 
-bool SceneQuery::inCollision(const WorldSample& c, std::vector<ContactPair>* why) {
+unsigned SceneQuery::variantOf(const WorldSample& s) {
+  const AllowedContacts allowed = s.allowed();
+  unsigned v = 0;
+  if (allowed.jaws_needle[0]) v |= SceneModel::kJaws1Allowed;
+  if (allowed.jaws_needle[1]) v |= SceneModel::kJaws2Allowed;
+  if (s.jaw[0] == 0 && s.q[0] == PsmKinematics::home()) v |= SceneModel::kArm1Home;
+  if (s.jaw[1] == 0 && s.q[1] == PsmKinematics::home()) v |= SceneModel::kArm2Home;
+  return v;
+}
+
+Proximity SceneQuery::proximity(const WorldSample& c, std::vector<ContactPair>* why) {
   ++queries_;
-  const AllowedContacts allowed = c.allowed();
-  set(c);
-  const mjModel* m = scene_->planningModel();
+  const unsigned variant = variantOf(c);
+  const mjModel* m = scene_->planningModel(variant);
+  writeSample(*scene_, c, data_->qpos);
+  mj_kinematics(m, data_);
   mj_collision(m, data_);
-  bool hit = false;
+  // The variant keeps allowed pairs out of MuJoCo altogether; every contact counts.
+  Proximity p;
+  const unsigned v = variant & (SceneModel::kJaws1Allowed | SceneModel::kJaws2Allowed);
+  for (size_t a = 0; a < n_parts_; ++a)
+    for (size_t b = 0; b < n_parts_; ++b)
+      part_distance_[a * n_parts_ + b] =
+          scene_->pairFloor(v, static_cast<int>(a), static_cast<int>(b));
   for (int i = 0; i < data_->ncon; ++i) {
     const mjContact& k = data_->contact[i];
-    const int jaw_arm = scene_->jawArmOfGeom(k.geom1) | scene_->jawArmOfGeom(k.geom2);
-    const bool needle = scene_->isNeedleGeom(k.geom1) || scene_->isNeedleGeom(k.geom2);
-    if (needle && jaw_arm != 0 && allowed.jaws_needle[jaw_arm - 1]) continue;
-    hit = true;
-    if (!why) return true;
-    why->push_back(ContactPair{scene_->bodyName(m->geom_bodyid[k.geom1]),
-                               scene_->bodyName(m->geom_bodyid[k.geom2]), k.dist});
+    p.bound = std::min(p.bound, k.dist);
+    const size_t a = static_cast<size_t>(scene_->collisionPartOfGeom(k.geom1)),
+                 b = static_cast<size_t>(scene_->collisionPartOfGeom(k.geom2));
+    double& ab = part_distance_[a * n_parts_ + b];
+    ab = std::min(ab, k.dist);
+    part_distance_[b * n_parts_ + a] = ab;
+    if (scene_->jawBoundArmOfGeom(k.geom1) != 0) continue;  // bounds pair only with bounds
+    p.nearest = std::min(p.nearest, k.dist);
+    if (why && k.dist < SceneModel::kPlanningClearance)
+      why->push_back(ContactPair{scene_->bodyName(m->geom_bodyid[k.geom1]),
+                                 scene_->bodyName(m->geom_bodyid[k.geom2]), k.dist});
   }
-  return hit;
+  return p;
 }
 
 Pose SceneQuery::tipPose(int arm) const { return sitePose(data_, scene_->arm(arm).tip_site); }

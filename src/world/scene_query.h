@@ -1,8 +1,9 @@
 // Owns geometric questions about one instant of the world: both arms' joints and jaws and the
 // needle pose go in, MuJoCo's kinematics and collision detection (no dynamics) run on the
-// planning model, and the answer is whether anything comes closer than the planning clearance
-// (1 mm) that may not, with the offending bodies by name. One SceneQuery owns one mjData: give
-// each thread its own; the SceneModel is shared.
+// planning model of the sample's variant, and the answer is how close the nearest pair that may
+// not touch comes (up to the query margin), hence whether anything comes closer than the
+// planning clearance (1 mm), with the offending bodies by name. One SceneQuery owns one mjData:
+// give each thread its own; the SceneModel is shared.
 #pragma once
 
 #include <memory>
@@ -13,6 +14,16 @@
 #include "world/world_sample.h"
 
 namespace nr {
+
+// How near an instant of the world comes to what it may not touch.
+struct Proximity {
+  // The nearest pair of real geometry (negative: penetration), or the query margin when none
+  // is that close (jaw against jaw is asked only up to the planning clearance).
+  double nearest = SceneModel::kQueryMargin;
+  // No pair that may not touch is closer than this: `nearest`, or less where only the jaws'
+  // enclosing capsules say how far two jaws are.
+  double bound = SceneModel::kQueryMargin;
+};
 
 struct ContactPair {
   std::string body1, body2;
@@ -29,13 +40,24 @@ class SceneQuery {
   // Writes the configuration and runs forward kinematics only.
   void set(const WorldSample& s);
   // set() + collision detection, allowing the contacts the sample allows. Fills `why` (when
-  // given) with every disallowed pair. Does not allocate unless `why` is given and there is a
-  // collision.
-  bool inCollision(const WorldSample& s, std::vector<ContactPair>* why = nullptr);
+  // given) with every pair of real geometry closer than the planning clearance. Does not
+  // allocate unless `why` is given and there is one.
+  Proximity proximity(const WorldSample& s, std::vector<ContactPair>* why = nullptr);
+  // Something comes closer than the planning clearance that may not.
+  bool inCollision(const WorldSample& s, std::vector<ContactPair>* why = nullptr) {
+    return proximity(s, why).nearest < SceneModel::kPlanningClearance;
+  }
+  // The planning model variant a sample is asked on (SceneModel::Variant bits).
+  static unsigned variantOf(const WorldSample& s);
   // Frames after set(): the tool tip of an arm and the needle body, in the world.
   Pose tipPose(int arm) const;
   Pose needlePose() const;
 
+  // After proximity(): how far apart each pair of collision bodies is, up to the query margin
+  // (SceneModel::collisionParts(); the query margin where no pair of their geoms was near).
+  double partDistance(int a, int b) const {
+    return part_distance_[static_cast<size_t>(a) * n_parts_ + static_cast<size_t>(b)];
+  }
   const SceneModel& scene() const { return *scene_; }
   const mjData* data() const { return data_; }
   long queries() const { return queries_; }
@@ -44,6 +66,8 @@ class SceneQuery {
   std::shared_ptr<const SceneModel> scene_;
   mjData* data_ = nullptr;
   long queries_ = 0;
+  size_t n_parts_ = 0;
+  std::vector<double> part_distance_;
 };
 
 // Writes an instant of the world into any qpos (the executor uses it to start the simulation).

@@ -56,7 +56,7 @@ std::string SampleCheck::describe() const {
   return "";
 }
 
-SampleCheck World::check(const WorldSample& s, bool explain) const {
+SampleCheck World::checkRules(const WorldSample& s) const {
   SampleCheck r;
   auto fail = [&r](Fault f) {
     r.fault = f;
@@ -71,22 +71,43 @@ SampleCheck World::check(const WorldSample& s, bool explain) const {
       return fail(Fault::kJointLimits);
     }
   }
+  // Where each holder puts the needle. A motion check asks this for every sample, and in a
+  // handoff the holders stand still for most of them: the last answer per arm is kept.
+  struct Implied {
+    const World* world = nullptr;
+    Joints q;
+    int grasp = -1;
+    Pose needle;
+  };
+  thread_local Implied last[2];
   for (int a = 0; a < 2; ++a) {
     if (s.grasp[a] < 0) continue;
-    const Pose implied = needleFromJoints(a + 1, s.q[a], s.grasp[a]);
-    if (translationDistance(implied, s.needle) > kAgreeM ||
-        rotationDistance(implied, s.needle) > kAgreeRad)
+    Implied& l = last[a];
+    if (l.world != this || l.grasp != s.grasp[a] || l.q != s.q[a])
+      l = Implied{this, s.q[a], s.grasp[a], needleFromJoints(a + 1, s.q[a], s.grasp[a])};
+    if (translationDistance(l.needle, s.needle) > kAgreeM ||
+        rotationDistance(l.needle, s.needle) > kAgreeRad)
       return fail(Fault::kHoldersDisagree);
   }
   if (s.grasp[0] >= 0 && s.grasp[1] >= 0 && grasps.sector(s.grasp[0]) == grasps.sector(s.grasp[1]))
     return fail(Fault::kSameSector);
-  const bool in_view = needleInView(s.needle);
+  if (!needleInView(s.needle)) return fail(Fault::kOutOfView);
+  return r;
+}
+
+SampleCheck World::check(SceneQuery& query, const WorldSample& s, bool explain,
+                         double required) const {
+  SampleCheck r = checkRules(s);
+  r.required = required;
   // Out of view is cheaper to see than a collision; explaining, a collision is the more useful
   // of the two reasons, so it is looked for too.
-  if (!in_view && !explain) return fail(Fault::kOutOfView);
-  if (queries.local().inCollision(s, explain ? &r.contacts : nullptr))
-    return fail(Fault::kCollision);
-  if (!in_view) return fail(Fault::kOutOfView);
+  if (!r.ok() && (r.fault != Fault::kOutOfView || !explain)) return r;
+  const Fault other = r.fault;
+  const Proximity p = query.proximity(s, explain ? &r.contacts : nullptr);
+  r.clearance = p.nearest;
+  r.bound = p.bound;
+  // Explained, the pairs named are all those within the planning clearance (>= required).
+  r.fault = r.clearance < required ? Fault::kCollision : other;
   return r;
 }
 
@@ -98,8 +119,8 @@ WorldSample World::holding(const HeldBy& held, const Joints& q, const Pose& need
   return s;
 }
 
-SampleCheck World::checkState(const Pose& needle, const HeldBy& held, bool explain,
-                              WorldSample* sample) const {
+SampleCheck World::checkState(SceneQuery& query, const Pose& needle, const HeldBy& held,
+                              bool explain, WorldSample* sample) const {
   if ((held.arm != 1 && held.arm != 2) || !grasps.contains(held.grasp)) {
     SampleCheck r;
     r.fault = Fault::kBadHolder;
@@ -115,7 +136,7 @@ SampleCheck World::checkState(const Pose& needle, const HeldBy& held, bool expla
   }
   const WorldSample s = holding(held, ik.q, needle);
   if (sample) *sample = s;
-  return check(s, explain);
+  return check(query, s, explain);
 }
 
 }  // namespace nr

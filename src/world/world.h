@@ -6,6 +6,7 @@
 // everywhere at once.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -49,6 +50,12 @@ struct SampleCheck {
   int arm = 0, joint = -1;            // kJointLimits: which (arm 1/2, joint 0-5)
   IkResult ik;                        // kUnreachable: the IK answer
   std::vector<ContactPair> contacts;  // kCollision, when explained: every offending pair
+  // When the scene was queried (-inf otherwise): the distance of the nearest pair that may not
+  // touch, up to the query margin, and a distance no such pair is closer than (SceneQuery's
+  // Proximity); and the clearance the instant had to keep.
+  double clearance = -std::numeric_limits<double>::infinity();
+  double bound = -std::numeric_limits<double>::infinity();
+  double required = SceneModel::kPlanningClearance;
   bool ok() const { return fault == Fault::kNone; }
   // One sentence, naming the joint or the bodies.
   std::string describe() const;
@@ -87,11 +94,25 @@ struct World {
   // comes within the planning clearance of anything but the jaws of an arm that holds the
   // needle or is in its grasp zone. Cheap rules first. With `explain`, a collision lists every
   // offending pair (allocates); without, it stops at the first fault.
-  SampleCheck check(const WorldSample& s, bool explain = false) const;
+  // Every rule but the clearance (no scene query): what a sample needs when a motion check has
+  // already shown it clear (world/motion_check.h).
+  SampleCheck checkRules(const WorldSample& s) const;
+  // `required` is the clearance to keep: the planning clearance at samples, half of it inside
+  // the steps between them (world/motion_check.h).
+  SampleCheck check(SceneQuery& query, const WorldSample& s, bool explain = false,
+                    double required = SceneModel::kPlanningClearance) const;
+  // The same on this thread's query from the pool.
+  SampleCheck check(const WorldSample& s, bool explain = false) const {
+    return check(queries.local(), s, explain);
+  }
   // A hybrid state (needle pose, holder): the holder at the joints that hold the needle there
   // (kUnreachable when none within limits), the other arm at home, then check().
+  SampleCheck checkState(SceneQuery& query, const Pose& needle, const HeldBy& held,
+                         bool explain = false, WorldSample* sample = nullptr) const;
   SampleCheck checkState(const Pose& needle, const HeldBy& held, bool explain = false,
-                         WorldSample* sample = nullptr) const;
+                         WorldSample* sample = nullptr) const {
+    return checkState(queries.local(), needle, held, explain, sample);
+  }
   // The instant a hybrid state stands for: holder at `q`, the other arm at home.
   WorldSample holding(const HeldBy& held, const Joints& q, const Pose& needle) const;
 };
