@@ -12,6 +12,9 @@
     <body name="endoscope_column">
       <geom name="endoscope_shaft" type="capsule" size="0.006" rgba="0.2 0.2 0.22 1"
             fromto="0 -0.07447818472546173 0.043 0 -0.17320508075688773 0.1"/>
+      <!-- its bound, for planning only (see models/psm.xml) -->
+      <geom name="endoscope_shaft_bound" type="capsule" size="0.006" contype="0" conaffinity="0"
+            group="3" rgba="1 1 0 0.3" fromto="0 -0.07447818472546173 0.043 0 -0.17320508075688773 0.1"/>
       <camera name="endoscope" pos="0 -0.06884901214085283 0.03975" fovy="60"
               xyaxes="1 0 0 0 0.5 0.8660254037844386"/>
     </body>

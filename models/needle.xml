@@ -29,6 +29,12 @@
       <geom name="needle_13" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="-0.0099776353476305445 0.0066668427962352263 0 -0.011086554390135442 0.0045922011883810787 0"/>
       <geom name="needle_14" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="-0.011086554390135442 0.0045922011883810787 0 -0.011769423364838766 0.0023410838641935434 0"/>
       <geom name="needle_15" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="-0.011769423364838766 0.0023410838641935434 0 -0.012 0 0"/>
+      <!-- Bounds, for planning only (see models/psm.xml): four capsules each enclosing a
+           quarter of the arc (chord sag 0.913 mm + wire 0.5 mm < 1.42 mm). -->
+      <geom name="needle_bound_0" type="capsule" size="0.00142" contype="0" conaffinity="0" group="3" rgba="1 1 0 0.3" fromto="0.012 0 0 0.0084852813742385715 0.0084852813742385697 0"/>
+      <geom name="needle_bound_1" type="capsule" size="0.00142" contype="0" conaffinity="0" group="3" rgba="1 1 0 0.3" fromto="0.0084852813742385715 0.0084852813742385697 0 7.3478807948841193e-19 0.012 0"/>
+      <geom name="needle_bound_2" type="capsule" size="0.00142" contype="0" conaffinity="0" group="3" rgba="1 1 0 0.3" fromto="7.3478807948841193e-19 0.012 0 -0.0084852813742385697 0.0084852813742385715 0"/>
+      <geom name="needle_bound_3" type="capsule" size="0.00142" contype="0" conaffinity="0" group="3" rgba="1 1 0 0.3" fromto="-0.0084852813742385697 0.0084852813742385715 0 -0.012 1.4695761589768239e-18 0"/>
     </body>
     <!-- END BODY -->
   </worldbody>

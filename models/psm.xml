@@ -21,10 +21,12 @@
       <default class="dvrk_visual">
         <geom contype="0" conaffinity="0" group="1" rgba="0.35 0.35 0.4 1"/>
       </default>
-      <!-- A capsule enclosing each jaw box, for planning only: it never collides in physics
-           and is not drawn (group 3). MuJoCo 2.2.2's box-box routine reports false penetration
-           when asked with a large margin, so planning asks jaw boxes against each other only
-           at the clearance, and takes the distance between jaws further apart from these. -->
+      <!-- Bounds: for each collision geom a capsule enclosing it (itself, for a capsule), for
+           planning only: they never collide in physics and are not drawn (group 3). Planning
+           asks real geometry only up to the clearance (the verdict) and bounds further (how far
+           apart parts are): fewer contacts per query, and MuJoCo 2.2.2's box-box routine, which
+           reports false distances when asked with a large margin, is never asked so. A bound is
+           named after its geom with "_bound". -->
       <default class="dvrk_bound">
         <geom type="capsule" contype="0" conaffinity="0" group="3" rgba="1 1 0 0.3"/>
       </default>
@@ -65,10 +67,16 @@
                    which swings furthest and is far from everything, to a larger distance -->
               <geom name="psm_shaft" type="capsule" fromto="0 0 -0.15 0 0 -0.0045" size="0.004"/>
               <geom name="psm_shaft_outer" type="capsule" fromto="0 0 -0.3 0 0 -0.15" size="0.004"/>
+              <geom name="psm_shaft_bound" class="dvrk_bound" fromto="0 0 -0.15 0 0 -0.0045"
+                    size="0.004"/>
+              <geom name="psm_shaft_outer_bound" class="dvrk_bound" fromto="0 0 -0.3 0 0 -0.15"
+                    size="0.004"/>
               <body name="psm_wrist_pitch_link" euler="-1.5707963267948966 0 -1.5707963267948966">
                 <joint name="psm_wrist_pitch" axis="0 0 1" range="-1.57 1.57"/>
                 <inertial pos="0.0045 0 0" mass="0.005" diaginertia="1e-6 1e-6 1e-6"/>
                 <geom name="psm_wrist_pitch" type="capsule" fromto="0 0 0 0.0091 0 0" size="0.002"/>
+                <geom name="psm_wrist_pitch_bound" class="dvrk_bound" fromto="0 0 0 0.0091 0 0"
+                      size="0.002"/>
                 <body name="psm_wrist_yaw_link" pos="0.0091 0 0"
                       euler="-1.5707963267948966 0 -1.5707963267948966">
                   <joint name="psm_wrist_yaw" axis="0 0 1" range="-1.39 1.39"/>

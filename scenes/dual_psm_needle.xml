@@ -23,10 +23,12 @@
       <default class="dvrk_visual">
         <geom contype="0" conaffinity="0" group="1" rgba="0.35 0.35 0.4 1"/>
       </default>
-      <!-- A capsule enclosing each jaw box, for planning only: it never collides in physics
-           and is not drawn (group 3). MuJoCo 2.2.2's box-box routine reports false penetration
-           when asked with a large margin, so planning asks jaw boxes against each other only
-           at the clearance, and takes the distance between jaws further apart from these. -->
+      <!-- Bounds: for each collision geom a capsule enclosing it (itself, for a capsule), for
+           planning only: they never collide in physics and are not drawn (group 3). Planning
+           asks real geometry only up to the clearance (the verdict) and bounds further (how far
+           apart parts are): fewer contacts per query, and MuJoCo 2.2.2's box-box routine, which
+           reports false distances when asked with a large margin, is never asked so. A bound is
+           named after its geom with "_bound". -->
       <default class="dvrk_bound">
         <geom type="capsule" contype="0" conaffinity="0" group="3" rgba="1 1 0 0.3"/>
       </default>
@@ -70,10 +72,16 @@
                    which swings furthest and is far from everything, to a larger distance -->
               <geom name="psm1_shaft" type="capsule" fromto="0 0 -0.15 0 0 -0.0045" size="0.004"/>
               <geom name="psm1_shaft_outer" type="capsule" fromto="0 0 -0.3 0 0 -0.15" size="0.004"/>
+              <geom name="psm1_shaft_bound" class="dvrk_bound" fromto="0 0 -0.15 0 0 -0.0045"
+                    size="0.004"/>
+              <geom name="psm1_shaft_outer_bound" class="dvrk_bound" fromto="0 0 -0.3 0 0 -0.15"
+                    size="0.004"/>
               <body name="psm1_wrist_pitch_link" euler="-1.5707963267948966 0 -1.5707963267948966">
                 <joint name="psm1_wrist_pitch" axis="0 0 1" range="-1.57 1.57"/>
                 <inertial pos="0.0045 0 0" mass="0.005" diaginertia="1e-6 1e-6 1e-6"/>
                 <geom name="psm1_wrist_pitch" type="capsule" fromto="0 0 0 0.0091 0 0" size="0.002"/>
+                <geom name="psm1_wrist_pitch_bound" class="dvrk_bound" fromto="0 0 0 0.0091 0 0"
+                      size="0.002"/>
                 <body name="psm1_wrist_yaw_link" pos="0.0091 0 0"
                       euler="-1.5707963267948966 0 -1.5707963267948966">
                   <joint name="psm1_wrist_yaw" axis="0 0 1" range="-1.39 1.39"/>
@@ -127,10 +135,16 @@
                    which swings furthest and is far from everything, to a larger distance -->
               <geom name="psm2_shaft" type="capsule" fromto="0 0 -0.15 0 0 -0.0045" size="0.004"/>
               <geom name="psm2_shaft_outer" type="capsule" fromto="0 0 -0.3 0 0 -0.15" size="0.004"/>
+              <geom name="psm2_shaft_bound" class="dvrk_bound" fromto="0 0 -0.15 0 0 -0.0045"
+                    size="0.004"/>
+              <geom name="psm2_shaft_outer_bound" class="dvrk_bound" fromto="0 0 -0.3 0 0 -0.15"
+                    size="0.004"/>
               <body name="psm2_wrist_pitch_link" euler="-1.5707963267948966 0 -1.5707963267948966">
                 <joint name="psm2_wrist_pitch" axis="0 0 1" range="-1.57 1.57"/>
                 <inertial pos="0.0045 0 0" mass="0.005" diaginertia="1e-6 1e-6 1e-6"/>
                 <geom name="psm2_wrist_pitch" type="capsule" fromto="0 0 0 0.0091 0 0" size="0.002"/>
+                <geom name="psm2_wrist_pitch_bound" class="dvrk_bound" fromto="0 0 0 0.0091 0 0"
+                      size="0.002"/>
                 <body name="psm2_wrist_yaw_link" pos="0.0091 0 0"
                       euler="-1.5707963267948966 0 -1.5707963267948966">
                   <joint name="psm2_wrist_yaw" axis="0 0 1" range="-1.39 1.39"/>
@@ -165,6 +179,9 @@
     <body name="endoscope_column">
       <geom name="endoscope_shaft" type="capsule" size="0.006" rgba="0.2 0.2 0.22 1"
             fromto="0 -0.07447818472546173 0.043 0 -0.17320508075688773 0.1"/>
+      <!-- its bound, for planning only (see models/psm.xml) -->
+      <geom name="endoscope_shaft_bound" type="capsule" size="0.006" contype="0" conaffinity="0"
+            group="3" rgba="1 1 0 0.3" fromto="0 -0.07447818472546173 0.043 0 -0.17320508075688773 0.1"/>
       <camera name="endoscope" pos="0 -0.06884901214085283 0.03975" fovy="60"
               xyaxes="1 0 0 0 0.5 0.8660254037844386"/>
     </body>
@@ -187,6 +204,12 @@
       <geom name="needle_13" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="-0.0099776353476305445 0.0066668427962352263 0 -0.011086554390135442 0.0045922011883810787 0"/>
       <geom name="needle_14" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="-0.011086554390135442 0.0045922011883810787 0 -0.011769423364838766 0.0023410838641935434 0"/>
       <geom name="needle_15" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="-0.011769423364838766 0.0023410838641935434 0 -0.012 0 0"/>
+      <!-- Bounds, for planning only (see models/psm.xml): four capsules each enclosing a
+           quarter of the arc (chord sag 0.913 mm + wire 0.5 mm < 1.42 mm). -->
+      <geom name="needle_bound_0" type="capsule" size="0.00142" contype="0" conaffinity="0" group="3" rgba="1 1 0 0.3" fromto="0.012 0 0 0.0084852813742385715 0.0084852813742385697 0"/>
+      <geom name="needle_bound_1" type="capsule" size="0.00142" contype="0" conaffinity="0" group="3" rgba="1 1 0 0.3" fromto="0.0084852813742385715 0.0084852813742385697 0 7.3478807948841193e-19 0.012 0"/>
+      <geom name="needle_bound_2" type="capsule" size="0.00142" contype="0" conaffinity="0" group="3" rgba="1 1 0 0.3" fromto="7.3478807948841193e-19 0.012 0 -0.0084852813742385697 0.0084852813742385715 0"/>
+      <geom name="needle_bound_3" type="capsule" size="0.00142" contype="0" conaffinity="0" group="3" rgba="1 1 0 0.3" fromto="-0.0084852813742385697 0.0084852813742385715 0 -0.012 1.4695761589768239e-18 0"/>
     </body>
   </worldbody>
   <contact>

@@ -54,7 +54,7 @@ endif()
 if(NR_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(bench_scene_query bench_scene_query.cpp)
-  target_link_libraries(bench_scene_query PRIVATE nr_world benchmark::benchmark)
+  target_link_libraries(bench_scene_query PRIVATE nr_benchmark benchmark::benchmark)
 endif()
 
 nr_test(test_tools)

@@ -170,8 +170,50 @@ TEST(CostModel, StatesAreQueriedWithTheirOwnHoldersContacts) {
     EXPECT_LT(colliding[a], held[a] / 2) << "PSM" << a + 1 << "'s states";
   }
   const QueryCost cost = measureQueryCost(world, samples);
-  EXPECT_GT(cost.scene_query_us, 0);
+  EXPECT_GT(cost.clearance_query_us, 0);
+  EXPECT_GT(cost.distance_query_us, 0);
   EXPECT_GT(cost.full_query_us, 0);
+}
+
+// --problems runs the given files: the same problems as the run that wrote them, each trial
+// naming its file; folders and files that cannot be used are refused before any work.
+TEST(RegraspBench, GivenProblemFilesAreRunAndBadOnesRefused) {
+  fs::remove_all("bench_given");
+  fs::create_directories("bench_given");
+  ASSERT_EQ(sh(bench() + " --trials 2 --handoffs 1,2 --seed 6 --config default "
+                         "--write-problems bench_given/problems --out bench_given/drawn.json"
+                         " > /dev/null 2>&1"),
+            0);
+  ASSERT_EQ(sh(bench() + " --problems bench_given/problems --handoffs 1,2 --config default"
+                         " --planner-threads 2 --out bench_given/given.json > bench_given/out.txt"
+                         " 2>&1"),
+            0);
+  const json drawn = readJson("bench_given/drawn.json"), given = readJson("bench_given/given.json");
+  ASSERT_EQ(given["trials"].size(), 4u);
+  EXPECT_EQ(given["planner_threads"], 2);
+  EXPECT_EQ(given["problems"], "bench_given/problems");
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(given["trials"][i]["handoffs_needed"], drawn["trials"][i]["handoffs_needed"]);
+    EXPECT_EQ(given["trials"][i]["planner_seed"], drawn["trials"][i]["planner_seed"]) << i;
+    EXPECT_NE(given["trials"][i]["problem_file"].get<std::string>().find("bench_given/problems/"),
+              std::string::npos);
+    EXPECT_TRUE(given["trials"][i]["solved"].get<bool>());
+  }
+  for (const auto& c : given["cases"]) EXPECT_GT(c["mean_scene_queries"].get<double>(), 0);
+  EXPECT_GT(given["scene_query_us"].get<double>(), 0);
+  EXPECT_GT(given["full_query_us"].get<double>(), 0);
+
+  EXPECT_EQ(sh(bench() + " --problems bench_given/no_such_dir > bench_given/e1.txt 2>&1"), 2);
+  fs::create_directories("bench_given/empty");
+  EXPECT_EQ(sh(bench() + " --problems bench_given/empty > bench_given/e2.txt 2>&1"), 2);
+  fs::create_directories("bench_given/broken");
+  std::ofstream("bench_given/broken/a.json") << "{\"start\": 5}";
+  EXPECT_EQ(sh(bench() + " --problems bench_given/broken > bench_given/e3.txt 2>&1"), 2);
+  std::ifstream e3("bench_given/e3.txt");
+  std::stringstream ss;
+  ss << e3.rdbuf();
+  EXPECT_NE(ss.str().find("bench_given/broken/a.json"), std::string::npos) << ss.str();
+  EXPECT_EQ(sh(bench() + " --planner-threads 0 > /dev/null 2>&1"), 2);
 }
 
 }  // namespace nr

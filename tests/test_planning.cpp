@@ -279,6 +279,22 @@ TEST_F(PlanningTest, PaperExampleIsSolvedAndTheSameSeedGivesTheSamePlan) {
   EXPECT_EQ(a.tree_nodes, b.tree_nodes);
 }
 
+// Two searches on one solve: the first exact solution wins, and is as valid as any.
+TEST_F(PlanningTest, TwoPlannerThreadsGiveAValidPlan) {
+  const Problem p = loadProblem(defaultProblemPath(), ctx().grasps.size());
+  PlannerConfig config = PlannerConfig::defaults();
+  config.planner_threads = 2;
+  RegraspPlanner planner(ctx(), config);
+  for (int run = 0; run < 3; ++run) {  // helper queries are kept and reused
+    const PlanningResult r = planner.solve(state(p.start), state(p.goal), 30.0, p.seed);
+    ASSERT_TRUE(r.solved);
+    EXPECT_EQ(r.searches, 2);
+    EXPECT_GT(r.scene_queries, 0);
+    const PlanCheck check = checkPlan(ctx(), buildPlan(planner.primitives(), r, "s"));
+    EXPECT_TRUE(check.ok) << (check.failures.empty() ? "" : check.failures[0]);
+  }
+}
+
 TEST_F(PlanningTest, UnreachableGoalEndsAtTheTimeLimitWithNoPlan) {
   const Problem p = loadProblem(defaultProblemPath(), ctx().grasps.size());
   const HybridState s = state(p.start);

@@ -82,6 +82,15 @@ int run(int argc, char** argv) {
   app.add_option("--plot", plot, "SVG figure of the planning-time distributions");
   app.add_option("--write-problems", problems_dir,
                  "save every generated problem file in this folder");
+  std::string given_dir;
+  app.add_option("--problems", given_dir,
+                 "run on the problem files in this folder instead of drawing problems (the case "
+                 "of each is its Table I count; --trials and --seed do not apply)");
+  int planner_threads = 1;
+  app.add_option("--planner-threads", planner_threads,
+                 "searches on one solve, each on its own thread; the first solution wins")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -91,6 +100,12 @@ int run(int argc, char** argv) {
   s.write_problems_dir = problems_dir;
   if (config == "paper" || config == "both") s.configs.push_back(PlannerConfig::paper());
   if (config == "default" || config == "both") s.configs.push_back(PlannerConfig::defaults());
+  for (PlannerConfig& c : s.configs) c.planner_threads = planner_threads;
+  if (!given_dir.empty()) {
+    if (!problems_dir.empty())
+      throw InputError("--write-problems", "", "cannot be used with --problems");
+    s.problems = loadProblemFolder(given_dir, GraspSet::paper().size());
+  }
   // Refuse unwritable outputs before the run, not after it.
   for (const std::string& f : {out, ompl_log, plot})
     if (!f.empty()) {
@@ -102,10 +117,10 @@ int run(int argc, char** argv) {
       std::remove((f + ".probe").c_str());
     }
 
-  auto scene = SceneModel::load(defaultScenePath());
+  auto scene = SceneModel::load(s.problems.empty() ? defaultScenePath() : s.problems.front().scene);
   World ctx(scene, GraspSet::paper());
   const QueryCost cost = measureQueryCost(ctx, costModelSamples(ctx, 2000, 12345));
-  const double query_us = cost.scene_query_us;
+
   const std::string machine = machineDescription();
   std::signal(SIGINT, onSigint);
   const bool tty = isatty(2);
@@ -125,17 +140,36 @@ int run(int argc, char** argv) {
   if (g_stop) std::cerr << "interrupted: writing the finished trials\n";
 
   const std::vector<CaseStats> stats = summarize(results);
-  std::cout << "machine: " << machine << "\nseed " << s.seed << ", " << s.trials
-            << " trials per case, limit " << s.time_limit_s << " s, " << s.threads
-            << " thread(s)\n\n";
+  std::cout << "machine: " << machine << "\n";
+  if (s.problems.empty())
+    std::cout << "seed " << s.seed << ", " << s.trials << " trials per case";
+  else
+    std::cout << s.problems.size() << " problems from " << given_dir;
+  std::cout << ", limit " << s.time_limit_s << " s, " << s.threads << " thread(s), "
+            << planner_threads << " planner thread(s) per solve\n\n";
   printTable(std::cout, stats, s.execute);
-  std::cout << std::fixed << std::setprecision(2) << "\ncost model (scene query " << query_us
-            << " us, full-model query " << cost.full_query_us << " us, measured now):\n";
-  for (const CaseStats& c : stats)
+  // The planner asks two kinds of query; one of its queries costs their mix in this run.
+  double all = 0, with_distances = 0;
+  for (const TrialResult& r : results)
+    if (r.finished)
+      all += static_cast<double>(r.scene_queries),
+          with_distances += static_cast<double>(r.distance_queries);
+  const double share = all > 0 ? with_distances / all : 0;
+  const double query_us = cost.planner_query_us(share);
+  std::cout << std::fixed << std::setprecision(2) << "\ncost model, measured now: a planner query "
+            << query_us << " us (validity " << cost.clearance_query_us << " us, with distances "
+            << cost.distance_query_us << " us, " << std::setprecision(0) << 100 * share
+            << std::setprecision(2) << "% of them); a full-model query " << cost.full_query_us
+            << " us\n";
+  for (const CaseStats& c : stats) {
+    const double floor_us =
+        (c.mean_scene_queries - c.mean_distance_queries) * cost.clearance_query_us +
+        c.mean_distance_queries * cost.distance_query_us;
     std::cout << "  " << c.config << ", " << c.handoffs << " handoffs: " << c.mean_scene_queries
-              << " queries/solve x " << query_us
-              << " us = " << c.mean_scene_queries * query_us * 1e-3 << " ms floor; measured mean "
+              << " queries/solve (" << c.mean_distance_queries
+              << " with distances) = " << floor_us * 1e-3 << " ms floor; measured mean "
               << c.mean_s * 1e3 << " ms\n";
+  }
   int at_limit = 0;
   double overshoot = 0;
   for (const TrialResult& r : results)
@@ -161,7 +195,12 @@ int run(int argc, char** argv) {
     info.configs = config;
     info.seed = s.seed;
     info.machine = machine;
-    info.scene_query_us = cost.scene_query_us;
+    info.problems_dir = given_dir;
+    info.planner_threads = planner_threads;
+    info.scene_query_us = query_us;
+    info.clearance_query_us = cost.clearance_query_us;
+    info.distance_query_us = cost.distance_query_us;
+    info.distance_query_share = share;
     info.full_query_us = cost.full_query_us;
     writeFileAtomically(out, benchJson(stats, results, info));
   }

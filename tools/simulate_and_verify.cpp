@@ -68,6 +68,12 @@ int run(int argc, char** argv) {
   app.add_option("--time-limit", time_limit, "override the problem's time limit (s)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--no-render", no_render, "skip the PNG key frames");
+  int planner_threads = 1;
+  app.add_option("--planner-threads", planner_threads,
+                 "searches on one solve, each on its own thread; the first solution wins (one "
+                 "search is deterministic given the seed)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   app.footer(
       "Exit status: 0 verified, 1 executed but not verified, 2 bad input, 3 no plan within the "
       "time limit, 4 internal error.");
@@ -124,7 +130,9 @@ int run(int argc, char** argv) {
     std::cerr << "re-checking and executing in MuJoCo...\n";
   };
 
-  Pipeline pipeline(world, PlannerConfig::defaults());
+  PlannerConfig config = PlannerConfig::defaults();
+  config.planner_threads = planner_threads;
+  Pipeline pipeline(world, config);
   PipelineRun run;
   if (loaded) {
     if (loaded->waypoints.empty()) throw InputError(plan_path, "waypoints", "is empty");

@@ -1,5 +1,6 @@
 #include "benchmark/bench_runner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <memory>
@@ -7,6 +8,7 @@
 #include <random>
 #include <thread>
 
+#include "core/input_error.h"
 #include "io/problem_file.h"
 #include "pipeline/pipeline.h"
 #include "world/problem_generator.h"
@@ -32,11 +34,23 @@ std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop,
   struct Job {
     size_t config;
     int handoffs, trial;
+    const Problem* given;  // a problem file's, or null to draw one
   };
   std::vector<Job> jobs;
-  for (size_t c = 0; c < s_.configs.size(); ++c)
-    for (int n : s_.cases)
-      for (int t = 0; t < s_.trials; ++t) jobs.push_back(Job{c, n, t});
+  if (!s_.problems.empty()) {
+    for (size_t c = 0; c < s_.configs.size(); ++c)
+      for (int n : s_.cases) {
+        int trial = 0;
+        for (const Problem& p : s_.problems)
+          if (handoffCount(world_.grasps, {p.start.arm, p.start.grasp},
+                           {p.goal.arm, p.goal.grasp}) == n)
+            jobs.push_back(Job{c, n, trial++, &p});
+      }
+  } else {
+    for (size_t c = 0; c < s_.configs.size(); ++c)
+      for (int n : s_.cases)
+        for (int t = 0; t < s_.trials; ++t) jobs.push_back(Job{c, n, t, nullptr});
+  }
   std::vector<TrialResult> results(jobs.size());
   if (!s_.write_problems_dir.empty()) std::filesystem::create_directories(s_.write_problems_dir);
 
@@ -56,12 +70,19 @@ std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop,
       r.config = s_.configs[job.config].name;
       r.handoffs_needed = job.handoffs;
       r.trial = job.trial;
-      r.problem_seed = problemSeed(s_.seed, job.handoffs, job.trial);
-      ProblemGenerator gen(world_, r.problem_seed);
-      Problem problem = gen.generate(job.handoffs);
-      problem.file = "generated";
+      Problem problem;
+      if (job.given) {
+        problem = *job.given;
+        r.problem_file = problem.file;
+      } else {
+        r.problem_seed = problemSeed(s_.seed, job.handoffs, job.trial);
+        ProblemGenerator gen(world_, r.problem_seed);
+        problem = gen.generate(job.handoffs);
+        problem.file = "generated";
+      }
       problem.time_limit_s = s_.time_limit_s;
-      if (!s_.write_problems_dir.empty() && job.config == 0) {
+      r.planner_seed = problem.seed;
+      if (!s_.write_problems_dir.empty() && job.config == 0 && !job.given) {
         char name[64];
         std::snprintf(name, sizeof(name), "/handoffs%d_trial%03d.json", job.handoffs, job.trial);
         saveProblem(s_.write_problems_dir + name, problem);
@@ -74,6 +95,7 @@ std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop,
       r.state_checks = pr.state_checks;
       r.motion_checks = pr.motion_checks;
       r.scene_queries = pr.scene_queries;
+      r.distance_queries = pr.distance_queries;
       r.plan_handoffs = pr.handoffs();
       if (run.verdict) {
         r.executed = true;
@@ -94,6 +116,27 @@ std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop,
   worker();
   for (std::thread& t : pool) t.join();
   return results;
+}
+
+std::vector<Problem> loadProblemFolder(const std::string& dir, int grasp_count) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec))
+    throw InputError(dir, "--problems", "is not a folder");
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.path().extension() == ".json") files.push_back(e.path().string());
+  if (ec) throw InputError(dir, "--problems", "cannot be read: " + ec.message());
+  if (files.empty()) throw InputError(dir, "--problems", "holds no .json problem files");
+  std::sort(files.begin(), files.end());
+  std::vector<Problem> problems;
+  for (const std::string& f : files) {
+    problems.push_back(loadProblem(f, grasp_count));
+    if (problems.back().scene != problems.front().scene)
+      throw InputError(f, "scene",
+                       "differs from the first problem's (" + problems.front().scene +
+                           "): one benchmark runs in one scene");
+  }
+  return problems;
 }
 
 std::vector<WorldSample> costModelSamples(const World& world, int count, unsigned seed) {
@@ -117,14 +160,17 @@ QueryCost measureQueryCost(const World& world, const std::vector<WorldSample>& s
   QueryCost c;
   SceneQuery& query = world.queries.local();
   long hits = 0;
-  auto t0 = clock::now();
-  for (int rep = 0; rep < kRepeats; ++rep)
-    for (const WorldSample& s : samples) hits += query.inCollision(s);
-  c.scene_query_us = perQueryUs(clock::now() - t0);
+  for (const bool distances : {false, true}) {
+    const auto t0 = clock::now();
+    for (int rep = 0; rep < kRepeats; ++rep)
+      for (const WorldSample& s : samples)
+        hits += query.proximity(s, nullptr, distances).nearest < SceneModel::kPlanningClearance;
+    (distances ? c.distance_query_us : c.clearance_query_us) = perQueryUs(clock::now() - t0);
+  }
 
   const mjModel* m = world.scene->model();
   mjData* d = mj_makeData(m);
-  t0 = clock::now();
+  const auto t1 = clock::now();
   for (int rep = 0; rep < kRepeats; ++rep)
     for (const WorldSample& s : samples) {
       writeSample(*world.scene, s, d->qpos);
@@ -132,10 +178,10 @@ QueryCost measureQueryCost(const World& world, const std::vector<WorldSample>& s
       mj_collision(m, d);
       hits += d->ncon;
     }
-  c.full_query_us = perQueryUs(clock::now() - t0);
+  c.full_query_us = perQueryUs(clock::now() - t1);
   mj_deleteData(d);
   // Keeps the loops from being optimised away.
-  if (hits < 0) c.scene_query_us = -1;
+  if (hits < 0) c.full_query_us = -1;
   return c;
 }
 

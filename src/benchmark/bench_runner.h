@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/bench_results.h"
+#include "core/problem.h"
 #include "planning/regrasp_planner.h"
 
 namespace nr {
@@ -23,7 +24,14 @@ struct BenchSettings {
   int threads = 1;
   bool execute = false;
   std::string write_problems_dir;  // when set, every generated problem is saved there
+  // When not empty: these problems instead of drawn ones (the case of each is its Table I
+  // count; `trials` and `seed` then do not apply).
+  std::vector<Problem> problems;
 };
+
+// The problem files in a folder (*.json, in name order), read and checked; InputError names
+// the folder or the file. All must name the same scene.
+std::vector<Problem> loadProblemFolder(const std::string& dir, int grasp_count);
 
 using ProgressFn = std::function<void(int done, int total)>;
 
@@ -43,8 +51,14 @@ class BenchRunner {
 // The cost of one scene query, measured now on states like the planner's (one arm holding the
 // needle somewhere in reach, the other at home), each with its own allowed contacts.
 struct QueryCost {
-  double scene_query_us = 0;  // the planner's own query (planning model, contact filter)
-  double full_query_us = 0;   // plain mj_kinematics + mj_collision on the physics model
+  // The planner's own two kinds: validity only (clearance models) and with distances (the
+  // motion checks' anchors, planning models to the query margins).
+  double clearance_query_us = 0, distance_query_us = 0;
+  double full_query_us = 0;  // plain mj_kinematics + mj_collision on the physics model
+  // One of the planner's queries on average, in the mix of kinds a run asked.
+  double planner_query_us(double distance_share) const {
+    return (1 - distance_share) * clearance_query_us + distance_share * distance_query_us;
+  }
 };
 std::vector<WorldSample> costModelSamples(const World& world, int count, unsigned seed);
 QueryCost measureQueryCost(const World& world, const std::vector<WorldSample>& samples);

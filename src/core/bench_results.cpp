@@ -36,6 +36,7 @@ std::vector<CaseStats> summarize(const std::vector<TrialResult>& results) {
     s.mean_tree_nodes += r.tree_nodes;
     s.mean_validity_checks += static_cast<double>(r.state_checks + r.motion_checks);
     s.mean_scene_queries += static_cast<double>(r.scene_queries);
+    s.mean_distance_queries += static_cast<double>(r.distance_queries);
     if (r.solved) {
       ++s.successes;
       times[i].push_back(r.time_s);
@@ -51,6 +52,7 @@ std::vector<CaseStats> summarize(const std::vector<TrialResult>& results) {
       s.mean_tree_nodes /= s.trials;
       s.mean_validity_checks /= s.trials;
       s.mean_scene_queries /= s.trials;
+      s.mean_distance_queries /= s.trials;
     }
     if (t.empty()) {
       s.mean_s = s.std_s = s.min_s = s.median_s = s.p95_s = s.max_s = std::nan("");

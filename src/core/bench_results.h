@@ -11,13 +11,14 @@ struct TrialResult {
   std::string config;
   int handoffs_needed = 0;
   int trial = 0;
-  unsigned problem_seed = 0;
-  std::string problem_file;  // set when the problem came from a file
-  bool finished = false;     // false: not run (interrupted)
+  unsigned problem_seed = 0;  // the generator's seed of a drawn problem (0 for a file's)
+  unsigned planner_seed = 0;  // the seed the solve ran with (the problem's)
+  std::string problem_file;   // set when the problem came from a file
+  bool finished = false;      // false: not run (interrupted)
   bool solved = false;
   double time_s = 0;
   int tree_nodes = 0;
-  long state_checks = 0, motion_checks = 0, scene_queries = 0;
+  long state_checks = 0, motion_checks = 0, scene_queries = 0, distance_queries = 0;
   int plan_handoffs = 0;
   bool executed = false, executed_ok = false;
   std::string failure;  // why execution or the re-check failed
@@ -28,6 +29,7 @@ struct CaseStats {
   int handoffs = 0, trials = 0, successes = 0;
   double mean_s = 0, std_s = 0, min_s = 0, median_s = 0, p95_s = 0, max_s = 0;
   double mean_tree_nodes = 0, mean_validity_checks = 0, mean_scene_queries = 0;
+  double mean_distance_queries = 0;  // of the scene queries, those with distances
   int executed_ok = 0, executed = 0;
   int extra_handoff_plans = 0;  // solved plans with more handoffs than Table I's N
 };

@@ -24,7 +24,11 @@ std::string benchJson(const std::vector<CaseStats>& stats, const std::vector<Tri
                      {"mean_tree_nodes", s.mean_tree_nodes},
                      {"mean_validity_checks", s.mean_validity_checks},
                      {"mean_scene_queries", s.mean_scene_queries},
-                     {"cost_floor_s", s.mean_scene_queries * info.scene_query_us * 1e-6},
+                     {"mean_distance_queries", s.mean_distance_queries},
+                     {"cost_floor_s",
+                      ((s.mean_scene_queries - s.mean_distance_queries) * info.clearance_query_us +
+                       s.mean_distance_queries * info.distance_query_us) *
+                          1e-6},
                      {"extra_handoff_plans", s.extra_handoff_plans},
                      {"executed_ok", s.executed_ok}});
   json trials = json::array();
@@ -34,12 +38,14 @@ std::string benchJson(const std::vector<CaseStats>& stats, const std::vector<Tri
            {"handoffs_needed", r.handoffs_needed},
            {"trial", r.trial},
            {"problem_seed", r.problem_seed},
+           {"planner_seed", r.planner_seed},
            {"solved", r.solved},
            {"time_s", r.time_s},
            {"tree_nodes", r.tree_nodes},
            {"state_checks", r.state_checks},
            {"motion_checks", r.motion_checks},
            {"scene_queries", r.scene_queries},
+           {"distance_queries", r.distance_queries},
            {"plan_handoffs", r.plan_handoffs}};
     if (!r.problem_file.empty()) t["problem_file"] = r.problem_file;
     if (r.executed) {
@@ -53,7 +59,11 @@ std::string benchJson(const std::vector<CaseStats>& stats, const std::vector<Tri
          {"seed", info.seed},
          {"machine", info.machine},
          {"scene_query_us", info.scene_query_us},
+         {"clearance_query_us", info.clearance_query_us},
+         {"distance_query_us", info.distance_query_us},
+         {"distance_query_share", info.distance_query_share},
          {"full_query_us", info.full_query_us},
+         {"planner_threads", info.planner_threads},
          {"cases", cases},
          {"trials", trials}};
   if (!info.problems_dir.empty()) j["problems"] = info.problems_dir;

@@ -14,8 +14,11 @@ struct BenchRunInfo {
   unsigned seed = 1;
   std::string machine;
   std::string problems_dir;   // set when the problems came from files
-  double scene_query_us = 0;  // one of the planner's own scene queries, measured in the run
-  double full_query_us = 0;   // mj_kinematics + mj_collision on the full physics model
+  int planner_threads = 1;    // searches per solve
+  double scene_query_us = 0;  // one of the planner's own scene queries, in the run's mix
+  double clearance_query_us = 0, distance_query_us = 0;  // its two kinds
+  double distance_query_share = 0;                       // of the run's queries
+  double full_query_us = 0;  // mj_kinematics + mj_collision on the full physics model
 };
 
 std::string benchJson(const std::vector<CaseStats>& stats, const std::vector<TrialResult>& results,

@@ -83,13 +83,29 @@ bool PsmKinematics::withinLimits(const Joints& q, int* violated) {
   return true;
 }
 
+namespace {
+// The tool tip in the wrist-yaw frame (T_6 -> tip), built once.
+const Eigen::Isometry3d& tipInWrist() {
+  static const Eigen::Isometry3d tip = [] {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = toolOffsetRotation();
+    t.translation() = toolOffsetRotation() * Eigen::Vector3d(0, 0, kYawToTip);
+    return t;
+  }();
+  return tip;
+}
+// The tip from T_03 and the last three joints.
+Eigen::Isometry3d tipFrom(const Eigen::Isometry3d& t03, const Joints& q) {
+  Eigen::Isometry3d t = t03;
+  for (int j = 3; j < 6; ++j) t = t * dhTransform(kDh[j], q[j]);
+  return t * tipInWrist();
+}
+}  // namespace
+
 Eigen::Isometry3d PsmKinematics::forward(const Joints& q) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  for (int j = 0; j < kDof; ++j) t = t * dhTransform(kDh[j], q[j]);
-  Eigen::Isometry3d tip = Eigen::Isometry3d::Identity();
-  tip.linear() = toolOffsetRotation();
-  tip.translation() = toolOffsetRotation() * Eigen::Vector3d(0, 0, kYawToTip);
-  return t * tip;
+  Eigen::Isometry3d t03 = Eigen::Isometry3d::Identity();
+  for (int j = 0; j < 3; ++j) t03 = t03 * dhTransform(kDh[j], q[j]);
+  return tipFrom(t03, q);
 }
 
 Jacobian PsmKinematics::jacobian(const Joints& q) {
@@ -142,7 +158,9 @@ IkResult PsmKinematics::inverse(const Eigen::Isometry3d& tip, const Joints& near
   // Roll has a range wider than 2 pi is not; take the turn nearest the current roll.
   q[3] += 2 * kPi * std::round((near[3] - q[3]) / (2 * kPi));
 
-  const Eigen::Isometry3d check = forward(q);
+  // The check shares T_03 with the answer: only the wrist is recomputed (the roll turn added
+  // above changes nothing in it).
+  const Eigen::Isometry3d check = tipFrom(t03, q);
   if ((check.translation() - p).norm() > kIkPositionTol ||
       (check.linear() - tip.linear()).norm() > kIkRotationTol) {
     return r;

@@ -19,6 +19,7 @@ bool RegraspStateValidityChecker::isValid(const ob::State* state) const {
 }
 
 bool RegraspStateValidityChecker::isValid(const Pose& needle, const HeldBy& held) const {
+  if (counters_.abandoned()) return false;
   ++counters_.state_checks;
   return mp_.world().checkState(query_, needle, held).ok();
 }
@@ -30,6 +31,7 @@ RegraspMotionValidator::RegraspMotionValidator(const ob::SpaceInformationPtr& si
 
 bool RegraspMotionValidator::check(const Pose& a, const HeldBy& ha, const Pose& b,
                                    const HeldBy& hb) const {
+  if (counters_.abandoned()) return false;  // not remembered: it was not checked
   ++counters_.motion_checks;
   // The key of the motion, its two ends in canonical order.
   const bool swap = ha == hb ? MotionPrimitives::poseBefore(b, a) : hb.arm < ha.arm;

@@ -17,9 +17,13 @@
 
 namespace nr {
 
-// Counts what planning asks, for the notes and the benchmark.
+// Counts what planning asks, for the notes and the benchmark; and a flag that, once set,
+// makes every further check answer "invalid" at once (another search has won: this one should
+// end now, not after the motion check or connect loop it is in).
 struct CheckCounters {
   std::atomic<long> state_checks{0}, motion_checks{0};
+  const std::atomic<bool>* abandon = nullptr;
+  bool abandoned() const { return abandon && abandon->load(std::memory_order_relaxed); }
 };
 
 class RegraspStateValidityChecker : public ompl::base::StateValidityChecker {

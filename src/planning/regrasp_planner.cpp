@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <thread>
 
 #include "planning/hybrid_path_simplifier.h"
 #include "planning/regrasp_checkers.h"
@@ -47,13 +48,57 @@ RegraspPlanner::RegraspPlanner(const World& ctx, PlannerConfig config)
 PlanningResult RegraspPlanner::solve(const HybridState& start, const HybridState& goal,
                                      double time_limit_s, unsigned seed,
                                      const std::atomic<bool>* stop) const {
+  const int threads = std::max(1, config_.planner_threads);
+  SceneQuery& own = ctx_.queries.local();  // this thread's, looked up once
+  if (threads == 1) return search(own, start, goal, time_limit_s, seed, stop, nullptr);
+  // The helper searches' queries belong to the planner and are kept for its next solve.
+  while (static_cast<int>(helper_queries_.size()) < threads - 1)
+    helper_queries_.push_back(std::make_unique<SceneQuery>(ctx_.scene));
+  // Several searches with different seeds; the first exact solution ends the others.
+  const auto t0 = std::chrono::steady_clock::now();
+  std::atomic<bool> found{false};
+  std::atomic<int> winner{-1};
+  std::vector<PlanningResult> results(static_cast<size_t>(threads));
+  auto run = [&](int i) {
+    // The first search uses the seed itself, as a single search would.
+    const unsigned s = i == 0 ? seed : seed * 2654435761u + static_cast<unsigned>(i);
+    SceneQuery& query = i == 0 ? own : *helper_queries_[static_cast<size_t>(i - 1)];
+    results[static_cast<size_t>(i)] = search(query, start, goal, time_limit_s, s, stop, &found);
+    if (results[static_cast<size_t>(i)].solved) {
+      int none = -1;
+      winner.compare_exchange_strong(none, i);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(run, i);
+  run(0);
+  for (std::thread& t : pool) t.join();
+  PlanningResult r = results[static_cast<size_t>(winner >= 0 ? winner.load() : 0)];
+  // What all searches cost, and how long until the first had its plan.
+  r.state_checks = r.motion_checks = r.scene_queries = r.distance_queries = 0;
+  for (const PlanningResult& each : results) {
+    r.state_checks += each.state_checks;
+    r.motion_checks += each.motion_checks;
+    r.scene_queries += each.scene_queries;
+    r.distance_queries += each.distance_queries;
+  }
+  // Wall time of the whole solve: starting and joining the helpers counts.
+  r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.searches = threads;
+  return r;
+}
+
+PlanningResult RegraspPlanner::search(SceneQuery& query, const HybridState& start,
+                                      const HybridState& goal, double time_limit_s, unsigned seed,
+                                      const std::atomic<bool>* stop,
+                                      std::atomic<bool>* found) const {
   auto space = std::make_shared<HybridStateSpace>(ctx_, config_.space);
   space->setSeed(seed);
   space->setRoute(start.held, goal.held);
   auto si = std::make_shared<ob::SpaceInformation>(space);
   CheckCounters counters;
-  // This thread's query, looked up once: every check of this solve runs on it.
-  SceneQuery& query = ctx_.queries.local();
+  counters.abandon = found;
+  // Every check of this search runs on its own query.
   auto checker = std::make_shared<RegraspStateValidityChecker>(si, primitives_, query, counters);
   auto validator = std::make_shared<RegraspMotionValidator>(si, primitives_, query, counters);
   si->setStateValidityChecker(checker);
@@ -75,14 +120,22 @@ PlanningResult RegraspPlanner::solve(const HybridState& start, const HybridState
   planner->setNearestNeighbors<ompl::NearestNeighborsLinear>();
 
   PlanningResult r;
-  const long queries0 = query.queries();
+  const long queries0 = query.queries(), distance0 = query.distanceQueries();
   const auto t0 = ompl::time::now();
   ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(time_limit_s);
-  if (stop)
-    ptc = ob::plannerOrTerminationCondition(
-        ptc, ob::PlannerTerminationCondition([stop] { return stop->load(); }));
+  if (stop || found)
+    ptc = ob::plannerOrTerminationCondition(ptc, ob::PlannerTerminationCondition([stop, found] {
+                                              return (stop && stop->load()) ||
+                                                     (found && found->load());
+                                            }));
   const ob::PlannerStatus status = planner->solve(ptc);
   r.solved = status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
+  // The first search to finish ends the others (they then report no plan); its own checks
+  // (simplifying) carry on.
+  if (r.solved && found) {
+    found->store(true);
+    counters.abandon = nullptr;
+  }
   if (r.solved) {
     auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
     for (const ob::State* st : path->getStates())
@@ -107,6 +160,7 @@ PlanningResult RegraspPlanner::solve(const HybridState& start, const HybridState
   r.state_checks = counters.state_checks;
   r.motion_checks = counters.motion_checks;
   r.scene_queries = query.queries() - queries0;
+  r.distance_queries = query.distanceQueries() - distance0;
   return r;
 }
 

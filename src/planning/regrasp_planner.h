@@ -5,6 +5,7 @@
 #pragma once
 
 #include <atomic>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,9 @@ struct PlannerConfig {
   HybridSpaceParams space;
   double range = 100.0;  // RRT-Connect step, in the units of the hybrid distance
   bool simplify = true;  // drop redundant transfers after solving
+  // Searches run at once on one solve, each on its own thread with its own seed; the first
+  // exact solution wins. One search is deterministic given the seed; more are not.
+  int planner_threads = 1;
   MotionResolution resolution;
   static PlannerConfig paper();
   static PlannerConfig defaults();
@@ -28,7 +32,9 @@ struct PlanningResult {
   double time_s = 0;
   int tree_nodes = 0;
   long state_checks = 0, motion_checks = 0;
-  long scene_queries = 0;  // counted on the solving thread's query
+  long scene_queries = 0;     // counted, over all searches
+  long distance_queries = 0;  // of those, with distances (motion checks)
+  int searches = 1;
   std::vector<HybridState> path;
   int handoffs() const;
 };
@@ -36,16 +42,23 @@ struct PlanningResult {
 class RegraspPlanner {
  public:
   RegraspPlanner(const World& ctx, PlannerConfig config = PlannerConfig::defaults());
-  // Ends at the time limit, or early when `stop` becomes true (Ctrl-C in the benchmark).
+  // Ends at the time limit, or early when `stop` becomes true (Ctrl-C in the benchmark). One
+  // solve at a time per planner (each thread its own planner).
   PlanningResult solve(const HybridState& start, const HybridState& goal, double time_limit_s,
                        unsigned seed, const std::atomic<bool>* stop = nullptr) const;
   const MotionPrimitives& primitives() const { return primitives_; }
   const PlannerConfig& config() const { return config_; }
 
  private:
+  // One RRT-Connect search; ends early when `found` is set by another search.
+  PlanningResult search(SceneQuery& query, const HybridState& start, const HybridState& goal,
+                        double time_limit_s, unsigned seed, const std::atomic<bool>* stop,
+                        std::atomic<bool>* found) const;
   const World& ctx_;
   PlannerConfig config_;
   MotionPrimitives primitives_;
+  // The queries of the searches beyond the first (one solve at a time per planner).
+  mutable std::vector<std::unique_ptr<SceneQuery>> helper_queries_;
 };
 
 }  // namespace nr

@@ -39,13 +39,13 @@ double MotionBound::reachOf(const mjData* d, int joint, const std::vector<int>& 
 }
 
 Reach MotionBound::reach(const mjData* d, const WorldSample& at) const {
-  const std::vector<CollisionPart>& bodies = scene_.collisionParts();
+  const std::vector<CollisionPart>& all = scene_.collisionParts();
   Reach r;
-  r.bodies.resize(bodies.size());
+  r.parts.resize(all.size());
   const int holder = at.holder();
-  for (size_t i = 0; i < bodies.size(); ++i) {
-    const CollisionPart& cb = bodies[i];
-    Reach::Body& out = r.bodies[i];
+  for (size_t i = 0; i < all.size(); ++i) {
+    const CollisionPart& cb = all[i];
+    Reach::Part& out = r.parts[i];
     if (cb.arm == -1) {
       if (holder == 0) continue;
       out.arm = holder;  // welded to the holder's wrist: carried by all six of its joints
@@ -83,7 +83,7 @@ Reach MotionBound::reach(const mjData* d, const WorldSample& at) const {
   return r;
 }
 
-double MotionBound::travel(const Reach::Body& body, int shared, const PathLength& l) const {
+double MotionBound::travel(const Reach::Part& body, int shared, const PathLength& l) const {
   if (body.arm == 0) return 0;
   const int k = body.arm - 1;
   const ArmIndex& arm = scene_.arm(body.arm);
@@ -101,9 +101,13 @@ double MotionBound::travel(const Reach::Body& body, int shared, const PathLength
   return s;
 }
 
+double MotionBound::travel(const Reach& r, int part, const PathLength& l) const {
+  return travel(r.parts[static_cast<size_t>(part)], 0, l);
+}
+
 double MotionBound::approach(const Reach& r, int a, int b, const PathLength& l) const {
-  const Reach::Body& A = r.bodies[static_cast<size_t>(a)];
-  const Reach::Body& B = r.bodies[static_cast<size_t>(b)];
+  const Reach::Part& A = r.parts[static_cast<size_t>(a)];
+  const Reach::Part& B = r.parts[static_cast<size_t>(b)];
   // The outer joints that carry both move them as one.
   int shared = 0;
   if (A.arm != 0 && A.arm == B.arm)
@@ -116,7 +120,7 @@ double MotionBound::operator()(const mjData* d, const WorldSample& a, const Worl
   l.add(a, b);
   const Reach r = reach(d, a);
   double most = 0;
-  for (const Reach::Body& body : r.bodies) most = std::max(most, travel(body, 0, l));
+  for (const Reach::Part& body : r.parts) most = std::max(most, travel(body, 0, l));
   return most;
 }
 
@@ -172,7 +176,7 @@ class Walk {
 
   // Queries s (valid with at least `required`): the body distances, or false with the fault.
   bool query(const WorldSample& s, double required, PartDistances* distances) {
-    const SampleCheck c = world_.check(query_, s, explain_, required);
+    const SampleCheck c = world_.check(query_, s, explain_, required, true);
     if (!c.ok()) {
       out.ok = false;
       out.why = c;
@@ -197,9 +201,15 @@ class Walk {
   bool within(const std::vector<std::pair<int, int>>& pairs, const Reach& reach,
               const PathLength& path, const PartDistances& at_start,
               const PartDistances* at_end) const {
+    // Each part's own travel once; pairs of parts on different arms (or static) just add them.
+    travel_.resize(n_);
+    for (size_t p = 0; p < n_; ++p) travel_[p] = bound_.travel(reach, static_cast<int>(p), path);
     for (const auto& [a, b] : pairs) {
-      const double approach = bound_.approach(reach, a, b, path);
-      if (approach == 0) continue;
+      const size_t ia = static_cast<size_t>(a), ib = static_cast<size_t>(b);
+      if (travel_[ia] == 0 && travel_[ib] == 0) continue;
+      const bool one_arm = reach.parts[ia].arm != 0 && reach.parts[ia].arm == reach.parts[ib].arm;
+      const double approach =
+          one_arm ? bound_.approach(reach, a, b, path) : travel_[ia] + travel_[ib];
       const size_t ab = static_cast<size_t>(a) * n_ + static_cast<size_t>(b);
       const double budget = at_start[ab] + (at_end ? (*at_end)[ab] : 0.0) - kClearance;
       if (approach > budget) return false;
@@ -344,6 +354,7 @@ class Walk {
   bool explain_;
   size_t n_;
   std::vector<PathLength> prefix_;  // path lengths from the first sample
+  mutable std::vector<double> travel_;
 };
 
 }  // namespace

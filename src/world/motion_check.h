@@ -30,13 +30,13 @@ namespace nr {
 // and, for each of those joints, the distance from the joint's axis to the body's furthest
 // point: the radius of the arcs its points travel when that joint turns.
 struct Reach {
-  struct Body {
+  struct Part {
     int arm = 0;          // the arm that moves it, 0 for nothing (static, or a needle unheld)
     unsigned joints = 0;  // bit j: DH joint j of that arm carries it
     int jaw = -1;         // its jaw joint (0, 1), -1 if none
     double r[7] = {};     // per DH joint, then the jaw joint
   };
-  std::vector<Body> bodies;
+  std::vector<Part> parts;
 };
 
 // How far each joint and jaw moves along a path (sums of absolute changes).
@@ -58,14 +58,16 @@ class MotionBound {
   explicit MotionBound(const SceneModel& scene) : scene_(scene) {}
   // Needs kinematics at `at` in `d`.
   Reach reach(const mjData* d, const WorldSample& at) const;
-  // The most collision bodies a and b can approach each other along a path of these lengths.
+  // The most collision parts a and b can approach each other along a path of these lengths,
+  // and the most any point of one part travels.
   double approach(const Reach& r, int a, int b, const PathLength& l) const;
+  double travel(const Reach& r, int part, const PathLength& l) const;
   // The longest path of any point of any collision body along the straight step a -> b
   // (kinematics at a in d).
   double operator()(const mjData* d, const WorldSample& a, const WorldSample& b) const;
 
  private:
-  double travel(const Reach::Body& body, int shared, const PathLength& l) const;
+  double travel(const Reach::Part& body, int shared, const PathLength& l) const;
   double reachOf(const mjData* d, int joint, const std::vector<int>& geoms, bool needle) const;
   const SceneModel& scene_;
 };

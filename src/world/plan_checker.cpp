@@ -54,7 +54,8 @@ PlanCheck checkPlan(const World& world, const Plan& plan, const PlanCheckToleran
         if (s.t < prev->t) fail("time", at.str() + ": time goes backwards");
       }
       const WorldSample w = worldSampleOf(world, s);
-      const SampleCheck c = world.check(query, w, true);
+      const SampleCheck c =
+          world.check(query, w, true, SceneModel::kPlanningClearance, /*distances=*/true);
       PartDistances distances;
       if (c.ok()) distances = partDistances(query);
       if (!c.ok()) {

@@ -28,8 +28,9 @@ void warnToStderr(const char* msg) { std::fprintf(stderr, "MuJoCo warning: %s\n"
 
 SceneModel::~SceneModel() {
   if (model_) mj_deleteModel(model_);
-  for (mjModel* m : planning_models_)
-    if (m) mj_deleteModel(m);
+  for (const auto* models : {&planning_models_, &clearance_models_})
+    for (mjModel* m : *models)
+      if (m) mj_deleteModel(m);
 }
 
 std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
@@ -94,9 +95,30 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
       }
     }
   }
+  // Bounds: "X_bound" encloses geom X (on X's body), "needle_bound_k" a stretch of the needle.
+  s->bound_of_.assign(static_cast<size_t>(m->ngeom), -1);
+  for (int g = 0; g < m->ngeom; ++g) {
+    const char* n = mj_id2name(m, mjOBJ_GEOM, g);
+    const std::string name = n ? n : "";
+    if (name.size() < 6 || name.compare(name.size() - 6, 6, "_bound") != 0) {
+      if (name.rfind("needle_bound_", 0) != 0) continue;
+      if (m->geom_bodyid[g] != s->needle_body_)
+        throw InputError(path, name, "a needle bound must be on the needle body");
+      s->bound_of_[static_cast<size_t>(g)] = kNeedleBound;
+      continue;
+    }
+    const int real = mj_name2id(m, mjOBJ_GEOM, name.substr(0, name.size() - 6).c_str());
+    if (real < 0 || m->geom_bodyid[real] != m->geom_bodyid[g] || m->geom_type[g] != mjGEOM_CAPSULE)
+      throw InputError(path, name,
+                       "a bound must be a capsule on the body of the geom it is named after");
+    if (m->geom_contype[g] != 0 || m->geom_conaffinity[g] != 0)
+      throw InputError(path, name, "a bound must not collide in physics (contype 0)");
+    s->bound_of_[static_cast<size_t>(g)] = real;
+  }
   s->geom_role_.assign(static_cast<size_t>(m->ngeom), kOther);
   int needle_geoms = 0;
   for (int g = 0; g < m->ngeom; ++g) {
+    if (s->isBoundGeom(g)) continue;
     const int b = m->geom_bodyid[g];
     if (b == s->needle_body_) {
       s->geom_role_[static_cast<size_t>(g)] = kNeedle;
@@ -109,13 +131,9 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
   }
   if (needle_geoms == 0) throw InputError(path, "needle", "body has no collision geoms");
   for (int a = 1; a <= 2; ++a)
-    for (int k = 1; k <= 2; ++k) {
-      const std::string name = "psm" + std::to_string(a) + "_jaw" + std::to_string(k) + "_bound";
-      const int g = require(m, path, mjOBJ_GEOM, name, "geom");
-      if (m->geom_type[g] != mjGEOM_CAPSULE || m->geom_bodyid[g] != s->arm(a).jaw_body[k - 1])
-        throw InputError(path, name, "must be a capsule on its jaw's body");
-      s->geom_role_[static_cast<size_t>(g)] = a == 1 ? kJawBound1 : kJawBound2;
-    }
+    for (int k = 1; k <= 2; ++k)
+      require(m, path, mjOBJ_GEOM,
+              "psm" + std::to_string(a) + "_jaw" + std::to_string(k) + "_bound", "geom");
 
   // The collision geoms each joint carries: those of the bodies in the subtree of its body.
   auto carried = [&](int joint) {
@@ -139,14 +157,14 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
   for (int g = 0; g < m->ngeom; ++g)
     if (s->isNeedleGeom(g)) s->needle_geoms_.push_back(g);
   // Collision parts: each geom that collides is one, but the needle's capsules make one part
-  // and so do a jaw's box and its enclosing capsule (they move as one and answer as one).
+  // and so do a jaw's box and its bound (they move as one and answer as one); a bound belongs
+  // to the part of the geom it encloses.
   s->geom_part_.assign(static_cast<size_t>(m->ngeom), -1);
   for (int g = 0; g < m->ngeom; ++g) {
     const bool collides = m->geom_contype[g] != 0 || m->geom_conaffinity[g] != 0;
-    if (!collides && s->jawBoundArmOfGeom(g) == 0) continue;
+    if (!collides || s->isBoundGeom(g)) continue;
     const int b = m->geom_bodyid[g];
-    const bool grouped =
-        b == s->needle_body_ || s->jawArmOfGeom(g) != 0 || s->jawBoundArmOfGeom(g) != 0;
+    const bool grouped = b == s->needle_body_ || s->jawArmOfGeom(g) != 0;
     int index = -1;
     for (size_t i = 0; grouped && i < s->collision_parts_.size(); ++i)
       if (s->collision_parts_[i].body == b) index = static_cast<int>(i);
@@ -160,8 +178,7 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
           if (arm.jaw_body[static_cast<size_t>(k)] == b) cb.jaw = k;
         for (size_t j = 0; j < 6; ++j) {
           const std::vector<int>& c = arm.carried_geoms[j];
-          cb.carried_by[j] = std::find(c.begin(), c.end(), g) != c.end() ||
-                             s->jawBoundArmOfGeom(g) != 0;  // bounds ride on the jaw bodies
+          cb.carried_by[j] = std::find(c.begin(), c.end(), g) != c.end();
         }
       }
       index = static_cast<int>(s->collision_parts_.size());
@@ -170,6 +187,16 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
     s->collision_parts_[static_cast<size_t>(index)].geoms.push_back(g);
     s->geom_part_[static_cast<size_t>(g)] = index;
     if (b == s->needle_body_) s->needle_part_ = index;
+  }
+  for (int g = 0; g < m->ngeom; ++g) {
+    const int real = s->bound_of_[static_cast<size_t>(g)];
+    if (real == -1) continue;
+    const int part =
+        real == kNeedleBound ? s->needle_part_ : s->geom_part_[static_cast<size_t>(real)];
+    if (part < 0)
+      throw InputError(path, mj_id2name(m, mjOBJ_GEOM, g), "bounds a geom that never collides");
+    s->collision_parts_[static_cast<size_t>(part)].geoms.push_back(g);
+    s->geom_part_[static_cast<size_t>(g)] = part;
   }
   // Each part's bounding sphere, centred at the mean of its geoms' centres (body frame).
   for (CollisionPart& cb : s->collision_parts_) {
@@ -225,14 +252,19 @@ void SceneModel::makePlanningModels() {
         mj_name2id(model_, mjOBJ_GEOM, ("psm" + std::to_string(a) + "_shaft_outer").c_str());
     if (g >= 0) far_geoms_.insert(g);
   }
-  for (mjModel*& old : planning_models_)
-    if (old) mj_deleteModel(old), old = nullptr;
-  // Each collision geom belongs to one group; a variant decides which groups collide.
-  enum Group { kStatic, kArm1, kJaw1, kArm2, kJaw2, kNeedleGroup, kBound1, kBound2, kGroups };
+  for (auto* models : {&planning_models_, &clearance_models_})
+    for (mjModel*& old : *models)
+      if (old) mj_deleteModel(old), old = nullptr;
+  // Each collision geom belongs to one group, its bounds to the same group in the bounds' own
+  // bits (real geometry is asked against real, bounds against bounds); a variant decides which
+  // groups collide.
+  enum Group { kStatic, kArm1, kJaw1, kArm2, kJaw2, kNeedleGroup, kGroups };
+  constexpr int kBoundBits = 8;
   auto groupOf = [&](int g) {
+    const int real = bound_of_[static_cast<size_t>(g)];
+    if (real == kNeedleBound) return kNeedleGroup;
+    if (real >= 0) g = real;
     if (isNeedleGeom(g)) return kNeedleGroup;
-    const int bound = jawBoundArmOfGeom(g);
-    if (bound != 0) return bound == 1 ? kBound1 : kBound2;
     const int jaw = jawArmOfGeom(g);
     if (jaw != 0) return jaw == 1 ? kJaw1 : kJaw2;
     const int arm = armOfBody(model_->geom_bodyid[g]);
@@ -243,9 +275,6 @@ void SceneModel::makePlanningModels() {
   };
   auto collide = [&](int a, int b, unsigned variant) {
     if (a > b) std::swap(a, b);
-    // Jaw bounds stand in for the jaws against the other arm's jaws only.
-    if (a == kBound1 || a == kBound2 || b == kBound1 || b == kBound2)
-      return a == kBound1 && b == kBound2;
     if (a == kStatic && b == kStatic) return false;
     if (a == kStatic && armOf(b) != 0)
       return !(variant & (armOf(b) == 1 ? kArm1Home : kArm2Home)) || !home_clear_;
@@ -255,42 +284,54 @@ void SceneModel::makePlanningModels() {
   };
   for (unsigned v = 0; v < kVariants; ++v) {
     mjModel* p = mj_copyModel(nullptr, model_);
+    mjModel* c = mj_copyModel(nullptr, model_);
     // Every pair within the margin becomes a contact: room for all of them.
-    p->nconmax = std::max(p->nconmax, 1000);
+    p->nconmax = c->nconmax = std::max(p->nconmax, 1000);
     for (int g = 0; g < p->ngeom; ++g) {
-      // A pair is asked up to the larger of its two margins: jaw boxes only at the clearance,
-      // so that box-box pairs never are asked further (their bounds answer that).
-      p->geom_margin[g] = jawArmOfGeom(g) != 0  ? kPlanningClearance
-                          : far_geoms_.count(g) ? kFarQueryMargin
-                                                : kQueryMargin;
+      const bool bound = isBoundGeom(g);
       const bool collides = model_->geom_contype[g] != 0 || model_->geom_conaffinity[g] != 0;
-      if (!collides && jawBoundArmOfGeom(g) == 0) continue;
-      const int group = groupOf(g);
+      if (!collides && !bound) continue;
+      const int group = groupOf(g), shift = bound ? kBoundBits : 0;
       int affinity = 0;
       for (int h = 0; h < kGroups; ++h)
-        if (collide(group, h, v)) affinity |= 1 << h;
-      p->geom_contype[g] = 1 << group;
+        if (collide(group, h, v)) affinity |= 1 << (h + shift);
+      // Real geometry only to the clearance (the verdict); bounds to the query margins (the
+      // distances), the outer shaft's further.
+      const int real = bound ? bound_of_[static_cast<size_t>(g)] : -1;
+      p->geom_margin[g] = !bound                   ? kPlanningClearance
+                          : far_geoms_.count(real) ? kFarQueryMargin
+                                                   : kQueryMargin;
+      p->geom_contype[g] = 1 << (group + shift);
       p->geom_conaffinity[g] = affinity;
+      // The clearance models: the same real geometry, no bounds: the verdict alone.
+      c->geom_margin[g] = kPlanningClearance;
+      c->geom_contype[g] = bound ? 0 : p->geom_contype[g];
+      c->geom_conaffinity[g] = bound ? 0 : affinity;
     }
     planning_models_[v] = p;
-    // Which body pairs this variant asks: a geom pair with compatible bits, not within one arm
-    // (excluded or parent and child by construction) and not within one body.
+    clearance_models_[v] = c;
+    // Which part pairs this variant asks: a geom pair with compatible bits, not within one arm
+    // (excluded or parent and child by construction) and not within one part. Not reported, a
+    // pair is at least as far as its margin: its geoms' (the clearance), its bounds'.
     const size_t n = collision_parts_.size();
     asked_[v].assign(n * n, false);
     floor_[v].assign(n * n, std::numeric_limits<double>::infinity());
+    bound_floor_[v] = floor_[v];
     for (size_t a = 0; a < n; ++a)
       for (size_t b = 0; b < n; ++b) {
-        const CollisionPart &ba = collision_parts_[a], &bb = collision_parts_[b];
-        if (a == b || (ba.arm == bb.arm && ba.arm != -1)) continue;
-        for (int g1 : ba.geoms)
-          for (int g2 : bb.geoms)
+        const CollisionPart &pa = collision_parts_[a], &pb = collision_parts_[b];
+        if (a == b || (pa.arm == pb.arm && pa.arm != -1)) continue;
+        double real = std::numeric_limits<double>::infinity(), bounds = real;
+        for (int g1 : pa.geoms)
+          for (int g2 : pb.geoms)
             if ((p->geom_contype[g1] & p->geom_conaffinity[g2]) ||
                 (p->geom_contype[g2] & p->geom_conaffinity[g1])) {
               asked_[v][a * n + b] = true;
-              if (jawArmOfGeom(g1) == 0 || jawArmOfGeom(g2) == 0)
-                floor_[v][a * n + b] = std::min(floor_[v][a * n + b],
-                                                std::max(p->geom_margin[g1], p->geom_margin[g2]));
+              double& f = isBoundGeom(g1) ? bounds : real;
+              f = std::min(f, std::max(p->geom_margin[g1], p->geom_margin[g2]));
             }
+        floor_[v][a * n + b] = real;
+        bound_floor_[v][a * n + b] = bounds;
       }
     asked_pairs_[v].clear();
     for (size_t a = 0; a < n; ++a)

@@ -61,8 +61,10 @@ class SceneModel {
   // planning models), so that a query also says how far the nearest pair is, up to this much:
   // that distance lets a motion check skip configurations that cannot come close.
   static constexpr double kQueryMargin = 0.02;
-  // ... and the outer half of each shaft (psmN_shaft_outer), which swings furthest when the
-  // outer joints turn and is far from everything, further still.
+  // ... and the bound of the outer half of each shaft (psmN_shaft_outer), which swings
+  // furthest when the outer joints turn and is far from everything, further still. Real
+  // geometry is asked only to the planning clearance; bounds (planning-only capsules enclosing
+  // each collision geom, models/psm.xml) answer how far apart parts are.
   static constexpr double kFarQueryMargin = 0.06;
   // The planning models: copies of the physical model with the query margin on every geom, one
   // per variant of which pairs need asking, so that pairs whose answer is known never reach
@@ -73,6 +75,8 @@ class SceneModel {
   enum Variant : unsigned { kJaws1Allowed = 1, kJaws2Allowed = 2, kArm1Home = 4, kArm2Home = 8 };
   static constexpr unsigned kVariants = 16;
   const mjModel* planningModel(unsigned variant = 0) const { return planning_models_[variant]; }
+  // The same variants asked only to the planning clearance: the same verdict, no distances.
+  const mjModel* clearanceModel(unsigned variant) const { return clearance_models_[variant]; }
   const std::string& path() const { return path_; }
   const ArmIndex& arm(int arm) const { return arms_.at(static_cast<size_t>(arm - 1)); }
   int needleBody() const { return needle_body_; }
@@ -99,17 +103,19 @@ class SceneModel {
     return asked_pairs_[variant];
   }
   // How far apart two parts are at least when a query of this variant reports no contact
-  // between them: the smallest margin their asked geom pairs are asked to (jaw box against jaw
-  // box aside: their enclosing capsules answer for them).
+  // between them: the smallest margin their asked geom pairs are asked to, real geometry's
+  // (the clearance) and bounds' (infinite where the variant asks none).
   double pairFloor(unsigned variant, int a, int b) const {
     return floor_[variant]
                  [static_cast<size_t>(a) * collision_parts_.size() + static_cast<size_t>(b)];
   }
-  // 1 or 2 when the geom is the planning-only capsule enclosing one of that arm's jaws.
-  int jawBoundArmOfGeom(int geom) const {
-    const int r = geom_role_[static_cast<size_t>(geom)];
-    return r == kJawBound1 ? 1 : r == kJawBound2 ? 2 : 0;
+  double boundPairFloor(unsigned variant, int a, int b) const {
+    return bound_floor_[variant]
+                       [static_cast<size_t>(a) * collision_parts_.size() + static_cast<size_t>(b)];
   }
+  // Whether the geom is a bound: a planning-only capsule enclosing a collision geom (named
+  // after it with "_bound"), or a stretch of the needle ("needle_bound_k").
+  bool isBoundGeom(int geom) const { return bound_of_[static_cast<size_t>(geom)] != -1; }
   std::string bodyName(int body) const;
   // The endoscope camera in the world (looking along its -z) and its vertical field of view.
   const Pose& endoscopeCamera() const { return endoscope_; }
@@ -118,12 +124,15 @@ class SceneModel {
   int armOfBody(int body) const;
 
  private:
-  enum Role { kOther = 0, kNeedle, kJaw1, kJaw2, kJawBound1, kJawBound2 };
+  enum Role { kOther = 0, kNeedle, kJaw1, kJaw2 };
+  static constexpr int kNeedleBound = -2;
+  std::vector<int> bound_of_;  // per geom: the geom it bounds, kNeedleBound, or -1
   SceneModel() = default;
   void makePlanningModels();
   bool homeIsClearOfStaticGeoms() const;
   mjModel* model_ = nullptr;
   std::array<mjModel*, kVariants> planning_models_{};
+  std::array<mjModel*, kVariants> clearance_models_{};
   std::string path_;
   std::array<ArmIndex, 2> arms_;
   int needle_body_ = -1, needle_qpos_ = -1, needle_dof_ = -1;
@@ -133,7 +142,7 @@ class SceneModel {
   std::vector<int> geom_part_;
   std::array<std::vector<bool>, kVariants> asked_;
   std::array<std::vector<std::pair<int, int>>, kVariants> asked_pairs_;
-  std::array<std::vector<double>, kVariants> floor_;
+  std::array<std::vector<double>, kVariants> floor_, bound_floor_;
   int needle_part_ = -1;
   std::vector<int> body_arm_;
   bool home_clear_ = false;

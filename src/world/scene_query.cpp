@@ -1,6 +1,7 @@
 #include "world/scene_query.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace nr {
 
@@ -36,7 +37,8 @@ SceneQuery::SceneQuery(std::shared_ptr<const SceneModel> scene)
     : scene_(std::move(scene)),
       data_(mj_makeData(scene_->planningModel())),
       n_parts_(scene_->collisionParts().size()),
-      part_distance_(n_parts_ * n_parts_, SceneModel::kQueryMargin) {}
+      part_distance_(n_parts_ * n_parts_, SceneModel::kQueryMargin),
+      bound_distance_(part_distance_) {}
 
 SceneQuery::~SceneQuery() { mj_deleteData(data_); }
 
@@ -55,34 +57,49 @@ unsigned SceneQuery::variantOf(const WorldSample& s) {
   return v;
 }
 
-Proximity SceneQuery::proximity(const WorldSample& c, std::vector<ContactPair>* why) {
+Proximity SceneQuery::proximity(const WorldSample& c, std::vector<ContactPair>* why,
+                                bool distances) {
   ++queries_;
+  distance_queries_ += distances;
   const unsigned variant = variantOf(c);
-  const mjModel* m = scene_->planningModel(variant);
+  const mjModel* m = distances ? scene_->planningModel(variant) : scene_->clearanceModel(variant);
   writeSample(*scene_, c, data_->qpos);
   mj_kinematics(m, data_);
   mj_collision(m, data_);
   // The variant keeps allowed pairs out of MuJoCo altogether; every contact counts.
   Proximity p;
-  const unsigned v = variant & (SceneModel::kJaws1Allowed | SceneModel::kJaws2Allowed);
-  for (size_t a = 0; a < n_parts_; ++a)
-    for (size_t b = 0; b < n_parts_; ++b)
-      part_distance_[a * n_parts_ + b] =
-          scene_->pairFloor(v, static_cast<int>(a), static_cast<int>(b));
+  // Per pair of parts: the nearest real geometry (at least the clearance when not reported)
+  // and the nearest bounds (at least their margin); the pair is at least the larger apart.
+  if (distances) {
+    const unsigned v = variant & (SceneModel::kJaws1Allowed | SceneModel::kJaws2Allowed);
+    for (size_t a = 0; a < n_parts_; ++a)
+      for (size_t b = 0; b < n_parts_; ++b) {
+        part_distance_[a * n_parts_ + b] =
+            scene_->pairFloor(v, static_cast<int>(a), static_cast<int>(b));
+        bound_distance_[a * n_parts_ + b] =
+            scene_->boundPairFloor(v, static_cast<int>(a), static_cast<int>(b));
+      }
+  }
   for (int i = 0; i < data_->ncon; ++i) {
     const mjContact& k = data_->contact[i];
     p.bound = std::min(p.bound, k.dist);
-    const size_t a = static_cast<size_t>(scene_->collisionPartOfGeom(k.geom1)),
-                 b = static_cast<size_t>(scene_->collisionPartOfGeom(k.geom2));
-    double& ab = part_distance_[a * n_parts_ + b];
-    ab = std::min(ab, k.dist);
-    part_distance_[b * n_parts_ + a] = ab;
-    if (scene_->jawBoundArmOfGeom(k.geom1) != 0) continue;  // bounds pair only with bounds
+    const bool bound = scene_->isBoundGeom(k.geom1);  // bounds pair only with bounds
+    if (distances) {
+      const size_t a = static_cast<size_t>(scene_->collisionPartOfGeom(k.geom1)),
+                   b = static_cast<size_t>(scene_->collisionPartOfGeom(k.geom2));
+      std::vector<double>& d = bound ? bound_distance_ : part_distance_;
+      d[a * n_parts_ + b] = d[b * n_parts_ + a] = std::min(d[a * n_parts_ + b], k.dist);
+    }
+    if (bound) continue;
     p.nearest = std::min(p.nearest, k.dist);
     if (why && k.dist < SceneModel::kPlanningClearance)
       why->push_back(ContactPair{scene_->bodyName(m->geom_bodyid[k.geom1]),
                                  scene_->bodyName(m->geom_bodyid[k.geom2]), k.dist});
   }
+  if (distances)
+    for (size_t i = 0; i < part_distance_.size(); ++i)
+      if (!std::isinf(bound_distance_[i]))
+        part_distance_[i] = std::max(part_distance_[i], bound_distance_[i]);
   return p;
 }
 

@@ -41,11 +41,14 @@ class SceneQuery {
   void set(const WorldSample& s);
   // set() + collision detection, allowing the contacts the sample allows. Fills `why` (when
   // given) with every pair of real geometry closer than the planning clearance. Does not
-  // allocate unless `why` is given and there is one.
-  Proximity proximity(const WorldSample& s, std::vector<ContactPair>* why = nullptr);
-  // Something comes closer than the planning clearance that may not.
+  // allocate unless `why` is given and there is one. With `distances`, asked on the planning
+  // models (how far each pair of parts is, up to the query margins: partDistance()); without,
+  // on the clearance models, cheaper, with the same verdict and no distances beyond it.
+  Proximity proximity(const WorldSample& s, std::vector<ContactPair>* why = nullptr,
+                      bool distances = true);
+  // Something comes closer than the planning clearance that may not (the cheaper models).
   bool inCollision(const WorldSample& s, std::vector<ContactPair>* why = nullptr) {
-    return proximity(s, why).nearest < SceneModel::kPlanningClearance;
+    return proximity(s, why, false).nearest < SceneModel::kPlanningClearance;
   }
   // The planning model variant a sample is asked on (SceneModel::Variant bits).
   static unsigned variantOf(const WorldSample& s);
@@ -61,13 +64,14 @@ class SceneQuery {
   const SceneModel& scene() const { return *scene_; }
   const mjData* data() const { return data_; }
   long queries() const { return queries_; }
+  long distanceQueries() const { return distance_queries_; }  // of queries(), with distances
 
  private:
   std::shared_ptr<const SceneModel> scene_;
   mjData* data_ = nullptr;
-  long queries_ = 0;
+  long queries_ = 0, distance_queries_ = 0;
   size_t n_parts_ = 0;
-  std::vector<double> part_distance_;
+  std::vector<double> part_distance_, bound_distance_;
 };
 
 // Writes an instant of the world into any qpos (the executor uses it to start the simulation).

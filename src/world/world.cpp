@@ -21,7 +21,7 @@ long SceneQueryPool::totalQueries() const {
 
 bool World::needleInView(const Pose& needle) const {
   const Pose& cam = scene->endoscopeCamera();
-  const Eigen::Vector3d v = cam.inverse() * needle.translation();
+  const Eigen::Vector3d v = cam.linear().transpose() * (needle.translation() - cam.translation());
   const double ahead = -v.z();
   if (ahead < kViewMinDistance) return false;
   return std::atan2(v.head<2>().norm(), ahead) <= kViewMargin * 0.5 * scene->endoscopeFovyRad();
@@ -85,8 +85,10 @@ SampleCheck World::checkRules(const WorldSample& s) const {
     Implied& l = last[a];
     if (l.world != this || l.grasp != s.grasp[a] || l.q != s.q[a])
       l = Implied{this, s.q[a], s.grasp[a], needleFromJoints(a + 1, s.q[a], s.grasp[a])};
+    // |R1 - R2| (Frobenius) is 2 sqrt(2) sin(angle / 2): sqrt(2) times the angle, to far
+    // below the tolerance's own precision.
     if (translationDistance(l.needle, s.needle) > kAgreeM ||
-        rotationDistance(l.needle, s.needle) > kAgreeRad)
+        (l.needle.linear() - s.needle.linear()).norm() > std::sqrt(2.0) * kAgreeRad)
       return fail(Fault::kHoldersDisagree);
   }
   if (s.grasp[0] >= 0 && s.grasp[1] >= 0 && grasps.sector(s.grasp[0]) == grasps.sector(s.grasp[1]))
@@ -95,15 +97,15 @@ SampleCheck World::checkRules(const WorldSample& s) const {
   return r;
 }
 
-SampleCheck World::check(SceneQuery& query, const WorldSample& s, bool explain,
-                         double required) const {
+SampleCheck World::check(SceneQuery& query, const WorldSample& s, bool explain, double required,
+                         bool distances) const {
   SampleCheck r = checkRules(s);
   r.required = required;
   // Out of view is cheaper to see than a collision; explaining, a collision is the more useful
   // of the two reasons, so it is looked for too.
   if (!r.ok() && (r.fault != Fault::kOutOfView || !explain)) return r;
   const Fault other = r.fault;
-  const Proximity p = query.proximity(s, explain ? &r.contacts : nullptr);
+  const Proximity p = query.proximity(s, explain ? &r.contacts : nullptr, distances);
   r.clearance = p.nearest;
   r.bound = p.bound;
   // Explained, the pairs named are all those within the planning clearance (>= required).

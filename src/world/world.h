@@ -98,9 +98,10 @@ struct World {
   // already shown it clear (world/motion_check.h).
   SampleCheck checkRules(const WorldSample& s) const;
   // `required` is the clearance to keep: the planning clearance at samples, half of it inside
-  // the steps between them (world/motion_check.h).
+  // the steps between them (world/motion_check.h). With `distances`, the query also leaves how
+  // far each pair of parts is in `query` (SceneQuery::partDistance), for motion checks.
   SampleCheck check(SceneQuery& query, const WorldSample& s, bool explain = false,
-                    double required = SceneModel::kPlanningClearance) const;
+                    double required = SceneModel::kPlanningClearance, bool distances = false) const;
   // The same on this thread's query from the pool.
   SampleCheck check(const WorldSample& s, bool explain = false) const {
     return check(queries.local(), s, explain);
