@@ -93,7 +93,8 @@ add_library(nr_planning STATIC
   src/planning/regrasp_checkers.cpp
   src/planning/regrasp_planner.cpp
   src/planning/hybrid_path_simplifier.cpp
-  src/planning/plan_builder.cpp)
+  src/planning/plan_builder.cpp
+  src/planning/arm_path_planner.cpp)
 target_include_directories(nr_planning PUBLIC ${OMPL_INCLUDE_DIRS})
 target_link_libraries(nr_planning PUBLIC nr_world ${OMPL_LIBRARIES} Threads::Threads)
 

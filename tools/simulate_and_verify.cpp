@@ -125,7 +125,8 @@ int run(int argc, char** argv) {
   }
   hooks.planned = [&](const Plan& plan) {
     if (!loaded) savePlan((fs::path(out) / "plan.json").string(), plan);
-    std::cerr << "plan: " << plan.handoffs << " handoffs, " << plan.motions.size()
+    std::cerr << "plan: " << plan.handoffs << " handoffs (Table I needs " << plan.handoffs_needed
+              << "), " << plan.motions.size()
               << " motions, planned in " << plan.planning_time_s << " s\n";
     std::cerr << "re-checking and executing in MuJoCo...\n";
   };

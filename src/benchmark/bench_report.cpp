@@ -16,7 +16,8 @@ void printTable(std::ostream& out, const std::vector<CaseStats>& stats, bool exe
       << std::setw(9) << "success" << std::setw(10) << "mean s" << std::setw(10) << "std s"
       << std::setw(10) << "min s" << std::setw(10) << "median s" << std::setw(10) << "p95 s"
       << std::setw(10) << "max s" << std::setw(8) << "nodes" << std::setw(9) << "checks"
-      << std::setw(8) << ">N";
+      << std::setw(8) << ">N" << std::setw(12) << "infeasible" << std::setw(11) << "no motion"
+      << std::setw(8) << "missed";
   if (executed) out << std::setw(10) << "executed";
   out << "\n";
   for (const CaseStats& s : stats) {
@@ -28,7 +29,9 @@ void printTable(std::ostream& out, const std::vector<CaseStats>& stats, bool exe
         << s.mean_s << std::setw(10) << s.std_s << std::setw(10) << s.min_s << std::setw(10)
         << s.median_s << std::setw(10) << s.p95_s << std::setw(10) << s.max_s
         << std::setprecision(1) << std::setw(8) << s.mean_tree_nodes << std::setprecision(0)
-        << std::setw(9) << s.mean_validity_checks << std::setw(8) << s.extra_handoff_plans;
+        << std::setw(9) << s.mean_validity_checks << std::setw(8) << s.extra_handoff_plans
+        << std::setw(12) << s.extra_infeasible << std::setw(11) << s.extra_no_motion << std::setw(8)
+        << s.extra_missed;
     if (executed)
       out << std::setw(10) << (std::to_string(s.executed_ok) + "/" + std::to_string(s.executed));
     out << "\n";

@@ -1,8 +1,11 @@
 #include "benchmark/bench_runner.h"
 
+#include <ompl/base/SpaceInformation.h>
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <random>
@@ -11,6 +14,7 @@
 #include "core/input_error.h"
 #include "io/problem_file.h"
 #include "pipeline/pipeline.h"
+#include "planning/regrasp_checkers.h"
 #include "world/problem_generator.h"
 
 namespace nr {
@@ -97,6 +101,14 @@ std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop,
       r.scene_queries = pr.scene_queries;
       r.distance_queries = pr.distance_queries;
       r.plan_handoffs = pr.handoffs();
+      r.routes_planned = pr.routes_planned;
+      if (pr.solved && r.plan_handoffs > job.handoffs) {
+        // More handoffs than Table I's N: was a direct way there to find?
+        const auto [start, goal] = pipelines[job.config]->validate(problem);
+        const DirectProbe probe = probeDirect(world_, start, goal, 20000, r.planner_seed);
+        r.direct_states = probe.states;
+        r.direct_motions = probe.motions;
+      }
       if (run.verdict) {
         r.executed = true;
         r.executed_ok = run.verified();
@@ -116,6 +128,53 @@ std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop,
   worker();
   for (std::thread& t : pool) t.join();
   return results;
+}
+
+DirectProbe probeDirect(const World& world, const HybridState& start, const HybridState& goal,
+                        int draws_per_level, unsigned seed) {
+  const GraspSet& g = world.grasps;
+  const int n = handoffCount(g, start.held, goal.held);
+  const MotionPrimitives mp(world);
+  auto space = std::make_shared<HybridStateSpace>(world, HybridSpaceParams{});
+  auto si = std::make_shared<ompl::base::SpaceInformation>(space);
+  CheckCounters counters;
+  SceneQuery& query = world.queries.local();
+  const RegraspMotionValidator handoffs(si, mp, query, counters, true, seed);
+  std::mt19937 rng(seed);
+  constexpr int kMotionsTried = 20;
+  DirectProbe probe;
+  probe.states = probe.motions = std::numeric_limits<int>::max();
+  for (int level = 1; level <= n; ++level) {
+    std::vector<std::pair<HeldBy, HeldBy>> steps;
+    for (int ga = 1; ga <= 2; ++ga)
+      for (int a = 0; a < g.size(); ++a)
+        for (int gb = 1; gb <= 2; ++gb)
+          for (int b = 0; b < g.size(); ++b) {
+            const HeldBy from{ga, a}, to{gb, b};
+            if (isLegalHandoff(g, from, to) && handoffCount(g, start.held, from) == level - 1 &&
+                handoffCount(g, start.held, to) == level &&
+                handoffCount(g, to, goal.held) == n - level)
+              steps.emplace_back(from, to);
+          }
+    int states = 0, motions = 0, tried = 0;
+    for (int draw = 0; draw < draws_per_level && !steps.empty(); ++draw) {
+      const auto& [from, to] = steps[rng() % steps.size()];
+      const Joints q = PsmKinematics::uniformWithinLimits(rng);
+      const Pose at = world.needleFromJoints(from.arm, q, from.grasp);
+      const IkResult other = world.holdingJoints(to.arm, at, to.grasp);
+      if (!other.ok()) continue;
+      WorldSample both = world.holding(from, q, at);
+      both.q[to.arm - 1] = other.q;
+      both.grasp[to.arm - 1] = to.grasp;
+      if (!world.check(query, both).ok()) continue;
+      ++states;
+      if (tried++ < kMotionsTried) motions += handoffs.check(at, from, at, to);
+    }
+    probe.states = std::min(probe.states, states);
+    probe.motions = std::min(probe.motions, motions);
+  }
+  if (n == 0) probe.states = probe.motions = 0;
+  return probe;
 }
 
 std::vector<Problem> loadProblemFolder(const std::string& dir, int grasp_count) {

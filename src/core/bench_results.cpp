@@ -40,7 +40,15 @@ std::vector<CaseStats> summarize(const std::vector<TrialResult>& results) {
     if (r.solved) {
       ++s.successes;
       times[i].push_back(r.time_s);
-      if (r.plan_handoffs > r.handoffs_needed) ++s.extra_handoff_plans;
+      if (r.plan_handoffs > r.handoffs_needed) {
+        ++s.extra_handoff_plans;
+        if (r.direct_states == 0)
+          ++s.extra_infeasible;
+        else if (r.direct_motions == 0)
+          ++s.extra_no_motion;
+        else if (r.direct_motions > 0)
+          ++s.extra_missed;
+      }
     }
     if (r.executed) ++s.executed;
     if (r.executed_ok) ++s.executed_ok;

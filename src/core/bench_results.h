@@ -20,6 +20,10 @@ struct TrialResult {
   int tree_nodes = 0;
   long state_checks = 0, motion_checks = 0, scene_queries = 0, distance_queries = 0;
   int plan_handoffs = 0;
+  long routes_planned = 0;  // handoff free paths planned while solving
+  // For a plan with more handoffs than N (-1 otherwise): both-holding states and handoff motions
+  // found by sampling at the scarcest level of a shortest route (benchmark/bench_runner.h).
+  int direct_states = -1, direct_motions = -1;
   bool executed = false, executed_ok = false;
   std::string failure;  // why execution or the re-check failed
 };
@@ -32,6 +36,9 @@ struct CaseStats {
   double mean_distance_queries = 0;  // of the scene queries, those with distances
   int executed_ok = 0, executed = 0;
   int extra_handoff_plans = 0;  // solved plans with more handoffs than Table I's N
+  // Of those: no both-holding state found (infeasible), states but no handoff motion, and a
+  // direct handoff motion found (the planner missed it).
+  int extra_infeasible = 0, extra_no_motion = 0, extra_missed = 0;
 };
 
 // The q-quantile (0..1) with linear interpolation between closest ranks; NaN when empty.

@@ -56,6 +56,7 @@ struct Plan {
   double planning_time_s = 0;
   int tree_nodes = 0;
   int handoffs = 0;
+  int handoffs_needed = 0;  // Table I's count between the plan's first and last holder
   std::vector<HybridState> waypoints;
   std::vector<Motion> motions;
 };

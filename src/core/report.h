@@ -25,6 +25,7 @@ struct Report {
   bool solved = false;
   double planning_time_s = 0;
   int handoffs = 0, motions = 0, tree_nodes = 0;
+  int handoffs_needed = 0;  // Table I's count between the start and goal holders
   long state_checks = 0, motion_checks = 0;
   std::optional<Verdict> execution;  // absent when nothing was executed
   long plan_samples_checked = 0;

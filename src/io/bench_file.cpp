@@ -30,6 +30,9 @@ std::string benchJson(const std::vector<CaseStats>& stats, const std::vector<Tri
                        s.mean_distance_queries * info.distance_query_us) *
                           1e-6},
                      {"extra_handoff_plans", s.extra_handoff_plans},
+                     {"extra_infeasible", s.extra_infeasible},
+                     {"extra_no_direct_motion", s.extra_no_motion},
+                     {"extra_missed", s.extra_missed},
                      {"executed_ok", s.executed_ok}});
   json trials = json::array();
   for (const TrialResult& r : results) {
@@ -46,7 +49,12 @@ std::string benchJson(const std::vector<CaseStats>& stats, const std::vector<Tri
            {"motion_checks", r.motion_checks},
            {"scene_queries", r.scene_queries},
            {"distance_queries", r.distance_queries},
-           {"plan_handoffs", r.plan_handoffs}};
+           {"plan_handoffs", r.plan_handoffs},
+           {"routes_planned", r.routes_planned}};
+    if (r.direct_states >= 0) {
+      t["direct_states"] = r.direct_states;
+      t["direct_motions"] = r.direct_motions;
+    }
     if (!r.problem_file.empty()) t["problem_file"] = r.problem_file;
     if (r.executed) {
       t["executed_ok"] = r.executed_ok;

@@ -25,9 +25,13 @@ json sampleJson(const TrajectorySample& s) {
 }  // namespace
 
 std::string planToJson(const Plan& plan) {
-  json j{{"format", kPlanFormat},         {"scene", plan.scene},
-         {"solved", plan.solved},         {"planning_time_s", plan.planning_time_s},
-         {"tree_nodes", plan.tree_nodes}, {"handoffs", plan.handoffs}};
+  json j{{"format", kPlanFormat},
+         {"scene", plan.scene},
+         {"solved", plan.solved},
+         {"planning_time_s", plan.planning_time_s},
+         {"tree_nodes", plan.tree_nodes},
+         {"handoffs", plan.handoffs},
+         {"handoffs_needed", plan.handoffs_needed}};
   json wps = json::array();
   for (const HybridState& w : plan.waypoints)
     wps.push_back(
@@ -89,6 +93,8 @@ static Plan planFromJson(const JsonReader& r, const json& j, int grasp_count) {
     p.tree_nodes = static_cast<int>(r.integer(j["tree_nodes"], "tree_nodes", 0, 1L << 40));
   if (j.contains("handoffs"))
     p.handoffs = static_cast<int>(r.integer(j["handoffs"], "handoffs", 0, 1L << 40));
+  if (j.contains("handoffs_needed"))
+    p.handoffs_needed = static_cast<int>(r.integer(j["handoffs_needed"], "handoffs_needed", 0, 3));
   const json& wps = r.array(r.field(j, "", "waypoints"), "waypoints", 0);
   if (wps.empty()) r.fail("waypoints", "is empty");
   for (size_t i = 0; i < wps.size(); ++i) {

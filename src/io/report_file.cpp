@@ -20,6 +20,7 @@ std::string reportToJson(const Report& r) {
           {{"solved", r.solved},
            {"time_s", r.planning_time_s},
            {"handoffs", r.handoffs},
+           {"handoffs_needed", r.handoffs_needed},
            {"motions", r.motions},
            {"tree_nodes", r.tree_nodes},
            {"state_checks", r.state_checks},

@@ -35,6 +35,7 @@ Report PipelineRun::report() const {
   r.solved = plan && plan->solved;
   r.planning_time_s = plan ? plan->planning_time_s : planning.time_s;
   r.tree_nodes = plan ? plan->tree_nodes : planning.tree_nodes;
+  r.handoffs_needed = handoffs_needed;
   r.state_checks = planning.state_checks;
   r.motion_checks = planning.motion_checks;
   if (plan) {
@@ -64,6 +65,7 @@ PipelineRun Pipeline::run(const Problem& problem, const std::string& scene_name,
                           const PipelineHooks& hooks, const std::atomic<bool>* stop) {
   PipelineRun r;
   std::tie(r.start, r.goal) = validate(problem);
+  r.handoffs_needed = handoffCount(world_.grasps, r.start.held, r.goal.held);
   r.planning = planner_.solve(r.start, r.goal, problem.time_limit_s, problem.seed, stop);
   if (!r.planning.solved) return r;
   r.plan = buildPlan(planner_.primitives(), r.planning, scene_name);
@@ -75,6 +77,8 @@ PipelineRun Pipeline::run(const Problem& problem, const std::string& scene_name,
 PipelineRun Pipeline::replay(const Plan& plan, const HeldBy& goal, const PipelineHooks& hooks) {
   PipelineRun r;
   r.plan = plan;
+  if (!plan.waypoints.empty())
+    r.handoffs_needed = handoffCount(world_.grasps, plan.waypoints.front().held, goal);
   checkAndExecute(r, goal, hooks);
   return r;
 }

@@ -41,6 +41,7 @@ struct PipelineHooks {
 
 struct PipelineRun {
   HybridState start, goal;
+  int handoffs_needed = 0;   // Table I's count from the start holder to the goal holder
   PlanningResult planning;   // empty when the plan was given
   std::optional<Plan> plan;  // absent when no plan was found
   std::optional<PlanCheck> check;

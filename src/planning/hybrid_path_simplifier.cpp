@@ -11,20 +11,19 @@ bool HybridPathSimplifier::transfer(const HybridState& a, const HybridState& b) 
 }
 
 bool HybridPathSimplifier::chainAt(const Pose& pose, const HeldBy& from, const HeldBy& to,
-                                   std::vector<HybridState>* out) const {
+                                   std::vector<HybridState>* out, int tries_per_stage) const {
   // Depth-first over Table II's candidates; few candidates are valid at one pose, so the
   // search is small. Each stage tries a bounded number of candidates.
-  constexpr int kTriesPerStage = 3;
   if (from == to) return true;
   int tries = 0;
   for (const HeldBy& c : nextHandoffCandidates(ctx_.grasps, from, to)) {
     if (late()) return false;
     if (!states_.isValid(pose, c)) continue;
-    if (++tries > kTriesPerStage) break;
+    if (++tries > tries_per_stage) break;
     if (!motions_.check(pose, from, pose, c)) continue;
     const size_t mark = out->size();
     out->push_back(HybridState{pose, c});
-    if (chainAt(pose, c, to, out)) return true;
+    if (chainAt(pose, c, to, out, tries_per_stage)) return true;
     out->resize(mark);
   }
   return false;
@@ -101,6 +100,47 @@ bool HybridPathSimplifier::mergeTransfers(std::vector<HybridState>& path) const 
   }
   path.swap(out);
   return path.size() != before;
+}
+
+bool HybridPathSimplifier::fewestHandoffs(std::vector<HybridState>& path, std::mt19937& rng,
+                                          int attempts, const Connect& connect) const {
+  if (path.size() < 2) return false;
+  const HybridState start = path.front(), goal = path.back();
+  if (countHandoffs(path) <= handoffCount(ctx_.grasps, start.held, goal.held)) return false;
+  // A pose is drawn until both holders hold there; a bound on the draws keeps an infeasible
+  // pair of grasps from spinning.
+  constexpr int kDrawsPerPose = 2000;
+  // A leg: the straight transfer, else a planned one.
+  auto leg = [&](const HybridState& a, const HybridState& b, std::vector<HybridState>* out) {
+    if (transfer(a, b)) return true;
+    return connect && !late() && connect(a, b, out);
+  };
+  for (int tried = 0; tried < attempts && !late(); ++tried) {
+    Pose at;
+    bool found = false;
+    for (int draw = 0; draw < kDrawsPerPose && !found; ++draw) {
+      const Joints q = PsmKinematics::uniformWithinLimits(rng);
+      at = ctx_.needleFromJoints(start.held.arm, q, start.held.grasp);
+      // The goal holder's reach first: no query when it cannot.
+      found = states_.isValid(at, goal.held) && states_.isValid(at, start.held);
+    }
+    if (!found) return false;
+    // The handoffs at the pose are what is rare (a few in a hundred poses pass): they are
+    // checked first, and the legs, which may be planned, only for a pose that has them.
+    // A fresh pose deserves a wider look at its chains than a pose along the path.
+    constexpr int kTriesPerStage = 8;
+    std::vector<HybridState> chain;
+    if (!chainAt(at, start.held, goal.held, &chain, kTriesPerStage)) continue;
+    std::vector<HybridState> replaced{start};
+    if (!leg(start, HybridState{at, start.held}, &replaced)) continue;
+    replaced.push_back(HybridState{at, start.held});
+    replaced.insert(replaced.end(), chain.begin(), chain.end());
+    if (!leg(HybridState{at, goal.held}, goal, &replaced)) continue;
+    replaced.push_back(goal);
+    path.swap(replaced);
+    return true;
+  }
+  return false;
 }
 
 }  // namespace nr

@@ -6,6 +6,8 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
+#include <random>
 #include <vector>
 
 #include "planning/regrasp_checkers.h"
@@ -26,11 +28,22 @@ class HybridPathSimplifier {
   // Returns true when the path changed. The result starts and ends where the input did.
   bool reduceHandoffs(std::vector<HybridState>& path) const;
   bool mergeTransfers(std::vector<HybridState>& path) const;
+  // Joins two states of one holder by transfers only, appending the states strictly between
+  // (a planned leg); false when it found none.
+  using Connect =
+      std::function<bool(const HybridState&, const HybridState&, std::vector<HybridState>*)>;
+  // When the path spends more handoffs than Table I needs between its ends: fresh poses where
+  // the start and the goal holder both hold the needle (drawn from the start arm's joints with
+  // `rng`), each tried for the minimal chain of handoffs there, then joined to the start and
+  // the goal by a straight transfer or, failing that, by `connect`, until one checks or
+  // `attempts` poses were tried. True when it replaced the path.
+  bool fewestHandoffs(std::vector<HybridState>& path, std::mt19937& rng, int attempts,
+                      const Connect& connect = {}) const;
 
  private:
   // The minimal holder chain from `from` to `to` at `pose`, each step a checked handoff.
   bool chainAt(const Pose& pose, const HeldBy& from, const HeldBy& to,
-               std::vector<HybridState>* out) const;
+               std::vector<HybridState>* out, int tries_per_stage = 3) const;
   bool transfer(const HybridState& a, const HybridState& b) const;
   const World& ctx_;
   const RegraspStateValidityChecker& states_;

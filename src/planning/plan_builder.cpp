@@ -40,6 +40,9 @@ Plan buildPlan(const MotionPrimitives& mp, const PlanningResult& result, const s
   plan.planning_time_s = result.time_s;
   plan.tree_nodes = result.tree_nodes;
   plan.handoffs = result.handoffs();
+  if (!result.path.empty())
+    plan.handoffs_needed =
+        handoffCount(mp.world().grasps, result.path.front().held, result.path.back().held);
   plan.waypoints = result.path;
   double t = 0;
   std::vector<WorldSample> samples;
@@ -59,7 +62,8 @@ Plan buildPlan(const MotionPrimitives& mp, const PlanningResult& result, const s
       m.type = Motion::Type::kHandoff;
       m.giver = a.held;
       m.receiver = b.held;
-      f = mp.handoff(a.needle, a.held, b.held, &samples);
+      f = mp.handoff(a.needle, a.held, b.held, &samples,
+                     i - 1 < result.routes.size() ? result.routes[i - 1] : HandoffRoute{});
     }
     if (f != MotionFailure::kNone)
       throw std::runtime_error("step " + std::to_string(i) + " of the path is not a valid motion");

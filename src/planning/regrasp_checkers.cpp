@@ -18,24 +18,40 @@ bool RegraspStateValidityChecker::isValid(const ob::State* state) const {
   return isValid(HybridStateSpace::pose(state), HybridStateSpace::heldBy(state));
 }
 
+bool ProblemEnds::contains(const Pose& needle, const HeldBy& held) const {
+  // OMPL keeps orientations as quaternions: the state read back is the end up to rounding.
+  constexpr double kSame = 1e-9;
+  for (const HybridState& e : states)
+    if (e.held == held && translationDistance(e.needle, needle) < kSame &&
+        rotationDistance(e.needle, needle) < kSame)
+      return true;
+  return false;
+}
+
 bool RegraspStateValidityChecker::isValid(const Pose& needle, const HeldBy& held) const {
   if (counters_.abandoned()) return false;
   ++counters_.state_checks;
-  return mp_.world().checkState(query_, needle, held).ok();
+  const double required = ends_.contains(needle, held) ? 0.0 : SceneModel::kPlanningClearance;
+  return mp_.world().checkState(query_, needle, held, false, nullptr, required).ok();
 }
 
 RegraspMotionValidator::RegraspMotionValidator(const ob::SpaceInformationPtr& si,
                                                const MotionPrimitives& mp, SceneQuery& query,
-                                               CheckCounters& counters)
-    : ob::MotionValidator(si), mp_(mp), query_(query), counters_(counters) {}
+                                               CheckCounters& counters, bool plan_routes,
+                                               unsigned seed, long route_after)
+    : ob::MotionValidator(si),
+      mp_(mp),
+      query_(query),
+      counters_(counters),
+      plan_routes_(plan_routes),
+      seed_(seed),
+      route_after_(route_after) {}
 
-bool RegraspMotionValidator::check(const Pose& a, const HeldBy& ha, const Pose& b,
-                                   const HeldBy& hb) const {
-  if (counters_.abandoned()) return false;  // not remembered: it was not checked
-  ++counters_.motion_checks;
-  // The key of the motion, its two ends in canonical order.
+RegraspMotionValidator::Key RegraspMotionValidator::keyOf(const Pose& a, const HeldBy& ha,
+                                                          const Pose& b, const HeldBy& hb) {
+  // The two ends in canonical order, so that a -> b and b -> a share one key.
   const bool swap = ha == hb ? MotionPrimitives::poseBefore(b, a) : hb.arm < ha.arm;
-  std::array<double, 16> key;
+  Key key;
   size_t k = 0;
   for (const auto& [pose, held] : {swap ? std::make_pair(b, hb) : std::make_pair(a, ha),
                                    swap ? std::make_pair(a, ha) : std::make_pair(b, hb)}) {
@@ -44,36 +60,107 @@ bool RegraspMotionValidator::check(const Pose& a, const HeldBy& ha, const Pose& 
     for (int i = 0; i < 4; ++i) key[k++] = p.orientation_wxyz[i];
     key[k++] = held.arm * 1000 + held.grasp;
   }
+  return key;
+}
+
+bool RegraspMotionValidator::check(const Pose& a, const HeldBy& ha, const Pose& b,
+                                   const HeldBy& hb) const {
+  if (counters_.abandoned()) return false;  // not remembered: it was not checked
+  ++counters_.motion_checks;
+  const Key key = keyOf(a, ha, b, hb);
   {
     std::lock_guard<std::mutex> lock(cache_mutex_);
     const auto it = cache_.find(key);
-    if (it != cache_.end()) {
+    if (it != cache_.end() && !(it->second.unrouted && routing())) {
       ++cache_hits_;
-      return it->second;
+      return it->second.ok;
     }
   }
-  const bool ok = checkSamples(a, ha, b, hb);
+  const Answer answer = checkSamples(a, ha, b, hb, key);
   std::lock_guard<std::mutex> lock(cache_mutex_);
-  cache_.emplace(key, ok);
-  return ok;
+  cache_[key] = answer;
+  return answer.ok;
 }
 
-bool RegraspMotionValidator::checkSamples(const Pose& a, const HeldBy& ha, const Pose& b,
-                                          const HeldBy& hb) const {
-  thread_local std::vector<WorldSample> samples;
-  samples.clear();
-  MotionFailure f;
-  if (ha == hb) {
-    const bool swap = MotionPrimitives::poseBefore(b, a);
-    f = mp_.transfer(swap ? b : a, swap ? a : b, ha, &samples);
-  } else {
-    // A handoff leaves the needle where it is.
-    if (translationDistance(a, b) > 1e-9 || rotationDistance(a, b) > 1e-9) return false;
-    const bool swap = hb.arm < ha.arm;
-    f = mp_.handoff(a, swap ? hb : ha, swap ? ha : hb, &samples);
+HandoffRoute RegraspMotionValidator::route(const Pose& a, const HeldBy& ha,
+                                           const HeldBy& hb) const {
+  const Key key = keyOf(a, ha, a, hb);
+  {
+    std::lock_guard<std::mutex> lock(cache_mutex_);
+    const auto it = cache_.find(key);
+    if (it != cache_.end()) return it->second.route;
   }
-  if (f != MotionFailure::kNone) return false;
-  return nr::checkMotion(mp_.world(), query_, samples).ok;
+  check(a, ha, a, hb);
+  std::lock_guard<std::mutex> lock(cache_mutex_);
+  return cache_[key].route;
+}
+
+RegraspMotionValidator::Answer RegraspMotionValidator::checkSamples(const Pose& a, const HeldBy& ha,
+                                                                    const Pose& b, const HeldBy& hb,
+                                                                    const Key& key) const {
+  Answer answer;
+  if (ha == hb) {
+    thread_local std::vector<WorldSample> samples;
+    samples.clear();
+    const bool swap = MotionPrimitives::poseBefore(b, a);
+    const Pose& first = swap ? b : a;
+    const Pose& last = swap ? a : b;
+    if (mp_.transfer(first, last, ha, &samples) != MotionFailure::kNone) return answer;
+    const MotionEnds ends{ends_.contains(first, ha), ends_.contains(last, ha)};
+    answer.ok = nr::checkMotion(mp_.world(), query_, samples, false, ends).ok;
+    return answer;
+  }
+  // A handoff leaves the needle where it is.
+  if (translationDistance(a, b) > 1e-9 || rotationDistance(a, b) > 1e-9) return answer;
+  const bool swap = hb.arm < ha.arm;
+  return checkHandoff(a, swap ? hb : ha, swap ? ha : hb, key);
+}
+
+RegraspMotionValidator::Answer RegraspMotionValidator::checkHandoff(const Pose& at,
+                                                                    const HeldBy& giver,
+                                                                    const HeldBy& receiver,
+                                                                    const Key& key) const {
+  Answer answer;
+  thread_local std::vector<WorldSample> samples;
+  // At most both free paths routed: then the handoff holds or it does not.
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    samples.clear();
+    HandoffLayout layout;
+    if (mp_.handoff(at, giver, receiver, &samples, answer.route, &layout) != MotionFailure::kNone)
+      return Answer{};
+    // The giver holds at the first sample, the receiver at the last.
+    const MotionEnds ends{ends_.contains(at, giver), ends_.contains(at, receiver)};
+    const MotionCheck c = nr::checkMotion(mp_.world(), query_, samples, false, ends);
+    if (c.ok) {
+      answer.ok = true;
+      return answer;
+    }
+    const int arm = layout.freeArmAt(c.step);
+    if (arm == 0 || !answer.route.via[arm - 1].empty()) return Answer{};
+    if (!routing()) {
+      Answer later;
+      later.unrouted = plan_routes_;
+      return later;
+    }
+    // Routing pays only if the part at the needle holds (approach, both holding, retreat).
+    const std::vector<WorldSample> core(
+        samples.begin() + static_cast<long>(layout.end[receiver.arm - 1]),
+        samples.begin() + static_cast<long>(layout.begin[giver.arm - 1]));
+    if (!nr::checkMotion(mp_.world(), query_, core).ok) return Answer{};
+    // The free path runs between home and the pre-grasp, the other arm holding the needle.
+    const HeldBy& who = arm == receiver.arm ? receiver : giver;
+    const IkResult pre = mp_.preGrasp(who, at);
+    if (!pre.ok()) return Answer{};
+    const WorldSample& others = arm == receiver.arm ? samples.front() : samples.back();
+    unsigned seed = seed_;
+    for (double v : key) seed = seed * 1000003u ^ static_cast<unsigned>(std::hash<double>()(v));
+    ++routes_planned_;
+    const ArmPathPlanner planner(mp_, query_);
+    const auto via = planner.plan(arm, pre.q, others, seed + static_cast<unsigned>(arm));
+    if (!via || via->empty()) return Answer{};
+    answer.route.via[arm - 1] = *via;
+  }
+  return Answer{};
 }
 
 bool RegraspMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {

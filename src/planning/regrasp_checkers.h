@@ -12,6 +12,7 @@
 #include <map>
 #include <mutex>
 
+#include "planning/arm_path_planner.h"
 #include "planning/hybrid_state_space.h"
 #include "world/motion_primitives.h"
 
@@ -20,6 +21,12 @@ namespace nr {
 // Counts what planning asks, for the notes and the benchmark; and a flag that, once set,
 // makes every further check answer "invalid" at once (another search has won: this one should
 // end now, not after the motion check or connect loop it is in).
+// The states a search starts and ends at, which may lie inside the planning clearance.
+struct ProblemEnds {
+  std::vector<HybridState> states;
+  bool contains(const Pose& needle, const HeldBy& held) const;
+};
+
 struct CheckCounters {
   std::atomic<long> state_checks{0}, motion_checks{0};
   const std::atomic<bool>* abandon = nullptr;
@@ -32,17 +39,23 @@ class RegraspStateValidityChecker : public ompl::base::StateValidityChecker {
                               SceneQuery& query, CheckCounters& counters);
   bool isValid(const ompl::base::State* state) const override;
   bool isValid(const Pose& needle, const HeldBy& held) const;
+  // The problem's start and goal: they may lie inside the clearance (world/motion_check.h).
+  void setEnds(const ProblemEnds& ends) { ends_ = ends; }
 
  private:
   const MotionPrimitives& mp_;
   SceneQuery& query_;
   CheckCounters& counters_;
+  ProblemEnds ends_;
 };
 
 class RegraspMotionValidator : public ompl::base::MotionValidator {
  public:
+  // With `plan_routes`, a handoff whose straight free path (home <-> pre-grasp) is blocked while
+  // the rest holds gets that path planned (ArmPathPlanner, seeded from `seed` and the motion).
   RegraspMotionValidator(const ompl::base::SpaceInformationPtr& si, const MotionPrimitives& mp,
-                         SceneQuery& query, CheckCounters& counters);
+                         SceneQuery& query, CheckCounters& counters, bool plan_routes = false,
+                         unsigned seed = 1, long route_after = 0);
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override;
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
                    std::pair<ompl::base::State*, double>& lastValid) const override;
@@ -53,15 +66,36 @@ class RegraspMotionValidator : public ompl::base::MotionValidator {
   // simplifier ask some motions again.
   bool check(const Pose& a, const HeldBy& ha, const Pose& b, const HeldBy& hb) const;
   long cacheHits() const { return cache_hits_; }
+  // The route a valid handoff between these states takes (straight unless it was planned);
+  // checks the motion first if it has not been.
+  HandoffRoute route(const Pose& a, const HeldBy& ha, const HeldBy& hb) const;
+  long routesPlanned() const { return routes_planned_; }
+  // The problem's start and goal: motions from or to them may begin inside the clearance.
+  void setEnds(const ProblemEnds& ends) { ends_ = ends; }
 
  private:
-  bool checkSamples(const Pose& a, const HeldBy& ha, const Pose& b, const HeldBy& hb) const;
+  struct Answer {
+    bool ok = false;
+    HandoffRoute route;
+    bool unrouted = false;  // failed in a free path that routing could still try
+  };
+  using Key = std::array<double, 16>;
+  bool routing() const { return plan_routes_ && counters_.motion_checks >= route_after_; }
+  static Key keyOf(const Pose& a, const HeldBy& ha, const Pose& b, const HeldBy& hb);
+  Answer checkSamples(const Pose& a, const HeldBy& ha, const Pose& b, const HeldBy& hb,
+                      const Key& key) const;
+  Answer checkHandoff(const Pose& at, const HeldBy& giver, const HeldBy& receiver,
+                      const Key& key) const;
   const MotionPrimitives& mp_;
   SceneQuery& query_;
   CheckCounters& counters_;
+  bool plan_routes_;
+  ProblemEnds ends_;
+  unsigned seed_;
+  long route_after_;
   mutable std::mutex cache_mutex_;
-  mutable std::map<std::array<double, 16>, bool> cache_;
-  mutable long cache_hits_ = 0;
+  mutable std::map<Key, Answer> cache_;
+  mutable long cache_hits_ = 0, routes_planned_ = 0;
 };
 
 }  // namespace nr

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <random>
 #include <thread>
 
 #include "planning/hybrid_path_simplifier.h"
@@ -37,6 +38,9 @@ PlannerConfig PlannerConfig::defaults() {
   c.space.route_only = true;
   c.space.bridge_probability = 0.5;
   c.simplify = true;
+  c.plan_routes = true;
+  c.route_after_motion_checks = 300;
+  c.fewest_handoff_attempts = 1000;
   return c;
 }
 
@@ -81,6 +85,7 @@ PlanningResult RegraspPlanner::solve(const HybridState& start, const HybridState
     r.motion_checks += each.motion_checks;
     r.scene_queries += each.scene_queries;
     r.distance_queries += each.distance_queries;
+    r.routes_planned += each.routes_planned;
   }
   // Wall time of the whole solve: starting and joining the helpers counts.
   r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -90,8 +95,8 @@ PlanningResult RegraspPlanner::solve(const HybridState& start, const HybridState
 
 PlanningResult RegraspPlanner::search(SceneQuery& query, const HybridState& start,
                                       const HybridState& goal, double time_limit_s, unsigned seed,
-                                      const std::atomic<bool>* stop,
-                                      std::atomic<bool>* found) const {
+                                      const std::atomic<bool>* stop, std::atomic<bool>* found,
+                                      bool leg) const {
   auto space = std::make_shared<HybridStateSpace>(ctx_, config_.space);
   space->setSeed(seed);
   space->setRoute(start.held, goal.held);
@@ -100,7 +105,12 @@ PlanningResult RegraspPlanner::search(SceneQuery& query, const HybridState& star
   counters.abandon = found;
   // Every check of this search runs on its own query.
   auto checker = std::make_shared<RegraspStateValidityChecker>(si, primitives_, query, counters);
-  auto validator = std::make_shared<RegraspMotionValidator>(si, primitives_, query, counters);
+  auto validator = std::make_shared<RegraspMotionValidator>(si, primitives_, query, counters,
+                                                            config_.plan_routes, seed,
+                                                            config_.route_after_motion_checks);
+  const ProblemEnds ends{{start, goal}};
+  checker->setEnds(ends);
+  validator->setEnds(ends);
   si->setStateValidityChecker(checker);
   si->setMotionValidator(validator);
   space->setHoldTest([checker](const Pose& p, const HeldBy& h) { return checker->isValid(p, h); });
@@ -150,9 +160,47 @@ PlanningResult RegraspPlanner::search(SceneQuery& query, const HybridState& star
                                 std::chrono::duration<double>(std::min(left, kSimplifyBudget)));
       HybridPathSimplifier simplifier(ctx_, *checker, *validator, deadline);
       simplifier.reduceHandoffs(r.path);
+      if (!leg && config_.fewest_handoff_attempts > 0 &&
+          countHandoffs(r.path) > handoffCount(ctx_.grasps, start.held, goal.held)) {
+        // Its own share of the limit: a search for a way the tree did not find.
+        const double share =
+            std::min(config_.fewest_handoff_share * time_limit_s,
+                     std::max(0.0, time_limit_s - ompl::time::seconds(ompl::time::now() - t0)));
+        const auto until = std::chrono::steady_clock::now() +
+                           std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                               std::chrono::duration<double>(share));
+        HybridPathSimplifier direct(ctx_, *checker, *validator, until);
+        // A leg the straight transfer cannot make is searched like a problem of its own, on
+        // this thread's query, briefly: a pose whose leg is hard is one of many.
+        constexpr double kLegLimit = 0.1;
+        unsigned legs = 0;
+        auto connect = [&](const HybridState& a, const HybridState& b,
+                           std::vector<HybridState>* out) {
+          const double left =
+              std::chrono::duration<double>(until - std::chrono::steady_clock::now()).count();
+          if (left <= 0) return false;
+          const PlanningResult way = search(query, a, b, std::min(left, kLegLimit),
+                                            seed * 2654435761u + ++legs, stop, nullptr, true);
+          counters.state_checks += way.state_checks;
+          counters.motion_checks += way.motion_checks;
+          if (!way.solved || way.handoffs() != 0) return false;
+          out->insert(out->end(), way.path.begin() + 1, way.path.end() - 1);
+          return true;
+        };
+        std::mt19937 rng(seed * 2246822519u + 7);
+        r.fewer_found =
+            direct.fewestHandoffs(r.path, rng, config_.fewest_handoff_attempts, connect);
+      }
       simplifier.mergeTransfers(r.path);
     }
   }
+  // The route each handoff of the path takes, as checked.
+  for (size_t i = 1; i < r.path.size(); ++i)
+    r.routes.push_back(
+        r.path[i - 1].held == r.path[i].held
+            ? HandoffRoute{}
+            : validator->route(r.path[i - 1].needle, r.path[i - 1].held, r.path[i].held));
+  r.routes_planned = validator->routesPlanned();
   r.time_s = ompl::time::seconds(ompl::time::now() - t0);
   ob::PlannerData data(si);
   planner->getPlannerData(data);

@@ -19,6 +19,16 @@ struct PlannerConfig {
   HybridSpaceParams space;
   double range = 100.0;  // RRT-Connect step, in the units of the hybrid distance
   bool simplify = true;  // drop redundant transfers after solving
+  // Plan a handoff's free path (home <-> pre-grasp) when the straight one is blocked, once a
+  // search has made this many motion checks (most problems are solved before, straight; a
+  // count, not a time, so the same seed gives the same plan anywhere).
+  bool plan_routes = false;
+  long route_after_motion_checks = 0;
+  // When the plan spends more handoffs than Table I needs: poses where both end holders hold
+  // are tried for a direct way (HybridPathSimplifier::fewestHandoffs), this many at most, in at
+  // most this share of the time limit, before the extra handoffs are accepted.
+  int fewest_handoff_attempts = 0;
+  double fewest_handoff_share = 0.1;
   // Searches run at once on one solve, each on its own thread with its own seed; the first
   // exact solution wins. One search is deterministic given the seed; more are not.
   int planner_threads = 1;
@@ -36,6 +46,10 @@ struct PlanningResult {
   long distance_queries = 0;  // of those, with distances (motion checks)
   int searches = 1;
   std::vector<HybridState> path;
+  // Per step of the path: the route a handoff takes (straight for transfers and most handoffs).
+  std::vector<HandoffRoute> routes;
+  long routes_planned = 0;   // free paths planned while solving
+  bool fewer_found = false;  // the direct search replaced a path with extra handoffs
   int handoffs() const;
 };
 
@@ -50,10 +64,11 @@ class RegraspPlanner {
   const PlannerConfig& config() const { return config_; }
 
  private:
-  // One RRT-Connect search; ends early when `found` is set by another search.
+  // One RRT-Connect search; ends early when `found` is set by another search. A `leg` is a
+  // search between two states of one holder for the direct search: no direct search of its own.
   PlanningResult search(SceneQuery& query, const HybridState& start, const HybridState& goal,
                         double time_limit_s, unsigned seed, const std::atomic<bool>* stop,
-                        std::atomic<bool>* found) const;
+                        std::atomic<bool>* found, bool leg = false) const;
   const World& ctx_;
   PlannerConfig config_;
   MotionPrimitives primitives_;

@@ -340,9 +340,95 @@ class Walk {
     return true;
   }
 
+  // The stretch next to an end that may lie inside the clearance (motion_check.h).
+  bool endStretch(const std::vector<WorldSample>& s, bool from_last, size_t* clear) {
+    const size_t n = s.size();
+    size_t j = from_last ? n - 1 : 0;
+    PartDistances dj, dn;
+    if (!query(s[j], 0.0, &dj)) return fail(j, false);
+    // The pairs inside the clearance at the end: the only ones that may stay inside.
+    std::vector<char> near(n_ * n_, 0);
+    bool any = false;
+    for (const auto& [a, b] : pairsFor(s[j])) {
+      const size_t ab = static_cast<size_t>(a) * n_ + static_cast<size_t>(b);
+      if (dj[ab] < kClearance) {
+        near[ab] = near[static_cast<size_t>(b) * n_ + static_cast<size_t>(a)] = 1;
+        any = true;
+      }
+    }
+    for (int k = 0; any && k < kEndStretchSamples; ++k) {
+      if (from_last ? j == 0 : j + 1 >= n) break;
+      const size_t next = from_last ? j - 1 : j + 1;
+      if (!sameRun(s[j], s[next])) return stayed(s[j], j);
+      if (!query(s[next], 0.0, &dn)) return fail(next, false);
+      any = false;
+      for (const auto& [a, b] : pairsFor(s[next])) {
+        const size_t ab = static_cast<size_t>(a) * n_ + static_cast<size_t>(b);
+        if (dn[ab] >= kClearance) continue;
+        if (!near[ab] || dn[ab] < dj[ab]) return stayed(s[next], next);
+        any = true;
+      }
+      if (!stretchStep(s[j], s[next], dj, dn, near, 0)) return fail(j, true);
+      j = next;
+      dj.swap(dn);
+    }
+    if (any) return stayed(s[j], j);
+    *clear = j;
+    return true;
+  }
+
   MotionCheck out;
 
  private:
+  // A sample of an end's stretch that is inside the clearance where it may not be (a pair
+  // that was not inside at the end, one that comes closer, or the stretch is over).
+  bool stayed(const WorldSample& x, size_t at) {
+    out.ok = false;
+    out.why = world_.check(query_, x, explain_);
+    if (out.why.ok()) out.why.fault = Fault::kCollision;  // inside, though above the floor
+    return fail(at, false);
+  }
+
+  // The inside of a step of an end's stretch: the pairs inside the clearance at the end may not
+  // touch (a bound with zero clearance), the others keep half the clearance as anywhere.
+  bool stretchStep(const WorldSample& a, const WorldSample& b, const PartDistances& da,
+                   const PartDistances& db, const std::vector<char>& near, int depth) {
+    constexpr int kStretchDepth = 8;
+    query_.set(a);
+    const Reach reach = bound_.reach(query_.data(), a);
+    PathLength path;
+    path.add(a, b);
+    bool clear = true;
+    for (const auto& [x, y] : pairsFor(a)) {
+      const size_t ab = static_cast<size_t>(x) * n_ + static_cast<size_t>(y);
+      const double keep = near[ab] ? 0.0 : kClearance;
+      if (bound_.approach(reach, x, y, path) >= da[ab] + db[ab] - keep) {
+        clear = false;
+        break;
+      }
+    }
+    if (clear) return true;
+    if (depth >= kStretchDepth) {
+      out.ok = false;
+      out.why.fault = Fault::kCollision;
+      out.why.required = 0;
+      return false;
+    }
+    const WorldSample m = between(world_, a, b, 0.5);
+    PartDistances dm;
+    if (!query(m, 0.0, &dm)) return false;
+    for (const auto& [x, y] : pairsFor(m)) {
+      const size_t ab = static_cast<size_t>(x) * n_ + static_cast<size_t>(y);
+      if (near[ab] ? dm[ab] < da[ab] : dm[ab] < 0.5 * kClearance) {
+        out.ok = false;
+        out.why = world_.check(query_, m, explain_, 0.5 * kClearance);
+        if (out.why.ok()) out.why.fault = Fault::kCollision;
+        return false;
+      }
+    }
+    return stretchStep(a, m, da, dm, near, depth + 1) && stretchStep(m, b, dm, db, near, depth + 1);
+  }
+
   bool fail(size_t step, bool in) {
     out.step = step;
     out.inside = in;
@@ -369,16 +455,41 @@ PartDistances partDistances(const SceneQuery& query) {
 }
 
 MotionCheck checkMotion(const World& world, SceneQuery& query,
-                        const std::vector<WorldSample>& samples, bool explain) {
+                        const std::vector<WorldSample>& samples, bool explain, MotionEnds ends) {
   const long q0 = query.queries();
   Walk walk(world, query, explain);
-  walk.motion(samples);
+  const size_t n = samples.size();
+  if ((!ends.first && !ends.last) || n == 0) {
+    walk.motion(samples);
+  } else {
+    // The stretches next to the ends first; the rest, from the first sample past each that
+    // keeps the full clearance, as any motion.
+    size_t lo = 0, hi = n - 1;
+    const bool stretches = (!ends.first || walk.endStretch(samples, false, &lo)) &&
+                           (!ends.last || walk.endStretch(samples, true, &hi));
+    if (stretches && lo < hi) {
+      const std::vector<WorldSample> rest(samples.begin() + static_cast<long>(lo),
+                                          samples.begin() + static_cast<long>(hi) + 1);
+      if (!walk.motion(rest)) walk.out.step += lo;
+    }
+  }
   walk.out.queries = query.queries() - q0;
   return walk.out;
 }
 
-MotionCheck checkMotion(const World& world, const std::vector<WorldSample>& samples, bool explain) {
-  return checkMotion(world, world.queries.local(), samples, explain);
+MotionCheck checkMotion(const World& world, const std::vector<WorldSample>& samples, bool explain,
+                        MotionEnds ends) {
+  return checkMotion(world, world.queries.local(), samples, explain, ends);
+}
+
+MotionCheck checkEndStretch(const World& world, SceneQuery& query,
+                            const std::vector<WorldSample>& samples, bool from_last, size_t* clear,
+                            bool explain) {
+  const long q0 = query.queries();
+  Walk walk(world, query, explain);
+  if (!samples.empty()) walk.endStretch(samples, from_last, clear);
+  walk.out.queries = query.queries() - q0;
+  return walk.out;
 }
 
 MotionCheck checkStep(const World& world, SceneQuery& query, const WorldSample& a,

@@ -87,12 +87,33 @@ struct MotionCheck {
   long queries = 0;     // scene queries spent
 };
 
+// Ends inside the clearance. A problem's start or goal may lie within the planning clearance
+// of something as long as it touches nothing: it is where the needle is. A motion that starts
+// (or ends) there may keep pairs inside the clearance only in a short stretch next to that end:
+// at most kEndStretchSamples samples (10 mm or 10 deg of travel at the 1 mm / 1 deg
+// resolution), only pairs that were already inside at the end, each only moving away (its
+// distance never shrinks from one sample to the next), and nothing ever touches (inside the
+// steps too, by the same bound as below with a clearance of zero for those pairs). Past the
+// first sample that keeps the full clearance the motion is checked as any other.
+constexpr int kEndStretchSamples = 10;
+struct MotionEnds {
+  bool first = false, last = false;  // samples.front() / samples.back() is a problem's end
+};
+
 // The motion as above. Probes the middle sample first: a motion that collides usually does so
 // over a stretch, and the middle finds it after one query.
 MotionCheck checkMotion(const World& world, SceneQuery& query,
-                        const std::vector<WorldSample>& samples, bool explain = false);
+                        const std::vector<WorldSample>& samples, bool explain = false,
+                        MotionEnds ends = {});
 MotionCheck checkMotion(const World& world, const std::vector<WorldSample>& samples,
-                        bool explain = false);
+                        bool explain = false, MotionEnds ends = {});
+
+// The stretch next to one end of `samples` (its last with `from_last`), as above: on success
+// `*clear` is the index of the first sample, going from that end, that keeps the full
+// clearance (the end itself when it does).
+MotionCheck checkEndStretch(const World& world, SceneQuery& query,
+                            const std::vector<WorldSample>& samples, bool from_last, size_t* clear,
+                            bool explain = false);
 
 // How far apart each pair of collision bodies is at one configuration (SceneQuery's body
 // distances after the configuration was queried).

@@ -34,13 +34,32 @@ MotionFailure MotionPrimitives::transfer(const Pose& a, const Pose& b, const Hel
 }
 
 MotionFailure MotionPrimitives::handoff(const Pose& needle, const HeldBy& giver,
-                                        const HeldBy& receiver,
-                                        std::vector<WorldSample>* out) const {
+                                        const HeldBy& receiver, std::vector<WorldSample>* out,
+                                        const HandoffRoute& route, HandoffLayout* layout) const {
   const bool reverse = receiver.arm < giver.arm;
-  return appendMaybeReversed(out, reverse, [&] {
-    return reverse ? handoffFrom(needle, receiver, giver, out)
-                   : handoffFrom(needle, giver, receiver, out);
+  const size_t first = out->size();
+  const MotionFailure f = appendMaybeReversed(out, reverse, [&] {
+    return reverse ? handoffFrom(needle, receiver, giver, out, route, layout)
+                   : handoffFrom(needle, giver, receiver, out, route, layout);
   });
+  if (layout && reverse && f == MotionFailure::kNone) {
+    // Ranges counted from the first sample, then mirrored with the samples.
+    const size_t n = out->size() - first;
+    for (int k = 0; k < 2; ++k) {
+      const size_t b = layout->begin[k], e = layout->end[k];
+      layout->begin[k] = n - e;
+      layout->end[k] = n - b;
+    }
+  }
+  return f;
+}
+
+IkResult MotionPrimitives::preGrasp(const HeldBy& who, const Pose& needle) const {
+  const IkResult at = ctx_.holdingJoints(who.arm, needle, who.grasp);
+  if (!at.ok()) return at;
+  const Pose pre = ctx_.base(who.arm) * PsmKinematics::forward(at.q) *
+                   Eigen::Translation3d(0, 0, -res_.pregrasp_back_m);
+  return PsmKinematics::inverse(ctx_.base(who.arm).inverse() * pre);
 }
 
 bool MotionPrimitives::continuous(const Joints& a, const Joints& b) const {
@@ -51,14 +70,13 @@ bool MotionPrimitives::continuous(const Joints& a, const Joints& b) const {
   return true;
 }
 
-bool MotionPrimitives::jointPath(const Joints& a, const Joints& b, std::vector<Joints>* out) const {
+void MotionPrimitives::jointPath(const Joints& a, const Joints& b, std::vector<Joints>* out) const {
   int n = 1;
   for (int j = 0; j < 6; ++j) {
     const double step = j == 2 ? res_.max_step_m : res_.max_step_rad;
     n = std::max(n, static_cast<int>(std::ceil(std::abs(b[j] - a[j]) / step)));
   }
   for (int i = 0; i <= n; ++i) out->push_back(a + (b - a) * (double(i) / n));
-  return true;
 }
 
 bool MotionPrimitives::cartesianPath(int arm, const Pose& a, const Pose& b,
@@ -98,8 +116,9 @@ MotionFailure MotionPrimitives::transferFrom(const Pose& a, const Pose& b, const
 }
 
 MotionFailure MotionPrimitives::handoffFrom(const Pose& needle, const HeldBy& giver,
-                                            const HeldBy& receiver,
-                                            std::vector<WorldSample>* out) const {
+                                            const HeldBy& receiver, std::vector<WorldSample>* out,
+                                            const HandoffRoute& route,
+                                            HandoffLayout* layout) const {
   if (!isLegalHandoff(ctx_.grasps, giver, receiver)) return MotionFailure::kIllegalHandoff;
   const IkResult gq = ctx_.holdingJoints(giver.arm, needle, giver.grasp);
   const IkResult rq = ctx_.holdingJoints(receiver.arm, needle, receiver.grasp);
@@ -114,7 +133,15 @@ MotionFailure MotionPrimitives::handoffFrom(const Pose& needle, const HeldBy& gi
     const Pose pre_world = tip_world * Eigen::Translation3d(0, 0, -res_.pregrasp_back_m);
     const IkResult pre = PsmKinematics::inverse(ctx_.base(who.arm).inverse() * pre_world);
     if (!pre.ok()) return false;
-    jointPath(PsmKinematics::home(), pre.q, path);
+    // Home to the pre-grasp in joint space, through the route's waypoints if it has any.
+    Joints from = PsmKinematics::home();
+    for (const Joints& via : route.via[who.arm - 1]) {
+      if (!PsmKinematics::withinLimits(via)) return false;
+      jointPath(from, via, path);
+      path->pop_back();
+      from = via;
+    }
+    jointPath(from, pre.q, path);
     path->pop_back();
     *zone = path->size();
     return cartesianPath(who.arm, pre_world, tip_world, path) && continuous(path->back(), at_grasp);
@@ -137,9 +164,11 @@ MotionFailure MotionPrimitives::handoffFrom(const Pose& needle, const HeldBy& gi
   s.q[g] = gq.q;
   s.grasp[g] = giver.grasp;
   s.q[r] = PsmKinematics::home();
+  const size_t first = out->size();
   out->push_back(s);
   // Receiver comes in closed, opens at the pre-grasp, approaches open, closes on the wire.
   for (size_t i = 0; i < in.size(); ++i) {
+    if (i == in_zone && layout) layout->end[r] = out->size() - first;
     s.q[r] = in[i];
     s.at_needle[r] = i >= in_zone;
     out->push_back(s);
@@ -165,6 +194,7 @@ MotionFailure MotionPrimitives::handoffFrom(const Pose& needle, const HeldBy& gi
     out->push_back(s);
   }
   for (size_t i = 0; i < outpath.size(); ++i) {
+    if (i == out_zone && layout) layout->begin[g] = out->size() - first;
     s.q[g] = outpath[i];
     s.at_needle[g] = i < out_zone;
     if (i + 1 == out_zone)
@@ -173,6 +203,14 @@ MotionFailure MotionPrimitives::handoffFrom(const Pose& needle, const HeldBy& gi
         s.jaw[g] = open * (jaw_steps - k) / jaw_steps;
       }
     out->push_back(s);
+  }
+  if (layout) {
+    layout->begin[r] = 0;
+    layout->end[g] = out->size() - first;
+  }
+  if (layout) {
+    layout->begin[r] = 0;
+    layout->end[g] = out->size() - first;
   }
   return MotionFailure::kNone;
 }

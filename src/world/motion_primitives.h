@@ -24,6 +24,26 @@ struct MotionResolution {
 
 enum class MotionFailure { kNone, kUnreachable, kJointJump, kIllegalHandoff, kPoseMismatch };
 
+// How each arm's free path in a handoff goes, between home and its pre-grasp (closed jaws,
+// away from the needle): through these joint waypoints, listed from home outward (the receiver
+// goes out along them, the giver comes back along them reversed); none, the straight joint-space
+// line. Per arm, so a handoff and its reverse use the same route.
+struct HandoffRoute {
+  std::vector<Joints> via[2];
+  bool straight() const { return via[0].empty() && via[1].empty(); }
+};
+
+// Where each arm's free path lies in a handoff's samples: [begin, end) per arm (1, 2 at 0, 1).
+struct HandoffLayout {
+  size_t begin[2] = {0, 0}, end[2] = {0, 0};
+  // The arm whose free path holds sample i, 0 when it lies elsewhere (at the needle).
+  int freeArmAt(size_t i) const {
+    for (int k = 0; k < 2; ++k)
+      if (i >= begin[k] && i < end[k]) return k + 1;
+    return 0;
+  }
+};
+
 class MotionPrimitives {
  public:
   MotionPrimitives(const World& world, MotionResolution res = {}) : ctx_(world), res_(res) {}
@@ -35,7 +55,13 @@ class MotionPrimitives {
   MotionFailure transfer(const Pose& a, const Pose& b, const HeldBy& held,
                          std::vector<WorldSample>* out) const;
   MotionFailure handoff(const Pose& needle, const HeldBy& giver, const HeldBy& receiver,
-                        std::vector<WorldSample>* out) const;
+                        std::vector<WorldSample>* out, const HandoffRoute& route = {},
+                        HandoffLayout* layout = nullptr) const;
+  // The joints of `who` at its pre-grasp for holding the needle at `needle`.
+  IkResult preGrasp(const HeldBy& who, const Pose& needle) const;
+  // The straight joint-space line from a to b at the resolution (1 deg / 1 mm), both ends
+  // included, appended.
+  void jointPath(const Joints& a, const Joints& b, std::vector<Joints>* out) const;
 
   const MotionResolution& resolution() const { return res_; }
   const World& world() const { return ctx_; }
@@ -47,8 +73,8 @@ class MotionPrimitives {
   MotionFailure transferFrom(const Pose& a, const Pose& b, const HeldBy& held,
                              std::vector<WorldSample>* out) const;
   MotionFailure handoffFrom(const Pose& needle, const HeldBy& giver, const HeldBy& receiver,
-                            std::vector<WorldSample>* out) const;
-  bool jointPath(const Joints& a, const Joints& b, std::vector<Joints>* out) const;
+                            std::vector<WorldSample>* out, const HandoffRoute& route,
+                            HandoffLayout* layout) const;
   bool cartesianPath(int arm, const Pose& a, const Pose& b, std::vector<Joints>* out) const;
   bool continuous(const Joints& a, const Joints& b) const;
   const World& ctx_;

@@ -30,9 +30,29 @@ PlanCheck checkPlan(const World& world, const Plan& plan, const PlanCheckToleran
   bool prev_ok = false;
   PartDistances prev_distances;
   auto kindOf = [](Fault f) { return "fault " + std::to_string(static_cast<int>(f)); };
+  // The plan's first and last samples are the problem's start and goal, which may lie inside
+  // the clearance: the stretches next to them are checked by their own rule, the rest densely.
+  std::vector<WorldSample> all;
+  for (const Motion& m : plan.motions)
+    for (const TrajectorySample& s : m.trajectory) all.push_back(worldSampleOf(world, s));
+  size_t lo = 0, hi = all.empty() ? 0 : all.size() - 1;
+  for (const bool from_last : {false, true}) {
+    if (all.empty()) break;
+    size_t clear = 0;
+    const MotionCheck end = checkEndStretch(world, query, all, from_last, &clear, true);
+    if (!end.ok) {
+      fail(kindOf(end.why.fault), std::string("next to the ") + (from_last ? "goal" : "start") +
+                                      ", sample " + std::to_string(end.step) + ": " +
+                                      end.why.describe());
+      continue;
+    }
+    (from_last ? hi : lo) = clear;
+  }
+  size_t index = 0;
   for (size_t mi = 0; mi < plan.motions.size(); ++mi) {
     for (const TrajectorySample& s : plan.motions[mi].trajectory) {
       ++r.samples;
+      const size_t g = index++;
       std::ostringstream at;
       at << "motion " << mi << " at t = " << s.t << " s";
       bool jumped = false;
@@ -53,7 +73,14 @@ PlanCheck checkPlan(const World& world, const Plan& plan, const PlanCheckToleran
         }
         if (s.t < prev->t) fail("time", at.str() + ": time goes backwards");
       }
-      const WorldSample w = worldSampleOf(world, s);
+      const WorldSample& w = all[g];
+      if (g < lo || g > hi) {
+        // Checked as part of an end's stretch, the steps to its neighbours too.
+        prev = &s;
+        prev_world = w;
+        prev_ok = false;
+        continue;
+      }
       const SampleCheck c =
           world.check(query, w, true, SceneModel::kPlanningClearance, /*distances=*/true);
       PartDistances distances;

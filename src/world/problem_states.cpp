@@ -16,10 +16,10 @@ HybridState resolveState(const World& world, const StateSpec& spec, const std::s
       throw InputError(file, field + ".joints[" + std::to_string(j) + "]",
                        std::string(PsmKinematics::jointName(j)) + " is outside its limits");
     w.needle = world.needleFromJoints(spec.arm, *spec.joints, spec.grasp);
-    c = world.check(world.holding(w.held, *spec.joints, w.needle), true);
+    c = world.check(world.holding(w.held, *spec.joints, w.needle), true, 0.0);
   } else {
     w.needle = toPose(*spec.needle);
-    c = world.checkState(w.needle, w.held, true);
+    c = world.checkState(w.needle, w.held, true, nullptr, 0.0);
     where = field + ".needle";
   }
   switch (c.fault) {
@@ -31,9 +31,7 @@ HybridState resolveState(const World& world, const StateSpec& spec, const std::s
                            " cannot hold the needle there with grasp " +
                            std::to_string(spec.grasp) + ": " + describe(c.ik));
     case Fault::kCollision:
-      throw InputError(file, field,
-                       "state is in collision: " + c.contacts.front().body1 + " touches " +
-                           c.contacts.front().body2);
+      throw InputError(file, field, "state is in collision: " + c.describe());
     case Fault::kOutOfView:
       throw InputError(file, field,
                        "the needle is outside the endoscope's view (planning keeps it in view)");

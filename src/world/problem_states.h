@@ -11,6 +11,8 @@
 
 namespace nr {
 
+// A problem's start or goal as a hybrid state, checked by the one rule except that it may lie
+// inside the planning clearance as long as it touches nothing (world/motion_check.h: ends).
 HybridState resolveState(const World& world, const StateSpec& spec, const std::string& file,
                          const std::string& field);
 

@@ -1,5 +1,6 @@
 #include "world/world.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -47,11 +48,20 @@ std::string SampleCheck::describe() const {
       return "both grippers hold the same arc sector";
     case Fault::kOutOfView:
       return "the needle is outside the endoscope's view";
-    case Fault::kCollision:
+    case Fault::kCollision: {
       if (contacts.empty()) return "something comes within the planning clearance";
-      s << contacts.front().body1 << " comes within the " << SceneModel::kPlanningClearance * 1000
-        << " mm clearance of " << contacts.front().body2;
+      // The nearest pair names the fault; "touches" only for one that does.
+      const ContactPair& k = *std::min_element(
+          contacts.begin(), contacts.end(),
+          [](const ContactPair& x, const ContactPair& y) { return x.distance < y.distance; });
+      if (k.distance < 0) {
+        s << k.body1 << " touches " << k.body2;
+      } else {
+        s << k.body1 << " comes within the " << SceneModel::kPlanningClearance * 1000
+          << " mm clearance of " << k.body2 << " (" << k.distance * 1000 << " mm)";
+      }
       return s.str();
+    }
   }
   return "";
 }
@@ -122,7 +132,7 @@ WorldSample World::holding(const HeldBy& held, const Joints& q, const Pose& need
 }
 
 SampleCheck World::checkState(SceneQuery& query, const Pose& needle, const HeldBy& held,
-                              bool explain, WorldSample* sample) const {
+                              bool explain, WorldSample* sample, double required) const {
   if ((held.arm != 1 && held.arm != 2) || !grasps.contains(held.grasp)) {
     SampleCheck r;
     r.fault = Fault::kBadHolder;
@@ -138,7 +148,7 @@ SampleCheck World::checkState(SceneQuery& query, const Pose& needle, const HeldB
   }
   const WorldSample s = holding(held, ik.q, needle);
   if (sample) *sample = s;
-  return check(query, s, explain);
+  return check(query, s, explain, required);
 }
 
 }  // namespace nr

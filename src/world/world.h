@@ -103,16 +103,21 @@ struct World {
   SampleCheck check(SceneQuery& query, const WorldSample& s, bool explain = false,
                     double required = SceneModel::kPlanningClearance, bool distances = false) const;
   // The same on this thread's query from the pool.
-  SampleCheck check(const WorldSample& s, bool explain = false) const {
-    return check(queries.local(), s, explain);
+  SampleCheck check(const WorldSample& s, bool explain = false,
+                    double required = SceneModel::kPlanningClearance) const {
+    return check(queries.local(), s, explain, required);
   }
   // A hybrid state (needle pose, holder): the holder at the joints that hold the needle there
   // (kUnreachable when none within limits), the other arm at home, then check().
+  // `required` as for check(): a problem's start or goal needs only 0 (it may lie inside the
+  // clearance, touching nothing; world/motion_check.h).
   SampleCheck checkState(SceneQuery& query, const Pose& needle, const HeldBy& held,
-                         bool explain = false, WorldSample* sample = nullptr) const;
+                         bool explain = false, WorldSample* sample = nullptr,
+                         double required = SceneModel::kPlanningClearance) const;
   SampleCheck checkState(const Pose& needle, const HeldBy& held, bool explain = false,
-                         WorldSample* sample = nullptr) const {
-    return checkState(queries.local(), needle, held, explain, sample);
+                         WorldSample* sample = nullptr,
+                         double required = SceneModel::kPlanningClearance) const {
+    return checkState(queries.local(), needle, held, explain, sample, required);
   }
   // The instant a hybrid state stands for: holder at `q`, the other arm at home.
   WorldSample holding(const HeldBy& held, const Joints& q, const Pose& needle) const;

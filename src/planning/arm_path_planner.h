@@ -1,0 +1,39 @@
+// Owns planning one arm's free path in a handoff (between home and its pre-grasp, jaws closed)
+// when the straight joint-space line is blocked: OMPL's RRT-Connect on the six joints within
+// their limits, the other arm holding the needle where it is as an obstacle, then OMPL's
+// PathSimplifier. Both are seeded and bounded by iterations, not time, so the same question on
+// any machine gets the same route. Every configuration and segment is judged by the world's
+// rules (World::check, checkMotion on the segment's samples), as the whole handoff is again
+// afterwards.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "world/motion_primitives.h"
+
+namespace nr {
+
+struct ArmPathBudget {
+  int iterations = 150;     // RRT-Connect iterations
+  int shortcut_steps = 30;  // PathSimplifier::shortcutPath attempts
+  double range = 0.4;       // RRT-Connect's step in joint space (rad, m mixed)
+};
+
+class ArmPathPlanner {
+ public:
+  ArmPathPlanner(const MotionPrimitives& mp, SceneQuery& query, ArmPathBudget budget = {})
+      : mp_(mp), query_(query), budget_(budget) {}
+  // Waypoints strictly between home and `to` for `arm`, the rest of the world as in `others`
+  // (whose `arm` fields are replaced: jaws closed, holding nothing); nothing when no route was
+  // found within the budget.
+  std::optional<std::vector<Joints>> plan(int arm, const Joints& to, const WorldSample& others,
+                                          unsigned seed) const;
+
+ private:
+  const MotionPrimitives& mp_;
+  SceneQuery& query_;
+  ArmPathBudget budget_;
+};
+
+}  // namespace nr
