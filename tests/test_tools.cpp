@@ -64,10 +64,12 @@ TEST_F(ToolTest, DefaultRunPlansExecutesVerifiesAndWritesEverything) {
   EXPECT_EQ(report["format"], "needle-regrasp-report/1");
   EXPECT_TRUE(report["planning"]["solved"].get<bool>());
   EXPECT_EQ(report["planning"]["handoffs"], 3);
+  EXPECT_EQ(report["planning"]["handoffs_needed"], 3);  // Table I, beside what the plan spends
   EXPECT_TRUE(report["execution"]["verified"].get<bool>());
   EXPECT_TRUE(report["failures"].empty());
   const json plan = readJson(out_ / "plan.json");
   EXPECT_EQ(plan["format"], "needle-regrasp-plan/1");
+  EXPECT_EQ(plan["handoffs_needed"], 3);
   EXPECT_EQ(plan["motions"].size(), report["planning"]["motions"].get<size_t>());
   // Frames: listed, present, decodable, not blank, the asked size.
   ASSERT_GE(report["frames"].size(), 4u);
