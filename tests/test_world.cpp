@@ -3,8 +3,11 @@
 // still refused when the straight step between two samples passes through the endoscope.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <random>
+#include <tuple>
+#include <vector>
 
 #include "scene_fixture.h"
 #include "world/motion_check.h"
@@ -284,6 +287,54 @@ std::vector<Eigen::Vector3d> boxSurface(const Eigen::Vector3d& c, const Eigen::M
 // model asks is held against independent geometry: a reported distance is never above the true
 // one (beyond the 0.05 mm sampling of box surfaces), and a pair not reported is truly no closer
 // than its margin; the jaws' enclosing capsules are never further than the boxes they enclose.
+TEST_F(WorldTest, OwnNarrowPhaseFindsExactlyWhatMjCollisionFinds) {
+  // Near configurations (PSM2 pointed at the needle PSM1 holds, backed off 0-20 mm, sometimes
+  // at home, jaws open or closed) on every kind of model a query uses.
+  mjData* d = mj_makeData(scene_->planningModel());
+  SceneQuery query(scene_);
+  std::mt19937 rng(21);
+  long compared = 0;
+  int samples = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    WorldSample s = held(PsmKinematics::uniformWithinLimits(rng));
+    const int grasp = std::uniform_int_distribution<int>(0, 146)(rng);
+    const IkResult ik = ctx().holdingJoints(2, s.needle, grasp);
+    if (!ik.ok()) continue;
+    if (trial % 5 != 0) {
+      s.q[1] = ik.q;
+      s.q[1][2] -= std::uniform_real_distribution<double>(0.0, 0.02)(rng);
+      s.jaw[1] = std::uniform_real_distribution<double>(0.0, 0.8)(rng);
+      s.at_needle[1] = trial % 3 == 0;
+    }
+    ++samples;
+    for (const bool distances : {true, false}) {
+      query.proximity(s, nullptr, distances);
+      const unsigned v = SceneQuery::variantOf(s);
+      const mjModel* m = distances ? scene_->planningModel(v) : scene_->clearanceModel(v);
+      writeSample(*scene_, s, d->qpos);
+      mj_kinematics(m, d);
+      mj_collision(m, d);
+      std::vector<std::tuple<int, int, double>> ours, theirs;
+      for (const SceneQuery::GeomContact& k : query.contacts()) {
+        const auto [a, b] = std::minmax(k.geom1, k.geom2);
+        ours.emplace_back(a, b, k.dist);
+      }
+      for (int i = 0; i < d->ncon; ++i) {
+        const auto [a, b] = std::minmax(d->contact[i].geom1, d->contact[i].geom2);
+        theirs.emplace_back(a, b, d->contact[i].dist);
+      }
+      std::sort(ours.begin(), ours.end());
+      std::sort(theirs.begin(), theirs.end());
+      // The same collision functions on the same frames: the same numbers, bit for bit.
+      ASSERT_EQ(ours, theirs) << "trial " << trial << (distances ? " (distances)" : "");
+      compared += static_cast<long>(theirs.size());
+    }
+  }
+  mj_deleteData(d);
+  EXPECT_GT(samples, 300);
+  EXPECT_GT(compared, 5000) << "the premise: many contacts compared";
+}
+
 TEST_F(WorldTest, ReportedDistancesAreNeverAboveTheTrueOnes) {
   mjData* d = mj_makeData(scene_->planningModel());
   const mjModel* m = nullptr;

@@ -310,6 +310,8 @@ void SceneModel::makePlanningModels() {
     }
     planning_models_[v] = p;
     clearance_models_[v] = c;
+    planning_pairs_[v] = narrowPairsOf(p);
+    clearance_pairs_[v] = narrowPairsOf(c);
     // Which part pairs this variant asks: a geom pair with compatible bits, not within one arm
     // (excluded or parent and child by construction) and not within one part. Not reported, a
     // pair is at least as far as its margin: its geoms' (the clearance), its bounds'.
@@ -339,6 +341,52 @@ void SceneModel::makePlanningModels() {
         if (asked_[v][a * n + b])
           asked_pairs_[v].emplace_back(static_cast<int>(a), static_cast<int>(b));
   }
+}
+
+std::vector<PartPairGeoms> SceneModel::narrowPairsOf(const mjModel* m) const {
+  // Explicit <pair> elements would need their own margins and gaps; the scenes have none.
+  if (m->npair != 0)
+    throw InputError(path_, "contact/pair", "explicit contact pairs are not supported");
+  const bool filter_parent = !(m->opt.disableflags & mjDSBL_FILTERPARENT);
+  auto excluded = [m](int b1, int b2) {
+    const int signature = ((std::min(b1, b2) + 1) << 16) + std::max(b1, b2) + 1;  // mjmodel.h
+    for (int k = 0; k < m->nexclude; ++k)
+      if (m->exclude_signature[k] == signature) return true;
+    return false;
+  };
+  auto filtered = [&](int g1, int g2) {
+    if (!(m->geom_contype[g1] & m->geom_conaffinity[g2]) &&
+        !(m->geom_contype[g2] & m->geom_conaffinity[g1]))
+      return true;
+    const int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
+    const int w1 = m->body_weldid[b1], w2 = m->body_weldid[b2];
+    if (w1 == w2) return true;
+    const int p1 = m->body_weldid[m->body_parentid[w1]], p2 = m->body_weldid[m->body_parentid[w2]];
+    if (filter_parent && w1 != 0 && w2 != 0 && (w1 == p2 || w2 == p1)) return true;
+    return excluded(b1, b2);
+  };
+  std::vector<PartPairGeoms> out;
+  const size_t n = collision_parts_.size();
+  for (size_t a = 0; a < n; ++a)
+    for (size_t b = a + 1; b < n; ++b) {
+      PartPairGeoms group;
+      group.a = static_cast<int>(a);
+      group.b = static_cast<int>(b);
+      for (int g1 : collision_parts_[a].geoms)
+        for (int g2 : collision_parts_[b].geoms) {
+          if (filtered(g1, g2)) continue;
+          GeomPair p;
+          const bool swap = m->geom_type[g1] > m->geom_type[g2];
+          p.g1 = swap ? g2 : g1;
+          p.g2 = swap ? g1 : g2;
+          p.margin = std::max(m->geom_margin[g1], m->geom_margin[g2]);
+          if (!mjCOLLISIONFUNC[m->geom_type[p.g1]][m->geom_type[p.g2]]) continue;
+          group.margin = std::max(group.margin, p.margin);
+          group.pairs.push_back(p);
+        }
+      if (!group.pairs.empty()) out.push_back(std::move(group));
+    }
+  return out;
 }
 
 std::string SceneModel::bodyName(int body) const {

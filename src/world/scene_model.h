@@ -41,6 +41,20 @@ struct CollisionPart {
   bool carried_by[6] = {};  // which of its arm's DH joints move it
 };
 
+// One geom pair a query asks the narrow phase, in the order MuJoCo's collision table wants
+// (geom_type[g1] <= geom_type[g2]), with the margin mj_collision would give it.
+struct GeomPair {
+  int g1 = -1, g2 = -1;
+  double margin = 0;
+};
+// The geom pairs joining two collision parts, asked only when the parts' bounding spheres come
+// within `margin` (the largest of their pairs').
+struct PartPairGeoms {
+  int a = -1, b = -1;
+  double margin = 0;
+  std::vector<GeomPair> pairs;
+};
+
 class SceneModel {
  public:
   // Compiles the MJCF file. Throws InputError naming the file and what is wrong (compile error,
@@ -113,6 +127,13 @@ class SceneModel {
     return bound_floor_[variant]
                        [static_cast<size_t>(a) * collision_parts_.size() + static_cast<size_t>(b)];
   }
+  // The narrow phase a query of this variant runs in place of mj_collision: every geom pair that
+  // MuJoCo's own filters pass on that model (contact bits; not one weld body, nor a weld body
+  // and its weld parent; not excluded), grouped by part pair. It gives mj_collision's contacts
+  // (tested) without its broad phase, whose sort costs more than the pairs it saves here.
+  const std::vector<PartPairGeoms>& narrowPairs(unsigned variant, bool distances) const {
+    return (distances ? planning_pairs_ : clearance_pairs_)[variant];
+  }
   // Whether the geom is a bound: a planning-only capsule enclosing a collision geom (named
   // after it with "_bound"), or a stretch of the needle ("needle_bound_k").
   bool isBoundGeom(int geom) const { return bound_of_[static_cast<size_t>(geom)] != -1; }
@@ -133,6 +154,8 @@ class SceneModel {
   mjModel* model_ = nullptr;
   std::array<mjModel*, kVariants> planning_models_{};
   std::array<mjModel*, kVariants> clearance_models_{};
+  std::array<std::vector<PartPairGeoms>, kVariants> planning_pairs_, clearance_pairs_;
+  std::vector<PartPairGeoms> narrowPairsOf(const mjModel* m) const;
   std::string path_;
   std::array<ArmIndex, 2> arms_;
   int needle_body_ = -1, needle_qpos_ = -1, needle_dof_ = -1;

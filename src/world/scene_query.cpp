@@ -65,7 +65,7 @@ Proximity SceneQuery::proximity(const WorldSample& c, std::vector<ContactPair>* 
   const mjModel* m = distances ? scene_->planningModel(variant) : scene_->clearanceModel(variant);
   writeSample(*scene_, c, data_->qpos);
   mj_kinematics(m, data_);
-  mj_collision(m, data_);
+  collide(m, scene_->narrowPairs(variant, distances));
   // The variant keeps allowed pairs out of MuJoCo altogether; every contact counts.
   Proximity p;
   // Per pair of parts: the nearest real geometry (at least the clearance when not reported)
@@ -80,8 +80,7 @@ Proximity SceneQuery::proximity(const WorldSample& c, std::vector<ContactPair>* 
             scene_->boundPairFloor(v, static_cast<int>(a), static_cast<int>(b));
       }
   }
-  for (int i = 0; i < data_->ncon; ++i) {
-    const mjContact& k = data_->contact[i];
+  for (const GeomContact& k : contacts_) {
     p.bound = std::min(p.bound, k.dist);
     const bool bound = scene_->isBoundGeom(k.geom1);  // bounds pair only with bounds
     if (distances) {
@@ -101,6 +100,36 @@ Proximity SceneQuery::proximity(const WorldSample& c, std::vector<ContactPair>* 
       if (!std::isinf(bound_distance_[i]))
         part_distance_[i] = std::max(part_distance_[i], bound_distance_[i]);
   return p;
+}
+
+void SceneQuery::collide(const mjModel* m, const std::vector<PartPairGeoms>& groups) {
+  contacts_.clear();
+  const std::vector<CollisionPart>& parts = scene_->collisionParts();
+  part_centre_.resize(parts.size());
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const int b = parts[i].body;
+    part_centre_[i] =
+        Eigen::Map<const Eigen::Vector3d>(data_->xpos + 3 * b) +
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data_->xmat + 9 * b) *
+            parts[i].sphere_centre;
+  }
+  mjContact found[mjMAXCONPAIR];
+  for (const PartPairGeoms& group : groups) {
+    const size_t a = static_cast<size_t>(group.a), b = static_cast<size_t>(group.b);
+    const double reach = parts[a].sphere_radius + parts[b].sphere_radius + group.margin;
+    if ((part_centre_[a] - part_centre_[b]).squaredNorm() > reach * reach) continue;
+    for (const GeomPair& p : group.pairs) {
+      // mj_collision's own sphere test, then its collision function.
+      const double r = m->geom_rbound[p.g1] + m->geom_rbound[p.g2] + p.margin;
+      if ((Eigen::Map<const Eigen::Vector3d>(data_->geom_xpos + 3 * p.g1) -
+           Eigen::Map<const Eigen::Vector3d>(data_->geom_xpos + 3 * p.g2))
+              .squaredNorm() > r * r)
+        continue;
+      const int n = mjCOLLISIONFUNC[m->geom_type[p.g1]][m->geom_type[p.g2]](m, data_, found, p.g1,
+                                                                            p.g2, p.margin);
+      for (int k = 0; k < n; ++k) contacts_.push_back(GeomContact{p.g1, p.g2, found[k].dist});
+    }
+  }
 }
 
 Pose SceneQuery::tipPose(int arm) const { return sitePose(data_, scene_->arm(arm).tip_site); }

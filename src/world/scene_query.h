@@ -63,6 +63,13 @@ class SceneQuery {
   }
   const SceneModel& scene() const { return *scene_; }
   const mjData* data() const { return data_; }
+  // After proximity(): every contact the narrow phase found (geoms and distance), as
+  // mj_collision would have reported them.
+  struct GeomContact {
+    int geom1 = -1, geom2 = -1;
+    double dist = 0;
+  };
+  const std::vector<GeomContact>& contacts() const { return contacts_; }
   long queries() const { return queries_; }
   long distanceQueries() const { return distance_queries_; }  // of queries(), with distances
 
@@ -72,6 +79,9 @@ class SceneQuery {
   long queries_ = 0, distance_queries_ = 0;
   size_t n_parts_ = 0;
   std::vector<double> part_distance_, bound_distance_;
+  std::vector<GeomContact> contacts_;
+  std::vector<Eigen::Vector3d> part_centre_;
+  void collide(const mjModel* m, const std::vector<PartPairGeoms>& groups);
 };
 
 // Writes an instant of the world into any qpos (the executor uses it to start the simulation).
