@@ -88,7 +88,7 @@ int run(int argc, char** argv) {
                  "of each is its Table I count; --trials and --seed do not apply)");
   int planner_threads = 1;
   app.add_option("--planner-threads", planner_threads,
-                 "searches on one solve, each on its own thread; the first solution wins")
+                 "searches on one solve, each on its own thread; the first finished plan wins")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   try {

@@ -70,7 +70,7 @@ int run(int argc, char** argv) {
   app.add_flag("--no-render", no_render, "skip the PNG key frames");
   int planner_threads = 1;
   app.add_option("--planner-threads", planner_threads,
-                 "searches on one solve, each on its own thread; the first solution wins (one "
+                 "searches on one solve, each on its own thread; the first finished plan wins (one "
                  "search is deterministic given the seed)")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));

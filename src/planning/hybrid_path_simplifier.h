@@ -22,8 +22,9 @@ class HybridPathSimplifier {
   HybridPathSimplifier(
       const World& ctx, const RegraspStateValidityChecker& states,
       const RegraspMotionValidator& motions,
-      std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max())
-      : ctx_(ctx), states_(states), motions_(motions), deadline_(deadline) {}
+      std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max(),
+      const CheckCounters* counters = nullptr)
+      : ctx_(ctx), states_(states), motions_(motions), deadline_(deadline), counters_(counters) {}
 
   // Returns true when the path changed. The result starts and ends where the input did.
   bool reduceHandoffs(std::vector<HybridState>& path) const;
@@ -49,7 +50,10 @@ class HybridPathSimplifier {
   const RegraspStateValidityChecker& states_;
   const RegraspMotionValidator& motions_;
   std::chrono::steady_clock::time_point deadline_;
-  bool late() const { return std::chrono::steady_clock::now() > deadline_; }
+  const CheckCounters* counters_;  // its search was abandoned (another won): stop too
+  bool late() const {
+    return (counters_ && counters_->abandoned()) || std::chrono::steady_clock::now() > deadline_;
+  }
 };
 
 }  // namespace nr

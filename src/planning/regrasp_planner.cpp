@@ -58,26 +58,26 @@ PlanningResult RegraspPlanner::solve(const HybridState& start, const HybridState
   // The helper searches' queries belong to the planner and are kept for its next solve.
   while (static_cast<int>(helper_queries_.size()) < threads - 1)
     helper_queries_.push_back(std::make_unique<SceneQuery>(ctx_.scene));
-  // Several searches with different seeds; the first exact solution ends the others.
+  // Several searches with different seeds, each solving and polishing its own plan; the first
+  // to have a finished plan ends the others (the polish is a good part of a solve: racing only
+  // the trees would leave it on one core).
   const auto t0 = std::chrono::steady_clock::now();
   std::atomic<bool> found{false};
-  std::atomic<int> winner{-1};
   std::vector<PlanningResult> results(static_cast<size_t>(threads));
   auto run = [&](int i) {
     // The first search uses the seed itself, as a single search would.
     const unsigned s = i == 0 ? seed : seed * 2654435761u + static_cast<unsigned>(i);
     SceneQuery& query = i == 0 ? own : *helper_queries_[static_cast<size_t>(i - 1)];
     results[static_cast<size_t>(i)] = search(query, start, goal, time_limit_s, s, stop, &found);
-    if (results[static_cast<size_t>(i)].solved) {
-      int none = -1;
-      winner.compare_exchange_strong(none, i);
-    }
   };
   std::vector<std::thread> pool;
   for (int i = 1; i < threads; ++i) pool.emplace_back(run, i);
   run(0);
   for (std::thread& t : pool) t.join();
-  PlanningResult r = results[static_cast<size_t>(winner >= 0 ? winner.load() : 0)];
+  size_t winner = 0;
+  for (size_t i = 0; i < results.size(); ++i)
+    if (results[i].finished_first) winner = i;
+  PlanningResult r = results[winner];
   // What all searches cost, and how long until the first had its plan.
   r.state_checks = r.motion_checks = r.scene_queries = r.distance_queries = 0;
   for (const PlanningResult& each : results) {
@@ -140,12 +140,8 @@ PlanningResult RegraspPlanner::search(SceneQuery& query, const HybridState& star
                                             }));
   const ob::PlannerStatus status = planner->solve(ptc);
   r.solved = status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
-  // The first search to finish ends the others (they then report no plan); its own checks
-  // (simplifying) carry on.
-  if (r.solved && found) {
-    found->store(true);
-    counters.abandon = nullptr;
-  }
+  // A search that another has beaten stops at its next check, in its tree or in its polish
+  // (whose checks then fail and change nothing); its result is not kept.
   if (r.solved) {
     auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
     for (const ob::State* st : path->getStates())
@@ -158,7 +154,7 @@ PlanningResult RegraspPlanner::search(SceneQuery& query, const HybridState& star
       const auto deadline = std::chrono::steady_clock::now() +
                             std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                 std::chrono::duration<double>(std::min(left, kSimplifyBudget)));
-      HybridPathSimplifier simplifier(ctx_, *checker, *validator, deadline);
+      HybridPathSimplifier simplifier(ctx_, *checker, *validator, deadline, &counters);
       simplifier.reduceHandoffs(r.path);
       if (!leg && config_.fewest_handoff_attempts > 0 &&
           countHandoffs(r.path) > handoffCount(ctx_.grasps, start.held, goal.held)) {
@@ -169,7 +165,7 @@ PlanningResult RegraspPlanner::search(SceneQuery& query, const HybridState& star
         const auto until = std::chrono::steady_clock::now() +
                            std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                std::chrono::duration<double>(share));
-        HybridPathSimplifier direct(ctx_, *checker, *validator, until);
+        HybridPathSimplifier direct(ctx_, *checker, *validator, until, &counters);
         // A leg the straight transfer cannot make is searched like a problem of its own, on
         // this thread's query, briefly: a pose whose leg is hard is one of many.
         constexpr double kLegLimit = 0.1;
@@ -180,7 +176,7 @@ PlanningResult RegraspPlanner::search(SceneQuery& query, const HybridState& star
               std::chrono::duration<double>(until - std::chrono::steady_clock::now()).count();
           if (left <= 0) return false;
           const PlanningResult way = search(query, a, b, std::min(left, kLegLimit),
-                                            seed * 2654435761u + ++legs, stop, nullptr, true);
+                                            seed * 2654435761u + ++legs, stop, found, true);
           counters.state_checks += way.state_checks;
           counters.motion_checks += way.motion_checks;
           if (!way.solved || way.handoffs() != 0) return false;
@@ -188,6 +184,8 @@ PlanningResult RegraspPlanner::search(SceneQuery& query, const HybridState& star
           return true;
         };
         std::mt19937 rng(seed * 2246822519u + 7);
+        // Racing searches do not share the attempts: halved, each misses what one search finds
+        // (measured: one more plan over N per 100 with two threads).
         r.fewer_found =
             direct.fewestHandoffs(r.path, rng, config_.fewest_handoff_attempts, connect);
       }
@@ -201,6 +199,10 @@ PlanningResult RegraspPlanner::search(SceneQuery& query, const HybridState& star
             ? HandoffRoute{}
             : validator->route(r.path[i - 1].needle, r.path[i - 1].held, r.path[i].held));
   r.routes_planned = validator->routesPlanned();
+  if (found && r.solved && !leg) {
+    bool none = false;
+    r.finished_first = found->compare_exchange_strong(none, true);
+  }
   r.time_s = ompl::time::seconds(ompl::time::now() - t0);
   ob::PlannerData data(si);
   planner->getPlannerData(data);

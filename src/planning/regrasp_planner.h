@@ -50,6 +50,7 @@ struct PlanningResult {
   std::vector<HandoffRoute> routes;
   long routes_planned = 0;   // free paths planned while solving
   bool fewer_found = false;  // the direct search replaced a path with extra handoffs
+  bool finished_first = false;  // of several searches on one solve, this one's plan is kept
   int handoffs() const;
 };
 
@@ -64,8 +65,9 @@ class RegraspPlanner {
   const PlannerConfig& config() const { return config_; }
 
  private:
-  // One RRT-Connect search; ends early when `found` is set by another search. A `leg` is a
-  // search between two states of one holder for the direct search: no direct search of its own.
+  // One RRT-Connect search and its polish; ends early when `found` is set by another search,
+  // and sets it when it finishes first. A `leg` is a search between two states of one holder
+  // for the direct search: no direct search of its own, and it only watches `found`.
   PlanningResult search(SceneQuery& query, const HybridState& start, const HybridState& goal,
                         double time_limit_s, unsigned seed, const std::atomic<bool>* stop,
                         std::atomic<bool>* found, bool leg = false) const;
