@@ -48,6 +48,7 @@ if(NR_FUZZ)
 endif()
 
 add_library(nr_core STATIC
+  src/kinematics/needle_drive.cpp
   src/kinematics/psm_kinematics.cpp
   src/kinematics/se3.cpp
   src/grasps/grasp_set.cpp
@@ -85,7 +86,8 @@ add_library(nr_world STATIC
   src/world/motion_check.cpp
   src/world/plan_checker.cpp
   src/world/problem_states.cpp
-  src/world/problem_generator.cpp)
+  src/world/problem_generator.cpp
+  src/world/stitch.cpp)
 target_link_libraries(nr_world PUBLIC nr_core mujoco::mujoco)
 
 add_library(nr_planning STATIC

@@ -1,7 +1,8 @@
 <!--
-  Template of scenes/dual_psm_needle.xml. Do not edit the generated scene: edit this file or
-  the models it copies from, then run  cmake -P scripts/generate_scene.cmake  (a test checks
-  that the shipped scene is up to date).
+  Template of scenes/dual_psm_needle.xml and scenes/suture_pad.xml (the same scene plus the
+  tissue pad). Do not edit the generated scenes: edit this file or the models it copies from,
+  then run  cmake -P scripts/generate_scene.cmake  (a test checks that the shipped scenes are
+  up to date).
 
   World frame: origin at the workspace centre, z up, metres. Each PSM base (its RCM) sits
   0.15 m from the origin, turned 30 deg toward the centre about world y (PSM1 +30 deg at +x,

@@ -1,11 +1,17 @@
-# Writes scenes/dual_psm_needle.xml from models/dual_psm_needle.xml.in and the one-PSM,
-# endoscope and needle models. MuJoCo 2.2.2 has no model attachment, so the two PSMs are two
-# name-prefixed copies of models/psm.xml.
-#   cmake -P scripts/generate_scene.cmake            (writes the shipped scene)
-#   cmake -DOUT=/tmp/x.xml -P scripts/generate_scene.cmake
+# Writes scenes/dual_psm_needle.xml and scenes/suture_pad.xml from models/dual_psm_needle.xml.in
+# and the one-PSM, endoscope and needle models. MuJoCo 2.2.2 has no model attachment, so the
+# two PSMs are two name-prefixed copies of models/psm.xml. The suture-pad scene is the same
+# plus the tissue pad (models/tissue_pad.xml), and the instruments' contype gains the bit the
+# pad's conaffinity has, so that instruments collide with it and the needle does not.
+#   cmake -P scripts/generate_scene.cmake            (writes both shipped scenes)
+#   cmake -DOUT=/tmp/x.xml [-DVARIANT=pad] -P scripts/generate_scene.cmake
 get_filename_component(ROOT "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
 if(NOT DEFINED OUT)
-  set(OUT "${ROOT}/scenes/dual_psm_needle.xml")
+  set(outputs "${ROOT}/scenes/dual_psm_needle.xml" default "${ROOT}/scenes/suture_pad.xml" pad)
+elseif(DEFINED VARIANT)
+  set(outputs "${OUT}" "${VARIANT}")
+else()
+  set(outputs "${OUT}" default)
 endif()
 
 function(section file name outvar)
@@ -54,5 +60,34 @@ prefixed("${contact}" psm2 PSM2_CONTACT)
 prefixed("${actuator}" psm1 PSM1_ACTUATOR)
 prefixed("${actuator}" psm2 PSM2_ACTUATOR)
 
-configure_file("${ROOT}/models/dual_psm_needle.xml.in" "${OUT}" @ONLY)
-message(STATUS "wrote ${OUT}")
+section(tissue_pad.xml ASSETS pad_assets)
+section(tissue_pad.xml BODY pad_body)
+set(plain_defaults "${DEFAULTS}")
+list(LENGTH outputs n)
+math(EXPR last "${n} - 1")
+foreach(i RANGE 0 ${last} 2)
+  math(EXPR j "${i} + 1")
+  list(GET outputs ${i} out)
+  list(GET outputs ${j} variant)
+  if(variant STREQUAL "pad")
+    set(MODEL "suture_pad")
+    set(instrument "<geom contype=\"1\" conaffinity=\"1\" condim=\"3\" group=\"2\"")
+    string(FIND "${plain_defaults}" "${instrument}" found)
+    if(found EQUAL -1)
+      message(FATAL_ERROR "models/psm.xml: the dvrk default geom line changed; expected ${instrument}")
+    endif()
+    string(REPLACE "${instrument}" "<geom contype=\"3\" conaffinity=\"1\" condim=\"3\" group=\"2\""
+      DEFAULTS "${plain_defaults}")
+    set(PAD_ASSETS "\n  <asset>\n${pad_assets}\n  </asset>")
+    set(TISSUE_PAD "\n${pad_body}")
+  elseif(variant STREQUAL "default")
+    set(MODEL "dual_psm_needle")
+    set(DEFAULTS "${plain_defaults}")
+    set(PAD_ASSETS "")
+    set(TISSUE_PAD "")
+  else()
+    message(FATAL_ERROR "VARIANT must be default or pad, not ${variant}")
+  endif()
+  configure_file("${ROOT}/models/dual_psm_needle.xml.in" "${out}" @ONLY)
+  message(STATUS "wrote ${out}")
+endforeach()

@@ -32,19 +32,25 @@ add_test(NAME layers_check_refuses_an_upward_include
           -P ${CMAKE_SOURCE_DIR}/scripts/check_layers.cmake)
 set_tests_properties(layers_check_refuses_an_upward_include PROPERTIES WILL_FAIL TRUE)
 
-# The shipped scene must be what the generator makes from models/.
-add_test(NAME scene_is_generated_from_models
-  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/generated_scene.xml
-          -P ${CMAKE_SOURCE_DIR}/scripts/generate_scene.cmake)
-add_test(NAME scene_matches_shipped
-  COMMAND ${CMAKE_COMMAND} -E compare_files ${CMAKE_BINARY_DIR}/generated_scene.xml
-          ${CMAKE_SOURCE_DIR}/scenes/dual_psm_needle.xml)
-set_tests_properties(scene_matches_shipped PROPERTIES DEPENDS scene_is_generated_from_models)
+# The shipped scenes must be what the generator makes from models/.
+foreach(pair "default;dual_psm_needle" "pad;suture_pad")
+  list(GET pair 0 variant)
+  list(GET pair 1 name)
+  add_test(NAME scene_${name}_is_generated_from_models
+    COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/generated_${name}.xml -DVARIANT=${variant}
+            -P ${CMAKE_SOURCE_DIR}/scripts/generate_scene.cmake)
+  add_test(NAME scene_${name}_matches_shipped
+    COMMAND ${CMAKE_COMMAND} -E compare_files ${CMAKE_BINARY_DIR}/generated_${name}.xml
+            ${CMAKE_SOURCE_DIR}/scenes/${name}.xml)
+  set_tests_properties(scene_${name}_matches_shipped PROPERTIES
+    DEPENDS scene_${name}_is_generated_from_models)
+endforeach()
 
 # MuJoCo's own compiler accepts every model and the scene.
 find_program(MUJOCO_COMPILE mujoco-compile)
 if(MUJOCO_COMPILE)
-  foreach(xml scenes/dual_psm_needle.xml models/psm.xml models/needle.xml models/endoscope.xml)
+  foreach(xml scenes/dual_psm_needle.xml scenes/suture_pad.xml models/psm.xml models/needle.xml
+              models/endoscope.xml models/tissue_pad.xml)
     string(MAKE_C_IDENTIFIER ${xml} id)
     add_test(NAME mujoco_compile_${id}
       COMMAND ${CMAKE_COMMAND} -E env sh -c "yes | ${MUJOCO_COMPILE} ${CMAKE_SOURCE_DIR}/${xml} ${CMAKE_BINARY_DIR}/${id}.mjb")

@@ -126,8 +126,8 @@ int run(int argc, char** argv) {
   hooks.planned = [&](const Plan& plan) {
     if (!loaded) savePlan((fs::path(out) / "plan.json").string(), plan);
     std::cerr << "plan: " << plan.handoffs << " handoffs (Table I needs " << plan.handoffs_needed
-              << "), " << plan.motions.size()
-              << " motions, planned in " << plan.planning_time_s << " s\n";
+              << "), " << plan.motions.size() << " motions, planned in " << plan.planning_time_s
+              << " s\n";
     std::cerr << "re-checking and executing in MuJoCo...\n";
   };
 
@@ -137,8 +137,9 @@ int run(int argc, char** argv) {
   PipelineRun run;
   if (loaded) {
     if (loaded->waypoints.empty()) throw InputError(plan_path, "waypoints", "is empty");
-    const HeldBy goal =
-        problem ? HeldBy{problem->goal.arm, problem->goal.grasp} : loaded->waypoints.back().held;
+    // A stitch's goal holder is the one its drive holds with: the plan's last waypoint.
+    const HeldBy goal = problem && !problem->stitch ? HeldBy{problem->goal.arm, problem->goal.grasp}
+                                                    : loaded->waypoints.back().held;
     hooks.planned(*loaded);
     run = pipeline.replay(*loaded, goal, hooks);
   } else {
@@ -149,6 +150,12 @@ int run(int argc, char** argv) {
   }
   Report report = run.report();
   report.frames = frames;
+  if (report.stitch) {
+    const StitchReport& st = *report.stitch;
+    std::cerr << "stitch: PSM" << st.chosen.arm << " grasp " << st.chosen.grasp
+              << " drives it (drive margin " << st.chosen.drive_margin << "; "
+              << st.candidates_feasible << " of the holders allowed can)\n";
+  }
   if (!run.plan) {
     report.failures.push_back("no plan found within " + std::to_string(problem->time_limit_s) +
                               " s");
@@ -164,6 +171,10 @@ int run(int argc, char** argv) {
             << " mm / " << verdict.max_needle_error_deg << " deg, final grasp error "
             << verdict.final_grasp_error_mm << " mm / " << verdict.final_grasp_error_deg
             << " deg\n";
+  if (report.stitch)
+    std::cerr << "stitch as executed: tip " << verdict.entry_error_mm << " mm from the entry, "
+              << verdict.exit_error_mm << " mm from the exit; needle at most "
+              << verdict.max_off_circle_mm << " mm off its circle in the tissue\n";
   if (!report.failures.empty()) {
     std::cerr << "NOT VERIFIED:\n";
     for (const std::string& f : report.failures) std::cerr << "  - " << f << "\n";

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "grasps/handoff_rules.h"
+#include "kinematics/needle_drive.h"
 #include "kinematics/psm_kinematics.h"
 #include "kinematics/se3.h"
 
@@ -24,7 +26,8 @@ struct ArmsState {
 };
 
 struct TrajectorySample : ArmsState {
-  double t = 0;  // seconds from the start of the plan
+  double t = 0;                   // seconds from the start of the plan
+  bool needle_in_tissue = false;  // a drive sample with part of the needle below the surface
 };
 
 // A hybrid state of the paper's state space: where the needle is and who holds it how.
@@ -41,13 +44,19 @@ inline int countHandoffs(const std::vector<HybridState>& path) {
 }
 
 struct Motion {
-  enum class Type { kTransfer, kHandoff };
+  enum class Type { kTransfer, kHandoff, kDrive };
   Type type = Type::kTransfer;
   int from = 0, to = 1;    // waypoint indices
-  HeldBy held;             // transfer: the holder
+  HeldBy held;             // transfer, drive: the holder
   HeldBy giver, receiver;  // handoff
+  StitchSpec stitch;       // drive: entry, exit, surface normal
   std::vector<TrajectorySample> trajectory;
-  const char* typeName() const { return type == Type::kTransfer ? "transfer" : "handoff"; }
+  // Instants inside the motion that deserve a key frame of their own (the tip at the exit),
+  // with the event's name.
+  std::vector<std::pair<double, std::string>> events;
+  const char* typeName() const {
+    return type == Type::kTransfer ? "transfer" : type == Type::kHandoff ? "handoff" : "drive";
+  }
 };
 
 struct Plan {

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "kinematics/needle_drive.h"
 #include "kinematics/psm_kinematics.h"
 #include "kinematics/se3.h"
 
@@ -17,10 +18,19 @@ struct StateSpec {
   std::optional<Joints> joints;
 };
 
+// A goal given as a stitch: where the needle must enter and leave the tissue; the arm and grasp
+// are chosen (docs/INTERFACES.md, "Stitches") unless the problem fixes them.
+struct StitchGoal {
+  StitchSpec spec;
+  int arm = 0;     // 0: either
+  int grasp = -1;  // -1: any
+};
+
 struct Problem {
-  std::string file;   // where it was read from ("" when made in memory)
-  std::string scene;  // resolved path
-  StateSpec start, goal;
+  std::string file;       // where it was read from ("" when made in memory)
+  std::string scene;      // resolved path
+  StateSpec start, goal;  // goal: unused when `stitch` is given
+  std::optional<StitchGoal> stitch;
   double time_limit_s = 60;
   unsigned seed = 1;
 };

@@ -3,6 +3,7 @@
 // fill it; io writes it as report.json.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,7 +19,25 @@ struct Verdict {
   double final_grasp_error_mm = 0, final_grasp_error_deg = 0;
   int unexpected_contacts = 0;
   double sim_time_s = 0;
+  // A plan that drives a stitch: the executed tip's closest approach to the entry and the exit,
+  // and the furthest any needle point below the surface strays from the drive circle.
+  double entry_error_mm = std::numeric_limits<double>::quiet_NaN();
+  double exit_error_mm = std::numeric_limits<double>::quiet_NaN();
+  double max_off_circle_mm = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::string> failures;  // one sentence per failed check
+};
+
+// The stitch of a run with a stitch goal: the holder chosen and why (the executed drive's
+// errors are the verdict's).
+struct HolderRank {
+  int arm = 0, grasp = -1;
+  double drive_margin = 0, manipulability = 0;
+};
+struct StitchReport {
+  HolderRank chosen;
+  int candidates_feasible = 0;
+  std::vector<HolderRank> ranking;             // the best five feasible holders, best first
+  double choice_time_s = 0, drive_time_s = 0;  // choosing the holder; making the drive
 };
 
 struct Report {
@@ -27,7 +46,8 @@ struct Report {
   int handoffs = 0, motions = 0, tree_nodes = 0;
   int handoffs_needed = 0;  // Table I's count between the start and goal holders
   long state_checks = 0, motion_checks = 0;
-  std::optional<Verdict> execution;  // absent when nothing was executed
+  std::optional<Verdict> execution;    // absent when nothing was executed
+  std::optional<StitchReport> stitch;  // a stitch goal's
   long plan_samples_checked = 0;
   std::vector<std::string> frames;
   std::vector<std::string> failures;

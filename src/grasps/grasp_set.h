@@ -9,6 +9,7 @@
 namespace nr {
 
 constexpr double kNeedleRadius = 0.012;
+constexpr double kNeedleWireRadius = 0.0005;
 
 struct GraspParams {
   double depth = 0.003;  // m behind the tip where the wire sits

@@ -19,6 +19,7 @@ json sampleJson(const TrajectorySample& s) {
     j[arm + "_grasp"] = s.grasp[a] >= 0 ? json(s.grasp[a]) : json(nullptr);
     if (s.at_needle[a]) j[arm + "_at_needle"] = true;
   }
+  if (s.needle_in_tissue) j["needle_in_tissue"] = true;
   return j;
 }
 
@@ -46,6 +47,16 @@ std::string planToJson(const Plan& plan) {
             {"to", m.to},
             {"arm", m.held.arm},
             {"grasp", m.held.grasp}};
+    } else if (m.type == Motion::Type::kDrive) {
+      auto vec = [](const Eigen::Vector3d& v) { return json{v.x(), v.y(), v.z()}; };
+      mj = {{"type", "drive"},
+            {"from", m.from},
+            {"to", m.to},
+            {"arm", m.held.arm},
+            {"grasp", m.held.grasp},
+            {"entry", vec(m.stitch.entry)},
+            {"exit", vec(m.stitch.exit)},
+            {"normal", vec(m.stitch.normal)}};
     } else {
       mj = {{"type", "handoff"},
             {"from", m.from},
@@ -58,6 +69,11 @@ std::string planToJson(const Plan& plan) {
     json traj = json::array();
     for (const TrajectorySample& s : m.trajectory) traj.push_back(sampleJson(s));
     mj["trajectory"] = traj;
+    if (!m.events.empty()) {
+      json ev = json::array();
+      for (const auto& [t, name] : m.events) ev.push_back({{"t", t}, {"name", name}});
+      mj["events"] = ev;
+    }
     ms.push_back(mj);
   }
   j["motions"] = ms;
@@ -123,9 +139,23 @@ static Plan planFromJson(const JsonReader& r, const json& j, int grasp_count) {
     auto arm = [&](const char* key) {
       return static_cast<int>(r.integer(r.field(mj, at, key), at + "." + key, 1, 2));
     };
+    auto point = [&](const char* key) {
+      const std::string path = at + "." + key;
+      const json& a = r.array(r.field(mj, at, key), path, 3);
+      Eigen::Vector3d v;
+      for (int c = 0; c < 3; ++c)
+        v[c] = r.number(a[static_cast<size_t>(c)], path + "[" + std::to_string(c) + "]");
+      return v;
+    };
     if (type == "transfer") {
       m.type = Motion::Type::kTransfer;
       m.held = HeldBy{arm("arm"), grasp("grasp")};
+    } else if (type == "drive") {
+      m.type = Motion::Type::kDrive;
+      m.held = HeldBy{arm("arm"), grasp("grasp")};
+      m.stitch.entry = point("entry");
+      m.stitch.exit = point("exit");
+      if (mj.contains("normal")) m.stitch.normal = point("normal");
     } else if (type == "handoff") {
       m.type = Motion::Type::kHandoff;
       m.giver = HeldBy{arm("giver"), grasp("giver_grasp")};
@@ -133,7 +163,7 @@ static Plan planFromJson(const JsonReader& r, const json& j, int grasp_count) {
       if (m.giver.arm == m.receiver.arm)
         r.fail(at + ".receiver", "must be the other arm than the giver");
     } else {
-      r.fail(at + ".type", "must be \"transfer\" or \"handoff\"");
+      r.fail(at + ".type", "must be \"transfer\", \"handoff\" or \"drive\"");
     }
     const json& traj = r.array(r.field(mj, at, "trajectory"), at + ".trajectory", 0);
     if (traj.empty()) r.fail(at + ".trajectory", "is empty");
@@ -166,7 +196,22 @@ static Plan planFromJson(const JsonReader& r, const json& j, int grasp_count) {
         if (sj.contains(key + "_at_needle"))
           s.at_needle[a] = r.boolean(sj[key + "_at_needle"], sat + "." + key + "_at_needle");
       }
+      if (sj.contains("needle_in_tissue"))
+        s.needle_in_tissue = r.boolean(sj["needle_in_tissue"], sat + ".needle_in_tissue");
       m.trajectory.push_back(s);
+    }
+    if (mj.contains("events")) {
+      const json& ev = r.array(mj["events"], at + ".events", 0);
+      for (size_t k = 0; k < ev.size(); ++k) {
+        const std::string eat = at + ".events[" + std::to_string(k) + "]";
+        const json& e = r.object(ev[k], eat);
+        const std::string name = r.string(r.field(e, eat, "name"), eat + ".name");
+        // It names a frame file: lower-case letters, digits and underscores only.
+        if (name.empty() || name.size() > 40 ||
+            name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+          r.fail(eat + ".name", "must be 1-40 of a-z, 0-9 and _");
+        m.events.emplace_back(r.number(r.field(e, eat, "t"), eat + ".t"), name);
+      }
     }
     p.motions.push_back(std::move(m));
   }

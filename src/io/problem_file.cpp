@@ -26,6 +26,28 @@ StateSpec readState(const JsonReader& r, const json& j, const std::string& path,
   return s;
 }
 
+Eigen::Vector3d point(const JsonReader& r, const json& j, const std::string& path) {
+  const json& a = r.array(j, path, 3);
+  Eigen::Vector3d p;
+  for (int i = 0; i < 3; ++i)
+    p[i] = r.number(a[static_cast<size_t>(i)], path + "[" + std::to_string(i) + "]");
+  return p;
+}
+
+StitchGoal readStitchGoal(const JsonReader& r, const json& j, int grasp_count) {
+  r.onlyKnownKeys(j, "goal", {"stitch", "arm", "grasp"});
+  StitchGoal g;
+  const json& s = r.object(j["stitch"], "goal.stitch");
+  r.onlyKnownKeys(s, "goal.stitch", {"entry", "exit", "normal"});
+  g.spec.entry = point(r, r.field(s, "goal.stitch", "entry"), "goal.stitch.entry");
+  g.spec.exit = point(r, r.field(s, "goal.stitch", "exit"), "goal.stitch.exit");
+  if (s.contains("normal")) g.spec.normal = point(r, s["normal"], "goal.stitch.normal");
+  if (j.contains("arm")) g.arm = static_cast<int>(r.integer(j["arm"], "goal.arm", 1, 2));
+  if (j.contains("grasp"))
+    g.grasp = static_cast<int>(r.integer(j["grasp"], "goal.grasp", 0, grasp_count - 1));
+  return g;
+}
+
 }  // namespace
 
 static Problem parseProblemJson(const JsonReader& r, const json& j, int grasp_count);
@@ -56,7 +78,11 @@ static Problem parseProblemJson(const JsonReader& r, const json& j, int grasp_co
     if (!std::filesystem::is_regular_file(p.scene, ec)) r.fail("scene", "no such file: " + p.scene);
   }
   p.start = readState(r, r.field(j, "", "start"), "start", grasp_count);
-  p.goal = readState(r, r.field(j, "", "goal"), "goal", grasp_count);
+  const json& goal = r.field(j, "", "goal");
+  if (r.object(goal, "goal").contains("stitch"))
+    p.stitch = readStitchGoal(r, goal, grasp_count);
+  else
+    p.goal = readState(r, goal, "goal", grasp_count);
   if (j.contains("time_limit_s")) {
     p.time_limit_s = r.number(j["time_limit_s"], "time_limit_s");
     if (!(p.time_limit_s > 0 && p.time_limit_s <= 86400))
@@ -74,9 +100,19 @@ void saveProblem(const std::string& path, const Problem& p) {
     if (s.joints) j["joints"] = toJson(*s.joints);
     return j;
   };
+  auto vec = [](const Eigen::Vector3d& v) { return json{v.x(), v.y(), v.z()}; };
+  json goal = state(p.goal);
+  if (p.stitch) {
+    goal = {{"stitch",
+             {{"entry", vec(p.stitch->spec.entry)},
+              {"exit", vec(p.stitch->spec.exit)},
+              {"normal", vec(p.stitch->spec.normal)}}}};
+    if (p.stitch->arm != 0) goal["arm"] = p.stitch->arm;
+    if (p.stitch->grasp >= 0) goal["grasp"] = p.stitch->grasp;
+  }
   json j{{"scene", p.scene},
          {"start", state(p.start)},
-         {"goal", state(p.goal)},
+         {"goal", goal},
          {"time_limit_s", p.time_limit_s},
          {"seed", p.seed}};
   writeFileAtomically(path, j.dump(2) + "\n");

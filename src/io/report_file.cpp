@@ -42,6 +42,30 @@ std::string reportToJson(const Report& r) {
   } else {
     j["execution"] = nullptr;
   }
+  if (r.stitch) {
+    const StitchReport& s = *r.stitch;
+    auto holder = [](const HolderRank& h) {
+      return json{{"arm", h.arm},
+                  {"grasp", h.grasp},
+                  {"drive_margin", num(h.drive_margin)},
+                  {"manipulability", num(h.manipulability)}};
+    };
+    json ranking = json::array();
+    for (const HolderRank& h : s.ranking) ranking.push_back(holder(h));
+    // The errors are the executed run's; null when nothing was executed.
+    const bool ran = r.execution.has_value();
+    j["stitch"] = {{"arm", s.chosen.arm},
+                   {"grasp", s.chosen.grasp},
+                   {"drive_margin", num(s.chosen.drive_margin)},
+                   {"manipulability", num(s.chosen.manipulability)},
+                   {"candidates_feasible", s.candidates_feasible},
+                   {"entry_error_mm", num(ran ? r.execution->entry_error_mm : NAN)},
+                   {"exit_error_mm", num(ran ? r.execution->exit_error_mm : NAN)},
+                   {"max_off_circle_mm", num(ran ? r.execution->max_off_circle_mm : NAN)},
+                   {"choice_time_s", s.choice_time_s},
+                   {"drive_time_s", s.drive_time_s},
+                   {"ranking", ranking}};
+  }
   return j.dump(2) + "\n";
 }
 

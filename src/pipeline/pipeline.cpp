@@ -1,5 +1,7 @@
 #include "pipeline/pipeline.h"
 
+#include <chrono>
+
 #include "core/input_error.h"
 #include "planning/plan_builder.h"
 #include "world/problem_states.h"
@@ -46,6 +48,21 @@ Report PipelineRun::report() const {
     r.plan_samples_checked = check->samples;
     for (const std::string& f : check->failures) r.failures.push_back("plan check: " + f);
   }
+  if (stitch) {
+    StitchReport s;
+    auto rank = [](const DriveCandidate& c) {
+      return HolderRank{c.held.arm, c.held.grasp, c.margin, c.manipulability};
+    };
+    s.chosen = rank(stitch->chosen());
+    for (const DriveCandidate& c : stitch->ranking) {
+      if (!c.feasible) break;
+      ++s.candidates_feasible;
+      if (s.ranking.size() < 5) s.ranking.push_back(rank(c));
+    }
+    s.choice_time_s = stitch->choice_time_s;
+    s.drive_time_s = stitch->drive_time_s;
+    r.stitch = s;
+  }
   if (verdict) {
     r.execution = *verdict;
     for (const std::string& f : verdict->failures) r.failures.push_back(f);
@@ -56,19 +73,44 @@ Report PipelineRun::report() const {
 Pipeline::Pipeline(const World& world, PlannerConfig config, bool execute)
     : world_(world), planner_(world, std::move(config)), execute_(execute) {}
 
-std::pair<HybridState, HybridState> Pipeline::validate(const Problem& problem) const {
-  return {resolveState(world_, problem.start, problem.file, "start"),
-          resolveState(world_, problem.goal, problem.file, "goal")};
+std::pair<HybridState, HybridState> Pipeline::validate(const Problem& problem,
+                                                       std::optional<StitchChoice>* stitch) const {
+  const HybridState start = resolveState(world_, problem.start, problem.file, "start");
+  if (!problem.stitch) return {start, resolveState(world_, problem.goal, problem.file, "goal")};
+  const auto t0 = std::chrono::steady_clock::now();
+  StitchChoice c;
+  c.drive = std::make_shared<const NeedleDrive>(stitchDrive(world_, *problem.stitch, problem.file));
+  c.ranking = DriveChecker(world_).rank(*c.drive, problem.stitch->arm, problem.stitch->grasp);
+  if (c.ranking.empty() || !c.ranking.front().feasible) {
+    const std::string field = problem.stitch->grasp >= 0 ? "goal.grasp"
+                              : problem.stitch->arm != 0 ? "goal.arm"
+                                                         : "goal.stitch";
+    throw InputError(problem.file, field,
+                     "no arm and grasp can drive this stitch; the best candidate, " +
+                         (c.ranking.empty() ? std::string("none") : c.ranking.front().failure));
+  }
+  c.choice_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const HybridState goal{c.drive->needleAt(c.drive->psiStart()), c.chosen().held};
+  if (stitch) *stitch = std::move(c);
+  return {start, goal};
 }
 
 PipelineRun Pipeline::run(const Problem& problem, const std::string& scene_name,
                           const PipelineHooks& hooks, const std::atomic<bool>* stop) {
   PipelineRun r;
-  std::tie(r.start, r.goal) = validate(problem);
+  std::tie(r.start, r.goal) = validate(problem, &r.stitch);
   r.handoffs_needed = handoffCount(world_.grasps, r.start.held, r.goal.held);
   r.planning = planner_.solve(r.start, r.goal, problem.time_limit_s, problem.seed, stop);
   if (!r.planning.solved) return r;
   r.plan = buildPlan(planner_.primitives(), r.planning, scene_name);
+  if (r.stitch) {
+    // The stitch's planning time: choosing the holder, the regrasp, making the drive.
+    const auto t0 = std::chrono::steady_clock::now();
+    appendDrive(*r.plan, planner_.primitives(), *r.stitch->drive, r.goal.held);
+    r.stitch->drive_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.plan->planning_time_s += r.stitch->choice_time_s + r.stitch->drive_time_s;
+  }
   if (hooks.planned) hooks.planned(*r.plan);
   checkAndExecute(r, r.goal.held, hooks);
   return r;

@@ -17,6 +17,7 @@
 #include "planning/regrasp_planner.h"
 #include "simulation/verifier.h"
 #include "world/plan_checker.h"
+#include "world/stitch.h"
 
 namespace nr {
 
@@ -39,8 +40,18 @@ struct PipelineHooks {
   FaultHook* faults = nullptr;               // tests only
 };
 
+// A stitch goal, chosen: its drive, every allowed holder ranked (docs/INTERFACES.md), and what
+// choosing and making the drive cost.
+struct StitchChoice {
+  std::shared_ptr<const NeedleDrive> drive;
+  std::vector<DriveCandidate> ranking;  // feasible first, best first
+  double choice_time_s = 0, drive_time_s = 0;
+  const DriveCandidate& chosen() const { return ranking.front(); }
+};
+
 struct PipelineRun {
-  HybridState start, goal;
+  HybridState start, goal;  // with a stitch goal: the pre-drive state of the chosen holder
+  std::optional<StitchChoice> stitch;
   int handoffs_needed = 0;   // Table I's count from the start holder to the goal holder
   PlanningResult planning;   // empty when the plan was given
   std::optional<Plan> plan;  // absent when no plan was found
@@ -58,8 +69,11 @@ struct PipelineRun {
 class Pipeline {
  public:
   Pipeline(const World& world, PlannerConfig config, bool execute = true);
-  // Throws InputError naming `problem.file` when a state is not valid in the world.
-  std::pair<HybridState, HybridState> validate(const Problem& problem) const;
+  // Throws InputError naming `problem.file` when a state is not valid in the world, or a stitch
+  // goal is not one (world/stitch.h) or no allowed holder can drive it (naming the best
+  // candidate's first failure). For a stitch the goal is the chosen holder's pre-drive state.
+  std::pair<HybridState, HybridState> validate(const Problem& problem,
+                                               std::optional<StitchChoice>* stitch = nullptr) const;
   // validate, plan, build, re-check, execute and verify. `scene_name` goes into the plan.
   PipelineRun run(const Problem& problem, const std::string& scene_name,
                   const PipelineHooks& hooks = {}, const std::atomic<bool>* stop = nullptr);

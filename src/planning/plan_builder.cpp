@@ -74,4 +74,32 @@ Plan buildPlan(const MotionPrimitives& mp, const PlanningResult& result, const s
   return plan;
 }
 
+void appendDrive(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& drive,
+                 const HeldBy& holder, const VelocityLimits& limits) {
+  std::vector<WorldSample> samples;
+  if (mp.drive(drive, holder, &samples) != MotionFailure::kNone)
+    throw std::runtime_error("the stitch's drive cannot be made for this holder");
+  Motion m;
+  m.type = Motion::Type::kDrive;
+  m.held = holder;
+  m.stitch = drive.stitch();
+  m.from = static_cast<int>(plan.waypoints.size()) - 1;
+  plan.waypoints.push_back(HybridState{samples.back().needle, holder});
+  m.to = m.from + 1;
+  const double t0 = plan.motions.empty() ? 0.0 : plan.motions.back().trajectory.back().t;
+  m.trajectory = timeSamples(samples, t0, limits);
+  const std::optional<TissuePad>& pad = mp.world().scene->tissuePad();
+  const std::vector<double> psis = drive.samplePsis();
+  for (size_t i = 0; i < m.trajectory.size(); ++i) {
+    if (pad)
+      m.trajectory[i].needle_in_tissue =
+          arcLowestHeight(samples[i].needle, kNeedleRadius, pad->top, pad->normal) -
+              kNeedleWireRadius <
+          0;
+    if (psis[i] == drive.beta()) m.events.emplace_back(m.trajectory[i].t, "tip_at_exit");
+  }
+  m.events.insert(m.events.begin(), std::make_pair(t0, std::string("pre_drive")));
+  plan.motions.push_back(std::move(m));
+}
+
 }  // namespace nr

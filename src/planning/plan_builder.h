@@ -20,6 +20,14 @@ struct VelocityLimits {
 Plan buildPlan(const MotionPrimitives& mp, const PlanningResult& result, const std::string& scene,
                const VelocityLimits& limits = {});
 
+// Appends a stitch's drive to a plan that ends at its pre-drive pose, held by `holder`: the
+// drive's samples (MotionPrimitives::drive), timed from the plan's end, a waypoint where the
+// drive ends, samples with part of the needle below the surface marked `needle_in_tissue`, and
+// key-frame events at the pre-drive pose and where the tip comes out at the exit. Throws
+// std::runtime_error when the drive cannot be made (it was not checked with these primitives).
+void appendDrive(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& drive,
+                 const HeldBy& holder, const VelocityLimits& limits = {});
+
 // Adds time stamps to world samples, starting at t0; returns the samples as trajectory samples.
 std::vector<TrajectorySample> timeSamples(const std::vector<WorldSample>& samples, double t0,
                                           const VelocityLimits& limits = {});

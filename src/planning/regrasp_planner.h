@@ -48,8 +48,8 @@ struct PlanningResult {
   std::vector<HybridState> path;
   // Per step of the path: the route a handoff takes (straight for transfers and most handoffs).
   std::vector<HandoffRoute> routes;
-  long routes_planned = 0;   // free paths planned while solving
-  bool fewer_found = false;  // the direct search replaced a path with extra handoffs
+  long routes_planned = 0;      // free paths planned while solving
+  bool fewer_found = false;     // the direct search replaced a path with extra handoffs
   bool finished_first = false;  // of several searches on one solve, this one's plan is kept
   int handoffs() const;
 };

@@ -78,9 +78,9 @@ double Executor::run(const Plan& plan, const GraspSet& grasps,
     mj_step(m, d);
     const StepView v = viewNow();
     for (Monitor* mon : monitors) mon->step(v);
-    while (frames && next_frame < tl.motion_ends.size() &&
-           d->time >= tl.motion_ends[next_frame].first) {
-      frames(tl.motion_ends[next_frame].second, d);
+    while (frames && next_frame < tl.key_frames.size() &&
+           d->time >= tl.key_frames[next_frame].first) {
+      frames(tl.key_frames[next_frame].second, d);
       ++next_frame;
     }
   }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "world/scene_query.h"
 
@@ -138,6 +139,77 @@ void FinalGraspMonitor::judge(Verdict& v) const {
                          " by " + fmt(v.final_grasp_error_mm) + " mm / " +
                          fmt(v.final_grasp_error_deg) + " deg (limit " + fmt(tol_.final_m * 1000) +
                          " mm / " + fmt(tol_.final_deg) + " deg)");
+}
+
+}  // namespace nr
+
+namespace nr {
+
+StitchMonitor::StitchMonitor(const Plan& plan, double tolerance_m) : tol_(tolerance_m) {
+  for (const Motion& m : plan.motions) {
+    if (m.type != Motion::Type::kDrive || m.trajectory.empty()) continue;
+    try {
+      drive_ = std::make_unique<NeedleDrive>(m.stitch, kNeedleRadius);
+    } catch (const std::invalid_argument&) {
+      bad_drive_ = true;  // the plan checker says why
+    }
+    drive_from_ = m.trajectory.front().t;
+    break;
+  }
+}
+
+void StitchMonitor::step(const StepView& v) {
+  const std::optional<TissuePad>& pad = v.scene.tissuePad();
+  if (!pad) return;
+  const Pose needle = bodyPose(v.d, v.scene.needleBody());
+  const double t = v.d->time;
+  if (!drive_ || t < drive_from_) {
+    // Touching is entering: the wire's surface below the top plane.
+    const double depth =
+        kNeedleWireRadius - arcLowestHeight(needle, kNeedleRadius, pad->top, pad->normal);
+    if (depth > deepest_) {
+      deepest_ = depth;
+      deepest_t_ = t;
+    }
+    return;
+  }
+  const Eigen::Vector3d tip = needle * Eigen::Vector3d(-kNeedleRadius, 0, 0);
+  entry_ = std::min(entry_, (tip - drive_->stitch().entry).norm());
+  exit_ = std::min(exit_, (tip - drive_->stitch().exit).norm());
+  // The needle's points below the surface, every 2 deg of arc (0.4 mm apart).
+  constexpr int kPoints = 91;
+  for (int i = 0; i < kPoints; ++i) {
+    const double a = NeedleDrive::kPi * i / (kPoints - 1);
+    const Eigen::Vector3d p =
+        needle * Eigen::Vector3d(kNeedleRadius * std::cos(a), kNeedleRadius * std::sin(a), 0);
+    if (pad->height(p) >= 0) continue;
+    const double off = drive_->offCircle(p);
+    if (off > off_) {
+      off_ = off;
+      off_t_ = t;
+    }
+  }
+}
+
+void StitchMonitor::judge(Verdict& v) const {
+  if (deepest_t_ >= 0)
+    v.failures.push_back("the needle enters the tissue pad outside a drive (" +
+                         fmt(deepest_ * 1000) + " mm deep at t = " + fmt(deepest_t_, 4) + " s)");
+  if (bad_drive_) v.failures.push_back("the plan's drive is not a stitch the needle can make");
+  if (!drive_) return;
+  v.entry_error_mm = entry_ * 1000;
+  v.exit_error_mm = exit_ * 1000;
+  v.max_off_circle_mm = off_ * 1000;
+  if (entry_ > tol_)
+    v.failures.push_back("the needle tip misses the entry point by " + fmt(entry_ * 1000) +
+                         " mm (limit " + fmt(tol_ * 1000) + " mm)");
+  if (exit_ > tol_)
+    v.failures.push_back("the needle tip misses the exit point by " + fmt(exit_ * 1000) +
+                         " mm (limit " + fmt(tol_ * 1000) + " mm)");
+  if (off_ > tol_)
+    v.failures.push_back("the needle strays " + fmt(off_ * 1000) +
+                         " mm from its drive circle below the surface at t = " + fmt(off_t_, 4) +
+                         " s (limit " + fmt(tol_ * 1000) + " mm)");
 }
 
 }  // namespace nr

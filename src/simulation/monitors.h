@@ -7,9 +7,15 @@
 //   SaturationMonitor  no servo at its force limit;
 //   TrackingMonitor    the commanded against the simulated tool tips (measured, not judged);
 //   FinalGraspMonitor  at the end, the goal arm holds the needle in the goal grasp, within
-//                      0.5 mm / 1 deg.
+//                      0.5 mm / 1 deg;
+//   StitchMonitor      in a scene with a tissue pad: the needle never in the pad before a drive;
+//                      in a drive, the executed tip passes within 0.5 mm of the entry and the
+//                      exit, and no needle point below the surface strays more than 0.5 mm from
+//                      the drive circle. (Instruments touching the pad are contacts, above.)
 #pragma once
 
+#include <limits>
+#include <memory>
 #include <set>
 #include <string>
 #include <utility>
@@ -98,6 +104,23 @@ class FinalGraspMonitor : public Monitor {
   Pose want_ = Pose::Identity();
   bool holding_[2] = {false, false};
   Pose got_[2] = {Pose::Identity(), Pose::Identity()};
+};
+
+class StitchMonitor : public Monitor {
+ public:
+  // The plan's first drive (none: only the needle kept out of the pad is checked).
+  explicit StitchMonitor(const Plan& plan, double tolerance_m = 0.0005);
+  void step(const StepView& v) override;
+  void judge(Verdict& v) const override;
+  // The plan's drive, if any (its circle the executed needle is held to).
+  const NeedleDrive* drive() const { return drive_.get(); }
+
+ private:
+  std::unique_ptr<NeedleDrive> drive_;
+  double drive_from_ = 0, tol_;
+  double deepest_ = 0, deepest_t_ = -1;  // the needle in the pad before the drive
+  double entry_ = std::numeric_limits<double>::infinity(), exit_ = entry_, off_ = 0, off_t_ = 0;
+  bool bad_drive_ = false;
 };
 
 }  // namespace nr

@@ -1,6 +1,7 @@
 // Owns the plan as the executor plays it: one time-ordered list of samples (motions share their
-// joining sample; one is kept) and the instants where each motion ends, with a label for its
-// key frame ("001_transfer", ...).
+// joining sample; one is kept), the instants where each motion ends, with a label for its key
+// frame ("001_transfer", ...), and all key frames in time order: the motion ends and the
+// motions' own events ("005_tip_at_exit", ...).
 #pragma once
 
 #include <string>
@@ -14,6 +15,7 @@ namespace nr {
 struct Timeline {
   std::vector<TrajectorySample> samples;
   std::vector<std::pair<double, std::string>> motion_ends;  // time, label
+  std::vector<std::pair<double, std::string>> key_frames;   // time, label; sorted by time
   std::vector<const Motion*> motion_of;                     // per sample: its motion
   static Timeline of(const Plan& plan);
 };

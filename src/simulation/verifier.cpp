@@ -25,7 +25,11 @@ Verdict executeAndVerify(Executor& executor, const Plan& plan, const HeldBy& goa
                          const GraspSet& grasps, const FrameHook& frames, FaultHook* faults,
                          const std::vector<Monitor*>& extra) {
   Verifier verifier;
-  const double t = executor.run(plan, grasps, verifier.monitors(extra), frames, faults);
+  // In a scene with a tissue pad, the stitch's checks too.
+  StitchMonitor stitch(plan);
+  std::vector<Monitor*> all = extra;
+  if (executor.scene().tissuePad()) all.push_back(&stitch);
+  const double t = executor.run(plan, grasps, verifier.monitors(all), frames, faults);
   return verifier.verdict(goal, grasps, t);
 }
 

@@ -137,6 +137,10 @@ WorldSample between(const World& world, const WorldSample& a, const WorldSample&
   const int h = s.holder();
   if (h != 0 && a.q[h - 1] != b.q[h - 1])
     s.needle = world.needleFromJoints(h, s.q[h - 1], s.grasp[h - 1]);
+  if (a.drive && a.drive == b.drive) {
+    s.drive = a.drive;
+    s.drive_step = true;
+  }
   return s;
 }
 

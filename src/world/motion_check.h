@@ -76,7 +76,7 @@ class MotionBound {
 // jaws interpolated; an arm holds inside the step only if it holds at both ends, and its jaws
 // may touch the needle only if both ends allow it (stricter than either end, and the same
 // whichever way the step is taken); the needle where the holder carries it (exactly a's needle
-// when the holder does not move, as in a handoff).
+// when the holder does not move, as in a handoff); inside a drive's step, in the drive.
 WorldSample between(const World& world, const WorldSample& a, const WorldSample& b, double f);
 
 struct MotionCheck {

@@ -54,6 +54,32 @@ MotionFailure MotionPrimitives::handoff(const Pose& needle, const HeldBy& giver,
   return f;
 }
 
+MotionFailure MotionPrimitives::drive(const NeedleDrive& d, const HeldBy& holder,
+                                      std::vector<WorldSample>* out, size_t* failed_at) const {
+  const int h = holder.arm - 1;
+  const std::vector<double> psis = d.samplePsis();
+  const size_t first = out->size();
+  for (size_t i = 0; i < psis.size(); ++i) {
+    WorldSample s;
+    s.needle = d.needleAt(psis[i]);
+    s.drive = &d;
+    const IkResult ik = ctx_.holdingJoints(holder.arm, s.needle, holder.grasp);
+    MotionFailure f = MotionFailure::kNone;
+    if (!ik.ok())
+      f = MotionFailure::kUnreachable;
+    else if (out->size() > first && !continuous(out->back().q[h], ik.q))
+      f = MotionFailure::kJointJump;
+    if (f != MotionFailure::kNone) {
+      if (failed_at) *failed_at = i;
+      return f;
+    }
+    s.q[h] = ik.q;
+    s.grasp[h] = holder.grasp;
+    out->push_back(s);
+  }
+  return MotionFailure::kNone;
+}
+
 IkResult MotionPrimitives::preGrasp(const HeldBy& who, const Pose& needle) const {
   const IkResult at = ctx_.holdingJoints(who.arm, needle, who.grasp);
   if (!at.ok()) return at;

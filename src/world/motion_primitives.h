@@ -57,6 +57,12 @@ class MotionPrimitives {
   MotionFailure handoff(const Pose& needle, const HeldBy& giver, const HeldBy& receiver,
                         std::vector<WorldSample>* out, const HandoffRoute& route = {},
                         HandoffLayout* layout = nullptr) const;
+  // A needle drive (a stitch): the holder at the joints that hold the needle at each of the
+  // drive's angles (NeedleDrive::samplePsis, at most 1 deg apart: the needle's points move at
+  // most 0.21 mm), the other arm at home; every sample is the drive's (it may be in the tissue
+  // pad, on the circle). `*failed_at`, on failure: the index of the first angle it failed at.
+  MotionFailure drive(const NeedleDrive& d, const HeldBy& holder, std::vector<WorldSample>* out,
+                      size_t* failed_at = nullptr) const;
   // The joints of `who` at its pre-grasp for holding the needle at `needle`.
   IkResult preGrasp(const HeldBy& who, const Pose& needle) const;
   // The straight joint-space line from a to b at the resolution (1 deg / 1 mm), both ends

@@ -1,7 +1,9 @@
 #include "world/plan_checker.h"
 
+#include <memory>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "world/motion_check.h"
 
@@ -33,8 +35,25 @@ PlanCheck checkPlan(const World& world, const Plan& plan, const PlanCheckToleran
   // The plan's first and last samples are the problem's start and goal, which may lie inside
   // the clearance: the stretches next to them are checked by their own rule, the rest densely.
   std::vector<WorldSample> all;
-  for (const Motion& m : plan.motions)
-    for (const TrajectorySample& s : m.trajectory) all.push_back(worldSampleOf(world, s));
+  // A drive's samples are held to its circle (and may be in the tissue pad along it).
+  std::vector<std::unique_ptr<NeedleDrive>> drives;
+  for (size_t mi = 0; mi < plan.motions.size(); ++mi) {
+    const Motion& m = plan.motions[mi];
+    const NeedleDrive* drive = nullptr;
+    if (m.type == Motion::Type::kDrive) {
+      try {
+        drives.push_back(std::make_unique<NeedleDrive>(m.stitch, kNeedleRadius));
+        drive = drives.back().get();
+      } catch (const std::invalid_argument& e) {
+        fail("drive",
+             "motion " + std::to_string(mi) + " is not a drive the needle can make: " + e.what());
+      }
+    }
+    for (const TrajectorySample& s : m.trajectory) {
+      all.push_back(worldSampleOf(world, s));
+      all.back().drive = drive;
+    }
+  }
   size_t lo = 0, hi = all.empty() ? 0 : all.size() - 1;
   for (const bool from_last : {false, true}) {
     if (all.empty()) break;

@@ -108,9 +108,16 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
       continue;
     }
     const int real = mj_name2id(m, mjOBJ_GEOM, name.substr(0, name.size() - 6).c_str());
-    if (real < 0 || m->geom_bodyid[real] != m->geom_bodyid[g] || m->geom_type[g] != mjGEOM_CAPSULE)
+    // A capsule enclosing its geom; or, for a static box, the plane of its top face (the
+    // half-space below it holds the box).
+    const bool plane_of_box = real >= 0 && m->geom_type[g] == mjGEOM_PLANE &&
+                              m->geom_type[real] == mjGEOM_BOX &&
+                              m->body_weldid[m->geom_bodyid[g]] == 0;
+    if (real < 0 || m->geom_bodyid[real] != m->geom_bodyid[g] ||
+        (m->geom_type[g] != mjGEOM_CAPSULE && !plane_of_box))
       throw InputError(path, name,
-                       "a bound must be a capsule on the body of the geom it is named after");
+                       "a bound must be a capsule on the body of the geom it is named after (or "
+                       "the top plane of a static box)");
     if (m->geom_contype[g] != 0 || m->geom_conaffinity[g] != 0)
       throw InputError(path, name, "a bound must not collide in physics (contype 0)");
     s->bound_of_[static_cast<size_t>(g)] = real;
@@ -205,9 +212,12 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
     c /= static_cast<double>(cb.geoms.size());
     cb.sphere_centre = c;
     for (int g : cb.geoms)
-      cb.sphere_radius = std::max(
-          cb.sphere_radius,
-          (Eigen::Map<const Eigen::Vector3d>(m->geom_pos + 3 * g) - c).norm() + m->geom_rbound[g]);
+      cb.sphere_radius =
+          m->geom_type[g] == mjGEOM_PLANE
+              ? std::numeric_limits<double>::infinity()  // a plane has no bounding sphere
+              : std::max(cb.sphere_radius,
+                         (Eigen::Map<const Eigen::Vector3d>(m->geom_pos + 3 * g) - c).norm() +
+                             m->geom_rbound[g]);
   }
   // Base frames are fixed: read them once at the reference configuration.
   mjData* d = mj_makeData(m);
@@ -218,6 +228,20 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
   s->endoscope_.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
       d->cam_xmat + 9 * endoscope_cam);
   s->endoscope_fovy_ = m->cam_fovy[endoscope_cam] * 3.14159265358979323846 / 180.0;
+  const int pad = mj_name2id(m, mjOBJ_GEOM, "tissue_pad");
+  if (pad >= 0) {
+    if (m->geom_type[pad] != mjGEOM_BOX || m->body_weldid[m->geom_bodyid[pad]] != 0)
+      throw InputError(path, "tissue_pad", "must be a box on a static body");
+    TissuePad t;
+    t.geom = pad;
+    t.axes = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * pad);
+    t.half_x = m->geom_size[3 * pad];
+    t.half_y = m->geom_size[3 * pad + 1];
+    t.half_z = m->geom_size[3 * pad + 2];
+    t.normal = t.axes.col(2);
+    t.top = Eigen::Map<const Eigen::Vector3d>(d->geom_xpos + 3 * pad) + t.half_z * t.normal;
+    s->pad_ = t;
+  }
   mj_deleteData(d);
   s->makePlanningModels();
   s->home_clear_ = s->homeIsClearOfStaticGeoms();
@@ -258,12 +282,15 @@ void SceneModel::makePlanningModels() {
   // Each collision geom belongs to one group, its bounds to the same group in the bounds' own
   // bits (real geometry is asked against real, bounds against bounds); a variant decides which
   // groups collide.
-  enum Group { kStatic, kArm1, kJaw1, kArm2, kJaw2, kNeedleGroup, kGroups };
+  // The tissue pad is static but never asked against the needle (World checks the needle
+  // against its top plane).
+  enum Group { kStatic, kArm1, kJaw1, kArm2, kJaw2, kNeedleGroup, kPad, kGroups };
   constexpr int kBoundBits = 8;
   auto groupOf = [&](int g) {
     const int real = bound_of_[static_cast<size_t>(g)];
     if (real == kNeedleBound) return kNeedleGroup;
     if (real >= 0) g = real;
+    if (pad_ && g == pad_->geom) return kPad;
     if (isNeedleGeom(g)) return kNeedleGroup;
     const int jaw = jawArmOfGeom(g);
     if (jaw != 0) return jaw == 1 ? kJaw1 : kJaw2;
@@ -275,6 +302,11 @@ void SceneModel::makePlanningModels() {
   };
   auto collide = [&](int a, int b, unsigned variant) {
     if (a > b) std::swap(a, b);
+    if (b == kPad) {  // like a static geom, but not against the needle
+      if (a == kNeedleGroup || a == kStatic || a == kPad) return false;
+      b = a;
+      a = kStatic;
+    }
     if (a == kStatic && b == kStatic) return false;
     if (a == kStatic && armOf(b) != 0)
       return !(variant & (armOf(b) == 1 ? kArm1Home : kArm2Home)) || !home_clear_;

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -53,6 +54,23 @@ struct PartPairGeoms {
   int a = -1, b = -1;
   double margin = 0;
   std::vector<GeomPair> pairs;
+};
+
+// The tissue pad of a suture scene (scenes/suture_pad.xml): a static box, read at load. The
+// needle is kept off it geometrically (World), instruments by collision.
+struct TissuePad {
+  int geom = -1;
+  Eigen::Vector3d top = Eigen::Vector3d::Zero();       // the centre of its top face, in the world
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   // the top face's outward normal
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  // its frame in the world
+  double half_x = 0, half_y = 0, half_z = 0;
+  // Height of a point above the top face's plane.
+  double height(const Eigen::Vector3d& p) const { return normal.dot(p - top); }
+  // Whether a point of the top face's plane lies on the face, `margin` inside its edges.
+  bool onTop(const Eigen::Vector3d& p, double margin = 0) const {
+    const Eigen::Vector3d v = axes.transpose() * (p - top);
+    return std::abs(v.x()) <= half_x - margin && std::abs(v.y()) <= half_y - margin;
+  }
 };
 
 class SceneModel {
@@ -143,6 +161,11 @@ class SceneModel {
   double endoscopeFovyRad() const { return endoscope_fovy_; }
   // Which arm (1, 2) a body belongs to, 0 for neither.
   int armOfBody(int body) const;
+  // The geom named "tissue_pad", when the scene has one.
+  const std::optional<TissuePad>& tissuePad() const { return pad_; }
+  bool isPadGeom(int geom) const {
+    return pad_ && (geom == pad_->geom || bound_of_[static_cast<size_t>(geom)] == pad_->geom);
+  }
 
  private:
   enum Role { kOther = 0, kNeedle, kJaw1, kJaw2 };
@@ -170,6 +193,7 @@ class SceneModel {
   std::vector<int> body_arm_;
   bool home_clear_ = false;
   std::set<int> far_geoms_;  // asked to kFarQueryMargin
+  std::optional<TissuePad> pad_;
   Pose endoscope_ = Pose::Identity();
   double endoscope_fovy_ = 1.0;
 };

@@ -119,11 +119,13 @@ void SceneQuery::collide(const mjModel* m, const std::vector<PartPairGeoms>& gro
     const double reach = parts[a].sphere_radius + parts[b].sphere_radius + group.margin;
     if ((part_centre_[a] - part_centre_[b]).squaredNorm() > reach * reach) continue;
     for (const GeomPair& p : group.pairs) {
-      // mj_collision's own sphere test, then its collision function.
-      const double r = m->geom_rbound[p.g1] + m->geom_rbound[p.g2] + p.margin;
-      if ((Eigen::Map<const Eigen::Vector3d>(data_->geom_xpos + 3 * p.g1) -
+      // mj_collision's own sphere test (not for a plane: rbound 0), then its collision function.
+      const double r1 = m->geom_rbound[p.g1], r2 = m->geom_rbound[p.g2];
+      const double r = r1 + r2 + p.margin;
+      if (r1 > 0 && r2 > 0 &&
+          (Eigen::Map<const Eigen::Vector3d>(data_->geom_xpos + 3 * p.g1) -
            Eigen::Map<const Eigen::Vector3d>(data_->geom_xpos + 3 * p.g2))
-              .squaredNorm() > r * r)
+                  .squaredNorm() > r * r)
         continue;
       const int n = mjCOLLISIONFUNC[m->geom_type[p.g1]][m->geom_type[p.g2]](m, data_, found, p.g1,
                                                                             p.g2, p.margin);

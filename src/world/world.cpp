@@ -48,6 +48,16 @@ std::string SampleCheck::describe() const {
       return "both grippers hold the same arc sector";
     case Fault::kOutOfView:
       return "the needle is outside the endoscope's view";
+    case Fault::kInTissue:
+      if (tissue < 0) {
+        s << "the needle enters the tissue pad (" << -tissue * 1000 << " mm deep) outside a drive";
+      } else {
+        s << "the needle comes within the " << required * 1000
+          << " mm clearance of the tissue pad (" << tissue * 1000 << " mm)";
+      }
+      return s.str();
+    case Fault::kOffDrive:
+      return "a drive sample's needle is off its drive circle";
     case Fault::kCollision: {
       if (contacts.empty()) return "something comes within the planning clearance";
       // The nearest pair names the fault; "touches" only for one that does.
@@ -66,7 +76,7 @@ std::string SampleCheck::describe() const {
   return "";
 }
 
-SampleCheck World::checkRules(const WorldSample& s) const {
+SampleCheck World::checkRules(const WorldSample& s, double required) const {
   SampleCheck r;
   auto fail = [&r](Fault f) {
     r.fault = f;
@@ -104,12 +114,24 @@ SampleCheck World::checkRules(const WorldSample& s) const {
   if (s.grasp[0] >= 0 && s.grasp[1] >= 0 && grasps.sector(s.grasp[0]) == grasps.sector(s.grasp[1]))
     return fail(Fault::kSameSector);
   if (!needleInView(s.needle)) return fail(Fault::kOutOfView);
+  if (scene->tissuePad()) {
+    if (s.drive) {
+      if (!s.drive_step && !s.drive->onCircle(s.needle)) return fail(Fault::kOffDrive);
+    } else {
+      const TissuePad& pad = *scene->tissuePad();
+      r.tissue = arcLowestHeight(s.needle, kNeedleRadius, pad.top, pad.normal) - kNeedleWireRadius;
+      if (r.tissue < required) {
+        r.required = required;
+        return fail(Fault::kInTissue);
+      }
+    }
+  }
   return r;
 }
 
 SampleCheck World::check(SceneQuery& query, const WorldSample& s, bool explain, double required,
                          bool distances) const {
-  SampleCheck r = checkRules(s);
+  SampleCheck r = checkRules(s, required);
   r.required = required;
   // Out of view is cheaper to see than a collision; explaining, a collision is the more useful
   // of the two reasons, so it is looked for too.

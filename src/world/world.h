@@ -42,6 +42,8 @@ enum class Fault {
   kHoldersDisagree,  // two holders put the needle in different places
   kSameSector,       // both grippers hold one arc sector
   kOutOfView,        // the needle outside the endoscope's view
+  kInTissue,         // the needle enters the tissue pad, or its clearance, outside a drive
+  kOffDrive,         // a drive sample whose needle is not on its drive circle
   kCollision,        // something comes within the planning clearance that may not
 };
 
@@ -56,6 +58,8 @@ struct SampleCheck {
   double clearance = -std::numeric_limits<double>::infinity();
   double bound = -std::numeric_limits<double>::infinity();
   double required = SceneModel::kPlanningClearance;
+  // kInTissue: how far the needle's lowest point is above the pad's top plane (negative: in).
+  double tissue = std::numeric_limits<double>::quiet_NaN();
   bool ok() const { return fault == Fault::kNone; }
   // One sentence, naming the joint or the bodies.
   std::string describe() const;
@@ -96,7 +100,11 @@ struct World {
   // offending pair (allocates); without, it stops at the first fault.
   // Every rule but the clearance (no scene query): what a sample needs when a motion check has
   // already shown it clear (world/motion_check.h).
-  SampleCheck checkRules(const WorldSample& s) const;
+  // The needle keeps `required` from the tissue pad's top plane (the whole plane, not only the
+  // pad's face: the needle has no business below it) except in a drive, where it must be on
+  // the drive's circle.
+  SampleCheck checkRules(const WorldSample& s,
+                         double required = SceneModel::kPlanningClearance) const;
   // `required` is the clearance to keep: the planning clearance at samples, half of it inside
   // the steps between them (world/motion_check.h). With `distances`, the query also leaves how
   // far each pair of parts is in `query` (SceneQuery::partDistance), for motion checks.

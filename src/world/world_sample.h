@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/plan.h"
+#include "kinematics/needle_drive.h"
 
 namespace nr {
 
@@ -14,6 +15,12 @@ struct AllowedContacts {
 
 struct WorldSample : ArmsState {
   Pose needle = Pose::Identity();
+  // A sample of a needle drive: the needle may be in the tissue pad, on this drive's circle
+  // (which outlives the sample). `drive_step`: a configuration inside the step between two
+  // drive samples, as the executor interpolates them (in the pad along the circle, up to the
+  // interpolation's small deviation, which the verifier measures in the executed run).
+  const NeedleDrive* drive = nullptr;
+  bool drive_step = false;
   AllowedContacts allowed() const {
     AllowedContacts a;
     for (int k = 0; k < 2; ++k) a.jaws_needle[k] = grasp[k] >= 0 || at_needle[k];

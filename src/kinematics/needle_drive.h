@@ -1,0 +1,78 @@
+// Owns the geometry of a stitch: the circle through the entry and exit points that the needle
+// follows when it is driven through tissue, the needle's pose at each drive angle psi, where
+// the drive starts (the pre-drive pose) and ends, and which grasps can drive it. Pure geometry,
+// as docs/INTERFACES.md ("Stitches") fixes it; no MuJoCo.
+//
+// Needle frame (models/needle.xml): arc at (r cos t, r sin t, 0), t in [0, pi]; the tail is
+// t = 0, the tip t = pi. For entry E, exit X and surface normal n: the bite w = |X - E|, u =
+// (X - E)/w, h = sqrt(r^2 - (w/2)^2), the centre C = (E + X)/2 + h n and the axis a = u x n
+// (the needle frame's z). At psi = 0 the needle centre is C and the tip at E (the needle's x
+// axis is (C - E)/r); driving turns the needle by +psi about a through C, so every point of it
+// stays on the circle; the tip comes out at X when psi = beta, the angle between C->E and
+// C->X, and the drive ends at beta + 0.5 rad.
+#pragma once
+
+#include <vector>
+
+#include "kinematics/se3.h"
+
+namespace nr {
+
+struct StitchSpec {
+  Eigen::Vector3d entry = Eigen::Vector3d::Zero(), exit = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // the tissue surface's, outward
+};
+
+class NeedleDrive {
+ public:
+  static constexpr double kExtraDrive = 0.5;      // rad past the exit: the tip out by ~6 mm
+  static constexpr double kJawKeepOut = 0.15;     // rad of arc between the jaws and the tissue
+  static constexpr double kPreDriveLift = 0.002;  // m: every needle point this far above
+  static constexpr double kMaxStep = 3.14159265358979323846 / 180;  // 1 deg between samples
+
+  // The bite must be shorter than the needle's diameter, entry and exit distinct and the normal
+  // of non-zero length (callers validate and say why; this throws std::invalid_argument).
+  NeedleDrive(const StitchSpec& stitch, double radius);
+
+  const StitchSpec& stitch() const { return stitch_; }
+  double radius() const { return r_; }
+  double bite() const { return w_; }
+  double beta() const { return beta_; }
+  double psiEnd() const { return beta_ + kExtraDrive; }
+  // The pre-drive angle -psi_0: the smallest back-rotation that puts every point of the
+  // needle's centre line kPreDriveLift above the surface.
+  double psiStart() const { return psi_start_; }
+  const Eigen::Vector3d& centre() const { return c_; }
+  const Eigen::Vector3d& axis() const { return a_; }
+  const Eigen::Vector3d& normal() const { return n_; }
+
+  Pose needleAt(double psi) const;
+  Eigen::Vector3d tipAt(double psi) const;
+  // The drive angles of the motion: from psiStart() to psiEnd(), at most kMaxStep apart, with
+  // psi = 0 (the tip at the entry) and psi = beta (the tip at the exit) among them.
+  std::vector<double> samplePsis() const;
+  // A grasp at arc angle t keeps its jaws out of the tissue for the whole drive.
+  bool usable(double grasp_arc) const { return grasp_arc + psiEnd() < kPi - kJawKeepOut; }
+  // How far a point lies from the drive circle (in its plane and out of it).
+  double offCircle(const Eigen::Vector3d& p) const;
+  // Whether a needle pose is one of the drive's (on the circle: centre at C, plane normal a).
+  bool onCircle(const Pose& needle, double tol_m = 1e-6, double tol_rad = 1e-5) const;
+  // Height of the lowest point of the needle's centre line above the surface plane (through
+  // the entry, normal n).
+  double lowestHeight(const Pose& needle) const;
+
+  static constexpr double kPi = 3.14159265358979323846;
+
+ private:
+  StitchSpec stitch_;
+  double r_, w_, beta_, psi_start_ = 0;
+  Eigen::Vector3d n_, u_, c_, a_;
+  Eigen::Matrix3d r0_;  // the needle's orientation at psi = 0
+};
+
+// The lowest point of a needle arc of radius r (centre line, t in [0, pi]) above the plane
+// through p0 with unit normal n: exact (the arc's height is a sinusoid in t).
+double arcLowestHeight(const Pose& needle, double r, const Eigen::Vector3d& p0,
+                       const Eigen::Vector3d& n);
+
+}  // namespace nr
