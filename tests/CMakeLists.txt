@@ -23,6 +23,7 @@ nr_test(test_io nr_io)
 nr_test(test_planning)
 nr_test(test_execution)
 nr_test(test_handoffs)
+nr_test(test_stitch)
 
 # Every include of src/ points down the layers; and the check does refuse a tree that does not.
 add_test(NAME layers_include_graph

@@ -60,6 +60,15 @@ std::string edit(const std::function<void(json&)>& f) {
   return p.dump();
 }
 
+// The shipped stitch example, edited.
+std::string stitch(const std::function<void(json&)>& f) {
+  std::ifstream in(sourceDir() + "/scenes/problems/stitch_example.json");
+  json p = json::parse(in);
+  p["scene"] = sourceDir() + "/scenes/suture_pad.xml";
+  f(p);
+  return p.dump();
+}
+
 }  // namespace
 
 TEST(BadInputTable, ProblemFilesAreRefusedWithExitTwoNamingFileAndField) {
@@ -151,6 +160,46 @@ TEST(BadInputTable, ProblemFilesAreRefusedWithExitTwoNamingFileAndField) {
       {"in_collision",
        [] { return edit([](json& p) { p["goal"]["joints"] = {-0.2, 0.6, 0.2, 0, 0, 0}; }); },
        "endoscope_column"},
+      // Stitch goals (docs/INTERFACES.md, "Stitches").
+      {"stitch_off_surface",
+       [] { return stitch([](json& p) { p["goal"]["stitch"]["entry"][2] = -0.028; }); },
+       "goal.stitch.entry"},
+      {"stitch_off_pad",
+       [] { return stitch([](json& p) { p["goal"]["stitch"]["exit"][0] = 0.05; }); },
+       "outside the tissue pad"},
+      {"stitch_bite_short",
+       [] { return stitch([](json& p) { p["goal"]["stitch"]["exit"][0] = -0.002; }); },
+       "[6, 20] mm"},
+      {"stitch_bite_long",
+       [] { return stitch([](json& p) { p["goal"]["stitch"]["exit"][0] = 0.018; }); },
+       "[6, 20] mm"},
+      {"stitch_entry_is_exit",
+       [] {
+         return stitch([](json& p) { p["goal"]["stitch"]["exit"] = p["goal"]["stitch"]["entry"]; });
+       },
+       "same point as the entry"},
+      {"stitch_normal_zero",
+       [] { return stitch([](json& p) {
+              p["goal"]["stitch"]["normal"] = {0, 0, 0};
+            }); },
+       "goal.stitch.normal"},
+      {"stitch_point_short",
+       [] { return stitch([](json& p) {
+              p["goal"]["stitch"]["entry"] = {0, 0};
+            }); },
+       "goal.stitch.entry"},
+      {"stitch_unknown_field",
+       [] { return stitch([](json& p) {
+              p["goal"]["stitch"]["exitt"] = {0, 0, 0};
+            }); },
+       "goal.stitch.exitt"},
+      {"stitch_without_pad",
+       [] { return stitch([](json& p) { p["scene"] = defaultScenePath(); }); }, "no tissue_pad"},
+      // Driven along +x only PSM2 can; forcing PSM1 names why the best of its grasps cannot.
+      {"stitch_arm_cannot", [] { return stitch([](json& p) { p["goal"]["arm"] = 1; }); },
+       "no arm and grasp can drive this stitch; the best candidate, PSM1"},
+      {"stitch_grasp_unusable", [] { return stitch([](json& p) { p["goal"]["grasp"] = 6; }); },
+       "jaws would reach the tissue"},
   };
   ASSERT_GE(table.size(), 30u);
   for (const BadProblem& b : table) {

@@ -11,6 +11,7 @@
 #include "core/input_error.h"
 #include "io/atomic_file.h"
 #include "io/json_fields.h"
+#include "io/plan_file.h"
 #include "io/problem_file.h"
 
 namespace nr {
@@ -85,6 +86,68 @@ TEST(ProblemFile, RefusesADuplicateKeyInAProblem) {
     "goal": {"arm": 1, "grasp": 3, "joints": [0, 0, 0.1, 0, 0, 0]}, "seed": 1, "seed": 7})";
   EXPECT_EQ(messageOf([&] { parseProblem(text, "dup.json", 148); }),
             "dup.json: seed: is given twice");
+}
+
+TEST(ProblemFile, AStitchGoalSurvivesSaveAndLoad) {
+  const std::string text = R"({"start": {"arm": 2, "grasp": 0, "joints": [0, 0, 0.1, 0, 0, 0]},
+    "goal": {"stitch": {"entry": [-0.006, 0.01, -0.03], "exit": [0.006, 0.012, -0.03],
+                        "normal": [0, 0, 2]}, "arm": 2, "grasp": 100}, "seed": 3})";
+  const Problem p = parseProblem(text, "stitch.json", 148);
+  ASSERT_TRUE(p.stitch);
+  EXPECT_EQ(p.stitch->arm, 2);
+  EXPECT_EQ(p.stitch->grasp, 100);
+  // Kept as given: the drive normalises it, and a zero one is refused with the stitch checks.
+  EXPECT_TRUE(p.stitch->spec.normal.isApprox(Eigen::Vector3d(0, 0, 2)));
+  const fs::path f = fs::temp_directory_path() / ("nr_stitch_" + std::to_string(::getpid()));
+  saveProblem(f.string(), p);
+  const Problem q = loadProblem(f.string(), 148);
+  fs::remove(f);
+  ASSERT_TRUE(q.stitch);
+  EXPECT_EQ(q.stitch->arm, 2);
+  EXPECT_EQ(q.stitch->grasp, 100);
+  EXPECT_TRUE(q.stitch->spec.entry.isApprox(p.stitch->spec.entry, 1e-12));
+  EXPECT_TRUE(q.stitch->spec.exit.isApprox(p.stitch->spec.exit, 1e-12));
+  EXPECT_TRUE(q.stitch->spec.normal.isApprox(p.stitch->spec.normal, 1e-12));
+  EXPECT_EQ(q.seed, 3u);
+}
+
+TEST(PlanFile, ADriveMotionSurvivesWriteAndRead) {
+  Plan plan;
+  plan.solved = true;
+  plan.handoffs_needed = 0;
+  HybridState a, b;
+  a.held = b.held = HeldBy{2, 106};
+  b.needle.translation() = Eigen::Vector3d(0.001, 0.002, -0.03);
+  plan.waypoints = {a, b};
+  Motion m;
+  m.type = Motion::Type::kDrive;
+  m.from = 0;
+  m.to = 1;
+  m.held = a.held;
+  m.stitch.entry = Eigen::Vector3d(-0.006, 0.01, -0.03);
+  m.stitch.exit = Eigen::Vector3d(0.006, 0.01, -0.03);
+  for (int k = 0; k < 3; ++k) {
+    TrajectorySample s;
+    s.t = 0.1 * k;
+    s.grasp[1] = 106;
+    s.needle_in_tissue = k == 1;
+    m.trajectory.push_back(s);
+  }
+  m.events = {{0.0, "pre_drive"}, {0.1, "tip_at_exit"}};
+  plan.motions = {m};
+  const Plan back = parsePlan(planToJson(plan), "plan.json", 148);
+  ASSERT_EQ(back.motions.size(), 1u);
+  const Motion& d = back.motions[0];
+  EXPECT_EQ(d.type, Motion::Type::kDrive);
+  EXPECT_EQ(d.held, m.held);
+  EXPECT_TRUE(d.stitch.entry.isApprox(m.stitch.entry));
+  EXPECT_TRUE(d.stitch.exit.isApprox(m.stitch.exit));
+  ASSERT_EQ(d.trajectory.size(), 3u);
+  EXPECT_FALSE(d.trajectory[0].needle_in_tissue);
+  EXPECT_TRUE(d.trajectory[1].needle_in_tissue);
+  ASSERT_EQ(d.events.size(), 2u);
+  EXPECT_EQ(d.events[1].second, "tip_at_exit");
+  EXPECT_DOUBLE_EQ(d.events[1].first, 0.1);
 }
 
 std::string slurp(const fs::path& p) {

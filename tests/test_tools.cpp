@@ -52,6 +52,7 @@ class ToolTest : public ::testing::Test {
     fs::remove_all(out_);
     first_ = runTool("--out " + out_.string(), "default");
   }
+  static void TearDownTestSuite() { fs::remove_all(out_); }
   static fs::path out_;
   static ToolRun first_;
 };
@@ -195,6 +196,38 @@ TEST_F(ToolTest, NoPlanWithinTheTimeLimitExitsThree) {
 
 // Both tools' main runs through this guard: bad input is exit 2, anything else is a bug and
 // says so with exit 4, never passed off as bad input.
+TEST(StitchTool, TheShippedStitchExampleVerifiesAndReportsTheStitch) {
+  const fs::path out = "tool_stitch_" + std::to_string(::getpid());
+  fs::remove_all(out);
+  const ToolRun r = runTool(
+      "--problem " + sourceDir() + "/scenes/problems/stitch_example.json --out " + out.string(),
+      "stitch");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json report = readJson(out / "report.json");
+  EXPECT_TRUE(report["execution"]["verified"].get<bool>());
+  const json& st = report["stitch"];
+  EXPECT_EQ(st["arm"], 2);  // driven along +x: only PSM2 can (see test_stitch)
+  EXPECT_GE(st["candidates_feasible"].get<int>(), 1);
+  EXPECT_GE(st["ranking"].size(), 1u);
+  EXPECT_LE(st["ranking"].size(), 5u);
+  EXPECT_EQ(st["ranking"][0]["grasp"], st["grasp"]);
+  for (const char* k : {"entry_error_mm", "exit_error_mm", "max_off_circle_mm"}) {
+    EXPECT_GT(st[k].get<double>(), 0) << k;
+    EXPECT_LE(st[k].get<double>(), 0.5) << k;
+  }
+  const json plan = readJson(out / "plan.json");
+  EXPECT_EQ(plan["motions"].back()["type"], "drive");
+  // The stitch's key frames: the pre-drive pose, the tip at the exit, the end of the drive.
+  for (const char* f : {"pre_drive", "tip_at_exit", "end"}) {
+    bool found = false;
+    for (const auto& e : fs::directory_iterator(out / "frames"))
+      found |= e.path().filename().string().find(std::string("_") + f + "_endoscope.png") !=
+               std::string::npos;
+    EXPECT_TRUE(found) << f;
+  }
+  fs::remove_all(out);
+}
+
 TEST(RunGuarded, BadInputExitsTwoAndAnyOtherErrorIsAnInternalErrorExitingFour) {
   std::ostringstream err;
   EXPECT_EQ(runGuarded([] { return 0; }, err), 0);
