@@ -120,7 +120,8 @@ target_link_libraries(nr_pipeline PUBLIC nr_planning nr_simulation)
 
 add_library(nr_benchmark STATIC
   src/benchmark/bench_runner.cpp
-  src/benchmark/bench_report.cpp)
+  src/benchmark/bench_report.cpp
+  src/benchmark/stitch_bench.cpp)
 target_link_libraries(nr_benchmark PUBLIC nr_pipeline nr_io)
 
 add_executable(simulate-and-verify tools/simulate_and_verify.cpp)

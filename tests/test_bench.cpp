@@ -19,6 +19,7 @@
 #include "grasps/handoff_rules.h"
 #include "io/paths.h"
 #include "io/problem_file.h"
+#include "world/problem_generator.h"
 
 namespace nr {
 namespace fs = std::filesystem;
@@ -214,6 +215,98 @@ TEST(RegraspBench, GivenProblemFilesAreRunAndBadOnesRefused) {
   ss << e3.rdbuf();
   EXPECT_NE(ss.str().find("bench_given/broken/a.json"), std::string::npos) << ss.str();
   EXPECT_EQ(sh(bench() + " --planner-threads 0 > /dev/null 2>&1"), 2);
+}
+
+}  // namespace nr
+
+namespace nr {
+
+TEST(StitchBench, RandomStitchesAreOnThePadWithinTheirBoundsAndRepeatPerSeed) {
+  World w(SceneModel::load(sutureScenePath()), GraspSet::paper());
+  const TissuePad& pad = *w.scene->tissuePad();
+  const Eigen::Vector3d centre = pad.top;
+  std::vector<Eigen::Vector3d> first;
+  int along_x = 0;
+  for (int t = 0; t < 40; ++t) {
+    ProblemGenerator gen(w, 100 + t);
+    const Problem p = gen.generateStitch();
+    ASSERT_TRUE(p.stitch);
+    const StitchSpec& s = p.stitch->spec;
+    const double bite = (s.exit - s.entry).norm();
+    EXPECT_GE(bite, 0.008 - 1e-12);
+    EXPECT_LE(bite, 0.016 + 1e-12);
+    for (const Eigen::Vector3d& q : {s.entry, s.exit}) {
+      EXPECT_NEAR(pad.height(q), 0, 1e-12);
+      EXPECT_LE((q - centre).norm(), 0.020 + 1e-12);
+    }
+    EXPECT_EQ(p.stitch->arm, 0);  // the choice is the planner's
+    EXPECT_TRUE(w.check(w.holding(HeldBy{p.start.arm, p.start.grasp}, *p.start.joints,
+                                  w.needleFromJoints(p.start.arm, *p.start.joints, p.start.grasp)))
+                    .ok());
+    first.push_back(s.entry);
+    along_x += (s.exit - s.entry).x() > 0;
+  }
+  ProblemGenerator again(w, 100);
+  EXPECT_TRUE(again.generateStitch().stitch->spec.entry.isApprox(first[0]));
+  // Directions cover the plane: about half run along +x (a fair coin: 40 draws land within
+  // 8..32 with probability above 0.9999).
+  EXPECT_GE(along_x, 8);
+  EXPECT_LE(along_x, 32);
+  World plain(SceneModel::load(defaultScenePath()), GraspSet::paper());
+  ProblemGenerator no_pad(plain, 1);
+  EXPECT_THROW(no_pad.generateStitch(), std::invalid_argument);
+}
+
+TEST(StitchBench, SmallRunPlansExecutesVerifiesAndWritesItsResults) {
+  fs::remove_all("bench_stitch");
+  fs::create_directories("bench_stitch");
+  ASSERT_EQ(sh(bench() + " --stitch --trials 3 --seed 2 --execute --out bench_stitch/r.json "
+                         "--write-problems bench_stitch/problems > bench_stitch/stdout.txt 2>&1"),
+            0);
+  const json r = readJson("bench_stitch/r.json");
+  EXPECT_EQ(r["format"], "needle-regrasp-stitch-bench/1");
+  ASSERT_EQ(r["trials"].size(), 3u);
+  int verified = 0;
+  for (const auto& t : r["trials"]) {
+    if (t["infeasible"].get<bool>()) {
+      EXPECT_NE(t["failure"].get<std::string>().find("no arm and grasp can drive"),
+                std::string::npos);
+      continue;
+    }
+    EXPECT_GE(t["holders_feasible"].get<int>(), 1);
+    EXPECT_GT(t["drive_margin"].get<double>(), 0);
+    EXPECT_NEAR(
+        t["time_s"].get<double>(),
+        t["choice_s"].get<double>() + t["regrasp_s"].get<double>() + t["drive_s"].get<double>(),
+        1e-9);
+    if (t["verified"].get<bool>()) {
+      ++verified;
+      for (const char* k : {"entry_error_mm", "exit_error_mm", "max_off_circle_mm"}) {
+        EXPECT_GT(t[k].get<double>(), 0) << k;
+        EXPECT_LE(t[k].get<double>(), 0.5) << k;
+      }
+    }
+  }
+  EXPECT_GE(verified, 2);
+  EXPECT_EQ(r["verified"], verified);
+  // The problems written replay as stitch problems.
+  int files = 0;
+  for (const auto& e : fs::directory_iterator("bench_stitch/problems")) {
+    EXPECT_TRUE(loadProblem(e.path().string(), GraspSet::paper().size()).stitch);
+    ++files;
+  }
+  EXPECT_EQ(files, 3);
+  std::ifstream out("bench_stitch/stdout.txt");
+  std::stringstream ss;
+  ss << out.rdbuf();
+  for (const char* says : {"holders feasible per stitch", "chosen drive margin",
+                           "planning time, ms", "tip from the entry", "executed and verified"})
+    EXPECT_NE(ss.str().find(says), std::string::npos) << says;
+}
+
+TEST(StitchBench, FlagsThatDoNotApplyAreRefused) {
+  for (const char* f : {" --problems .", " --config both", " --handoffs 1", " --plot x.svg"})
+    EXPECT_EQ(sh(bench() + " --stitch --trials 1" + f + " > /dev/null 2>&1"), 2) << f;
 }
 
 }  // namespace nr

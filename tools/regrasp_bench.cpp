@@ -14,6 +14,7 @@
 
 #include "benchmark/bench_report.h"
 #include "benchmark/bench_runner.h"
+#include "benchmark/stitch_bench.h"
 #include "core/input_error.h"
 #include "io/atomic_file.h"
 #include "io/bench_file.h"
@@ -58,6 +59,42 @@ std::vector<int> parseCases(const std::string& text) {
   return cases;
 }
 
+void drawProgress(int done, int total, const char* what) {
+  const int w = 40, filled = w * done / total;
+  std::cerr << "\r[" << std::string(static_cast<size_t>(filled), '#')
+            << std::string(static_cast<size_t>(w - filled), ' ') << "] " << done << "/" << total
+            << " " << what << std::flush;
+}
+
+// regrasp-bench --stitch: the stitch benchmark in the suture scene.
+int runStitches(const BenchSettings& b, const PlannerConfig& config, const std::string& out) {
+  StitchBenchSettings s;
+  s.config = config;
+  s.trials = b.trials;
+  s.seed = b.seed;
+  s.time_limit_s = b.time_limit_s;
+  s.threads = b.threads;
+  s.execute = b.execute;
+  s.write_problems_dir = b.write_problems_dir;
+  World world(SceneModel::load(sutureScenePath()), GraspSet::paper());
+  const std::string machine = machineDescription();
+  std::signal(SIGINT, onSigint);
+  const bool tty = isatty(2);
+  const std::vector<StitchTrialResult> results =
+      runStitchTrials(world, s, g_stop, [&](int done, int total) {
+        if (tty) drawProgress(done, total, "stitches");
+      });
+  if (tty) std::cerr << "\n";
+  if (g_stop) std::cerr << "interrupted: writing the finished trials\n";
+  std::cout << "machine: " << machine << "\n"
+            << "stitches in " << sutureScenePath() << ", seed " << s.seed << ", config "
+            << config.name << ", limit " << s.time_limit_s << " s, " << s.threads << " thread(s), "
+            << config.planner_threads << " planner thread(s) per solve\n\n";
+  printStitchSummary(std::cout, results, s.execute);
+  if (!out.empty()) writeFileAtomically(out, stitchBenchJson(results, s.seed, machine));
+  return g_stop ? kExitInterrupted : 0;
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"Benchmark the regrasp planner on random problems (the paper's Table IV)."};
   std::string handoffs = "1,2,3", config = "default", out, ompl_log, plot, problems_dir;
@@ -91,10 +128,22 @@ int run(int argc, char** argv) {
                  "searches on one solve, each on its own thread; the first finished plan wins")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
+  bool stitch = false;
+  app.add_flag("--stitch", stitch,
+               "random stitches on the tissue pad (scenes/suture_pad.xml) from random starts: "
+               "choose the holder, regrasp, drive (bite 8-16 mm, within 20 mm of the pad centre)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : kExitBadInput;
+  }
+  if (stitch) {
+    for (const auto& [flag, given] :
+         {std::make_pair("--problems", !given_dir.empty()),
+          std::make_pair("--ompl-log", !ompl_log.empty()), std::make_pair("--plot", !plot.empty()),
+          std::make_pair("--config both", config == "both"),
+          std::make_pair("--handoffs", app.count("--handoffs") > 0)})
+      if (given) throw InputError(flag, "", "does not apply with --stitch");
   }
   s.cases = parseCases(handoffs);
   s.write_problems_dir = problems_dir;
@@ -116,6 +165,7 @@ int run(int argc, char** argv) {
       }
       std::remove((f + ".probe").c_str());
     }
+  if (stitch) return runStitches(s, s.configs.front(), out);
 
   auto scene = SceneModel::load(s.problems.empty() ? defaultScenePath() : s.problems.front().scene);
   World ctx(scene, GraspSet::paper());
@@ -128,11 +178,7 @@ int run(int argc, char** argv) {
   const std::time_t started = std::time(nullptr);
   BenchRunner runner(ctx, s);
   const std::vector<TrialResult> results = runner.run(g_stop, [&](int done, int total) {
-    if (!tty) return;
-    const int w = 40, filled = w * done / total;
-    std::cerr << "\r[" << std::string(static_cast<size_t>(filled), '#')
-              << std::string(static_cast<size_t>(w - filled), ' ') << "] " << done << "/" << total
-              << " trials" << std::flush;
+    if (tty) drawProgress(done, total, "trials");
   });
   if (tty) std::cerr << "\n";
   const double total_s =

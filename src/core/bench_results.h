@@ -48,4 +48,26 @@ double quantile(std::vector<double> values, double q);
 // solved trials only (NaN when none solved).
 std::vector<CaseStats> summarize(const std::vector<TrialResult>& results);
 
+// One random stitch (regrasp-bench --stitch): the holder choice, the regrasp into its pre-drive
+// state, the drive, and with execution the stitch errors measured in the executed run.
+struct StitchTrialResult {
+  int trial = 0;
+  unsigned problem_seed = 0;
+  double bite_mm = 0;
+  bool finished = false;  // false: not run (interrupted)
+  // No allowed holder can drive it (the best candidate's first failure in `failure`): the
+  // stitch is infeasible, not a planner miss.
+  bool infeasible = false;
+  int holders_feasible = 0;  // of the 296
+  int arm = 0, grasp = -1;
+  double drive_margin = 0;
+  int handoffs = 0, handoffs_needed = 0;
+  bool solved = false;  // the regrasp into the pre-drive state
+  // Planning time: choosing the holder, the regrasp, making the drive; `time_s` is their sum.
+  double choice_s = 0, regrasp_s = 0, drive_s = 0, time_s = 0;
+  bool executed = false, verified = false;
+  double entry_error_mm = 0, exit_error_mm = 0, max_off_circle_mm = 0;
+  std::string failure;
+};
+
 }  // namespace nr

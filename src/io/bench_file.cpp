@@ -78,4 +78,51 @@ std::string benchJson(const std::vector<CaseStats>& stats, const std::vector<Tri
   return j.dump(2) + "\n";
 }
 
+std::string stitchBenchJson(const std::vector<StitchTrialResult>& results, unsigned seed,
+                            const std::string& machine) {
+  using nlohmann::json;
+  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  json trials = json::array();
+  int verified = 0, infeasible = 0, n = 0;
+  for (const StitchTrialResult& r : results) {
+    if (!r.finished) continue;
+    ++n;
+    verified += r.verified;
+    infeasible += r.infeasible;
+    json t{{"trial", r.trial},
+           {"problem_seed", r.problem_seed},
+           {"bite_mm", r.bite_mm},
+           {"infeasible", r.infeasible},
+           {"holders_feasible", r.holders_feasible}};
+    if (!r.infeasible) {
+      t["arm"] = r.arm;
+      t["grasp"] = r.grasp;
+      t["drive_margin"] = r.drive_margin;
+      t["solved"] = r.solved;
+      t["handoffs"] = r.handoffs;
+      t["handoffs_needed"] = r.handoffs_needed;
+      t["choice_s"] = r.choice_s;
+      t["regrasp_s"] = r.regrasp_s;
+      t["drive_s"] = r.drive_s;
+      t["time_s"] = r.time_s;
+    }
+    if (r.executed) {
+      t["verified"] = r.verified;
+      t["entry_error_mm"] = num(r.entry_error_mm);
+      t["exit_error_mm"] = num(r.exit_error_mm);
+      t["max_off_circle_mm"] = num(r.max_off_circle_mm);
+    }
+    if (!r.failure.empty()) t["failure"] = r.failure;
+    trials.push_back(t);
+  }
+  const json j{{"format", "needle-regrasp-stitch-bench/1"},
+               {"seed", seed},
+               {"machine", machine},
+               {"trials_run", n},
+               {"infeasible", infeasible},
+               {"verified", verified},
+               {"trials", trials}};
+  return j.dump(2) + "\n";
+}
+
 }  // namespace nr

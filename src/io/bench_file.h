@@ -1,5 +1,5 @@
 // Owns the benchmark results file (format "needle-regrasp-bench/1", INTERFACES.md): the
-// per-case statistics and every finished trial.
+// per-case statistics and every finished trial; and the stitch benchmark's.
 #pragma once
 
 #include <string>
@@ -23,5 +23,10 @@ struct BenchRunInfo {
 
 std::string benchJson(const std::vector<CaseStats>& stats, const std::vector<TrialResult>& results,
                       const BenchRunInfo& info);
+
+// The stitch benchmark's results (format "needle-regrasp-stitch-bench/1", docs/INTERFACES.md):
+// every finished trial as it ran.
+std::string stitchBenchJson(const std::vector<StitchTrialResult>& results, unsigned seed,
+                            const std::string& machine);
 
 }  // namespace nr

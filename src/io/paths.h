@@ -8,6 +8,7 @@ namespace nr {
 
 inline std::string sourceDir() { return NR_SOURCE_DIR; }
 inline std::string defaultScenePath() { return sourceDir() + "/scenes/dual_psm_needle.xml"; }
+inline std::string sutureScenePath() { return sourceDir() + "/scenes/suture_pad.xml"; }
 inline std::string defaultProblemPath() {
   return sourceDir() + "/scenes/problems/paper_example.json";
 }

@@ -1,5 +1,6 @@
 #include "world/problem_generator.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace nr {
@@ -38,6 +39,31 @@ Problem ProblemGenerator::generate(int handoffs) {
     const int s = ctx_.grasps.sector(g);
     return handoffs == 3 ? s == s_sector : s != s_sector;
   });
+  p.seed = static_cast<unsigned>(rng_());
+  return p;
+}
+
+Problem ProblemGenerator::generateStitch(const StitchDrawParams& params) {
+  const std::optional<TissuePad>& pad = ctx_.scene->tissuePad();
+  if (!pad) throw std::invalid_argument("the scene has no tissue_pad to stitch");
+  Problem p;
+  p.scene = ctx_.scene->path();
+  const int start_arm = std::uniform_int_distribution<int>(1, 2)(rng_);
+  p.start = drawState(start_arm, [](int) { return true; });
+  std::uniform_real_distribution<double> unit(0, 1);
+  const double bite = params.min_bite_m + (params.max_bite_m - params.min_bite_m) * unit(rng_);
+  const double dir = 2 * M_PI * unit(rng_);
+  // Uniform over the disc: the radius goes as the square root of a uniform draw.
+  const double r = (params.within_m - bite / 2) * std::sqrt(unit(rng_));
+  const double at = 2 * M_PI * unit(rng_);
+  const Eigen::Vector3d ex = pad->axes.col(0), ey = pad->axes.col(1);
+  const Eigen::Vector3d mid = pad->top + r * (std::cos(at) * ex + std::sin(at) * ey);
+  const Eigen::Vector3d u = std::cos(dir) * ex + std::sin(dir) * ey;
+  StitchGoal g;
+  g.spec.entry = mid - bite / 2 * u;
+  g.spec.exit = mid + bite / 2 * u;
+  g.spec.normal = pad->normal;
+  p.stitch = g;
   p.seed = static_cast<unsigned>(rng_());
   return p;
 }

@@ -1,0 +1,38 @@
+// Owns the stitch benchmark (regrasp-bench --stitch): seeded random stitches on the tissue pad
+// from random starts, each put through the pipeline (choose the holder, regrasp into its
+// pre-drive state, drive; with execute also re-check, execute, verify), and its printed summary.
+// Each result depends only on its seed, never on the schedule.
+#pragma once
+
+#include <atomic>
+#include <ostream>
+#include <vector>
+
+#include "benchmark/bench_runner.h"
+#include "core/bench_results.h"
+#include "world/problem_generator.h"
+
+namespace nr {
+
+struct StitchBenchSettings {
+  PlannerConfig config = PlannerConfig::defaults();
+  StitchDrawParams draw;
+  int trials = 50;
+  unsigned seed = 1;
+  double time_limit_s = 60;
+  int threads = 1;
+  bool execute = false;
+  std::string write_problems_dir;  // when set, every generated problem is saved there
+};
+
+// `world` must be a suture scene's (one with a tissue pad).
+std::vector<StitchTrialResult> runStitchTrials(const World& world, const StitchBenchSettings& s,
+                                               const std::atomic<bool>& stop,
+                                               const ProgressFn& progress = {});
+
+// Success, holders feasible per stitch, the chosen margin, planning time and executed errors
+// (median and extremes), and every miss with its reason.
+void printStitchSummary(std::ostream& out, const std::vector<StitchTrialResult>& results,
+                        bool executed);
+
+}  // namespace nr
