@@ -44,13 +44,31 @@
       <position kp="20" forcelimited="true" forcerange="-1 1"/>
     </default>
   </default>
+  <asset>
+    <!-- What the pictures show around the work; none of it is geometry planning sees. A body
+         cavity: a dark red gradient sky, a tissue floor and a far wall with mottled texture. -->
+    <texture name="cavity" type="skybox" builtin="gradient" rgb1="0.45 0.22 0.2"
+             rgb2="0.12 0.04 0.04" width="256" height="256"/>
+    <texture name="tissue" type="2d" builtin="flat" width="512" height="512"
+             rgb1="0.74 0.43 0.41" rgb2="0.6 0.3 0.3" mark="random" random="0.3"
+             markrgb="0.86 0.6 0.56"/>
+    <material name="tissue" texture="tissue" texrepeat="6 6" specular="0.3" shininess="0.3"/>
+    <material name="cavity_wall" texture="tissue" texrepeat="8 3" specular="0.15" shininess="0.2"
+              rgba="0.8 0.7 0.7 1"/>
+  </asset>
   <worldbody>
-    <light name="key" directional="true" pos="0 -0.3 0.6" dir="0 0.4 -1" diffuse="0.8 0.8 0.8"/>
-    <light name="fill" directional="true" pos="0.3 0.3 0.5" dir="-0.4 -0.4 -1" diffuse="0.3 0.3 0.3"/>
-    <!-- tissue backdrop, visual only -->
-    <geom name="tissue" type="box" pos="0 0 -0.06" size="0.2 0.2 0.002" rgba="0.72 0.42 0.4 1"
+    <!-- Light as an endoscope gives it: mostly from the lens (models/endoscope.xml), a little
+         from above so that the far side is not black. -->
+    <light name="key" directional="true" pos="0 -0.3 0.6" dir="0 0.4 -1" diffuse="0.35 0.35 0.35"
+           specular="0.1 0.1 0.1" castshadow="false"/>
+    <!-- tissue floor and far wall, visual only (contype 0, conaffinity 0): the floor lies below
+         every needle pose planning allows in the workspace; the wall behind the instruments'
+         reach fills the upper half of the endoscope's view -->
+    <geom name="tissue" type="box" pos="0 0 -0.06" size="0.2 0.2 0.002" material="tissue"
           contype="0" conaffinity="0" group="1"/>
-    <camera name="overview" pos="0 -0.22 0.2" xyaxes="1 0 0 0 0.6727 0.7399" fovy="45"/>
+    <geom name="cavity_wall" type="box" pos="0 0.17 0.04" size="0.3 0.002 0.1"
+          material="cavity_wall" contype="0" conaffinity="0" group="1"/>
+    <camera name="overview" pos="0 -0.3 0.22" xyaxes="1 0 0 0 0.514 0.857" fovy="50"/>
     <body name="psm1_base" pos="0.075 0 0.12990381056766580" euler="0 0.52359877559829887 0" childclass="dvrk">
       <site name="psm1_rcm" size="0.002" rgba="1 0 0 1"/>
       <!-- the parallelogram and carriage stay outside the patient: visual only -->
@@ -185,6 +203,10 @@
             group="3" rgba="1 1 0 0.3" fromto="0 -0.07447818472546173 0.043 0 -0.17320508075688773 0.1"/>
       <camera name="endoscope" pos="0 -0.06884901214085283 0.03975" fovy="60"
               xyaxes="1 0 0 0 0.5 0.8660254037844386"/>
+      <!-- the light at the lens, along the view: what lights an endoscope's picture -->
+      <light name="endoscope_light" pos="0 -0.06884901214085283 0.03975" dir="0 0.866 -0.5"
+             cutoff="70" exponent="1" diffuse="0.95 0.9 0.85" specular="0.4 0.4 0.4"
+             attenuation="1 0 0" castshadow="true"/>
     </body>
     <body name="needle" pos="0 0 0.02">
       <freejoint name="needle_free"/>
