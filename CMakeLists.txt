@@ -111,7 +111,10 @@ target_link_libraries(nr_simulation PUBLIC nr_world)
 
 add_library(nr_rendering STATIC
   src/rendering/offscreen_renderer.cpp
-  src/rendering/png_io.cpp)
+  src/rendering/png_io.cpp
+  src/rendering/contact_sheet.cpp
+  src/rendering/execution_video.cpp
+  src/rendering/video_encoder.cpp)
 target_include_directories(nr_rendering PUBLIC ${OSMESA_INCLUDE_DIR})
 target_link_libraries(nr_rendering PUBLIC nr_world nr_io PNG::PNG ${OSMESA_LIBRARY})
 

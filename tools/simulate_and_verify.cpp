@@ -2,8 +2,10 @@
 // MuJoCo dynamics, verifies the run and renders key frames. Exit status: 0 verified, 1 executed
 // but verification failed, 2 bad input, 3 no plan within the time limit, 4 internal error.
 #include <ompl/util/Console.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -15,7 +17,10 @@
 #include "io/problem_file.h"
 #include "io/report_file.h"
 #include "pipeline/pipeline.h"
+#include "rendering/contact_sheet.h"
+#include "rendering/execution_video.h"
 #include "rendering/offscreen_renderer.h"
+#include "rendering/video_encoder.h"
 
 namespace fs = std::filesystem;
 using namespace nr;
@@ -53,6 +58,35 @@ std::string sceneOfPlan(const std::string& plan_file, const std::string& scene) 
   return (fs::path(sourceDir()) / p).lexically_normal().string();
 }
 
+// "640x480": both even (H.264 halves the colour planes), neither zero; the renderer then
+// says whether its off-screen buffer can hold it.
+std::pair<int, int> parseSize(const std::string& text) {
+  int w = 0, h = 0;
+  char x = 0, rest = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x')
+    throw InputError("--size", "",
+                     "must be WIDTHxHEIGHT in pixels, like 640x480, not \"" + text + "\"");
+  if (w <= 0 || h <= 0)
+    throw InputError("--size", "", "width and height must be positive, not " + text);
+  if (w % 2 || h % 2)
+    throw InputError(
+        "--size", "",
+        "width and height must be even (H.264 stores colour at half size), not " + text);
+  if (w > OffscreenRenderer::kMaxSide || h > OffscreenRenderer::kMaxSide)
+    throw InputError("--size", "",
+                     text + " is past the off-screen buffer (at most " +
+                         std::to_string(OffscreenRenderer::kMaxSide) + " a side)");
+  return {w, h};
+}
+
+// "002_handoff" -> "002 handoff"
+std::string eventName(const std::string& label) {
+  std::string s = label;
+  for (char& c : s)
+    if (c == '_') c = ' ';
+  return s;
+}
+
 int run(int argc, char** argv) {
   CLI::App app{
       "Plan a dual-arm needle regrasp, execute it in MuJoCo, verify it, render key frames."};
@@ -74,6 +108,17 @@ int run(int argc, char** argv) {
                  "search is deterministic given the seed)")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
+  std::string video_path, video_camera = "endoscope", size_text = "640x480";
+  double video_speed = 1;
+  app.add_option("--video", video_path,
+                 "also film the whole execution as an H.264 MP4 (30 fps, captioned; needs ffmpeg)");
+  app.add_option("--video-camera", video_camera, "camera of the video: endoscope or overview")
+      ->capture_default_str();
+  app.add_option("--video-speed", video_speed, "playback speed of the video (2: twice real time)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 100.0));
+  app.add_option("--size", size_text, "size of the frames and the video, WIDTHxHEIGHT")
+      ->capture_default_str();
   app.footer(
       "Exit status: 0 verified, 1 executed but not verified, 2 bad input, 3 no plan within the "
       "time limit, 4 internal error.");
@@ -84,6 +129,19 @@ int run(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadInput;
   }
   const bool problem_given = app.count("--problem") > 0;
+  const auto [width, height] = parseSize(size_text);
+  if (!video_path.empty()) {
+    const std::string why = VideoEncoder::unavailable();
+    if (!why.empty()) throw InputError("--video", "", "cannot make a video: " + why);
+    if (fs::path(video_path).extension() != ".mp4")
+      throw InputError(video_path, "--video", "must name an .mp4 file");
+    std::error_code ec;
+    const fs::path dir = fs::absolute(video_path).parent_path();
+    if (!fs::is_directory(dir, ec))
+      throw InputError(video_path, "--video", "its folder " + dir.string() + " does not exist");
+    if (access(dir.c_str(), W_OK) != 0)
+      throw InputError(video_path, "--video", "its folder " + dir.string() + " is not writable");
+  }
 
   // Inputs first: everything that can be refused is refused before any work.
   std::optional<Problem> problem;
@@ -108,19 +166,44 @@ int run(int argc, char** argv) {
     throw InputError(problem ? problem->file : plan_path, "scene", e.what());
   }
   World world(scene, GraspSet::paper());
+  if (!video_path.empty() && mj_name2id(scene->model(), mjOBJ_CAMERA, video_camera.c_str()) < 0)
+    throw InputError(
+        "--video-camera", "",
+        "the scene has no camera named \"" + video_camera + "\" (endoscope, overview)");
   prepareOutput(out, !no_render);
 
-  std::unique_ptr<OffscreenRenderer> renderer;
-  if (!no_render) renderer = std::make_unique<OffscreenRenderer>(scene, 640, 480);
+  // Every renderer is made before planning: a size the off-screen buffer cannot hold is bad
+  // input, refused before any work.
+  std::unique_ptr<OffscreenRenderer> renderer, cell_renderer;
+  try {
+    if (!no_render || !video_path.empty())
+      renderer = std::make_unique<OffscreenRenderer>(scene, width, height);
+    // The contact sheet's cells: half size, captioned at a size that reads there.
+    if (!no_render)
+      cell_renderer = std::make_unique<OffscreenRenderer>(scene, width / 2, height / 2);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--size", "", e.what());
+  }
   std::vector<std::string> frames;
+  std::vector<Image> sheet_cells;
   PipelineHooks hooks;
-  if (renderer) {
+  if (!no_render) {
     hooks.frames = [&](const std::string& label, const mjData* d) {
       for (const char* cam : {"endoscope", "overview"}) {
         const std::string rel = "frames/" + label + "_" + cam + ".png";
         writePng((fs::path(out) / rel).string(), renderer->render(d, cam));
         frames.push_back(rel);
       }
+      char caption[96];
+      std::snprintf(caption, sizeof(caption), "%s   t %.2f s", eventName(label).c_str(), d->time);
+      sheet_cells.push_back(cell_renderer->render(d, "endoscope", caption));
+    };
+  }
+  std::unique_ptr<VideoEncoder> encoder;
+  std::unique_ptr<ExecutionVideo> video;
+  if (!video_path.empty()) {
+    hooks.steps = [&](const mjData* d, const TrajectorySample& planned) {
+      video->step(d, planned);
     };
   }
   hooks.planned = [&](const Plan& plan) {
@@ -129,6 +212,11 @@ int run(int argc, char** argv) {
               << "), " << plan.motions.size() << " motions, planned in " << plan.planning_time_s
               << " s\n";
     std::cerr << "re-checking and executing in MuJoCo...\n";
+    if (!video_path.empty()) {
+      encoder = std::make_unique<VideoEncoder>(video_path, width, height, 30.0);
+      video =
+          std::make_unique<ExecutionVideo>(plan, *renderer, *encoder, video_camera, video_speed);
+    }
   };
 
   PlannerConfig config = PlannerConfig::defaults();
@@ -147,6 +235,16 @@ int run(int argc, char** argv) {
     std::cerr << "planning (seed " << problem->seed << ", limit " << problem->time_limit_s
               << " s)...\n";
     run = pipeline.run(*problem, sceneNameForPlan(scene_path), hooks);
+  }
+  if (encoder && run.verdict) {
+    encoder->finish();
+    std::cerr << "wrote " << video_path << ": " << encoder->frames() << " frames at 30 fps, "
+              << encoder->frames() / 30.0 << " s\n";
+  }
+  if (!sheet_cells.empty()) {
+    const std::string rel = "frames/contact_sheet.png";
+    writePng((fs::path(out) / rel).string(), contactSheet(sheet_cells, 4));
+    frames.push_back(rel);
   }
   Report report = run.report();
   report.frames = frames;

@@ -129,8 +129,18 @@ void Pipeline::checkAndExecute(PipelineRun& r, const HeldBy& goal, const Pipelin
   r.check = checkPlan(world_, *r.plan);
   if (!execute_) return;
   if (!executor_) executor_ = std::make_unique<Executor>(world_.scene);
+  // The step hook watches as a monitor does, and judges nothing.
+  struct StepWatcher : Monitor {
+    const std::function<void(const mjData*, const TrajectorySample&)>& hook;
+    explicit StepWatcher(const std::function<void(const mjData*, const TrajectorySample&)>& h)
+        : hook(h) {}
+    void step(const StepView& v) override { hook(v.d, v.planned); }
+    void judge(Verdict&) const override {}
+  } watcher(hooks.steps);
+  std::vector<Monitor*> extra;
+  if (hooks.steps) extra.push_back(&watcher);
   r.verdict =
-      executeAndVerify(*executor_, *r.plan, goal, world_.grasps, hooks.frames, hooks.faults);
+      executeAndVerify(*executor_, *r.plan, goal, world_.grasps, hooks.frames, hooks.faults, extra);
 }
 
 }  // namespace nr

@@ -37,7 +37,9 @@ int runGuarded(const std::function<int()>& body, std::ostream& err);
 struct PipelineHooks {
   std::function<void(const Plan&)> planned;  // the plan is built, before it is re-checked
   FrameHook frames;                          // key frames while executing
-  FaultHook* faults = nullptr;               // tests only
+  // After every physics step while executing, with the planned sample in force (a video).
+  std::function<void(const mjData*, const TrajectorySample&)> steps;
+  FaultHook* faults = nullptr;  // tests only
 };
 
 // A stitch goal, chosen: its drive, every allowed holder ranked (docs/INTERFACES.md), and what

@@ -1,13 +1,18 @@
 #include "rendering/offscreen_renderer.h"
 
+#include <GL/gl.h>
+#include <GL/glext.h>
+
 #include <stdexcept>
 
 namespace nr {
 
 OffscreenRenderer::OffscreenRenderer(std::shared_ptr<const SceneModel> scene, int width, int height)
     : scene_(std::move(scene)), width_(width), height_(height) {
-  if (width <= 0 || height <= 0 || width > 8192 || height > 8192)
-    throw std::invalid_argument("image size must be between 1x1 and 8192x8192");
+  if (width <= 0 || height <= 0 || width > kMaxSide || height > kMaxSide)
+    throw std::invalid_argument("the off-screen buffer holds 1x1 to " + std::to_string(kMaxSide) +
+                                "x" + std::to_string(kMaxSide) + " pixels, not " +
+                                std::to_string(width) + "x" + std::to_string(height));
   model_ = mj_copyModel(nullptr, scene_->model());
   model_->vis.global.offwidth = width;
   model_->vis.global.offheight = height;
@@ -26,18 +31,38 @@ OffscreenRenderer::OffscreenRenderer(std::shared_ptr<const SceneModel> scene, in
     mj_deleteModel(model_);
     throw std::runtime_error("OSMesaMakeCurrent failed");
   }
+  // MuJoCo's off-screen buffer is a renderbuffer: asking for more than GL allows would end
+  // the process inside mjr_makeContext, so refuse it here.
+  GLint max_rb = 0;
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_rb);
+  if (max_rb > 0 && (width > max_rb || height > max_rb)) {
+    OSMesaDestroyContext(gl_);
+    mj_deleteModel(model_);
+    throw std::invalid_argument("the off-screen buffer cannot hold " + std::to_string(width) + "x" +
+                                std::to_string(height) + " pixels here (at most " +
+                                std::to_string(max_rb) + " a side)");
+  }
   mjv_defaultScene(&scn_);
   mjv_defaultOption(&opt_);
   mjv_defaultCamera(&cam_);
   mjr_defaultContext(&con_);
   mjv_makeScene(model_, &scn_, 2000);
-  mjr_makeContext(model_, &con_, mjFONTSCALE_100);
+  // Captions stay readable at larger sizes: the font grows with the picture.
+  mjr_makeContext(model_, &con_,
+                  height >= 1000  ? mjFONTSCALE_200
+                  : height >= 700 ? mjFONTSCALE_150
+                                  : mjFONTSCALE_100);
   mjr_setBuffer(mjFB_OFFSCREEN, &con_);
-  if (con_.currentBuffer != mjFB_OFFSCREEN) {
+  // The GL implementation may cap the off-screen buffer below the size asked for.
+  if (con_.currentBuffer != mjFB_OFFSCREEN || con_.offWidth != width || con_.offHeight != height) {
+    const bool too_big = con_.currentBuffer == mjFB_OFFSCREEN;
     mjr_freeContext(&con_);
     mjv_freeScene(&scn_);
     OSMesaDestroyContext(gl_);
     mj_deleteModel(model_);
+    if (too_big)
+      throw std::invalid_argument("the off-screen buffer cannot hold " + std::to_string(width) +
+                                  "x" + std::to_string(height) + " pixels here");
     throw std::runtime_error("off-screen framebuffer not supported");
   }
   pixels_.resize(static_cast<size_t>(width) * static_cast<size_t>(height) * 3);
@@ -53,7 +78,8 @@ OffscreenRenderer::~OffscreenRenderer() {
   mj_deleteModel(model_);
 }
 
-void OffscreenRenderer::draw(const mjData* d, const std::string& camera, bool segment) {
+void OffscreenRenderer::draw(const mjData* d, const std::string& camera, bool segment,
+                             const std::string& caption) {
   const int cam = mj_name2id(model_, mjOBJ_CAMERA, camera.c_str());
   if (cam < 0) throw std::invalid_argument("no camera named " + camera + " in the scene");
   OSMesaMakeCurrent(gl_, gl_buffer_.data(), GL_UNSIGNED_BYTE, width_, height_);
@@ -72,11 +98,18 @@ void OffscreenRenderer::draw(const mjData* d, const std::string& camera, bool se
   mjv_updateScene(model_, frame_, &opt_, nullptr, &cam_, mjCAT_ALL, &scn_);
   const mjrRect viewport{0, 0, width_, height_};
   mjr_render(viewport, &scn_, &con_);
+  if (!caption.empty() && !segment) {
+    // A dark band the width of the picture, so the text reads on any background.
+    const int band = 2 * con_.charHeight;
+    mjr_rectangle(mjrRect{0, 0, width_, band}, 0.f, 0.f, 0.f, 0.6f);
+    mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, viewport, caption.c_str(), nullptr, &con_);
+  }
   mjr_readPixels(pixels_.data(), nullptr, viewport, &con_);
 }
 
-Image OffscreenRenderer::render(const mjData* d, const std::string& camera) {
-  draw(d, camera, false);
+Image OffscreenRenderer::render(const mjData* d, const std::string& camera,
+                                const std::string& caption) {
+  draw(d, camera, false, caption);
   Image img;
   img.width = width_;
   img.height = height_;

@@ -1,6 +1,7 @@
 // Owns off-screen pictures of the world: an OSMesa GL context, MuJoCo's renderer on it, and
-// frames from a named camera as RGB images, or as per-pixel geom ids (segmentation) for tests
-// that ask what is visible. One renderer per thread: the GL context is current on its thread.
+// frames from a named camera as RGB images (with an optional caption line burnt in by
+// mjr_overlay), or as per-pixel geom ids (segmentation) for tests and checks that ask what is
+// visible. One renderer per thread: the GL context is current on its thread.
 #pragma once
 
 #include <GL/osmesa.h>
@@ -17,14 +18,18 @@ namespace nr {
 
 class OffscreenRenderer {
  public:
-  // Throws std::runtime_error when no GL context can be made.
+  // Throws std::invalid_argument for a size the off-screen buffer cannot hold (zero, or past
+  // kMaxSide or what the GL implementation allows), std::runtime_error when no GL context can be
+  // made.
   OffscreenRenderer(std::shared_ptr<const SceneModel> scene, int width = 640, int height = 480);
+  static constexpr int kMaxSide = 8192;
   ~OffscreenRenderer();
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
 
-  // Throws std::invalid_argument for an unknown camera.
-  Image render(const mjData* d, const std::string& camera);
+  // Throws std::invalid_argument for an unknown camera. A caption, when given, is one line of
+  // text at the bottom left, on a dark band.
+  Image render(const mjData* d, const std::string& camera, const std::string& caption = "");
   // Model geom id under every pixel, -1 where nothing is; row-major, top row first.
   std::vector<int> renderGeomIds(const mjData* d, const std::string& camera);
 
@@ -32,7 +37,8 @@ class OffscreenRenderer {
   int height() const { return height_; }
 
  private:
-  void draw(const mjData* d, const std::string& camera, bool segment);
+  void draw(const mjData* d, const std::string& camera, bool segment,
+            const std::string& caption = "");
   std::shared_ptr<const SceneModel> scene_;
   mjModel* model_ = nullptr;  // a copy whose off-screen buffer fits the asked size
   mjData* frame_ = nullptr;   // the configuration being drawn

@@ -23,6 +23,20 @@ Timeline Timeline::of(const Plan& plan) {
       std::snprintf(label, sizeof(label), "%03zu_%s", i + 1, name.c_str());
       tl.key_frames.emplace_back(t, label);
     }
+    // A handoff's key moment: both arms hold the needle. Its frame is at the middle of the
+    // both-holding stretch (the plan's samples say who holds; the welds switch on them).
+    if (m.type == Motion::Type::kHandoff) {
+      double first = -1, last = -1;
+      for (const TrajectorySample& s : m.trajectory)
+        if (s.grasp[0] >= 0 && s.grasp[1] >= 0) {
+          if (first < 0) first = s.t;
+          last = s.t;
+        }
+      if (first >= 0) {
+        std::snprintf(label, sizeof(label), "%03zu_both_hold", i + 1);
+        tl.key_frames.emplace_back(0.5 * (first + last), label);
+      }
+    }
     std::snprintf(label, sizeof(label), "%03zu_%s", i + 1, m.typeName());
     tl.motion_ends.emplace_back(m.trajectory.back().t, label);
     tl.key_frames.emplace_back(m.trajectory.back().t, label);

@@ -1,7 +1,8 @@
 // Owns the plan as the executor plays it: one time-ordered list of samples (motions share their
 // joining sample; one is kept), the instants where each motion ends, with a label for its key
 // frame ("001_transfer", ...), and all key frames in time order: the motion ends and the
-// motions' own events ("005_tip_at_exit", ...).
+// motions' own events ("005_tip_at_exit", ...), and in every handoff the middle of the stretch
+// where both arms hold the needle ("002_both_hold").
 #pragma once
 
 #include <string>

@@ -1,0 +1,36 @@
+// Owns filming an execution: one frame every 1/fps of playback (speed x that of simulated
+// time), each captioned with the simulated time, the motion under way (k/n and its type) and
+// who holds the needle, handed to the encoder as it is rendered. Rendering at the video's rate,
+// not at every physics step, is what keeps a 16 s execution to seconds of rendering.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <string>
+
+#include "core/plan.h"
+#include "rendering/offscreen_renderer.h"
+#include "rendering/video_encoder.h"
+
+namespace nr {
+
+class ExecutionVideo {
+ public:
+  ExecutionVideo(const Plan& plan, OffscreenRenderer& renderer, VideoEncoder& encoder,
+                 std::string camera, double speed, double fps = 30);
+  // After every physics step: renders the frames whose instants the step reached.
+  void step(const mjData* d, const TrajectorySample& planned);
+  int frames() const { return frames_; }
+  // "t 4.52 s   motion 2/5 handoff   PSM1 and PSM2 hold"
+  static std::string caption(const Plan& plan, double t, const TrajectorySample& planned);
+
+ private:
+  const Plan& plan_;
+  OffscreenRenderer& renderer_;
+  VideoEncoder& encoder_;
+  std::string camera_;
+  double sim_per_frame_;
+  int frames_ = 0;
+};
+
+}  // namespace nr

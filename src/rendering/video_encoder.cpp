@@ -1,0 +1,170 @@
+#include "rendering/video_encoder.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+extern char** environ;
+
+namespace nr {
+
+namespace {
+
+// Runs `argv` with stdout to `out_fd` (or /dev/null), stdin from `in_fd` (or /dev/null) and
+// stderr to `err_path` (or /dev/null); returns the child's pid, or -1 when it could not start.
+pid_t spawn(const std::vector<std::string>& args, int in_fd, int out_fd,
+            const std::string& err_path, int close_in_child) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  if (in_fd >= 0)
+    posix_spawn_file_actions_adddup2(&fa, in_fd, 0);
+  else
+    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  if (out_fd >= 0)
+    posix_spawn_file_actions_adddup2(&fa, out_fd, 1);
+  else
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, err_path.empty() ? "/dev/null" : err_path.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (close_in_child >= 0) posix_spawn_file_actions_addclose(&fa, close_in_child);
+  pid_t pid = -1;
+  const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
+}
+
+int waitFor(pid_t pid) {
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+std::string VideoEncoder::unavailable() {
+  int fds[2];
+  if (pipe(fds) != 0) return "cannot start ffmpeg: " + std::string(std::strerror(errno));
+  const pid_t pid = spawn({"ffmpeg", "-hide_banner", "-encoders"}, -1, fds[1], "", fds[0]);
+  close(fds[1]);
+  std::string out;
+  char buf[4096];
+  ssize_t n;
+  while ((n = read(fds[0], buf, sizeof(buf))) > 0) out.append(buf, static_cast<size_t>(n));
+  close(fds[0]);
+  if (pid < 0)
+    return "the ffmpeg program is not installed or not on PATH (bash scripts/setup.sh "
+           "installs it)";
+  const int code = waitFor(pid);
+  if (code == 127 || (code != 0 && out.empty()))
+    return "the ffmpeg program is not installed or not on PATH (bash scripts/setup.sh "
+           "installs it)";
+  if (out.find("libx264") == std::string::npos) return "this ffmpeg has no libx264 (H.264) encoder";
+  return "";
+}
+
+VideoEncoder::VideoEncoder(const std::string& path, int width, int height, double fps)
+    : path_(path), width_(width), height_(height) {
+  if (width <= 0 || height <= 0 || width % 2 || height % 2)
+    throw std::invalid_argument("an H.264 video needs an even width and height");
+  temp_ = path_ + ".partial." + std::to_string(getpid());
+  log_ = temp_ + ".log";
+  // A dead ffmpeg must be an error we report, not a signal that ends the process.
+  std::signal(SIGPIPE, SIG_IGN);
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error("cannot open a pipe to ffmpeg");
+  char rate[32];
+  std::snprintf(rate, sizeof(rate), "%.6g", fps);
+  const std::string size = std::to_string(width) + "x" + std::to_string(height);
+  pid_ = spawn(
+      {"ffmpeg",    "-hide_banner", "-loglevel", "error",      "-y",   "-f", "rawvideo", "-pix_fmt",
+       "rgb24",     "-s",           size,        "-framerate", rate,   "-i", "pipe:0",   "-an",
+       "-c:v",      "libx264",      "-preset",   "veryfast",   "-crf", "20", "-pix_fmt", "yuv420p",
+       "-movflags", "+faststart",   "-f",        "mp4",        temp_},
+      fds[0], -1, log_, fds[1]);
+  close(fds[0]);
+  if (pid_ < 0) {
+    close(fds[1]);
+    std::remove(log_.c_str());
+    throw std::runtime_error("cannot start ffmpeg");
+  }
+  pipe_ = fds[1];
+}
+
+std::string VideoEncoder::ffmpegLog() const {
+  std::ifstream in(log_);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string s = ss.str();
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+  return s.empty() ? "no message" : s;
+}
+
+void VideoEncoder::add(const Image& frame) {
+  if (pipe_ < 0) throw std::runtime_error("the video is already finished");
+  if (frame.width != width_ || frame.height != height_)
+    throw std::invalid_argument("a video frame of the wrong size");
+  const uint8_t* p = frame.rgb.data();
+  size_t left = frame.rgb.size();
+  while (left > 0) {
+    const ssize_t n = write(pipe_, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      stop();
+      throw std::runtime_error("ffmpeg stopped: " + ffmpegLog());
+    }
+    p += n;
+    left -= static_cast<size_t>(n);
+  }
+  ++frames_;
+}
+
+void VideoEncoder::stop() {
+  if (pipe_ >= 0) close(pipe_);
+  pipe_ = -1;
+  if (pid_ > 0) waitFor(pid_);
+  pid_ = -1;
+}
+
+void VideoEncoder::finish() {
+  if (pipe_ < 0) throw std::runtime_error("the video is already finished or failed");
+  close(pipe_);
+  pipe_ = -1;
+  const int code = waitFor(pid_);
+  pid_ = -1;
+  if (code != 0) {
+    const std::string why = ffmpegLog();
+    std::remove(temp_.c_str());
+    std::remove(log_.c_str());
+    throw std::runtime_error("ffmpeg failed (exit " + std::to_string(code) + "): " + why);
+  }
+  std::remove(log_.c_str());
+  if (std::rename(temp_.c_str(), path_.c_str()) != 0) {
+    std::remove(temp_.c_str());
+    throw std::runtime_error("cannot move the video into place at " + path_);
+  }
+  done_ = true;
+}
+
+VideoEncoder::~VideoEncoder() {
+  if (done_) return;
+  if (pid_ > 0) kill(pid_, SIGTERM);
+  stop();
+  std::remove(temp_.c_str());
+  std::remove(log_.c_str());
+}
+
+}  // namespace nr
