@@ -63,11 +63,17 @@ if(NR_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(bench_scene_query bench_scene_query.cpp)
   target_link_libraries(bench_scene_query PRIVATE nr_benchmark benchmark::benchmark)
+  add_executable(bench_render bench_render.cpp)
+  target_link_libraries(bench_render PRIVATE nr_rendering benchmark::benchmark)
 endif()
 
 nr_test(test_tools)
 target_compile_definitions(test_tools PRIVATE NR_TOOL_DIR="$<TARGET_FILE_DIR:simulate-and-verify>")
 add_dependencies(test_tools simulate-and-verify)
+
+nr_test(test_video)
+target_compile_definitions(test_video PRIVATE NR_TOOL_DIR="$<TARGET_FILE_DIR:simulate-and-verify>")
+add_dependencies(test_video simulate-and-verify)
 
 nr_test(test_bench)
 target_compile_definitions(test_bench PRIVATE NR_TOOL_DIR="$<TARGET_FILE_DIR:regrasp-bench>")

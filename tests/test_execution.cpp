@@ -264,7 +264,8 @@ TEST_F(ExecutionTest, KeyFramesShowTheNeedleInTheEndoscope) {
       if (id >= 0 && scene_->isNeedleGeom(id)) ++n;
     if (n > 20) ++frames_with_needle;
   });
-  ASSERT_EQ(labels.size(), plan.motions.size() + 2);
+  // The start, each motion's end, each handoff's both-hold instant, the end.
+  ASSERT_EQ(labels.size(), plan.motions.size() + 2 + static_cast<size_t>(plan.handoffs));
   EXPECT_EQ(labels.front(), "000_start");
   EXPECT_NE(labels.back().find("_end"), std::string::npos);
   EXPECT_EQ(frames_with_needle, static_cast<int>(labels.size()));

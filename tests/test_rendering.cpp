@@ -59,3 +59,147 @@ TEST(OffscreenRenderer, NeedleIsVisibleInTheEndoscopeAndGoneWhenMovedAway) {
 
 }  // namespace
 }  // namespace nr
+
+// Video, captions, the contact sheet and the endoscope view (docs/INTERFACES.md, "Video and
+// pictures").
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "rendering/contact_sheet.h"
+#include "rendering/execution_video.h"
+#include "rendering/video_encoder.h"
+
+namespace nr {
+namespace {
+
+int sh(const std::string& cmd) {
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(OffscreenRenderer, ACaptionChangesOnlyTheBandAtTheBottom) {
+  auto scene = SceneModel::load(defaultScenePath());
+  SceneQuery query(scene);
+  WorldSample c;
+  c.needle.translation() << 0, 0, 0.02;
+  query.set(c);
+  OffscreenRenderer renderer(scene, 320, 240);
+  const Image plain = renderer.render(query.data(), "endoscope");
+  const Image captioned =
+      renderer.render(query.data(), "endoscope", "t 1.00 s   motion 1/3 transfer   PSM2 holds");
+  long above = 0, band = 0;
+  for (int y = 0; y < 240; ++y)
+    for (int x = 0; x < 320; ++x)
+      for (int k = 0; k < 3; ++k) {
+        const bool differs = plain.pixel(x, y)[k] != captioned.pixel(x, y)[k];
+        (y < 240 - 40 ? above : band) += differs;
+      }
+  EXPECT_EQ(above, 0);    // the picture itself is untouched
+  EXPECT_GT(band, 2000);  // a darkened band with text on it
+}
+
+TEST(OffscreenRenderer, SizesTheBufferCannotHoldAreRefused) {
+  auto scene = SceneModel::load(defaultScenePath());
+  EXPECT_THROW(OffscreenRenderer(scene, 0, 480), std::invalid_argument);
+  EXPECT_THROW(OffscreenRenderer(scene, OffscreenRenderer::kMaxSide + 2, 480),
+               std::invalid_argument);
+}
+
+TEST(ContactSheet, CellsGoRowByRowWithGaps) {
+  std::vector<Image> cells;
+  for (int i = 0; i < 5; ++i) {
+    Image c;
+    c.width = 10;
+    c.height = 8;
+    c.rgb.assign(10 * 8 * 3, static_cast<uint8_t>(100 + i));
+    cells.push_back(c);
+  }
+  const Image s = contactSheet(cells, 2, 3);
+  EXPECT_EQ(s.width, 2 * 10 + 3 * 3);
+  EXPECT_EQ(s.height, 3 * 8 + 4 * 3);
+  EXPECT_EQ(s.pixel(3, 3)[0], 100);                // cell 0, top left
+  EXPECT_EQ(s.pixel(3 + 10 + 3, 3)[0], 101);       // cell 1, right of it
+  EXPECT_EQ(s.pixel(3, 3 + 2 * (8 + 3))[0], 104);  // cell 4, third row
+  EXPECT_EQ(s.pixel(1, 1)[0], 24);                 // the ground
+  cells[2].width = 9;
+  EXPECT_THROW(contactSheet(cells, 2), std::invalid_argument);
+  EXPECT_THROW(contactSheet({}, 2), std::invalid_argument);
+}
+
+TEST(ExecutionVideo, CaptionsSayTimeMotionAndWhoHolds) {
+  Plan plan;
+  Motion a, b;
+  a.type = Motion::Type::kTransfer;
+  b.type = Motion::Type::kHandoff;
+  TrajectorySample s;
+  s.t = 0;
+  a.trajectory = {s};
+  s.t = 2;
+  a.trajectory.push_back(s);
+  b.trajectory = {s};
+  s.t = 5;
+  b.trajectory.push_back(s);
+  plan.motions = {a, b};
+  TrajectorySample both;
+  both.grasp[0] = 3;
+  both.grasp[1] = 40;
+  EXPECT_EQ(ExecutionVideo::caption(plan, 3.0, both),
+            "t 3.00 s   motion 2/2 handoff   PSM1 and PSM2 hold");
+  TrajectorySample one;
+  one.grasp[1] = 40;
+  EXPECT_EQ(ExecutionVideo::caption(plan, 1.0, one), "t 1.00 s   motion 1/2 transfer   PSM2 holds");
+  EXPECT_NE(ExecutionVideo::caption(plan, 5.2, one).find("settling"), std::string::npos);
+}
+
+TEST(VideoEncoder, WritesADecodableH264FileWholeOrNotAtAll) {
+  if (!VideoEncoder::unavailable().empty()) GTEST_SKIP() << VideoEncoder::unavailable();
+  namespace fs = std::filesystem;
+  fs::remove("enc_test.mp4");
+  {
+    VideoEncoder enc("enc_test.mp4", 64, 48, 30);
+    Image f;
+    f.width = 64;
+    f.height = 48;
+    for (int i = 0; i < 15; ++i) {
+      f.rgb.assign(64 * 48 * 3, static_cast<uint8_t>(10 * i));
+      enc.add(f);
+    }
+    EXPECT_FALSE(fs::exists("enc_test.mp4"));  // only a temporary file until it is finished
+    enc.finish();
+    EXPECT_EQ(enc.frames(), 15);
+    Image wrong;
+    wrong.width = 32;
+    wrong.height = 48;
+    wrong.rgb.assign(32 * 48 * 3, 0);
+    EXPECT_THROW(enc.add(wrong), std::runtime_error);  // finished
+  }
+  ASSERT_TRUE(fs::exists("enc_test.mp4"));
+  EXPECT_EQ(sh("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+               "stream=codec_name,width,height,nb_read_frames -of csv=p=0 enc_test.mp4 > "
+               "enc_test.txt"),
+            0);
+  std::ifstream in("enc_test.txt");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "h264,64,48,15");
+  fs::remove("enc_test.mp4");
+  // Abandoned before finishing: nothing is left behind.
+  {
+    VideoEncoder enc("enc_abandoned.mp4", 64, 48, 30);
+    Image f;
+    f.width = 64;
+    f.height = 48;
+    f.rgb.assign(64 * 48 * 3, 128);
+    enc.add(f);
+  }
+  int left = 0;
+  for (const auto& e : fs::directory_iterator("."))
+    left += e.path().filename().string().rfind("enc_abandoned", 0) == 0;
+  EXPECT_EQ(left, 0);
+  EXPECT_THROW(VideoEncoder("odd.mp4", 63, 48, 30), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace nr

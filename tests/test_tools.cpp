@@ -76,6 +76,7 @@ TEST_F(ToolTest, DefaultRunPlansExecutesVerifiesAndWritesEverything) {
   ASSERT_GE(report["frames"].size(), 4u);
   for (const auto& f : report["frames"]) {
     const Image img = readPng((out_ / f.get<std::string>()).string());
+    if (f == "frames/contact_sheet.png") continue;  // its own size (test_video)
     EXPECT_EQ(img.width, 640);
     EXPECT_EQ(img.height, 480);
     long distinct = 0;

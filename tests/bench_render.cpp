@@ -1,0 +1,58 @@
+// Milliseconds per rendered frame, as the video renders them: the endoscope camera, captioned,
+// read back to memory; and the video frame pushed through the ffmpeg pipe (H.264 encoding).
+#include <benchmark/benchmark.h>
+
+#include "io/paths.h"
+#include "rendering/offscreen_renderer.h"
+#include "rendering/video_encoder.h"
+#include "world/scene_query.h"
+
+namespace nr {
+namespace {
+
+WorldSample holding(const SceneModel& scene) {
+  WorldSample c;
+  c.q[0] << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
+  c.grasp[0] = 147;
+  c.needle =
+      scene.arm(1).base * PsmKinematics::forward(c.q[0]) * GraspSet::paper()[147].needle_in_tip;
+  return c;
+}
+
+void BM_RenderFrame(benchmark::State& state) {
+  auto scene = SceneModel::load(defaultScenePath());
+  SceneQuery query(scene);
+  query.set(holding(*scene));
+  OffscreenRenderer renderer(scene, static_cast<int>(state.range(0)),
+                             static_cast<int>(state.range(1)));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        renderer.render(query.data(), "endoscope", "t 4.52 s   motion 2/5 handoff   PSM1 holds"));
+  state.SetLabel(std::to_string(state.range(0)) + "x" + std::to_string(state.range(1)));
+}
+BENCHMARK(BM_RenderFrame)->Args({640, 480})->Args({1280, 720})->Unit(benchmark::kMillisecond);
+
+void BM_RenderAndEncodeFrame(benchmark::State& state) {
+  if (!VideoEncoder::unavailable().empty()) {
+    state.SkipWithError("no ffmpeg with libx264");
+    return;
+  }
+  auto scene = SceneModel::load(defaultScenePath());
+  SceneQuery query(scene);
+  query.set(holding(*scene));
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  OffscreenRenderer renderer(scene, w, h);
+  VideoEncoder encoder("/tmp/bench_render_" + std::to_string(w) + ".mp4", w, h, 30);
+  for (auto _ : state) encoder.add(renderer.render(query.data(), "endoscope", "caption"));
+  encoder.finish();
+  std::remove(("/tmp/bench_render_" + std::to_string(w) + ".mp4").c_str());
+}
+BENCHMARK(BM_RenderAndEncodeFrame)
+    ->Args({640, 480})
+    ->Args({1280, 720})
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace nr
+
+BENCHMARK_MAIN();
