@@ -17,10 +17,12 @@
             group="3" rgba="1 1 0 0.3" fromto="0 -0.07447818472546173 0.043 0 -0.17320508075688773 0.1"/>
       <camera name="endoscope" pos="0 -0.06884901214085283 0.03975" fovy="60"
               xyaxes="1 0 0 0 0.5 0.8660254037844386"/>
-      <!-- the light at the lens, along the view: what lights an endoscope's picture -->
+      <!-- the light at the lens, along the view: what lights an endoscope's picture. No
+           shadows: from the lens they fall behind what casts them, and they would cost 2.5x
+           the rendering time (tests/bench_render). -->
       <light name="endoscope_light" pos="0 -0.06884901214085283 0.03975" dir="0 0.866 -0.5"
              cutoff="70" exponent="1" diffuse="0.95 0.9 0.85" specular="0.4 0.4 0.4"
-             attenuation="1 0 0" castshadow="true"/>
+             attenuation="1 0 0" castshadow="false"/>
     </body>
     <!-- END BODY -->
   </worldbody>

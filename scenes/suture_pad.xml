@@ -65,13 +65,15 @@
   </asset>
   <worldbody>
     <!-- Light as an endoscope gives it: mostly from the lens (models/endoscope.xml), a little
-         from above so that the far side is not black. -->
-    <light name="key" directional="true" pos="0 -0.3 0.6" dir="0 0.4 -1" diffuse="0.35 0.35 0.35"
-           specular="0.1 0.1 0.1" castshadow="false"/>
-    <!-- tissue floor and far wall, visual only (contype 0, conaffinity 0): the floor lies below
-         every needle pose planning allows in the workspace; the wall behind the instruments'
-         reach fills the upper half of the endoscope's view -->
-    <geom name="tissue" type="box" pos="0 0 -0.06" size="0.2 0.2 0.002" material="tissue"
+         from above, whose soft shadows on the tissue say how high the instruments are. -->
+    <light name="key" directional="true" pos="0 -0.3 0.6" dir="0 0.4 -1" diffuse="0.3 0.3 0.3"
+           specular="0.1 0.1 0.1" castshadow="true"/>
+    <!-- tissue floor and far wall, visual only (contype 0, conaffinity 0). The floor's top,
+         z = -0.065, lies below every point of a needle whose centre is within the 50 mm
+         workspace of the origin (as low as -0.062), so it never hides the needle (the 600
+         states of the seed-1 benchmark reach down to -0.0582); the wall behind the
+         instruments' reach fills the upper half of the endoscope's view. -->
+    <geom name="tissue" type="box" pos="0 0 -0.067" size="0.2 0.2 0.002" material="tissue"
           contype="0" conaffinity="0" group="1"/>
     <geom name="cavity_wall" type="box" pos="0 0.17 0.04" size="0.3 0.002 0.1"
           material="cavity_wall" contype="0" conaffinity="0" group="1"/>
@@ -210,10 +212,12 @@
             group="3" rgba="1 1 0 0.3" fromto="0 -0.07447818472546173 0.043 0 -0.17320508075688773 0.1"/>
       <camera name="endoscope" pos="0 -0.06884901214085283 0.03975" fovy="60"
               xyaxes="1 0 0 0 0.5 0.8660254037844386"/>
-      <!-- the light at the lens, along the view: what lights an endoscope's picture -->
+      <!-- the light at the lens, along the view: what lights an endoscope's picture. No
+           shadows: from the lens they fall behind what casts them, and they would cost 2.5x
+           the rendering time (tests/bench_render). -->
       <light name="endoscope_light" pos="0 -0.06884901214085283 0.03975" dir="0 0.866 -0.5"
              cutoff="70" exponent="1" diffuse="0.95 0.9 0.85" specular="0.4 0.4 0.4"
-             attenuation="1 0 0" castshadow="true"/>
+             attenuation="1 0 0" castshadow="false"/>
     </body>
     <body name="needle" pos="0 0 0.02">
       <freejoint name="needle_free"/>
