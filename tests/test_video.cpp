@@ -199,7 +199,10 @@ TEST(VideoFlags, BadSizesAndAMissingEncoderAreRefusedBeforePlanning) {
   refused("--size 640*480", "--size");
   refused("--size 640x480x3", "--size");
   refused("--video v.avi", "--video");
-  refused("--video /nonexistent/dir/v.mp4", "--video");
+  // A folder that cannot be made: under a regular file.
+  std::ofstream(out + ".file") << "x";
+  refused("--video " + out + ".file/sub/v.mp4", "cannot be made");
+  fs::remove(out + ".file");
   refused("--video v.mp4 --video-camera nowhere", "--video-camera");
   refused("--video v.mp4 --video-speed 0", "--video-speed");
   // No encoder on PATH: the tool is run by its full path, ffmpeg cannot be found.

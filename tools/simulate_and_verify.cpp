@@ -135,10 +135,12 @@ int run(int argc, char** argv) {
     if (!why.empty()) throw InputError("--video", "", "cannot make a video: " + why);
     if (fs::path(video_path).extension() != ".mp4")
       throw InputError(video_path, "--video", "must name an .mp4 file");
+    // Its folder is made as --out's is (a fresh clone has no out/ yet).
     std::error_code ec;
     const fs::path dir = fs::absolute(video_path).parent_path();
+    fs::create_directories(dir, ec);
     if (!fs::is_directory(dir, ec))
-      throw InputError(video_path, "--video", "its folder " + dir.string() + " does not exist");
+      throw InputError(video_path, "--video", "its folder " + dir.string() + " cannot be made");
     if (access(dir.c_str(), W_OK) != 0)
       throw InputError(video_path, "--video", "its folder " + dir.string() + " is not writable");
   }
