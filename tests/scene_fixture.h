@@ -1,19 +1,22 @@
-// A GoogleTest fixture with the shipped scene and the paper's grasps loaded once per suite.
+// A GoogleTest fixture with a shipped scene (the default one unless named) and the paper's
+// grasps loaded once per suite.
 #pragma once
 
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <string>
 
 #include "io/paths.h"
 #include "world/world.h"
 
 namespace nr {
 
-class SceneFixture : public ::testing::Test {
+template <std::string (*ScenePath)()>
+class SceneFixtureOf : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scene_ = SceneModel::load(defaultScenePath());
+    scene_ = SceneModel::load(ScenePath());
     ctx_ = std::make_unique<World>(scene_, GraspSet::paper());
   }
   static void TearDownTestSuite() {
@@ -25,5 +28,7 @@ class SceneFixture : public ::testing::Test {
   static inline std::shared_ptr<const SceneModel> scene_;
   static inline std::unique_ptr<World> ctx_;
 };
+
+using SceneFixture = SceneFixtureOf<defaultScenePath>;
 
 }  // namespace nr

@@ -20,13 +20,22 @@ double stddev(const Image& img) {
   return std::sqrt(std::max(0.0, sq / n - (sum / n) * (sum / n)));
 }
 
+// The default scene at home, the needle at the workspace centre, and a 320x240 renderer.
+struct Stage {
+  std::shared_ptr<const SceneModel> scene = SceneModel::load(defaultScenePath());
+  SceneQuery query{scene};
+  OffscreenRenderer renderer{scene, 320, 240};
+  Stage() {
+    WorldSample c;
+    c.needle.translation() << 0, 0, 0.02;
+    query.set(c);
+  }
+};
+
 TEST(OffscreenRenderer, WritesBothCamerasAsDecodablePngsOfTheAskedSize) {
-  auto scene = SceneModel::load(defaultScenePath());
-  SceneQuery query(scene);
-  WorldSample c;
-  c.needle.translation() << 0, 0, 0.02;
-  query.set(c);
-  OffscreenRenderer renderer(scene, 320, 240);
+  Stage stage;
+  SceneQuery& query = stage.query;
+  OffscreenRenderer& renderer = stage.renderer;
   for (const char* camera : {"endoscope", "overview"}) {
     const std::string path = std::string("render_test_") + camera + ".png";
     writePng(path, renderer.render(query.data(), camera));
@@ -80,12 +89,9 @@ int sh(const std::string& cmd) {
 }
 
 TEST(OffscreenRenderer, ACaptionChangesOnlyTheBandAtTheBottom) {
-  auto scene = SceneModel::load(defaultScenePath());
-  SceneQuery query(scene);
-  WorldSample c;
-  c.needle.translation() << 0, 0, 0.02;
-  query.set(c);
-  OffscreenRenderer renderer(scene, 320, 240);
+  Stage stage;
+  SceneQuery& query = stage.query;
+  OffscreenRenderer& renderer = stage.renderer;
   const Image plain = renderer.render(query.data(), "endoscope");
   const Image captioned =
       renderer.render(query.data(), "endoscope", "t 1.00 s   motion 1/3 transfer   PSM2 holds");

@@ -30,19 +30,9 @@ StitchSpec stitchAt(double x, double y, double dir, double bite) {
   return s;
 }
 
-class StitchTest : public ::testing::Test {
+class StitchTest : public SceneFixtureOf<sutureScenePath> {
  protected:
-  static void SetUpTestSuite() {
-    scene_ = SceneModel::load(sourceDir() + "/scenes/suture_pad.xml");
-    world_ = std::make_unique<World>(scene_, GraspSet::paper());
-  }
-  static void TearDownTestSuite() {
-    world_.reset();
-    scene_.reset();
-  }
-  const World& world() const { return *world_; }
-  static inline std::shared_ptr<const SceneModel> scene_;
-  static inline std::unique_ptr<World> world_;
+  const World& world() const { return ctx(); }
 };
 
 TEST(NeedleDrive, EveryDriveSampleKeepsTheNeedleOnTheCircleThroughEntryAndExit) {

@@ -67,21 +67,14 @@ void drawProgress(int done, int total, const char* what) {
 }
 
 // regrasp-bench --stitch: the stitch benchmark in the suture scene.
-int runStitches(const BenchSettings& b, const PlannerConfig& config, const std::string& out) {
-  StitchBenchSettings s;
-  s.config = config;
-  s.trials = b.trials;
-  s.seed = b.seed;
-  s.time_limit_s = b.time_limit_s;
-  s.threads = b.threads;
-  s.execute = b.execute;
-  s.write_problems_dir = b.write_problems_dir;
+int runStitches(const BenchSettings& s, const std::string& out) {
+  const PlannerConfig& config = s.configs.front();
   World world(SceneModel::load(sutureScenePath()), GraspSet::paper());
   const std::string machine = machineDescription();
   std::signal(SIGINT, onSigint);
   const bool tty = isatty(2);
   const std::vector<StitchTrialResult> results =
-      runStitchTrials(world, s, g_stop, [&](int done, int total) {
+      runStitchTrials(world, s, StitchDrawParams{}, g_stop, [&](int done, int total) {
         if (tty) drawProgress(done, total, "stitches");
       });
   if (tty) std::cerr << "\n";
@@ -165,7 +158,7 @@ int run(int argc, char** argv) {
       }
       std::remove((f + ".probe").c_str());
     }
-  if (stitch) return runStitches(s, s.configs.front(), out);
+  if (stitch) return runStitches(s, out);
 
   auto scene = SceneModel::load(s.problems.empty() ? defaultScenePath() : s.problems.front().scene);
   World ctx(scene, GraspSet::paper());

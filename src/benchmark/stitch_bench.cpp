@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "core/input_error.h"
@@ -16,14 +17,14 @@ namespace nr {
 
 namespace {
 
-StitchTrialResult runOne(Pipeline& pipeline, const World& world, const StitchBenchSettings& s,
-                         int trial, const std::atomic<bool>& stop) {
+StitchTrialResult runOne(Pipeline& pipeline, const World& world, const BenchSettings& s,
+                         const StitchDrawParams& draw, int trial, const std::atomic<bool>& stop) {
   StitchTrialResult r;
   r.trial = trial;
   // Case 0 of the regrasp benchmark's seed mix: stitch problems never repeat a regrasp one.
   r.problem_seed = BenchRunner::problemSeed(s.seed, 0, trial);
   ProblemGenerator gen(world, r.problem_seed);
-  Problem problem = gen.generateStitch(s.draw);
+  Problem problem = gen.generateStitch(draw);
   problem.file = "stitch trial " + std::to_string(trial);
   problem.time_limit_s = s.time_limit_s;
   r.bite_mm = 1e3 * (problem.stitch->spec.exit - problem.stitch->spec.entry).norm();
@@ -80,9 +81,11 @@ Spread spread(std::vector<double> v) {
 
 }  // namespace
 
-std::vector<StitchTrialResult> runStitchTrials(const World& world, const StitchBenchSettings& s,
+std::vector<StitchTrialResult> runStitchTrials(const World& world, const BenchSettings& s,
+                                               const StitchDrawParams& draw,
                                                const std::atomic<bool>& stop,
                                                const ProgressFn& progress) {
+  if (s.configs.empty()) throw std::invalid_argument("no planner configuration to run");
   if (!world.scene->tissuePad())
     throw InputError(world.scene->path(), "--stitch", "the scene has no tissue_pad to stitch");
   if (!s.write_problems_dir.empty()) std::filesystem::create_directories(s.write_problems_dir);
@@ -90,11 +93,11 @@ std::vector<StitchTrialResult> runStitchTrials(const World& world, const StitchB
   std::atomic<int> next{0}, done{0};
   std::mutex progress_mutex;
   auto worker = [&] {
-    Pipeline pipeline(world, s.config, s.execute);
+    Pipeline pipeline(world, s.configs.front(), s.execute);
     while (!stop) {
       const int i = next++;
       if (i >= s.trials) break;
-      results[static_cast<size_t>(i)] = runOne(pipeline, world, s, i, stop);
+      results[static_cast<size_t>(i)] = runOne(pipeline, world, s, draw, i, stop);
       const int d = ++done;
       if (progress) {
         std::lock_guard<std::mutex> lock(progress_mutex);

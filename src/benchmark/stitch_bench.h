@@ -14,19 +14,10 @@
 
 namespace nr {
 
-struct StitchBenchSettings {
-  PlannerConfig config = PlannerConfig::defaults();
-  StitchDrawParams draw;
-  int trials = 50;
-  unsigned seed = 1;
-  double time_limit_s = 60;
-  int threads = 1;
-  bool execute = false;
-  std::string write_problems_dir;  // when set, every generated problem is saved there
-};
-
-// `world` must be a suture scene's (one with a tissue pad).
-std::vector<StitchTrialResult> runStitchTrials(const World& world, const StitchBenchSettings& s,
+// `world` must be a suture scene's (one with a tissue pad). Of `settings`, the first config,
+// `trials`, `seed`, `time_limit_s`, `threads`, `execute` and `write_problems_dir` apply.
+std::vector<StitchTrialResult> runStitchTrials(const World& world, const BenchSettings& settings,
+                                               const StitchDrawParams& draw,
                                                const std::atomic<bool>& stop,
                                                const ProgressFn& progress = {});
 
