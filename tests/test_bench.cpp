@@ -279,7 +279,8 @@ TEST(StitchBench, SmallRunPlansExecutesVerifiesAndWritesItsResults) {
         t["time_s"].get<double>(),
         t["choice_s"].get<double>() + t["regrasp_s"].get<double>() + t["drive_s"].get<double>(),
         1e-9);
-    if (t["verified"].get<bool>()) {
+    EXPECT_TRUE(t["solved"].get<bool>());
+    if (t.value("verified", false)) {
       ++verified;
       for (const char* k : {"entry_error_mm", "exit_error_mm", "max_off_circle_mm"}) {
         EXPECT_GT(t[k].get<double>(), 0) << k;
@@ -305,8 +306,33 @@ TEST(StitchBench, SmallRunPlansExecutesVerifiesAndWritesItsResults) {
 }
 
 TEST(StitchBench, FlagsThatDoNotApplyAreRefused) {
-  for (const char* f : {" --problems .", " --config both", " --handoffs 1", " --plot x.svg"})
-    EXPECT_EQ(sh(bench() + " --stitch --trials 1" + f + " > /dev/null 2>&1"), 2) << f;
+  for (const char* f :
+       {" --problems .", " --config both", " --handoffs 1", " --plot x.svg", " --ompl-log x.log"}) {
+    EXPECT_EQ(sh(bench() + " --stitch --trials 1" + f + " > /dev/null 2> bench_stitch_flag.err"), 2)
+        << f;
+    std::ifstream in("bench_stitch_flag.err");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    EXPECT_NE(ss.str().find("does not apply with --stitch"), std::string::npos) << f << ss.str();
+  }
+}
+
+TEST(StitchBench, GivenProblemsRefuseAStitchProblem) {
+  fs::remove_all("bench_stitch_given");
+  fs::create_directories("bench_stitch_given");
+  fs::copy_file(sourceDir() + "/scenes/problems/stitch_example.json", "bench_stitch_given/a.json");
+  // Its scene is named relative to its own folder: give it whole.
+  std::ifstream in("bench_stitch_given/a.json");
+  json p = json::parse(in);
+  in.close();
+  p["scene"] = sutureScenePath();
+  std::ofstream("bench_stitch_given/a.json") << p.dump();
+  EXPECT_EQ(sh(bench() + " --problems bench_stitch_given > /dev/null 2> bench_stitch_given.err"),
+            2);
+  std::ifstream err("bench_stitch_given.err");
+  std::stringstream ss;
+  ss << err.rdbuf();
+  EXPECT_NE(ss.str().find("is a stitch problem"), std::string::npos) << ss.str();
 }
 
 }  // namespace nr

@@ -204,7 +204,28 @@ TEST(VideoEncoder, WritesADecodableH264FileWholeOrNotAtAll) {
   for (const auto& e : fs::directory_iterator("."))
     left += e.path().filename().string().rfind("enc_abandoned", 0) == 0;
   EXPECT_EQ(left, 0);
+}
+
+TEST(VideoEncoder, AnOddSizeIsRefusedAndAFailingFfmpegIsAnErrorThatLeavesNothing) {
   EXPECT_THROW(VideoEncoder("odd.mp4", 63, 48, 30), std::invalid_argument);
+  if (!VideoEncoder::unavailable().empty()) GTEST_SKIP() << VideoEncoder::unavailable();
+  namespace fs = std::filesystem;
+  // ffmpeg cannot open this output: it ends, and the encoder says so with ffmpeg's message.
+  const std::string path = "/nonexistent_folder_for_the_encoder_test/v.mp4";
+  std::string what;
+  try {
+    VideoEncoder enc(path, 64, 48, 30);
+    Image f;
+    f.width = 64;
+    f.height = 48;
+    f.rgb.assign(64 * 48 * 3, 50);
+    for (int i = 0; i < 200; ++i) enc.add(f);  // fills the pipe past any buffer once it is gone
+    enc.finish();
+  } catch (const std::runtime_error& e) {
+    what = e.what();
+  }
+  EXPECT_NE(what.find("ffmpeg"), std::string::npos) << what;
+  EXPECT_FALSE(fs::exists(path));
 }
 
 }  // namespace

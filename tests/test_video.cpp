@@ -149,18 +149,19 @@ TEST_F(VideoRun, TheMp4IsH264OfTheAskedSizeAt30FpsLastingSimulatedTimeOverSpeed)
 }
 
 TEST_F(VideoRun, TheContactSheetHasACaptionedCellPerEndoscopeKeyFrame) {
+  // The key frames in the order they were taken (the report lists them so), endoscope only.
+  const json report = json::parse(slurp(out_ / "report.json"));
   std::vector<fs::path> keys;
-  for (const auto& e : fs::directory_iterator(out_ / "frames"))
-    if (e.path().filename().string().find("_endoscope.png") != std::string::npos)
-      keys.push_back(e.path());
-  std::sort(keys.begin(), keys.end());
+  for (const auto& f : report["frames"])
+    if (f.get<std::string>().find("_endoscope.png") != std::string::npos)
+      keys.push_back(out_ / f.get<std::string>());
   ASSERT_GE(keys.size(), 5u);
   const Image sheet = readPng((out_ / "frames/contact_sheet.png").string());
   const int n = static_cast<int>(keys.size()), cols = std::min(4, n), rows = (n + cols - 1) / cols;
   const int cw = 160, ch = 120, gap = 6;
   EXPECT_EQ(sheet.width, cols * cw + (cols + 1) * gap);
   EXPECT_EQ(sheet.height, rows * ch + (rows + 1) * gap);
-  // Cell i is key frame i (names sort in time order) with its caption: against the key frame
+  // Cell i is key frame i with its caption: against the key frame
   // brought to the cell's size, the caption band differs far more than the picture above it.
   for (int i = 0; i < n; ++i) {
     const Image key = half(readPng(keys[static_cast<size_t>(i)].string()));
@@ -175,7 +176,6 @@ TEST_F(VideoRun, TheContactSheetHasACaptionedCellPerEndoscopeKeyFrame) {
     EXPECT_LT(picture, 12) << keys[static_cast<size_t>(i)];
     EXPECT_GT(band, 3 * picture + 10) << keys[static_cast<size_t>(i)];
   }
-  const json report = json::parse(slurp(out_ / "report.json"));
   bool listed = false;
   for (const auto& f : report["frames"]) listed |= f == "frames/contact_sheet.png";
   EXPECT_TRUE(listed);
@@ -196,15 +196,11 @@ TEST(VideoFlags, BadSizesAndAMissingEncoderAreRefusedBeforePlanning) {
   refused("--size 640x0", "--size");
   refused("--size 0x0", "--size");
   refused("--size 9000x480", "off-screen buffer");
+  refused("--size 4294967936x480", "--size");  // would wrap to 640 in a 32-bit parse
   refused("--size 640*480", "--size");
   refused("--size 640x480x3", "--size");
-  refused("--video v.avi", "--video");
-  // A folder that cannot be made: under a regular file.
-  std::ofstream(out + ".file") << "x";
-  refused("--video " + out + ".file/sub/v.mp4", "cannot be made");
-  fs::remove(out + ".file");
-  refused("--video v.mp4 --video-camera nowhere", "--video-camera");
-  refused("--video v.mp4 --video-speed 0", "--video-speed");
+  refused("--video-camera overview", "only applies with --video");
+  refused("--video-speed 2", "only applies with --video");
   // No encoder on PATH: the tool is run by its full path, ffmpeg cannot be found.
   fs::remove_all(out);
   const int code = sh("env PATH=/nonexistent " + tool() + " --video " + out + ".mp4 --out " + out +
@@ -214,6 +210,20 @@ TEST(VideoFlags, BadSizesAndAMissingEncoderAreRefusedBeforePlanning) {
   EXPECT_NE(err.find("ffmpeg"), std::string::npos) << err;
   EXPECT_EQ(err.find("planning"), std::string::npos) << err;
   fs::remove_all(out);
+  if (!VideoEncoder::unavailable().empty()) {
+    GTEST_SKIP() << "the --video rows need ffmpeg: " << VideoEncoder::unavailable();
+  }
+  refused("--video v.avi", "--video");
+  refused("--video v.mp4 --video-speed nan", "--video-speed");
+  fs::create_directories(out + "_dir.mp4");
+  refused("--video " + out + "_dir.mp4", "not a file");
+  fs::remove_all(out + "_dir.mp4");
+  // A folder that cannot be made: under a regular file.
+  std::ofstream(out + ".file") << "x";
+  refused("--video " + out + ".file/sub/v.mp4", "cannot be made");
+  fs::remove(out + ".file");
+  refused("--video v.mp4 --video-camera nowhere", "--video-camera");
+  refused("--video v.mp4 --video-speed 0", "--video-speed");
   fs::remove(out + ".err");
 }
 

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -61,11 +62,15 @@ std::string sceneOfPlan(const std::string& plan_file, const std::string& scene) 
 // "640x480": both even (H.264 halves the colour planes), neither zero; the renderer then
 // says whether its off-screen buffer can hold it.
 std::pair<int, int> parseSize(const std::string& text) {
-  int w = 0, h = 0;
-  char x = 0, rest = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x')
+  // Digits, 'x', digits: at most five digits a side, so nothing overflows on the way.
+  const size_t x = text.find('x');
+  auto digits = [](const std::string& t) {
+    return !t.empty() && t.size() <= 5 && t.find_first_not_of("0123456789") == std::string::npos;
+  };
+  if (x == std::string::npos || !digits(text.substr(0, x)) || !digits(text.substr(x + 1)))
     throw InputError("--size", "",
                      "must be WIDTHxHEIGHT in pixels, like 640x480, not \"" + text + "\"");
+  const int w = std::stoi(text.substr(0, x)), h = std::stoi(text.substr(x + 1));
   if (w <= 0 || h <= 0)
     throw InputError("--size", "", "width and height must be positive, not " + text);
   if (w % 2 || h % 2)
@@ -130,7 +135,12 @@ int run(int argc, char** argv) {
   }
   const bool problem_given = app.count("--problem") > 0;
   const auto [width, height] = parseSize(size_text);
-  if (!video_path.empty()) {
+  if (video_path.empty()) {
+    for (const char* f : {"--video-camera", "--video-speed"})
+      if (app.count(f) > 0) throw InputError(f, "", "only applies with --video FILE.mp4");
+  } else {
+    if (!std::isfinite(video_speed))
+      throw InputError("--video-speed", "", "must be a number in [0.01, 100]");
     const std::string why = VideoEncoder::unavailable();
     if (!why.empty()) throw InputError("--video", "", "cannot make a video: " + why);
     if (fs::path(video_path).extension() != ".mp4")
@@ -141,8 +151,10 @@ int run(int argc, char** argv) {
     fs::create_directories(dir, ec);
     if (!fs::is_directory(dir, ec))
       throw InputError(video_path, "--video", "its folder " + dir.string() + " cannot be made");
-    if (access(dir.c_str(), W_OK) != 0)
+    if (access(dir.c_str(), W_OK | X_OK) != 0)
       throw InputError(video_path, "--video", "its folder " + dir.string() + " is not writable");
+    if (fs::exists(video_path, ec) && !fs::is_regular_file(video_path, ec))
+      throw InputError(video_path, "--video", "names something that is not a file");
   }
 
   // Inputs first: everything that can be refused is refused before any work.
@@ -238,11 +250,6 @@ int run(int argc, char** argv) {
               << " s)...\n";
     run = pipeline.run(*problem, sceneNameForPlan(scene_path), hooks);
   }
-  if (encoder && run.verdict) {
-    encoder->finish();
-    std::cerr << "wrote " << video_path << ": " << encoder->frames() << " frames at 30 fps, "
-              << encoder->frames() / 30.0 << " s\n";
-  }
   if (!sheet_cells.empty()) {
     const std::string rel = "frames/contact_sheet.png";
     writePng((fs::path(out) / rel).string(), contactSheet(sheet_cells, 4));
@@ -264,6 +271,14 @@ int run(int argc, char** argv) {
     return kExitNoPlan;
   }
   saveReport((fs::path(out) / "report.json").string(), report);
+  // The video last: an encoder that failed (a full disk, ffmpeg gone) loses nothing else.
+  if (encoder) {
+    if (!video->failure().empty())
+      throw std::runtime_error("the video failed: " + video->failure());
+    encoder->finish();
+    std::cerr << "wrote " << video_path << ": " << encoder->frames() << " frames at 30 fps, "
+              << encoder->frames() / 30.0 << " s\n";
+  }
 
   const Verdict& verdict = *run.verdict;
   std::cerr << "simulated " << verdict.sim_time_s << " s: tracking error "
@@ -281,7 +296,8 @@ int run(int argc, char** argv) {
     return kExitNotVerified;
   }
   std::cerr << "verified; wrote " << out << "/" << (loaded ? "" : "plan.json, ") << "report.json"
-            << (renderer ? " and " + std::to_string(report.frames.size()) + " frames" : "") << "\n";
+            << (!no_render ? " and " + std::to_string(report.frames.size()) + " frames" : "")
+            << "\n";
   return kExitVerified;
 }
 

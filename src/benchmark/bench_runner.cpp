@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -61,12 +62,17 @@ std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop,
   std::atomic<size_t> next{0};
   std::atomic<int> done{0};
   std::mutex progress_mutex;
-  auto worker = [&] {
+  // An error on any worker ends the run: the others stop starting trials, and it is rethrown
+  // once all are joined (an exception leaving a thread would end the process).
+  std::atomic<bool> failed{false};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto work = [&] {
     // One pipeline per configuration and thread: each owns its executor.
     std::vector<std::unique_ptr<Pipeline>> pipelines;
     for (const PlannerConfig& c : s_.configs)
       pipelines.push_back(std::make_unique<Pipeline>(world_, c, s_.execute));
-    while (!stop) {
+    while (!stop && !failed) {
       const size_t i = next++;
       if (i >= jobs.size()) break;
       const Job& job = jobs[i];
@@ -123,10 +129,20 @@ std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop,
       }
     }
   };
+  auto worker = [&] {
+    try {
+      work();
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+      failed = true;
+    }
+  };
   std::vector<std::thread> pool;
   for (int t = 1; t < std::max(1, s_.threads); ++t) pool.emplace_back(worker);
   worker();
   for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
   return results;
 }
 
@@ -190,6 +206,10 @@ std::vector<Problem> loadProblemFolder(const std::string& dir, int grasp_count) 
   std::vector<Problem> problems;
   for (const std::string& f : files) {
     problems.push_back(loadProblem(f, grasp_count));
+    if (problems.back().stitch)
+      throw InputError(f, "goal.stitch",
+                       "is a stitch problem; --problems runs regrasp problems (their case is the "
+                       "Table I count between start and goal)");
     if (problems.back().scene != problems.front().scene)
       throw InputError(f, "scene",
                        "differs from the first problem's (" + problems.front().scene +

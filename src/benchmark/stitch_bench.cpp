@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <iomanip>
 #include <memory>
@@ -92,23 +93,35 @@ std::vector<StitchTrialResult> runStitchTrials(const World& world, const BenchSe
   std::vector<StitchTrialResult> results(static_cast<size_t>(s.trials));
   std::atomic<int> next{0}, done{0};
   std::mutex progress_mutex;
+  // An error on any worker ends the run: the others stop starting trials, and it is rethrown
+  // here once all are joined (an exception leaving a thread would end the process).
+  std::atomic<bool> failed{false};
+  std::exception_ptr error;
+  std::mutex error_mutex;
   auto worker = [&] {
-    Pipeline pipeline(world, s.configs.front(), s.execute);
-    while (!stop) {
-      const int i = next++;
-      if (i >= s.trials) break;
-      results[static_cast<size_t>(i)] = runOne(pipeline, world, s, draw, i, stop);
-      const int d = ++done;
-      if (progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        progress(d, s.trials);
+    try {
+      Pipeline pipeline(world, s.configs.front(), s.execute);
+      while (!stop && !failed) {
+        const int i = next++;
+        if (i >= s.trials) break;
+        results[static_cast<size_t>(i)] = runOne(pipeline, world, s, draw, i, stop);
+        const int d = ++done;
+        if (progress) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          progress(d, s.trials);
+        }
       }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+      failed = true;
     }
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < std::max(1, s.threads); ++t) pool.emplace_back(worker);
   worker();
   for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
   return results;
 }
 

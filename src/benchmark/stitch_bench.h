@@ -1,7 +1,8 @@
 // Owns the stitch benchmark (regrasp-bench --stitch): seeded random stitches on the tissue pad
 // from random starts, each put through the pipeline (choose the holder, regrasp into its
 // pre-drive state, drive; with execute also re-check, execute, verify), and its printed summary.
-// Each result depends only on its seed, never on the schedule.
+// With one planner thread and no solve at the time limit, each result depends only on its seed,
+// never on the schedule.
 #pragma once
 
 #include <atomic>

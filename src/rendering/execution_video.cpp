@@ -1,22 +1,35 @@
 #include "rendering/execution_video.h"
 
 #include <cstdio>
+#include <stdexcept>
 
 namespace nr {
 
 ExecutionVideo::ExecutionVideo(const Plan& plan, OffscreenRenderer& renderer, VideoEncoder& encoder,
                                std::string camera, double speed, double fps)
-    : plan_(plan),
-      renderer_(renderer),
+    : renderer_(renderer),
       encoder_(encoder),
       camera_(std::move(camera)),
-      sim_per_frame_(speed / fps) {}
+      sim_per_frame_(speed / fps) {
+  // The plan need not outlive the video: a caption needs each motion's type and end time.
+  for (const Motion& m : plan.motions) {
+    Motion brief;
+    brief.type = m.type;
+    if (!m.trajectory.empty()) brief.trajectory = {m.trajectory.front(), m.trajectory.back()};
+    motions_.motions.push_back(std::move(brief));
+  }
+}
 
 void ExecutionVideo::step(const mjData* d, const TrajectorySample& planned) {
   // Frame k shows simulated time k * speed / fps; a step may pass more than one when the
   // speed is high.
-  while (d->time + 1e-9 >= frames_ * sim_per_frame_) {
-    encoder_.add(renderer_.render(d, camera_, caption(plan_, d->time, planned)));
+  while (failure_.empty() && d->time + 1e-9 >= frames_ * sim_per_frame_) {
+    try {
+      encoder_.add(renderer_.render(d, camera_, caption(motions_, d->time, planned)));
+    } catch (const std::runtime_error& e) {
+      failure_ = e.what();
+      return;
+    }
     ++frames_;
   }
 }

@@ -7,6 +7,8 @@
 #include <mujoco/mujoco.h>
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/plan.h"
 #include "rendering/offscreen_renderer.h"
@@ -18,19 +20,22 @@ class ExecutionVideo {
  public:
   ExecutionVideo(const Plan& plan, OffscreenRenderer& renderer, VideoEncoder& encoder,
                  std::string camera, double speed, double fps = 30);
-  // After every physics step: renders the frames whose instants the step reached.
+  // After every physics step: renders the frames whose instants the step reached. An encoder
+  // that fails is not thrown through the executor: the video stops and failure() says why.
   void step(const mjData* d, const TrajectorySample& planned);
   int frames() const { return frames_; }
+  const std::string& failure() const { return failure_; }
   // "t 4.52 s   motion 2/5 handoff   PSM1 and PSM2 hold"
   static std::string caption(const Plan& plan, double t, const TrajectorySample& planned);
 
  private:
-  const Plan& plan_;
+  Plan motions_;  // the plan's motions, their samples' times and types only (for captions)
   OffscreenRenderer& renderer_;
   VideoEncoder& encoder_;
   std::string camera_;
   double sim_per_frame_;
   int frames_ = 0;
+  std::string failure_;
 };
 
 }  // namespace nr

@@ -3,6 +3,7 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace nr {
@@ -33,8 +34,11 @@ OffscreenRenderer::OffscreenRenderer(std::shared_ptr<const SceneModel> scene, in
   }
   // MuJoCo's off-screen buffer is a renderbuffer: asking for more than GL allows would end
   // the process inside mjr_makeContext, so refuse it here.
-  GLint max_rb = 0;
+  GLint max_rb = 0, max_vp[2] = {0, 0};
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_rb);
+  glGetIntegerv(GL_MAX_VIEWPORT_DIMS, max_vp);
+  if (max_vp[0] > 0 && max_vp[1] > 0)
+    max_rb = std::min<GLint>(max_rb, std::min(max_vp[0], max_vp[1]));
   if (max_rb > 0 && (width > max_rb || height > max_rb)) {
     OSMesaDestroyContext(gl_);
     mj_deleteModel(model_);

@@ -19,10 +19,12 @@ namespace nr {
 class OffscreenRenderer {
  public:
   // Throws std::invalid_argument for a size the off-screen buffer cannot hold (zero, or past
-  // kMaxSide or what the GL implementation allows), std::runtime_error when no GL context can be
-  // made.
+  // kMaxSide or the GL implementation's renderbuffer and viewport limits, checked before
+  // MuJoCo, whose own failure would end the process), std::runtime_error when no GL context
+  // can be made. kMaxSide keeps the buffers of a frame (GL's, MuJoCo's, the copies) to about
+  // 200 MB.
   OffscreenRenderer(std::shared_ptr<const SceneModel> scene, int width = 640, int height = 480);
-  static constexpr int kMaxSide = 8192;
+  static constexpr int kMaxSide = 4096;
   ~OffscreenRenderer();
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;

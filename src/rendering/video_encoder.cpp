@@ -57,7 +57,8 @@ int waitFor(pid_t pid) {
 
 std::string VideoEncoder::unavailable() {
   int fds[2];
-  if (pipe(fds) != 0) return "cannot start ffmpeg: " + std::string(std::strerror(errno));
+  if (pipe2(fds, O_CLOEXEC) != 0)
+    return "cannot start ffmpeg: " + std::string(std::strerror(errno));
   const pid_t pid = spawn({"ffmpeg", "-hide_banner", "-encoders"}, -1, fds[1], "", fds[0]);
   close(fds[1]);
   std::string out;
@@ -84,8 +85,9 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, doubl
   log_ = temp_ + ".log";
   // A dead ffmpeg must be an error we report, not a signal that ends the process.
   std::signal(SIGPIPE, SIG_IGN);
+  // Close-on-exec: no other child may hold the write end, or ffmpeg would never see the end.
   int fds[2];
-  if (pipe(fds) != 0) throw std::runtime_error("cannot open a pipe to ffmpeg");
+  if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("cannot open a pipe to ffmpeg");
   char rate[32];
   std::snprintf(rate, sizeof(rate), "%.6g", fps);
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
