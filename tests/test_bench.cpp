@@ -336,3 +336,36 @@ TEST(StitchBench, GivenProblemsRefuseAStitchProblem) {
 }
 
 }  // namespace nr
+
+namespace nr {
+
+// The benchmarks' worker pool: every job runs once; an error on a worker thread comes back to
+// the caller instead of ending the process, and the others stop taking jobs.
+TEST(RunJobs, EveryJobRunsOnceAndAnErrorOnAWorkerIsRethrown) {
+  std::vector<std::atomic<int>> ran(50);
+  const std::atomic<bool> stop{false};
+  int last_done = 0;
+  runJobs(
+      ran.size(), 2, stop, [&](int done, int) { last_done = std::max(last_done, done); },
+      [&] { return [&](size_t i) { ++ran[i]; }; });
+  for (const auto& r : ran) EXPECT_EQ(r.load(), 1);
+  EXPECT_EQ(last_done, 50);
+
+  // On a worker thread (two threads): the error reaches the caller.
+  auto failing = [](std::atomic<int>& taken) {
+    return [&taken] {
+      return [&taken](size_t i) {
+        ++taken;
+        if (i == 3) throw std::runtime_error("job 3 fails");
+      };
+    };
+  };
+  std::atomic<int> taken{0};
+  EXPECT_THROW(runJobs(1000, 2, stop, {}, failing(taken)), std::runtime_error);
+  // On one thread the order is fixed: nothing runs after the failing job.
+  taken = 0;
+  EXPECT_THROW(runJobs(1000, 1, stop, {}, failing(taken)), std::runtime_error);
+  EXPECT_EQ(taken.load(), 4);
+}
+
+}  // namespace nr

@@ -4,13 +4,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <exception>
 #include <filesystem>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <random>
-#include <thread>
 
 #include "core/input_error.h"
 #include "io/problem_file.h"
@@ -59,22 +56,12 @@ std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop,
   std::vector<TrialResult> results(jobs.size());
   if (!s_.write_problems_dir.empty()) std::filesystem::create_directories(s_.write_problems_dir);
 
-  std::atomic<size_t> next{0};
-  std::atomic<int> done{0};
-  std::mutex progress_mutex;
-  // An error on any worker ends the run: the others stop starting trials, and it is rethrown
-  // once all are joined (an exception leaving a thread would end the process).
-  std::atomic<bool> failed{false};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto work = [&] {
+  runJobs(jobs.size(), s_.threads, stop, progress, [&] {
     // One pipeline per configuration and thread: each owns its executor.
     std::vector<std::unique_ptr<Pipeline>> pipelines;
     for (const PlannerConfig& c : s_.configs)
       pipelines.push_back(std::make_unique<Pipeline>(world_, c, s_.execute));
-    while (!stop && !failed) {
-      const size_t i = next++;
-      if (i >= jobs.size()) break;
+    return [&, pipelines = std::move(pipelines)](size_t i) {
       const Job& job = jobs[i];
       TrialResult& r = results[i];
       r.config = s_.configs[job.config].name;
@@ -110,8 +97,7 @@ std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop,
       r.routes_planned = pr.routes_planned;
       if (pr.solved && r.plan_handoffs > job.handoffs) {
         // More handoffs than Table I's N: was a direct way there to find?
-        const auto [start, goal] = pipelines[job.config]->validate(problem);
-        const DirectProbe probe = probeDirect(world_, start, goal, 20000, r.planner_seed);
+        const DirectProbe probe = probeDirect(world_, run.start, run.goal, 20000, r.planner_seed);
         r.direct_states = probe.states;
         r.direct_motions = probe.motions;
       }
@@ -122,27 +108,8 @@ std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop,
       }
       // An interrupted solve is not a result.
       r.finished = !(stop && !pr.solved);
-      const int d = ++done;
-      if (progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        progress(d, static_cast<int>(jobs.size()));
-      }
-    }
-  };
-  auto worker = [&] {
-    try {
-      work();
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      failed = true;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(1, s_.threads); ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+    };
+  });
   return results;
 }
 

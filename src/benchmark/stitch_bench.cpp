@@ -2,13 +2,10 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <exception>
 #include <filesystem>
 #include <iomanip>
 #include <memory>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
 
 #include "core/input_error.h"
 #include "io/problem_file.h"
@@ -91,37 +88,12 @@ std::vector<StitchTrialResult> runStitchTrials(const World& world, const BenchSe
     throw InputError(world.scene->path(), "--stitch", "the scene has no tissue_pad to stitch");
   if (!s.write_problems_dir.empty()) std::filesystem::create_directories(s.write_problems_dir);
   std::vector<StitchTrialResult> results(static_cast<size_t>(s.trials));
-  std::atomic<int> next{0}, done{0};
-  std::mutex progress_mutex;
-  // An error on any worker ends the run: the others stop starting trials, and it is rethrown
-  // here once all are joined (an exception leaving a thread would end the process).
-  std::atomic<bool> failed{false};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&] {
-    try {
-      Pipeline pipeline(world, s.configs.front(), s.execute);
-      while (!stop && !failed) {
-        const int i = next++;
-        if (i >= s.trials) break;
-        results[static_cast<size_t>(i)] = runOne(pipeline, world, s, draw, i, stop);
-        const int d = ++done;
-        if (progress) {
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          progress(d, s.trials);
-        }
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      failed = true;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(1, s.threads); ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  runJobs(results.size(), s.threads, stop, progress, [&] {
+    auto pipeline = std::make_unique<Pipeline>(world, s.configs.front(), s.execute);
+    return [&, pipeline = std::move(pipeline)](size_t i) {
+      results[i] = runOne(*pipeline, world, s, draw, static_cast<int>(i), stop);
+    };
+  });
   return results;
 }
 
