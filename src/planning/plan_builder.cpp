@@ -91,11 +91,7 @@ void appendDrive(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& driv
   const std::optional<TissuePad>& pad = mp.world().scene->tissuePad();
   const std::vector<double> psis = drive.samplePsis();
   for (size_t i = 0; i < m.trajectory.size(); ++i) {
-    if (pad)
-      m.trajectory[i].needle_in_tissue =
-          arcLowestHeight(samples[i].needle, kNeedleRadius, pad->top, pad->normal) -
-              kNeedleWireRadius <
-          0;
+    if (pad) m.trajectory[i].needle_in_tissue = pad->needleHeight(samples[i].needle) < 0;
     if (psis[i] == drive.beta()) m.events.emplace_back(m.trajectory[i].t, "tip_at_exit");
   }
   m.events.insert(m.events.begin(), std::make_pair(t0, std::string("pre_drive")));

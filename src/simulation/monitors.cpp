@@ -165,8 +165,7 @@ void StitchMonitor::step(const StepView& v) {
   const double t = v.d->time;
   if (!drive_ || t < drive_from_) {
     // Touching is entering: the wire's surface below the top plane.
-    const double depth =
-        kNeedleWireRadius - arcLowestHeight(needle, kNeedleRadius, pad->top, pad->normal);
+    const double depth = -pad->needleHeight(needle);
     if (depth > deepest_) {
       deepest_ = depth;
       deepest_t_ = t;

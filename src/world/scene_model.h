@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "grasps/grasp_set.h"
+#include "kinematics/needle_drive.h"
 #include "kinematics/psm_kinematics.h"
 #include "kinematics/se3.h"
 
@@ -66,6 +68,10 @@ struct TissuePad {
   double half_x = 0, half_y = 0, half_z = 0;
   // Height of a point above the top face's plane.
   double height(const Eigen::Vector3d& p) const { return normal.dot(p - top); }
+  // How far the needle's wire, at its lowest, is above the top face's plane (negative: in).
+  double needleHeight(const Pose& needle) const {
+    return arcLowestHeight(needle, kNeedleRadius, top, normal) - kNeedleWireRadius;
+  }
   // Whether a point of the top face's plane lies on the face, `margin` inside its edges.
   bool onTop(const Eigen::Vector3d& p, double margin = 0) const {
     const Eigen::Vector3d v = axes.transpose() * (p - top);

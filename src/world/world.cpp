@@ -118,8 +118,7 @@ SampleCheck World::checkRules(const WorldSample& s, double required) const {
     if (s.drive) {
       if (!s.drive_step && !s.drive->onCircle(s.needle)) return fail(Fault::kOffDrive);
     } else {
-      const TissuePad& pad = *scene->tissuePad();
-      r.tissue = arcLowestHeight(s.needle, kNeedleRadius, pad.top, pad.normal) - kNeedleWireRadius;
+      r.tissue = scene->tissuePad()->needleHeight(s.needle);
       if (r.tissue < required) {
         r.required = required;
         return fail(Fault::kInTissue);
