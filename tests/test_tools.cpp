@@ -61,6 +61,8 @@ ToolRun ToolTest::first_;
 
 TEST_F(ToolTest, DefaultRunPlansExecutesVerifiesAndWritesEverything) {
   ASSERT_EQ(first_.code, 0) << first_.err;
+  // Said after the problem is accepted (a refused one never says it: test_bad_inputs).
+  EXPECT_NE(first_.err.find("planning (seed 1, limit 60 s)"), std::string::npos) << first_.err;
   const json report = readJson(out_ / "report.json");
   EXPECT_EQ(report["format"], "needle-regrasp-report/1");
   EXPECT_TRUE(report["planning"]["solved"].get<bool>());

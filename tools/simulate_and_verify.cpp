@@ -245,9 +245,10 @@ int run(int argc, char** argv) {
     hooks.planned(*loaded);
     run = pipeline.replay(*loaded, goal, hooks);
   } else {
-    pipeline.validate(*problem);  // refused before the planning message
-    std::cerr << "planning (seed " << problem->seed << ", limit " << problem->time_limit_s
-              << " s)...\n";
+    // Said once the problem is accepted: a refused one never reads "planning".
+    hooks.validated = [](const Problem& p) {
+      std::cerr << "planning (seed " << p.seed << ", limit " << p.time_limit_s << " s)...\n";
+    };
     run = pipeline.run(*problem, sceneNameForPlan(scene_path), hooks);
   }
   if (!sheet_cells.empty()) {

@@ -99,6 +99,7 @@ PipelineRun Pipeline::run(const Problem& problem, const std::string& scene_name,
                           const PipelineHooks& hooks, const std::atomic<bool>* stop) {
   PipelineRun r;
   std::tie(r.start, r.goal) = validate(problem, &r.stitch);
+  if (hooks.validated) hooks.validated(problem);
   r.handoffs_needed = handoffCount(world_.grasps, r.start.held, r.goal.held);
   r.planning = planner_.solve(r.start, r.goal, problem.time_limit_s, problem.seed, stop);
   if (!r.planning.solved) return r;

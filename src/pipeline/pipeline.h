@@ -35,8 +35,9 @@ enum ExitCode : int {
 int runGuarded(const std::function<int()>& body, std::ostream& err);
 
 struct PipelineHooks {
-  std::function<void(const Plan&)> planned;  // the plan is built, before it is re-checked
-  FrameHook frames;                          // key frames while executing
+  std::function<void(const Problem&)> validated;  // the problem is accepted, before planning
+  std::function<void(const Plan&)> planned;       // the plan is built, before it is re-checked
+  FrameHook frames;                               // key frames while executing
   // After every physics step while executing, with the planned sample in force (a video).
   std::function<void(const mjData*, const TrajectorySample&)> steps;
   FaultHook* faults = nullptr;  // tests only
