@@ -211,6 +211,7 @@ TEST(BadInputTable, ProblemFilesAreRefusedWithExitTwoNamingFileAndField) {
         << b.name << " must name the file: " << o.err;
     EXPECT_NE(o.err.find(b.field), std::string::npos)
         << b.name << " must name " << b.field << ": " << o.err;
+    EXPECT_EQ(o.err.find("planning"), std::string::npos) << b.name << " refused after planning";
   }
   EXPECT_EQ(run("--problem bad_inputs/does_not_exist.json", "missing").code, 2);
 }
