@@ -2,7 +2,6 @@
 // MuJoCo dynamics, verifies the run and renders key frames. Exit status: 0 verified, 1 executed
 // but verification failed, 2 bad input, 3 no plan within the time limit, 4 internal error.
 #include <ompl/util/Console.h>
-#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -28,16 +27,21 @@ using namespace nr;
 
 namespace {
 
-void prepareOutput(const std::string& out, bool render) {
+// Makes `dir` (and its parents) and proves it can hold a file: creating is not writing, and
+// hours of work must not be lost to a folder that cannot take their result. `file` and `flag`
+// name what asked for it in the message.
+void makeWritableFolder(const fs::path& dir, const std::string& file, const std::string& flag) {
   std::error_code ec;
-  fs::create_directories(render ? fs::path(out) / "frames" : fs::path(out), ec);
-  if (ec) throw InputError(out, "--out", "cannot create the directory: " + ec.message());
-  // Creating is not writing: prove it can hold a file before hours of work are lost.
-  const std::string probe = (fs::path(out) / ".write_test").string();
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir, ec))
+    throw InputError(file, flag,
+                     "the folder " + dir.string() + " cannot be made" +
+                         (ec ? ": " + ec.message() : std::string()));
+  const std::string probe = (dir / ".write_test").string();
   try {
     writeFileAtomically(probe, "");
   } catch (const std::exception&) {
-    throw InputError(out, "--out", "directory is not writable");
+    throw InputError(file, flag, "the folder " + dir.string() + " is not writable");
   }
   fs::remove(probe, ec);
 }
@@ -146,13 +150,8 @@ int run(int argc, char** argv) {
     if (fs::path(video_path).extension() != ".mp4")
       throw InputError(video_path, "--video", "must name an .mp4 file");
     // Its folder is made as --out's is (a fresh clone has no out/ yet).
+    makeWritableFolder(fs::absolute(video_path).parent_path(), video_path, "--video");
     std::error_code ec;
-    const fs::path dir = fs::absolute(video_path).parent_path();
-    fs::create_directories(dir, ec);
-    if (!fs::is_directory(dir, ec))
-      throw InputError(video_path, "--video", "its folder " + dir.string() + " cannot be made");
-    if (access(dir.c_str(), W_OK | X_OK) != 0)
-      throw InputError(video_path, "--video", "its folder " + dir.string() + " is not writable");
     if (fs::exists(video_path, ec) && !fs::is_regular_file(video_path, ec))
       throw InputError(video_path, "--video", "names something that is not a file");
   }
@@ -184,7 +183,8 @@ int run(int argc, char** argv) {
     throw InputError(
         "--video-camera", "",
         "the scene has no camera named \"" + video_camera + "\" (endoscope, overview)");
-  prepareOutput(out, !no_render);
+  makeWritableFolder(out, out, "--out");
+  if (!no_render) makeWritableFolder(fs::path(out) / "frames", out, "--out");
 
   // Every renderer is made before planning: a size the off-screen buffer cannot hold is bad
   // input, refused before any work.
