@@ -6,23 +6,23 @@
 #include "rendering/offscreen_renderer.h"
 #include "rendering/video_encoder.h"
 #include "world/scene_query.h"
+#include "world/world.h"
 
 namespace nr {
 namespace {
 
-WorldSample holding(const SceneModel& scene) {
-  WorldSample c;
-  c.q[0] << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
-  c.grasp[0] = 147;
-  c.needle =
-      scene.arm(1).base * PsmKinematics::forward(c.q[0]) * GraspSet::paper()[147].needle_in_tip;
-  return c;
+// PSM1 holding the needle in the workspace, as the video mostly shows it.
+WorldSample holding(const std::shared_ptr<const SceneModel>& scene) {
+  const World world(scene, GraspSet::paper());
+  Joints q;
+  q << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
+  return world.holding(HeldBy{1, 147}, q, world.needleFromJoints(1, q, 147));
 }
 
 void BM_RenderFrame(benchmark::State& state) {
   auto scene = SceneModel::load(defaultScenePath());
   SceneQuery query(scene);
-  query.set(holding(*scene));
+  query.set(holding(scene));
   OffscreenRenderer renderer(scene, static_cast<int>(state.range(0)),
                              static_cast<int>(state.range(1)));
   for (auto _ : state)
@@ -39,7 +39,7 @@ void BM_RenderAndEncodeFrame(benchmark::State& state) {
   }
   auto scene = SceneModel::load(defaultScenePath());
   SceneQuery query(scene);
-  query.set(holding(*scene));
+  query.set(holding(scene));
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
   OffscreenRenderer renderer(scene, w, h);
   VideoEncoder encoder("/tmp/bench_render_" + std::to_string(w) + ".mp4", w, h, 30);
