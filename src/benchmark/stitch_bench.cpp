@@ -42,7 +42,7 @@ StitchTrialResult runOne(Pipeline& pipeline, const World& world, const BenchSett
     return r;
   }
   const StitchChoice& c = *run.stitch;
-  for (const DriveCandidate& d : c.ranking) r.holders_feasible += d.feasible;
+  r.holders_feasible = c.feasible();
   r.arm = c.chosen().held.arm;
   r.grasp = c.chosen().held.grasp;
   r.drive_margin = c.chosen().margin;

@@ -1,5 +1,6 @@
 #include "pipeline/pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "core/input_error.h"
@@ -54,11 +55,9 @@ Report PipelineRun::report() const {
       return HolderRank{c.held.arm, c.held.grasp, c.margin, c.manipulability};
     };
     s.chosen = rank(stitch->chosen());
-    for (const DriveCandidate& c : stitch->ranking) {
-      if (!c.feasible) break;
-      ++s.candidates_feasible;
-      if (s.ranking.size() < 5) s.ranking.push_back(rank(c));
-    }
+    s.candidates_feasible = stitch->feasible();
+    for (int i = 0; i < std::min(5, s.candidates_feasible); ++i)
+      s.ranking.push_back(rank(stitch->ranking[static_cast<size_t>(i)]));
     s.choice_time_s = stitch->choice_time_s;
     s.drive_time_s = stitch->drive_time_s;
     r.stitch = s;

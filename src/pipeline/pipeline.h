@@ -50,6 +50,11 @@ struct StitchChoice {
   std::vector<DriveCandidate> ranking;  // feasible first, best first
   double choice_time_s = 0, drive_time_s = 0;
   const DriveCandidate& chosen() const { return ranking.front(); }
+  int feasible() const {  // the feasible come first
+    int n = 0;
+    while (n < static_cast<int>(ranking.size()) && ranking[static_cast<size_t>(n)].feasible) ++n;
+    return n;
+  }
 };
 
 struct PipelineRun {
