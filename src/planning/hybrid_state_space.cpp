@@ -69,6 +69,14 @@ void HybridStateSpace::setRoute(const HeldBy& start, const HeldBy& goal) {
         route_steps_.emplace_back(a, b);
 }
 
+void HybridStateSpace::setRoute(const HybridStateSpace& like) {
+  has_route_ = like.has_route_;
+  route_start_ = like.route_start_;
+  route_goal_ = like.route_goal_;
+  route_holders_ = like.route_holders_;
+  route_steps_ = like.route_steps_;
+}
+
 bool HybridStateSpace::onRoute(const HeldBy& h) const {
   if (!has_route_) return true;
   const GraspSet& g = ctx_.grasps;

@@ -60,6 +60,8 @@ class HybridStateSpace : public ompl::base::CompoundStateSpace {
   void setHoldTest(HoldTest test) { hold_test_ = std::move(test); }
   // The start and goal holders; with route_only, every holder used lies on a shortest route.
   void setRoute(const HeldBy& start, const HeldBy& goal);
+  // The route another space was given (what setRoute worked out, copied: one solve's threads).
+  void setRoute(const HybridStateSpace& like);
   bool onRoute(const HeldBy& h) const;
   const std::vector<HeldBy>& routeHolders() const { return route_holders_; }
   // Legal one-handoff steps between route holders, one level further from the start.

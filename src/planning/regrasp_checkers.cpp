@@ -35,17 +35,34 @@ bool RegraspStateValidityChecker::isValid(const Pose& needle, const HeldBy& held
   return mp_.world().checkState(query_, needle, held, false, nullptr, required).ok();
 }
 
+bool MotionAnswers::find(const Key& key, Answer* out) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = answers_.find(key);
+  if (it == answers_.end()) return false;
+  ++hits_;
+  *out = it->second;
+  return true;
+}
+
+void MotionAnswers::store(const Key& key, const Answer& answer) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Answer& kept = answers_[key];
+  if (!kept.ok) kept = answer;
+}
+
 RegraspMotionValidator::RegraspMotionValidator(const ob::SpaceInformationPtr& si,
                                                const MotionPrimitives& mp, SceneQuery& query,
                                                CheckCounters& counters, bool plan_routes,
-                                               unsigned seed, long route_after)
+                                               unsigned seed, long route_after,
+                                               std::shared_ptr<MotionAnswers> answers)
     : ob::MotionValidator(si),
       mp_(mp),
       query_(query),
       counters_(counters),
       plan_routes_(plan_routes),
       seed_(seed),
-      route_after_(route_after) {}
+      route_after_(route_after),
+      answers_(answers ? std::move(answers) : std::make_shared<MotionAnswers>()) {}
 
 RegraspMotionValidator::Key RegraspMotionValidator::keyOf(const Pose& a, const HeldBy& ha,
                                                           const Pose& b, const HeldBy& hb) {
@@ -68,31 +85,21 @@ bool RegraspMotionValidator::check(const Pose& a, const HeldBy& ha, const Pose& 
   if (counters_.abandoned()) return false;  // not remembered: it was not checked
   ++counters_.motion_checks;
   const Key key = keyOf(a, ha, b, hb);
-  {
-    std::lock_guard<std::mutex> lock(cache_mutex_);
-    const auto it = cache_.find(key);
-    if (it != cache_.end() && !(it->second.unrouted && routing())) {
-      ++cache_hits_;
-      return it->second.ok;
-    }
-  }
+  Answer known;
+  if (answers_->find(key, &known) && !(known.unrouted && routing())) return known.ok;
   const Answer answer = checkSamples(a, ha, b, hb, key);
-  std::lock_guard<std::mutex> lock(cache_mutex_);
-  cache_[key] = answer;
+  answers_->store(key, answer);
   return answer.ok;
 }
 
 HandoffRoute RegraspMotionValidator::route(const Pose& a, const HeldBy& ha,
                                            const HeldBy& hb) const {
   const Key key = keyOf(a, ha, a, hb);
-  {
-    std::lock_guard<std::mutex> lock(cache_mutex_);
-    const auto it = cache_.find(key);
-    if (it != cache_.end()) return it->second.route;
-  }
+  Answer known;
+  if (answers_->find(key, &known)) return known.route;
   check(a, ha, a, hb);
-  std::lock_guard<std::mutex> lock(cache_mutex_);
-  return cache_[key].route;
+  answers_->find(key, &known);
+  return known.route;
 }
 
 RegraspMotionValidator::Answer RegraspMotionValidator::checkSamples(const Pose& a, const HeldBy& ha,

@@ -8,8 +8,10 @@
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/StateValidityChecker.h>
 
+#include <array>
 #include <atomic>
 #include <map>
+#include <memory>
 #include <mutex>
 
 #include "planning/arm_path_planner.h"
@@ -49,13 +51,39 @@ class RegraspStateValidityChecker : public ompl::base::StateValidityChecker {
   ProblemEnds ends_;
 };
 
+// The answers of one solve's motion checks, kept since RRT-Connect and the simplifier ask some
+// motions again; shared by the validators of all threads of a solve, so that the route one
+// thread planned for a handoff is the route the plan takes, whichever thread asks for it.
+class MotionAnswers {
+ public:
+  struct Answer {
+    bool ok = false;
+    HandoffRoute route;
+    bool unrouted = false;  // failed in a free path that routing could still try
+  };
+  using Key = std::array<double, 16>;
+  // False when the key was never checked.
+  bool find(const Key& key, Answer* out) const;
+  // A valid answer is kept over a later invalid one: two threads may check one motion at
+  // once, one of them routing it and one not yet.
+  void store(const Key& key, const Answer& answer);
+  long hits() const { return hits_; }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<Key, Answer> answers_;
+  mutable long hits_ = 0;
+};
+
 class RegraspMotionValidator : public ompl::base::MotionValidator {
  public:
   // With `plan_routes`, a handoff whose straight free path (home <-> pre-grasp) is blocked while
   // the rest holds gets that path planned (ArmPathPlanner, seeded from `seed` and the motion).
+  // `answers`: shared with the other threads' validators of the solve (a fresh one if none).
   RegraspMotionValidator(const ompl::base::SpaceInformationPtr& si, const MotionPrimitives& mp,
                          SceneQuery& query, CheckCounters& counters, bool plan_routes = false,
-                         unsigned seed = 1, long route_after = 0);
+                         unsigned seed = 1, long route_after = 0,
+                         std::shared_ptr<MotionAnswers> answers = nullptr);
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override;
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
                    std::pair<ompl::base::State*, double>& lastValid) const override;
@@ -65,7 +93,7 @@ class RegraspMotionValidator : public ompl::base::MotionValidator {
   // MotionPrimitives), so they give the same answer; it is kept, since RRT-Connect and the
   // simplifier ask some motions again.
   bool check(const Pose& a, const HeldBy& ha, const Pose& b, const HeldBy& hb) const;
-  long cacheHits() const { return cache_hits_; }
+  long cacheHits() const { return answers_->hits(); }
   // The route a valid handoff between these states takes (straight unless it was planned);
   // checks the motion first if it has not been.
   HandoffRoute route(const Pose& a, const HeldBy& ha, const HeldBy& hb) const;
@@ -74,12 +102,8 @@ class RegraspMotionValidator : public ompl::base::MotionValidator {
   void setEnds(const ProblemEnds& ends) { ends_ = ends; }
 
  private:
-  struct Answer {
-    bool ok = false;
-    HandoffRoute route;
-    bool unrouted = false;  // failed in a free path that routing could still try
-  };
-  using Key = std::array<double, 16>;
+  using Answer = MotionAnswers::Answer;
+  using Key = MotionAnswers::Key;
   bool routing() const { return plan_routes_ && counters_.motion_checks >= route_after_; }
   static Key keyOf(const Pose& a, const HeldBy& ha, const Pose& b, const HeldBy& hb);
   Answer checkSamples(const Pose& a, const HeldBy& ha, const Pose& b, const HeldBy& hb,
@@ -93,9 +117,8 @@ class RegraspMotionValidator : public ompl::base::MotionValidator {
   ProblemEnds ends_;
   unsigned seed_;
   long route_after_;
-  mutable std::mutex cache_mutex_;
-  mutable std::map<Key, Answer> cache_;
-  mutable long cache_hits_ = 0, routes_planned_ = 0;
+  std::shared_ptr<MotionAnswers> answers_;
+  mutable long routes_planned_ = 0;
 };
 
 }  // namespace nr
