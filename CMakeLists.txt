@@ -94,6 +94,7 @@ add_library(nr_planning STATIC
   src/planning/hybrid_state_space.cpp
   src/planning/regrasp_checkers.cpp
   src/planning/regrasp_planner.cpp
+  src/planning/parallel_rrt_connect.cpp
   src/planning/hybrid_path_simplifier.cpp
   src/planning/plan_builder.cpp
   src/planning/arm_path_planner.cpp)

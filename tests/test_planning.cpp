@@ -1,8 +1,14 @@
 #include <gtest/gtest.h>
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/Console.h>
 
+#include <atomic>
 #include <chrono>
 #include <random>
 #include <set>
@@ -12,6 +18,7 @@
 #include "io/paths.h"
 #include "io/problem_file.h"
 #include "planning/hybrid_path_simplifier.h"
+#include "planning/parallel_rrt_connect.h"
 #include "planning/plan_builder.h"
 #include "planning/regrasp_checkers.h"
 #include "scene_fixture.h"
@@ -279,20 +286,27 @@ TEST_F(PlanningTest, PaperExampleIsSolvedAndTheSameSeedGivesTheSamePlan) {
   EXPECT_EQ(a.tree_nodes, b.tree_nodes);
 }
 
-// Two searches on one solve: the first exact solution wins, and is as valid as any.
+// Two threads on one solve share the trees; the plan is as valid as any, on every case.
 TEST_F(PlanningTest, TwoPlannerThreadsGiveAValidPlan) {
   const Problem p = loadProblem(defaultProblemPath(), ctx().grasps.size());
   PlannerConfig config = PlannerConfig::defaults();
   config.planner_threads = 2;
   RegraspPlanner planner(ctx(), config);
-  for (int run = 0; run < 3; ++run) {  // helper queries are kept and reused
-    const PlanningResult r = planner.solve(state(p.start), state(p.goal), 30.0, p.seed);
-    ASSERT_TRUE(r.solved);
-    EXPECT_EQ(r.searches, 2);
-    EXPECT_GT(r.scene_queries, 0);
-    const PlanCheck check = checkPlan(ctx(), buildPlan(planner.primitives(), r, "s"));
-    EXPECT_TRUE(check.ok) << (check.failures.empty() ? "" : check.failures[0]);
+  std::vector<std::pair<HybridState, HybridState>> problems{{state(p.start), state(p.goal)}};
+  for (int n = 1; n <= 3; ++n) {
+    ProblemGenerator gen(ctx(), 40 + static_cast<unsigned>(n));
+    const Problem q = gen.generate(n);
+    problems.emplace_back(state(q.start), state(q.goal));
   }
+  for (int run = 0; run < 2; ++run)  // helper queries are kept and reused
+    for (const auto& [start, goal] : problems) {
+      const PlanningResult r = planner.solve(start, goal, 30.0, p.seed);
+      ASSERT_TRUE(r.solved);
+      EXPECT_EQ(r.searches, 2);
+      EXPECT_GT(r.scene_queries, 0);
+      const PlanCheck check = checkPlan(ctx(), buildPlan(planner.primitives(), r, "s"));
+      EXPECT_TRUE(check.ok) << (check.failures.empty() ? "" : check.failures[0]);
+    }
 }
 
 TEST_F(PlanningTest, UnreachableGoalEndsAtTheTimeLimitWithNoPlan) {
@@ -301,18 +315,22 @@ TEST_F(PlanningTest, UnreachableGoalEndsAtTheTimeLimitWithNoPlan) {
   HybridState g = s;
   g.held = HeldBy{1, 147};
   g.needle.translation() << 0, 0, -0.5;  // no arm reaches here
-  RegraspPlanner planner(ctx());
-  const auto t0 = std::chrono::steady_clock::now();
-  const PlanningResult r = planner.solve(s, g, 0.5, 1);
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_FALSE(r.solved);
-  EXPECT_TRUE(r.path.empty());
-  // Past the limit only by the iteration under way (a few motion checks, milliseconds). The
-  // bound is 1 s so that a loaded machine cannot fail it; missing it means a solve that does
-  // not stop, not a slow one. regrasp-bench reports the measured overshoot.
-  EXPECT_LT(elapsed, 0.5 + 1.0);
-  EXPECT_GE(r.time_s, 0.5);
+  for (int threads = 1; threads <= 2; ++threads) {
+    PlannerConfig config = PlannerConfig::defaults();
+    config.planner_threads = threads;
+    RegraspPlanner planner(ctx(), config);
+    const auto t0 = std::chrono::steady_clock::now();
+    const PlanningResult r = planner.solve(s, g, 0.5, 1);
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_FALSE(r.solved) << threads;
+    EXPECT_TRUE(r.path.empty());
+    // Past the limit only by the iteration under way (a few motion checks, milliseconds). The
+    // bound is 1 s so that a loaded machine cannot fail it; missing it means a solve that does
+    // not stop, not a slow one. regrasp-bench reports the measured overshoot.
+    EXPECT_LT(elapsed, 0.5 + 1.0) << threads;
+    EXPECT_GE(r.time_s, 0.5);
+  }
 }
 
 TEST_F(PlanningTest, InvalidStartsAreRefusedWithTheReason) {
@@ -600,3 +618,142 @@ TEST_F(SimplifierTest, SimplifyingNeverAddsAHandoff) {
 }
 
 }  // namespace nr
+
+namespace {
+
+// A unit square with a wall at x in [0.45, 0.55], open only for y in [0.8, 0.9]: a path from
+// the left to the right has to find the gap. Each thread's checker counts what it was asked.
+class WallChecker : public ompl::base::StateValidityChecker {
+ public:
+  explicit WallChecker(const ompl::base::SpaceInformationPtr& si)
+      : ompl::base::StateValidityChecker(si) {}
+  bool isValid(const ompl::base::State* s) const override {
+    ++calls;
+    const auto* v = s->as<ompl::base::RealVectorStateSpace::StateType>();
+    const double x = v->values[0], y = v->values[1];
+    if (y == 0.1 && (x == 0.1 || x == 0.9)) return true;  // the problem's ends
+    if (x < sees_from || x > sees_to) return false;
+    return !(x > 0.45 && x < 0.55 && !(y > 0.8 && y < 0.9));
+  }
+  mutable std::atomic<long> calls{0};
+  // Outside [sees_from, sees_to] every state but the problem's ends is refused.
+  double sees_from = 0, sees_to = 1;
+};
+
+std::vector<ompl::base::SpaceInformationPtr> wallSpaces(
+    size_t threads, std::vector<std::shared_ptr<WallChecker>>* checkers) {
+  std::vector<ompl::base::SpaceInformationPtr> sis;
+  for (size_t i = 0; i < threads; ++i) {
+    auto space = std::make_shared<ompl::base::RealVectorStateSpace>(2);
+    space->setBounds(0.0, 1.0);
+    auto si = std::make_shared<ompl::base::SpaceInformation>(space);
+    auto checker = std::make_shared<WallChecker>(si);
+    si->setStateValidityChecker(checker);
+    si->setStateValidityCheckingResolution(0.002);
+    si->setup();
+    checkers->push_back(checker);
+    sis.push_back(si);
+  }
+  return sis;
+}
+
+ompl::base::ProblemDefinitionPtr wallProblem(const ompl::base::SpaceInformationPtr& si,
+                                             double goal_x, double goal_y) {
+  ompl::base::ScopedState<ompl::base::RealVectorStateSpace> a(si), b(si);
+  a[0] = 0.1;
+  a[1] = 0.1;
+  b[0] = goal_x;
+  b[1] = goal_y;
+  auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
+  pdef->setStartAndGoalStates(a, b);
+  return pdef;
+}
+
+}  // namespace
+
+// The threads grow one pair of trees. Here neither can solve alone: the first sees only the
+// left part (x <= 0.6) and the second only the right (x >= 0.4), the start on the left, the goal
+// on the right, the wall's gap where both see. Searches that raced would never finish; on shared
+// trees the first grows the start's side and the second the goal's, and they meet. The path
+// is whole and valid (checked by a third, whole view): it starts and ends at the problem's
+// states and every motion of it checks.
+TEST(ParallelRRTConnectTest, TwoThreadsShareTheTreesAndFindAValidPath) {
+  ompl::RNG::setSeed(7);
+  std::vector<std::shared_ptr<WallChecker>> checkers;
+  auto sis = wallSpaces(3, &checkers);
+  checkers[0]->sees_to = 0.6;
+  checkers[1]->sees_from = 0.4;
+  const ompl::base::SpaceInformationPtr whole = sis[2];
+  sis.pop_back();
+  nr::ParallelRRTConnect planner(sis, 0.05);
+  auto pdef = wallProblem(sis[0], 0.9, 0.1);
+  planner.setProblemDefinition(pdef);
+  planner.setup();
+  ASSERT_EQ(planner.solve(5.0), ompl::base::PlannerStatus::EXACT_SOLUTION);
+  auto* path = pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
+  ASSERT_GE(path->getStateCount(), 3u);  // not the straight line: the wall is in the way
+  EXPECT_TRUE(sis[0]->equalStates(path->getState(0), pdef->getStartState(0)));
+  EXPECT_LT(sis[0]->distance(path->getState(path->getStateCount() - 1),
+                             pdef->getGoal()->as<ompl::base::GoalState>()->getState()),
+            1e-12);
+  for (size_t i = 1; i < path->getStateCount(); ++i)
+    EXPECT_TRUE(whole->checkMotion(path->getState(i - 1), path->getState(i))) << i;
+  ompl::base::PlannerData data(sis[0]);
+  planner.getPlannerData(data);
+  EXPECT_GT(data.numVertices(), 2u);
+}
+
+// A goal walled in on every side: the threads stop at the limit with no path.
+TEST(ParallelRRTConnectTest, AnUnreachableGoalEndsAtTheLimitWithoutAPath) {
+  ompl::RNG::setSeed(7);
+  std::vector<std::shared_ptr<WallChecker>> checkers;
+  auto sis = wallSpaces(2, &checkers);
+  for (auto& si : sis) {
+    // The same wall, and a box around the goal corner.
+    auto boxed = [](const ompl::base::State* s) {
+      const auto* v = s->as<ompl::base::RealVectorStateSpace::StateType>();
+      const double x = v->values[0], y = v->values[1];
+      const bool box = x > 0.7 && x < 0.98 && y > 0.02 && y < 0.3 &&
+                       !(x > 0.75 && x < 0.93 && y > 0.07 && y < 0.25);
+      return !box && !(x > 0.45 && x < 0.55 && !(y > 0.8 && y < 0.9));
+    };
+    si->setStateValidityChecker(boxed);
+    si->setup();
+  }
+  nr::ParallelRRTConnect planner(sis, 0.05);
+  auto pdef = wallProblem(sis[0], 0.84, 0.16);
+  planner.setProblemDefinition(pdef);
+  planner.setup();
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(planner.solve(0.3), ompl::base::PlannerStatus::TIMEOUT);
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_FALSE(pdef->hasSolution());
+  EXPECT_GE(elapsed, 0.3);
+  EXPECT_LT(elapsed, 0.3 + 1.0);  // a loaded machine's slack, not a speed claim
+}
+
+// Two threads may check one handoff at once, one of them routing it and one not yet: the
+// route found is what the answers keep, whichever thread stores last.
+TEST(MotionAnswersTest, AValidAnswerIsKeptOverALaterInvalidOne) {
+  using nr::MotionAnswers;
+  MotionAnswers answers;
+  MotionAnswers::Key key{};
+  key[0] = 1;
+  MotionAnswers::Answer routed;
+  routed.ok = true;
+  routed.route.via[0].push_back(nr::Joints::Constant(0.1));
+  MotionAnswers::Answer unrouted;
+  unrouted.unrouted = true;
+  MotionAnswers::Answer got;
+  EXPECT_FALSE(answers.find(key, &got));
+  answers.store(key, unrouted);
+  ASSERT_TRUE(answers.find(key, &got));
+  EXPECT_FALSE(got.ok);
+  answers.store(key, routed);  // an invalid answer is replaced
+  answers.store(key, unrouted);
+  ASSERT_TRUE(answers.find(key, &got));
+  EXPECT_TRUE(got.ok);
+  ASSERT_EQ(got.route.via[0].size(), 1u);
+  EXPECT_EQ(answers.hits(), 2);
+}

@@ -1,5 +1,6 @@
 #include "planning/regrasp_planner.h"
 
+#include <ompl/base/Planner.h>
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
@@ -14,6 +15,7 @@
 #include <thread>
 
 #include "planning/hybrid_path_simplifier.h"
+#include "planning/parallel_rrt_connect.h"
 #include "planning/regrasp_checkers.h"
 
 namespace nr {
@@ -52,96 +54,124 @@ RegraspPlanner::RegraspPlanner(const World& ctx, PlannerConfig config)
 PlanningResult RegraspPlanner::solve(const HybridState& start, const HybridState& goal,
                                      double time_limit_s, unsigned seed,
                                      const std::atomic<bool>* stop) const {
+  const auto t0 = std::chrono::steady_clock::now();
   const int threads = std::max(1, config_.planner_threads);
-  SceneQuery& own = ctx_.queries.local();  // this thread's, looked up once
-  if (threads == 1) return search(own, start, goal, time_limit_s, seed, stop, nullptr);
-  // The helper searches' queries belong to the planner and are kept for its next solve.
+  std::vector<SceneQuery*> queries{&ctx_.queries.local()};  // this thread's, looked up once
+  // The helper threads' queries belong to the planner and are kept for its next solve.
   while (static_cast<int>(helper_queries_.size()) < threads - 1)
     helper_queries_.push_back(std::make_unique<SceneQuery>(ctx_.scene));
-  // Several searches with different seeds, each solving and polishing its own plan; the first
-  // to have a finished plan ends the others (the polish is a good part of a solve: racing only
-  // the trees would leave it on one core).
-  const auto t0 = std::chrono::steady_clock::now();
-  std::atomic<bool> found{false};
-  std::vector<PlanningResult> results(static_cast<size_t>(threads));
-  auto run = [&](int i) {
-    // The first search uses the seed itself, as a single search would.
-    const unsigned s = i == 0 ? seed : seed * 2654435761u + static_cast<unsigned>(i);
-    SceneQuery& query = i == 0 ? own : *helper_queries_[static_cast<size_t>(i - 1)];
-    results[static_cast<size_t>(i)] = search(query, start, goal, time_limit_s, s, stop, &found);
-  };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(run, i);
-  run(0);
-  for (std::thread& t : pool) t.join();
-  size_t winner = 0;
-  for (size_t i = 0; i < results.size(); ++i)
-    if (results[i].finished_first) winner = i;
-  PlanningResult r = results[winner];
-  // What all searches cost, and how long until the first had its plan.
-  r.state_checks = r.motion_checks = r.scene_queries = r.distance_queries = 0;
-  for (const PlanningResult& each : results) {
-    r.state_checks += each.state_checks;
-    r.motion_checks += each.motion_checks;
-    r.scene_queries += each.scene_queries;
-    r.distance_queries += each.distance_queries;
-    r.routes_planned += each.routes_planned;
-  }
-  // Wall time of the whole solve: starting and joining the helpers counts.
+  for (int i = 0; i + 1 < threads; ++i)
+    queries.push_back(helper_queries_[static_cast<size_t>(i)].get());
+  PlanningResult r = search(queries, start, goal, time_limit_s, seed, stop);
+  // Wall time of the whole solve: building the searches' spaces and the helpers counts.
   r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.searches = threads;
   return r;
 }
 
-PlanningResult RegraspPlanner::search(SceneQuery& query, const HybridState& start,
-                                      const HybridState& goal, double time_limit_s, unsigned seed,
-                                      const std::atomic<bool>* stop, std::atomic<bool>* found,
-                                      bool leg) const {
-  auto space = std::make_shared<HybridStateSpace>(ctx_, config_.space);
-  space->setSeed(seed);
-  space->setRoute(start.held, goal.held);
-  auto si = std::make_shared<ob::SpaceInformation>(space);
-  CheckCounters counters;
-  counters.abandon = found;
-  // Every check of this search runs on its own query.
-  auto checker = std::make_shared<RegraspStateValidityChecker>(si, primitives_, query, counters);
-  auto validator = std::make_shared<RegraspMotionValidator>(si, primitives_, query, counters,
-                                                            config_.plan_routes, seed,
-                                                            config_.route_after_motion_checks);
-  const ProblemEnds ends{{start, goal}};
-  checker->setEnds(ends);
-  validator->setEnds(ends);
-  si->setStateValidityChecker(checker);
-  si->setMotionValidator(validator);
-  space->setHoldTest([checker](const Pose& p, const HeldBy& h) { return checker->isValid(p, h); });
-  si->setup();
+namespace {
 
-  ob::ScopedState<> s(space), g(space);
+// One thread's view of a search: its space (interpolation, sampler seed), and its checkers
+// asking its own scene query.
+struct SearchThread {
+  std::shared_ptr<HybridStateSpace> space;
+  ob::SpaceInformationPtr si;
+  std::shared_ptr<RegraspStateValidityChecker> checker;
+  std::shared_ptr<RegraspMotionValidator> validator;
+  std::unique_ptr<CheckCounters> counters = std::make_unique<CheckCounters>();
+};
+
+}  // namespace
+
+PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
+                                      const HybridState& start, const HybridState& goal,
+                                      double time_limit_s, unsigned seed,
+                                      const std::atomic<bool>* stop, bool leg,
+                                      const std::atomic<bool>* abandon) const {
+  const auto t0 = ompl::time::now();
+  const ProblemEnds ends{{start, goal}};
+  // Set once the trees are connected: the helpers' checks then answer at once.
+  std::atomic<bool> trees_done{false};
+  std::vector<SearchThread> threads(queries.size());
+  // One set of motion answers for all threads, and one seed for the routes they plan: a
+  // handoff's route is the same whichever thread checks it first.
+  const auto answers = std::make_shared<MotionAnswers>();
+  for (size_t i = 0; i < threads.size(); ++i) {
+    SearchThread& t = threads[i];
+    // The first thread uses the seed itself, as a single search does.
+    const unsigned s = i == 0 ? seed : seed * 2654435761u + static_cast<unsigned>(i);
+    t.space = std::make_shared<HybridStateSpace>(ctx_, config_.space);
+    t.space->setSeed(s);
+    if (i == 0)
+      t.space->setRoute(start.held, goal.held);
+    else
+      t.space->setRoute(*threads[0].space);
+    t.si = std::make_shared<ob::SpaceInformation>(t.space);
+    // The first thread's checks are never cut short (it polishes the plan; a leg's ends must
+    // check): `abandon` ends its search between iterations.
+    t.counters->abandon = i == 0 ? nullptr : &trees_done;
+    t.checker =
+        std::make_shared<RegraspStateValidityChecker>(t.si, primitives_, *queries[i], *t.counters);
+    t.validator = std::make_shared<RegraspMotionValidator>(
+        t.si, primitives_, *queries[i], *t.counters, config_.plan_routes, seed,
+        config_.route_after_motion_checks, answers);
+    t.checker->setEnds(ends);
+    t.validator->setEnds(ends);
+    t.si->setStateValidityChecker(t.checker);
+    t.si->setMotionValidator(t.validator);
+    auto checker = t.checker;
+    t.space->setHoldTest(
+        [checker](const Pose& p, const HeldBy& h) { return checker->isValid(p, h); });
+    t.si->setup();
+  }
+  // The polish runs on the first thread's checkers.
+  const auto& si = threads[0].si;
+  const auto& checker = threads[0].checker;
+  const auto& validator = threads[0].validator;
+  CheckCounters& counters = *threads[0].counters;
+
+  ob::ScopedState<> s(si), g(si);
   HybridStateSpace::set(s.get(), start.needle, start.held);
   HybridStateSpace::set(g.get(), goal.needle, goal.held);
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   pdef->setStartAndGoalStates(s, g, 1e-9);
 
-  auto planner = std::make_shared<og::RRTConnect>(si);
-  planner->setRange(config_.range);
-  planner->setProblemDefinition(pdef);
-  // Trees are small (tens to hundreds of nodes) and linear search is deterministic. This also
-  // runs the planner's setup.
-  planner->setNearestNeighbors<ompl::NearestNeighborsLinear>();
+  ob::PlannerPtr planner;
+  ParallelRRTConnect* parallel = nullptr;
+  if (threads.size() == 1) {
+    auto rrt = std::make_shared<og::RRTConnect>(si);
+    rrt->setRange(config_.range);
+    rrt->setProblemDefinition(pdef);
+    // Trees are small (tens to hundreds of nodes) and linear search is deterministic. This also
+    // runs the planner's setup.
+    rrt->setNearestNeighbors<ompl::NearestNeighborsLinear>();
+    planner = rrt;
+  } else {
+    std::vector<ob::SpaceInformationPtr> sis;
+    for (const SearchThread& t : threads) sis.push_back(t.si);
+    auto p = std::make_shared<ParallelRRTConnect>(sis, config_.range);
+    p->setDoneFlag(&trees_done);
+    p->setProblemDefinition(pdef);
+    p->setup();
+    parallel = p.get();
+    planner = p;
+  }
 
   PlanningResult r;
-  const long queries0 = query.queries(), distance0 = query.distanceQueries();
-  const auto t0 = ompl::time::now();
-  ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(time_limit_s);
-  if (stop || found)
-    ptc = ob::plannerOrTerminationCondition(ptc, ob::PlannerTerminationCondition([stop, found] {
+  std::vector<long> queries0, distance0;
+  for (const SceneQuery* q : queries) {
+    queries0.push_back(q->queries());
+    distance0.push_back(q->distanceQueries());
+  }
+  ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(
+      std::max(0.0, time_limit_s - ompl::time::seconds(ompl::time::now() - t0)));
+  if (stop || abandon)
+    ptc = ob::plannerOrTerminationCondition(ptc, ob::PlannerTerminationCondition([stop, abandon] {
                                               return (stop && stop->load()) ||
-                                                     (found && found->load());
+                                                     (abandon && abandon->load());
                                             }));
   const ob::PlannerStatus status = planner->solve(ptc);
   r.solved = status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
-  // A search that another has beaten stops at its next check, in its tree or in its polish
-  // (whose checks then fail and change nothing); its result is not kept.
   if (r.solved) {
     auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
     for (const ob::State* st : path->getStates())
@@ -165,29 +195,53 @@ PlanningResult RegraspPlanner::search(SceneQuery& query, const HybridState& star
         const auto until = std::chrono::steady_clock::now() +
                            std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                std::chrono::duration<double>(share));
-        HybridPathSimplifier direct(ctx_, *checker, *validator, until, &counters);
-        // A leg the straight transfer cannot make is searched like a problem of its own, on
-        // this thread's query, briefly: a pose whose leg is hard is one of many.
-        constexpr double kLegLimit = 0.1;
-        unsigned legs = 0;
-        auto connect = [&](const HybridState& a, const HybridState& b,
-                           std::vector<HybridState>* out) {
-          const double left =
-              std::chrono::duration<double>(until - std::chrono::steady_clock::now()).count();
-          if (left <= 0) return false;
-          const PlanningResult way = search(query, a, b, std::min(left, kLegLimit),
-                                            seed * 2654435761u + ++legs, stop, found, true);
-          counters.state_checks += way.state_checks;
-          counters.motion_checks += way.motion_checks;
-          if (!way.solved || way.handoffs() != 0) return false;
-          out->insert(out->end(), way.path.begin() + 1, way.path.end() - 1);
-          return true;
+        // Every thread tries poses, each on its own checkers (the answers are common); the
+        // first to find a way ends the others.
+        if (parallel) parallel->joinHelpers();  // they are done with their checkers
+        std::atomic<bool> fewer_done{false};
+        std::vector<std::vector<HybridState>> ways(threads.size(), r.path);
+        std::vector<char> replaced(threads.size(), 0);
+        auto fewest = [&](size_t i) {
+          SearchThread& t = threads[i];
+          t.counters->abandon = &fewer_done;
+          HybridPathSimplifier direct(ctx_, *t.checker, *t.validator, until, t.counters.get());
+          // A leg the straight transfer cannot make is searched like a problem of its own, on
+          // this thread's query, briefly: a pose whose leg is hard is one of many.
+          constexpr double kLegLimit = 0.1;
+          unsigned legs = 0;
+          auto connect = [&](const HybridState& a, const HybridState& b,
+                             std::vector<HybridState>* out) {
+            const double left =
+                std::chrono::duration<double>(until - std::chrono::steady_clock::now()).count();
+            if (left <= 0) return false;
+            const PlanningResult way = search(
+                {queries[i]}, a, b, std::min(left, kLegLimit),
+                (seed + static_cast<unsigned>(i)) * 2654435761u + ++legs, stop, true, &fewer_done);
+            t.counters->state_checks += way.state_checks;
+            t.counters->motion_checks += way.motion_checks;
+            if (!way.solved || way.handoffs() != 0) return false;
+            out->insert(out->end(), way.path.begin() + 1, way.path.end() - 1);
+            return true;
+          };
+          // Each thread has the whole budget, the first drawing the poses one thread alone
+          // would: what one thread finds, two find (the budget shared out missed trial 15 of
+          // the benchmark, whose way one thread finds at its 601st pose).
+          std::mt19937 rng(seed * 2246822519u + 7 + static_cast<unsigned>(i));
+          if (direct.fewestHandoffs(ways[i], rng, config_.fewest_handoff_attempts, connect)) {
+            bool none = false;
+            replaced[i] = fewer_done.compare_exchange_strong(none, true);
+          }
+          t.counters->abandon = i == 0 ? nullptr : &trees_done;
         };
-        std::mt19937 rng(seed * 2246822519u + 7);
-        // Racing searches do not share the attempts: halved, each misses what one search finds
-        // (measured: one more plan over N per 100 with two threads).
-        r.fewer_found =
-            direct.fewestHandoffs(r.path, rng, config_.fewest_handoff_attempts, connect);
+        std::vector<std::thread> helpers;
+        for (size_t i = 1; i < threads.size(); ++i) helpers.emplace_back(fewest, i);
+        fewest(0);
+        for (std::thread& h : helpers) h.join();
+        for (size_t i = 0; i < threads.size(); ++i)
+          if (replaced[i]) {
+            r.path = ways[i];
+            r.fewer_found = true;
+          }
       }
       simplifier.mergeTransfers(r.path);
     }
@@ -198,19 +252,20 @@ PlanningResult RegraspPlanner::search(SceneQuery& query, const HybridState& star
         r.path[i - 1].held == r.path[i].held
             ? HandoffRoute{}
             : validator->route(r.path[i - 1].needle, r.path[i - 1].held, r.path[i].held));
-  r.routes_planned = validator->routesPlanned();
-  if (found && r.solved && !leg) {
-    bool none = false;
-    r.finished_first = found->compare_exchange_strong(none, true);
-  }
+  // A solve ends with its threads: a helper still finishing a check counts in its time.
+  if (parallel) parallel->joinHelpers();
+  for (const SearchThread& t : threads) r.routes_planned += t.validator->routesPlanned();
   r.time_s = ompl::time::seconds(ompl::time::now() - t0);
   ob::PlannerData data(si);
   planner->getPlannerData(data);
   r.tree_nodes = static_cast<int>(data.numVertices());
-  r.state_checks = counters.state_checks;
-  r.motion_checks = counters.motion_checks;
-  r.scene_queries = query.queries() - queries0;
-  r.distance_queries = query.distanceQueries() - distance0;
+  // What every thread asked.
+  for (size_t i = 0; i < threads.size(); ++i) {
+    r.state_checks += threads[i].counters->state_checks;
+    r.motion_checks += threads[i].counters->motion_checks;
+    r.scene_queries += queries[i]->queries() - queries0[i];
+    r.distance_queries += queries[i]->distanceQueries() - distance0[i];
+  }
   return r;
 }
 

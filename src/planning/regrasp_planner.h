@@ -29,8 +29,9 @@ struct PlannerConfig {
   // most this share of the time limit, before the extra handoffs are accepted.
   int fewest_handoff_attempts = 0;
   double fewest_handoff_share = 0.1;
-  // Searches run at once on one solve, each on its own thread with its own seed; the first
-  // exact solution wins. One search is deterministic given the seed; more are not.
+  // Threads on one solve: each grows the same two RRT-Connect trees from its own samples (its
+  // own seed), and the first to connect them wins (ParallelRRTConnect). One thread is OMPL's
+  // RRT-Connect, deterministic given the seed; more are not.
   int planner_threads = 1;
   MotionResolution resolution;
   static PlannerConfig paper();
@@ -42,15 +43,14 @@ struct PlanningResult {
   double time_s = 0;
   int tree_nodes = 0;
   long state_checks = 0, motion_checks = 0;
-  long scene_queries = 0;     // counted, over all searches
+  long scene_queries = 0;     // counted, over all threads
   long distance_queries = 0;  // of those, with distances (motion checks)
-  int searches = 1;
+  int searches = 1;           // threads that searched
   std::vector<HybridState> path;
   // Per step of the path: the route a handoff takes (straight for transfers and most handoffs).
   std::vector<HandoffRoute> routes;
-  long routes_planned = 0;      // free paths planned while solving
-  bool fewer_found = false;     // the direct search replaced a path with extra handoffs
-  bool finished_first = false;  // of several searches on one solve, this one's plan is kept
+  long routes_planned = 0;   // free paths planned while solving
+  bool fewer_found = false;  // the direct search replaced a path with extra handoffs
   int handoffs() const;
 };
 
@@ -65,16 +65,18 @@ class RegraspPlanner {
   const PlannerConfig& config() const { return config_; }
 
  private:
-  // One RRT-Connect search and its polish; ends early when `found` is set by another search,
-  // and sets it when it finishes first. A `leg` is a search between two states of one holder
-  // for the direct search: no direct search of its own, and it only watches `found`.
-  PlanningResult search(SceneQuery& query, const HybridState& start, const HybridState& goal,
-                        double time_limit_s, unsigned seed, const std::atomic<bool>* stop,
-                        std::atomic<bool>* found, bool leg = false) const;
+  // One search on as many threads as `queries` (each thread asks its own), and its polish on
+  // the first (the direct search for fewer handoffs on all). A `leg` is a search between two
+  // states of one holder for the direct search: no direct search of its own; it ends, its
+  // checks answering "invalid", once `abandon` is set (another thread found the way).
+  PlanningResult search(const std::vector<SceneQuery*>& queries, const HybridState& start,
+                        const HybridState& goal, double time_limit_s, unsigned seed,
+                        const std::atomic<bool>* stop, bool leg = false,
+                        const std::atomic<bool>* abandon = nullptr) const;
   const World& ctx_;
   PlannerConfig config_;
   MotionPrimitives primitives_;
-  // The queries of the searches beyond the first (one solve at a time per planner).
+  // The queries of the threads beyond the first (one solve at a time per planner).
   mutable std::vector<std::unique_ptr<SceneQuery>> helper_queries_;
 };
 

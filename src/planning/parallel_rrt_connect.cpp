@@ -1,0 +1,193 @@
+#include "planning/parallel_rrt_connect.h"
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/goals/GoalSampleableRegion.h>
+#include <ompl/geometric/PathGeometric.h>
+
+#include <algorithm>
+#include <atomic>
+#include <thread>
+
+namespace nr {
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+ParallelRRTConnect::ParallelRRTConnect(std::vector<ob::SpaceInformationPtr> threads, double range)
+    : ob::Planner(threads.at(0), "ParallelRRTConnect"),
+      threads_(std::move(threads)),
+      range_(range) {
+  specs_.directed = true;
+  specs_.multithreaded = true;
+  for (Tree* t : {&start_, &goal_})
+    t->nodes.setDistanceFunction(
+        [this](const Motion* a, const Motion* b) { return si_->distance(a->state, b->state); });
+}
+
+ParallelRRTConnect::~ParallelRRTConnect() { freeMotions(); }
+
+void ParallelRRTConnect::joinHelpers() {
+  for (std::thread& t : helpers_) t.join();
+  helpers_.clear();
+}
+
+void ParallelRRTConnect::freeMotions() {
+  joinHelpers();
+  for (Tree* t : {&start_, &goal_}) {
+    std::vector<Motion*> all;
+    t->nodes.list(all);
+    for (Motion* m : all) {
+      si_->freeState(m->state);
+      delete m;
+    }
+    t->nodes.clear();
+  }
+  path_.clear();
+  solved_ = false;
+}
+
+void ParallelRRTConnect::clear() {
+  ob::Planner::clear();
+  freeMotions();
+}
+
+ParallelRRTConnect::Grow ParallelRRTConnect::grow(const ob::SpaceInformation& si, Tree& tree,
+                                                  bool from_start, const ob::State* target,
+                                                  ob::State* scratch, Motion** added) const {
+  Motion probe;
+  probe.state = const_cast<ob::State*>(target);  // only read, by the distance
+  Motion* near = nullptr;
+  {
+    std::lock_guard<std::mutex> lock(tree.mutex);
+    near = tree.nodes.nearest(&probe);
+  }
+  const ob::State* to = target;
+  bool reach = true;
+  const double d = si.distance(near->state, target);
+  if (d > range_) {
+    si.getStateSpace()->interpolate(near->state, target, range_ / d, scratch);
+    if (si.equalStates(near->state, scratch)) return Grow::kTrapped;
+    to = scratch;
+    reach = false;
+  }
+  const bool valid = from_start ? si.checkMotion(near->state, to)
+                                : si.isValid(to) && si.checkMotion(to, near->state);
+  if (!valid) return Grow::kTrapped;
+  auto* m = new Motion;
+  m->state = si.cloneState(to);
+  m->parent = near;
+  m->root = near->root;
+  {
+    std::lock_guard<std::mutex> lock(tree.mutex);
+    tree.nodes.add(m);
+  }
+  *added = m;
+  return reach ? Grow::kReached : Grow::kAdvanced;
+}
+
+void ParallelRRTConnect::run(size_t thread, const ob::PlannerTerminationCondition& ptc) {
+  const ob::SpaceInformation& si = *threads_[thread];
+  const ob::StateSamplerPtr sampler = si.allocStateSampler();
+  ob::State* sample = si.allocState();
+  ob::State* scratch = si.allocState();
+  // Threads start on different trees, so that both grow from the first iteration.
+  bool start_tree = thread % 2 == 0;
+  while (!ptc) {
+    Tree& tree = start_tree ? start_ : goal_;
+    Tree& other = start_tree ? goal_ : start_;
+    const bool from_start = start_tree;
+    start_tree = !start_tree;
+    sampler->sampleUniform(sample);
+    Motion* added = nullptr;
+    if (grow(si, tree, from_start, sample, scratch, &added) == Grow::kTrapped) continue;
+    // Connect: the other tree grows toward the new node until it is blocked or reaches it.
+    Motion* last = nullptr;
+    Grow g = Grow::kAdvanced;
+    while (g == Grow::kAdvanced && !ptc) {
+      Motion* step = nullptr;
+      g = grow(si, other, !from_start, added->state, scratch, &step);
+      if (g != Grow::kTrapped) last = step;
+    }
+    if (g != Grow::kReached) continue;
+    // `last` is `added` again, in the other tree: the path takes one of the two.
+    std::lock_guard<std::mutex> lock(solution_mutex_);
+    if (solved_) break;
+    Motion* in_start = from_start ? added : last;
+    Motion* in_goal = from_start ? last->parent : added->parent;
+    std::vector<Motion*> path;
+    for (Motion* m = in_start; m; m = m->parent) path.push_back(m);
+    std::reverse(path.begin(), path.end());
+    for (Motion* m = in_goal; m; m = m->parent) path.push_back(m);
+    path_ = std::move(path);
+    solved_ = true;
+    if (on_solved_) on_solved_->store(true);
+    break;
+  }
+  si.freeState(scratch);
+  si.freeState(sample);
+}
+
+ob::PlannerStatus ParallelRRTConnect::solve(const ob::PlannerTerminationCondition& ptc) {
+  checkValidity();
+  freeMotions();
+  while (const ob::State* s = pis_.nextStart()) {
+    auto* m = new Motion;
+    m->state = si_->cloneState(s);
+    m->root = m->state;
+    start_.nodes.add(m);
+  }
+  if (start_.nodes.size() == 0) return ob::PlannerStatus::INVALID_START;
+  if (const ob::State* g = pis_.nextGoal(ptc)) {
+    auto* m = new Motion;
+    m->state = si_->cloneState(g);
+    m->root = m->state;
+    goal_.nodes.add(m);
+  }
+  if (goal_.nodes.size() == 0) return ob::PlannerStatus::INVALID_GOAL;
+
+  // Only this thread asks `ptc` (a condition is not to be evaluated on two threads at once);
+  // the helpers watch what it decided.
+  finished_ = false;
+  const ob::PlannerTerminationCondition until = ob::plannerOrTerminationCondition(
+      ptc, ob::PlannerTerminationCondition([this] { return solved_.load(); }));
+  for (size_t i = 1; i < threads_.size(); ++i)
+    helpers_.emplace_back([this, i] {
+      run(i,
+          ob::PlannerTerminationCondition([this] { return solved_.load() || finished_.load(); }));
+    });
+  run(0, until);
+  finished_ = true;
+  if (on_solved_) on_solved_->store(true);  // the helpers' next checks answer at once
+  if (!solved_) joinHelpers();
+
+  if (!solved_) return ob::PlannerStatus::TIMEOUT;
+  auto path = std::make_shared<og::PathGeometric>(si_);
+  for (const Motion* m : path_) path->append(m->state);
+  pdef_->addSolutionPath(path, false, 0.0, getName());
+  return ob::PlannerStatus::EXACT_SOLUTION;
+}
+
+void ParallelRRTConnect::getPlannerData(ob::PlannerData& data) const {
+  const_cast<ParallelRRTConnect*>(this)->joinHelpers();
+  ob::Planner::getPlannerData(data);
+  for (const auto* t : {&start_, &goal_}) {
+    std::vector<Motion*> all;
+    t->nodes.list(all);
+    const bool is_start = t == &start_;
+    for (const Motion* m : all) {
+      if (!m->parent) {
+        if (is_start)
+          data.addStartVertex(ob::PlannerDataVertex(m->state, 1));
+        else
+          data.addGoalVertex(ob::PlannerDataVertex(m->state, 2));
+      } else if (is_start) {
+        data.addEdge(ob::PlannerDataVertex(m->parent->state, 1),
+                     ob::PlannerDataVertex(m->state, 1));
+      } else {
+        data.addEdge(ob::PlannerDataVertex(m->state, 2),
+                     ob::PlannerDataVertex(m->parent->state, 2));
+      }
+    }
+  }
+}
+
+}  // namespace nr
