@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs every test: the suite (CTest), the suite again
-# under AddressSanitizer + UndefinedBehaviorSanitizer, and a bounded fuzz run of the file
-# readers. Used by .ci/run. FUZZ_SECONDS (default 60) bounds each fuzz target.
+# under AddressSanitizer + UndefinedBehaviorSanitizer, the planner's threads under
+# ThreadSanitizer, and a bounded fuzz run of the file readers. Used by .ci/run. FUZZ_SECONDS (default 60) bounds each fuzz target.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -14,6 +14,14 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNR_SANITIZE=ON -DNR
 cmake --build build-asan -j2
 ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --test-dir build-asan --output-on-failure -j2
+
+echo "== thread sanitizer (two planner threads on one solve) =="
+cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNR_SANITIZE_THREAD=ON -DNR_BUILD_BENCHMARKS=OFF
+cmake --build build-tsan -j2 --target test_planning regrasp-bench
+export TSAN_OPTIONS=halt_on_error=1
+build-tsan/bin/test_planning --gtest_filter='*TwoPlanner*:*ParallelRRTConnect*:*Unreachable*'
+build-tsan/bin/regrasp-bench --trials 20 --planner-threads 2
+unset TSAN_OPTIONS
 
 echo "== fuzzing the problem and plan readers =="
 cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DNR_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
