@@ -757,3 +757,39 @@ TEST(MotionAnswersTest, AValidAnswerIsKeptOverALaterInvalidOne) {
   ASSERT_EQ(got.route.via[0].size(), 1u);
   EXPECT_EQ(answers.hits(), 2);
 }
+
+// The direct search's poses: one reader sees exactly what its generator draws; two readers
+// share those draws between them (nothing drawn twice, nothing skipped), and the budget of poses
+// is spent once, whoever takes from it.
+TEST(DirectPosesTest, ThreadsShareOneSequenceAndOneBudget) {
+  constexpr int kDraws = 2000, kBudget = 300;
+  std::mt19937 alone(11);
+  std::vector<nr::Joints> expected;
+  for (int i = 0; i < kDraws; ++i)
+    expected.push_back(nr::PsmKinematics::uniformWithinLimits(alone));
+  nr::DirectPoses one(std::mt19937(11), kBudget);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(one.draw(), expected[static_cast<size_t>(i)]);
+
+  nr::DirectPoses shared(std::mt19937(11), kBudget);
+  std::vector<nr::Joints> got[2];
+  std::atomic<int> taken{0};
+  auto reader = [&](int k) {
+    for (int i = 0; i < kDraws / 2; ++i) {
+      got[k].push_back(shared.draw());
+      if (shared.take()) ++taken;
+    }
+  };
+  std::thread other(reader, 1);
+  reader(0);
+  other.join();
+  EXPECT_EQ(taken.load(), kBudget);
+  EXPECT_FALSE(shared.left());
+  std::vector<nr::Joints> all = got[0];
+  all.insert(all.end(), got[1].begin(), got[1].end());
+  auto less = [](const nr::Joints& a, const nr::Joints& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 6, b.data(), b.data() + 6);
+  };
+  std::sort(all.begin(), all.end(), less);
+  std::sort(expected.begin(), expected.end(), less);
+  EXPECT_EQ(all, expected);
+}

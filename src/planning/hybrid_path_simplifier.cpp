@@ -102,8 +102,13 @@ bool HybridPathSimplifier::mergeTransfers(std::vector<HybridState>& path) const 
   return path.size() != before;
 }
 
-bool HybridPathSimplifier::fewestHandoffs(std::vector<HybridState>& path, std::mt19937& rng,
-                                          int attempts, const Connect& connect) const {
+Joints DirectPoses::draw() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return PsmKinematics::uniformWithinLimits(rng_);
+}
+
+bool HybridPathSimplifier::fewestHandoffs(std::vector<HybridState>& path, DirectPoses& poses,
+                                          const Connect& connect) const {
   if (path.size() < 2) return false;
   const HybridState start = path.front(), goal = path.back();
   if (countHandoffs(path) <= handoffCount(ctx_.grasps, start.held, goal.held)) return false;
@@ -115,16 +120,15 @@ bool HybridPathSimplifier::fewestHandoffs(std::vector<HybridState>& path, std::m
     if (transfer(a, b)) return true;
     return connect && !late() && connect(a, b, out);
   };
-  for (int tried = 0; tried < attempts && !late(); ++tried) {
+  while (poses.left() && !late()) {
     Pose at;
     bool found = false;
     for (int draw = 0; draw < kDrawsPerPose && !found; ++draw) {
-      const Joints q = PsmKinematics::uniformWithinLimits(rng);
-      at = ctx_.needleFromJoints(start.held.arm, q, start.held.grasp);
+      at = ctx_.needleFromJoints(start.held.arm, poses.draw(), start.held.grasp);
       // The goal holder's reach first: no query when it cannot.
       found = states_.isValid(at, goal.held) && states_.isValid(at, start.held);
     }
-    if (!found) return false;
+    if (!found || !poses.take()) return false;
     // The handoffs at the pose are what is rare (a few in a hundred poses pass): they are
     // checked first, and the legs, which may be planned, only for a pose that has them.
     // A fresh pose deserves a wider look at its chains than a pose along the path.

@@ -5,8 +5,10 @@
 // checked by the same motion validator as the planner's.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <functional>
+#include <mutex>
 #include <random>
 #include <vector>
 
@@ -14,6 +16,25 @@
 #include "planning/regrasp_planner.h"
 
 namespace nr {
+
+// The direct search's poses (HybridPathSimplifier::fewestHandoffs): joint vectors drawn from one
+// generator in one order, handed out to whichever thread asks next, and a budget of poses to
+// try. One thread sees exactly the draws it would with the generator to itself; several share
+// them, so that together they try the poses one would, sooner.
+class DirectPoses {
+ public:
+  DirectPoses(std::mt19937 rng, int attempts) : rng_(rng), left_(attempts) {}
+  // False once the budget is spent.
+  bool left() const { return left_.load() > 0; }
+  Joints draw();
+  // Counts a pose to try against the budget; false if it was already spent.
+  bool take() { return left_.fetch_sub(1) > 0; }
+
+ private:
+  std::mutex mutex_;
+  std::mt19937 rng_;
+  std::atomic<int> left_;
+};
 
 class HybridPathSimplifier {
  public:
@@ -34,11 +55,12 @@ class HybridPathSimplifier {
   using Connect =
       std::function<bool(const HybridState&, const HybridState&, std::vector<HybridState>*)>;
   // When the path spends more handoffs than Table I needs between its ends: fresh poses where
-  // the start and the goal holder both hold the needle (drawn from the start arm's joints with
-  // `rng`), each tried for the minimal chain of handoffs there, then joined to the start and
-  // the goal by a straight transfer or, failing that, by `connect`, until one checks or
-  // `attempts` poses were tried. True when it replaced the path.
-  bool fewestHandoffs(std::vector<HybridState>& path, std::mt19937& rng, int attempts,
+  // the start and the goal holder both hold the needle (drawn from the start arm's joints from
+  // `poses`), each tried for the minimal chain of handoffs there, then joined to the start and
+  // the goal by a straight transfer or, failing that, by `connect`, until one checks or the
+  // budget of poses is spent. True when it replaced the path. Several threads may search at
+  // once on one `poses`, each with its own simplifier.
+  bool fewestHandoffs(std::vector<HybridState>& path, DirectPoses& poses,
                       const Connect& connect = {}) const;
 
  private:

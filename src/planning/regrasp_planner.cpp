@@ -199,6 +199,9 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
         // first to find a way ends the others.
         if (parallel) parallel->joinHelpers();  // they are done with their checkers
         std::atomic<bool> fewer_done{false};
+        // The threads share one sequence of poses and one budget: together they try what one
+        // thread would (one thread alone, exactly that), sooner.
+        DirectPoses poses(std::mt19937(seed * 2246822519u + 7), config_.fewest_handoff_attempts);
         std::vector<std::vector<HybridState>> ways(threads.size(), r.path);
         std::vector<char> replaced(threads.size(), 0);
         auto fewest = [&](size_t i) {
@@ -223,11 +226,7 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
             out->insert(out->end(), way.path.begin() + 1, way.path.end() - 1);
             return true;
           };
-          // Each thread has the whole budget, the first drawing the poses one thread alone
-          // would: what one thread finds, two find (the budget shared out missed trial 15 of
-          // the benchmark, whose way one thread finds at its 601st pose).
-          std::mt19937 rng(seed * 2246822519u + 7 + static_cast<unsigned>(i));
-          if (direct.fewestHandoffs(ways[i], rng, config_.fewest_handoff_attempts, connect)) {
+          if (direct.fewestHandoffs(ways[i], poses, connect)) {
             bool none = false;
             replaced[i] = fewer_done.compare_exchange_strong(none, true);
           }
