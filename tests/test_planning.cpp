@@ -315,6 +315,8 @@ TEST_F(PlanningTest, UnreachableGoalEndsAtTheTimeLimitWithNoPlan) {
   HybridState g = s;
   g.held = HeldBy{1, 147};
   g.needle.translation() << 0, 0, -0.5;  // no arm reaches here
+  // The goal is no valid state, so the search waits for one until the limit, with one thread
+  // or two (a valid goal no path reaches, on two threads: ParallelRRTConnectTest).
   for (int threads = 1; threads <= 2; ++threads) {
     PlannerConfig config = PlannerConfig::defaults();
     config.planner_threads = threads;
@@ -696,8 +698,11 @@ TEST(ParallelRRTConnectTest, TwoThreadsShareTheTreesAndFindAValidPath) {
   EXPECT_LT(sis[0]->distance(path->getState(path->getStateCount() - 1),
                              pdef->getGoal()->as<ompl::base::GoalState>()->getState()),
             1e-12);
-  for (size_t i = 1; i < path->getStateCount(); ++i)
+  for (size_t i = 1; i < path->getStateCount(); ++i) {
     EXPECT_TRUE(whole->checkMotion(path->getState(i - 1), path->getState(i))) << i;
+    // The state where the trees met appears once.
+    EXPECT_FALSE(whole->equalStates(path->getState(i - 1), path->getState(i))) << i;
+  }
   ompl::base::PlannerData data(sis[0]);
   planner.getPlannerData(data);
   EXPECT_GT(data.numVertices(), 2u);
@@ -755,7 +760,6 @@ TEST(MotionAnswersTest, AValidAnswerIsKeptOverALaterInvalidOne) {
   ASSERT_TRUE(answers.find(key, &got));
   EXPECT_TRUE(got.ok);
   ASSERT_EQ(got.route.via[0].size(), 1u);
-  EXPECT_EQ(answers.hits(), 2);
 }
 
 // The direct search's poses: one reader sees exactly what its generator draws; two readers

@@ -118,7 +118,8 @@ int run(int argc, char** argv) {
                  "of each is its Table I count; --trials and --seed do not apply)");
   int planner_threads = 1;
   app.add_option("--planner-threads", planner_threads,
-                 "searches on one solve, each on its own thread; the first finished plan wins")
+                 "threads on one solve, each drawing its own samples into one pair of RRT-Connect "
+                 "trees; the first to connect them wins")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   bool stitch = false;

@@ -113,8 +113,9 @@ int run(int argc, char** argv) {
   app.add_flag("--no-render", no_render, "skip the PNG key frames");
   int planner_threads = 1;
   app.add_option("--planner-threads", planner_threads,
-                 "searches on one solve, each on its own thread; the first finished plan wins (one "
-                 "search is deterministic given the seed)")
+                 "threads on one solve, each drawing its own samples into one pair of RRT-Connect "
+                 "trees; the first to connect them wins (one thread is deterministic given the "
+                 "seed)")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   std::string video_path, video_camera = "endoscope", size_text = "640x480";

@@ -14,7 +14,7 @@ struct BenchRunInfo {
   unsigned seed = 1;
   std::string machine;
   std::string problems_dir;   // set when the problems came from files
-  int planner_threads = 1;    // searches per solve
+  int planner_threads = 1;    // threads per solve
   double scene_query_us = 0;  // one of the planner's own scene queries, in the run's mix
   double clearance_query_us = 0, distance_query_us = 0;  // its two kinds
   double distance_query_share = 0;                       // of the run's queries

@@ -129,6 +129,7 @@ void ParallelRRTConnect::run(size_t thread, const ob::PlannerTerminationConditio
 ob::PlannerStatus ParallelRRTConnect::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
   freeMotions();
+  pis_.restart();  // a second solve starts from the problem's states again
   while (const ob::State* s = pis_.nextStart()) {
     auto* m = new Motion;
     m->state = si_->cloneState(s);
@@ -149,16 +150,36 @@ ob::PlannerStatus ParallelRRTConnect::solve(const ob::PlannerTerminationConditio
   finished_ = false;
   const ob::PlannerTerminationCondition until = ob::plannerOrTerminationCondition(
       ptc, ob::PlannerTerminationCondition([this] { return solved_.load(); }));
+  helper_error_ = nullptr;
   for (size_t i = 1; i < threads_.size(); ++i)
     helpers_.emplace_back([this, i] {
-      run(i,
-          ob::PlannerTerminationCondition([this] { return solved_.load() || finished_.load(); }));
+      try {
+        run(i,
+            ob::PlannerTerminationCondition([this] { return solved_.load() || finished_.load(); }));
+      } catch (...) {
+        // Passed to the caller; the others stop as if the time were up.
+        std::lock_guard<std::mutex> lock(solution_mutex_);
+        if (!helper_error_) helper_error_ = std::current_exception();
+        finished_ = true;
+      }
     });
-  run(0, until);
-  finished_ = true;
-  if (on_solved_) on_solved_->store(true);  // the helpers' next checks answer at once
-  if (!solved_) joinHelpers();
-
+  {
+    // However this thread's search ends (a check may throw), the helpers stop and are joined.
+    struct Finish {
+      ParallelRRTConnect* self;
+      ~Finish() {
+        self->finished_ = true;
+        if (self->on_solved_) self->on_solved_->store(true);  // their next checks answer at once
+        if (!self->solved_) self->joinHelpers();
+      }
+    } finish{this};
+    run(0, ob::plannerOrTerminationCondition(
+               until, ob::PlannerTerminationCondition([this] { return finished_.load(); })));
+  }
+  if (!solved_) {
+    if (helper_error_) std::rethrow_exception(helper_error_);
+    return ob::PlannerStatus::TIMEOUT;
+  }
   if (!solved_) return ob::PlannerStatus::TIMEOUT;
   auto path = std::make_shared<og::PathGeometric>(si_);
   for (const Motion* m : path_) path->append(m->state);

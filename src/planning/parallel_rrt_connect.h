@@ -14,6 +14,7 @@
 #include <ompl/datastructures/NearestNeighborsLinear.h>
 
 #include <atomic>
+#include <exception>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -36,7 +37,7 @@ class ParallelRRTConnect : public ompl::base::Planner {
   // the path meanwhile. Called by getPlannerData, clear and the destructor.
   void joinHelpers();
   // Set once the trees are connected (or the solve ends): the helper threads' checkers watch
-  // it, so that a thread inside a long check stops there instead of finishing it.
+  // it, so that their next checks answer at once (one under way is finished).
   void setDoneFlag(std::atomic<bool>* flag) { on_solved_ = flag; }
 
  private:
@@ -69,6 +70,7 @@ class ParallelRRTConnect : public ompl::base::Planner {
   std::atomic<bool>* on_solved_ = nullptr;
   std::vector<Motion*> path_;  // start to goal, once solved
   std::vector<std::thread> helpers_;
+  std::exception_ptr helper_error_;  // what a helper threw, rethrown by solve()
 };
 
 }  // namespace nr

@@ -39,7 +39,6 @@ bool MotionAnswers::find(const Key& key, Answer* out) const {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto it = answers_.find(key);
   if (it == answers_.end()) return false;
-  ++hits_;
   *out = it->second;
   return true;
 }
@@ -86,7 +85,10 @@ bool RegraspMotionValidator::check(const Pose& a, const HeldBy& ha, const Pose& 
   ++counters_.motion_checks;
   const Key key = keyOf(a, ha, b, hb);
   Answer known;
-  if (answers_->find(key, &known) && !(known.unrouted && routing())) return known.ok;
+  if (answers_->find(key, &known) && !(known.unrouted && routing())) {
+    answers_->countHit();
+    return known.ok;
+  }
   const Answer answer = checkSamples(a, ha, b, hb, key);
   answers_->store(key, answer);
   return answer.ok;

@@ -20,15 +20,16 @@
 
 namespace nr {
 
-// Counts what planning asks, for the notes and the benchmark; and a flag that, once set,
-// makes every further check answer "invalid" at once (another search has won: this one should
-// end now, not after the motion check or connect loop it is in).
 // The states a search starts and ends at, which may lie inside the planning clearance.
 struct ProblemEnds {
   std::vector<HybridState> states;
   bool contains(const Pose& needle, const HeldBy& held) const;
 };
 
+// Counts what one thread of a search asks, for the notes and the benchmark; and a flag that,
+// once set, makes every further check answer "invalid" at once (another thread has connected
+// the trees, or found the direct way: this one should end at its next check, not after the
+// connect loop it is in). A check under way is finished, and what it found is kept.
 struct CheckCounters {
   std::atomic<long> state_checks{0}, motion_checks{0};
   const std::atomic<bool>* abandon = nullptr;
@@ -68,11 +69,12 @@ class MotionAnswers {
   // once, one of them routing it and one not yet.
   void store(const Key& key, const Answer& answer);
   long hits() const { return hits_; }
+  void countHit() const { ++hits_; }
 
  private:
   mutable std::mutex mutex_;
   std::map<Key, Answer> answers_;
-  mutable long hits_ = 0;
+  mutable std::atomic<long> hits_{0};
 };
 
 class RegraspMotionValidator : public ompl::base::MotionValidator {
@@ -104,6 +106,8 @@ class RegraspMotionValidator : public ompl::base::MotionValidator {
  private:
   using Answer = MotionAnswers::Answer;
   using Key = MotionAnswers::Key;
+  // Counts this thread's motion checks: with several threads, routing starts about as far into
+  // the solve's time as with one (each thread asks about as fast).
   bool routing() const { return plan_routes_ && counters_.motion_checks >= route_after_; }
   static Key keyOf(const Pose& a, const HeldBy& ha, const Pose& b, const HeldBy& hb);
   Answer checkSamples(const Pose& a, const HeldBy& ha, const Pose& b, const HeldBy& hb,

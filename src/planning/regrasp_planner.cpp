@@ -11,6 +11,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
+#include <mutex>
 #include <random>
 #include <thread>
 
@@ -236,10 +238,23 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
           }
           t.counters->abandon = i == 0 ? nullptr : &trees_done;
         };
+        // What a thread throws ends the others, and is thrown here once all are joined.
+        std::exception_ptr error;
+        std::mutex error_mutex;
+        auto guarded = [&](size_t i) {
+          try {
+            fewest(i);
+          } catch (...) {
+            std::lock_guard<std::mutex> lock(error_mutex);
+            if (!error) error = std::current_exception();
+            fewer_done = true;
+          }
+        };
         std::vector<std::thread> helpers;
-        for (size_t i = 1; i < threads.size(); ++i) helpers.emplace_back(fewest, i);
-        fewest(0);
+        for (size_t i = 1; i < threads.size(); ++i) helpers.emplace_back(guarded, i);
+        guarded(0);
         for (std::thread& h : helpers) h.join();
+        if (error) std::rethrow_exception(error);
         for (size_t i = 0; i < threads.size(); ++i)
           if (replaced[i]) {
             r.path = ways[i];
