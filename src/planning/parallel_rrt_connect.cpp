@@ -87,8 +87,14 @@ ParallelRRTConnect::Grow ParallelRRTConnect::grow(const ob::SpaceInformation& si
 void ParallelRRTConnect::run(size_t thread, const ob::PlannerTerminationCondition& ptc) {
   const ob::SpaceInformation& si = *threads_[thread];
   const ob::StateSamplerPtr sampler = si.allocStateSampler();
-  ob::State* sample = si.allocState();
-  ob::State* scratch = si.allocState();
+  // Freed however the loop ends (a check may throw).
+  struct Owned {
+    const ob::SpaceInformation& si;
+    ob::State* state;
+    ~Owned() { si.freeState(state); }
+  } owned_sample{si, si.allocState()}, owned_scratch{si, si.allocState()};
+  ob::State* sample = owned_sample.state;
+  ob::State* scratch = owned_scratch.state;
   // Threads start on different trees, so that both grow from the first iteration.
   bool start_tree = thread % 2 == 0;
   while (!ptc) {
@@ -122,8 +128,6 @@ void ParallelRRTConnect::run(size_t thread, const ob::PlannerTerminationConditio
     if (on_solved_) on_solved_->store(true);
     break;
   }
-  si.freeState(scratch);
-  si.freeState(sample);
 }
 
 ob::PlannerStatus ParallelRRTConnect::solve(const ob::PlannerTerminationCondition& ptc) {
@@ -180,7 +184,6 @@ ob::PlannerStatus ParallelRRTConnect::solve(const ob::PlannerTerminationConditio
     if (helper_error_) std::rethrow_exception(helper_error_);
     return ob::PlannerStatus::TIMEOUT;
   }
-  if (!solved_) return ob::PlannerStatus::TIMEOUT;
   auto path = std::make_shared<og::PathGeometric>(si_);
   for (const Motion* m : path_) path->append(m->state);
   pdef_->addSolutionPath(path, false, 0.0, getName());
