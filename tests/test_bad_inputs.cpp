@@ -14,6 +14,7 @@
 #include "io/paths.h"
 #include "io/plan_file.h"
 #include "io/problem_file.h"
+#include "read_file.h"
 
 namespace nr {
 namespace fs = std::filesystem;
@@ -31,10 +32,8 @@ Outcome run(const std::string& args, const std::string& tag) {
   const int status = std::system((std::string(NR_TOOL_DIR) + "/simulate-and-verify " + args +
                                   " --no-render --out bad_out > /dev/null 2> " + err)
                                      .c_str());
-  std::ifstream in(err);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return Outcome{WIFEXITED(status) ? WEXITSTATUS(status) : -1000 - WTERMSIG(status), ss.str()};
+  return Outcome{WIFEXITED(status) ? WEXITSTATUS(status) : -1000 - WTERMSIG(status),
+                 test::readFile(err)};
 }
 
 void write(const fs::path& p, const std::string& text) {
@@ -257,12 +256,7 @@ TEST(BadInputTable, PlanFilesAreRefusedOrFailVerification) {
     if (b.code == 2) {
       EXPECT_NE(o.err.find(f.string()), std::string::npos) << b.name << ": " << o.err;
     }
-    const std::string where = b.code == 2 ? o.err : [&] {
-      std::ifstream r("bad_out/report.json");
-      std::stringstream ss;
-      ss << r.rdbuf();
-      return ss.str();
-    }();
+    const std::string where = b.code == 2 ? o.err : test::readFile("bad_out/report.json");
     EXPECT_NE(where.find(b.says), std::string::npos)
         << b.name << " must say " << b.says << ": " << where;
   }
@@ -282,10 +276,8 @@ TEST(BadInputTable, FlagsAndOutputDirectories) {
                                   "/dev/null 2> bad_outdir.stderr")
                                      .c_str());
   EXPECT_EQ(WEXITSTATUS(status), 2);
-  std::ifstream in("bad_outdir.stderr");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  EXPECT_NE(ss.str().find("--out"), std::string::npos) << ss.str();
+  const std::string err = test::readFile("bad_outdir.stderr");
+  EXPECT_NE(err.find("--out"), std::string::npos) << err;
 }
 
 }  // namespace nr
@@ -298,13 +290,11 @@ TEST(FuzzRegressions, KeptInputsAreRefusedCleanly) {
     const fs::path dir = fs::path(sourceDir()) / "tests/fuzz/regressions" / kind;
     if (!fs::exists(dir)) continue;
     for (const auto& e : fs::directory_iterator(dir)) {
-      std::ifstream in(e.path(), std::ios::binary);
-      std::stringstream ss;
-      ss << in.rdbuf();
+      const std::string text = test::readFile(e.path());
       if (std::string(kind) == "problem_file")
-        EXPECT_THROW(parseProblem(ss.str(), e.path().string(), 148), InputError) << e.path();
+        EXPECT_THROW(parseProblem(text, e.path().string(), 148), InputError) << e.path();
       else
-        EXPECT_THROW(parsePlan(ss.str(), e.path().string(), 148), InputError) << e.path();
+        EXPECT_THROW(parsePlan(text, e.path().string(), 148), InputError) << e.path();
       ++n;
     }
   }

@@ -19,6 +19,7 @@
 #include "grasps/handoff_rules.h"
 #include "io/paths.h"
 #include "io/problem_file.h"
+#include "read_file.h"
 #include "world/problem_generator.h"
 
 namespace nr {
@@ -59,11 +60,9 @@ TEST(RegraspBench, SmallRunWritesWellFormedResultsLogFigureAndProblems) {
     EXPECT_LE(c["successes"].get<int>(), 2);
   }
   EXPECT_EQ(r["trials"].size(), 8u);
-  std::ifstream svg("bench_small/r.svg");
-  std::stringstream ss;
-  ss << svg.rdbuf();
-  EXPECT_NE(ss.str().find("<svg"), std::string::npos);
-  EXPECT_NE(ss.str().find("</svg>"), std::string::npos);
+  const std::string svg = test::readFile("bench_small/r.svg");
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
   // Problem files written by the generator load and need exactly their case's handoffs.
   int files = 0;
   for (const auto& e : fs::directory_iterator("bench_small/problems")) {
@@ -210,10 +209,8 @@ TEST(RegraspBench, GivenProblemFilesAreRunAndBadOnesRefused) {
   fs::create_directories("bench_given/broken");
   std::ofstream("bench_given/broken/a.json") << "{\"start\": 5}";
   EXPECT_EQ(sh(bench() + " --problems bench_given/broken > bench_given/e3.txt 2>&1"), 2);
-  std::ifstream e3("bench_given/e3.txt");
-  std::stringstream ss;
-  ss << e3.rdbuf();
-  EXPECT_NE(ss.str().find("bench_given/broken/a.json"), std::string::npos) << ss.str();
+  const std::string e3 = test::readFile("bench_given/e3.txt");
+  EXPECT_NE(e3.find("bench_given/broken/a.json"), std::string::npos) << e3;
   EXPECT_EQ(sh(bench() + " --planner-threads 0 > /dev/null 2>&1"), 2);
 }
 
@@ -297,12 +294,10 @@ TEST(StitchBench, SmallRunPlansExecutesVerifiesAndWritesItsResults) {
     ++files;
   }
   EXPECT_EQ(files, 3);
-  std::ifstream out("bench_stitch/stdout.txt");
-  std::stringstream ss;
-  ss << out.rdbuf();
+  const std::string out = test::readFile("bench_stitch/stdout.txt");
   for (const char* says : {"holders feasible per stitch", "chosen drive margin",
                            "planning time, ms", "tip from the entry", "executed and verified"})
-    EXPECT_NE(ss.str().find(says), std::string::npos) << says;
+    EXPECT_NE(out.find(says), std::string::npos) << says;
 }
 
 TEST(StitchBench, FlagsThatDoNotApplyAreRefused) {
@@ -310,10 +305,8 @@ TEST(StitchBench, FlagsThatDoNotApplyAreRefused) {
        {" --problems .", " --config both", " --handoffs 1", " --plot x.svg", " --ompl-log x.log"}) {
     EXPECT_EQ(sh(bench() + " --stitch --trials 1" + f + " > /dev/null 2> bench_stitch_flag.err"), 2)
         << f;
-    std::ifstream in("bench_stitch_flag.err");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    EXPECT_NE(ss.str().find("does not apply with --stitch"), std::string::npos) << f << ss.str();
+    const std::string err = test::readFile("bench_stitch_flag.err");
+    EXPECT_NE(err.find("does not apply with --stitch"), std::string::npos) << f << err;
   }
 }
 
@@ -329,10 +322,8 @@ TEST(StitchBench, GivenProblemsRefuseAStitchProblem) {
   std::ofstream("bench_stitch_given/a.json") << p.dump();
   EXPECT_EQ(sh(bench() + " --problems bench_stitch_given > /dev/null 2> bench_stitch_given.err"),
             2);
-  std::ifstream err("bench_stitch_given.err");
-  std::stringstream ss;
-  ss << err.rdbuf();
-  EXPECT_NE(ss.str().find("is a stitch problem"), std::string::npos) << ss.str();
+  const std::string err = test::readFile("bench_stitch_given.err");
+  EXPECT_NE(err.find("is a stitch problem"), std::string::npos) << err;
 }
 
 }  // namespace nr

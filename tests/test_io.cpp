@@ -13,6 +13,7 @@
 #include "io/json_fields.h"
 #include "io/plan_file.h"
 #include "io/problem_file.h"
+#include "read_file.h"
 
 namespace nr {
 namespace {
@@ -150,12 +151,7 @@ TEST(PlanFile, ADriveMotionSurvivesWriteAndRead) {
   EXPECT_DOUBLE_EQ(d.events[1].first, 0.1);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::readFile;
 
 TEST(AtomicFile, CommitReplacesTheFileWholeAndAnAbandonedWriteLeavesItAlone) {
   const fs::path dir = "atomic_test_" + std::to_string(::getpid());
@@ -163,13 +159,13 @@ TEST(AtomicFile, CommitReplacesTheFileWholeAndAnAbandonedWriteLeavesItAlone) {
   fs::create_directories(dir);
   const std::string path = (dir / "out.txt").string();
   writeFileAtomically(path, "first");
-  EXPECT_EQ(slurp(path), "first");
+  EXPECT_EQ(readFile(path), "first");
   {
     AtomicFile f(path);
     std::ofstream(f.tempPath()) << "half-written";
     // Destroyed without commit(): as if the writer failed part-way.
   }
-  EXPECT_EQ(slurp(path), "first") << "the old file is untouched";
+  EXPECT_EQ(readFile(path), "first") << "the old file is untouched";
   size_t entries = 0;
   for (auto it = fs::directory_iterator(dir); it != fs::directory_iterator(); ++it) ++entries;
   EXPECT_EQ(entries, 1u) << "no temporary file left behind";
@@ -178,7 +174,7 @@ TEST(AtomicFile, CommitReplacesTheFileWholeAndAnAbandonedWriteLeavesItAlone) {
     std::ofstream(f.tempPath()) << "second";
     f.commit();
   }
-  EXPECT_EQ(slurp(path), "second");
+  EXPECT_EQ(readFile(path), "second");
   EXPECT_THROW(writeFileAtomically((dir / "no_such_dir" / "x.txt").string(), "x"),
                std::runtime_error);
   fs::remove_all(dir);

@@ -13,6 +13,7 @@
 #include "io/paths.h"
 #include "io/plan_file.h"
 #include "pipeline/pipeline.h"
+#include "read_file.h"
 #include "rendering/png_io.h"
 #include "simulation/verifier.h"
 
@@ -30,10 +31,7 @@ ToolRun runTool(const std::string& args, const std::string& tag) {
   const std::string cmd =
       std::string(NR_TOOL_DIR) + "/simulate-and-verify " + args + " > /dev/null 2> " + err;
   const int status = std::system(cmd.c_str());
-  std::ifstream in(err);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ToolRun{WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
+  return ToolRun{WIFEXITED(status) ? WEXITSTATUS(status) : -1, test::readFile(err)};
 }
 
 json readJson(const fs::path& p) {

@@ -16,6 +16,7 @@
 #include "io/paths.h"
 #include "io/problem_file.h"
 #include "pipeline/pipeline.h"
+#include "read_file.h"
 #include "rendering/offscreen_renderer.h"
 #include "rendering/video_encoder.h"
 
@@ -29,12 +30,7 @@ int sh(const std::string& cmd) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::readFile;
 
 std::string tool() { return std::string(NR_TOOL_DIR) + "/simulate-and-verify"; }
 
@@ -105,7 +101,7 @@ class VideoRun : public ::testing::Test {
   static void TearDownTestSuite() { fs::remove_all(out_); }
   void SetUp() override {
     if (!VideoEncoder::unavailable().empty()) GTEST_SKIP() << VideoEncoder::unavailable();
-    ASSERT_EQ(code_, 0) << slurp(out_ / "stderr.txt");
+    ASSERT_EQ(code_, 0) << readFile(out_ / "stderr.txt");
   }
   static fs::path out_;
   static int code_;
@@ -120,13 +116,13 @@ TEST_F(VideoRun, TheMp4IsH264OfTheAskedSizeAt30FpsLastingSimulatedTimeOverSpeed)
                "json " +
                (out_ / "run.mp4").string() + " > " + probe.string()),
             0);
-  const json p = json::parse(slurp(probe));
+  const json p = json::parse(readFile(probe));
   const json& s = p["streams"][0];
   EXPECT_EQ(s["codec_name"], "h264");
   EXPECT_EQ(s["width"], 320);
   EXPECT_EQ(s["height"], 240);
   EXPECT_EQ(s["r_frame_rate"], "30/1");
-  const json report = json::parse(slurp(out_ / "report.json"));
+  const json report = json::parse(readFile(out_ / "report.json"));
   const double sim = report["execution"]["sim_time_s"].get<double>();
   const int frames = std::stoi(s["nb_read_frames"].get<std::string>());
   // Within one frame of simulated time / speed (2).
@@ -150,7 +146,7 @@ TEST_F(VideoRun, TheMp4IsH264OfTheAskedSizeAt30FpsLastingSimulatedTimeOverSpeed)
 
 TEST_F(VideoRun, TheContactSheetHasACaptionedCellPerEndoscopeKeyFrame) {
   // The key frames in the order they were taken (the report lists them so), endoscope only.
-  const json report = json::parse(slurp(out_ / "report.json"));
+  const json report = json::parse(readFile(out_ / "report.json"));
   std::vector<fs::path> keys;
   for (const auto& f : report["frames"])
     if (f.get<std::string>().find("_endoscope.png") != std::string::npos)
@@ -186,7 +182,7 @@ TEST(VideoFlags, BadSizesAndAMissingEncoderAreRefusedBeforePlanning) {
   auto refused = [&](const std::string& args, const std::string& says) {
     fs::remove_all(out);
     const int code = sh(tool() + " " + args + " --out " + out + " > /dev/null 2> " + out + ".err");
-    const std::string err = slurp(out + ".err");
+    const std::string err = readFile(out + ".err");
     EXPECT_EQ(code, 2) << args << ": " << err;
     EXPECT_NE(err.find(says), std::string::npos) << args << ": " << err;
     EXPECT_EQ(err.find("planning"), std::string::npos) << args << " planned: " << err;
@@ -205,7 +201,7 @@ TEST(VideoFlags, BadSizesAndAMissingEncoderAreRefusedBeforePlanning) {
   fs::remove_all(out);
   const int code = sh("env PATH=/nonexistent " + tool() + " --video " + out + ".mp4 --out " + out +
                       " > /dev/null 2> " + out + ".err");
-  const std::string err = slurp(out + ".err");
+  const std::string err = readFile(out + ".err");
   EXPECT_EQ(code, 2) << err;
   EXPECT_NE(err.find("ffmpeg"), std::string::npos) << err;
   EXPECT_EQ(err.find("planning"), std::string::npos) << err;
