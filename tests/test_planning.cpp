@@ -10,6 +10,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
+#include <optional>
 #include <random>
 #include <set>
 #include <thread>
@@ -88,6 +90,43 @@ TEST_F(PlanningTest, InterpolationIsATransferOrOneLegalHandoff) {
   // Table II: 40 % transfers. Binomial(2000, 0.4) has sd 22: 6 sd either side.
   EXPECT_NEAR(transfers, 800, 130);
   EXPECT_EQ(transfers + handoffs, 2000);
+}
+
+// A solve's threads share what their hold tests answered at a tree node; a test that did not
+// answer (its search was being abandoned) is not remembered, so that it is asked again.
+TEST_F(PlanningTest, HoldAnswersAreSharedAndUncheckedOnesAreNotKept) {
+  HybridSpaceParams params;
+  params.candidates_must_be_valid = true;
+  params.transfer_probability = 0;  // every step between holders is a handoff
+  auto make = [&](std::function<std::optional<bool>()> answer, std::atomic<int>* calls) {
+    auto space = std::make_shared<HybridStateSpace>(ctx(), params);
+    space->setSeed(5);
+    space->setHoldTest([answer, calls](const Pose&, const HeldBy&) {
+      ++*calls;
+      return answer();
+    });
+    return space;
+  };
+  std::atomic<int> first{0}, second{0}, unchecked{0};
+  auto refusing = make([] { return std::optional<bool>(false); }, &first);
+  ob::ScopedState<> a(refusing), b(refusing);
+  HybridStateSpace::set(a.get(), Pose::Identity(), {1, 0});
+  HybridStateSpace::set(b.get(), Pose::Identity(), {1, 40});  // N = 2: many candidates
+  ob::ScopedState<> x(refusing);
+  refusing->interpolate(a.get(), b.get(), 0.5, x.get());
+  const int candidates = first.load();
+  ASSERT_GT(candidates, 10) << "none holds: every candidate is tested";
+
+  auto sharing = make([] { return std::optional<bool>(true); }, &second);
+  sharing->shareHoldAnswers(*refusing);
+  sharing->interpolate(a.get(), b.get(), 0.5, x.get());
+  EXPECT_EQ(second.load(), 0) << "every answer was the first space's";
+  EXPECT_EQ(sharing->holdCacheHits(), candidates);
+
+  auto abandoned = make([] { return std::optional<bool>(); }, &unchecked);
+  abandoned->interpolate(a.get(), b.get(), 0.5, x.get());
+  abandoned->interpolate(a.get(), b.get(), 0.5, x.get());
+  EXPECT_EQ(unchecked.load(), 2 * candidates) << "nothing unchecked was remembered";
 }
 
 TEST_F(PlanningTest, SamplerDrawsThroughForwardKinematics) {

@@ -145,24 +145,32 @@ HeldBy HybridStateSpace::pickHandoff(const ob::State* from, const HeldBy& a,
 bool HybridStateSpace::holds(const ob::State* at, const Pose& here, const HeldBy& h) const {
   // RRT-Connect extends from the same tree node many times: remember its answers.
   const auto* se3 = at->as<StateType>()->as<ob::SE3StateSpace::StateType>(0);
-  const HoldKey key{{se3->getX(), se3->getY(), se3->getZ(), se3->rotation().w, se3->rotation().x,
-                     se3->rotation().y, se3->rotation().z},
-                    h.arm * 1000 + h.grasp};
-  {
-    std::lock_guard<std::mutex> lock(hold_mutex_);
-    const auto it = hold_cache_.find(key);
-    if (it != hold_cache_.end()) {
-      ++hold_cache_hits_;
-      return it->second;
-    }
-  }
-  const bool ok = hold_test_(here, h);
-  std::lock_guard<std::mutex> lock(hold_mutex_);
-  hold_cache_.emplace(key, ok);
-  return ok;
+  const HoldAnswers::Key key{{se3->getX(), se3->getY(), se3->getZ(), se3->rotation().w,
+                              se3->rotation().x, se3->rotation().y, se3->rotation().z},
+                             h.arm * 1000 + h.grasp};
+  bool known = false;
+  if (holds_->find(key, &known)) return known;
+  const std::optional<bool> ok = hold_test_(here, h);
+  if (!ok) return false;
+  holds_->store(key, *ok);
+  return *ok;
 }
 
-size_t HybridStateSpace::HoldKeyHash::operator()(const HoldKey& k) const {
+bool HybridStateSpace::HoldAnswers::find(const Key& key, bool* holds) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = answers_.find(key);
+  if (it == answers_.end()) return false;
+  ++hits_;
+  *holds = it->second;
+  return true;
+}
+
+void HybridStateSpace::HoldAnswers::store(const Key& key, bool holds) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  answers_.emplace(key, holds);
+}
+
+size_t HybridStateSpace::HoldAnswers::KeyHash::operator()(const Key& k) const {
   size_t h = std::hash<int>()(k.holder);
   for (double v : k.pose) h = h * 1000003u ^ std::hash<double>()(v);
   return h;
@@ -220,7 +228,8 @@ bool HybridStateSampler::sampleBridge(ob::State* state) {
     const Joints q = uniformJoints();
     const Pose pose = ctx.needleFromJoints(step.first.arm, q, step.first.grasp);
     // The second holder first: whether it reaches at all is the cheap question (no query).
-    if (!test(pose, step.second) || !test(pose, step.first)) continue;
+    if (!test(pose, step.second).value_or(false) || !test(pose, step.first).value_or(false))
+      continue;
     HybridStateSpace::set(state, pose, rng_.uniform01() < 0.5 ? step.first : step.second);
     return true;
   }

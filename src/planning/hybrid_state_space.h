@@ -13,7 +13,9 @@
 #include <algorithm>
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <unordered_map>
 
 #include "world/world.h"
@@ -39,8 +41,10 @@ struct HybridSpaceParams {
 class HybridStateSpace : public ompl::base::CompoundStateSpace {
  public:
   using StateType = ompl::base::CompoundStateSpace::StateType;
-  // Decides whether (pose, held) is a valid state; used to pre-filter handoff candidates.
-  using HoldTest = std::function<bool(const Pose&, const HeldBy&)>;
+  // Decides whether (pose, held) is a valid state; used to pre-filter handoff candidates. No
+  // answer means the state was not checked (the search is being abandoned): taken as "does not
+  // hold" and not remembered.
+  using HoldTest = std::function<std::optional<bool>(const Pose&, const HeldBy&)>;
 
   HybridStateSpace(const World& ctx, HybridSpaceParams params);
 
@@ -75,20 +79,36 @@ class HybridStateSpace : public ompl::base::CompoundStateSpace {
   const World& context() const { return ctx_; }
   const HybridSpaceParams& params() const { return params_; }
   // Hold tests answered from the per-solve cache (for the notes).
-  long holdCacheHits() const { return hold_cache_hits_; }
+  long holdCacheHits() const { return holds_->hits(); }
+  // Remembers its hold answers with `like`'s from now on: one solve's threads extend from the
+  // same tree nodes, and a hold one thread tested is not tested again by the other.
+  void shareHoldAnswers(const HybridStateSpace& like) { holds_ = like.holds_; }
 
  private:
   HeldBy pickHandoff(const ompl::base::State* from, const HeldBy& a, const HeldBy& b) const;
   bool holds(const ompl::base::State* at, const Pose& here, const HeldBy& h) const;
-  struct HoldKey {
-    double pose[7];
-    int holder;
-    bool operator==(const HoldKey& o) const {
-      return holder == o.holder && std::equal(pose, pose + 7, o.pose);
-    }
-  };
-  struct HoldKeyHash {
-    size_t operator()(const HoldKey& k) const;
+  // Whether a holder holds the needle at a tree node's pose; thread-safe.
+  class HoldAnswers {
+   public:
+    struct Key {
+      double pose[7];
+      int holder;
+      bool operator==(const Key& o) const {
+        return holder == o.holder && std::equal(pose, pose + 7, o.pose);
+      }
+    };
+    // False when the key was never answered.
+    bool find(const Key& key, bool* holds) const;
+    void store(const Key& key, bool holds);
+    long hits() const { return hits_; }
+
+   private:
+    struct KeyHash {
+      size_t operator()(const Key& k) const;
+    };
+    mutable std::mutex mutex_;
+    std::unordered_map<Key, bool, KeyHash> answers_;
+    mutable std::atomic<long> hits_{0};
   };
   const World& ctx_;
   HybridSpaceParams params_;
@@ -100,9 +120,7 @@ class HybridStateSpace : public ompl::base::CompoundStateSpace {
   // interpolate() is const and may run on several threads.
   mutable std::mutex rng_mutex_;
   mutable ompl::RNG rng_;
-  mutable std::mutex hold_mutex_;
-  mutable std::unordered_map<HoldKey, bool, HoldKeyHash> hold_cache_;
-  mutable long hold_cache_hits_ = 0;
+  std::shared_ptr<HoldAnswers> holds_ = std::make_shared<HoldAnswers>();
   // OMPL may allocate samplers from several threads.
   mutable std::atomic<std::uint_fast32_t> sampler_seed_{1};
 };

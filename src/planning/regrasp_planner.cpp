@@ -13,6 +13,7 @@
 #include <chrono>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -108,10 +109,12 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
     const unsigned s = i == 0 ? seed : seed * 2654435761u + static_cast<unsigned>(i);
     t.space = std::make_shared<HybridStateSpace>(ctx_, config_.space);
     t.space->setSeed(s);
-    if (i == 0)
+    if (i == 0) {
       t.space->setRoute(start.held, goal.held);
-    else
+    } else {
       t.space->setRoute(*threads[0].space);
+      t.space->shareHoldAnswers(*threads[0].space);
+    }
     t.si = std::make_shared<ob::SpaceInformation>(t.space);
     // The first thread's checks are never cut short (it polishes the plan; a leg's ends must
     // check): `abandon` ends its search between iterations.
@@ -126,8 +129,15 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
     t.si->setStateValidityChecker(t.checker);
     t.si->setMotionValidator(t.validator);
     auto checker = t.checker;
+    const CheckCounters* counters = t.counters.get();
     t.space->setHoldTest(
-        [checker](const Pose& p, const HeldBy& h) { return checker->isValid(p, h); });
+        [checker, counters](const Pose& p, const HeldBy& h) -> std::optional<bool> {
+          const bool ok = checker->isValid(p, h);
+          // A helper's answers after the trees are connected are not checks; the threads share
+          // what they remember.
+          if (!ok && counters->abandoned()) return std::nullopt;
+          return ok;
+        });
     t.si->setup();
   }
   // The polish runs on the first thread's checkers.
