@@ -8,9 +8,11 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/Console.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <mutex>
 #include <optional>
 #include <random>
 #include <set>
@@ -775,6 +777,41 @@ TEST(ParallelRRTConnectTest, AnUnreachableGoalEndsAtTheLimitWithoutAPath) {
   EXPECT_FALSE(pdef->hasSolution());
   EXPECT_GE(elapsed, 0.3);
   EXPECT_LT(elapsed, 0.3 + 1.0);  // a loaded machine's slack, not a speed claim
+}
+
+// The second thread first aims at the other end. Here the first thread refuses every state but
+// the ends, so it never extends, and the straight line is free: the first state the second
+// thread asks about is the goal's step toward the start, and it connects the ends in a line.
+TEST(ParallelRRTConnectTest, TheSecondThreadFirstAimsStraightAtTheOtherEnd) {
+  ompl::RNG::setSeed(7);
+  std::vector<std::shared_ptr<WallChecker>> checkers;
+  auto sis = wallSpaces(2, &checkers);
+  std::mutex mutex;
+  std::vector<std::array<double, 2>> asked;
+  sis[0]->setStateValidityChecker([](const ompl::base::State* s) {
+    const auto* v = s->as<ompl::base::RealVectorStateSpace::StateType>();
+    return v->values[1] == 0.1 && (v->values[0] == 0.1 || v->values[0] == 0.3);
+  });
+  sis[1]->setStateValidityChecker([&](const ompl::base::State* s) {
+    const auto* v = s->as<ompl::base::RealVectorStateSpace::StateType>();
+    std::lock_guard<std::mutex> lock(mutex);
+    asked.push_back({v->values[0], v->values[1]});
+    return true;
+  });
+  for (auto& si : sis) si->setup();
+  nr::ParallelRRTConnect planner(sis, 0.05);
+  auto pdef = wallProblem(sis[0], 0.3, 0.1);
+  planner.setProblemDefinition(pdef);
+  planner.setup();
+  ASSERT_EQ(planner.solve(5.0), ompl::base::PlannerStatus::EXACT_SOLUTION);
+  planner.joinHelpers();
+  ASSERT_FALSE(asked.empty());
+  // The goal's tree checks the new state first: 0.05 from the goal (0.3, 0.1) toward the start.
+  EXPECT_NEAR(asked.front()[0], 0.25, 1e-9);
+  EXPECT_NEAR(asked.front()[1], 0.1, 1e-9);
+  for (const ompl::base::State* st :
+       pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>()->getStates())
+    EXPECT_NEAR(st->as<ompl::base::RealVectorStateSpace::StateType>()->values[1], 0.1, 1e-9);
 }
 
 // Two threads may check one handoff at once, one of them routing it and one not yet: the

@@ -42,6 +42,7 @@ void ParallelRRTConnect::freeMotions() {
     t->nodes.clear();
   }
   path_.clear();
+  start_root_ = goal_root_ = nullptr;
   solved_ = false;
 }
 
@@ -97,12 +98,21 @@ void ParallelRRTConnect::run(size_t thread, const ob::PlannerTerminationConditio
   ob::State* scratch = owned_scratch.state;
   // Threads start on different trees, so that both grow from the first iteration.
   bool start_tree = thread % 2 == 0;
+  // The second thread's first extension aims at the other tree's root (goal bias, once): the
+  // straight way between the ends, which one search tries only by chance, is often the way on
+  // these problems, and it costs the second thread one iteration beside the first thread's.
+  bool straight = thread == 1;
   while (!ptc) {
     Tree& tree = start_tree ? start_ : goal_;
     Tree& other = start_tree ? goal_ : start_;
     const bool from_start = start_tree;
     start_tree = !start_tree;
-    sampler->sampleUniform(sample);
+    if (straight) {
+      si.copyState(sample, from_start ? goal_root_ : start_root_);
+      straight = false;
+    } else {
+      sampler->sampleUniform(sample);
+    }
     Motion* added = nullptr;
     if (grow(si, tree, from_start, sample, scratch, &added) == Grow::kTrapped) continue;
     // Connect: the other tree grows toward the new node until it is blocked or reaches it.
@@ -139,6 +149,7 @@ ob::PlannerStatus ParallelRRTConnect::solve(const ob::PlannerTerminationConditio
     m->state = si_->cloneState(s);
     m->root = m->state;
     start_.nodes.add(m);
+    if (!start_root_) start_root_ = m->state;
   }
   if (start_.nodes.size() == 0) return ob::PlannerStatus::INVALID_START;
   if (const ob::State* g = pis_.nextGoal(ptc)) {
@@ -146,6 +157,7 @@ ob::PlannerStatus ParallelRRTConnect::solve(const ob::PlannerTerminationConditio
     m->state = si_->cloneState(g);
     m->root = m->state;
     goal_.nodes.add(m);
+    goal_root_ = m->state;
   }
   if (goal_.nodes.size() == 0) return ob::PlannerStatus::INVALID_GOAL;
 

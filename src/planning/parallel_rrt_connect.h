@@ -1,5 +1,6 @@
 // Owns RRT-Connect with several threads growing the same two trees: each thread draws its own
-// samples (its own seed) and extends and connects as RRT-Connect does, through its own
+// samples (its own seed; the second first aims at the other end, once) and extends and
+// connects as RRT-Connect does, through its own
 // SpaceInformation (its own space, interpolation and checkers on its own scene query), so that
 // every thread's checks are new work for one search. The first thread to connect the trees
 // ends the solve. Racing whole searches instead leaves the work of problems that are hard for
@@ -68,7 +69,9 @@ class ParallelRRTConnect : public ompl::base::Planner {
   std::atomic<bool> solved_{false};
   std::atomic<bool> finished_{false};  // the first thread has stopped
   std::atomic<bool>* on_solved_ = nullptr;
-  std::vector<Motion*> path_;  // start to goal, once solved
+  std::vector<Motion*> path_;                      // start to goal, once solved
+  const ompl::base::State* start_root_ = nullptr;  // the first start and the goal, in the trees
+  const ompl::base::State* goal_root_ = nullptr;
   std::vector<std::thread> helpers_;
   std::exception_ptr helper_error_;  // what a helper threw, rethrown by solve()
 };
