@@ -100,6 +100,7 @@ add_library(nr_planning STATIC
   src/planning/regrasp_checkers.cpp
   src/planning/regrasp_planner.cpp
   src/planning/parallel_rrt_connect.cpp
+  src/planning/helper_threads.cpp
   src/planning/hybrid_path_simplifier.cpp
   src/planning/plan_builder.cpp
   src/planning/arm_path_planner.cpp)

@@ -16,11 +16,13 @@
 #include <optional>
 #include <random>
 #include <set>
+#include <stdexcept>
 #include <thread>
 
 #include "core/input_error.h"
 #include "io/paths.h"
 #include "io/problem_file.h"
+#include "planning/helper_threads.h"
 #include "planning/hybrid_path_simplifier.h"
 #include "planning/parallel_rrt_connect.h"
 #include "planning/plan_builder.h"
@@ -728,7 +730,8 @@ TEST(ParallelRRTConnectTest, TwoThreadsShareTheTreesAndFindAValidPath) {
   checkers[1]->sees_from = 0.4;
   const ompl::base::SpaceInformationPtr whole = sis[2];
   sis.pop_back();
-  nr::ParallelRRTConnect planner(sis, 0.05);
+  nr::HelperThreads helpers(1);
+  nr::ParallelRRTConnect planner(sis, 0.05, helpers);
   auto pdef = wallProblem(sis[0], 0.9, 0.1);
   planner.setProblemDefinition(pdef);
   planner.setup();
@@ -766,7 +769,8 @@ TEST(ParallelRRTConnectTest, AnUnreachableGoalEndsAtTheLimitWithoutAPath) {
     si->setStateValidityChecker(boxed);
     si->setup();
   }
-  nr::ParallelRRTConnect planner(sis, 0.05);
+  nr::HelperThreads helpers(1);
+  nr::ParallelRRTConnect planner(sis, 0.05, helpers);
   auto pdef = wallProblem(sis[0], 0.84, 0.16);
   planner.setProblemDefinition(pdef);
   planner.setup();
@@ -799,7 +803,8 @@ TEST(ParallelRRTConnectTest, TheSecondThreadFirstAimsStraightAtTheOtherEnd) {
     return true;
   });
   for (auto& si : sis) si->setup();
-  nr::ParallelRRTConnect planner(sis, 0.05);
+  nr::HelperThreads helpers(1);
+  nr::ParallelRRTConnect planner(sis, 0.05, helpers);
   auto pdef = wallProblem(sis[0], 0.3, 0.1);
   planner.setProblemDefinition(pdef);
   planner.setup();
@@ -812,6 +817,40 @@ TEST(ParallelRRTConnectTest, TheSecondThreadFirstAimsStraightAtTheOtherEnd) {
   for (const ompl::base::State* st :
        pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>()->getStates())
     EXPECT_NEAR(st->as<ompl::base::RealVectorStateSpace::StateType>()->values[1], 0.1, 1e-9);
+}
+
+// The helpers run jobs on threads of their own, one after another, and report what a job threw
+// where it is waited for, once.
+TEST(HelperThreadsTest, RunJobsOnTheirOwnThreadsAndReportErrorsOnce) {
+  nr::HelperThreads helpers(2);
+  ASSERT_EQ(helpers.size(), 2);
+  std::thread::id ran[2];
+  std::atomic<long> sum{0};
+  for (int round = 0; round < 200; ++round) {
+    for (int i = 0; i < 2; ++i)
+      helpers.start(i, [&, i, round] {
+        ran[i] = std::this_thread::get_id();
+        sum += round;
+      });
+    for (int i = 0; i < 2; ++i) helpers.wait(i);
+  }
+  EXPECT_EQ(sum.load(), 2 * 199 * 200 / 2);
+  EXPECT_NE(ran[0], std::this_thread::get_id());
+  EXPECT_NE(ran[0], ran[1]);
+
+  helpers.start(1, [] { throw std::runtime_error("from a helper"); });
+  EXPECT_THROW(helpers.wait(1), std::runtime_error);
+  EXPECT_NO_THROW(helpers.wait(1));
+  // A job started while one runs waits for it: the second sees the first's write.
+  std::atomic<int> step{0};
+  helpers.start(0, [&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    step = 1;
+  });
+  int seen = -1;
+  helpers.start(0, [&] { seen = step.load(); });
+  helpers.wait(0);
+  EXPECT_EQ(seen, 1);
 }
 
 // Two threads may check one handoff at once, one of them routing it and one not yet: the

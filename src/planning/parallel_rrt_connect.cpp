@@ -6,16 +6,20 @@
 
 #include <algorithm>
 #include <atomic>
-#include <thread>
+#include <stdexcept>
 
 namespace nr {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-ParallelRRTConnect::ParallelRRTConnect(std::vector<ob::SpaceInformationPtr> threads, double range)
+ParallelRRTConnect::ParallelRRTConnect(std::vector<ob::SpaceInformationPtr> threads, double range,
+                                       HelperThreads& helpers)
     : ob::Planner(threads.at(0), "ParallelRRTConnect"),
       threads_(std::move(threads)),
-      range_(range) {
+      range_(range),
+      helpers_(helpers) {
+  if (static_cast<int>(threads_.size()) - 1 > helpers_.size())
+    throw std::invalid_argument("ParallelRRTConnect: fewer helper threads than threads");
   specs_.directed = true;
   specs_.multithreaded = true;
   for (Tree* t : {&start_, &goal_})
@@ -26,8 +30,10 @@ ParallelRRTConnect::ParallelRRTConnect(std::vector<ob::SpaceInformationPtr> thre
 ParallelRRTConnect::~ParallelRRTConnect() { freeMotions(); }
 
 void ParallelRRTConnect::joinHelpers() {
-  for (std::thread& t : helpers_) t.join();
-  helpers_.clear();
+  if (!helpers_running_) return;
+  // Their jobs catch what they throw (solve() reports it).
+  for (size_t i = 1; i < threads_.size(); ++i) helpers_.wait(static_cast<int>(i) - 1);
+  helpers_running_ = false;
 }
 
 void ParallelRRTConnect::freeMotions() {
@@ -167,8 +173,9 @@ ob::PlannerStatus ParallelRRTConnect::solve(const ob::PlannerTerminationConditio
   const ob::PlannerTerminationCondition until = ob::plannerOrTerminationCondition(
       ptc, ob::PlannerTerminationCondition([this] { return solved_.load(); }));
   helper_error_ = nullptr;
+  helpers_running_ = true;
   for (size_t i = 1; i < threads_.size(); ++i)
-    helpers_.emplace_back([this, i] {
+    helpers_.start(static_cast<int>(i) - 1, [this, i] {
       try {
         run(i,
             ob::PlannerTerminationCondition([this] { return solved_.load() || finished_.load(); }));

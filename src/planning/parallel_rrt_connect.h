@@ -17,16 +17,19 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
-#include <thread>
 #include <vector>
+
+#include "planning/helper_threads.h"
 
 namespace nr {
 
 class ParallelRRTConnect : public ompl::base::Planner {
  public:
-  // `threads`: one SpaceInformation per thread, the first the planner's own; all on one state
-  // space type (states move between them).
-  ParallelRRTConnect(std::vector<ompl::base::SpaceInformationPtr> threads, double range);
+  // `threads`: one SpaceInformation per thread, the first the planner's own (solve() runs it on
+  // the calling thread); all on one state space type (states move between them). Thread i > 0
+  // runs on helper i - 1 of `helpers`, which outlive the planner.
+  ParallelRRTConnect(std::vector<ompl::base::SpaceInformationPtr> threads, double range,
+                     HelperThreads& helpers);
   ~ParallelRRTConnect() override;
 
   using ompl::base::Planner::solve;
@@ -72,7 +75,8 @@ class ParallelRRTConnect : public ompl::base::Planner {
   std::vector<Motion*> path_;                      // start to goal, once solved
   const ompl::base::State* start_root_ = nullptr;  // the first start and the goal, in the trees
   const ompl::base::State* goal_root_ = nullptr;
-  std::vector<std::thread> helpers_;
+  HelperThreads& helpers_;
+  bool helpers_running_ = false;
   std::exception_ptr helper_error_;  // what a helper threw, rethrown by solve()
 };
 

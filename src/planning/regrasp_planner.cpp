@@ -15,7 +15,6 @@
 #include <mutex>
 #include <optional>
 #include <random>
-#include <thread>
 
 #include "planning/hybrid_path_simplifier.h"
 #include "planning/parallel_rrt_connect.h"
@@ -67,6 +66,8 @@ PlanningResult RegraspPlanner::solve(const HybridState& start, const HybridState
   // The helper threads' queries belong to the planner and are kept for its next solve.
   while (static_cast<int>(helper_queries_.size()) < threads - 1)
     helper_queries_.push_back(std::make_unique<SceneQuery>(ctx_.scene));
+  if (threads > 1 && (!helpers_ || helpers_->size() < threads - 1))
+    helpers_ = std::make_unique<HelperThreads>(threads - 1);
   for (int i = 0; i + 1 < threads; ++i)
     queries.push_back(helper_queries_[static_cast<size_t>(i)].get());
   PlanningResult r = search(queries, start, goal, time_limit_s, seed, stop);
@@ -165,7 +166,7 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
   } else {
     std::vector<ob::SpaceInformationPtr> sis;
     for (const SearchThread& t : threads) sis.push_back(t.si);
-    auto p = std::make_shared<ParallelRRTConnect>(sis, config_.range);
+    auto p = std::make_shared<ParallelRRTConnect>(sis, config_.range, *helpers_);
     p->setDoneFlag(&trees_done);
     p->setProblemDefinition(pdef);
     p->setup();
@@ -260,10 +261,10 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
             fewer_done = true;
           }
         };
-        std::vector<std::thread> helpers;
-        for (size_t i = 1; i < threads.size(); ++i) helpers.emplace_back(guarded, i);
+        for (size_t i = 1; i < threads.size(); ++i)
+          helpers_->start(static_cast<int>(i) - 1, [&guarded, i] { guarded(i); });
         guarded(0);
-        for (std::thread& h : helpers) h.join();
+        for (size_t i = 1; i < threads.size(); ++i) helpers_->wait(static_cast<int>(i) - 1);
         if (error) std::rethrow_exception(error);
         for (size_t i = 0; i < threads.size(); ++i)
           if (replaced[i]) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "planning/helper_threads.h"
 #include "planning/hybrid_state_space.h"
 #include "world/motion_primitives.h"
 
@@ -76,8 +77,10 @@ class RegraspPlanner {
   const World& ctx_;
   PlannerConfig config_;
   MotionPrimitives primitives_;
-  // The queries of the threads beyond the first (one solve at a time per planner).
+  // The queries of the threads beyond the first, and the threads (one solve at a time per
+  // planner).
   mutable std::vector<std::unique_ptr<SceneQuery>> helper_queries_;
+  mutable std::unique_ptr<HelperThreads> helpers_;
 };
 
 }  // namespace nr
