@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 
 #include "core/input_error.h"
 #include "grasps/grasp_set.h"
@@ -47,6 +48,25 @@ TEST_F(SceneQueryTest, HomeIsCollisionFree) {
   std::vector<ContactPair> why;
   EXPECT_FALSE(query->inCollision(away, &why))
       << (why.empty() ? "" : why[0].body1 + " " + why[0].body2);
+}
+
+// A cancelled query answers "collides" at once, with every distance negative and no query
+// counted; once the flag is down it answers for real again.
+TEST_F(SceneQueryTest, ACancelledQueryAnswersCollidingAndCountsNothing) {
+  std::atomic<bool> cancel{true};
+  query->setCancel(&cancel);
+  const long before = query->queries();
+  const Proximity p = query->proximity(away);
+  EXPECT_LT(p.nearest, 0);
+  EXPECT_LT(p.bound, 0);
+  EXPECT_LT(query->partDistance(0, 1), 0);
+  EXPECT_TRUE(query->inCollision(away));
+  EXPECT_EQ(query->queries(), before);
+  cancel = false;
+  EXPECT_FALSE(query->inCollision(away));
+  EXPECT_GT(query->proximity(away).nearest, SceneModel::kPlanningClearance);
+  EXPECT_EQ(query->queries(), before + 2);
+  query->setCancel(nullptr);
 }
 
 TEST_F(SceneQueryTest, ShaftIntoEndoscopeIsReportedByName) {

@@ -90,6 +90,8 @@ bool RegraspMotionValidator::check(const Pose& a, const HeldBy& ha, const Pose& 
     return known.ok;
   }
   const Answer answer = checkSamples(a, ha, b, hb, key);
+  // Abandoned meanwhile, its query may have been cancelled: the answer is not one.
+  if (counters_.abandoned()) return false;
   answers_->store(key, answer);
   return answer.ok;
 }

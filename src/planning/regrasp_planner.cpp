@@ -101,6 +101,18 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
   // Set once the trees are connected: the helpers' checks then answer at once.
   std::atomic<bool> trees_done{false};
   std::vector<SearchThread> threads(queries.size());
+  // A helper's query answers at once while its search is abandoned (SceneQuery::setCancel), so
+  // that waiting for a helper costs a query, not a motion check. The first thread's never is:
+  // what it checks is the plan. The queries outlive the solve: their flags end with it.
+  struct Cancels {
+    const std::vector<SceneQuery*>& queries;
+    void set(size_t i, const std::atomic<bool>* flag) {
+      if (i > 0) queries[i]->setCancel(flag);
+    }
+    ~Cancels() {
+      for (size_t i = 1; i < queries.size(); ++i) queries[i]->setCancel(nullptr);
+    }
+  } cancels{queries};
   // One set of motion answers for all threads, and one seed for the routes they plan: a
   // handoff's route is the same whichever thread checks it first.
   const auto answers = std::make_shared<MotionAnswers>();
@@ -120,6 +132,7 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
     // The first thread's checks are never cut short (it polishes the plan; a leg's ends must
     // check): `abandon` ends its search between iterations.
     t.counters->abandon = i == 0 ? nullptr : &trees_done;
+    cancels.set(i, t.counters->abandon);
     t.checker =
         std::make_shared<RegraspStateValidityChecker>(t.si, primitives_, *queries[i], *t.counters);
     t.validator = std::make_shared<RegraspMotionValidator>(
@@ -224,6 +237,7 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
         auto fewest = [&](size_t i) {
           SearchThread& t = threads[i];
           t.counters->abandon = &fewer_done;
+          cancels.set(i, &fewer_done);
           HybridPathSimplifier direct(ctx_, *t.checker, *t.validator, until, t.counters.get());
           // A leg the straight transfer cannot make is searched like a problem of its own, on
           // this thread's query, briefly: a pose whose leg is hard is one of many.
@@ -248,6 +262,7 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
             replaced[i] = fewer_done.compare_exchange_strong(none, true);
           }
           t.counters->abandon = i == 0 ? nullptr : &trees_done;
+          cancels.set(i, t.counters->abandon);
         };
         // What a thread throws ends the others, and is thrown here once all are joined.
         std::exception_ptr error;
