@@ -613,6 +613,71 @@ class SimplifierTest : public PlanningTest {
   std::shared_ptr<RegraspMotionValidator> validator_;
 };
 
+// The polish's candidates tested on two threads: whichever thread tests which, the answer is the
+// serial one, the first candidate that holds; and a helper still testing a candidate after the
+// winner sees its checks abandoned (its cue to stop).
+TEST_F(SimplifierTest, SharedFirstOfFindsTheSerialAnswerAndCutsTheHelperShort) {
+  SceneQuery helper_query(ctx().scene);
+  CheckCounters helper_counters;
+  const std::atomic<bool> never{false};
+  helper_counters.abandon = &never;
+  auto helper_checker =
+      std::make_shared<RegraspStateValidityChecker>(si_, mp_, helper_query, helper_counters);
+  auto helper_validator =
+      std::make_shared<RegraspMotionValidator>(si_, mp_, helper_query, helper_counters);
+  const HybridPathSimplifier mine(ctx(), *checker_, *validator_);
+  const HybridPathSimplifier helpers(ctx(), *helper_checker, *helper_validator,
+                                     std::chrono::steady_clock::time_point::max(),
+                                     &helper_counters);
+  HelperThreads threads(1);
+  const SharedFirstOf first_of(
+      &threads, {{&mine, &counters_, nullptr}, {&helpers, &helper_counters, &helper_query}});
+  std::mt19937 rng(3);
+  int by_helper = 0;
+  for (int round = 0; round < 20; ++round) {
+    constexpr size_t kN = 30;
+    std::set<size_t> holds;
+    for (int w = 0; w < 2; ++w) holds.insert(std::uniform_int_distribution<size_t>(0, 40)(rng));
+    std::atomic<int> helper_tests{0};
+    const size_t got = first_of(kN, [&](size_t i, const HybridPathSimplifier& s) {
+      if (&s == &helpers) ++helper_tests;
+      std::this_thread::sleep_for(std::chrono::microseconds(300));  // both threads get some
+      return holds.count(i) > 0;
+    });
+    const size_t serial = *holds.begin() < kN ? *holds.begin() : kN;
+    EXPECT_EQ(got, serial) << "round " << round;
+    by_helper += helper_tests.load();
+    EXPECT_EQ(helper_counters.abandon, &never) << "the helper's flag is given back";
+  }
+  EXPECT_GT(by_helper, 20) << "the helper tested candidates";
+
+  // The first candidate this thread tests holds, once the helper is testing a later one; the
+  // helper waits there to be told that it is moot (a candidate before this thread's first it
+  // refuses at once).
+  constexpr size_t kUnset = 99;
+  std::atomic<size_t> first{kUnset};
+  std::atomic<bool> helper_in{false}, told{false};
+  const size_t got = first_of(6, [&](size_t i, const HybridPathSimplifier& s) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    if (&s == &mine) {
+      size_t unset = kUnset;
+      if (!first.compare_exchange_strong(unset, i)) return false;
+      while (!helper_in && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+      return true;
+    }
+    while (first == kUnset && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+    if (i < first) return false;
+    helper_in = true;
+    while (!helper_counters.abandoned() && std::chrono::steady_clock::now() < until)
+      std::this_thread::yield();
+    told = helper_counters.abandoned();
+    return true;  // would win, were it first
+  });
+  EXPECT_EQ(got, first.load());
+  EXPECT_TRUE(told.load());
+  EXPECT_FALSE(helper_counters.abandoned());
+}
+
 // A transfer that goes out of its way and back is merged into one straight transfer.
 TEST_F(SimplifierTest, ADetourIsRemoved) {
   Joints q;

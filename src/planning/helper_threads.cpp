@@ -25,9 +25,10 @@ HelperThreads::~HelperThreads() {
 
 namespace {
 
-// A solve's next job follows within a fraction of a millisecond (its spaces are built, then its
-// trees grown), and a helper's job ends soon after the first thread asks it to: both sides look
-// a while before sleeping, as waking a sleeping thread costs tens of microseconds.
+// A solve's next job often follows within a fraction of a millisecond (the polish tests one
+// candidate list after another), and a helper's job ends soon after the first thread asks it
+// to: both sides look a while before sleeping, as waking a sleeping thread costs tens of
+// microseconds.
 template <typename Ready>
 void spinUntil(Ready ready) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(200);

@@ -1,7 +1,7 @@
 // Owns a planner's helper threads. They live as long as the planner, so that a solve of a few
 // milliseconds hands its work to threads that are already running: starting a thread costs
-// some 50 us here, and a solve asks its helpers three times (to build their spaces, to grow the
-// trees, to search for fewer handoffs). One job at a time per helper.
+// some 50 us here, and a solve asks its helpers many times (to grow the trees, to test the
+// polish's candidates, to search for fewer handoffs). One job at a time per helper.
 #pragma once
 
 #include <atomic>

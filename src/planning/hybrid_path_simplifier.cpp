@@ -1,6 +1,10 @@
 #include "planning/hybrid_path_simplifier.h"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <memory>
+#include <mutex>
 
 namespace nr {
 
@@ -29,50 +33,72 @@ bool HybridPathSimplifier::chainAt(const Pose& pose, const HeldBy& from, const H
   return false;
 }
 
+size_t HybridPathSimplifier::firstOf(size_t n, const Test& test) const {
+  if (first_of_) return first_of_(n, test);
+  for (size_t i = 0; i < n; ++i)
+    if (test(i, *this)) return i;
+  return n;
+}
+
+bool HybridPathSimplifier::replacementAt(const std::vector<HybridState>& path, size_t i, size_t j,
+                                         size_t k, std::vector<HybridState>* out) const {
+  if (late()) return false;
+  const Pose& at = path[k].needle;
+  if (!states_.isValid(at, path[i].held) || !states_.isValid(at, path[j].held)) return false;
+  const HybridState there{at, path[i].held};
+  if (!transfer(path[i], there)) return false;
+  std::vector<HybridState> chain;
+  if (!chainAt(at, path[i].held, path[j].held, &chain)) return false;
+  if (!transfer(HybridState{at, path[j].held}, path[j])) return false;
+  // i -> there (transfer), the chain at `there`, -> j (transfer); every piece checked.
+  out->assign({path[i]});
+  if (k != i) out->push_back(there);
+  out->insert(out->end(), chain.begin(), chain.end());
+  if (k != j)
+    out->push_back(path[j]);
+  else if (!(out->back().held == path[j].held) ||
+           translationDistance(out->back().needle, path[j].needle) != 0)
+    out->push_back(path[j]);
+  return true;
+}
+
 bool HybridPathSimplifier::reduceHandoffs(std::vector<HybridState>& path) const {
+  if (path.size() < 3) return false;  // one step spends what it needs
+  struct Candidate {
+    size_t i, j, k;
+  };
   bool changed = false;
-  // Widest segments first: the whole path, then shorter ones.
-  for (size_t span = path.size() - 1; span >= 1; --span) {
-    for (size_t i = 0; i + span < path.size(); ++i) {
-      const size_t j = i + span;
-      std::vector<HybridState> seg(path.begin() + static_cast<long>(i),
-                                   path.begin() + static_cast<long>(j) + 1);
-      if (late()) return changed;
-      const int spent = countHandoffs(seg);
-      const int needed = handoffCount(ctx_.grasps, path[i].held, path[j].held);
-      if (spent <= needed) continue;
-      // Try to do the needed handoffs at one of the segment's poses (at most kPoses of them,
-      // spread along it, ends included).
-      constexpr size_t kPoses = 6;
-      const size_t stride = std::max<size_t>(1, (j - i + kPoses - 1) / kPoses);
-      for (size_t k = i; k <= j; k = (k + stride > j && k != j) ? j : k + stride) {
-        if (late()) return changed;
-        const Pose& at = path[k].needle;
-        if (!states_.isValid(at, path[i].held) || !states_.isValid(at, path[j].held)) continue;
-        const HybridState there{at, path[i].held};
-        if (!transfer(path[i], there)) continue;
-        std::vector<HybridState> chain;
-        if (!chainAt(at, path[i].held, path[j].held, &chain)) continue;
-        if (!transfer(HybridState{at, path[j].held}, path[j])) continue;
-        // i -> there (transfer), the chain at `there`, -> j (transfer); every piece checked.
-        std::vector<HybridState> repl{path[i]};
-        if (k != i) repl.push_back(there);
-        repl.insert(repl.end(), chain.begin(), chain.end());
-        if (k != j)
-          repl.push_back(path[j]);
-        else if (!(repl.back().held == path[j].held) ||
-                 translationDistance(repl.back().needle, path[j].needle) != 0)
-          repl.push_back(path[j]);
-        path.erase(path.begin() + static_cast<long>(i), path.begin() + static_cast<long>(j) + 1);
-        path.insert(path.begin() + static_cast<long>(i), repl.begin(), repl.end());
-        changed = true;
-        // The path changed shape: start over on it (each pass removes a handoff, so this ends).
-        return reduceHandoffs(path) || true;
+  // Each replacement removes a handoff, so this ends.
+  for (;;) {
+    // Widest segments first: the whole path, then shorter ones. The needed handoffs are tried
+    // at one of the segment's poses (at most kPoses of them, spread along it, ends included).
+    std::vector<Candidate> candidates;
+    for (size_t span = path.size() - 1; span >= 1; --span) {
+      for (size_t i = 0; i + span < path.size(); ++i) {
+        const size_t j = i + span;
+        const std::vector<HybridState> seg(path.begin() + static_cast<long>(i),
+                                           path.begin() + static_cast<long>(j) + 1);
+        if (countHandoffs(seg) <= handoffCount(ctx_.grasps, path[i].held, path[j].held)) continue;
+        constexpr size_t kPoses = 6;
+        const size_t stride = std::max<size_t>(1, (j - i + kPoses - 1) / kPoses);
+        for (size_t k = i; k <= j; k = (k + stride > j && k != j) ? j : k + stride)
+          candidates.push_back(Candidate{i, j, k});
       }
+      if (span == 1) break;
     }
-    if (span == 1) break;
+    std::vector<std::vector<HybridState>> replacements(candidates.size());
+    const size_t found = firstOf(candidates.size(), [&](size_t c, const HybridPathSimplifier& s) {
+      const Candidate& x = candidates[c];
+      return s.replacementAt(path, x.i, x.j, x.k, &replacements[c]);
+    });
+    if (found == candidates.size()) return changed;
+    // The path changed shape: start over on it.
+    const Candidate& x = candidates[found];
+    path.erase(path.begin() + static_cast<long>(x.i), path.begin() + static_cast<long>(x.j) + 1);
+    path.insert(path.begin() + static_cast<long>(x.i), replacements[found].begin(),
+                replacements[found].end());
+    changed = true;
   }
-  return changed;
 }
 
 bool HybridPathSimplifier::mergeTransfers(std::vector<HybridState>& path) const {
@@ -88,13 +114,13 @@ bool HybridPathSimplifier::mergeTransfers(std::vector<HybridState>& path) const 
     // The furthest waypoint that the same holder reaches from i with one valid transfer.
     size_t same_end = i;
     while (same_end + 1 < path.size() && path[same_end + 1].held == path[i].held) ++same_end;
-    size_t next = i + 1;
-    for (size_t k = same_end; k > i + 1; --k) {
-      if (motions_.check(path[i].needle, path[i].held, path[k].needle, path[k].held)) {
-        next = k;
-        break;
-      }
-    }
+    // Candidates same_end, same_end - 1, ..., i + 2.
+    const size_t tries = same_end > i + 1 ? same_end - i - 1 : 0;
+    const size_t c = firstOf(tries, [&](size_t t, const HybridPathSimplifier& s) {
+      const size_t k = same_end - t;
+      return s.motions_.check(path[i].needle, path[i].held, path[k].needle, path[k].held);
+    });
+    const size_t next = c < tries ? same_end - c : i + 1;
     out.push_back(path[next]);
     i = next;
   }
@@ -145,6 +171,70 @@ bool HybridPathSimplifier::fewestHandoffs(std::vector<HybridState>& path, Direct
     return true;
   }
   return false;
+}
+
+size_t SharedFirstOf::operator()(size_t n, const HybridPathSimplifier::Test& test) const {
+  const size_t count = threads_.size();
+  if (n < 2 || count < 2) {  // nothing to share
+    for (size_t i = 0; i < n; ++i)
+      if (test(i, *threads_[0].simplifier)) return i;
+    return n;
+  }
+  constexpr size_t kNone = static_cast<size_t>(-1);
+  std::mutex mutex;
+  size_t next = 0, best = n;
+  bool failed = false;
+  std::exception_ptr error;
+  std::vector<size_t> claimed(count, kNone);
+  std::vector<std::unique_ptr<std::atomic<bool>>> moot;
+  for (size_t t = 0; t < count; ++t) moot.push_back(std::make_unique<std::atomic<bool>>(false));
+  // Each candidate is claimed under the lock (a test costs tens of microseconds), so that which
+  // candidates are still being tested is known when the winner is.
+  auto work = [&](size_t t) {
+    try {
+      for (;;) {
+        size_t i;
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (failed || next >= std::min(n, best)) return;
+          i = next++;
+          claimed[t] = i;
+        }
+        const bool ok = test(i, *threads_[t].simplifier);
+        std::lock_guard<std::mutex> lock(mutex);
+        claimed[t] = kNone;
+        if (ok) {
+          best = std::min(best, i);
+          return;
+        }
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!error) error = std::current_exception();
+      failed = true;
+    }
+  };
+  std::vector<const std::atomic<bool>*> before(count, nullptr);
+  for (size_t t = 1; t < count; ++t) {
+    before[t] = threads_[t].counters->abandon;
+    threads_[t].counters->abandon = moot[t].get();
+    threads_[t].query->setCancel(moot[t].get());
+    helpers_->start(static_cast<int>(t) - 1, [&work, t] { work(t); });
+  }
+  work(0);
+  {
+    // Every candidate before `best` is tested or being tested; those after it are moot.
+    std::lock_guard<std::mutex> lock(mutex);
+    for (size_t t = 1; t < count; ++t)
+      if (failed || (claimed[t] != kNone && claimed[t] > best)) *moot[t] = true;
+  }
+  for (size_t t = 1; t < count; ++t) {
+    helpers_->wait(static_cast<int>(t) - 1);  // `work` keeps what it throws
+    threads_[t].counters->abandon = before[t];
+    threads_[t].query->setCancel(before[t]);
+  }
+  if (error) std::rethrow_exception(error);
+  return best;
 }
 
 }  // namespace nr

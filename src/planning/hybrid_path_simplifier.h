@@ -12,6 +12,7 @@
 #include <random>
 #include <vector>
 
+#include "planning/helper_threads.h"
 #include "planning/regrasp_checkers.h"
 #include "planning/regrasp_planner.h"
 
@@ -63,7 +64,21 @@ class HybridPathSimplifier {
   bool fewestHandoffs(std::vector<HybridState>& path, DirectPoses& poses,
                       const Connect& connect = {}) const;
 
+  // reduceHandoffs and mergeTransfers try candidates in a fixed order and take the first that
+  // checks. A FirstOf finds that first one: the first i in [0, n) for which test(i, s) holds
+  // (n if none), `s` being the simplifier of the thread that tests i. Without one, this
+  // simplifier tests them in order; the planner's hands some to its helper threads, each with
+  // a simplifier on its own checkers, and finds the same one.
+  using Test = std::function<bool(size_t, const HybridPathSimplifier&)>;
+  using FirstOf = std::function<size_t(size_t, const Test&)>;
+  void setFirstOf(FirstOf first_of) { first_of_ = std::move(first_of); }
+
  private:
+  size_t firstOf(size_t n, const Test& test) const;
+  // Whether the handoffs path[i] -> path[j] spends can all happen at path[k]'s pose, joined to
+  // path[i] and path[j] by transfers: the checked replacement of path[i..j] in `out`.
+  bool replacementAt(const std::vector<HybridState>& path, size_t i, size_t j, size_t k,
+                     std::vector<HybridState>* out) const;
   // The minimal holder chain from `from` to `to` at `pose`, each step a checked handoff.
   bool chainAt(const Pose& pose, const HeldBy& from, const HeldBy& to,
                std::vector<HybridState>* out, int tries_per_stage = 3) const;
@@ -73,9 +88,32 @@ class HybridPathSimplifier {
   const RegraspMotionValidator& motions_;
   std::chrono::steady_clock::time_point deadline_;
   const CheckCounters* counters_;  // its search was abandoned (another won): stop too
+  FirstOf first_of_;
   bool late() const {
     return (counters_ && counters_->abandoned()) || std::chrono::steady_clock::now() > deadline_;
   }
+};
+
+// A FirstOf that tests the polish's candidates on every thread of a solve, each thread on its own
+// simplifier; the first thread is the caller's, the others run on `helpers`.
+// Whichever thread tests a candidate, the first in the serial order that holds wins: the path
+// is polished as one thread would polish it with the same answers. A helper still testing a
+// candidate after the winner is cut short (its checks and its query watch a flag of its own).
+class SharedFirstOf {
+ public:
+  struct Thread {
+    const HybridPathSimplifier* simplifier;
+    CheckCounters* counters;
+    SceneQuery* query;  // the helpers': cancelled with their checks
+  };
+  SharedFirstOf(HelperThreads* helpers, std::vector<Thread> threads)
+      : helpers_(helpers), threads_(std::move(threads)) {}
+
+  size_t operator()(size_t n, const HybridPathSimplifier::Test& test) const;
+
+ private:
+  HelperThreads* helpers_;
+  std::vector<Thread> threads_;
 };
 
 }  // namespace nr

@@ -215,6 +215,23 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
                             std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                 std::chrono::duration<double>(std::min(left, kSimplifyBudget)));
       HybridPathSimplifier simplifier(ctx_, *checker, *validator, deadline, &counters);
+      // The helpers test candidates of the polish too, each on its own checkers.
+      std::vector<std::unique_ptr<HybridPathSimplifier>> helper_simplifiers;
+      std::vector<SharedFirstOf::Thread> polishers{{&simplifier, &counters, nullptr}};
+      if (parallel) {
+        parallel->joinHelpers();  // they are done with the trees
+        for (size_t i = 1; i < threads.size(); ++i) {
+          SearchThread& t = threads[i];
+          helper_simplifiers.push_back(std::make_unique<HybridPathSimplifier>(
+              ctx_, *t.checker, *t.validator, deadline, t.counters.get()));
+          polishers.push_back({helper_simplifiers.back().get(), t.counters.get(), queries[i]});
+        }
+      }
+      const SharedFirstOf shared_first_of(helpers_.get(), polishers);
+      if (parallel)
+        simplifier.setFirstOf([&shared_first_of](size_t n, const HybridPathSimplifier::Test& test) {
+          return shared_first_of(n, test);
+        });
       simplifier.reduceHandoffs(r.path);
       if (!leg && config_.fewest_handoff_attempts > 0 &&
           countHandoffs(r.path) > handoffCount(ctx_.grasps, start.held, goal.held)) {
@@ -227,7 +244,6 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
                                std::chrono::duration<double>(share));
         // Every thread tries poses, each on its own checkers (the answers are common); the
         // first to find a way ends the others.
-        if (parallel) parallel->joinHelpers();  // they are done with their checkers
         std::atomic<bool> fewer_done{false};
         // The threads share one sequence of poses and one budget: together they try what one
         // thread would (one thread alone, exactly that), sooner.
