@@ -101,31 +101,49 @@ bool HybridPathSimplifier::reduceHandoffs(std::vector<HybridState>& path) const 
   }
 }
 
-bool HybridPathSimplifier::mergeTransfers(std::vector<HybridState>& path) const {
-  if (path.size() < 3) return false;
-  const size_t before = path.size();
-  std::vector<HybridState> out{path.front()};
-  size_t i = 0;
-  while (i + 1 < path.size()) {
+void HybridPathSimplifier::mergeRun(const std::vector<HybridState>& path, size_t first, size_t last,
+                                    std::vector<size_t>* kept) const {
+  kept->assign({first});
+  size_t i = first;
+  while (i < last) {
     if (late()) {
-      out.insert(out.end(), path.begin() + static_cast<long>(i) + 1, path.end());
-      break;
+      for (size_t k = i + 1; k <= last; ++k) kept->push_back(k);
+      return;
     }
-    // The furthest waypoint that the same holder reaches from i with one valid transfer.
-    size_t same_end = i;
-    while (same_end + 1 < path.size() && path[same_end + 1].held == path[i].held) ++same_end;
-    // Candidates same_end, same_end - 1, ..., i + 2.
-    const size_t tries = same_end > i + 1 ? same_end - i - 1 : 0;
-    const size_t c = firstOf(tries, [&](size_t t, const HybridPathSimplifier& s) {
-      const size_t k = same_end - t;
-      return s.motions_.check(path[i].needle, path[i].held, path[k].needle, path[k].held);
-    });
-    const size_t next = c < tries ? same_end - c : i + 1;
-    out.push_back(path[next]);
+    // The furthest waypoint of the run that i reaches with one valid transfer.
+    size_t next = i + 1;
+    for (size_t k = last; k > i + 1; --k)
+      if (motions_.check(path[i].needle, path[i].held, path[k].needle, path[k].held)) {
+        next = k;
+        break;
+      }
+    kept->push_back(next);
     i = next;
   }
+}
+
+bool HybridPathSimplifier::mergeTransfers(std::vector<HybridState>& path) const {
+  if (path.size() < 3) return false;
+  // The runs of one holder: a merge never crosses a handoff, so each run is merged on its own,
+  // on whichever thread takes it (a FirstOf whose test never holds visits every run once).
+  std::vector<std::pair<size_t, size_t>> runs;
+  for (size_t a = 0; a < path.size();) {
+    size_t b = a;
+    while (b + 1 < path.size() && path[b + 1].held == path[a].held) ++b;
+    runs.emplace_back(a, b);
+    a = b + 1;
+  }
+  std::vector<std::vector<size_t>> kept(runs.size());
+  firstOf(runs.size(), [&](size_t r, const HybridPathSimplifier& s) {
+    s.mergeRun(path, runs[r].first, runs[r].second, &kept[r]);
+    return false;
+  });
+  std::vector<HybridState> out;
+  for (const std::vector<size_t>& run : kept)
+    for (size_t k : run) out.push_back(path[k]);
+  const bool changed = out.size() != path.size();
   path.swap(out);
-  return path.size() != before;
+  return changed;
 }
 
 Joints DirectPoses::draw() {

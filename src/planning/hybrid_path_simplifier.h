@@ -79,6 +79,9 @@ class HybridPathSimplifier {
   // path[i] and path[j] by transfers: the checked replacement of path[i..j] in `out`.
   bool replacementAt(const std::vector<HybridState>& path, size_t i, size_t j, size_t k,
                      std::vector<HybridState>* out) const;
+  // Merges the run path[first..last] of one holder: the indices it keeps, in `kept`.
+  void mergeRun(const std::vector<HybridState>& path, size_t first, size_t last,
+                std::vector<size_t>* kept) const;
   // The minimal holder chain from `from` to `to` at `pose`, each step a checked handoff.
   bool chainAt(const Pose& pose, const HeldBy& from, const HeldBy& to,
                std::vector<HybridState>* out, int tries_per_stage = 3) const;
