@@ -154,7 +154,7 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
         });
     t.si->setup();
   }
-  // The polish runs on the first thread's checkers.
+  // The polish is the first thread's (the helpers test candidates for it).
   const auto& si = threads[0].si;
   const auto& checker = threads[0].checker;
   const auto& validator = threads[0].validator;

@@ -67,7 +67,7 @@ class RegraspPlanner {
 
  private:
   // One search on as many threads as `queries` (each thread asks its own), and its polish on
-  // the first (the direct search for fewer handoffs on all). A `leg` is a search between two
+  // all of them, giving the path one thread would. A `leg` is a search between two
   // states of one holder for the direct search: no direct search of its own; its tree stops
   // between iterations once `abandon` is set (another thread found the way).
   PlanningResult search(const std::vector<SceneQuery*>& queries, const HybridState& start,
