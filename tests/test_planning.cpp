@@ -884,6 +884,29 @@ TEST(ParallelRRTConnectTest, TheSecondThreadFirstAimsStraightAtTheOtherEnd) {
     EXPECT_NEAR(st->as<ompl::base::RealVectorStateSpace::StateType>()->values[1], 0.1, 1e-9);
 }
 
+// Ends within one step of each other: the straight first extension reaches the start, and the
+// start's tree, already there, connects without adding the start again.
+TEST(ParallelRRTConnectTest, EndsWithinOneStepGiveAPathWithoutARepeatedState) {
+  ompl::RNG::setSeed(7);
+  std::vector<std::shared_ptr<WallChecker>> checkers;
+  auto sis = wallSpaces(2, &checkers);
+  sis[0]->setStateValidityChecker([](const ompl::base::State* s) {
+    const auto* v = s->as<ompl::base::RealVectorStateSpace::StateType>();
+    return v->values[1] == 0.1 && (v->values[0] == 0.1 || v->values[0] == 0.12);
+  });
+  sis[1]->setStateValidityChecker([](const ompl::base::State*) { return true; });
+  for (auto& si : sis) si->setup();
+  nr::HelperThreads helpers(1);
+  nr::ParallelRRTConnect planner(sis, 0.05, helpers);
+  auto pdef = wallProblem(sis[0], 0.12, 0.1);
+  planner.setProblemDefinition(pdef);
+  planner.setup();
+  ASSERT_EQ(planner.solve(5.0), ompl::base::PlannerStatus::EXACT_SOLUTION);
+  const auto& states = pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>()->getStates();
+  ASSERT_EQ(states.size(), 2u);
+  EXPECT_FALSE(sis[0]->equalStates(states[0], states[1]));
+}
+
 // The helpers run jobs on threads of their own, one after another, and report what a job threw
 // where it is waited for, once.
 TEST(HelperThreadsTest, RunJobsOnTheirOwnThreadsAndReportErrorsOnce) {

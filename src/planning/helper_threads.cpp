@@ -5,15 +5,23 @@
 namespace nr {
 
 HelperThreads::HelperThreads(int count) {
-  for (int i = 0; i < count; ++i) {
-    workers_.push_back(std::make_unique<Worker>());
-    Worker& w = *workers_.back();
-    w.thread = std::thread([&w] { loop(w); });
+  try {
+    for (int i = 0; i < count; ++i) {
+      workers_.push_back(std::make_unique<Worker>());
+      Worker& w = *workers_.back();
+      w.thread = std::thread([&w] { loop(w); });
+    }
+  } catch (...) {
+    stop();  // the threads started so far
+    throw;
   }
 }
 
-HelperThreads::~HelperThreads() {
+HelperThreads::~HelperThreads() { stop(); }
+
+void HelperThreads::stop() {
   for (auto& w : workers_) {
+    if (!w->thread.joinable()) continue;
     {
       std::lock_guard<std::mutex> lock(w->mutex);
       w->quit = true;

@@ -42,6 +42,7 @@ class HelperThreads {
     std::thread thread;
   };
   static void loop(Worker& w);
+  void stop();
   std::vector<std::unique_ptr<Worker>> workers_;
 };
 

@@ -5,6 +5,7 @@
 #include <exception>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 
 namespace nr {
 
@@ -191,6 +192,13 @@ bool HybridPathSimplifier::fewestHandoffs(std::vector<HybridState>& path, Direct
   return false;
 }
 
+SharedFirstOf::SharedFirstOf(HelperThreads* helpers, std::vector<Thread> threads)
+    : helpers_(helpers), threads_(std::move(threads)) {
+  if (threads_.size() > 1 &&
+      (!helpers_ || helpers_->size() < static_cast<int>(threads_.size()) - 1))
+    throw std::invalid_argument("SharedFirstOf: fewer helper threads than threads");
+}
+
 size_t SharedFirstOf::operator()(size_t n, const HybridPathSimplifier::Test& test) const {
   const size_t count = threads_.size();
   if (n < 2 || count < 2) {  // nothing to share
@@ -234,6 +242,7 @@ size_t SharedFirstOf::operator()(size_t n, const HybridPathSimplifier::Test& tes
   };
   std::vector<const std::atomic<bool>*> before(count, nullptr);
   for (size_t t = 1; t < count; ++t) {
+    helpers_->wait(static_cast<int>(t) - 1);  // idle before its flags change
     before[t] = threads_[t].counters->abandon;
     threads_[t].counters->abandon = moot[t].get();
     threads_[t].query->setCancel(moot[t].get());

@@ -68,7 +68,7 @@ class HybridPathSimplifier {
   // checks. A FirstOf finds that first one: the first i in [0, n) for which test(i, s) holds
   // (n if none), `s` being the simplifier of the thread that tests i. Without one, this
   // simplifier tests them in order; the planner's hands some to its helper threads, each with
-  // a simplifier on its own checkers, and finds the same one.
+  // a simplifier on its own checkers (SharedFirstOf).
   using Test = std::function<bool(size_t, const HybridPathSimplifier&)>;
   using FirstOf = std::function<size_t(size_t, const Test&)>;
   void setFirstOf(FirstOf first_of) { first_of_ = std::move(first_of); }
@@ -99,9 +99,12 @@ class HybridPathSimplifier {
 
 // A FirstOf that tests the polish's candidates on every thread of a solve, each thread on its own
 // simplifier; the first thread is the caller's, the others run on `helpers`.
-// Whichever thread tests a candidate, the first in the serial order that holds wins: the path
-// is polished as one thread would polish it with the same answers. A helper still testing a
-// candidate after the winner is cut short (its checks and its query watch a flag of its own).
+// Whichever thread tests a candidate, the first in the serial order that holds wins, as in the
+// serial loop. Two threads may still answer one candidate differently: whether a handoff's
+// free path is planned depends on how many checks that thread has made, and a test begun after
+// the polish's deadline fails; the path is then valid but not always the one one thread would
+// make. Once the first thread is done, a helper testing a candidate after the winner is cut
+// short (its checks and its query watch a flag of its own).
 class SharedFirstOf {
  public:
   struct Thread {
@@ -109,8 +112,8 @@ class SharedFirstOf {
     CheckCounters* counters;
     SceneQuery* query;  // the helpers': cancelled with their checks
   };
-  SharedFirstOf(HelperThreads* helpers, std::vector<Thread> threads)
-      : helpers_(helpers), threads_(std::move(threads)) {}
+  // Thread i > 0 runs on helper i - 1.
+  SharedFirstOf(HelperThreads* helpers, std::vector<Thread> threads);
 
   size_t operator()(size_t n, const HybridPathSimplifier::Test& test) const;
 

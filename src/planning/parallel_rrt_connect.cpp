@@ -70,6 +70,10 @@ ParallelRRTConnect::Grow ParallelRRTConnect::grow(const ob::SpaceInformation& si
   const ob::State* to = target;
   bool reach = true;
   const double d = si.distance(near->state, target);
+  if (d == 0) {  // already in the tree (the straight first extension, ends within range)
+    *added = near;
+    return Grow::kReached;
+  }
   if (d > range_) {
     si.getStateSpace()->interpolate(near->state, target, range_ / d, scratch);
     if (si.equalStates(near->state, scratch)) return Grow::kTrapped;

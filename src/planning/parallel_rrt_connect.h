@@ -36,12 +36,12 @@ class ParallelRRTConnect : public ompl::base::Planner {
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
   void clear() override;
   void getPlannerData(ompl::base::PlannerData& data) const override;
-  // Waits for the helper threads. solve() returns as soon as the trees are connected, leaving
-  // a helper to notice at its next check (one under way is not cut short); the caller polishes
-  // the path meanwhile. Called by getPlannerData, clear and the destructor.
+  // Waits for the helper threads' tree jobs; call it before giving the helpers other work.
+  // solve() returns as soon as the trees are connected, leaving a helper to notice (its query
+  // is cancelled by the done flag, below). Called by getPlannerData, clear and the destructor.
   void joinHelpers();
-  // Set once the trees are connected (or the solve ends): the helper threads' checkers watch
-  // it, so that their next checks answer at once (one under way is finished).
+  // Set once the trees are connected (or the solve ends): the helper threads' checkers and
+  // queries watch it, so that they answer at once, a check under way within one query.
   void setDoneFlag(std::atomic<bool>* flag) { on_solved_ = flag; }
 
  private:

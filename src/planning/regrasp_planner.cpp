@@ -130,7 +130,8 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
     }
     t.si = std::make_shared<ob::SpaceInformation>(t.space);
     // The first thread's checks are never cut short (it polishes the plan; a leg's ends must
-    // check): `abandon` ends its search between iterations.
+    // check): `abandon` ends its search between iterations. (A leg searched on a helper runs
+    // on that helper's query, cancelled with the direct search: then its answer is dropped.)
     t.counters->abandon = i == 0 ? nullptr : &trees_done;
     cancels.set(i, t.counters->abandon);
     t.checker =
@@ -312,7 +313,7 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
         r.path[i - 1].held == r.path[i].held
             ? HandoffRoute{}
             : validator->route(r.path[i - 1].needle, r.path[i - 1].held, r.path[i].held));
-  // A solve ends with its threads: a helper still finishing a check counts in its time.
+  // A solve ends with its threads (when the trees did not connect, the helpers are joined here).
   if (parallel) parallel->joinHelpers();
   for (const SearchThread& t : threads) r.routes_planned += t.validator->routesPlanned();
   r.time_s = ompl::time::seconds(ompl::time::now() - t0);

@@ -67,9 +67,9 @@ class RegraspPlanner {
 
  private:
   // One search on as many threads as `queries` (each thread asks its own), and its polish on
-  // all of them, giving the path one thread would. A `leg` is a search between two
-  // states of one holder for the direct search: no direct search of its own; its tree stops
-  // between iterations once `abandon` is set (another thread found the way).
+  // all of them (the first candidate that checks, in one thread's order). A `leg` is a search
+  // between two states of one holder for the direct search: no direct search of its own; its
+  // tree stops between iterations once `abandon` is set (another thread found the way).
   PlanningResult search(const std::vector<SceneQuery*>& queries, const HybridState& start,
                         const HybridState& goal, double time_limit_s, unsigned seed,
                         const std::atomic<bool>* stop, bool leg = false,
