@@ -620,7 +620,8 @@ TEST_F(SimplifierTest, SharedFirstOfFindsTheSerialAnswerAndCutsTheHelperShort) {
   SceneQuery helper_query(ctx().scene);
   CheckCounters helper_counters;
   const std::atomic<bool> never{false};
-  helper_counters.abandon = &never;
+  helper_counters.cancels = &helper_query;
+  helper_counters.abandonWith(&never);
   auto helper_checker =
       std::make_shared<RegraspStateValidityChecker>(si_, mp_, helper_query, helper_counters);
   auto helper_validator =
@@ -630,8 +631,7 @@ TEST_F(SimplifierTest, SharedFirstOfFindsTheSerialAnswerAndCutsTheHelperShort) {
                                      std::chrono::steady_clock::time_point::max(),
                                      &helper_counters);
   HelperThreads threads(1);
-  const SharedFirstOf first_of(
-      &threads, {{&mine, &counters_, nullptr}, {&helpers, &helper_counters, &helper_query}});
+  const SharedFirstOf first_of(&threads, {{&mine, &counters_}, {&helpers, &helper_counters}});
   std::mt19937 rng(3);
   int by_helper = 0;
   for (int round = 0; round < 20; ++round) {

@@ -244,8 +244,7 @@ size_t SharedFirstOf::operator()(size_t n, const HybridPathSimplifier::Test& tes
   for (size_t t = 1; t < count; ++t) {
     helpers_->wait(static_cast<int>(t) - 1);  // idle before its flags change
     before[t] = threads_[t].counters->abandon;
-    threads_[t].counters->abandon = moot[t].get();
-    threads_[t].query->setCancel(moot[t].get());
+    threads_[t].counters->abandonWith(moot[t].get());
     helpers_->start(static_cast<int>(t) - 1, [&work, t] { work(t); });
   }
   work(0);
@@ -257,8 +256,7 @@ size_t SharedFirstOf::operator()(size_t n, const HybridPathSimplifier::Test& tes
   }
   for (size_t t = 1; t < count; ++t) {
     helpers_->wait(static_cast<int>(t) - 1);  // `work` keeps what it throws
-    threads_[t].counters->abandon = before[t];
-    threads_[t].query->setCancel(before[t]);
+    threads_[t].counters->abandonWith(before[t]);
   }
   if (error) std::rethrow_exception(error);
   return best;

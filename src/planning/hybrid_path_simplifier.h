@@ -109,8 +109,7 @@ class SharedFirstOf {
  public:
   struct Thread {
     const HybridPathSimplifier* simplifier;
-    CheckCounters* counters;
-    SceneQuery* query;  // the helpers': cancelled with their checks
+    CheckCounters* counters;  // the helpers' are abandoned (their queries cancelled) when moot
   };
   // Thread i > 0 runs on helper i - 1.
   SharedFirstOf(HelperThreads* helpers, std::vector<Thread> threads);

@@ -101,18 +101,15 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
   // Set once the trees are connected: the helpers' checks then answer at once.
   std::atomic<bool> trees_done{false};
   std::vector<SearchThread> threads(queries.size());
-  // A helper's query answers at once while its search is abandoned (SceneQuery::setCancel), so
+  // A helper's query answers at once while its search is abandoned (CheckCounters::cancels), so
   // that waiting for a helper costs a query, not a motion check. The first thread's never is:
   // what it checks is the plan. The queries outlive the solve: their flags end with it.
-  struct Cancels {
-    const std::vector<SceneQuery*>& queries;
-    void set(size_t i, const std::atomic<bool>* flag) {
-      if (i > 0) queries[i]->setCancel(flag);
+  struct Uncancel {
+    std::vector<SearchThread>& threads;
+    ~Uncancel() {
+      for (SearchThread& t : threads) t.counters->abandonWith(nullptr);
     }
-    ~Cancels() {
-      for (size_t i = 1; i < queries.size(); ++i) queries[i]->setCancel(nullptr);
-    }
-  } cancels{queries};
+  } uncancel{threads};
   // One set of motion answers for all threads, and one seed for the routes they plan: a
   // handoff's route is the same whichever thread checks it first.
   const auto answers = std::make_shared<MotionAnswers>();
@@ -132,8 +129,8 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
     // The first thread's checks are never cut short (it polishes the plan; a leg's ends must
     // check): `abandon` ends its search between iterations. (A leg searched on a helper runs
     // on that helper's query, cancelled with the direct search: then its answer is dropped.)
-    t.counters->abandon = i == 0 ? nullptr : &trees_done;
-    cancels.set(i, t.counters->abandon);
+    t.counters->cancels = i == 0 ? nullptr : queries[i];
+    t.counters->abandonWith(i == 0 ? nullptr : &trees_done);
     t.checker =
         std::make_shared<RegraspStateValidityChecker>(t.si, primitives_, *queries[i], *t.counters);
     t.validator = std::make_shared<RegraspMotionValidator>(
@@ -218,14 +215,14 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
       HybridPathSimplifier simplifier(ctx_, *checker, *validator, deadline, &counters);
       // The helpers test candidates of the polish too, each on its own checkers.
       std::vector<std::unique_ptr<HybridPathSimplifier>> helper_simplifiers;
-      std::vector<SharedFirstOf::Thread> polishers{{&simplifier, &counters, nullptr}};
+      std::vector<SharedFirstOf::Thread> polishers{{&simplifier, &counters}};
       if (parallel) {
         parallel->joinHelpers();  // they are done with the trees
         for (size_t i = 1; i < threads.size(); ++i) {
           SearchThread& t = threads[i];
           helper_simplifiers.push_back(std::make_unique<HybridPathSimplifier>(
               ctx_, *t.checker, *t.validator, deadline, t.counters.get()));
-          polishers.push_back({helper_simplifiers.back().get(), t.counters.get(), queries[i]});
+          polishers.push_back({helper_simplifiers.back().get(), t.counters.get()});
         }
       }
       const SharedFirstOf shared_first_of(helpers_.get(), polishers);
@@ -253,8 +250,7 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
         std::vector<char> replaced(threads.size(), 0);
         auto fewest = [&](size_t i) {
           SearchThread& t = threads[i];
-          t.counters->abandon = &fewer_done;
-          cancels.set(i, &fewer_done);
+          t.counters->abandonWith(&fewer_done);
           HybridPathSimplifier direct(ctx_, *t.checker, *t.validator, until, t.counters.get());
           // A leg the straight transfer cannot make is searched like a problem of its own, on
           // this thread's query, briefly: a pose whose leg is hard is one of many.
@@ -278,8 +274,7 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
             bool none = false;
             replaced[i] = fewer_done.compare_exchange_strong(none, true);
           }
-          t.counters->abandon = i == 0 ? nullptr : &trees_done;
-          cancels.set(i, t.counters->abandon);
+          t.counters->abandonWith(i == 0 ? nullptr : &trees_done);
         };
         // What a thread throws ends the others, and is thrown here once all are joined.
         std::exception_ptr error;
