@@ -145,35 +145,18 @@ HeldBy HybridStateSpace::pickHandoff(const ob::State* from, const HeldBy& a,
 bool HybridStateSpace::holds(const ob::State* at, const Pose& here, const HeldBy& h) const {
   // RRT-Connect extends from the same tree node many times: remember its answers.
   const auto* se3 = at->as<StateType>()->as<ob::SE3StateSpace::StateType>(0);
-  const HoldAnswers::Key key{{se3->getX(), se3->getY(), se3->getZ(), se3->rotation().w,
-                              se3->rotation().x, se3->rotation().y, se3->rotation().z},
-                             h.arm * 1000 + h.grasp};
+  const HoldAnswers::Key key{
+      se3->getX(),       se3->getY(),       se3->getZ(),       se3->rotation().w,
+      se3->rotation().x, se3->rotation().y, se3->rotation().z, double(h.arm * 1000 + h.grasp)};
   bool known = false;
-  if (holds_->find(key, &known)) return known;
+  if (holds_->find(key, &known)) {
+    holds_->countHit();
+    return known;
+  }
   const std::optional<bool> ok = hold_test_(here, h);
   if (!ok) return false;
   holds_->store(key, *ok);
   return *ok;
-}
-
-bool HybridStateSpace::HoldAnswers::find(const Key& key, bool* holds) const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const auto it = answers_.find(key);
-  if (it == answers_.end()) return false;
-  ++hits_;
-  *holds = it->second;
-  return true;
-}
-
-void HybridStateSpace::HoldAnswers::store(const Key& key, bool holds) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  answers_.emplace(key, holds);
-}
-
-size_t HybridStateSpace::HoldAnswers::KeyHash::operator()(const Key& k) const {
-  size_t h = std::hash<int>()(k.holder);
-  for (double v : k.pose) h = h * 1000003u ^ std::hash<double>()(v);
-  return h;
 }
 
 ob::StateSamplerPtr HybridStateSpace::allocDefaultStateSampler() const {

@@ -16,8 +16,8 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <unordered_map>
 
+#include "planning/shared_answers.h"
 #include "world/world.h"
 
 namespace nr {
@@ -87,29 +87,12 @@ class HybridStateSpace : public ompl::base::CompoundStateSpace {
  private:
   HeldBy pickHandoff(const ompl::base::State* from, const HeldBy& a, const HeldBy& b) const;
   bool holds(const ompl::base::State* at, const Pose& here, const HeldBy& h) const;
-  // Whether a holder holds the needle at a tree node's pose; thread-safe.
-  class HoldAnswers {
-   public:
-    struct Key {
-      double pose[7];
-      int holder;
-      bool operator==(const Key& o) const {
-        return holder == o.holder && std::equal(pose, pose + 7, o.pose);
-      }
-    };
-    // False when the key was never answered.
-    bool find(const Key& key, bool* holds) const;
-    void store(const Key& key, bool holds);
-    long hits() const { return hits_; }
-
-   private:
-    struct KeyHash {
-      size_t operator()(const Key& k) const;
-    };
-    mutable std::mutex mutex_;
-    std::unordered_map<Key, bool, KeyHash> answers_;
-    mutable std::atomic<long> hits_{0};
+  // Whether a holder holds the needle at a tree node's pose (its seven pose values, then the
+  // holder): one answer per state, the first.
+  struct FirstAnswerKept {
+    bool operator()(bool, bool) const { return false; }
   };
+  using HoldAnswers = SharedAnswers<std::array<double, 8>, bool, FirstAnswerKept>;
   const World& ctx_;
   HybridSpaceParams params_;
   HoldTest hold_test_;

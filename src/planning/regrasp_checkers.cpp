@@ -35,20 +35,6 @@ bool RegraspStateValidityChecker::isValid(const Pose& needle, const HeldBy& held
   return mp_.world().checkState(query_, needle, held, false, nullptr, required).ok();
 }
 
-bool MotionAnswers::find(const Key& key, Answer* out) const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const auto it = answers_.find(key);
-  if (it == answers_.end()) return false;
-  *out = it->second;
-  return true;
-}
-
-void MotionAnswers::store(const Key& key, const Answer& answer) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  Answer& kept = answers_[key];
-  if (!kept.ok) kept = answer;
-}
-
 RegraspMotionValidator::RegraspMotionValidator(const ob::SpaceInformationPtr& si,
                                                const MotionPrimitives& mp, SceneQuery& query,
                                                CheckCounters& counters, bool plan_routes,

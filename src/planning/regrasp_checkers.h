@@ -10,12 +10,11 @@
 
 #include <array>
 #include <atomic>
-#include <map>
 #include <memory>
-#include <mutex>
 
 #include "planning/arm_path_planner.h"
 #include "planning/hybrid_state_space.h"
+#include "planning/shared_answers.h"
 #include "world/motion_primitives.h"
 
 namespace nr {
@@ -61,30 +60,21 @@ class RegraspStateValidityChecker : public ompl::base::StateValidityChecker {
   ProblemEnds ends_;
 };
 
+// What a motion check found.
+struct MotionAnswer {
+  bool ok = false;
+  HandoffRoute route;
+  bool unrouted = false;  // failed in a free path that routing could still try
+};
+// A valid answer is kept over a later invalid one (an invalid one is replaced): two threads may
+// check one motion at once, one of them routing it and one not yet.
+struct InvalidAnswerReplaced {
+  bool operator()(const MotionAnswer& kept, const MotionAnswer&) const { return !kept.ok; }
+};
 // The answers of one solve's motion checks, kept since RRT-Connect and the simplifier ask some
 // motions again; shared by the validators of all threads of a solve, so that the route one
 // thread planned for a handoff is the route the plan takes, whichever thread asks for it.
-class MotionAnswers {
- public:
-  struct Answer {
-    bool ok = false;
-    HandoffRoute route;
-    bool unrouted = false;  // failed in a free path that routing could still try
-  };
-  using Key = std::array<double, 16>;
-  // False when the key was never checked.
-  bool find(const Key& key, Answer* out) const;
-  // A valid answer is kept over a later invalid one: two threads may check one motion at
-  // once, one of them routing it and one not yet.
-  void store(const Key& key, const Answer& answer);
-  long hits() const { return hits_; }
-  void countHit() const { ++hits_; }
-
- private:
-  mutable std::mutex mutex_;
-  std::map<Key, Answer> answers_;
-  mutable std::atomic<long> hits_{0};
-};
+using MotionAnswers = SharedAnswers<std::array<double, 16>, MotionAnswer, InvalidAnswerReplaced>;
 
 class RegraspMotionValidator : public ompl::base::MotionValidator {
  public:
