@@ -779,6 +779,21 @@ ompl::base::ProblemDefinitionPtr wallProblem(const ompl::base::SpaceInformationP
   return pdef;
 }
 
+// RRT-Connect on the threads `sis` (a helper each beyond the first) for the walled square's
+// problem from (0.1, 0.1) to the goal.
+struct WallPlanner {
+  WallPlanner(const std::vector<ompl::base::SpaceInformationPtr>& sis, double goal_x, double goal_y)
+      : helpers(static_cast<int>(sis.size()) - 1),
+        planner(sis, 0.05, helpers),
+        pdef(wallProblem(sis[0], goal_x, goal_y)) {
+    planner.setProblemDefinition(pdef);
+    planner.setup();
+  }
+  nr::HelperThreads helpers;
+  nr::ParallelRRTConnect planner;
+  ompl::base::ProblemDefinitionPtr pdef;
+};
+
 }  // namespace
 
 // The threads grow one pair of trees. Here neither can solve alone: the first sees only the
@@ -795,11 +810,9 @@ TEST(ParallelRRTConnectTest, TwoThreadsShareTheTreesAndFindAValidPath) {
   checkers[1]->sees_from = 0.4;
   const ompl::base::SpaceInformationPtr whole = sis[2];
   sis.pop_back();
-  nr::HelperThreads helpers(1);
-  nr::ParallelRRTConnect planner(sis, 0.05, helpers);
-  auto pdef = wallProblem(sis[0], 0.9, 0.1);
-  planner.setProblemDefinition(pdef);
-  planner.setup();
+  WallPlanner wall(sis, 0.9, 0.1);
+  auto& planner = wall.planner;
+  const auto& pdef = wall.pdef;
   ASSERT_EQ(planner.solve(5.0), ompl::base::PlannerStatus::EXACT_SOLUTION);
   auto* path = pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
   ASSERT_GE(path->getStateCount(), 3u);  // not the straight line: the wall is in the way
@@ -834,11 +847,9 @@ TEST(ParallelRRTConnectTest, AnUnreachableGoalEndsAtTheLimitWithoutAPath) {
     si->setStateValidityChecker(boxed);
     si->setup();
   }
-  nr::HelperThreads helpers(1);
-  nr::ParallelRRTConnect planner(sis, 0.05, helpers);
-  auto pdef = wallProblem(sis[0], 0.84, 0.16);
-  planner.setProblemDefinition(pdef);
-  planner.setup();
+  WallPlanner wall(sis, 0.84, 0.16);
+  auto& planner = wall.planner;
+  const auto& pdef = wall.pdef;
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(planner.solve(0.3), ompl::base::PlannerStatus::TIMEOUT);
   const double elapsed =
@@ -868,11 +879,9 @@ TEST(ParallelRRTConnectTest, TheSecondThreadFirstAimsStraightAtTheOtherEnd) {
     return true;
   });
   for (auto& si : sis) si->setup();
-  nr::HelperThreads helpers(1);
-  nr::ParallelRRTConnect planner(sis, 0.05, helpers);
-  auto pdef = wallProblem(sis[0], 0.3, 0.1);
-  planner.setProblemDefinition(pdef);
-  planner.setup();
+  WallPlanner wall(sis, 0.3, 0.1);
+  auto& planner = wall.planner;
+  const auto& pdef = wall.pdef;
   ASSERT_EQ(planner.solve(5.0), ompl::base::PlannerStatus::EXACT_SOLUTION);
   planner.joinHelpers();
   ASSERT_FALSE(asked.empty());
@@ -896,11 +905,9 @@ TEST(ParallelRRTConnectTest, EndsWithinOneStepGiveAPathWithoutARepeatedState) {
   });
   sis[1]->setStateValidityChecker([](const ompl::base::State*) { return true; });
   for (auto& si : sis) si->setup();
-  nr::HelperThreads helpers(1);
-  nr::ParallelRRTConnect planner(sis, 0.05, helpers);
-  auto pdef = wallProblem(sis[0], 0.12, 0.1);
-  planner.setProblemDefinition(pdef);
-  planner.setup();
+  WallPlanner wall(sis, 0.12, 0.1);
+  auto& planner = wall.planner;
+  const auto& pdef = wall.pdef;
   ASSERT_EQ(planner.solve(5.0), ompl::base::PlannerStatus::EXACT_SOLUTION);
   const auto& states = pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>()->getStates();
   ASSERT_EQ(states.size(), 2u);
