@@ -145,9 +145,10 @@ HeldBy HybridStateSpace::pickHandoff(const ob::State* from, const HeldBy& a,
 bool HybridStateSpace::holds(const ob::State* at, const Pose& here, const HeldBy& h) const {
   // RRT-Connect extends from the same tree node many times: remember its answers.
   const auto* se3 = at->as<StateType>()->as<ob::SE3StateSpace::StateType>(0);
-  const HoldAnswers::Key key{
-      se3->getX(),       se3->getY(),       se3->getZ(),       se3->rotation().w,
-      se3->rotation().x, se3->rotation().y, se3->rotation().z, double(h.arm * 1000 + h.grasp)};
+  const HoldAnswers::Key key{se3->getX(),       se3->getY(),
+                             se3->getZ(),       se3->rotation().w,
+                             se3->rotation().x, se3->rotation().y,
+                             se3->rotation().z, static_cast<double>(h.arm * 1000 + h.grasp)};
   bool known = false;
   if (holds_->find(key, &known)) {
     holds_->countHit();
