@@ -19,6 +19,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "benchmark/bench_runner.h"
 #include "core/input_error.h"
 #include "io/paths.h"
 #include "io/problem_file.h"
@@ -330,6 +331,29 @@ TEST_F(PlanningTest, PaperExampleIsSolvedAndTheSameSeedGivesTheSamePlan) {
 }
 
 // Two threads on one solve share the trees; the plan is as valid as any, on every case.
+// When the plan spends more handoffs than Table I, the direct search for fewer gets a budget in
+// proportion to what the search took (with a floor): with none, the extra handoffs stay; with
+// the default, the direct way is found (benchmark problem: seed 1, one handoff, trial 6, whose
+// tree plan spends more than one; the direct search takes less time than the search did).
+TEST_F(PlanningTest, TheDirectSearchForFewerHandoffsHasABudgetFromTheSearch) {
+  ProblemGenerator gen(ctx(), BenchRunner::problemSeed(1, 1, 6));
+  const Problem p = gen.generate(1);
+  const HybridState s = resolveState(ctx(), p.start, "t", "start");
+  const HybridState g = resolveState(ctx(), p.goal, "t", "goal");
+  const PlanningResult found = RegraspPlanner(ctx()).solve(s, g, 30.0, p.seed);
+  ASSERT_TRUE(found.solved);
+  EXPECT_TRUE(found.fewer_found);
+  EXPECT_EQ(found.handoffs(), 1);
+
+  PlannerConfig none = PlannerConfig::defaults();
+  none.fewest_handoff_search_multiple = 0;
+  none.fewest_handoff_floor_s = 0;
+  const PlanningResult kept = RegraspPlanner(ctx(), none).solve(s, g, 30.0, p.seed);
+  ASSERT_TRUE(kept.solved);
+  EXPECT_FALSE(kept.fewer_found);
+  EXPECT_GT(kept.handoffs(), 1);
+}
+
 TEST_F(PlanningTest, TwoPlannerThreadsGiveAValidPlan) {
   const Problem p = loadProblem(defaultProblemPath(), ctx().grasps.size());
   PlannerConfig config = PlannerConfig::defaults();

@@ -199,6 +199,7 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
                                                      (abandon && abandon->load());
                                             }));
   const ob::PlannerStatus status = planner->solve(ptc);
+  const double searched_s = ompl::time::seconds(ompl::time::now() - t0);
   r.solved = status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
   if (r.solved) {
     auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
@@ -233,10 +234,13 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
       simplifier.reduceHandoffs(r.path);
       if (!leg && config_.fewest_handoff_attempts > 0 &&
           countHandoffs(r.path) > handoffCount(ctx_.grasps, start.held, goal.held)) {
-        // Its own share of the limit: a search for a way the tree did not find.
+        // Its own share of the limit, in proportion to what the search took: a search for a way
+        // the tree did not find.
         const double share =
-            std::min(config_.fewest_handoff_share * time_limit_s,
-                     std::max(0.0, time_limit_s - ompl::time::seconds(ompl::time::now() - t0)));
+            std::min({config_.fewest_handoff_share * time_limit_s,
+                      std::max(config_.fewest_handoff_floor_s,
+                               config_.fewest_handoff_search_multiple * searched_s),
+                      std::max(0.0, time_limit_s - ompl::time::seconds(ompl::time::now() - t0))});
         const auto until = std::chrono::steady_clock::now() +
                            std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                std::chrono::duration<double>(share));
