@@ -33,7 +33,7 @@ struct PlannerConfig {
   // And in at most this many times what the search took, but no less than the floor. Where no
   // direct way exists its attempts can cost a millisecond each: a share of a minute's limit was
   // 3.9 s after a search of 5 ms. (On the benchmark's 300 problems and 600 others, with one and
-  // two planner threads, a way found took at most 3.7 times the search, and 37 ms.)
+  // two planner threads, a way found took at most 3.7 times the search, and 47 ms.)
   double fewest_handoff_search_multiple = 20;
   double fewest_handoff_floor_s = 0.1;
   // Threads on one solve: each grows the same two RRT-Connect trees from its own samples (its
