@@ -330,30 +330,41 @@ TEST_F(PlanningTest, PaperExampleIsSolvedAndTheSameSeedGivesTheSamePlan) {
   EXPECT_EQ(a.tree_nodes, b.tree_nodes);
 }
 
-// Two threads on one solve share the trees; the plan is as valid as any, on every case.
-// When the plan spends more handoffs than Table I, the direct search for fewer gets a budget in
-// proportion to what the search took (with a floor): with none, the extra handoffs stay; with
-// the default, the direct way is found (benchmark problem: seed 1, one handoff, trial 6, whose
-// tree plan spends more than one; the direct search takes less time than the search did).
+// When the plan spends more handoffs than Table I, the direct search for fewer gets a budget
+// from what the search took, with a floor (benchmark problem: seed 1, one handoff, trial 6,
+// whose tree plan spends more than one, and whose direct search takes less time than the
+// search did). With the default the direct way is found; from the search's time alone, with
+// no floor, too; with a hundredth of the search's time (a hundredth of the limit would do), or
+// none, the extra handoff stays.
 TEST_F(PlanningTest, TheDirectSearchForFewerHandoffsHasABudgetFromTheSearch) {
   ProblemGenerator gen(ctx(), BenchRunner::problemSeed(1, 1, 6));
   const Problem p = gen.generate(1);
   const HybridState s = resolveState(ctx(), p.start, "t", "start");
   const HybridState g = resolveState(ctx(), p.goal, "t", "goal");
-  const PlanningResult found = RegraspPlanner(ctx()).solve(s, g, 30.0, p.seed);
-  ASSERT_TRUE(found.solved);
-  EXPECT_TRUE(found.fewer_found);
-  EXPECT_EQ(found.handoffs(), 1);
-
-  PlannerConfig none = PlannerConfig::defaults();
-  none.fewest_handoff_search_multiple = 0;
-  none.fewest_handoff_floor_s = 0;
-  const PlanningResult kept = RegraspPlanner(ctx(), none).solve(s, g, 30.0, p.seed);
-  ASSERT_TRUE(kept.solved);
-  EXPECT_FALSE(kept.fewer_found);
-  EXPECT_GT(kept.handoffs(), 1);
+  auto solve = [&](double multiple, double floor_s) {
+    PlannerConfig config = PlannerConfig::defaults();
+    config.fewest_handoff_search_multiple = multiple;
+    config.fewest_handoff_floor_s = floor_s;
+    return RegraspPlanner(ctx(), config).solve(s, g, 30.0, p.seed);
+  };
+  const PlannerConfig d = PlannerConfig::defaults();
+  for (const auto& [multiple, floor_s] :
+       {std::pair{d.fewest_handoff_search_multiple, d.fewest_handoff_floor_s},
+        std::pair{d.fewest_handoff_search_multiple, 0.0}}) {
+    const PlanningResult r = solve(multiple, floor_s);
+    ASSERT_TRUE(r.solved);
+    EXPECT_TRUE(r.fewer_found) << multiple << " " << floor_s;
+    EXPECT_EQ(r.handoffs(), 1);
+  }
+  for (const double multiple : {0.01, 0.0}) {
+    const PlanningResult r = solve(multiple, 0.0);
+    ASSERT_TRUE(r.solved);
+    EXPECT_FALSE(r.fewer_found) << multiple;
+    EXPECT_GT(r.handoffs(), 1);
+  }
 }
 
+// Two threads on one solve share the trees; the plan is as valid as any, on every case.
 TEST_F(PlanningTest, TwoPlannerThreadsGiveAValidPlan) {
   const Problem p = loadProblem(defaultProblemPath(), ctx().grasps.size());
   PlannerConfig config = PlannerConfig::defaults();

@@ -234,8 +234,8 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
       simplifier.reduceHandoffs(r.path);
       if (!leg && config_.fewest_handoff_attempts > 0 &&
           countHandoffs(r.path) > handoffCount(ctx_.grasps, start.held, goal.held)) {
-        // Its own share of the limit, in proportion to what the search took: a search for a way
-        // the tree did not find.
+        // Its own share of the limit, and in proportion to what the search took (with a floor,
+        // for searches of a millisecond): a search for a way the tree did not find.
         const double share =
             std::min({config_.fewest_handoff_share * time_limit_s,
                       std::max(config_.fewest_handoff_floor_s,

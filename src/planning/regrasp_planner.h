@@ -30,10 +30,11 @@ struct PlannerConfig {
   // most this share of the time limit, before the extra handoffs are accepted.
   int fewest_handoff_attempts = 0;
   double fewest_handoff_share = 0.1;
-  // And in at most this many times what the search took, but no less than the floor. Where no
-  // direct way exists its attempts can cost a millisecond each: a share of a minute's limit was
-  // 3.9 s after a search of 5 ms. (On the benchmark's 300 problems and 600 others, with one and
-  // two planner threads, a way found took at most 3.7 times the search, and 47 ms.)
+  // And in at most this many times what the search took, or the floor if that is more (the
+  // share and the time left still bound it). Where no direct way exists its attempts can cost
+  // milliseconds each: one spent 3.9 s of a minute's share after a search of 5 ms. (On the
+  // benchmark's 300 problems and 600 others, with one and two planner threads, a way found
+  // took at most 3.7 times the search, and 47 ms.)
   double fewest_handoff_search_multiple = 20;
   double fewest_handoff_floor_s = 0.1;
   // Threads on one solve: each grows the same two RRT-Connect trees from its own samples (its
