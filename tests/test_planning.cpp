@@ -334,8 +334,8 @@ TEST_F(PlanningTest, PaperExampleIsSolvedAndTheSameSeedGivesTheSamePlan) {
 // from what the search took, with a floor (benchmark problem: seed 1, one handoff, trial 6,
 // whose tree plan spends more than one, and whose direct search takes less time than the
 // search did). With the default the direct way is found; from the search's time alone, with
-// no floor, too; with a hundredth of the search's time (a hundredth of the limit would do), or
-// none, the extra handoff stays.
+// no floor, too; with none, or a hundred-thousandth of the search's time, the extra handoff
+// stays (that much of the 1000 s limit, 10 ms, would find it: the budget is the search's).
 TEST_F(PlanningTest, TheDirectSearchForFewerHandoffsHasABudgetFromTheSearch) {
   ProblemGenerator gen(ctx(), BenchRunner::problemSeed(1, 1, 6));
   const Problem p = gen.generate(1);
@@ -345,7 +345,7 @@ TEST_F(PlanningTest, TheDirectSearchForFewerHandoffsHasABudgetFromTheSearch) {
     PlannerConfig config = PlannerConfig::defaults();
     config.fewest_handoff_search_multiple = multiple;
     config.fewest_handoff_floor_s = floor_s;
-    return RegraspPlanner(ctx(), config).solve(s, g, 30.0, p.seed);
+    return RegraspPlanner(ctx(), config).solve(s, g, 1000.0, p.seed);
   };
   const PlannerConfig d = PlannerConfig::defaults();
   for (const auto& [multiple, floor_s] :
@@ -356,7 +356,7 @@ TEST_F(PlanningTest, TheDirectSearchForFewerHandoffsHasABudgetFromTheSearch) {
     EXPECT_TRUE(r.fewer_found) << multiple << " " << floor_s;
     EXPECT_EQ(r.handoffs(), 1);
   }
-  for (const double multiple : {0.01, 0.0}) {
+  for (const double multiple : {1e-5, 0.0}) {
     const PlanningResult r = solve(multiple, 0.0);
     ASSERT_TRUE(r.solved);
     EXPECT_FALSE(r.fewer_found) << multiple;
