@@ -339,8 +339,7 @@ TEST_F(PlanningTest, PaperExampleIsSolvedAndTheSameSeedGivesTheSamePlan) {
 TEST_F(PlanningTest, TheDirectSearchForFewerHandoffsHasABudgetFromTheSearch) {
   ProblemGenerator gen(ctx(), BenchRunner::problemSeed(1, 1, 6));
   const Problem p = gen.generate(1);
-  const HybridState s = resolveState(ctx(), p.start, "t", "start");
-  const HybridState g = resolveState(ctx(), p.goal, "t", "goal");
+  const HybridState s = state(p.start), g = state(p.goal);
   auto solve = [&](double multiple, double floor_s) {
     PlannerConfig config = PlannerConfig::defaults();
     config.fewest_handoff_search_multiple = multiple;
