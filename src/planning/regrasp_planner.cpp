@@ -79,6 +79,12 @@ PlanningResult RegraspPlanner::solve(const HybridState& start, const HybridState
 
 namespace {
 
+std::chrono::steady_clock::time_point deadlineIn(double seconds) {
+  return std::chrono::steady_clock::now() +
+         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+             std::chrono::duration<double>(seconds));
+}
+
 // One thread's view of a search: its space (interpolation, sampler seed), and its checkers
 // asking its own scene query.
 struct SearchThread {
@@ -97,6 +103,10 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
                                       const std::atomic<bool>* stop, bool leg,
                                       const std::atomic<bool>* abandon) const {
   const auto t0 = ompl::time::now();
+  // What is left of the time limit.
+  const auto time_left = [&] {
+    return std::max(0.0, time_limit_s - ompl::time::seconds(ompl::time::now() - t0));
+  };
   const ProblemEnds ends{{start, goal}};
   // Set once the trees are connected: the helpers' checks then answer at once.
   std::atomic<bool> trees_done{false};
@@ -191,8 +201,7 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
     queries0.push_back(q->queries());
     distance0.push_back(q->distanceQueries());
   }
-  ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(
-      std::max(0.0, time_limit_s - ompl::time::seconds(ompl::time::now() - t0)));
+  ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(time_left());
   if (stop || abandon)
     ptc = ob::plannerOrTerminationCondition(ptc, ob::PlannerTerminationCondition([stop, abandon] {
                                               return (stop && stop->load()) ||
@@ -209,10 +218,7 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
       // Simplifying shares the solve's time limit, and takes at most kSimplifyBudget of it: it
       // is a polish, not a second search.
       constexpr double kSimplifyBudget = 0.2;
-      const double left = std::max(0.0, time_limit_s - ompl::time::seconds(ompl::time::now() - t0));
-      const auto deadline = std::chrono::steady_clock::now() +
-                            std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                std::chrono::duration<double>(std::min(left, kSimplifyBudget)));
+      const auto deadline = deadlineIn(std::min(time_left(), kSimplifyBudget));
       HybridPathSimplifier simplifier(ctx_, *checker, *validator, deadline, &counters);
       // The helpers test candidates of the polish too, each on its own checkers.
       std::vector<std::unique_ptr<HybridPathSimplifier>> helper_simplifiers;
@@ -240,10 +246,8 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
             std::min({config_.fewest_handoff_share * time_limit_s,
                       std::max(config_.fewest_handoff_floor_s,
                                config_.fewest_handoff_search_multiple * searched_s),
-                      std::max(0.0, time_limit_s - ompl::time::seconds(ompl::time::now() - t0))});
-        const auto until = std::chrono::steady_clock::now() +
-                           std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                               std::chrono::duration<double>(share));
+                      time_left()});
+        const auto until = deadlineIn(share);
         // Every thread tries poses, each on its own checkers (the answers are common); the
         // first to find a way ends the others.
         std::atomic<bool> fewer_done{false};
