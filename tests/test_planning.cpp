@@ -383,6 +383,10 @@ TEST_F(PlanningTest, TwoPlannerThreadsGiveAValidPlan) {
       EXPECT_GT(r.scene_queries, 0);
       const PlanCheck check = checkPlan(ctx(), buildPlan(planner.primitives(), r, "s"));
       EXPECT_TRUE(check.ok) << (check.failures.empty() ? "" : check.failures[0]);
+      // The calling thread's query may be cancelled while the trees grow; after the solve it
+      // answers again (a plan's states hold on it).
+      for (const HybridState& h : r.path)
+        EXPECT_TRUE(ctx().checkState(h.needle, h.held, false, nullptr, 0.0).ok());
     }
 }
 

@@ -33,8 +33,8 @@ struct CheckCounters {
   std::atomic<long> state_checks{0}, motion_checks{0};
   const std::atomic<bool>* abandon = nullptr;
   // The query this thread's checks ask, cancelled with them (SceneQuery::setCancel), so that a
-  // check under way ends within a query; null for a query whose answers must be real (the
-  // first planner thread's: it checks the plan).
+  // check under way ends within a query; null while its answers must be real (the first
+  // planner thread's, whenever it checks the plan).
   SceneQuery* cancels = nullptr;
   bool abandoned() const { return abandon && abandon->load(std::memory_order_relaxed); }
   // Abandons the checks, and cancels the query, while `*flag` is set (nullptr: never).

@@ -112,8 +112,10 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
   std::atomic<bool> trees_done{false};
   std::vector<SearchThread> threads(queries.size());
   // A helper's query answers at once while its search is abandoned (CheckCounters::cancels), so
-  // that waiting for a helper costs a query, not a motion check. The first thread's never is:
-  // what it checks is the plan. The queries outlive the solve: their flags end with it.
+  // that waiting for a helper costs a query, not a motion check. The first thread's is too, but
+  // only while what it checks is not the plan yet (the trees a helper grows with it, its try at
+  // a direct way): never while it checks the plan. The queries outlive the solve: their flags
+  // end with it.
   struct Uncancel {
     std::vector<SearchThread>& threads;
     ~Uncancel() {
@@ -136,9 +138,9 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
       t.space->shareHoldAnswers(*threads[0].space);
     }
     t.si = std::make_shared<ob::SpaceInformation>(t.space);
-    // The first thread's checks are never cut short (it polishes the plan; a leg's ends must
-    // check): `abandon` ends its search between iterations. (A leg searched on a helper runs
-    // on that helper's query, cancelled with the direct search: then its answer is dropped.)
+    // The first thread's checks are not cut short here (it polishes the plan; a leg's ends must
+    // check): `abandon` ends its search between iterations. (A leg runs on the query of the
+    // thread that searches it, cancelled with the direct search: then its answer is dropped.)
     t.counters->cancels = i == 0 ? nullptr : queries[i];
     t.counters->abandonWith(i == 0 ? nullptr : &trees_done);
     t.checker =
@@ -190,6 +192,11 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
     auto p = std::make_shared<ParallelRRTConnect>(sis, config_.range, *helpers_);
     p->setDoneFlag(&trees_done);
     p->setProblemDefinition(pdef);
+    // While the trees grow, what the first thread checks is not the plan yet: once a helper
+    // has connected them, its check under way ends within a query (it used to run to its end,
+    // a motion check of up to half a millisecond, in about half of the solves).
+    threads[0].counters->cancels = queries[0];
+    threads[0].counters->abandonWith(&trees_done);
     p->setup();
     parallel = p.get();
     planner = p;
@@ -208,6 +215,9 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
                                                      (abandon && abandon->load());
                                             }));
   const ob::PlannerStatus status = planner->solve(ptc);
+  // From here on the first thread checks the plan: never cut short.
+  threads[0].counters->abandonWith(nullptr);
+  threads[0].counters->cancels = nullptr;
   const double searched_s = ompl::time::seconds(ompl::time::now() - t0);
   r.solved = status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
   if (r.solved) {
@@ -258,6 +268,9 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
         std::vector<char> replaced(threads.size(), 0);
         auto fewest = [&](size_t i) {
           SearchThread& t = threads[i];
+          // The first thread's try is not the plan either until it wins: cut short like the
+          // helpers' once another thread has found a way.
+          if (i == 0 && threads.size() > 1) t.counters->cancels = queries[0];
           t.counters->abandonWith(&fewer_done);
           HybridPathSimplifier direct(ctx_, *t.checker, *t.validator, until, t.counters.get());
           // A leg the straight transfer cannot make is searched like a problem of its own, on
@@ -283,6 +296,7 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
             replaced[i] = fewer_done.compare_exchange_strong(none, true);
           }
           t.counters->abandonWith(i == 0 ? nullptr : &trees_done);
+          if (i == 0) t.counters->cancels = nullptr;
         };
         // What a thread throws ends the others, and is thrown here once all are joined.
         std::exception_ptr error;
