@@ -29,6 +29,11 @@ class HelperThreads {
   void start(int i, std::function<void()> job);
   // Returns once helper i has no job; rethrows what its last job threw, once.
   void wait(int i);
+  // Wakes helper i ahead of a job (an empty one): for a while after it, a job started there
+  // is picked up by a spinning thread rather than a sleeping one.
+  void wake(int i) {
+    start(i, [] {});
+  }
 
  private:
   struct Worker {

@@ -68,8 +68,12 @@ PlanningResult RegraspPlanner::solve(const HybridState& start, const HybridState
     helper_queries_.push_back(std::make_unique<SceneQuery>(ctx_.scene));
   if (threads > 1 && (!helpers_ || helpers_->size() < threads - 1))
     helpers_ = std::make_unique<HelperThreads>(threads - 1);
-  for (int i = 0; i + 1 < threads; ++i)
+  for (int i = 0; i + 1 < threads; ++i) {
     queries.push_back(helper_queries_[static_cast<size_t>(i)].get());
+    // Between solves the helpers sleep; woken now, they wait for the trees spinning while this
+    // thread builds the searches (waking a sleeping thread costs tens of microseconds).
+    helpers_->wake(i);
+  }
   PlanningResult r = search(queries, start, goal, time_limit_s, seed, stop);
   // Wall time of the whole solve: building the searches' spaces and the helpers counts.
   r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
