@@ -984,11 +984,14 @@ TEST(HelperThreadsTest, RunJobsOnTheirOwnThreadsAndReportErrorsOnce) {
   helpers.start(0, [&] { seen = step.load(); });
   helpers.wait(0);
   EXPECT_EQ(seen, 1);
-  // A woken helper runs the job that follows.
+  // Waking a helper runs nothing and waits for nothing; a woken helper runs the job that
+  // follows, and one woken with no job to follow ends with the others.
+  helpers.wake(1);
   helpers.wake(1);
   helpers.start(1, [&] { seen = 2; });
   helpers.wait(1);
   EXPECT_EQ(seen, 2);
+  helpers.wake(0);
 }
 
 // Two threads may check one handoff at once, one of them routing it and one not yet: the

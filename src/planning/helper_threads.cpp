@@ -51,8 +51,12 @@ void HelperThreads::loop(Worker& w) {
     std::function<void()> job;
     {
       std::unique_lock<std::mutex> lock(w.mutex);
-      w.wake.wait(lock, [&w] { return w.posted.load() || w.quit; });
-      if (!w.posted.load()) return;  // quit, nothing left to run
+      w.wake.wait(lock, [&w] { return w.posted.load() || w.quit || w.woken; });
+      w.woken = false;
+      if (!w.posted.load()) {
+        if (w.quit) return;  // nothing left to run
+        continue;            // woken ahead of a job: look for it a while
+      }
       job = std::move(w.job);
       w.posted = false;
     }
@@ -80,6 +84,15 @@ void HelperThreads::start(int i, std::function<void()> job) {
     w.job = std::move(job);
     w.busy = true;
     w.posted.store(true, std::memory_order_release);
+  }
+  w.wake.notify_one();
+}
+
+void HelperThreads::wake(int i) {
+  Worker& w = *workers_.at(static_cast<size_t>(i));
+  {
+    std::lock_guard<std::mutex> lock(w.mutex);
+    w.woken = true;
   }
   w.wake.notify_one();
 }

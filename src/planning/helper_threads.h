@@ -29,11 +29,9 @@ class HelperThreads {
   void start(int i, std::function<void()> job);
   // Returns once helper i has no job; rethrows what its last job threw, once.
   void wait(int i);
-  // Wakes helper i ahead of a job (an empty one): for a while after it, a job started there
-  // is picked up by a spinning thread rather than a sleeping one.
-  void wake(int i) {
-    start(i, [] {});
-  }
+  // Wakes helper i ahead of a job, without waiting for it: for a while after it wakes, a job
+  // started there is picked up by a spinning thread rather than a sleeping one.
+  void wake(int i);
 
  private:
   struct Worker {
@@ -41,6 +39,7 @@ class HelperThreads {
     std::condition_variable wake, done;
     std::function<void()> job;
     bool quit = false;
+    bool woken = false;  // asked to look for a job a while
     // Read while spinning, without the lock; written under it.
     std::atomic<bool> posted{false}, busy{false};
     std::exception_ptr error;
