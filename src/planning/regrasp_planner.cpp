@@ -197,8 +197,8 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
     p->setDoneFlag(&trees_done);
     p->setProblemDefinition(pdef);
     // While the trees grow, what the first thread checks is not the plan yet: once a helper
-    // has connected them, its check under way ends within a query (it used to run to its end,
-    // a motion check of up to half a millisecond, in about half of the solves).
+    // has connected them, its check under way ends within a query (else it runs to its end, a
+    // motion check of up to half a millisecond, in the half of the solves a helper ends).
     threads[0].counters->cancels = queries[0];
     threads[0].counters->abandonWith(&trees_done);
     p->setup();
