@@ -1,8 +1,11 @@
 // Handoffs the receiver can reach: a blocked straight approach is planned around, a start inside
-// the planning clearance (touching nothing) is accepted and left along a short stretch, and a
-// start that touches is refused with a message that says so.
+// the planning clearance (touching nothing) is accepted and left along a short stretch, a
+// start that touches is refused with a message that says so, and a handoff checked in pieces,
+// the part at the needle first, answers as the check of the whole does.
 #include <gtest/gtest.h>
 #include <ompl/base/SpaceInformation.h>
+
+#include <random>
 
 #include "core/input_error.h"
 #include "planning/plan_builder.h"
@@ -206,6 +209,40 @@ TEST_F(HandoffTest, LeavingAnEndMayOnlyMoveAwayFromWhatItIsNear) {
   plan.waypoints = {HybridState{closer.front().needle, held},
                     HybridState{closer.back().needle, held}};
   EXPECT_FALSE(checkPlan(ctx(), plan).ok);
+}
+
+// The validator checks a handoff in three pieces, the part at the needle first: it answers as
+// the check of the whole handoff does, and refuses one that collides at the needle.
+TEST_F(HandoffTest, AHandoffThatCollidesAtTheNeedleIsRefused) {
+  // The grasp pair of a benchmark problem (1 handoff, trial 74 of seed 1) whose direct handoff
+  // collides at the needle at most poses where both hold; poses drawn until both hold, seeded.
+  const HeldBy giver{1, 127}, receiver{2, 34};
+  const MotionPrimitives mp(ctx());
+  auto space = std::make_shared<HybridStateSpace>(ctx(), HybridSpaceParams{});
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  SceneQuery& query = ctx().queries.local();
+  std::mt19937 rng(1);
+  int at_needle = 0, tried = 0;
+  for (int draw = 0; draw < 20000 && tried < 8; ++draw) {
+    const Pose at = ctx().needleFromJoints(1, PsmKinematics::uniformWithinLimits(rng), giver.grasp);
+    if (!ctx().checkState(at, giver).ok() || !ctx().checkState(at, receiver).ok()) continue;
+    std::vector<WorldSample> whole;
+    HandoffLayout layout;
+    if (mp.handoff(at, giver, receiver, &whole, {}, &layout) != MotionFailure::kNone) continue;
+    ++tried;
+    const std::vector<WorldSample> core(whole.begin() + static_cast<long>(layout.end[1]),
+                                        whole.begin() + static_cast<long>(layout.begin[0]));
+    const bool core_ok = checkMotion(ctx(), query, core).ok;
+    const bool whole_ok = checkMotion(ctx(), query, whole).ok;
+    // Without routes, so that the answer is the straight handoff's.
+    CheckCounters counters;
+    const RegraspMotionValidator validator(si, mp, query, counters, false, 7);
+    EXPECT_EQ(validator.check(at, giver, at, receiver), whole_ok) << "draw " << draw;
+    EXPECT_TRUE(core_ok || !whole_ok) << "draw " << draw;
+    at_needle += !core_ok;
+  }
+  EXPECT_EQ(tried, 8);
+  EXPECT_GE(at_needle, 1);
 }
 
 }  // namespace

@@ -118,16 +118,45 @@ RegraspMotionValidator::Answer RegraspMotionValidator::checkHandoff(const Pose& 
                                                                     const HeldBy& receiver,
                                                                     const Key& key) const {
   Answer answer;
-  thread_local std::vector<WorldSample> samples;
+  thread_local std::vector<WorldSample> samples, piece;
+  // The giver holds at the first sample, the receiver at the last.
+  const MotionEnds ends{ends_.contains(at, giver), ends_.contains(at, receiver)};
+  // Checked in three pieces, the part at the needle (approach, both holding, retreat) first: a
+  // handoff fails mostly there, at the jaws of both instruments, often at the first query, and
+  // then its free paths are not walked (nor routed: where it fails the handoff fails whatever
+  // its route). Away from a problem's end only: there the handoff's first or last samples keep
+  // the end's rules (MotionEnds), which pieces checked alone would not.
+  const bool in_pieces = !ends.first && !ends.last;
   // At most both free paths routed: then the handoff holds or it does not.
   for (int attempt = 0; attempt < 3; ++attempt) {
     samples.clear();
     HandoffLayout layout;
     if (mp_.handoff(at, giver, receiver, &samples, answer.route, &layout) != MotionFailure::kNone)
       return Answer{};
-    // The giver holds at the first sample, the receiver at the last.
-    const MotionEnds ends{ends_.contains(at, giver), ends_.contains(at, receiver)};
-    const MotionCheck c = nr::checkMotion(mp_.world(), query_, samples, false, ends);
+    const size_t core_begin = layout.end[receiver.arm - 1];
+    const size_t core_end = layout.begin[giver.arm - 1];
+    const auto core = [&] {
+      piece.assign(samples.begin() + static_cast<long>(core_begin),
+                   samples.begin() + static_cast<long>(core_end));
+      return nr::checkMotion(mp_.world(), query_, piece).ok;
+    };
+    MotionCheck c;
+    if (in_pieces) {
+      // The part at the needle is the same whatever the route: checked once.
+      if (attempt == 0 && !core()) return Answer{};
+      // Each free path with its step into or out of the part at the needle (every sample and
+      // every step of the handoff is in one of the three pieces). They rarely collide: walked
+      // from their first sample, without the middle probe.
+      piece.assign(samples.begin(), samples.begin() + static_cast<long>(core_begin) + 1);
+      c = nr::checkMotion(mp_.world(), query_, piece, false, {}, false);
+      if (c.ok) {
+        piece.assign(samples.begin() + static_cast<long>(core_end) - 1, samples.end());
+        c = nr::checkMotion(mp_.world(), query_, piece, false, {}, false);
+        c.step += core_end - 1;
+      }
+    } else {
+      c = nr::checkMotion(mp_.world(), query_, samples, false, ends);
+    }
     if (c.ok) {
       answer.ok = true;
       return answer;
@@ -139,11 +168,8 @@ RegraspMotionValidator::Answer RegraspMotionValidator::checkHandoff(const Pose& 
       later.unrouted = plan_routes_;
       return later;
     }
-    // Routing pays only if the part at the needle holds (approach, both holding, retreat).
-    const std::vector<WorldSample> core(
-        samples.begin() + static_cast<long>(layout.end[receiver.arm - 1]),
-        samples.begin() + static_cast<long>(layout.begin[giver.arm - 1]));
-    if (!nr::checkMotion(mp_.world(), query_, core).ok) return Answer{};
+    // Routing pays only if the part at the needle holds.
+    if (!in_pieces && !core()) return Answer{};
     // The free path runs between home and the pre-grasp, the other arm holding the needle.
     const HeldBy& who = arm == receiver.arm ? receiver : giver;
     const IkResult pre = mp_.preGrasp(who, at);

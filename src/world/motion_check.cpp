@@ -265,7 +265,7 @@ class Walk {
            inside(ia, ib, da, db);
   }
 
-  bool motion(const std::vector<WorldSample>& s) {
+  bool motion(const std::vector<WorldSample>& s, bool probe_middle = true) {
     const size_t n = s.size();
     if (n == 0) return true;
     prefix_.resize(n);
@@ -275,7 +275,7 @@ class Walk {
       prefix_[j].add(s[j - 1], s[j]);
     }
     PartDistances di, dn;
-    if (n > 2 && !query(s[n / 2], kClearance, &di)) return fail(n / 2, false);
+    if (probe_middle && n > 2 && !query(s[n / 2], kClearance, &di)) return fail(n / 2, false);
     if (!query(s[0], kClearance, &di)) return fail(0, false);
     size_t i = 0;
     bool at_anchor = true;  // the query's data holds the anchor's kinematics
@@ -459,12 +459,13 @@ PartDistances partDistances(const SceneQuery& query) {
 }
 
 MotionCheck checkMotion(const World& world, SceneQuery& query,
-                        const std::vector<WorldSample>& samples, bool explain, MotionEnds ends) {
+                        const std::vector<WorldSample>& samples, bool explain, MotionEnds ends,
+                        bool probe_middle) {
   const long q0 = query.queries();
   Walk walk(world, query, explain);
   const size_t n = samples.size();
   if ((!ends.first && !ends.last) || n == 0) {
-    walk.motion(samples);
+    walk.motion(samples, probe_middle);
   } else {
     // The stretches next to the ends first; the rest, from the first sample past each that
     // keeps the full clearance, as any motion.
@@ -474,7 +475,7 @@ MotionCheck checkMotion(const World& world, SceneQuery& query,
     if (stretches && lo < hi) {
       const std::vector<WorldSample> rest(samples.begin() + static_cast<long>(lo),
                                           samples.begin() + static_cast<long>(hi) + 1);
-      if (!walk.motion(rest)) walk.out.step += lo;
+      if (!walk.motion(rest, probe_middle)) walk.out.step += lo;
     }
   }
   walk.out.queries = query.queries() - q0;

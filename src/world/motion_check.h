@@ -101,10 +101,11 @@ struct MotionEnds {
 };
 
 // The motion as above. Probes the middle sample first: a motion that collides usually does so
-// over a stretch, and the middle finds it after one query.
+// over a stretch, and the middle finds it after one query. Without `probe_middle`, from the
+// first sample on (for a piece that rarely collides, where the probe is a query more).
 MotionCheck checkMotion(const World& world, SceneQuery& query,
                         const std::vector<WorldSample>& samples, bool explain = false,
-                        MotionEnds ends = {});
+                        MotionEnds ends = {}, bool probe_middle = true);
 MotionCheck checkMotion(const World& world, const std::vector<WorldSample>& samples,
                         bool explain = false, MotionEnds ends = {});
 
