@@ -330,6 +330,43 @@ TEST_F(PlanningTest, PaperExampleIsSolvedAndTheSameSeedGivesTheSamePlan) {
   EXPECT_EQ(a.tree_nodes, b.tree_nodes);
 }
 
+// A planner keeps its threads' spaces, checkers and validators from one solve to the next, so
+// nothing a solve found may reach the next: its hold and motion answers (which would spare the
+// next solve of the same problem its queries), its counts, its routes. The same problem solved
+// again, after another problem and from another thread (whose scene query the kept checkers do
+// not ask: they are rebuilt for it), is solved as the first time, check for check.
+TEST_F(PlanningTest, ASolveAfterAnotherIsTheSameAsTheFirst) {
+  // The seed-1 benchmark's 3-handoff trial 23, whose solve plans a route; then the default one.
+  ProblemGenerator gen(ctx(), BenchRunner::problemSeed(1, 3, 23));
+  const Problem p = gen.generate(3);
+  const Problem q = loadProblem(defaultProblemPath(), ctx().grasps.size());
+  RegraspPlanner planner(ctx());
+  const PlanningResult first = planner.solve(state(p.start), state(p.goal), 30.0, p.seed);
+  ASSERT_TRUE(first.solved);
+  ASSERT_GT(first.routes_planned, 0);
+  ASSERT_TRUE(planner.solve(state(q.start), state(q.goal), 30.0, q.seed).solved);
+  const PlanningResult again = planner.solve(state(p.start), state(p.goal), 30.0, p.seed);
+  PlanningResult elsewhere;
+  std::thread([&] {
+    elsewhere = planner.solve(state(p.start), state(p.goal), 30.0, p.seed);
+  }).join();
+  std::printf("[ note ] %ld state checks, %ld motion checks, %ld scene queries, %ld routes\n",
+              first.state_checks, first.motion_checks, first.scene_queries, first.routes_planned);
+  for (const PlanningResult* r : {&again, static_cast<const PlanningResult*>(&elsewhere)}) {
+    const char* which = r == &again ? "again" : "from another thread";
+    ASSERT_EQ(r->path.size(), first.path.size()) << which;
+    for (size_t i = 0; i < first.path.size(); ++i) {
+      EXPECT_TRUE(r->path[i].held == first.path[i].held) << which << " " << i;
+      EXPECT_EQ(translationDistance(r->path[i].needle, first.path[i].needle), 0.0) << which;
+    }
+    EXPECT_EQ(r->tree_nodes, first.tree_nodes) << which;
+    EXPECT_EQ(r->state_checks, first.state_checks) << which;
+    EXPECT_EQ(r->motion_checks, first.motion_checks) << which;
+    EXPECT_EQ(r->scene_queries, first.scene_queries) << which;
+    EXPECT_EQ(r->routes_planned, first.routes_planned) << which;
+  }
+}
+
 // When the plan spends more handoffs than Table I, the direct search for fewer gets a budget
 // from what the search took, with a floor (benchmark problem: seed 1, one handoff, trial 6,
 // whose tree plan spends more than one, and whose direct search takes less time than the

@@ -84,6 +84,8 @@ class HybridStateSpace : public ompl::base::CompoundStateSpace {
   // Remembers its hold answers with `like`'s from now on: one solve's threads extend from the
   // same tree nodes, and a hold one thread tested is not tested again by the other.
   void shareHoldAnswers(const HybridStateSpace& like) { holds_ = like.holds_; }
+  // Starts afresh (a new solve: its start and goal are its own, so are its clearances).
+  void forgetHoldAnswers() { holds_ = std::make_shared<HoldAnswers>(); }
 
  private:
   HeldBy pickHandoff(const ompl::base::State* from, const HeldBy& a, const HeldBy& b) const;

@@ -37,6 +37,14 @@ struct CheckCounters {
   // planner thread's, whenever it checks the plan).
   SceneQuery* cancels = nullptr;
   bool abandoned() const { return abandon && abandon->load(std::memory_order_relaxed); }
+  // Zero counts, nothing abandoned or cancelled: a new solve.
+  void reset() {
+    state_checks = 0;
+    motion_checks = 0;
+    abandonWith(nullptr);
+    cancels = nullptr;
+    abandon = nullptr;
+  }
   // Abandons the checks, and cancels the query, while `*flag` is set (nullptr: never).
   void abandonWith(const std::atomic<bool>* flag) {
     abandon = flag;
@@ -99,6 +107,13 @@ class RegraspMotionValidator : public ompl::base::MotionValidator {
   // checks the motion first if it has not been.
   HandoffRoute route(const Pose& a, const HeldBy& ha, const HeldBy& hb) const;
   long routesPlanned() const { return routes_planned_; }
+  // Starts a solve: the seed of the routes it plans, and the answers it shares with the solve's
+  // other threads (what the last solve found is forgotten).
+  void startSolve(unsigned seed, std::shared_ptr<MotionAnswers> answers) {
+    seed_ = seed;
+    answers_ = std::move(answers);
+    routes_planned_ = 0;
+  }
   // The problem's start and goal: motions from or to them may begin inside the clearance.
   void setEnds(const ProblemEnds& ends) { ends_ = ends; }
 

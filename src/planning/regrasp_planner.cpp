@@ -89,9 +89,12 @@ std::chrono::steady_clock::time_point deadlineIn(double seconds) {
              std::chrono::duration<double>(seconds));
 }
 
+}  // namespace
+
 // One thread's view of a search: its space (interpolation, sampler seed), and its checkers
 // asking its own scene query.
-struct SearchThread {
+struct RegraspPlanner::SearchThread {
+  SceneQuery* query = nullptr;
   std::shared_ptr<HybridStateSpace> space;
   ob::SpaceInformationPtr si;
   std::shared_ptr<RegraspStateValidityChecker> checker;
@@ -99,7 +102,31 @@ struct SearchThread {
   std::unique_ptr<CheckCounters> counters = std::make_unique<CheckCounters>();
 };
 
-}  // namespace
+RegraspPlanner::~RegraspPlanner() = default;
+
+RegraspPlanner::SearchThread RegraspPlanner::makeThread(SceneQuery& query) const {
+  SearchThread t;
+  t.query = &query;
+  t.space = std::make_shared<HybridStateSpace>(ctx_, config_.space);
+  t.si = std::make_shared<ob::SpaceInformation>(t.space);
+  t.checker = std::make_shared<RegraspStateValidityChecker>(t.si, primitives_, query, *t.counters);
+  t.validator = std::make_shared<RegraspMotionValidator>(t.si, primitives_, query, *t.counters,
+                                                         config_.plan_routes, 1,
+                                                         config_.route_after_motion_checks);
+  t.si->setStateValidityChecker(t.checker);
+  t.si->setMotionValidator(t.validator);
+  auto checker = t.checker;
+  const CheckCounters* counters = t.counters.get();
+  t.space->setHoldTest([checker, counters](const Pose& p, const HeldBy& h) -> std::optional<bool> {
+    const bool ok = checker->isValid(p, h);
+    // A helper's answers after the trees are connected are not checks; the threads share
+    // what they remember.
+    if (!ok && counters->abandoned()) return std::nullopt;
+    return ok;
+  });
+  t.si->setup();
+  return t;
+}
 
 PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
                                       const HybridState& start, const HybridState& goal,
@@ -114,7 +141,13 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
   const ProblemEnds ends{{start, goal}};
   // Set once the trees are connected: the helpers' checks then answer at once.
   std::atomic<bool> trees_done{false};
-  std::vector<SearchThread> threads(queries.size());
+  // A search keeps its threads' spaces, checkers and validators for the planner's next one
+  // (building them, an OMPL space's setup most of it, took 0.12 ms a thread: 3% of an ordinary
+  // one-handoff solve on one thread, 9% on two); a leg of the direct search, which runs beside
+  // it, has its own.
+  std::vector<SearchThread> leg_threads;
+  std::vector<SearchThread>& threads = leg ? leg_threads : kept_threads_;
+  threads.resize(queries.size());
   // A helper's query answers at once while its search is abandoned (CheckCounters::cancels), so
   // that waiting for a helper costs a query, not a motion check. The first thread's is too, but
   // only while what it checks is not the plan yet (the trees a helper grows with it, its try at
@@ -131,42 +164,26 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
   const auto answers = std::make_shared<MotionAnswers>();
   for (size_t i = 0; i < threads.size(); ++i) {
     SearchThread& t = threads[i];
+    if (t.query != queries[i]) t = makeThread(*queries[i]);
     // The first thread uses the seed itself, as a single search does.
     const unsigned s = i == 0 ? seed : seed * 2654435761u + static_cast<unsigned>(i);
-    t.space = std::make_shared<HybridStateSpace>(ctx_, config_.space);
     t.space->setSeed(s);
     if (i == 0) {
       t.space->setRoute(start.held, goal.held);
+      t.space->forgetHoldAnswers();
     } else {
       t.space->setRoute(*threads[0].space);
       t.space->shareHoldAnswers(*threads[0].space);
     }
-    t.si = std::make_shared<ob::SpaceInformation>(t.space);
+    t.counters->reset();
     // The first thread's checks are not cut short here (it polishes the plan; a leg's ends must
     // check): `abandon` ends its search between iterations. (A leg runs on the query of the
     // thread that searches it, cancelled with the direct search: then its answer is dropped.)
     t.counters->cancels = i == 0 ? nullptr : queries[i];
     t.counters->abandonWith(i == 0 ? nullptr : &trees_done);
-    t.checker =
-        std::make_shared<RegraspStateValidityChecker>(t.si, primitives_, *queries[i], *t.counters);
-    t.validator = std::make_shared<RegraspMotionValidator>(
-        t.si, primitives_, *queries[i], *t.counters, config_.plan_routes, seed,
-        config_.route_after_motion_checks, answers);
+    t.validator->startSolve(seed, answers);
     t.checker->setEnds(ends);
     t.validator->setEnds(ends);
-    t.si->setStateValidityChecker(t.checker);
-    t.si->setMotionValidator(t.validator);
-    auto checker = t.checker;
-    const CheckCounters* counters = t.counters.get();
-    t.space->setHoldTest(
-        [checker, counters](const Pose& p, const HeldBy& h) -> std::optional<bool> {
-          const bool ok = checker->isValid(p, h);
-          // A helper's answers after the trees are connected are not checks; the threads share
-          // what they remember.
-          if (!ok && counters->abandoned()) return std::nullopt;
-          return ok;
-        });
-    t.si->setup();
   }
   // The polish is the first thread's (the helpers test candidates for it).
   const auto& si = threads[0].si;

@@ -65,6 +65,7 @@ struct PlanningResult {
 class RegraspPlanner {
  public:
   RegraspPlanner(const World& ctx, PlannerConfig config = PlannerConfig::defaults());
+  ~RegraspPlanner();
   // Ends at the time limit, or early when `stop` becomes true (Ctrl-C in the benchmark). One
   // solve at a time per planner (each thread its own planner).
   PlanningResult solve(const HybridState& start, const HybridState& goal, double time_limit_s,
@@ -81,6 +82,9 @@ class RegraspPlanner {
                         const HybridState& goal, double time_limit_s, unsigned seed,
                         const std::atomic<bool>* stop, bool leg = false,
                         const std::atomic<bool>* abandon = nullptr) const;
+  struct SearchThread;
+  // A thread's space, checkers and validator, asking `query`, ready for a search.
+  SearchThread makeThread(SceneQuery& query) const;
   const World& ctx_;
   PlannerConfig config_;
   MotionPrimitives primitives_;
@@ -88,6 +92,8 @@ class RegraspPlanner {
   // planner).
   mutable std::vector<std::unique_ptr<SceneQuery>> helper_queries_;
   mutable std::unique_ptr<HelperThreads> helpers_;
+  // The last search's threads, one per query, kept for the next (rebuilt for another query).
+  mutable std::vector<SearchThread> kept_threads_;
 };
 
 }  // namespace nr
