@@ -43,7 +43,6 @@ struct CheckCounters {
     motion_checks = 0;
     abandonWith(nullptr);
     cancels = nullptr;
-    abandon = nullptr;
   }
   // Abandons the checks, and cancels the query, while `*flag` is set (nullptr: never).
   void abandonWith(const std::atomic<bool>* flag) {

@@ -110,6 +110,7 @@ RegraspPlanner::SearchThread RegraspPlanner::makeThread(SceneQuery& query) const
   t.space = std::make_shared<HybridStateSpace>(ctx_, config_.space);
   t.si = std::make_shared<ob::SpaceInformation>(t.space);
   t.checker = std::make_shared<RegraspStateValidityChecker>(t.si, primitives_, query, *t.counters);
+  // Its route seed and answers are each solve's (RegraspMotionValidator::startSolve).
   t.validator = std::make_shared<RegraspMotionValidator>(t.si, primitives_, query, *t.counters,
                                                          config_.plan_routes, 1,
                                                          config_.route_after_motion_checks);
