@@ -19,7 +19,7 @@ echo "== thread sanitizer (two planner threads on one solve) =="
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNR_SANITIZE_THREAD=ON -DNR_BUILD_BENCHMARKS=OFF
 cmake --build build-tsan -j2 --target test_planning regrasp-bench
 export TSAN_OPTIONS=halt_on_error=1
-build-tsan/bin/test_planning --gtest_filter='*TwoPlanner*:*ParallelRRTConnect*:*Unreachable*:*HelperThreads*:*HoldAnswers*:*SharedFirstOf*'
+build-tsan/bin/test_planning --gtest_filter='*TwoPlanner*:*ParallelRRTConnect*:*Unreachable*:*HelperThreads*:*HoldAnswers*:*SharedFirstOf*:*DirectPoses*:*SpinLock*'
 build-tsan/bin/regrasp-bench --trials 20 --planner-threads 2
 unset TSAN_OPTIONS
 

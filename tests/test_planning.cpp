@@ -28,6 +28,7 @@
 #include "planning/parallel_rrt_connect.h"
 #include "planning/plan_builder.h"
 #include "planning/regrasp_checkers.h"
+#include "planning/spin_lock.h"
 #include "scene_fixture.h"
 #include "world/plan_checker.h"
 #include "world/problem_generator.h"
@@ -1053,6 +1054,33 @@ TEST(MotionAnswersTest, AValidAnswerIsKeptOverALaterInvalidOne) {
   ASSERT_TRUE(answers.find(key, &got));
   EXPECT_TRUE(got.ok);
   ASSERT_EQ(got.route.via[0].size(), 1u);
+}
+
+// The direct search's lock: two threads each add to a plain counter under it many times; a lock
+// that let both in at once would lose some of the additions (and ThreadSanitizer, which runs
+// this test, would report the race).
+TEST(SpinLockTest, OneThreadAtATime) {
+  constexpr long kAdds = 1000000;
+  nr::SpinLock lock;
+  long counter = 0;
+  std::atomic<int> ready{0};
+  auto add = [&] {
+    // Both start together, so that they contend (a thread takes tens of microseconds to start).
+    ++ready;
+    while (ready.load() < 2) {
+    }
+    for (long i = 0; i < kAdds; ++i) {
+      std::lock_guard<nr::SpinLock> hold(lock);
+      ++counter;
+    }
+  };
+  std::thread other(add);
+  add();
+  other.join();
+  EXPECT_EQ(counter, 2 * kAdds);
+  EXPECT_TRUE(lock.try_lock());
+  EXPECT_FALSE(lock.try_lock());  // held
+  lock.unlock();
 }
 
 // The direct search's poses: one reader sees exactly what its generator draws; two readers

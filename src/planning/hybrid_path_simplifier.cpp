@@ -148,7 +148,7 @@ bool HybridPathSimplifier::mergeTransfers(std::vector<HybridState>& path) const 
 }
 
 Joints DirectPoses::draw() {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<SpinLock> lock(mutex_);
   return PsmKinematics::uniformWithinLimits(rng_);
 }
 
