@@ -219,6 +219,86 @@ TEST_F(PlanningTest, MotionValidatorCatchesBadMotionsAndAgreesBothWays) {
   EXPECT_GT(valid_handoffs, 0) << "some handoffs are possible, else the comparison says nothing";
 }
 
+// A long transfer checked in halves on two threads (the merge, while the helper is idle) answers
+// as the whole transfer checked on one thread: over many transfers from random valid states,
+// valid ones and invalid ones, some of these colliding in one half only (either one).
+// The halves' samples are the whole transfer's, and the helper's query gets its flag back.
+TEST_F(PlanningTest, TransfersCheckedInHalvesAnswerAsWhole) {
+  auto space = std::make_shared<HybridStateSpace>(ctx(), HybridSpaceParams{});
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  MotionPrimitives mp(ctx());
+  CheckCounters whole_counters, halved_counters;
+  SceneQuery whole_query(ctx().scene), own_query(ctx().scene), helper_query(ctx().scene);
+  RegraspMotionValidator whole(si, mp, whole_query, whole_counters);
+  RegraspMotionValidator halved(si, mp, own_query, halved_counters);
+  HelperThreads helpers(1);
+  const std::atomic<bool> never{false};
+  helper_query.setCancel(&never);
+  const RegraspMotionValidator::Halves halves{&helpers, 0, &helper_query};
+  halved.setHalves(&halves);
+
+  space->setSeed(5);
+  auto sampler = space->allocDefaultStateSampler();
+  ob::ScopedState<> st(space);
+  std::mt19937 rng(8);
+  std::normal_distribution<double> offset(0, 0.03);
+  int valid = 0, invalid = 0, only_first = 0, only_second = 0, parts_compared = 0;
+  for (int i = 0; i < 5000 && valid + invalid < 150; ++i) {
+    sampler->sampleUniform(st.get());
+    const HeldBy h = HybridStateSpace::heldBy(st.get());
+    const Pose a = HybridStateSpace::pose(st.get());
+    if (!ctx().checkState(a, h).ok()) continue;
+    Pose b = a;
+    b.translation() += Eigen::Vector3d(offset(rng), offset(rng), offset(rng));
+    const bool swap = MotionPrimitives::poseBefore(b, a);
+    const Pose& first = swap ? b : a;
+    const Pose& last = swap ? a : b;
+    const int steps = mp.transferSteps(first, last);
+    if (steps < RegraspMotionValidator::kHalvedSteps) continue;
+    const bool w = whole.check(a, h, b, h);
+    ASSERT_EQ(halved.check(a, h, b, h), w) << "transfer " << i;
+    std::vector<WorldSample> samples, parts;
+    const bool made = mp.transfer(first, last, h, &samples) == MotionFailure::kNone;
+    if (made && parts_compared < 20) {
+      ASSERT_EQ(mp.transferPart(first, last, h, 0, steps / 2, &parts), MotionFailure::kNone);
+      parts.pop_back();  // the middle sample, which the second part starts with
+      ASSERT_EQ(mp.transferPart(first, last, h, steps / 2, steps, &parts), MotionFailure::kNone);
+      ASSERT_EQ(parts.size(), samples.size());
+      for (size_t k = 0; k < parts.size(); ++k) {
+        ASSERT_EQ(parts[k].q[h.arm - 1], samples[k].q[h.arm - 1]);
+        ASSERT_TRUE(parts[k].needle.matrix() == samples[k].needle.matrix());
+      }
+      ++parts_compared;
+    }
+    if (w) {
+      ++valid;
+    } else {
+      ++invalid;
+      if (made) {  // which half holds the collision: some only one, some only the other
+        const auto middle = samples.begin() + steps / 2;
+        const bool first_ok =
+            checkMotion(ctx(), whole_query, std::vector<WorldSample>(samples.begin(), middle + 1))
+                .ok;
+        const bool second_ok =
+            checkMotion(ctx(), whole_query, std::vector<WorldSample>(middle, samples.end())).ok;
+        only_first += !first_ok && second_ok;
+        only_second += first_ok && !second_ok;
+      }
+    }
+  }
+  std::printf(
+      "[ note ] %d valid, %d invalid transfers (%d colliding in the first half only, %d in "
+      "the second only)\n",
+      valid, invalid, only_first, only_second);
+  EXPECT_GT(valid, 10);
+  EXPECT_GT(invalid, 10);
+  EXPECT_GT(only_first, 3) << "some found only by this thread's half";
+  EXPECT_GT(only_second, 3) << "some found only by the helper's";
+  EXPECT_EQ(parts_compared, 20);
+  EXPECT_GT(helper_query.queries(), 100) << "the helper checked halves";
+  EXPECT_EQ(helper_query.cancel(), &never);
+}
+
 // Open jaws are wider than the wrist: they open only at the pre-grasp, 12 mm from the wire, and
 // are closed whenever the arm moves in joint space, so they never sweep the other instrument.
 TEST_F(PlanningTest, HandoffOpensTheJawsOnlyInTheGraspZone) {

@@ -102,8 +102,15 @@ RegraspMotionValidator::Answer RegraspMotionValidator::checkSamples(const Pose& 
     const bool swap = MotionPrimitives::poseBefore(b, a);
     const Pose& first = swap ? b : a;
     const Pose& last = swap ? a : b;
-    if (mp_.transfer(first, last, ha, &samples) != MotionFailure::kNone) return answer;
     const MotionEnds ends{ends_.contains(first, ha), ends_.contains(last, ha)};
+    if (halves_) {
+      const int steps = mp_.transferSteps(first, last);
+      if (steps >= kHalvedSteps) {
+        answer.ok = transferInHalves(first, last, ha, steps, ends);
+        return answer;
+      }
+    }
+    if (mp_.transfer(first, last, ha, &samples) != MotionFailure::kNone) return answer;
     answer.ok = nr::checkMotion(mp_.world(), query_, samples, false, ends).ok;
     return answer;
   }
@@ -184,6 +191,60 @@ RegraspMotionValidator::Answer RegraspMotionValidator::checkHandoff(const Pose& 
     answer.route.via[arm - 1] = *via;
   }
   return Answer{};
+}
+
+bool RegraspMotionValidator::transferInHalves(const Pose& first, const Pose& last,
+                                              const HeldBy& held, int steps,
+                                              const MotionEnds& ends) const {
+  const int middle = steps / 2;
+  // Set by the half that fails: the other's inverse kinematics and scene query then stop.
+  std::atomic<bool> first_failed{false}, second_failed{false};
+  SceneQuery& other = *halves_->query;
+  // However this half ends (a check may throw), the helper's job, which refers to this frame,
+  // is waited for and both queries get their flags back.
+  struct Join {
+    const Halves& halves;
+    SceneQuery& own;
+    SceneQuery& other;
+    const std::atomic<bool>* own_cancel;
+    const std::atomic<bool>* other_cancel;
+    std::atomic<bool>& first_failed;
+    bool joined = false;
+    void wait() {
+      joined = true;
+      own.setCancel(own_cancel);
+      halves.helpers->wait(halves.helper);  // rethrows what the helper threw
+      other.setCancel(other_cancel);
+    }
+    ~Join() {
+      if (joined) return;
+      first_failed = true;
+      try {
+        wait();
+      } catch (...) {  // this thread's own error is the one on its way
+      }
+    }
+  } join{*halves_, query_, other, query_.cancel(), other.cancel(), first_failed};
+  other.setCancel(&first_failed);
+  bool second_ok = false;
+  halves_->helpers->start(halves_->helper, [&] {
+    thread_local std::vector<WorldSample> half;
+    half.clear();
+    second_ok = mp_.transferPart(first, last, held, middle, steps, &half, &first_failed) ==
+                    MotionFailure::kNone &&
+                nr::checkMotion(mp_.world(), other, half, false, MotionEnds{false, ends.last}).ok;
+    if (!second_ok) second_failed = true;
+  });
+  query_.setCancel(&second_failed);
+  thread_local std::vector<WorldSample> half;
+  half.clear();
+  const bool first_ok =
+      mp_.transferPart(first, last, held, 0, middle, &half, &second_failed) ==
+          MotionFailure::kNone &&
+      nr::checkMotion(mp_.world(), query_, half, false, MotionEnds{ends.first, false}).ok;
+  if (!first_ok) first_failed = true;
+  join.wait();
+  return first_ok && second_ok;
 }
 
 bool RegraspMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {

@@ -2,7 +2,8 @@
 // StateValidityChecker for hybrid states (World::checkState) and a MotionValidator that checks
 // the samples MotionPrimitives makes for a transfer or handoff (world/motion_check.h). Each pair
 // of them serves one planner on one thread and asks its own scene query, given at construction
-// (OMPL's RRT-Connect checks from the thread that runs its solve).
+// (OMPL's RRT-Connect checks from the thread that runs its solve); a long transfer may be checked
+// in halves, one on an idle helper thread's query (setHalves).
 #pragma once
 
 #include <ompl/base/MotionValidator.h>
@@ -13,8 +14,10 @@
 #include <memory>
 
 #include "planning/arm_path_planner.h"
+#include "planning/helper_threads.h"
 #include "planning/hybrid_state_space.h"
 #include "planning/shared_answers.h"
+#include "world/motion_check.h"
 #include "world/motion_primitives.h"
 
 namespace nr {
@@ -116,6 +119,20 @@ class RegraspMotionValidator : public ompl::base::MotionValidator {
   // The problem's start and goal: motions from or to them may begin inside the clearance.
   void setEnds(const ProblemEnds& ends) { ends_ = ends; }
 
+  // A second thread for long transfers, while it is idle (the polish, after the trees): a
+  // transfer of at least kHalvedSteps steps is then made and checked in two halves at once, the
+  // second half on helper `helper` of `helpers` and its scene `query`; the half that fails first
+  // cuts the other short. Its samples are the whole transfer's (they share the middle one) and
+  // each half keeps the rule of a motion (world/motion_check.h), so the answer keeps it too.
+  // Null: every motion is checked here, whole.
+  struct Halves {
+    HelperThreads* helpers = nullptr;
+    int helper = 0;
+    SceneQuery* query = nullptr;
+  };
+  static constexpr int kHalvedSteps = 32;
+  void setHalves(const Halves* halves) { halves_ = halves; }
+
  private:
   using Answer = MotionAnswers::Answer;
   using Key = MotionAnswers::Key;
@@ -127,6 +144,9 @@ class RegraspMotionValidator : public ompl::base::MotionValidator {
                       const Key& key) const;
   Answer checkHandoff(const Pose& at, const HeldBy& giver, const HeldBy& receiver,
                       const Key& key) const;
+  // `first` -> `last` in canonical order, of `steps` steps.
+  bool transferInHalves(const Pose& first, const Pose& last, const HeldBy& held, int steps,
+                        const MotionEnds& ends) const;
   const MotionPrimitives& mp_;
   SceneQuery& query_;
   CheckCounters& counters_;
@@ -136,6 +156,7 @@ class RegraspMotionValidator : public ompl::base::MotionValidator {
   long route_after_;
   std::shared_ptr<MotionAnswers> answers_;
   mutable long routes_planned_ = 0;
+  const Halves* halves_ = nullptr;
 };
 
 }  // namespace nr

@@ -343,7 +343,20 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
             r.fewer_found = true;
           }
       }
-      simplifier.mergeTransfers(r.path);
+      if (parallel) {
+        // The helpers are idle by now, and a merge is a few long transfer checks, often one:
+        // merged one run after another, each long transfer on two threads at once (its halves).
+        const RegraspMotionValidator::Halves halves{helpers_.get(), 0, queries[1]};
+        struct Whole {  // the kept validator forgets this frame's halves however the merge ends
+          RegraspMotionValidator& v;
+          ~Whole() { v.setHalves(nullptr); }
+        } whole{*validator};
+        simplifier.setFirstOf(nullptr);
+        validator->setHalves(&halves);
+        simplifier.mergeTransfers(r.path);
+      } else {
+        simplifier.mergeTransfers(r.path);
+      }
     }
   }
   // The route each handoff of the path takes, as checked.

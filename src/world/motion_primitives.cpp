@@ -120,14 +120,25 @@ bool MotionPrimitives::cartesianPath(int arm, const Pose& a, const Pose& b,
   return true;
 }
 
-MotionFailure MotionPrimitives::transferFrom(const Pose& a, const Pose& b, const HeldBy& held,
-                                             std::vector<WorldSample>* out) const {
-  const int n = std::max(
+int MotionPrimitives::transferSteps(const Pose& a, const Pose& b) const {
+  return std::max(
       1, static_cast<int>(std::ceil(std::max(translationDistance(a, b) / res_.max_step_m,
                                              rotationDistance(a, b) / res_.max_step_rad))));
+}
+
+MotionFailure MotionPrimitives::transferFrom(const Pose& a, const Pose& b, const HeldBy& held,
+                                             std::vector<WorldSample>* out) const {
+  return transferPart(a, b, held, 0, transferSteps(a, b), out);
+}
+
+MotionFailure MotionPrimitives::transferPart(const Pose& a, const Pose& b, const HeldBy& held,
+                                             int from, int to, std::vector<WorldSample>* out,
+                                             const std::atomic<bool>* stop) const {
+  const int n = transferSteps(a, b);
   const int h = held.arm - 1;
   const size_t first = out->size();
-  for (int i = 0; i <= n; ++i) {
+  for (int i = from; i <= to; ++i) {
+    if (stop && stop->load(std::memory_order_relaxed)) return MotionFailure::kUnreachable;
     WorldSample s;
     s.needle = interpolate(a, b, double(i) / n);
     const IkResult ik = ctx_.holdingJoints(held.arm, s.needle, held.grasp);

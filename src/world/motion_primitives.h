@@ -6,6 +6,7 @@
 // (world/motion_check.h); only whether they exist (IK within limits, no branch jump).
 #pragma once
 
+#include <atomic>
 #include <vector>
 
 #include "world/world.h"
@@ -74,6 +75,16 @@ class MotionPrimitives {
 
   // The canonical order of two poses: position, then orientation (unit quaternion, w >= 0).
   static bool poseBefore(const Pose& a, const Pose& b);
+
+  // A transfer from a to b taken in that direction (no canonical reversal) has
+  // transferSteps(a, b) + 1 samples; transferPart appends samples `from` .. `to` of them,
+  // inclusive, bit for bit as the whole transfer makes them (its continuity checked from its own
+  // first sample on), so that two parts sharing a sample make the whole between them. With
+  // `stop`, it gives up (kUnreachable) once *stop is set: another thread's part has failed.
+  int transferSteps(const Pose& a, const Pose& b) const;
+  MotionFailure transferPart(const Pose& a, const Pose& b, const HeldBy& held, int from, int to,
+                             std::vector<WorldSample>* out,
+                             const std::atomic<bool>* stop = nullptr) const;
 
  private:
   MotionFailure transferFrom(const Pose& a, const Pose& b, const HeldBy& held,

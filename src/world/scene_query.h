@@ -78,6 +78,7 @@ class SceneQuery {
   // ended stops within one query rather than one whole motion check. Such answers are not
   // answers; the caller drops what it concludes from them. nullptr: never cancelled.
   void setCancel(const std::atomic<bool>* cancel) { cancel_ = cancel; }
+  const std::atomic<bool>* cancel() const { return cancel_; }
 
  private:
   std::shared_ptr<const SceneModel> scene_;
