@@ -986,7 +986,8 @@ TEST(ParallelRRTConnectTest, TwoThreadsShareTheTreesAndFindAValidPath) {
   EXPECT_GT(data.numVertices(), 2u);
 }
 
-// A goal walled in on every side: the threads stop at the limit with no path.
+// A goal walled in on every side: the threads stop at the limit with no path. Each of two
+// threads has extended one tree only; one thread alone alternates between the two.
 TEST(ParallelRRTConnectTest, AnUnreachableGoalEndsAtTheLimitWithoutAPath) {
   ompl::RNG::setSeed(7);
   std::vector<std::shared_ptr<WallChecker>> checkers;
@@ -1013,6 +1014,21 @@ TEST(ParallelRRTConnectTest, AnUnreachableGoalEndsAtTheLimitWithoutAPath) {
   EXPECT_FALSE(pdef->hasSolution());
   EXPECT_GE(elapsed, 0.3);
   EXPECT_LT(elapsed, 0.3 + 1.0);  // a loaded machine's slack, not a speed claim
+  // Two threads: each extends one tree only, the first the start's, the second the goal's.
+  planner.joinHelpers();
+  const auto& by_thread = planner.extensions();
+  ASSERT_EQ(by_thread.size(), 2u);
+  EXPECT_GT(by_thread[0][0], 10);
+  EXPECT_EQ(by_thread[0][1], 0);
+  EXPECT_EQ(by_thread[1][0], 0);
+  EXPECT_GT(by_thread[1][1], 10);
+  // One thread alternates between them, as RRT-Connect does.
+  WallPlanner alone({sis[0]}, 0.84, 0.16);
+  EXPECT_EQ(alone.planner.solve(0.05), ompl::base::PlannerStatus::TIMEOUT);
+  const auto& one = alone.planner.extensions();
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_GT(one[0][0], 10);
+  EXPECT_LE(std::abs(one[0][0] - one[0][1]), 1);
 }
 
 // The second thread first aims at the other end. Here the first thread refuses every state but

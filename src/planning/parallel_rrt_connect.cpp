@@ -106,8 +106,20 @@ void ParallelRRTConnect::run(size_t thread, const ob::PlannerTerminationConditio
   } owned_sample{si, si.allocState()}, owned_scratch{si, si.allocState()};
   ob::State* sample = owned_sample.state;
   ob::State* scratch = owned_scratch.state;
-  // Threads start on different trees, so that both grow from the first iteration.
+  // One thread alternates between the trees, as RRT-Connect does. With several, each keeps one
+  // tree to extend (even threads the start's, odd ones the goal's) and connects the other to
+  // what it adds: the goal's tree refuses most targets at once (the new state does not hold,
+  // 1-2 us) where the start's tree checks a motion first (50-300 us), so alternating left both
+  // threads mostly on the start's tree; a thread of its own tries the goal's far more often,
+  // and its connects reach into the start's tree.
+  const bool alternate = threads_.size() == 1;
   bool start_tree = thread % 2 == 0;
+  // Counted here, and stored once however the loop ends (not shared while it runs).
+  struct Counted {
+    std::array<long, 2>& out;
+    std::array<long, 2> n{0, 0};
+    ~Counted() { out = n; }
+  } counted{extensions_[thread]};
   // The second thread's first extension aims at the other tree's root (goal bias, once): the
   // straight way between the ends, which one search tries only by chance, is often the way on
   // these problems, and it costs the second thread one iteration beside the first thread's.
@@ -116,7 +128,8 @@ void ParallelRRTConnect::run(size_t thread, const ob::PlannerTerminationConditio
     Tree& tree = start_tree ? start_ : goal_;
     Tree& other = start_tree ? goal_ : start_;
     const bool from_start = start_tree;
-    start_tree = !start_tree;
+    if (alternate) start_tree = !start_tree;
+    ++counted.n[from_start ? 0 : 1];
     if (straight) {
       si.copyState(sample, from_start ? goal_root_ : start_root_);
       straight = false;
@@ -171,6 +184,7 @@ ob::PlannerStatus ParallelRRTConnect::solve(const ob::PlannerTerminationConditio
   }
   if (goal_.nodes.size() == 0) return ob::PlannerStatus::INVALID_GOAL;
 
+  extensions_.assign(threads_.size(), {0, 0});
   // Only this thread asks `ptc` (a condition is not to be evaluated on two threads at once);
   // the helpers watch what it decided.
   finished_ = false;

@@ -1,6 +1,7 @@
 // Owns RRT-Connect with several threads growing the same two trees: each thread draws its own
-// samples (its own seed; the second first aims at the other end, once) and extends and
-// connects as RRT-Connect does, through its own
+// samples (its own seed; the second first aims at the other end, once), extends one tree (even
+// threads the start's, odd ones the goal's; one thread alternates, as RRT-Connect does) and
+// connects the other to what it added, as RRT-Connect does, through its own
 // SpaceInformation (its own space, interpolation and checkers on its own scene query), so that
 // every thread's checks are new work for one search. The first thread to connect the trees
 // ends the solve. Racing whole searches instead leaves the work of problems that are hard for
@@ -14,6 +15,7 @@
 #include <ompl/base/Planner.h>
 #include <ompl/datastructures/NearestNeighborsLinear.h>
 
+#include <array>
 #include <atomic>
 #include <exception>
 #include <mutex>
@@ -43,6 +45,9 @@ class ParallelRRTConnect : public ompl::base::Planner {
   // Set once the trees are connected (or the solve ends): the helper threads' checkers and
   // queries watch it, so that they answer at once, a check under way within one query.
   void setDoneFlag(std::atomic<bool>* flag) { on_solved_ = flag; }
+  // The last solve's extensions by thread: [0] of the start's tree, [1] of the goal's (each
+  // thread counts its own; read once the helpers are joined).
+  const std::vector<std::array<long, 2>>& extensions() const { return extensions_; }
 
  private:
   struct Motion {
@@ -72,6 +77,7 @@ class ParallelRRTConnect : public ompl::base::Planner {
   std::atomic<bool> solved_{false};
   std::atomic<bool> finished_{false};  // the first thread has stopped
   std::atomic<bool>* on_solved_ = nullptr;
+  std::vector<std::array<long, 2>> extensions_;
   std::vector<Motion*> path_;                      // start to goal, once solved
   const ompl::base::State* start_root_ = nullptr;  // the first start and the goal, in the trees
   const ompl::base::State* goal_root_ = nullptr;
