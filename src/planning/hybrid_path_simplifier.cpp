@@ -125,23 +125,18 @@ void HybridPathSimplifier::mergeRun(const std::vector<HybridState>& path, size_t
 
 bool HybridPathSimplifier::mergeTransfers(std::vector<HybridState>& path) const {
   if (path.size() < 3) return false;
-  // The runs of one holder: a merge never crosses a handoff, so each run is merged on its own,
-  // on whichever thread takes it (a FirstOf whose test never holds visits every run once).
-  std::vector<std::pair<size_t, size_t>> runs;
+  // The runs of one holder: a merge never crosses a handoff, so each run is merged on its own
+  // (one after another: with helpers, each long transfer is checked in halves on two threads,
+  // RegraspMotionValidator::setHalves).
+  std::vector<HybridState> out;
+  std::vector<size_t> kept;
   for (size_t a = 0; a < path.size();) {
     size_t b = a;
     while (b + 1 < path.size() && path[b + 1].held == path[a].held) ++b;
-    runs.emplace_back(a, b);
+    mergeRun(path, a, b, &kept);
+    for (size_t k : kept) out.push_back(path[k]);
     a = b + 1;
   }
-  std::vector<std::vector<size_t>> kept(runs.size());
-  firstOf(runs.size(), [&](size_t r, const HybridPathSimplifier& s) {
-    s.mergeRun(path, runs[r].first, runs[r].second, &kept[r]);
-    return false;
-  });
-  std::vector<HybridState> out;
-  for (const std::vector<size_t>& run : kept)
-    for (size_t k : run) out.push_back(path[k]);
   const bool changed = out.size() != path.size();
   path.swap(out);
   return changed;

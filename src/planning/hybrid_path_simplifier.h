@@ -68,11 +68,11 @@ class HybridPathSimplifier {
   bool fewestHandoffs(std::vector<HybridState>& path, DirectPoses& poses,
                       const Connect& connect = {}) const;
 
-  // reduceHandoffs and mergeTransfers try candidates in a fixed order and take the first that
-  // checks. A FirstOf finds that first one: the first i in [0, n) for which test(i, s) holds
-  // (n if none), `s` being the simplifier of the thread that tests i. Without one, this
-  // simplifier tests them in order; the planner's hands some to its helper threads, each with
-  // a simplifier on its own checkers (SharedFirstOf).
+  // reduceHandoffs tries candidates in a fixed order and takes the first that checks. A FirstOf
+  // finds that first one: the first i in [0, n) for which test(i, s) holds (n if none), `s` being
+  // the simplifier of the thread that tests i. Without one, this simplifier tests them in order;
+  // the planner's hands some to its helper threads, each with a simplifier on its own checkers
+  // (SharedFirstOf).
   using Test = std::function<bool(size_t, const HybridPathSimplifier&)>;
   using FirstOf = std::function<size_t(size_t, const Test&)>;
   void setFirstOf(FirstOf first_of) { first_of_ = std::move(first_of); }

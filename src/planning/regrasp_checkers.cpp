@@ -225,24 +225,27 @@ bool RegraspMotionValidator::transferInHalves(const Pose& first, const Pose& las
       }
     }
   } join{*halves_, query_, other, query_.cancel(), other.cancel(), first_failed};
+  // Samples `from` .. `to` made and checked on `query`, stopping once `stop` is set; sets `failed`
+  // when they do not hold (each thread has its own samples).
+  const auto half = [&](int from, int to, SceneQuery& query, const MotionEnds& half_ends,
+                        const std::atomic<bool>& stop, std::atomic<bool>& failed) {
+    thread_local std::vector<WorldSample> samples;
+    samples.clear();
+    const bool ok =
+        mp_.transferPart(first, last, held, from, to, &samples, &stop) == MotionFailure::kNone &&
+        nr::checkMotion(mp_.world(), query, samples, false, half_ends).ok;
+    if (!ok) failed = true;
+    return ok;
+  };
   other.setCancel(&first_failed);
   bool second_ok = false;
   halves_->helpers->start(halves_->helper, [&] {
-    thread_local std::vector<WorldSample> half;
-    half.clear();
-    second_ok = mp_.transferPart(first, last, held, middle, steps, &half, &first_failed) ==
-                    MotionFailure::kNone &&
-                nr::checkMotion(mp_.world(), other, half, false, MotionEnds{false, ends.last}).ok;
-    if (!second_ok) second_failed = true;
+    second_ok =
+        half(middle, steps, other, MotionEnds{false, ends.last}, first_failed, second_failed);
   });
   query_.setCancel(&second_failed);
-  thread_local std::vector<WorldSample> half;
-  half.clear();
   const bool first_ok =
-      mp_.transferPart(first, last, held, 0, middle, &half, &second_failed) ==
-          MotionFailure::kNone &&
-      nr::checkMotion(mp_.world(), query_, half, false, MotionEnds{ends.first, false}).ok;
-  if (!first_ok) first_failed = true;
+      half(0, middle, query_, MotionEnds{ends.first, false}, second_failed, first_failed);
   join.wait();
   return first_ok && second_ok;
 }

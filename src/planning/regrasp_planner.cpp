@@ -343,20 +343,16 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
             r.fewer_found = true;
           }
       }
-      if (parallel) {
-        // The helpers are idle by now, and a merge is a few long transfer checks, often one:
-        // merged one run after another, each long transfer on two threads at once (its halves).
-        const RegraspMotionValidator::Halves halves{helpers_.get(), 0, queries[1]};
-        struct Whole {  // the kept validator forgets this frame's halves however the merge ends
-          RegraspMotionValidator& v;
-          ~Whole() { v.setHalves(nullptr); }
-        } whole{*validator};
-        simplifier.setFirstOf(nullptr);
-        validator->setHalves(&halves);
-        simplifier.mergeTransfers(r.path);
-      } else {
-        simplifier.mergeTransfers(r.path);
-      }
+      // The helpers are idle by now, and a merge is a few long transfer checks, often one: with
+      // helpers, each long transfer is checked on two threads at once (its halves).
+      const RegraspMotionValidator::Halves halves{helpers_.get(), 0,
+                                                  parallel ? queries[1] : nullptr};
+      struct Whole {  // the kept validator forgets this frame's halves however the merge ends
+        RegraspMotionValidator& v;
+        ~Whole() { v.setHalves(nullptr); }
+      } whole{*validator};
+      if (parallel) validator->setHalves(&halves);
+      simplifier.mergeTransfers(r.path);
     }
   }
   // The route each handoff of the path takes, as checked.
