@@ -247,10 +247,9 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
     for (const ob::State* st : path->getStates())
       r.path.push_back(HybridState{HybridStateSpace::pose(st), HybridStateSpace::heldBy(st)});
     if (config_.simplify) {
-      // Simplifying shares the solve's time limit, and takes at most kSimplifyBudget of it: it
-      // is a polish, not a second search.
-      constexpr double kSimplifyBudget = 0.2;
-      const auto deadline = deadlineIn(std::min(time_left(), kSimplifyBudget));
+      // The polish shares the solve's time limit, and takes at most its own budget of it.
+      const auto polish_start = std::chrono::steady_clock::now();
+      const auto deadline = deadlineIn(std::min(time_left(), config_.polish_budget_s));
       HybridPathSimplifier simplifier(ctx_, *checker, *validator, deadline, &counters);
       // The helpers test candidates of the polish too, each on its own checkers.
       std::vector<std::unique_ptr<HybridPathSimplifier>> helper_simplifiers;
@@ -270,6 +269,8 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
           return shared_first_of(n, test);
         });
       simplifier.reduceHandoffs(r.path);
+      // What the polish spent before the merge: the direct search's time is its own.
+      const auto reduced_in = std::chrono::steady_clock::now() - polish_start;
       if (!leg && config_.fewest_handoff_attempts > 0 &&
           countHandoffs(r.path) > handoffCount(ctx_.grasps, start.held, goal.held)) {
         // Its own share of the limit, and in proportion to what the search took (with a floor,
@@ -297,7 +298,6 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
           HybridPathSimplifier direct(ctx_, *t.checker, *t.validator, until, t.counters.get());
           // A leg the straight transfer cannot make is searched like a problem of its own, on
           // this thread's query, briefly: a pose whose leg is hard is one of many.
-          constexpr double kLegLimit = 0.1;
           unsigned legs = 0;
           auto connect = [&](const HybridState& a, const HybridState& b,
                              std::vector<HybridState>* out) {
@@ -305,7 +305,7 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
                 std::chrono::duration<double>(until - std::chrono::steady_clock::now()).count();
             if (left <= 0) return false;
             const PlanningResult way = search(
-                {queries[i]}, a, b, std::min(left, kLegLimit),
+                {queries[i]}, a, b, std::min(left, config_.leg_limit_s),
                 (seed + static_cast<unsigned>(i)) * 2654435761u + ++legs, stop, true, &fewer_done);
             t.counters->state_checks += way.state_checks;
             t.counters->motion_checks += way.motion_checks;
@@ -352,7 +352,14 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
         ~Whole() { v.setHalves(nullptr); }
       } whole{*validator};
       if (parallel) validator->setHalves(&halves);
-      simplifier.mergeTransfers(r.path);
+      // The merge has what reduceHandoffs left of the polish's budget, within the time limit.
+      // (Counted from the polish's start, the direct search's time, itself budgeted, was taken
+      // from the merge's: on a machine ten times slower than ours the merge was cut short.)
+      const double reduced_s = std::chrono::duration<double>(reduced_in).count();
+      const auto merge_deadline =
+          deadlineIn(std::min(time_left(), std::max(0.0, config_.polish_budget_s - reduced_s)));
+      HybridPathSimplifier merger(ctx_, *checker, *validator, merge_deadline, &counters);
+      merger.mergeTransfers(r.path);
     }
   }
   // The route each handoff of the path takes, as checked.

@@ -37,9 +37,18 @@ struct PlannerConfig {
   // took at most 3.7 times the search, and 47 ms.)
   double fewest_handoff_search_multiple = 20;
   double fewest_handoff_floor_s = 0.1;
+  // A leg of the direct search that the straight transfer cannot make is searched for this long
+  // at most: a pose whose leg is hard is one of many.
+  double leg_limit_s = 0.1;
+  // The polish (reduceHandoffs, then mergeTransfers) takes at most this much of the time left
+  // after the search: it is a polish, not a second search. The direct search between them has
+  // its own budget, above, and does not spend this one.
+  double polish_budget_s = 0.2;
   // Threads on one solve: each grows the same two RRT-Connect trees from its own samples (its
   // own seed), and the first to connect them wins (ParallelRRTConnect). One thread is OMPL's
-  // RRT-Connect, deterministic given the seed; more are not.
+  // RRT-Connect, deterministic given the seed while none of the budgets in seconds above binds
+  // (on a machine slow enough, one does, and the plan is the one that budget allowed); more
+  // threads are not.
   int planner_threads = 1;
   MotionResolution resolution;
   static PlannerConfig paper();
