@@ -40,6 +40,18 @@ namespace ob = ompl::base;
 class PlanningTest : public SceneFixture {
  protected:
   HybridState state(const StateSpec& s) const { return resolveState(ctx(), s, "test", "state"); }
+  // The default planner with its budgets in seconds (the polish's, the direct search's floor, a
+  // leg's) far above what these solves spend (a polish of about 20 ms here): two solves then
+  // compare check for check on any machine. With the defaults, on a machine about ten times
+  // slower than ours (a CI run, or this one under faketime x10-x20), the polish was cut short
+  // in one solve and not in the other.
+  static PlannerConfig withoutTimeBudgets() {
+    PlannerConfig c = PlannerConfig::defaults();
+    c.polish_budget_s = 30;
+    c.fewest_handoff_floor_s = 30;  // then its share of the time limit bounds it: 3 s of 30
+    c.leg_limit_s = 30;
+    return c;
+  }
 };
 
 TEST_F(PlanningTest, StateSpacePassesOmplSanityChecksForANonMetricSpace) {
@@ -394,7 +406,7 @@ TEST_F(PlanningTest, PaperExampleIsSolvedAndTheSameSeedGivesTheSamePlan) {
   EXPECT_EQ(g.held.arm, 1);
   EXPECT_EQ(g.held.grasp, 147);
   EXPECT_EQ(handoffCount(ctx().grasps, s.held, g.held), 3);
-  RegraspPlanner planner(ctx());
+  RegraspPlanner planner(ctx(), withoutTimeBudgets());
   const PlanningResult a = planner.solve(s, g, 30.0, p.seed);
   const PlanningResult b = planner.solve(s, g, 30.0, p.seed);
   ASSERT_TRUE(a.solved);
@@ -421,7 +433,7 @@ TEST_F(PlanningTest, ASolveAfterAnotherIsTheSameAsTheFirst) {
   ProblemGenerator gen(ctx(), BenchRunner::problemSeed(1, 3, 23));
   const Problem p = gen.generate(3);
   const Problem q = loadProblem(defaultProblemPath(), ctx().grasps.size());
-  RegraspPlanner planner(ctx());
+  RegraspPlanner planner(ctx(), withoutTimeBudgets());
   const PlanningResult first = planner.solve(state(p.start), state(p.goal), 30.0, p.seed);
   ASSERT_TRUE(first.solved);
   ASSERT_GT(first.routes_planned, 0);
