@@ -248,7 +248,6 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
       r.path.push_back(HybridState{HybridStateSpace::pose(st), HybridStateSpace::heldBy(st)});
     if (config_.simplify) {
       // The polish shares the solve's time limit, and takes at most its own budget of it.
-      const auto polish_start = std::chrono::steady_clock::now();
       const auto deadline = deadlineIn(std::min(time_left(), config_.polish_budget_s));
       HybridPathSimplifier simplifier(ctx_, *checker, *validator, deadline, &counters);
       // The helpers test candidates of the polish too, each on its own checkers.
@@ -269,8 +268,9 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
           return shared_first_of(n, test);
         });
       simplifier.reduceHandoffs(r.path);
-      // What the polish spent before the merge: the direct search's time is its own.
-      const auto reduced_in = std::chrono::steady_clock::now() - polish_start;
+      // What is left of the polish's budget, for the merge: the direct search's time is its own.
+      const double polish_left_s =
+          std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
       if (!leg && config_.fewest_handoff_attempts > 0 &&
           countHandoffs(r.path) > handoffCount(ctx_.grasps, start.held, goal.held)) {
         // Its own share of the limit, and in proportion to what the search took (with a floor,
@@ -355,9 +355,7 @@ PlanningResult RegraspPlanner::search(const std::vector<SceneQuery*>& queries,
       // The merge has what reduceHandoffs left of the polish's budget, within the time limit.
       // (Counted from the polish's start, the direct search's time, itself budgeted, was taken
       // from the merge's: on a machine ten times slower than ours the merge was cut short.)
-      const double reduced_s = std::chrono::duration<double>(reduced_in).count();
-      const auto merge_deadline =
-          deadlineIn(std::min(time_left(), std::max(0.0, config_.polish_budget_s - reduced_s)));
+      const auto merge_deadline = deadlineIn(std::min(time_left(), std::max(0.0, polish_left_s)));
       HybridPathSimplifier merger(ctx_, *checker, *validator, merge_deadline, &counters);
       merger.mergeTransfers(r.path);
     }
