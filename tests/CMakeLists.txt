@@ -1,6 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Every test binary's main(): each test process works in a folder of its own (test_main.cpp).
+add_library(nr_test_main STATIC test_main.cpp)
+target_link_libraries(nr_test_main PUBLIC GTest::gtest)
+
 # nr_test(name [layer libraries]): a suite linking the layers it tests (default: all of them),
 # so a suite of a lower layer shows that layer stands alone.
 function(nr_test name)
@@ -9,7 +13,7 @@ function(nr_test name)
     set(libs nr_benchmark nr_rendering)
   endif()
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE ${libs} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${libs} nr_test_main)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
