@@ -58,7 +58,8 @@ add_library(nr_core STATIC
   src/kinematics/se3.cpp
   src/grasps/grasp_set.cpp
   src/grasps/handoff_rules.cpp
-  src/core/bench_results.cpp)
+  src/core/bench_results.cpp
+  src/core/input_file.cpp)
 target_include_directories(nr_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(nr_core PUBLIC Eigen3::Eigen)
 
@@ -85,6 +86,7 @@ find_package(ompl 1.5 REQUIRED)
 
 add_library(nr_world STATIC
   src/world/scene_model.cpp
+  src/world/scene_files.cpp
   src/world/scene_query.cpp
   src/world/world.cpp
   src/world/motion_primitives.cpp

@@ -11,6 +11,12 @@
 
 namespace nr {
 
+// A planning time limit is a number of seconds in (0, kMaxTimeLimitS]: a day, far past any solve,
+// and small enough that no deadline computed from it overflows. NaN and infinities are not.
+inline constexpr double kMaxTimeLimitS = 86400;
+inline bool validTimeLimit(double seconds) { return seconds > 0 && seconds <= kMaxTimeLimitS; }
+inline constexpr const char* kTimeLimitRule = "must be a number of seconds in (0, 86400]";
+
 struct StateSpec {
   int arm = 1;
   int grasp = 0;

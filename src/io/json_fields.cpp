@@ -2,21 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <vector>
+
+#include "core/input_file.h"
 
 namespace nr {
 
 using nlohmann::json;
 
-json JsonReader::parseFile() const {
-  std::ifstream in(file_, std::ios::binary);
-  if (!in) fail("", "file not found or unreadable");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseText(ss.str());
-}
+json JsonReader::parseFile() const { return parseText(readInputFile(file_)); }
 
 json JsonReader::parseText(const std::string& text) const {
   try {

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "core/input_file.h"
 #include "io/atomic_file.h"
 #include "io/json_fields.h"
 #include "io/paths.h"
@@ -74,8 +75,8 @@ static Problem parseProblemJson(const JsonReader& r, const json& j, int grasp_co
     if (scene.empty()) r.fail("scene", "is empty");
     if (scene.is_relative()) scene = std::filesystem::path(path).parent_path() / scene;
     p.scene = scene.lexically_normal().string();
-    std::error_code ec;  // a hostile name (too long, bad bytes) is an answer, not an exception
-    if (!std::filesystem::is_regular_file(p.scene, ec)) r.fail("scene", "no such file: " + p.scene);
+    const std::string why = inputFileProblem(p.scene);
+    if (!why.empty()) r.fail("scene", p.scene + " " + why);
   }
   p.start = readState(r, r.field(j, "", "start"), "start", grasp_count);
   const json& goal = r.field(j, "", "goal");
@@ -85,8 +86,7 @@ static Problem parseProblemJson(const JsonReader& r, const json& j, int grasp_co
     p.goal = readState(r, goal, "goal", grasp_count);
   if (j.contains("time_limit_s")) {
     p.time_limit_s = r.number(j["time_limit_s"], "time_limit_s");
-    if (!(p.time_limit_s > 0 && p.time_limit_s <= 86400))
-      r.fail("time_limit_s", "must be in (0, 86400] s");
+    if (!validTimeLimit(p.time_limit_s)) r.fail("time_limit_s", kTimeLimitRule);
   }
   if (j.contains("seed"))
     p.seed = static_cast<unsigned>(r.integer(j["seed"], "seed", 0, 4294967295L));

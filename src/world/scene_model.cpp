@@ -7,6 +7,7 @@
 #include <mutex>
 
 #include "core/input_error.h"
+#include "world/scene_files.h"
 #include "world/scene_query.h"
 
 namespace nr {
@@ -36,13 +37,14 @@ SceneModel::~SceneModel() {
 std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
   static std::once_flag once;
   std::call_once(once, [] { mju_user_warning = warnToStderr; });
-  if (!std::ifstream(path).good()) throw InputError(path, "", "scene file not found or unreadable");
+  checkSceneFiles(path);
   char error[1000] = "";
   mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
   if (!m) throw InputError(path, "", std::string("scene does not compile: ") + error);
   std::shared_ptr<SceneModel> s(new SceneModel());
   s->model_ = m;
   s->path_ = path;
+  checkCompiledScene(m, path);
 
   for (int a = 1; a <= 2; ++a) {
     ArmIndex& arm = s->arms_[static_cast<size_t>(a - 1)];
