@@ -69,6 +69,7 @@ add_library(nr_io STATIC
   src/io/problem_file.cpp
   src/io/plan_file.cpp
   src/io/report_file.cpp
+  src/io/run_folder.cpp
   src/io/bench_file.cpp)
 target_link_libraries(nr_io PUBLIC nr_core nlohmann_json::nlohmann_json)
 
@@ -127,7 +128,7 @@ add_library(nr_rendering STATIC
 target_include_directories(nr_rendering PUBLIC ${OSMESA_INCLUDE_DIR})
 target_link_libraries(nr_rendering PUBLIC nr_world nr_io PNG::PNG ${OSMESA_LIBRARY})
 
-add_library(nr_pipeline STATIC src/pipeline/pipeline.cpp)
+add_library(nr_pipeline STATIC src/pipeline/pipeline.cpp src/pipeline/run_signals.cpp)
 target_link_libraries(nr_pipeline PUBLIC nr_planning nr_simulation)
 
 add_library(nr_benchmark STATIC

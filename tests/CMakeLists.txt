@@ -83,6 +83,10 @@ nr_test(test_bench)
 target_compile_definitions(test_bench PRIVATE NR_TOOL_DIR="$<TARGET_FILE_DIR:regrasp-bench>")
 add_dependencies(test_bench regrasp-bench)
 
+nr_test(test_outputs)
+target_compile_definitions(test_outputs PRIVATE NR_TOOL_DIR="$<TARGET_FILE_DIR:simulate-and-verify>")
+add_dependencies(test_outputs simulate-and-verify)
+
 nr_test(test_bad_inputs)
 target_compile_definitions(test_bad_inputs PRIVATE NR_TOOL_DIR="$<TARGET_FILE_DIR:simulate-and-verify>")
 add_dependencies(test_bad_inputs simulate-and-verify)

@@ -2,7 +2,9 @@
 // the right exit status and a message naming the file, the field and the reason. Never a crash,
 // a hang or a silent default.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -269,6 +271,18 @@ TEST(BadInputTable, FlagsAndOutputDirectories) {
   EXPECT_EQ(run("--time-limit -1", "neg_limit").code, 2);
   EXPECT_EQ(run("--seed abc", "seed_abc").code, 2);
   EXPECT_EQ(run("--frobnicate", "unknown_flag").code, 2);
+  // Time limits that mean nothing, or past a day (a deadline from 1e308 s overflows).
+  for (const char* limit : {"nan", "inf", "-inf", "1e10", "1e308", "0"}) {
+    const Outcome o = run(std::string("--time-limit ") + limit, "limit");
+    EXPECT_EQ(o.code, 2) << limit << ": " << o.err;
+    EXPECT_NE(o.err.find("--time-limit: must be a number of seconds in (0, 86400]"),
+              std::string::npos)
+        << limit << ": " << o.err;
+  }
+  const Outcome empty_video = run("--video ''", "empty_video");
+  EXPECT_EQ(empty_video.code, 2) << empty_video.err;
+  EXPECT_NE(empty_video.err.find("--video: must name an .mp4 file"), std::string::npos)
+      << empty_video.err;
   // A directory that cannot be written: a path under a regular file.
   write("bad_inputs_file", "x");
   const int status = std::system((std::string(NR_TOOL_DIR) +
@@ -300,4 +314,88 @@ TEST(FuzzRegressions, KeptInputsAreRefusedCleanly) {
   }
   EXPECT_GE(n, 1);
 }
+}  // namespace nr
+
+namespace nr {
+namespace {
+
+// A binary STL of `faces` triangles (all degenerate: only their count matters here).
+void writeStl(const fs::path& p, uint32_t faces) {
+  std::ofstream out(p, std::ios::binary);
+  const std::string header(80, '\0');
+  out.write(header.data(), 80);
+  out.write(reinterpret_cast<const char*>(&faces), 4);
+  const std::string face(50, '\0');
+  for (uint32_t i = 0; i < faces; ++i) out.write(face.data(), 50);
+}
+
+// The default scene with `edit` applied to its text.
+fs::path sceneWith(const std::string& name, const std::function<void(std::string&)>& edit) {
+  std::string xml = test::readFile(defaultScenePath());
+  edit(xml);
+  const fs::path p = fs::absolute(fs::path("bad_scenes") / name);
+  write(p, xml);
+  return p;
+}
+
+}  // namespace
+
+// Files that are no files (devices, pipes), or too big, and scenes that would hang MuJoCo: each
+// refused at once with exit 2, naming the file and why; never read forever or loaded for minutes.
+TEST(BadInputTable, HostileFilesAndScenesAreRefusedWithoutHanging) {
+  fs::create_directories("bad_scenes");
+  ASSERT_EQ(::mkfifo("bad_scenes/fifo.json", 0644), 0);
+  {
+    // 65 MiB, past the 64 MiB bound (sparse: it takes no space).
+    std::ofstream big("bad_scenes/big.json");
+    big.seekp((65 << 20) - 1);
+    big << ' ';
+  }
+  writeStl("bad_scenes/huge.stl", 60000);
+  const fs::path no_step = sceneWith("no_step.xml", [](std::string& x) {
+    x.replace(x.find("timestep=\"0.0005\""), 17, "timestep=\"0\"");
+  });
+  const fs::path huge_mesh = sceneWith("huge_mesh.xml", [](std::string& x) {
+    x.replace(x.find("<worldbody>"), 11,
+              "<asset><mesh name=\"huge\" file=\"huge.stl\"/></asset><worldbody><geom "
+              "type=\"mesh\" mesh=\"huge\" pos=\"0 0.3 0\" contype=\"0\" conaffinity=\"0\"/>");
+  });
+  fs::create_symlink("/dev/zero", "bad_scenes/zero.xml");
+  auto withScene = [](const std::string& name, const fs::path& scene) {
+    json p = baseProblem();
+    p["scene"] = scene.string();
+    const fs::path f = fs::path("bad_scenes") / name;
+    write(f, p.dump());
+    return f.string();
+  };
+  struct Row {
+    std::string args, file, says;
+  };
+  const std::vector<Row> rows = {
+      {"--problem /dev/zero", "/dev/zero", "is not a regular file"},
+      {"--problem /dev/urandom", "/dev/urandom", "is not a regular file"},
+      {"--problem bad_scenes/fifo.json", "fifo.json", "is not a regular file"},
+      {"--problem bad_scenes/big.json", "big.json", "an input file may be at most 64.0 MiB"},
+      {"--problem bad_scenes", "bad_scenes", "is a folder"},
+      {"--plan /dev/zero", "/dev/zero", "is not a regular file"},
+      {"--plan bad_scenes/fifo.json", "fifo.json", "is not a regular file"},
+      {"--problem " + withScene("p_no_step.json", no_step), "no_step.xml",
+       "option.timestep: is 0 s; it must be in (0, 0.01] s"},
+      {"--problem " + withScene("p_huge_mesh.json", huge_mesh), "huge_mesh.xml",
+       "mesh huge.stl: the scene's meshes have 60000 faces"},
+      {"--problem " + withScene("p_zero.json", fs::absolute("bad_scenes/zero.xml")), "zero.xml",
+       "is not a regular file"},
+  };
+  for (const Row& r : rows) {
+    const int status =
+        std::system(("timeout 60 " + std::string(NR_TOOL_DIR) + "/simulate-and-verify " + r.args +
+                     " --no-render --out bad_out > /dev/null 2> bad_hostile.stderr")
+                        .c_str());
+    const std::string err = test::readFile("bad_hostile.stderr");
+    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << r.args << ": " << err;
+    EXPECT_NE(err.find(r.file), std::string::npos) << r.args << " names " << r.file << ": " << err;
+    EXPECT_NE(err.find(r.says), std::string::npos) << r.args << " says " << r.says << ": " << err;
+  }
+}
+
 }  // namespace nr

@@ -1,6 +1,7 @@
 // regrasp-bench as a user runs it: a few trials per case, its JSON, OMPL log (read back by
 // OMPL's own ompl_benchmark_statistics when installed), figure and problem files; the same
 // results with one thread or two; Ctrl-C keeps the finished trials. No timing assertions.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <ompl/config.h>
 #include <signal.h>
@@ -105,6 +106,29 @@ TEST(RegraspBench, BadFlagsAreRefused) {
   EXPECT_EQ(sh(bench() + " --trials 0 > /dev/null 2>&1"), 2);
   EXPECT_EQ(sh(bench() + " --trials 1 --out /nonexistent/dir/r.json > /dev/null 2>&1"), 2);
   EXPECT_EQ(sh(bench() + " --help > /dev/null 2>&1"), 0);
+  // Time limits that mean nothing, or past a day (a deadline from 1e308 s overflows), are
+  // refused as simulate-and-verify refuses them; so are outputs that cannot be written, before
+  // the first trial (a folder named as the results file, a folder for problems under a file).
+  std::ofstream("bench_a_file") << "x";
+  struct Row {
+    std::string args, says;
+  };
+  for (const Row& row : std::vector<Row>{
+           {"--time-limit nan", "--time-limit: must be a number of seconds in (0, 86400]"},
+           {"--time-limit inf", "(0, 86400]"},
+           {"--time-limit 1e10", "(0, 86400]"},
+           {"--time-limit -1", "(0, 86400]"},
+           {"--out " + fs::current_path().string(), "is a folder, not a file"},
+           {"--plot bench_a_file/p.svg", "--plot"},
+           {"--write-problems bench_a_file/problems", "--write-problems"}}) {
+    const int code =
+        sh("timeout 60 " + bench() + " --trials 1 " + row.args + " > /dev/null 2> bench_bad.txt");
+    const std::string err = test::readFile("bench_bad.txt");
+    EXPECT_EQ(code, 2) << row.args << ": " << err;
+    EXPECT_NE(err.find(row.says), std::string::npos) << row.args << ": " << err;
+    // Refused before any trial ran: no table printed, nothing written.
+    EXPECT_EQ(err.find("trials"), std::string::npos) << row.args << ": " << err;
+  }
 }
 
 TEST(RegraspBench, TwoThreadsGiveTheSameResultsAsOneApartFromTiming) {
@@ -123,28 +147,44 @@ TEST(RegraspBench, TwoThreadsGiveTheSameResultsAsOneApartFromTiming) {
   }
 }
 
-TEST(RegraspBench, CtrlCStopsCleanlyAndKeepsTheFinishedTrials) {
+// A stopped benchmark prints the trials it finished and writes none of its files: each keeps the
+// previous complete run's contents, and no temporary file is left beside them.
+TEST(RegraspBench, CtrlCOrSigtermStopsCleanlyKeepingThePreviousOutputs) {
   fs::create_directories("bench_sigint");
-  fs::remove("bench_sigint/r.json");
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const std::string b = bench();
-    execl(b.c_str(), b.c_str(), "--trials", "100000", "--out", "bench_sigint/r.json",
-          static_cast<char*>(nullptr));
-    _exit(127);
+  ASSERT_EQ(std::system((bench() + " --trials 1 --handoffs 1 --out bench_sigint/r.json --plot "
+                                   "bench_sigint/p.svg > /dev/null 2>&1")
+                            .c_str()),
+            0);
+  const std::string before = test::readFile("bench_sigint/r.json");
+  const std::string plot_before = test::readFile("bench_sigint/p.svg");
+  for (const int sig : {SIGINT, SIGTERM}) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      const int fd = ::open("bench_sigint/stdout.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 1);
+      const std::string b = bench();
+      execl(b.c_str(), b.c_str(), "--trials", "100000", "--out", "bench_sigint/r.json", "--plot",
+            "bench_sigint/p.svg", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    // Let it finish some trials (each takes milliseconds), then stop it.
+    std::this_thread::sleep_for(std::chrono::seconds(3));
+    kill(pid, sig);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
+    EXPECT_EQ(test::readFile("bench_sigint/r.json"), before);
+    EXPECT_EQ(test::readFile("bench_sigint/p.svg"), plot_before);
+    // The finished trials are printed: a table row with some successes.
+    const std::string printed = test::readFile("bench_sigint/stdout.txt");
+    EXPECT_NE(printed.find("default  1 handoff"), std::string::npos) << printed;
+    for (const auto& e : fs::directory_iterator("bench_sigint")) {
+      const std::string name = e.path().filename().string();
+      EXPECT_TRUE(name == "r.json" || name == "p.svg" || name == "stdout.txt") << name;
+    }
   }
-  // Let it finish some trials (each takes milliseconds), then interrupt.
-  std::this_thread::sleep_for(std::chrono::seconds(3));
-  kill(pid, SIGINT);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130);
-  const json r = readJson("bench_sigint/r.json");  // whole, valid JSON
-  EXPECT_GT(r["trials"].size(), 0u);
-  EXPECT_LT(r["trials"].size(), 300000u);
-  for (const auto& t : r["trials"]) EXPECT_TRUE(t.contains("solved"));
 }
 
 // The cost model's states each carry their own allowed contacts: a state held by PSM2 is queried
@@ -212,6 +252,13 @@ TEST(RegraspBench, GivenProblemFilesAreRunAndBadOnesRefused) {
   const std::string e3 = test::readFile("bench_given/e3.txt");
   EXPECT_NE(e3.find("bench_given/broken/a.json"), std::string::npos) << e3;
   EXPECT_EQ(sh(bench() + " --planner-threads 0 > /dev/null 2>&1"), 2);
+  // A problem that is a link to a device is refused, not read forever.
+  fs::create_directories("bench_given/device");
+  fs::create_symlink("/dev/zero", "bench_given/device/zero.json");
+  EXPECT_EQ(
+      sh("timeout 60 " + bench() + " --problems bench_given/device > bench_given/e4.txt 2>&1"), 2);
+  const std::string e4 = test::readFile("bench_given/e4.txt");
+  EXPECT_NE(e4.find("zero.json: is not a regular file"), std::string::npos) << e4;
 }
 
 }  // namespace nr

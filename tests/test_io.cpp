@@ -9,10 +9,13 @@
 #include <sstream>
 
 #include "core/input_error.h"
+#include "core/input_file.h"
+#include "core/run_errors.h"
 #include "io/atomic_file.h"
 #include "io/json_fields.h"
 #include "io/plan_file.h"
 #include "io/problem_file.h"
+#include "io/run_folder.h"
 #include "read_file.h"
 
 namespace nr {
@@ -175,9 +178,114 @@ TEST(AtomicFile, CommitReplacesTheFileWholeAndAnAbandonedWriteLeavesItAlone) {
     f.commit();
   }
   EXPECT_EQ(readFile(path), "second");
-  EXPECT_THROW(writeFileAtomically((dir / "no_such_dir" / "x.txt").string(), "x"),
-               std::runtime_error);
+  // What the system refuses is an environment error with its reason, not a bug.
+  try {
+    writeFileAtomically((dir / "no_such_dir" / "x.txt").string(), "x");
+    ADD_FAILURE() << "a file in a missing folder was written";
+  } catch (const EnvironmentError& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_dir/x.txt: No such file or directory"),
+              std::string::npos)
+        << e.what();
+  }
   fs::remove_all(dir);
+}
+
+TEST(AtomicFile, WritabilityIsProbedWithoutTouchingTheUsersFiles) {
+  fs::create_directories("probe_dir");
+  std::ofstream("probe_dir/r.json") << "mine";
+  std::ofstream("probe_dir/r.json.probe") << "mine too";
+  EXPECT_EQ(unwritableFileProblem("probe_dir/r.json"), "");
+  EXPECT_EQ(readFile("probe_dir/r.json"), "mine");
+  EXPECT_EQ(readFile("probe_dir/r.json.probe"), "mine too");
+  size_t entries = 0;
+  for (auto it = fs::directory_iterator("probe_dir"); it != fs::directory_iterator(); ++it)
+    ++entries;
+  EXPECT_EQ(entries, 2u);
+  EXPECT_EQ(unwritableFileProblem("probe_dir"), "is a folder, not a file");
+  EXPECT_NE(unwritableFileProblem("probe_dir/r.json/under_a_file"), "");
+  EXPECT_EQ(unwritableFolderProblem("probe_dir/made/here"), "");
+  EXPECT_TRUE(fs::is_directory("probe_dir/made/here"));
+}
+
+TEST(InputFile, OnlyRegularFilesWithinTheBoundAreRead) {
+  EXPECT_EQ(inputFileProblem("/dev/zero"), "is not a regular file (a device, a pipe or a socket)");
+  ASSERT_EQ(::mkfifo("input_fifo", 0644), 0);
+  // Opened without blocking: a FIFO with no writer is refused at once.
+  EXPECT_EQ(inputFileProblem("input_fifo"), "is not a regular file (a device, a pipe or a socket)");
+  EXPECT_EQ(inputFileProblem("."), "is a folder, not a file");
+  EXPECT_EQ(inputFileProblem("no_such_input"), "no such file");
+  std::ofstream("input_small") << "0123456789";
+  EXPECT_EQ(inputFileProblem("input_small"), "");
+  EXPECT_EQ(readInputFile("input_small"), "0123456789");
+  EXPECT_EQ(inputFileProblem("input_small", 9), "is 0.0 MiB; an input file may be at most 0.0 MiB");
+  try {
+    readInputFile("/dev/urandom");
+    ADD_FAILURE() << "a device was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "/dev/urandom: is not a regular file (a device, a pipe or a socket)");
+  }
+}
+
+// A run's folder is replaced whole or not at all, never while another run writes it, and never
+// when it holds something no run wrote.
+TEST(RunFolder, ACommittedRunReplacesTheFolderWholeAndAnAbandonedOneLeavesIt) {
+  fs::remove_all("runs");
+  {
+    RunFolder first("runs/out", "--out");
+    EXPECT_TRUE(fs::is_directory(first.staging()));
+    EXPECT_FALSE(fs::exists("runs/out"));  // nothing in place before the commit
+    std::ofstream(first.staging() / "plan.json") << "first";
+    std::ofstream(first.staging() / "report.json") << "{\"files\": [\"plan.json\", \"notes.txt\"]}";
+    std::ofstream(first.staging() / "notes.txt") << "listed";
+    first.commit();
+  }
+  EXPECT_EQ(readFile("runs/out/plan.json"), "first");
+  {
+    RunFolder second("runs/out", "--out");
+    std::ofstream(second.staging() / "plan.json") << "second";
+    // Abandoned (an error, a signal): the first run stays, whole.
+  }
+  EXPECT_EQ(readFile("runs/out/plan.json"), "first");
+  EXPECT_EQ(readFile("runs/out/notes.txt"), "listed");
+  {
+    RunFolder third("runs/out", "--out");
+    std::ofstream(third.staging() / "report.json") << "{}";
+    third.commit();
+  }
+  EXPECT_FALSE(fs::exists("runs/out/plan.json")) << "nothing of the first run is left";
+  EXPECT_EQ(readFile("runs/out/report.json"), "{}");
+  size_t entries = 0;
+  for (auto it = fs::directory_iterator("runs"); it != fs::directory_iterator(); ++it) ++entries;
+  EXPECT_EQ(entries, 1u) << "no staged folder or lock left beside it";
+}
+
+TEST(RunFolder, ABusyOrForeignFolderIsRefusedAndLeftAsItIs) {
+  fs::remove_all("runs2");
+  {
+    RunFolder holder("runs2/out", "--out");
+    try {
+      RunFolder second("runs2/out", "--out");
+      ADD_FAILURE() << "two runs hold one folder";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("is in use by PID " + std::to_string(::getpid())),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  fs::create_directories("runs2/mine");
+  std::ofstream("runs2/mine/thesis.tex") << "years of work";
+  EXPECT_EQ(foreignEntries("runs2/mine"), std::vector<std::string>{"thesis.tex"});
+  try {
+    RunFolder refused("runs2/mine", "--out");
+    ADD_FAILURE() << "a folder of the user's was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("thesis.tex"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(readFile("runs2/mine/thesis.tex"), "years of work");
+  std::ofstream("runs2/a_file") << "x";
+  EXPECT_THROW(RunFolder("runs2/a_file", "--out"), InputError);
+  EXPECT_THROW(RunFolder("runs2/a_file/under", "--out"), InputError);
 }
 
 }  // namespace

@@ -76,6 +76,7 @@ TEST(OffscreenRenderer, NeedleIsVisibleInTheEndoscopeAndGoneWhenMovedAway) {
 #include <filesystem>
 #include <fstream>
 
+#include "read_file.h"
 #include "rendering/contact_sheet.h"
 #include "rendering/execution_video.h"
 #include "rendering/video_encoder.h"
@@ -179,7 +180,7 @@ TEST(VideoEncoder, WritesADecodableH264FileWholeOrNotAtAll) {
     wrong.width = 32;
     wrong.height = 48;
     wrong.rgb.assign(32 * 48 * 3, 0);
-    EXPECT_THROW(enc.add(wrong), std::runtime_error);  // finished
+    EXPECT_THROW(enc.add(wrong), std::logic_error);  // finished: a mistake of the caller
   }
   ASSERT_TRUE(fs::exists("enc_test.mp4"));
   EXPECT_EQ(sh("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
@@ -204,6 +205,32 @@ TEST(VideoEncoder, WritesADecodableH264FileWholeOrNotAtAll) {
   for (const auto& e : fs::directory_iterator("."))
     left += e.path().filename().string().rfind("enc_abandoned", 0) == 0;
   EXPECT_EQ(left, 0);
+}
+
+// ffmpeg can exit 0 on a full disk and leave an MP4 without its index: the encoder checks the
+// file's boxes, and refuses one cut short or one that is not an MP4 at all.
+TEST(VideoEncoder, AnMp4WithoutItsIndexIsNotWhole) {
+  if (!VideoEncoder::unavailable().empty()) GTEST_SKIP() << VideoEncoder::unavailable();
+  namespace fs = std::filesystem;
+  {
+    VideoEncoder enc("index_test.mp4", 64, 48, 30);
+    Image f;
+    f.width = 64;
+    f.height = 48;
+    f.rgb.assign(64 * 48 * 3, 90);
+    for (int i = 0; i < 10; ++i) enc.add(f);
+    enc.finish();
+  }
+  EXPECT_EQ(mp4IndexProblem("index_test.mp4"), "");
+  const std::string whole = test::readFile("index_test.mp4");
+  // +faststart puts the index first: without the file's tail, the frames' box runs past its end.
+  std::ofstream("cut.mp4", std::ios::binary) << whole.substr(0, whole.size() - 100);
+  EXPECT_NE(mp4IndexProblem("cut.mp4"), "");
+  std::ofstream("noindex.mp4", std::ios::binary) << whole.substr(whole.find("mdat") - 4);
+  EXPECT_EQ(mp4IndexProblem("noindex.mp4"), "no moov box (the index)");
+  std::ofstream("text.mp4") << "not a video at all";
+  EXPECT_NE(mp4IndexProblem("text.mp4"), "");
+  EXPECT_NE(mp4IndexProblem("no_such.mp4"), "");
 }
 
 TEST(VideoEncoder, AnOddSizeIsRefusedAndAFailingFfmpegIsAnErrorThatLeavesNothing) {

@@ -94,14 +94,14 @@ class VideoRun : public ::testing::Test {
     out_ = "video_test_" + std::to_string(::getpid());
     fs::remove_all(out_);
     fs::create_directories(out_);
+    // The video inside the run's folder: one of the run's files, committed with it.
     code_ = sh(tool() + " --out " + out_.string() + " --size 320x240 --video " +
-               (out_ / "run.mp4").string() + " --video-speed 2 > /dev/null 2> " +
-               (out_ / "stderr.txt").string());
+               (out_ / "run.mp4").string() + " --video-speed 2 > /dev/null 2> video_stderr.txt");
   }
   static void TearDownTestSuite() { fs::remove_all(out_); }
   void SetUp() override {
     if (!VideoEncoder::unavailable().empty()) GTEST_SKIP() << VideoEncoder::unavailable();
-    ASSERT_EQ(code_, 0) << readFile(out_ / "stderr.txt");
+    ASSERT_EQ(code_, 0) << readFile("video_stderr.txt");
   }
   static fs::path out_;
   static int code_;

@@ -5,7 +5,6 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
-#include <csignal>
 #include <ctime>
 #include <fstream>
 #include <iomanip>
@@ -16,21 +15,16 @@
 #include "benchmark/bench_runner.h"
 #include "benchmark/stitch_bench.h"
 #include "core/input_error.h"
+#include "core/run_errors.h"
 #include "io/atomic_file.h"
 #include "io/bench_file.h"
 #include "io/paths.h"
 #include "pipeline/pipeline.h"
+#include "pipeline/run_signals.h"
 
 using namespace nr;
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-
-void onSigint(int) {
-  g_stop = true;
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends at once
-}
 
 std::string machineDescription() {
   char host[256] = "unknown";
@@ -66,26 +60,34 @@ void drawProgress(int done, int total, const char* what) {
             << " " << what << std::flush;
 }
 
+// A stopped benchmark prints what it finished but writes none of its files: each of them holds
+// the previous complete run or this one, never a part.
+bool stoppedBeforeWriting() {
+  if (!stopRequested()) return false;
+  std::cerr << "interrupted: the finished trials are printed; no output file was written (the "
+               "previous ones are kept)\n";
+  return true;
+}
+
 // regrasp-bench --stitch: the stitch benchmark in the suture scene.
 int runStitches(const BenchSettings& s, const std::string& out) {
   const PlannerConfig& config = s.configs.front();
   World world(SceneModel::load(sutureScenePath()), GraspSet::paper());
   const std::string machine = machineDescription();
-  std::signal(SIGINT, onSigint);
   const bool tty = isatty(2);
   const std::vector<StitchTrialResult> results =
-      runStitchTrials(world, s, StitchDrawParams{}, g_stop, [&](int done, int total) {
+      runStitchTrials(world, s, StitchDrawParams{}, stopRequested(), [&](int done, int total) {
         if (tty) drawProgress(done, total, "stitches");
       });
   if (tty) std::cerr << "\n";
-  if (g_stop) std::cerr << "interrupted: writing the finished trials\n";
   std::cout << "machine: " << machine << "\n"
             << "stitches in " << sutureScenePath() << ", seed " << s.seed << ", config "
             << config.name << ", limit " << s.time_limit_s << " s, " << s.threads << " thread(s), "
             << config.planner_threads << " planner thread(s) per solve\n\n";
   printStitchSummary(std::cout, results, s.execute);
+  if (stoppedBeforeWriting()) throw Interrupted();
   if (!out.empty()) writeFileAtomically(out, stitchBenchJson(results, s.seed, machine));
-  return g_stop ? kExitInterrupted : 0;
+  return 0;
 }
 
 int run(int argc, char** argv) {
@@ -97,9 +99,8 @@ int run(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
   app.add_option("--seed", s.seed, "seed of the problem generator")->capture_default_str();
-  app.add_option("--time-limit", s.time_limit_s, "seconds per solve")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+  app.add_option("--time-limit", s.time_limit_s, "seconds per solve, in (0, 86400]")
+      ->capture_default_str();
   app.add_option("--threads", s.threads, "worker threads, each with its own MuJoCo data")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
@@ -139,6 +140,7 @@ int run(int argc, char** argv) {
           std::make_pair("--handoffs", app.count("--handoffs") > 0)})
       if (given) throw InputError(flag, "", "does not apply with --stitch");
   }
+  if (!validTimeLimit(s.time_limit_s)) throw InputError("--time-limit", "", kTimeLimitRule);
   s.cases = parseCases(handoffs);
   s.write_problems_dir = problems_dir;
   if (config == "paper" || config == "both") s.configs.push_back(PlannerConfig::paper());
@@ -149,16 +151,18 @@ int run(int argc, char** argv) {
       throw InputError("--write-problems", "", "cannot be used with --problems");
     s.problems = loadProblemFolder(given_dir, GraspSet::paper().size());
   }
-  // Refuse unwritable outputs before the run, not after it.
-  for (const std::string& f : {out, ompl_log, plot})
-    if (!f.empty()) {
-      try {
-        writeFileAtomically(f + ".probe", "");
-      } catch (const std::exception&) {
-        throw InputError(f, "", "cannot be written (its directory is missing or read-only)");
-      }
-      std::remove((f + ".probe").c_str());
-    }
+  // Refuse unwritable outputs before the first trial, not after the last.
+  for (const auto& [flag, f] :
+       {std::make_pair("--out", out), std::make_pair("--ompl-log", ompl_log),
+        std::make_pair("--plot", plot)}) {
+    if (f.empty()) continue;
+    const std::string why = unwritableFileProblem(f);
+    if (!why.empty()) throw InputError(f, flag, why);
+  }
+  if (!problems_dir.empty()) {
+    const std::string why = unwritableFolderProblem(problems_dir);
+    if (!why.empty()) throw InputError(problems_dir, "--write-problems", why);
+  }
   if (stitch) return runStitches(s, out);
 
   auto scene = SceneModel::load(s.problems.empty() ? defaultScenePath() : s.problems.front().scene);
@@ -166,18 +170,16 @@ int run(int argc, char** argv) {
   const QueryCost cost = measureQueryCost(ctx, costModelSamples(ctx, 2000, 12345));
 
   const std::string machine = machineDescription();
-  std::signal(SIGINT, onSigint);
   const bool tty = isatty(2);
   const auto t0 = std::chrono::steady_clock::now();
   const std::time_t started = std::time(nullptr);
   BenchRunner runner(ctx, s);
-  const std::vector<TrialResult> results = runner.run(g_stop, [&](int done, int total) {
+  const std::vector<TrialResult> results = runner.run(stopRequested(), [&](int done, int total) {
     if (tty) drawProgress(done, total, "trials");
   });
   if (tty) std::cerr << "\n";
   const double total_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (g_stop) std::cerr << "interrupted: writing the finished trials\n";
 
   const std::vector<CaseStats> stats = summarize(results);
   std::cout << "machine: " << machine << "\n";
@@ -230,6 +232,7 @@ int run(int argc, char** argv) {
           std::cout << "  " << p.handoffs << " handoffs: mean " << p.mean_s / d.mean_s
                     << "x, median " << p.median_s / d.median_s << "x\n";
   }
+  if (stoppedBeforeWriting()) throw Interrupted();
   if (!out.empty()) {
     BenchRunInfo info;
     info.configs = config;
@@ -259,12 +262,13 @@ int run(int argc, char** argv) {
     writeFileAtomically(ompl_log, omplBenchmarkLog(results, info));
   }
   if (!plot.empty()) writeFileAtomically(plot, planningTimeSvg(results, s.time_limit_s));
-  return g_stop ? kExitInterrupted : 0;
+  return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  return runGuarded([&] { return run(argc, argv); }, std::cerr);
+  installRunSignals();
+  return runGuarded([&] { return run(argc, argv); }, std::cerr, &stopSignal());
 }

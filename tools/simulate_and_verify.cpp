@@ -1,6 +1,7 @@
-// simulate-and-verify: plans a needle regrasp (or loads a plan), re-checks it, executes it in
-// MuJoCo dynamics, verifies the run and renders key frames. Exit status: 0 verified, 1 executed
-// but verification failed, 2 bad input, 3 no plan within the time limit, 4 internal error.
+// simulate-and-verify: plans a needle regrasp (or loads a plan), re-checks it against the
+// problem, executes it in MuJoCo dynamics, verifies the run and renders key frames. Exit status:
+// 0 verified, 1 executed but verification failed, 2 bad input, 3 no plan within the time limit,
+// 4 internal error, 5 the system refused a write, 128 + the signal when stopped by one.
 #include <ompl/util/Console.h>
 
 #include <CLI/CLI.hpp>
@@ -11,12 +12,15 @@
 #include <optional>
 
 #include "core/input_error.h"
+#include "core/run_errors.h"
 #include "io/atomic_file.h"
 #include "io/paths.h"
 #include "io/plan_file.h"
 #include "io/problem_file.h"
 #include "io/report_file.h"
+#include "io/run_folder.h"
 #include "pipeline/pipeline.h"
+#include "pipeline/run_signals.h"
 #include "rendering/contact_sheet.h"
 #include "rendering/execution_video.h"
 #include "rendering/offscreen_renderer.h"
@@ -27,41 +31,20 @@ using namespace nr;
 
 namespace {
 
-// Makes `dir` (and its parents) and proves it can hold a file: creating is not writing, and
-// hours of work must not be lost to a folder that cannot take their result. `file` and `flag`
-// name what asked for it in the message.
-void makeWritableFolder(const fs::path& dir, const std::string& file, const std::string& flag) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir, ec))
-    throw InputError(file, flag,
-                     "the folder " + dir.string() + " cannot be made" +
-                         (ec ? ": " + ec.message() : std::string()));
-  const std::string probe = (dir / ".write_test").string();
-  try {
-    writeFileAtomically(probe, "");
-  } catch (const std::exception&) {
-    throw InputError(file, flag, "the folder " + dir.string() + " is not writable");
-  }
-  fs::remove(probe, ec);
-}
+constexpr double kVideoFps = 30;
 
-// Plans name their scene relative to the project (as "scenes/dual_psm_needle.xml") when it is a
-// shipped one, else by absolute path; a relative name is also tried against the plan's folder.
-std::string sceneNameForPlan(const std::string& scene) {
-  const fs::path abs = fs::absolute(scene).lexically_normal();
-  const fs::path rel = abs.lexically_relative(fs::path(sourceDir()).lexically_normal());
-  if (!rel.empty() && *rel.begin() != "..") return rel.string();
-  return abs.string();
-}
-
-std::string sceneOfPlan(const std::string& plan_file, const std::string& scene) {
-  fs::path p(scene);
-  if (p.is_absolute()) return p.string();
-  const fs::path beside = (fs::path(plan_file).parent_path() / p).lexically_normal();
-  if (fs::exists(beside)) return beside.string();
-  return (fs::path(sourceDir()) / p).lexically_normal().string();
-}
+struct Options {
+  std::string problem_path = defaultProblemPath(), plan_path, out = "out";
+  bool problem_given = false;
+  std::optional<unsigned> seed;
+  std::optional<double> time_limit;
+  bool no_render = false;
+  int planner_threads = 1;
+  std::string video_path, video_camera = "endoscope", size_text = "640x480";
+  bool video = false;
+  double video_speed = 1;
+  int width = 640, height = 480;
+};
 
 // "640x480": both even (H.264 halves the colour planes), neither zero; the renderer then
 // says whether its off-screen buffer can hold it.
@@ -88,6 +71,134 @@ std::pair<int, int> parseSize(const std::string& text) {
   return {w, h};
 }
 
+void addOptions(CLI::App& app, Options& o) {
+  app.add_option("--problem", o.problem_path, "problem file (JSON)")->capture_default_str();
+  app.add_option("--plan", o.plan_path,
+                 "skip planning: check this plan file (against --problem when given), execute "
+                 "and verify it");
+  app.add_option("--out", o.out,
+                 "folder for plan.json, report.json and frames/, replaced whole when the run ends")
+      ->capture_default_str();
+  app.add_option("--seed", o.seed, "override the problem's seed");
+  app.add_option("--time-limit", o.time_limit,
+                 "override the problem's time limit (s, in (0, 86400])");
+  app.add_flag("--no-render", o.no_render, "skip the PNG key frames");
+  app.add_option("--planner-threads", o.planner_threads,
+                 "threads on one solve, each drawing its own samples into one pair of RRT-Connect "
+                 "trees; the first to connect them wins (one thread is deterministic given the "
+                 "seed)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  app.add_option("--video", o.video_path,
+                 "also film the whole execution as an H.264 MP4 (30 fps, captioned; needs ffmpeg)");
+  app.add_option("--video-camera", o.video_camera, "camera of the video: endoscope or overview")
+      ->capture_default_str();
+  app.add_option("--video-speed", o.video_speed, "playback speed of the video (2: twice real time)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 100.0));
+  app.add_option("--size", o.size_text, "size of the frames and the video, WIDTHxHEIGHT")
+      ->capture_default_str();
+  app.footer(
+      "Exit status: 0 verified, 1 executed but not verified, 2 bad input, 3 no plan within the "
+      "time limit, 4 internal error, 5 the system refused a write (a full disk, a folder), 130 "
+      "or 143 stopped by SIGINT or SIGTERM (the previous outputs are kept).");
+}
+
+// Everything about the flags alone that can be refused is refused here, before any file is read.
+void checkOptions(const CLI::App& app, Options& o) {
+  o.problem_given = app.count("--problem") > 0;
+  o.video = app.count("--video") > 0;
+  std::tie(o.width, o.height) = parseSize(o.size_text);
+  if (o.time_limit && !validTimeLimit(*o.time_limit))
+    throw InputError("--time-limit", "", kTimeLimitRule);
+  if (!o.video) {
+    for (const char* f : {"--video-camera", "--video-speed"})
+      if (app.count(f) > 0) throw InputError(f, "", "only applies with --video FILE.mp4");
+    return;
+  }
+  if (o.video_path.empty()) throw InputError("--video", "", "must name an .mp4 file, not \"\"");
+  if (!std::isfinite(o.video_speed))
+    throw InputError("--video-speed", "", "must be a number in [0.01, 100]");
+  const std::string why = VideoEncoder::unavailable();
+  if (!why.empty()) throw InputError("--video", "", "cannot make a video: " + why);
+  if (fs::path(o.video_path).extension() != ".mp4")
+    throw InputError(o.video_path, "--video", "must name an .mp4 file");
+}
+
+// Plans name their scene relative to the project (as "scenes/dual_psm_needle.xml") when it is a
+// shipped one, else by absolute path; a relative name is also tried against the plan's folder.
+std::string sceneNameForPlan(const std::string& scene) {
+  const fs::path abs = fs::absolute(scene).lexically_normal();
+  const fs::path rel = abs.lexically_relative(fs::path(sourceDir()).lexically_normal());
+  if (!rel.empty() && *rel.begin() != "..") return rel.string();
+  return abs.string();
+}
+
+std::string sceneOfPlan(const std::string& plan_file, const std::string& scene) {
+  fs::path p(scene);
+  if (p.is_absolute()) return p.string();
+  const fs::path beside = (fs::path(plan_file).parent_path() / p).lexically_normal();
+  if (fs::exists(beside)) return beside.string();
+  return (fs::path(sourceDir()) / p).lexically_normal().string();
+}
+
+// The files a run reads: its problem (unless a plan is replayed alone), its plan, its scene.
+struct Inputs {
+  std::optional<Problem> problem;
+  std::optional<Plan> plan;
+  std::string scene_path;
+  std::shared_ptr<const SceneModel> scene;
+};
+
+Inputs loadInputs(const Options& o) {
+  Inputs in;
+  if (o.plan_path.empty() || o.problem_given) {
+    in.problem = loadProblem(o.problem_path, GraspSet::paper().size());
+    if (o.seed) in.problem->seed = *o.seed;
+    if (o.time_limit) in.problem->time_limit_s = *o.time_limit;
+  }
+  in.scene_path = in.problem ? in.problem->scene : defaultScenePath();
+  if (!o.plan_path.empty()) {
+    in.plan = loadPlan(o.plan_path, GraspSet::paper().size());
+    if (!in.problem && !in.plan->scene.empty())
+      in.scene_path = sceneOfPlan(o.plan_path, in.plan->scene);
+  }
+  try {
+    in.scene = SceneModel::load(in.scene_path);
+  } catch (const InputError& e) {
+    // Name the file that pointed at the scene as well as the scene's own fault.
+    throw InputError(in.problem ? in.problem->file : o.plan_path, "scene", e.what());
+  }
+  return in;
+}
+
+// Where the video goes: inside the run's folder it is one of the run's files, written into the
+// staged folder and committed with it; elsewhere it is renamed into place after the folder.
+struct VideoTarget {
+  std::string path;      // where the encoder writes it
+  std::string run_file;  // its name in the run's folder; "" when it lies outside
+};
+
+VideoTarget placeVideo(const Options& o, const RunFolder& run) {
+  std::error_code ec;
+  fs::path abs = fs::weakly_canonical(fs::absolute(o.video_path), ec);
+  if (ec) abs = fs::absolute(o.video_path).lexically_normal();
+  const fs::path rel = abs.lexically_relative(run.target());
+  if (!rel.empty() && *rel.begin() != ".." && rel != ".") {
+    const fs::path staged = run.staging() / rel;
+    fs::create_directories(staged.parent_path(), ec);
+    return VideoTarget{staged.string(), rel.string()};
+  }
+  // A fresh clone has no out/ yet: the folder is made, and proved writable without a file of
+  // the user's being touched.
+  const std::string folder = abs.parent_path().string();
+  std::string why = unwritableFolderProblem(folder);
+  if (!why.empty()) throw InputError(o.video_path, "--video", "the folder " + folder + " " + why);
+  if (fs::exists(abs, ec) && !fs::is_regular_file(abs, ec))
+    throw InputError(o.video_path, "--video", "names something that is not a file");
+  return VideoTarget{abs.string(), ""};
+}
+
 // "002_handoff" -> "002 handoff"
 std::string eventName(const std::string& label) {
   std::string s = label;
@@ -96,216 +207,204 @@ std::string eventName(const std::string& label) {
   return s;
 }
 
-int run(int argc, char** argv) {
-  CLI::App app{
-      "Plan a dual-arm needle regrasp, execute it in MuJoCo, verify it, render key frames."};
-  std::string problem_path = defaultProblemPath(), plan_path, out = "out";
-  std::optional<unsigned> seed;
-  std::optional<double> time_limit;
-  bool no_render = false;
-  app.add_option("--problem", problem_path, "problem file (JSON)")->capture_default_str();
-  app.add_option("--plan", plan_path, "skip planning: execute and verify this plan file");
-  app.add_option("--out", out, "directory for plan.json, report.json and frames/")
-      ->capture_default_str();
-  app.add_option("--seed", seed, "override the problem's seed");
-  app.add_option("--time-limit", time_limit, "override the problem's time limit (s)")
-      ->check(CLI::PositiveNumber);
-  app.add_flag("--no-render", no_render, "skip the PNG key frames");
-  int planner_threads = 1;
-  app.add_option("--planner-threads", planner_threads,
-                 "threads on one solve, each drawing its own samples into one pair of RRT-Connect "
-                 "trees; the first to connect them wins (one thread is deterministic given the "
-                 "seed)")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 64));
-  std::string video_path, video_camera = "endoscope", size_text = "640x480";
-  double video_speed = 1;
-  app.add_option("--video", video_path,
-                 "also film the whole execution as an H.264 MP4 (30 fps, captioned; needs ffmpeg)");
-  app.add_option("--video-camera", video_camera, "camera of the video: endoscope or overview")
-      ->capture_default_str();
-  app.add_option("--video-speed", video_speed, "playback speed of the video (2: twice real time)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.01, 100.0));
-  app.add_option("--size", size_text, "size of the frames and the video, WIDTHxHEIGHT")
-      ->capture_default_str();
-  app.footer(
-      "Exit status: 0 verified, 1 executed but not verified, 2 bad input, 3 no plan within the "
-      "time limit, 4 internal error.");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kExitBadInput;
+// What a run writes, all of it into its staged folder (RunFolder) until commit(): the plan, the
+// key frames and their contact sheet, the report, and the video.
+class RunOutputs {
+ public:
+  RunOutputs(const Options& o, const Inputs& in)
+      : o_(o), folder_(o.out, "--out"), world_(in.scene, GraspSet::paper()) {
+    if (o.video && mj_name2id(in.scene->model(), mjOBJ_CAMERA, o.video_camera.c_str()) < 0)
+      throw InputError(
+          "--video-camera", "",
+          "the scene has no camera named \"" + o.video_camera + "\" (endoscope, overview)");
+    if (o.video) video_target_ = placeVideo(o, folder_);
+    if (!o.no_render) fs::create_directories(folder_.staging() / "frames");
+    makeRenderers(in.scene);
   }
-  const bool problem_given = app.count("--problem") > 0;
-  const auto [width, height] = parseSize(size_text);
-  if (video_path.empty()) {
-    for (const char* f : {"--video-camera", "--video-speed"})
-      if (app.count(f) > 0) throw InputError(f, "", "only applies with --video FILE.mp4");
-  } else {
-    if (!std::isfinite(video_speed))
-      throw InputError("--video-speed", "", "must be a number in [0.01, 100]");
-    const std::string why = VideoEncoder::unavailable();
-    if (!why.empty()) throw InputError("--video", "", "cannot make a video: " + why);
-    if (fs::path(video_path).extension() != ".mp4")
-      throw InputError(video_path, "--video", "must name an .mp4 file");
-    // Its folder is made as --out's is (a fresh clone has no out/ yet).
-    makeWritableFolder(fs::absolute(video_path).parent_path(), video_path, "--video");
-    std::error_code ec;
-    if (fs::exists(video_path, ec) && !fs::is_regular_file(video_path, ec))
-      throw InputError(video_path, "--video", "names something that is not a file");
-  }
+  const World& world() const { return world_; }
+  const RunFolder& folder() const { return folder_; }
+  PipelineHooks hooks();
+  void writePlan(const Plan& plan);
+  // Writes the report (listing every file of the run), finishes the video, and commits.
+  void finish(Report& report);
 
-  // Inputs first: everything that can be refused is refused before any work.
-  std::optional<Problem> problem;
-  if (!plan_path.empty() && !problem_given) {
-    // Replaying a plan alone: the goal is its last waypoint.
-  } else {
-    problem = loadProblem(problem_path, GraspSet::paper().size());
-    if (seed) problem->seed = *seed;
-    if (time_limit) problem->time_limit_s = *time_limit;
-  }
-  std::optional<Plan> loaded;
-  std::string scene_path = problem ? problem->scene : defaultScenePath();
-  if (!plan_path.empty()) {
-    loaded = loadPlan(plan_path, GraspSet::paper().size());
-    if (!problem && !loaded->scene.empty()) scene_path = sceneOfPlan(plan_path, loaded->scene);
-  }
-  std::shared_ptr<const SceneModel> scene;
-  try {
-    scene = SceneModel::load(scene_path);
-  } catch (const InputError& e) {
-    // Name the file that pointed at the scene as well as the scene's own fault.
-    throw InputError(problem ? problem->file : plan_path, "scene", e.what());
-  }
-  World world(scene, GraspSet::paper());
-  if (!video_path.empty() && mj_name2id(scene->model(), mjOBJ_CAMERA, video_camera.c_str()) < 0)
-    throw InputError(
-        "--video-camera", "",
-        "the scene has no camera named \"" + video_camera + "\" (endoscope, overview)");
-  makeWritableFolder(out, out, "--out");
-  if (!no_render) makeWritableFolder(fs::path(out) / "frames", out, "--out");
+ private:
+  void makeRenderers(const std::shared_ptr<const SceneModel>& scene);
+  void frame(const std::string& label, const mjData* d);
+  std::string staged(const std::string& rel) const { return (folder_.staging() / rel).string(); }
+  const Options& o_;
+  RunFolder folder_;
+  World world_;
+  VideoTarget video_target_;
+  std::unique_ptr<OffscreenRenderer> renderer_, cell_renderer_;
+  std::unique_ptr<VideoEncoder> encoder_;
+  std::unique_ptr<ExecutionVideo> video_;
+  std::vector<std::string> frames_, files_;
+  std::vector<Image> sheet_cells_;
+};
 
-  // Every renderer is made before planning: a size the off-screen buffer cannot hold is bad
-  // input, refused before any work.
-  std::unique_ptr<OffscreenRenderer> renderer, cell_renderer;
+void RunOutputs::makeRenderers(const std::shared_ptr<const SceneModel>& scene) {
+  // Made before planning: a size the off-screen buffer cannot hold is bad input, refused before
+  // any work.
   try {
-    if (!no_render || !video_path.empty())
-      renderer = std::make_unique<OffscreenRenderer>(scene, width, height);
+    if (!o_.no_render || o_.video)
+      renderer_ = std::make_unique<OffscreenRenderer>(scene, o_.width, o_.height);
     // The contact sheet's cells: half size, captioned at a size that reads there.
-    if (!no_render)
-      cell_renderer = std::make_unique<OffscreenRenderer>(scene, width / 2, height / 2);
+    if (!o_.no_render)
+      cell_renderer_ = std::make_unique<OffscreenRenderer>(scene, o_.width / 2, o_.height / 2);
   } catch (const std::invalid_argument& e) {
     throw InputError("--size", "", e.what());
   }
-  std::vector<std::string> frames;
-  std::vector<Image> sheet_cells;
-  PipelineHooks hooks;
-  if (!no_render) {
-    hooks.frames = [&](const std::string& label, const mjData* d) {
-      for (const char* cam : {"endoscope", "overview"}) {
-        const std::string rel = "frames/" + label + "_" + cam + ".png";
-        writePng((fs::path(out) / rel).string(), renderer->render(d, cam));
-        frames.push_back(rel);
-      }
-      char caption[96];
-      std::snprintf(caption, sizeof(caption), "%s   t %.2f s", eventName(label).c_str(), d->time);
-      sheet_cells.push_back(cell_renderer->render(d, "endoscope", caption));
-    };
-  }
-  std::unique_ptr<VideoEncoder> encoder;
-  std::unique_ptr<ExecutionVideo> video;
-  if (!video_path.empty()) {
-    hooks.steps = [&](const mjData* d, const TrajectorySample& planned) {
-      video->step(d, planned);
-    };
-  }
-  hooks.planned = [&](const Plan& plan) {
-    if (!loaded) savePlan((fs::path(out) / "plan.json").string(), plan);
-    std::cerr << "plan: " << plan.handoffs << " handoffs (Table I needs " << plan.handoffs_needed
-              << "), " << plan.motions.size() << " motions, planned in " << plan.planning_time_s
-              << " s\n";
-    std::cerr << "re-checking and executing in MuJoCo...\n";
-    if (!video_path.empty()) {
-      encoder = std::make_unique<VideoEncoder>(video_path, width, height, 30.0);
-      video =
-          std::make_unique<ExecutionVideo>(plan, *renderer, *encoder, video_camera, video_speed);
-    }
-  };
+}
 
-  PlannerConfig config = PlannerConfig::defaults();
-  config.planner_threads = planner_threads;
-  Pipeline pipeline(world, config);
-  PipelineRun run;
-  if (loaded) {
-    if (loaded->waypoints.empty()) throw InputError(plan_path, "waypoints", "is empty");
-    // A stitch's goal holder is the one its drive holds with: the plan's last waypoint.
-    const HeldBy goal = problem && !problem->stitch ? HeldBy{problem->goal.arm, problem->goal.grasp}
-                                                    : loaded->waypoints.back().held;
-    hooks.planned(*loaded);
-    run = pipeline.replay(*loaded, goal, hooks);
-  } else {
-    // Said once the problem is accepted: a refused one never reads "planning".
-    hooks.validated = [](const Problem& p) {
-      std::cerr << "planning (seed " << p.seed << ", limit " << p.time_limit_s << " s)...\n";
+void RunOutputs::frame(const std::string& label, const mjData* d) {
+  for (const char* cam : {"endoscope", "overview"}) {
+    const std::string rel = "frames/" + label + "_" + cam + ".png";
+    writePng(staged(rel), renderer_->render(d, cam));
+    frames_.push_back(rel);
+  }
+  char caption[96];
+  std::snprintf(caption, sizeof(caption), "%s   t %.2f s", eventName(label).c_str(), d->time);
+  sheet_cells_.push_back(cell_renderer_->render(d, "endoscope", caption));
+}
+
+PipelineHooks RunOutputs::hooks() {
+  PipelineHooks h;
+  if (!o_.no_render)
+    h.frames = [this](const std::string& label, const mjData* d) { frame(label, d); };
+  if (o_.video)
+    h.steps = [this](const mjData* d, const TrajectorySample& planned) {
+      video_->step(d, planned);
     };
-    run = pipeline.run(*problem, sceneNameForPlan(scene_path), hooks);
+  h.planned = [this](const Plan& plan) { writePlan(plan); };
+  return h;
+}
+
+void RunOutputs::writePlan(const Plan& plan) {
+  savePlan(staged("plan.json"), plan);
+  files_.push_back("plan.json");
+  std::cerr << "plan: " << plan.handoffs << " handoffs (Table I needs " << plan.handoffs_needed
+            << "), " << plan.motions.size() << " motions, planned in " << plan.planning_time_s
+            << " s\n";
+  std::cerr << "re-checking and executing in MuJoCo...\n";
+  if (!o_.video) return;
+  encoder_ = std::make_unique<VideoEncoder>(video_target_.path, o_.width, o_.height, kVideoFps);
+  video_ = std::make_unique<ExecutionVideo>(plan, *renderer_, *encoder_, o_.video_camera,
+                                            o_.video_speed, kVideoFps);
+}
+
+void RunOutputs::finish(Report& report) {
+  if (!sheet_cells_.empty()) {
+    writePng(staged("frames/contact_sheet.png"), contactSheet(sheet_cells_, 4));
+    frames_.push_back("frames/contact_sheet.png");
   }
-  if (!sheet_cells.empty()) {
-    const std::string rel = "frames/contact_sheet.png";
-    writePng((fs::path(out) / rel).string(), contactSheet(sheet_cells, 4));
-    frames.push_back(rel);
+  if (encoder_) {
+    if (video_->failure()) std::rethrow_exception(video_->failure());
+    encoder_->close();
+    if (!video_target_.run_file.empty()) {
+      encoder_->commit();
+      files_.push_back(video_target_.run_file);
+    }
   }
+  report.frames = frames_;
+  report.files = files_;
+  report.files.insert(report.files.end(), frames_.begin(), frames_.end());
+  report.files.push_back("report.json");
+  saveReport(staged("report.json"), report);
+  // A stop that came while the outputs were written keeps the previous ones, as any stop does.
+  if (stopRequested()) throw Interrupted();
+  folder_.commit();
+  if (encoder_ && video_target_.run_file.empty()) encoder_->commit();
+  if (encoder_)
+    std::cerr << "wrote " << o_.video_path << ": " << encoder_->frames() << " frames at "
+              << kVideoFps << " fps, " << encoder_->frames() / kVideoFps << " s\n";
+}
+
+void printVerdict(const Report& report, const Verdict& v) {
+  std::cerr << "simulated " << v.sim_time_s << " s: tracking error " << v.max_tracking_error_mm
+            << " mm, needle error " << v.max_needle_error_mm << " mm / " << v.max_needle_error_deg
+            << " deg, final grasp error " << v.final_grasp_error_mm << " mm / "
+            << v.final_grasp_error_deg << " deg\n";
+  if (report.stitch)
+    std::cerr << "stitch as executed: tip " << v.entry_error_mm << " mm from the entry, "
+              << v.exit_error_mm << " mm from the exit; needle at most " << v.max_off_circle_mm
+              << " mm off its circle in the tissue\n";
+}
+
+PipelineRun runPipeline(const Options& o, const Inputs& in, RunOutputs& outputs) {
+  PlannerConfig config = PlannerConfig::defaults();
+  config.planner_threads = o.planner_threads;
+  Pipeline pipeline(outputs.world(), config);
+  PipelineHooks hooks = outputs.hooks();
+  if (in.plan) {
+    const PlanTarget target =
+        in.problem ? pipeline.targetFor(*in.problem, *in.plan) : Pipeline::ownTarget(*in.plan);
+    hooks.planned(*in.plan);
+    return pipeline.replay(*in.plan, target, hooks, &stopRequested());
+  }
+  // Said once the problem is accepted: a refused one never reads "planning".
+  hooks.validated = [](const Problem& p) {
+    std::cerr << "planning (seed " << p.seed << ", limit " << p.time_limit_s << " s)...\n";
+  };
+  return pipeline.run(*in.problem, sceneNameForPlan(in.scene_path), hooks, &stopRequested());
+}
+
+int runAndReport(const Options& o, const Inputs& in, RunOutputs& outputs) {
+  const PipelineRun run = runPipeline(o, in, outputs);
   Report report = run.report();
-  report.frames = frames;
   if (report.stitch) {
     const StitchReport& st = *report.stitch;
     std::cerr << "stitch: PSM" << st.chosen.arm << " grasp " << st.chosen.grasp
               << " drives it (drive margin " << st.chosen.drive_margin << "; "
               << st.candidates_feasible << " of the holders allowed can)\n";
   }
-  if (!run.plan) {
-    report.failures.push_back("no plan found within " + std::to_string(problem->time_limit_s) +
+  if (!run.plan)
+    report.failures.push_back("no plan found within " + std::to_string(in.problem->time_limit_s) +
                               " s");
-    saveReport((fs::path(out) / "report.json").string(), report);
+  outputs.finish(report);
+  if (!run.plan) {
     std::cerr << "no plan found within the time limit\n";
     return kExitNoPlan;
   }
-  saveReport((fs::path(out) / "report.json").string(), report);
-  // The video last: an encoder that failed (a full disk, ffmpeg gone) loses nothing else.
-  if (encoder) {
-    if (!video->failure().empty())
-      throw std::runtime_error("the video failed: " + video->failure());
-    encoder->finish();
-    std::cerr << "wrote " << video_path << ": " << encoder->frames() << " frames at 30 fps, "
-              << encoder->frames() / 30.0 << " s\n";
-  }
-
-  const Verdict& verdict = *run.verdict;
-  std::cerr << "simulated " << verdict.sim_time_s << " s: tracking error "
-            << verdict.max_tracking_error_mm << " mm, needle error " << verdict.max_needle_error_mm
-            << " mm / " << verdict.max_needle_error_deg << " deg, final grasp error "
-            << verdict.final_grasp_error_mm << " mm / " << verdict.final_grasp_error_deg
-            << " deg\n";
-  if (report.stitch)
-    std::cerr << "stitch as executed: tip " << verdict.entry_error_mm << " mm from the entry, "
-              << verdict.exit_error_mm << " mm from the exit; needle at most "
-              << verdict.max_off_circle_mm << " mm off its circle in the tissue\n";
+  printVerdict(report, *run.verdict);
   if (!report.failures.empty()) {
     std::cerr << "NOT VERIFIED:\n";
     for (const std::string& f : report.failures) std::cerr << "  - " << f << "\n";
     return kExitNotVerified;
   }
-  std::cerr << "verified; wrote " << out << "/" << (loaded ? "" : "plan.json, ") << "report.json"
-            << (!no_render ? " and " + std::to_string(report.frames.size()) + " frames" : "")
+  std::cerr << "verified; wrote " << o.out << "/: plan.json, report.json"
+            << (!o.no_render ? " and " + std::to_string(report.frames.size()) + " frames" : "")
             << "\n";
   return kExitVerified;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{
+      "Plan a dual-arm needle regrasp, execute it in MuJoCo, verify it, render key frames."};
+  Options o;
+  addOptions(app, o);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+  checkOptions(app, o);
+  const Inputs in = loadInputs(o);
+  RunOutputs outputs(o, in);
+  try {
+    return runAndReport(o, in, outputs);
+  } catch (const EnvironmentError& e) {
+    // A file of the run failed to be written in the staged folder: name it where the user
+    // asked for it.
+    throw EnvironmentError(outputs.folder().asTarget(e.what()));
+  }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  return runGuarded([&] { return run(argc, argv); }, std::cerr);
+  installRunSignals();
+  return runGuarded([&] { return run(argc, argv); }, std::cerr, &stopSignal());
 }

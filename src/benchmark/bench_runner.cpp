@@ -10,6 +10,7 @@
 #include <random>
 
 #include "core/input_error.h"
+#include "core/run_errors.h"
 #include "io/problem_file.h"
 #include "pipeline/pipeline.h"
 #include "planning/regrasp_checkers.h"
@@ -84,7 +85,12 @@ std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop,
         std::snprintf(name, sizeof(name), "/handoffs%d_trial%03d.json", job.handoffs, job.trial);
         saveProblem(s_.write_problems_dir + name, problem);
       }
-      const PipelineRun run = pipelines[job.config]->run(problem, world_.scene->path(), {}, &stop);
+      PipelineRun run;
+      try {
+        run = pipelines[job.config]->run(problem, world_.scene->path(), {}, &stop);
+      } catch (const Interrupted&) {
+        return;  // not a result: `finished` stays false
+      }
       const PlanningResult& pr = run.planning;
       r.solved = pr.solved;
       r.time_s = pr.time_s;

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/input_error.h"
+#include "core/run_errors.h"
 #include "io/problem_file.h"
 #include "pipeline/pipeline.h"
 
@@ -34,6 +35,8 @@ StitchTrialResult runOne(Pipeline& pipeline, const World& world, const BenchSett
   PipelineRun run;
   try {
     run = pipeline.run(problem, world.scene->path(), {}, &stop);
+  } catch (const Interrupted&) {
+    return r;  // not a result: `finished` stays false
   } catch (const InputError& e) {
     // The generator's start is valid by construction: what is refused is the stitch itself.
     r.infeasible = true;

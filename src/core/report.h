@@ -17,6 +17,9 @@ struct Verdict {
   bool needle_dropped = false;
   double max_tracking_error_mm = 0, max_needle_error_mm = 0, max_needle_error_deg = 0;
   double final_grasp_error_mm = 0, final_grasp_error_deg = 0;
+  // The executed needle's pose at the end against the goal's (NaN when the goal gave none).
+  double final_needle_error_mm = std::numeric_limits<double>::quiet_NaN();
+  double final_needle_error_deg = std::numeric_limits<double>::quiet_NaN();
   int unexpected_contacts = 0;
   double sim_time_s = 0;
   // A plan that drives a stitch: the executed tip's closest approach to the entry and the exit,
@@ -50,6 +53,8 @@ struct Report {
   std::optional<StitchReport> stitch;  // a stitch goal's
   long plan_samples_checked = 0;
   std::vector<std::string> frames;
+  // Every file of the run's output folder, relative to it (report.json among them).
+  std::vector<std::string> files;
   std::vector<std::string> failures;
 };
 

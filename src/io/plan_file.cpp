@@ -102,7 +102,10 @@ static Plan planFromJson(const JsonReader& r, const json& j, int grasp_count) {
     r.fail("format", std::string("must be \"") + kPlanFormat + "\"");
   Plan p;
   if (j.contains("scene")) p.scene = r.string(j["scene"], "scene");
-  if (j.contains("solved")) p.solved = r.boolean(j["solved"], "solved");
+  // A plan file is a solution: one that says it is not cannot be executed as one.
+  if (j.contains("solved") && !r.boolean(j["solved"], "solved"))
+    r.fail("solved", "is false: the file is not a solution (a plan that reaches its goal)");
+  p.solved = true;
   if (j.contains("planning_time_s"))
     p.planning_time_s = r.number(j["planning_time_s"], "planning_time_s");
   if (j.contains("tree_nodes"))

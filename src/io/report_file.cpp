@@ -27,6 +27,7 @@ std::string reportToJson(const Report& r) {
            {"motion_checks", r.motion_checks},
            {"plan_samples_rechecked", r.plan_samples_checked}}},
          {"frames", r.frames},
+         {"files", r.files},
          {"failures", r.failures}};
   if (r.execution) {
     const Verdict& v = *r.execution;
@@ -37,6 +38,8 @@ std::string reportToJson(const Report& r) {
                       {"max_needle_error_deg", num(v.max_needle_error_deg)},
                       {"final_grasp_error_mm", num(v.final_grasp_error_mm)},
                       {"final_grasp_error_deg", num(v.final_grasp_error_deg)},
+                      {"final_needle_error_mm", num(v.final_needle_error_mm)},
+                      {"final_needle_error_deg", num(v.final_needle_error_deg)},
                       {"unexpected_contacts", v.unexpected_contacts},
                       {"sim_time_s", v.sim_time_s}};
   } else {

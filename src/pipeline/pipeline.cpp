@@ -2,19 +2,34 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
+#include <stdexcept>
 
 #include "core/input_error.h"
+#include "core/run_errors.h"
 #include "planning/plan_builder.h"
 #include "world/problem_states.h"
 
 namespace nr {
 
-int runGuarded(const std::function<int()>& body, std::ostream& err) {
+int runGuarded(const std::function<int()>& body, std::ostream& err,
+               const std::atomic<int>* signal) {
   try {
     return body();
   } catch (const InputError& e) {
     err << "error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const EnvironmentError& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitEnvironment;
+  } catch (const Interrupted&) {
+    const int sig = signal && signal->load() != 0 ? signal->load() : SIGINT;
+    err << "interrupted ("
+        << (sig == SIGTERM  ? "SIGTERM"
+            : sig == SIGINT ? "SIGINT"
+                            : "a signal")
+        << "): the previous outputs are kept, nothing of this run is\n";
+    return 128 + sig;
   } catch (const std::exception& e) {
     err << "internal error: " << e.what() << "\n";
     return kExitInternal;
@@ -101,6 +116,16 @@ PipelineRun Pipeline::run(const Problem& problem, const std::string& scene_name,
   if (hooks.validated) hooks.validated(problem);
   r.handoffs_needed = handoffCount(world_.grasps, r.start.held, r.goal.held);
   r.planning = planner_.solve(r.start, r.goal, problem.time_limit_s, problem.seed, stop);
+  if (stop && stop->load()) throw Interrupted();
+  r.target.start = r.start;
+  r.target.goal = r.goal;
+  if (r.stitch) {
+    const NeedleDrive& d = *r.stitch->drive;
+    r.target.goal = HybridState{d.needleAt(d.psiEnd()), r.goal.held};
+    r.target.stitch = d.stitch();
+    r.target.stitch_arm = problem.stitch->arm;
+    r.target.stitch_grasp = problem.stitch->grasp;
+  }
   if (!r.planning.solved) return r;
   r.plan = buildPlan(planner_.primitives(), r.planning, scene_name);
   if (r.stitch) {
@@ -112,21 +137,60 @@ PipelineRun Pipeline::run(const Problem& problem, const std::string& scene_name,
     r.plan->planning_time_s += r.stitch->choice_time_s + r.stitch->drive_time_s;
   }
   if (hooks.planned) hooks.planned(*r.plan);
-  checkAndExecute(r, r.goal.held, hooks);
+  checkAndExecute(r, hooks, stop);
   return r;
 }
 
-PipelineRun Pipeline::replay(const Plan& plan, const HeldBy& goal, const PipelineHooks& hooks) {
+PipelineRun Pipeline::replay(const Plan& plan, const PlanTarget& target, const PipelineHooks& hooks,
+                             const std::atomic<bool>* stop) {
+  if (!target.goal) throw std::invalid_argument("Pipeline::replay: the target has no goal");
   PipelineRun r;
   r.plan = plan;
+  r.target = target;
   if (!plan.waypoints.empty())
-    r.handoffs_needed = handoffCount(world_.grasps, plan.waypoints.front().held, goal);
-  checkAndExecute(r, goal, hooks);
+    r.handoffs_needed = handoffCount(world_.grasps, plan.waypoints.front().held, target.goal->held);
+  checkAndExecute(r, hooks, stop);
   return r;
 }
 
-void Pipeline::checkAndExecute(PipelineRun& r, const HeldBy& goal, const PipelineHooks& hooks) {
+PlanTarget Pipeline::targetFor(const Problem& problem, const Plan& plan) const {
+  PlanTarget t;
+  t.start = resolveState(world_, problem.start, problem.file, "start");
+  if (!problem.stitch) {
+    t.goal = resolveState(world_, problem.goal, problem.file, "goal");
+    return t;
+  }
+  const NeedleDrive d = stitchDrive(world_, *problem.stitch, problem.file);
+  t.stitch = d.stitch();
+  t.stitch_arm = problem.stitch->arm;
+  t.stitch_grasp = problem.stitch->grasp;
+  // Whoever the plan drives with (the checks say whether the problem allows it), else whoever
+  // holds at its end: the goal's pose is the drive's end either way.
+  const bool drives = !plan.motions.empty() && plan.motions.back().type == Motion::Type::kDrive;
+  const HeldBy holder = drives                   ? plan.motions.back().held
+                        : plan.waypoints.empty() ? HeldBy{}
+                                                 : plan.waypoints.back().held;
+  t.goal = HybridState{d.needleAt(d.psiEnd()), holder};
+  return t;
+}
+
+PlanTarget Pipeline::ownTarget(const Plan& plan) {
+  PlanTarget t;
+  if (plan.waypoints.empty()) return t;
+  t.start = plan.waypoints.front();
+  t.goal = plan.waypoints.back();
+  if (!plan.motions.empty() && plan.motions.back().type == Motion::Type::kDrive)
+    t.stitch = plan.motions.back().stitch;
+  return t;
+}
+
+void Pipeline::checkAndExecute(PipelineRun& r, const PipelineHooks& hooks,
+                               const std::atomic<bool>* stop) {
   r.check = checkPlan(world_, *r.plan);
+  const PlanCheck against = checkPlanTarget(world_, *r.plan, r.target);
+  r.check->ok = r.check->ok && against.ok;
+  r.check->failures.insert(r.check->failures.end(), against.failures.begin(),
+                           against.failures.end());
   if (!execute_) return;
   if (!executor_) executor_ = std::make_unique<Executor>(world_.scene);
   // The step hook watches as a monitor does, and judges nothing.
@@ -139,8 +203,8 @@ void Pipeline::checkAndExecute(PipelineRun& r, const HeldBy& goal, const Pipelin
   } watcher(hooks.steps);
   std::vector<Monitor*> extra;
   if (hooks.steps) extra.push_back(&watcher);
-  r.verdict =
-      executeAndVerify(*executor_, *r.plan, goal, world_.grasps, hooks.frames, hooks.faults, extra);
+  r.verdict = executeAndVerify(*executor_, *r.plan, *r.target.goal, world_.grasps, hooks.frames,
+                               hooks.faults, extra, stop);
 }
 
 }  // namespace nr

@@ -22,17 +22,21 @@
 namespace nr {
 
 enum ExitCode : int {
-  kExitVerified = 0,     // planned (or loaded), executed and verified
-  kExitNotVerified = 1,  // executed, but a check failed
-  kExitBadInput = 2,     // a file, field or flag was refused
-  kExitNoPlan = 3,       // no plan within the time limit
-  kExitInternal = 4,     // a bug: an error that is not the input's fault
-  kExitInterrupted = 130,
+  kExitVerified = 0,       // planned (or loaded), executed and verified
+  kExitNotVerified = 1,    // executed, but a check failed
+  kExitBadInput = 2,       // a file, field or flag was refused
+  kExitNoPlan = 3,         // no plan within the time limit
+  kExitInternal = 4,       // a bug: an error that is not the input's fault
+  kExitEnvironment = 5,    // the system refused what the run needed (a full disk, a folder)
+  kExitInterrupted = 130,  // 128 + the signal: 130 for SIGINT, 143 for SIGTERM
 };
 
-// Runs `body`; an InputError becomes kExitBadInput with "error: <message>", any other exception
-// kExitInternal with "internal error: <message>", both on `err`.
-int runGuarded(const std::function<int()>& body, std::ostream& err);
+// Runs `body`; an InputError becomes kExitBadInput with "error: <message>", an EnvironmentError
+// kExitEnvironment with "error: <message>", Interrupted 128 + `*signal` (SIGINT when not given)
+// with "interrupted", any other exception kExitInternal with "internal error: <message>", all
+// on `err`.
+int runGuarded(const std::function<int()>& body, std::ostream& err,
+               const std::atomic<int>* signal = nullptr);
 
 struct PipelineHooks {
   std::function<void(const Problem&)> validated;  // the problem is accepted, before planning
@@ -59,6 +63,7 @@ struct StitchChoice {
 
 struct PipelineRun {
   HybridState start, goal;  // with a stitch goal: the pre-drive state of the chosen holder
+  PlanTarget target;        // what the plan was checked against; its goal the run's end
   std::optional<StitchChoice> stitch;
   int handoffs_needed = 0;   // Table I's count from the start holder to the goal holder
   PlanningResult planning;   // empty when the plan was given
@@ -83,14 +88,24 @@ class Pipeline {
   std::pair<HybridState, HybridState> validate(const Problem& problem,
                                                std::optional<StitchChoice>* stitch = nullptr) const;
   // validate, plan, build, re-check, execute and verify. `scene_name` goes into the plan.
+  // Throws Interrupted once `*stop` is set.
   PipelineRun run(const Problem& problem, const std::string& scene_name,
                   const PipelineHooks& hooks = {}, const std::atomic<bool>* stop = nullptr);
-  // A plan given whole: re-check, execute and verify against `goal`.
-  PipelineRun replay(const Plan& plan, const HeldBy& goal, const PipelineHooks& hooks = {});
+  // A plan given whole: checked against `target`, re-checked, executed and verified (its
+  // executed end against target.goal, which must be set).
+  PipelineRun replay(const Plan& plan, const PlanTarget& target, const PipelineHooks& hooks = {},
+                     const std::atomic<bool>* stop = nullptr);
+  // What a plan must do for `problem`: start at its start and end at its goal; for a stitch,
+  // end with its drive (the goal is then the drive's end, held by the plan's driving holder).
+  // Throws InputError as validate() does.
+  PlanTarget targetFor(const Problem& problem, const Plan& plan) const;
+  // What a plan given alone must do: go from its first waypoint to its last (and drive its own
+  // stitch whole, when it ends with a drive).
+  static PlanTarget ownTarget(const Plan& plan);
   const RegraspPlanner& planner() const { return planner_; }
 
  private:
-  void checkAndExecute(PipelineRun& r, const HeldBy& goal, const PipelineHooks& hooks);
+  void checkAndExecute(PipelineRun& r, const PipelineHooks& hooks, const std::atomic<bool>* stop);
   const World& world_;
   RegraspPlanner planner_;
   bool execute_;

@@ -23,11 +23,11 @@ ExecutionVideo::ExecutionVideo(const Plan& plan, OffscreenRenderer& renderer, Vi
 void ExecutionVideo::step(const mjData* d, const TrajectorySample& planned) {
   // Frame k shows simulated time k * speed / fps; a step may pass more than one when the
   // speed is high.
-  while (failure_.empty() && d->time + 1e-9 >= frames_ * sim_per_frame_) {
+  while (!failure_ && d->time + 1e-9 >= frames_ * sim_per_frame_) {
     try {
       encoder_.add(renderer_.render(d, camera_, caption(motions_, d->time, planned)));
-    } catch (const std::runtime_error& e) {
-      failure_ = e.what();
+    } catch (const std::runtime_error&) {
+      failure_ = std::current_exception();
       return;
     }
     ++frames_;

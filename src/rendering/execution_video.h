@@ -6,6 +6,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <exception>
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,10 +22,11 @@ class ExecutionVideo {
   ExecutionVideo(const Plan& plan, OffscreenRenderer& renderer, VideoEncoder& encoder,
                  std::string camera, double speed, double fps = 30);
   // After every physics step: renders the frames whose instants the step reached. An encoder
-  // that fails is not thrown through the executor: the video stops and failure() says why.
+  // that fails is not thrown through the executor: the video stops, and failure() holds what
+  // it threw (null while it works).
   void step(const mjData* d, const TrajectorySample& planned);
   int frames() const { return frames_; }
-  const std::string& failure() const { return failure_; }
+  std::exception_ptr failure() const { return failure_; }
   // "t 4.52 s   motion 2/5 handoff   PSM1 and PSM2 hold"
   static std::string caption(const Plan& plan, double t, const TrajectorySample& planned);
 
@@ -35,7 +37,7 @@ class ExecutionVideo {
   std::string camera_;
   double sim_per_frame_;
   int frames_ = 0;
-  std::string failure_;
+  std::exception_ptr failure_;
 };
 
 }  // namespace nr

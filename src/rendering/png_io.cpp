@@ -2,9 +2,11 @@
 
 #include <png.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <stdexcept>
 
+#include "core/run_errors.h"
 #include "io/atomic_file.h"
 
 namespace nr {
@@ -15,12 +17,16 @@ void writePng(const std::string& path, const Image& image) {
     throw std::runtime_error(path + ": image has no pixels or the wrong size");
   AtomicFile out(path);
   FILE* f = std::fopen(out.tempPath().c_str(), "wb");
-  if (!f) throw std::runtime_error(path + ": cannot open for writing");
+  if (!f) throw EnvironmentError::writing(path, errno);
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
+  // libpng stops at its first failed fwrite; errno is then that write's reason (a full disk).
+  errno = 0;
   if (!png || !info || setjmp(png_jmpbuf(png))) {
+    const int error = errno;
     png_destroy_write_struct(&png, &info);
     std::fclose(f);
+    if (error != 0) throw EnvironmentError::writing(path, error);
     throw std::runtime_error(path + ": PNG encoding failed");
   }
   png_init_io(png, f);
@@ -32,7 +38,8 @@ void writePng(const std::string& path, const Image& image) {
     png_write_row(png, const_cast<png_bytep>(image.pixel(0, y)));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  if (std::fclose(f) != 0) throw std::runtime_error(path + ": write failed");
+  // Buffered bytes reach the disk only here: a full disk shows at the close.
+  if (std::fclose(f) != 0) throw EnvironmentError::writing(path, errno);
   out.commit();
 }
 

@@ -14,6 +14,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/run_errors.h"
+
 extern char** environ;
 
 namespace nr {
@@ -60,12 +62,12 @@ std::string VideoEncoder::unavailable() {
   if (pipe2(fds, O_CLOEXEC) != 0)
     return "cannot start ffmpeg: " + std::string(std::strerror(errno));
   const pid_t pid = spawn({"ffmpeg", "-hide_banner", "-encoders"}, -1, fds[1], "", fds[0]);
-  close(fds[1]);
+  ::close(fds[1]);
   std::string out;
   char buf[4096];
   ssize_t n;
   while ((n = read(fds[0], buf, sizeof(buf))) > 0) out.append(buf, static_cast<size_t>(n));
-  close(fds[0]);
+  ::close(fds[0]);
   if (pid < 0)
     return "the ffmpeg program is not installed or not on PATH (bash scripts/setup.sh "
            "installs it)";
@@ -87,7 +89,7 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, doubl
   std::signal(SIGPIPE, SIG_IGN);
   // Close-on-exec: no other child may hold the write end, or ffmpeg would never see the end.
   int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("cannot open a pipe to ffmpeg");
+  if (pipe2(fds, O_CLOEXEC) != 0) throw EnvironmentError::writing(path_, errno);
   char rate[32];
   std::snprintf(rate, sizeof(rate), "%.6g", fps);
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
@@ -97,11 +99,11 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, doubl
        "-c:v",      "libx264",      "-preset",   "veryfast",   "-crf", "20", "-pix_fmt", "yuv420p",
        "-movflags", "+faststart",   "-f",        "mp4",        temp_},
       fds[0], -1, log_, fds[1]);
-  close(fds[0]);
+  ::close(fds[0]);
   if (pid_ < 0) {
-    close(fds[1]);
+    ::close(fds[1]);
     std::remove(log_.c_str());
-    throw std::runtime_error("cannot start ffmpeg");
+    throw EnvironmentError("could not write " + path_ + ": ffmpeg did not start");
   }
   pipe_ = fds[1];
 }
@@ -116,7 +118,7 @@ std::string VideoEncoder::ffmpegLog() const {
 }
 
 void VideoEncoder::add(const Image& frame) {
-  if (pipe_ < 0) throw std::runtime_error("the video is already finished");
+  if (pipe_ < 0) throw std::logic_error("the video is already finished");
   if (frame.width != width_ || frame.height != height_)
     throw std::invalid_argument("a video frame of the wrong size");
   const uint8_t* p = frame.rgb.data();
@@ -126,7 +128,7 @@ void VideoEncoder::add(const Image& frame) {
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       stop();
-      throw std::runtime_error("ffmpeg stopped: " + ffmpegLog());
+      throw EnvironmentError("could not write " + path_ + ": ffmpeg stopped: " + ffmpegLog());
     }
     p += n;
     left -= static_cast<size_t>(n);
@@ -135,38 +137,86 @@ void VideoEncoder::add(const Image& frame) {
 }
 
 void VideoEncoder::stop() {
-  if (pipe_ >= 0) close(pipe_);
+  if (pipe_ >= 0) ::close(pipe_);
   pipe_ = -1;
   if (pid_ > 0) waitFor(pid_);
   pid_ = -1;
 }
 
-void VideoEncoder::finish() {
-  if (pipe_ < 0) throw std::runtime_error("the video is already finished or failed");
-  close(pipe_);
+void VideoEncoder::close() {
+  if (pipe_ < 0) throw std::logic_error("the video is already finished or failed");
+  ::close(pipe_);
   pipe_ = -1;
   const int code = waitFor(pid_);
   pid_ = -1;
-  if (code != 0) {
-    const std::string why = ffmpegLog();
-    std::remove(temp_.c_str());
-    std::remove(log_.c_str());
-    throw std::runtime_error("ffmpeg failed (exit " + std::to_string(code) + "): " + why);
-  }
+  std::string why;
+  if (code != 0)
+    why = "ffmpeg failed (exit " + std::to_string(code) + "): " + ffmpegLog();
+  else if (const std::string bad = mp4IndexProblem(temp_); !bad.empty())
+    why = "ffmpeg exited cleanly but the file is not whole (" + bad + ")";
   std::remove(log_.c_str());
-  if (std::rename(temp_.c_str(), path_.c_str()) != 0) {
+  if (!why.empty()) {
     std::remove(temp_.c_str());
-    throw std::runtime_error("cannot move the video into place at " + path_);
+    throw EnvironmentError("could not write " + path_ + ": " + why);
   }
+  closed_ = true;
+}
+
+void VideoEncoder::commit() {
+  if (!closed_) throw std::logic_error("the video is not closed");
+  if (std::rename(temp_.c_str(), path_.c_str()) != 0) throw EnvironmentError::writing(path_, errno);
   done_ = true;
 }
 
 VideoEncoder::~VideoEncoder() {
   if (done_) return;
+  if (closed_) {
+    std::remove(temp_.c_str());
+    return;
+  }
   if (pid_ > 0) kill(pid_, SIGTERM);
   stop();
   std::remove(temp_.c_str());
   std::remove(log_.c_str());
+}
+
+}  // namespace nr
+
+namespace nr {
+
+std::string mp4IndexProblem(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "cannot be read";
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<unsigned long long>(in.tellg());
+  bool moov = false, mdat = false;
+  unsigned long long at = 0;
+  while (at < size) {
+    unsigned char head[16];
+    in.seekg(static_cast<std::streamoff>(at));
+    if (size - at < 8 || !in.read(reinterpret_cast<char*>(head), 8)) return "a box is cut short";
+    auto be = [&](int from, int bytes) {
+      unsigned long long v = 0;
+      for (int i = 0; i < bytes; ++i) v = v << 8 | head[from + i];
+      return v;
+    };
+    unsigned long long box = be(0, 4);
+    const std::string type(reinterpret_cast<const char*>(head) + 4, 4);
+    if (box == 1) {  // a 64-bit size follows the type
+      if (size - at < 16 || !in.read(reinterpret_cast<char*>(head) + 8, 8))
+        return "a box is cut short";
+      box = be(8, 8);
+    } else if (box == 0) {  // the box runs to the end of the file
+      box = size - at;
+    }
+    if (box < 8 || box > size - at) return "the " + type + " box runs past the end of the file";
+    moov |= type == "moov";
+    mdat |= type == "mdat";
+    at += box;
+  }
+  if (!moov) return "no moov box (the index)";
+  if (!mdat) return "no mdat box (the frames)";
+  return "";
 }
 
 }  // namespace nr

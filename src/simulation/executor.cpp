@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "core/run_errors.h"
 #include "world/scene_query.h"
 
 namespace nr {
@@ -18,7 +19,7 @@ Executor::~Executor() {
 
 double Executor::run(const Plan& plan, const GraspSet& grasps,
                      const std::vector<Monitor*>& monitors, const FrameHook& frames,
-                     FaultHook* faults) {
+                     FaultHook* faults, const std::atomic<bool>* stop) {
   const Timeline tl = Timeline::of(plan);
   if (tl.samples.empty()) return 0;
   // A run before may have switched welds or let a fault hook change the copy.
@@ -70,6 +71,7 @@ double Executor::run(const Plan& plan, const GraspSet& grasps,
   const double t_end = tl.samples.back().t + settle_s_;
   size_t next_frame = 0;
   while (d->time < t_end) {
+    if (stop && stop->load(std::memory_order_relaxed)) throw Interrupted();
     const double t = d->time;
     while (controller.advance(t)) applyGraspFlags(controller.current());
     controller.command(t, cmd);

@@ -4,6 +4,7 @@
 // timeline step by step and shows every step to the monitors; it judges nothing itself.
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <string>
@@ -24,9 +25,11 @@ class Executor {
   Executor(const Executor&) = delete;
   Executor& operator=(const Executor&) = delete;
 
-  // Runs the plan and `settleTime()` beyond its end; returns the simulated time.
+  // Runs the plan and `settleTime()` beyond its end; returns the simulated time. Throws
+  // Interrupted at the first step after `*stop` is set.
   double run(const Plan& plan, const GraspSet& grasps, const std::vector<Monitor*>& monitors,
-             const FrameHook& frames = {}, FaultHook* faults = nullptr);
+             const FrameHook& frames = {}, FaultHook* faults = nullptr,
+             const std::atomic<bool>* stop = nullptr);
   double settleTime() const { return settle_s_; }
   const SceneModel& scene() const { return *scene_; }
 

@@ -117,6 +117,7 @@ void TrackingMonitor::step(const StepView& v) {
 void TrackingMonitor::judge(Verdict& v) const { v.max_tracking_error_mm = max_m_ * 1000; }
 
 void FinalGraspMonitor::finish(const StepView& v) {
+  needle_ = bodyPose(v.d, v.scene.needleBody());
   for (int a = 1; a <= 2; ++a) {
     holding_[a - 1] = v.welds.on(a);
     got_[a - 1] =
@@ -125,9 +126,17 @@ void FinalGraspMonitor::finish(const StepView& v) {
 }
 
 void FinalGraspMonitor::judge(Verdict& v) const {
-  const int g = goal_.arm - 1;
+  if (goal_.needle) {
+    v.final_needle_error_mm = translationDistance(*goal_.needle, needle_) * 1000;
+    v.final_needle_error_deg = rotationDistance(*goal_.needle, needle_) * kRadToDeg;
+    if (v.final_needle_error_mm > tol_.final_m * 1000 || v.final_needle_error_deg > tol_.final_deg)
+      v.failures.push_back("the needle ends " + fmt(v.final_needle_error_mm) + " mm / " +
+                           fmt(v.final_needle_error_deg) + " deg from the goal pose (limit " +
+                           fmt(tol_.final_m * 1000) + " mm / " + fmt(tol_.final_deg) + " deg)");
+  }
+  const int g = goal_.held.arm - 1;
   if (!holding_[g]) {
-    v.failures.push_back("PSM" + std::to_string(goal_.arm) +
+    v.failures.push_back("PSM" + std::to_string(goal_.held.arm) +
                          " does not hold the needle at the end");
     v.final_grasp_error_mm = v.final_grasp_error_deg = std::nan("");
     return;
@@ -135,7 +144,7 @@ void FinalGraspMonitor::judge(Verdict& v) const {
   v.final_grasp_error_mm = translationDistance(want_, got_[g]) * 1000;
   v.final_grasp_error_deg = rotationDistance(want_, got_[g]) * kRadToDeg;
   if (v.final_grasp_error_mm > tol_.final_m * 1000 || v.final_grasp_error_deg > tol_.final_deg)
-    v.failures.push_back("final grasp is off the goal grasp " + std::to_string(goal_.grasp) +
+    v.failures.push_back("final grasp is off the goal grasp " + std::to_string(goal_.held.grasp) +
                          " by " + fmt(v.final_grasp_error_mm) + " mm / " +
                          fmt(v.final_grasp_error_deg) + " deg (limit " + fmt(tol_.final_m * 1000) +
                          " mm / " + fmt(tol_.final_deg) + " deg)");

@@ -7,7 +7,7 @@
 //   SaturationMonitor  no servo at its force limit;
 //   TrackingMonitor    the commanded against the simulated tool tips (measured, not judged);
 //   FinalGraspMonitor  at the end, the goal arm holds the needle in the goal grasp, within
-//                      0.5 mm / 1 deg;
+//                      0.5 mm / 1 deg, and the needle is at the goal pose, within as much;
 //   StitchMonitor      in a scene with a tissue pad: the needle never in the pad before a drive;
 //                      in a drive, the executed tip passes within 0.5 mm of the entry and the
 //                      exit, and no needle point below the surface strays more than 0.5 mm from
@@ -16,6 +16,7 @@
 
 #include <limits>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <utility>
@@ -87,23 +88,33 @@ class TrackingMonitor : public Monitor {
   double max_m_ = 0;
 };
 
+// Where a run must end: the holder, and the needle's pose in the world when it is known (a plan
+// checked against nothing but its own goal holder leaves it open).
+struct VerifyGoal {
+  VerifyGoal(const HeldBy& h) : held(h) {}  // NOLINT: a holder alone is a goal
+  VerifyGoal(const HybridState& s) : held(s.held), needle(s.needle) {}  // NOLINT: so is a state
+  HeldBy held;
+  std::optional<Pose> needle;
+};
+
 class FinalGraspMonitor : public Monitor {
  public:
-  explicit FinalGraspMonitor(const VerifyTolerances& tol) : tol_(tol) {}
+  explicit FinalGraspMonitor(const VerifyTolerances& tol) : tol_(tol), goal_(HeldBy{}) {}
   void step(const StepView&) override {}
   void finish(const StepView& v) override;
   void judge(Verdict& v) const override;
-  void setGoal(const HeldBy& goal, const Pose& needle_in_tip) {
+  void setGoal(const VerifyGoal& goal, const Pose& needle_in_tip) {
     goal_ = goal;
     want_ = needle_in_tip;
   }
 
  private:
   VerifyTolerances tol_;
-  HeldBy goal_;
+  VerifyGoal goal_;
   Pose want_ = Pose::Identity();
   bool holding_[2] = {false, false};
   Pose got_[2] = {Pose::Identity(), Pose::Identity()};
+  Pose needle_ = Pose::Identity();  // in the world, at the end
 };
 
 class StitchMonitor : public Monitor {

@@ -9,10 +9,10 @@ std::vector<Monitor*> Verifier::monitors(const std::vector<Monitor*>& extra) {
   return all;
 }
 
-Verdict Verifier::verdict(const HeldBy& goal, const GraspSet& grasps, double sim_time_s) {
+Verdict Verifier::verdict(const VerifyGoal& goal, const GraspSet& grasps, double sim_time_s) {
   Verdict v;
   v.sim_time_s = sim_time_s;
-  final_.setGoal(goal, grasps[goal.grasp].needle_in_tip);
+  final_.setGoal(goal, grasps[goal.held.grasp].needle_in_tip);
   for (const Monitor* m :
        std::vector<const Monitor*>{&needle_, &hold_, &contact_, &saturation_, &tracking_, &final_})
     m->judge(v);
@@ -21,15 +21,15 @@ Verdict Verifier::verdict(const HeldBy& goal, const GraspSet& grasps, double sim
   return v;
 }
 
-Verdict executeAndVerify(Executor& executor, const Plan& plan, const HeldBy& goal,
+Verdict executeAndVerify(Executor& executor, const Plan& plan, const VerifyGoal& goal,
                          const GraspSet& grasps, const FrameHook& frames, FaultHook* faults,
-                         const std::vector<Monitor*>& extra) {
+                         const std::vector<Monitor*>& extra, const std::atomic<bool>* stop) {
   Verifier verifier;
   // In a scene with a tissue pad, the stitch's checks too.
   StitchMonitor stitch(plan);
   std::vector<Monitor*> all = extra;
   if (executor.scene().tissuePad()) all.push_back(&stitch);
-  const double t = executor.run(plan, grasps, verifier.monitors(all), frames, faults);
+  const double t = executor.run(plan, grasps, verifier.monitors(all), frames, faults, stop);
   return verifier.verdict(goal, grasps, t);
 }
 

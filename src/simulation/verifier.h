@@ -4,6 +4,7 @@
 // final needle-in-gripper transform within 0.5 mm and 1 deg of the goal grasp.
 #pragma once
 
+#include <atomic>
 #include <vector>
 
 #include "simulation/executor.h"
@@ -16,8 +17,8 @@ class Verifier {
   explicit Verifier(const VerifyTolerances& tol = {}) : needle_(tol), final_(tol) {}
   // The monitors to hand to Executor::run, plus any extra ones (they judge too).
   std::vector<Monitor*> monitors(const std::vector<Monitor*>& extra = {});
-  // The verdict of the run the monitors watched, against a goal holder.
-  Verdict verdict(const HeldBy& goal, const GraspSet& grasps, double sim_time_s);
+  // The verdict of the run the monitors watched, against a goal.
+  Verdict verdict(const VerifyGoal& goal, const GraspSet& grasps, double sim_time_s);
 
  private:
   NeedleMonitor needle_;
@@ -30,8 +31,9 @@ class Verifier {
 };
 
 // Executes the plan and judges it: the common case of the above.
-Verdict executeAndVerify(Executor& executor, const Plan& plan, const HeldBy& goal,
+Verdict executeAndVerify(Executor& executor, const Plan& plan, const VerifyGoal& goal,
                          const GraspSet& grasps, const FrameHook& frames = {},
-                         FaultHook* faults = nullptr, const std::vector<Monitor*>& extra = {});
+                         FaultHook* faults = nullptr, const std::vector<Monitor*>& extra = {},
+                         const std::atomic<bool>* stop = nullptr);
 
 }  // namespace nr

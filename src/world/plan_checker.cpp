@@ -1,5 +1,7 @@
 #include "world/plan_checker.h"
 
+#include <cmath>
+#include <functional>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -8,6 +10,105 @@
 #include "world/motion_check.h"
 
 namespace nr {
+
+namespace {
+
+constexpr double kRadToDeg = 57.295779513082320876;
+// A motion's first sample repeats the last one's before it: the planner writes the same joints.
+constexpr double kSameSample = 1e-9;
+
+using Fail = std::function<void(const std::string& kind, const std::string& sentence)>;
+
+std::string holderName(const HeldBy& h) {
+  return "PSM" + std::to_string(h.arm) + " grasp " + std::to_string(h.grasp);
+}
+
+std::string distance(const Pose& a, const Pose& b) {
+  std::ostringstream s;
+  s.precision(3);
+  s << translationDistance(a, b) * 1000 << " mm / " << rotationDistance(a, b) * kRadToDeg << " deg";
+  return s.str();
+}
+
+// How sample s stands against a hybrid state: "" when `want`'s holder holds the needle there
+// within (m, rad) of its pose, else what differs.
+std::string offState(const World& world, const TrajectorySample& s, const HybridState& want,
+                     double m, double rad) {
+  const HeldBy& h = want.held;
+  if (h.arm < 1 || h.arm > 2 || s.grasp[h.arm - 1] != h.grasp)
+    return holderName(h) + " does not hold the needle there";
+  const Pose at = world.needleFromJoints(h.arm, s.q[h.arm - 1], h.grasp);
+  if (translationDistance(at, want.needle) > m || rotationDistance(at, want.needle) > rad)
+    return "the needle is " + distance(at, want.needle) + " from it";
+  return "";
+}
+
+// What differs between two samples that must be one ("" when none does).
+std::string sampleDifference(const TrajectorySample& a, const TrajectorySample& b) {
+  std::ostringstream s;
+  s.precision(3);
+  for (int arm = 0; arm < 2; ++arm) {
+    for (int j = 0; j < 6; ++j)
+      if (std::abs(a.q[arm][j] - b.q[arm][j]) > kSameSample) {
+        s << "PSM" << arm + 1 << " " << PsmKinematics::jointName(j) << " jumps by "
+          << std::abs(a.q[arm][j] - b.q[arm][j]);
+        return s.str();
+      }
+    if (std::abs(a.jaw[arm] - b.jaw[arm]) > kSameSample || a.grasp[arm] != b.grasp[arm])
+      return "PSM" + std::to_string(arm + 1) + "'s jaw or grasp changes";
+  }
+  return "";
+}
+
+bool joinsItsHolders(const Motion& m, const HeldBy& a, const HeldBy& b) {
+  if (m.type == Motion::Type::kHandoff) return m.giver == a && m.receiver == b;
+  return m.held == a && m.held == b;
+}
+
+// The motions form one chain through the waypoints, each starting where the one before ended.
+void checkChain(const World& world, const Plan& plan, const Fail& fail) {
+  const std::vector<Motion>& ms = plan.motions;
+  const size_t nw = plan.waypoints.size();
+  for (size_t i = 0; i < ms.size(); ++i) {
+    const Motion& m = ms[i];
+    const std::string name = "motion " + std::to_string(i);
+    if (m.trajectory.empty()) {
+      fail("empty", name + " has no samples");
+      return;
+    }
+    const int from = i == 0 ? 0 : ms[i - 1].to;
+    if (m.from != from || m.to != from + 1 || static_cast<size_t>(m.to) >= nw) {
+      fail("chain", name + " goes from waypoint " + std::to_string(m.from) + " to " +
+                        std::to_string(m.to) + "; it must go from waypoint " +
+                        std::to_string(from) + " to " + std::to_string(from + 1));
+      return;
+    }
+    const HybridState& a = plan.waypoints[static_cast<size_t>(m.from)];
+    const HybridState& b = plan.waypoints[static_cast<size_t>(m.to)];
+    if (!joinsItsHolders(m, a.held, b.held))
+      fail("kind", name + " (a " + m.typeName() + ") does not join its waypoints' holders, " +
+                       holderName(a.held) + " and " + holderName(b.held));
+    const std::string first = offState(world, m.trajectory.front(), a, World::kAgreeM,
+                                       World::kAgreeRad),
+                      last =
+                          offState(world, m.trajectory.back(), b, World::kAgreeM, World::kAgreeRad);
+    if (!first.empty())
+      fail("waypoint",
+           name + " does not start at waypoint " + std::to_string(m.from) + ": " + first);
+    if (!last.empty())
+      fail("waypoint", name + " does not end at waypoint " + std::to_string(m.to) + ": " + last);
+    if (i == 0) continue;
+    const std::string jump = sampleDifference(ms[i - 1].trajectory.back(), m.trajectory.front());
+    if (!jump.empty())
+      fail("continuity",
+           name + " does not start where motion " + std::to_string(i - 1) + " ended: " + jump);
+  }
+  if (!ms.empty() && static_cast<size_t>(ms.back().to) + 1 != nw)
+    fail("chain", "the last motion ends at waypoint " + std::to_string(ms.back().to) +
+                      ", not at the last waypoint (" + std::to_string(nw - 1) + ")");
+}
+
+}  // namespace
 
 WorldSample worldSampleOf(const World& world, const TrajectorySample& s) {
   WorldSample w;
@@ -121,7 +222,91 @@ PlanCheck checkPlan(const World& world, const Plan& plan, const PlanCheckToleran
     }
   }
   if (plan.motions.empty() && plan.waypoints.size() > 1) fail("empty", "the plan has no motions");
+  checkChain(world, plan, fail);
   r.queries = query.queries() - queries0;
+  return r;
+}
+
+namespace {
+
+bool sameStitch(const StitchSpec& a, const StitchSpec& b, double tol) {
+  return (a.entry - b.entry).norm() <= tol && (a.exit - b.exit).norm() <= tol &&
+         (a.normal.normalized() - b.normal.normalized()).norm() <= tol;
+}
+
+// The plan's last motion drives the target's stitch, whole, with a holder the problem allows.
+void checkStitch(const World& world, const Plan& plan, const PlanTarget& target,
+                 const PlanTargetTolerances& tol, const Fail& fail) {
+  const Motion& m = plan.motions.back();
+  if (m.type != Motion::Type::kDrive) {
+    fail("stitch",
+         std::string("the plan does not drive the problem's stitch: its last motion is a ") +
+             m.typeName() + ", not a drive");
+    return;
+  }
+  if (!sameStitch(m.stitch, *target.stitch, tol.stitch_m)) {
+    fail("stitch",
+         "the plan's drive is not the problem's stitch (its entry, exit or normal differ)");
+    return;
+  }
+  if ((target.stitch_arm != 0 && m.held.arm != target.stitch_arm) ||
+      (target.stitch_grasp >= 0 && m.held.grasp != target.stitch_grasp))
+    fail("stitch", "the drive's holder, " + holderName(m.held) + ", is not one the problem allows");
+  std::unique_ptr<NeedleDrive> d;
+  try {
+    d = std::make_unique<NeedleDrive>(*target.stitch, kNeedleRadius);
+  } catch (const std::invalid_argument& e) {
+    fail("stitch", std::string("the stitch is not one the needle can make: ") + e.what());
+    return;
+  }
+  if (world.grasps.contains(m.held.grasp) && !d->usable(world.grasps[m.held.grasp].params.arc))
+    fail("stitch", "the drive's grasp would put its jaws in the tissue");
+  const std::string from =
+                        offState(world, m.trajectory.front(),
+                                 HybridState{d->needleAt(d->psiStart()), m.held}, tol.m, tol.rad),
+                    to = offState(world, m.trajectory.back(),
+                                  HybridState{d->needleAt(d->psiEnd()), m.held}, tol.m, tol.rad);
+  if (!from.empty())
+    fail("stitch", "the drive does not start at the stitch's pre-drive pose: " + from);
+  if (!to.empty())
+    fail("stitch", "the drive does not reach its end (the tip 0.5 rad past the exit): " + to);
+}
+
+}  // namespace
+
+PlanCheck checkPlanTarget(const World& world, const Plan& plan, const PlanTarget& target,
+                          const PlanTargetTolerances& tol) {
+  PlanCheck r;
+  std::set<std::string> kinds;
+  const Fail fail = [&](const std::string& kind, const std::string& sentence) {
+    r.ok = false;
+    if (kinds.insert(kind).second) r.failures.push_back(sentence);
+  };
+  if (plan.motions.empty() || plan.motions.front().trajectory.empty() ||
+      plan.motions.back().trajectory.empty()) {
+    fail("empty", "the plan has no motions: it reaches nothing");
+    return r;
+  }
+  const TrajectorySample& first = plan.motions.front().trajectory.front();
+  const TrajectorySample& last = plan.motions.back().trajectory.back();
+  if (target.start) {
+    const std::string off = offState(world, first, *target.start, tol.m, tol.rad);
+    if (!off.empty())
+      fail("start", "the plan does not start at the problem's start (" +
+                        holderName(target.start->held) + "): " + off);
+  }
+  if (target.goal) {
+    const std::string off = offState(world, last, *target.goal, tol.m, tol.rad);
+    if (!off.empty())
+      fail("goal",
+           "the plan does not end at the goal (" + holderName(target.goal->held) + "): " + off);
+  }
+  bool drives = false;
+  for (const Motion& m : plan.motions) drives |= m.type == Motion::Type::kDrive;
+  if (target.stitch)
+    checkStitch(world, plan, target, tol, fail);
+  else if (drives)
+    fail("stitch", "the plan drives a stitch, but the problem asks for none");
   return r;
 }
 
