@@ -59,9 +59,10 @@ add_library(nr_core STATIC
   src/grasps/grasp_set.cpp
   src/grasps/handoff_rules.cpp
   src/core/bench_results.cpp
-  src/core/input_file.cpp)
+  src/core/input_file.cpp
+  src/core/worker_pool.cpp)
 target_include_directories(nr_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(nr_core PUBLIC Eigen3::Eigen)
+target_link_libraries(nr_core PUBLIC Eigen3::Eigen Threads::Threads)
 
 add_library(nr_io STATIC
   src/io/atomic_file.cpp
@@ -99,12 +100,17 @@ add_library(nr_world STATIC
 target_link_libraries(nr_world PUBLIC nr_core mujoco::mujoco)
 
 add_library(nr_planning STATIC
+  src/planning/planner_config.cpp
   src/planning/hybrid_state_space.cpp
+  src/planning/transfer_checker.cpp
+  src/planning/handoff_router.cpp
   src/planning/regrasp_checkers.cpp
-  src/planning/regrasp_planner.cpp
+  src/planning/solve_threads.cpp
+  src/planning/tree_search.cpp
   src/planning/parallel_rrt_connect.cpp
-  src/planning/helper_threads.cpp
   src/planning/hybrid_path_simplifier.cpp
+  src/planning/path_polish.cpp
+  src/planning/regrasp_planner.cpp
   src/planning/plan_builder.cpp
   src/planning/arm_path_planner.cpp)
 target_include_directories(nr_planning PUBLIC ${OMPL_INCLUDE_DIRS})

@@ -83,9 +83,13 @@ TEST_F(HandoffTest, ABlockedStraightApproachIsPlannedSymmetricallyAndExecutes) {
   auto si = std::make_shared<ob::SpaceInformation>(space);
   SceneQuery& query = ctx().queries.local();
   CheckCounters c1, c2, c3;
-  const RegraspMotionValidator unrouted(si, mp, query, c1, false, 7);
-  const RegraspMotionValidator routed(si, mp, query, c2, true, 7);
-  const RegraspMotionValidator reversed(si, mp, query, c3, true, 7);
+  CancelToken never;
+  RegraspMotionValidator unrouted(si, mp, query, c1, never, false);
+  RegraspMotionValidator routed(si, mp, query, c2, never, true);
+  RegraspMotionValidator reversed(si, mp, query, c3, never, true);
+  // Routes seeded as a solve with seed 7 seeds them, each with answers of its own.
+  for (RegraspMotionValidator* v : {&unrouted, &routed, &reversed})
+    v->startSolve(7, std::make_shared<MotionAnswers>());
   EXPECT_FALSE(unrouted.check(at, kGiverHolds, at, kReceiverHolds));
   ASSERT_TRUE(routed.check(at, kGiverHolds, at, kReceiverHolds));
   // Asked the other way round, on its own validator: the same answer and the same route.
@@ -236,7 +240,8 @@ TEST_F(HandoffTest, AHandoffThatCollidesAtTheNeedleIsRefused) {
     const bool whole_ok = checkMotion(ctx(), query, whole).ok;
     // Without routes, so that the answer is the straight handoff's.
     CheckCounters counters;
-    const RegraspMotionValidator validator(si, mp, query, counters, false, 7);
+    CancelToken never;
+    const RegraspMotionValidator validator(si, mp, query, counters, never);
     EXPECT_EQ(validator.check(at, giver, at, receiver), whole_ok) << "draw " << draw;
     EXPECT_TRUE(core_ok || !whole_ok) << "draw " << draw;
     at_needle += !core_ok;

@@ -21,14 +21,16 @@
 
 #include "benchmark/bench_runner.h"
 #include "core/input_error.h"
+#include "core/seeds.h"
+#include "core/worker_pool.h"
 #include "io/paths.h"
 #include "io/problem_file.h"
-#include "planning/helper_threads.h"
 #include "planning/hybrid_path_simplifier.h"
 #include "planning/parallel_rrt_connect.h"
+#include "planning/path_polish.h"
 #include "planning/plan_builder.h"
 #include "planning/regrasp_checkers.h"
-#include "planning/spin_lock.h"
+#include "planning/regrasp_planner.h"
 #include "scene_fixture.h"
 #include "world/plan_checker.h"
 #include "world/problem_generator.h"
@@ -139,7 +141,6 @@ TEST_F(PlanningTest, HoldAnswersAreSharedAndUncheckedOnesAreNotKept) {
   sharing->shareHoldAnswers(*refusing);
   sharing->interpolate(a.get(), b.get(), 0.5, x.get());
   EXPECT_EQ(second.load(), 0) << "every answer was the first space's";
-  EXPECT_EQ(sharing->holdCacheHits(), candidates);
 
   auto abandoned = make([] { return std::optional<bool>(); }, &unchecked);
   abandoned->interpolate(a.get(), b.get(), 0.5, x.get());
@@ -166,7 +167,8 @@ TEST_F(PlanningTest, ValidityCheckerRefusesUnreachableAndCollidingStates) {
   auto si = std::make_shared<ob::SpaceInformation>(space);
   MotionPrimitives mp(ctx());
   CheckCounters counters;
-  RegraspStateValidityChecker checker(si, mp, ctx().queries.local(), counters);
+  CancelToken never;
+  RegraspStateValidityChecker checker(si, mp, ctx().queries.local(), counters, never);
   Joints q;
   q << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
   const Pose held = ctx().needleFromJoints(1, q, 147);
@@ -187,7 +189,8 @@ TEST_F(PlanningTest, MotionValidatorCatchesBadMotionsAndAgreesBothWays) {
   auto si = std::make_shared<ob::SpaceInformation>(space);
   MotionPrimitives mp(ctx());
   CheckCounters counters;
-  RegraspMotionValidator mv(si, mp, ctx().queries.local(), counters);
+  CancelToken never;
+  RegraspMotionValidator mv(si, mp, ctx().queries.local(), counters, never);
   Joints q;
   q << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
   const Pose a = ctx().needleFromJoints(1, q, 147);
@@ -234,20 +237,21 @@ TEST_F(PlanningTest, MotionValidatorCatchesBadMotionsAndAgreesBothWays) {
 // A long transfer checked in halves on two threads (the merge, while the helper is idle) answers
 // as the whole transfer checked on one thread: over many transfers from random valid states,
 // valid ones and invalid ones, some of these colliding in one half only (either one).
-// The halves' samples are the whole transfer's, and the helper's query gets its flag back.
+// The halves' samples are the whole transfer's, and both threads' checks go on afterwards (their
+// tokens are re-armed).
 TEST_F(PlanningTest, TransfersCheckedInHalvesAnswerAsWhole) {
   auto space = std::make_shared<HybridStateSpace>(ctx(), HybridSpaceParams{});
   auto si = std::make_shared<ob::SpaceInformation>(space);
   MotionPrimitives mp(ctx());
   CheckCounters whole_counters, halved_counters;
   SceneQuery whole_query(ctx().scene), own_query(ctx().scene), helper_query(ctx().scene);
-  RegraspMotionValidator whole(si, mp, whole_query, whole_counters);
-  RegraspMotionValidator halved(si, mp, own_query, halved_counters);
-  HelperThreads helpers(1);
-  const std::atomic<bool> never{false};
-  helper_query.setCancel(&never);
-  const RegraspMotionValidator::Halves halves{&helpers, 0, &helper_query};
-  halved.setHalves(&halves);
+  CancelToken whole_token, own_token, helper_token;
+  own_query.setCancel(&own_token);
+  helper_query.setCancel(&helper_token);
+  WorkerPool pool(1);
+  const TransferChecker::Partner partner{&pool, &helper_query, &helper_token};
+  RegraspMotionValidator whole(si, mp, whole_query, whole_counters, whole_token);
+  RegraspMotionValidator halved(si, mp, own_query, halved_counters, own_token, false, 0, &partner);
 
   space->setSeed(5);
   auto sampler = space->allocDefaultStateSampler();
@@ -266,7 +270,7 @@ TEST_F(PlanningTest, TransfersCheckedInHalvesAnswerAsWhole) {
     const Pose& first = swap ? b : a;
     const Pose& last = swap ? a : b;
     const int steps = mp.transferSteps(first, last);
-    if (steps < RegraspMotionValidator::kHalvedSteps) continue;
+    if (steps < TransferChecker::kHalvedSteps) continue;
     const bool w = whole.check(a, h, b, h);
     ASSERT_EQ(halved.check(a, h, b, h), w) << "transfer " << i;
     std::vector<WorldSample> samples, parts;
@@ -308,7 +312,8 @@ TEST_F(PlanningTest, TransfersCheckedInHalvesAnswerAsWhole) {
   EXPECT_GT(only_second, 3) << "some found only by the helper's";
   EXPECT_EQ(parts_compared, 20);
   EXPECT_GT(helper_query.queries(), 100) << "the helper checked halves";
-  EXPECT_EQ(helper_query.cancel(), &never);
+  EXPECT_FALSE(own_token.cancelled());
+  EXPECT_FALSE(helper_token.cancelled());
 }
 
 // Open jaws are wider than the wrist: they open only at the pre-grasp, 12 mm from the wire, and
@@ -626,25 +631,33 @@ TEST_F(PlanningTest, SolvingDoesNotTouchOmplsLogLevel) {
   EXPECT_TRUE(r.solved);
 }
 
-// OMPL may allocate samplers from several threads: every sampler gets its own seed.
+// OMPL may allocate samplers from several threads: every sampler gets its own seed (its first
+// sample differs from every other's), and the first follows from the space's seed.
 TEST_F(PlanningTest, SamplersAllocatedFromTwoThreadsGetDistinctSeeds) {
   auto space = std::make_shared<HybridStateSpace>(ctx(), HybridSpaceParams{});
   space->setSeed(4);
   constexpr int kEach = 2000;
-  std::vector<std::uint_fast32_t> seeds[2];
+  std::vector<ob::StateSamplerPtr> samplers[2];
   auto allocate = [&](int t) {
-    for (int i = 0; i < kEach; ++i)
-      seeds[t].push_back(
-          std::static_pointer_cast<HybridStateSampler>(space->allocDefaultStateSampler())->seed());
+    for (int i = 0; i < kEach; ++i) samplers[t].push_back(space->allocDefaultStateSampler());
   };
   std::thread other(allocate, 1);
   allocate(0);
   other.join();
-  std::set<std::uint_fast32_t> all(seeds[0].begin(), seeds[0].end());
-  all.insert(seeds[1].begin(), seeds[1].end());
-  EXPECT_EQ(all.size(), 2u * kEach);
-  EXPECT_EQ(*all.begin(), std::uint_fast32_t{4} * 2654435761u + 1)
-      << "the first seed follows from setSeed";
+  ob::ScopedState<> st(space);
+  std::set<double> firsts;
+  for (const auto& each : samplers)
+    for (const auto& sampler : each) {
+      sampler->sampleUniform(st.get());
+      firsts.insert(HybridStateSpace::pose(st.get()).translation().x());
+    }
+  EXPECT_EQ(firsts.size(), 2u * kEach);
+  // The first sampler allocated draws as one seeded with setSeed's first derived seed.
+  auto fresh = std::make_shared<HybridStateSpace>(ctx(), HybridSpaceParams{});
+  fresh->setSeed(4);
+  HybridStateSampler expected(fresh.get(), std::uint_fast32_t{4} * kSeedSpread + 1);
+  expected.sampleUniform(st.get());
+  EXPECT_TRUE(firsts.count(HybridStateSpace::pose(st.get()).translation().x()));
 }
 
 // Sampling near a state or around it draws from the sampler's own seeded generator: the same
@@ -709,8 +722,9 @@ TEST_F(PlanningTest, RouteAndBridgeSamplingDrawWhereTheRouteCanGo) {
   MotionPrimitives mp(ctx());
   auto si = std::make_shared<ob::SpaceInformation>(space);
   CheckCounters counters;
+  CancelToken never;
   auto checker =
-      std::make_shared<RegraspStateValidityChecker>(si, mp, ctx().queries.local(), counters);
+      std::make_shared<RegraspStateValidityChecker>(si, mp, ctx().queries.local(), counters, never);
   params.bridge_probability = 1.0;
   auto bridging = std::make_shared<HybridStateSpace>(ctx(), params);
   bridging->setSeed(3);
@@ -768,13 +782,14 @@ class SimplifierTest : public PlanningTest {
   void SetUp() override {
     space_ = std::make_shared<HybridStateSpace>(ctx(), HybridSpaceParams{});
     si_ = std::make_shared<ob::SpaceInformation>(space_);
-    checker_ =
-        std::make_shared<RegraspStateValidityChecker>(si_, mp_, ctx().queries.local(), counters_);
-    validator_ =
-        std::make_shared<RegraspMotionValidator>(si_, mp_, ctx().queries.local(), counters_);
+    checker_ = std::make_shared<RegraspStateValidityChecker>(si_, mp_, ctx().queries.local(),
+                                                             counters_, never_);
+    validator_ = std::make_shared<RegraspMotionValidator>(si_, mp_, ctx().queries.local(),
+                                                          counters_, never_);
   }
   MotionPrimitives mp_{ctx()};
   CheckCounters counters_;
+  CancelToken never_;
   std::shared_ptr<HybridStateSpace> space_;
   std::shared_ptr<ob::SpaceInformation> si_;
   std::shared_ptr<RegraspStateValidityChecker> checker_;
@@ -783,23 +798,21 @@ class SimplifierTest : public PlanningTest {
 
 // The polish's candidates tested on two threads: whichever thread tests which, the answer is the
 // serial one, the first candidate that holds; and a helper still testing a candidate after the
-// winner sees its checks abandoned (its cue to stop).
+// winner sees its token cancelled (its cue to stop); the next call re-arms it.
 TEST_F(SimplifierTest, SharedFirstOfFindsTheSerialAnswerAndCutsTheHelperShort) {
   SceneQuery helper_query(ctx().scene);
   CheckCounters helper_counters;
-  const std::atomic<bool> never{false};
-  helper_counters.cancels = &helper_query;
-  helper_counters.abandonWith(&never);
-  auto helper_checker =
-      std::make_shared<RegraspStateValidityChecker>(si_, mp_, helper_query, helper_counters);
-  auto helper_validator =
-      std::make_shared<RegraspMotionValidator>(si_, mp_, helper_query, helper_counters);
+  CancelToken helper_token;
+  helper_query.setCancel(&helper_token);
+  auto helper_checker = std::make_shared<RegraspStateValidityChecker>(
+      si_, mp_, helper_query, helper_counters, helper_token);
+  auto helper_validator = std::make_shared<RegraspMotionValidator>(si_, mp_, helper_query,
+                                                                   helper_counters, helper_token);
   const HybridPathSimplifier mine(ctx(), *checker_, *validator_);
   const HybridPathSimplifier helpers(ctx(), *helper_checker, *helper_validator,
-                                     std::chrono::steady_clock::time_point::max(),
-                                     &helper_counters);
-  HelperThreads threads(1);
-  const SharedFirstOf first_of(&threads, {{&mine, &counters_}, {&helpers, &helper_counters}});
+                                     std::chrono::steady_clock::time_point::max(), &helper_token);
+  WorkerPool pool(1);
+  const SharedFirstOf first_of(&pool, {&mine, &helpers}, {&never_, &helper_token});
   std::mt19937 rng(3);
   int by_helper = 0;
   for (int round = 0; round < 20; ++round) {
@@ -815,9 +828,8 @@ TEST_F(SimplifierTest, SharedFirstOfFindsTheSerialAnswerAndCutsTheHelperShort) {
     const size_t serial = *holds.begin() < kN ? *holds.begin() : kN;
     EXPECT_EQ(got, serial) << "round " << round;
     by_helper += helper_tests.load();
-    EXPECT_EQ(helper_counters.abandon, &never) << "the helper's flag is given back";
   }
-  EXPECT_GT(by_helper, 20) << "the helper tested candidates";
+  EXPECT_GT(by_helper, 20) << "the helper tested candidates, its token re-armed every round";
 
   // The first candidate this thread tests holds, once the helper is testing a later one; the
   // helper waits there to be told that it is moot (a candidate before this thread's first it
@@ -836,14 +848,14 @@ TEST_F(SimplifierTest, SharedFirstOfFindsTheSerialAnswerAndCutsTheHelperShort) {
     while (first == kUnset && std::chrono::steady_clock::now() < until) std::this_thread::yield();
     if (i < first) return false;
     helper_in = true;
-    while (!helper_counters.abandoned() && std::chrono::steady_clock::now() < until)
+    while (!helper_token.cancelled() && std::chrono::steady_clock::now() < until)
       std::this_thread::yield();
-    told = helper_counters.abandoned();
+    told = helper_token.cancelled();
     return true;  // would win, were it first
   });
   EXPECT_EQ(got, first.load());
   EXPECT_TRUE(told.load());
-  EXPECT_FALSE(helper_counters.abandoned());
+  EXPECT_FALSE(never_.cancelled()) << "the caller's own thread is never cut short";
 }
 
 // A transfer that goes out of its way and back is merged into one straight transfer.
@@ -947,7 +959,20 @@ ompl::base::ProblemDefinitionPtr wallProblem(const ompl::base::SpaceInformationP
   return pdef;
 }
 
-// RRT-Connect on the threads `sis` (a helper each beyond the first) for the walled square's
+// The last solve's extensions of each tree by each thread ([i][0] the start's, [i][1] the
+// goal's), as the planner's progress properties give them.
+std::vector<std::array<long, 2>> extensions(const nr::ParallelRRTConnect& planner, size_t threads) {
+  const auto& properties = planner.getPlannerProgressProperties();
+  std::vector<std::array<long, 2>> by_thread(threads);
+  for (size_t i = 0; i < threads; ++i)
+    for (size_t tree = 0; tree < 2; ++tree)
+      by_thread[i][tree] =
+          std::stol(properties.at("thread " + std::to_string(i) + (tree == 0 ? " start" : " goal") +
+                                  " tree extensions INTEGER")());
+  return by_thread;
+}
+
+// RRT-Connect on the threads `sis` (a worker each beyond the first) for the walled square's
 // problem from (0.1, 0.1) to the goal.
 struct WallPlanner {
   WallPlanner(const std::vector<ompl::base::SpaceInformationPtr>& sis, double goal_x, double goal_y)
@@ -957,7 +982,7 @@ struct WallPlanner {
     planner.setProblemDefinition(pdef);
     planner.setup();
   }
-  nr::HelperThreads helpers;
+  nr::WorkerPool helpers;
   nr::ParallelRRTConnect planner;
   ompl::base::ProblemDefinitionPtr pdef;
 };
@@ -1027,9 +1052,7 @@ TEST(ParallelRRTConnectTest, AnUnreachableGoalEndsAtTheLimitWithoutAPath) {
   EXPECT_GE(elapsed, 0.3);
   EXPECT_LT(elapsed, 0.3 + 1.0);  // a loaded machine's slack, not a speed claim
   // Two threads: each extends one tree only, the first the start's, the second the goal's.
-  planner.joinHelpers();
-  const auto& by_thread = planner.extensions();
-  ASSERT_EQ(by_thread.size(), 2u);
+  const auto by_thread = extensions(planner, 2);
   EXPECT_GT(by_thread[0][0], 10);
   EXPECT_EQ(by_thread[0][1], 0);
   EXPECT_EQ(by_thread[1][0], 0);
@@ -1037,8 +1060,7 @@ TEST(ParallelRRTConnectTest, AnUnreachableGoalEndsAtTheLimitWithoutAPath) {
   // One thread alternates between them, as RRT-Connect does.
   WallPlanner alone({sis[0]}, 0.84, 0.16);
   EXPECT_EQ(alone.planner.solve(0.05), ompl::base::PlannerStatus::TIMEOUT);
-  const auto& one = alone.planner.extensions();
-  ASSERT_EQ(one.size(), 1u);
+  const auto one = extensions(alone.planner, 1);
   EXPECT_GT(one[0][0], 10);
   EXPECT_LE(std::abs(one[0][0] - one[0][1]), 1);
 }
@@ -1067,7 +1089,6 @@ TEST(ParallelRRTConnectTest, TheSecondThreadFirstAimsStraightAtTheOtherEnd) {
   auto& planner = wall.planner;
   const auto& pdef = wall.pdef;
   ASSERT_EQ(planner.solve(5.0), ompl::base::PlannerStatus::EXACT_SOLUTION);
-  planner.joinHelpers();
   ASSERT_FALSE(asked.empty());
   // The goal's tree checks the new state first: 0.05 from the goal (0.3, 0.1) toward the start.
   EXPECT_NEAR(asked.front()[0], 0.25, 1e-9);
@@ -1098,46 +1119,44 @@ TEST(ParallelRRTConnectTest, EndsWithinOneStepGiveAPathWithoutARepeatedState) {
   EXPECT_FALSE(sis[0]->equalStates(states[0], states[1]));
 }
 
-// The helpers run jobs on threads of their own, one after another, and report what a job threw
-// where it is waited for, once.
-TEST(HelperThreadsTest, RunJobsOnTheirOwnThreadsAndReportErrorsOnce) {
-  nr::HelperThreads helpers(2);
-  ASSERT_EQ(helpers.size(), 2);
-  std::thread::id ran[2];
+// The pool runs one job per thread, job 0 on the caller and the others on workers of their own,
+// returns when all have ended, and relays what a job threw: at once to `on_error` (so the
+// others can stop), and to the caller once, after every job ended.
+TEST(WorkerPoolTest, RunsOneJobPerThreadAndRelaysTheFirstError) {
+  nr::WorkerPool pool(2);
+  ASSERT_EQ(pool.workers(), 2);
+  std::thread::id ran[3];
   std::atomic<long> sum{0};
-  for (int round = 0; round < 200; ++round) {
-    for (int i = 0; i < 2; ++i)
-      helpers.start(i, [&, i, round] {
-        ran[i] = std::this_thread::get_id();
-        sum += round;
-      });
-    for (int i = 0; i < 2; ++i) helpers.wait(i);
-  }
-  EXPECT_EQ(sum.load(), 2 * 199 * 200 / 2);
-  EXPECT_NE(ran[0], std::this_thread::get_id());
-  EXPECT_NE(ran[0], ran[1]);
+  for (int round = 0; round < 200; ++round)
+    pool.run(3, [&](int i) {
+      ran[i] = std::this_thread::get_id();
+      sum += round;
+    });
+  EXPECT_EQ(sum.load(), 3 * 199 * 200 / 2);
+  EXPECT_EQ(ran[0], std::this_thread::get_id());
+  EXPECT_NE(ran[1], std::this_thread::get_id());
+  EXPECT_NE(ran[1], ran[2]);
 
-  helpers.start(1, [] { throw std::runtime_error("from a helper"); });
-  EXPECT_THROW(helpers.wait(1), std::runtime_error);
-  EXPECT_NO_THROW(helpers.wait(1));
-  // A job started while one runs waits for it: the second sees the first's write.
-  std::atomic<int> step{0};
-  helpers.start(0, [&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    step = 1;
-  });
-  int seen = -1;
-  helpers.start(0, [&] { seen = step.load(); });
-  helpers.wait(0);
-  EXPECT_EQ(seen, 1);
-  // Waking a helper runs nothing and waits for nothing; a woken helper runs the job that
-  // follows, and one woken with no job to follow ends with the others.
-  helpers.wake(1);
-  helpers.wake(1);
-  helpers.start(1, [&] { seen = 2; });
-  helpers.wait(1);
-  EXPECT_EQ(seen, 2);
-  helpers.wake(0);
+  std::atomic<bool> stop{false}, others_saw_it{false};
+  std::atomic<int> errors_told{0};
+  auto job = [&](int i) {
+    if (i == 2) throw std::runtime_error("from a worker");
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (!stop && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+    if (stop) others_saw_it = true;
+  };
+  auto on_error = [&] {
+    ++errors_told;
+    stop = true;
+  };
+  EXPECT_THROW(pool.run(3, job, on_error), std::runtime_error);
+  EXPECT_EQ(errors_told.load(), 1);
+  EXPECT_TRUE(others_saw_it.load()) << "on_error reached the others while they ran";
+  // The pool works on after an error; fewer jobs than threads use the first workers.
+  sum = 0;
+  pool.run(2, [&](int i) { sum += i + 1; });
+  EXPECT_EQ(sum.load(), 3);
+  EXPECT_THROW(pool.run(4, [](int) {}), std::invalid_argument);
 }
 
 // Two threads may check one handoff at once, one of them routing it and one not yet: the
@@ -1162,33 +1181,6 @@ TEST(MotionAnswersTest, AValidAnswerIsKeptOverALaterInvalidOne) {
   ASSERT_TRUE(answers.find(key, &got));
   EXPECT_TRUE(got.ok);
   ASSERT_EQ(got.route.via[0].size(), 1u);
-}
-
-// The direct search's lock: two threads each add to a plain counter under it many times; a lock
-// that let both in at once would lose some of the additions (and ThreadSanitizer, which runs
-// this test, would report the race).
-TEST(SpinLockTest, OneThreadAtATime) {
-  constexpr long kAdds = 1000000;
-  nr::SpinLock lock;
-  long counter = 0;
-  std::atomic<int> ready{0};
-  auto add = [&] {
-    // Both start together, so that they contend (a thread takes tens of microseconds to start).
-    ++ready;
-    while (ready.load() < 2) {
-    }
-    for (long i = 0; i < kAdds; ++i) {
-      std::lock_guard<nr::SpinLock> hold(lock);
-      ++counter;
-    }
-  };
-  std::thread other(add);
-  add();
-  other.join();
-  EXPECT_EQ(counter, 2 * kAdds);
-  EXPECT_TRUE(lock.try_lock());
-  EXPECT_FALSE(lock.try_lock());  // held
-  lock.unlock();
 }
 
 // The direct search's poses: one reader sees exactly what its generator draws; two readers

@@ -51,9 +51,10 @@ TEST_F(SceneQueryTest, HomeIsCollisionFree) {
 }
 
 // A cancelled query answers "collides" at once, with every distance negative and no query
-// counted; once the flag is down it answers for real again.
+// counted; once its token is re-armed it answers for real again.
 TEST_F(SceneQueryTest, ACancelledQueryAnswersCollidingAndCountsNothing) {
-  std::atomic<bool> cancel{true};
+  CancelToken cancel;
+  cancel.cancel();
   query->setCancel(&cancel);
   const long before = query->queries();
   const Proximity p = query->proximity(away);
@@ -62,7 +63,7 @@ TEST_F(SceneQueryTest, ACancelledQueryAnswersCollidingAndCountsNothing) {
   EXPECT_LT(query->partDistance(0, 1), 0);
   EXPECT_TRUE(query->inCollision(away));
   EXPECT_EQ(query->queries(), before);
-  cancel = false;
+  cancel.reset();
   EXPECT_FALSE(query->inCollision(away));
   EXPECT_GT(query->proximity(away).nearest, SceneModel::kPlanningClearance);
   EXPECT_EQ(query->queries(), before + 2);

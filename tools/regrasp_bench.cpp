@@ -1,6 +1,5 @@
 // regrasp-bench: the paper's Table IV on seeded random problems, for the paper's settings and
 // the project's default side by side, with an OMPL benchmark log, a results JSON and a figure.
-#include <ompl/util/Console.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -268,7 +267,7 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  keepOnlyPlannerWarnings();
   installRunSignals();
   return runGuarded([&] { return run(argc, argv); }, std::cerr, &stopSignal());
 }

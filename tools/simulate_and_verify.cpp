@@ -2,7 +2,6 @@
 // problem, executes it in MuJoCo dynamics, verifies the run and renders key frames. Exit status:
 // 0 verified, 1 executed but verification failed, 2 bad input, 3 no plan within the time limit,
 // 4 internal error, 5 the system refused a write, 128 + the signal when stopped by one.
-#include <ompl/util/Console.h>
 
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -404,7 +403,7 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  keepOnlyPlannerWarnings();
   installRunSignals();
   return runGuarded([&] { return run(argc, argv); }, std::cerr, &stopSignal());
 }

@@ -127,8 +127,10 @@ DirectProbe probeDirect(const World& world, const HybridState& start, const Hybr
   auto space = std::make_shared<HybridStateSpace>(world, HybridSpaceParams{});
   auto si = std::make_shared<ompl::base::SpaceInformation>(space);
   CheckCounters counters;
+  CancelToken never;
   SceneQuery& query = world.queries.local();
-  const RegraspMotionValidator handoffs(si, mp, query, counters, true, seed);
+  RegraspMotionValidator handoffs(si, mp, query, counters, never, true);
+  handoffs.startSolve(seed, std::make_shared<MotionAnswers>());
   std::mt19937 rng(seed);
   constexpr int kMotionsTried = 20;
   DirectProbe probe;

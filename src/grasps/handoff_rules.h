@@ -17,6 +17,10 @@ struct HeldBy {
 
 inline int otherArm(int arm) { return arm == 1 ? 2 : 1; }
 
+// One number naming a holder, for keys of caches: arm * 1000 + grasp (a grasp set has fewer
+// than 1000 grasps).
+inline int holderKey(const HeldBy& h) { return h.arm * 1000 + h.grasp; }
+
 // 0 same arm and grasp; 1 other arm, other sector; 2 same arm, other grasp; 3 other arm, same
 // sector.
 int handoffCount(const GraspSet& grasps, const HeldBy& from, const HeldBy& to);

@@ -1,11 +1,6 @@
 #include "planning/hybrid_path_simplifier.h"
 
 #include <algorithm>
-#include <atomic>
-#include <exception>
-#include <memory>
-#include <mutex>
-#include <stdexcept>
 
 namespace nr {
 
@@ -143,7 +138,7 @@ bool HybridPathSimplifier::mergeTransfers(std::vector<HybridState>& path) const 
 }
 
 Joints DirectPoses::draw() {
-  std::lock_guard<SpinLock> lock(mutex_);
+  std::lock_guard<std::mutex> lock(mutex_);
   return PsmKinematics::uniformWithinLimits(rng_);
 }
 
@@ -185,76 +180,6 @@ bool HybridPathSimplifier::fewestHandoffs(std::vector<HybridState>& path, Direct
     return true;
   }
   return false;
-}
-
-SharedFirstOf::SharedFirstOf(HelperThreads* helpers, std::vector<Thread> threads)
-    : helpers_(helpers), threads_(std::move(threads)) {
-  if (threads_.size() > 1 &&
-      (!helpers_ || helpers_->size() < static_cast<int>(threads_.size()) - 1))
-    throw std::invalid_argument("SharedFirstOf: fewer helper threads than threads");
-}
-
-size_t SharedFirstOf::operator()(size_t n, const HybridPathSimplifier::Test& test) const {
-  const size_t count = threads_.size();
-  if (n < 2 || count < 2) {  // nothing to share
-    for (size_t i = 0; i < n; ++i)
-      if (test(i, *threads_[0].simplifier)) return i;
-    return n;
-  }
-  constexpr size_t kNone = static_cast<size_t>(-1);
-  std::mutex mutex;
-  size_t next = 0, best = n;
-  bool failed = false;
-  std::exception_ptr error;
-  std::vector<size_t> claimed(count, kNone);
-  std::vector<std::unique_ptr<std::atomic<bool>>> moot;
-  for (size_t t = 0; t < count; ++t) moot.push_back(std::make_unique<std::atomic<bool>>(false));
-  // Each candidate is claimed under the lock (a test costs tens of microseconds), so that which
-  // candidates are still being tested is known when the winner is.
-  auto work = [&](size_t t) {
-    try {
-      for (;;) {
-        size_t i;
-        {
-          std::lock_guard<std::mutex> lock(mutex);
-          if (failed || next >= std::min(n, best)) return;
-          i = next++;
-          claimed[t] = i;
-        }
-        const bool ok = test(i, *threads_[t].simplifier);
-        std::lock_guard<std::mutex> lock(mutex);
-        claimed[t] = kNone;
-        if (ok) {
-          best = std::min(best, i);
-          return;
-        }
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (!error) error = std::current_exception();
-      failed = true;
-    }
-  };
-  std::vector<const std::atomic<bool>*> before(count, nullptr);
-  for (size_t t = 1; t < count; ++t) {
-    helpers_->wait(static_cast<int>(t) - 1);  // idle before its flags change
-    before[t] = threads_[t].counters->abandon;
-    threads_[t].counters->abandonWith(moot[t].get());
-    helpers_->start(static_cast<int>(t) - 1, [&work, t] { work(t); });
-  }
-  work(0);
-  {
-    // Every candidate before `best` is tested or being tested; those after it are moot.
-    std::lock_guard<std::mutex> lock(mutex);
-    for (size_t t = 1; t < count; ++t)
-      if (failed || (claimed[t] != kNone && claimed[t] > best)) *moot[t] = true;
-  }
-  for (size_t t = 1; t < count; ++t) {
-    helpers_->wait(static_cast<int>(t) - 1);  // `work` keeps what it throws
-    threads_[t].counters->abandonWith(before[t]);
-  }
-  if (error) std::rethrow_exception(error);
-  return best;
 }
 
 }  // namespace nr

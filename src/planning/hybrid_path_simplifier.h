@@ -8,13 +8,12 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <mutex>
 #include <random>
 #include <vector>
 
-#include "planning/helper_threads.h"
+#include "core/cancel_token.h"
 #include "planning/regrasp_checkers.h"
-#include "planning/regrasp_planner.h"
-#include "planning/spin_lock.h"
 
 namespace nr {
 
@@ -32,24 +31,22 @@ class DirectPoses {
   bool take() { return left_.fetch_sub(1) > 0; }
 
  private:
-  // Both threads lock it for each of their draws, a fraction of a microsecond, some 15 000 times
-  // each in a search that finds no way: a std::mutex put the waiting thread to sleep, about
-  // 300 times a solve (SpinLock).
-  SpinLock mutex_;
+  std::mutex mutex_;
   std::mt19937 rng_;
   std::atomic<int> left_;
 };
 
 class HybridPathSimplifier {
  public:
-  // `deadline` bounds the work: past it no new replacement is started (each one is whole and
-  // checked, so stopping between them leaves a valid path).
+  // `deadline` bounds the work: past it, or once `*cancel` is cancelled (another thread won),
+  // no new replacement is started (each one is whole and checked, so stopping between them
+  // leaves a valid path).
   HybridPathSimplifier(
       const World& ctx, const RegraspStateValidityChecker& states,
       const RegraspMotionValidator& motions,
       std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max(),
-      const CheckCounters* counters = nullptr)
-      : ctx_(ctx), states_(states), motions_(motions), deadline_(deadline), counters_(counters) {}
+      const CancelToken* cancel = nullptr)
+      : ctx_(ctx), states_(states), motions_(motions), deadline_(deadline), cancel_(cancel) {}
 
   // Returns true when the path changed. The result starts and ends where the input did.
   bool reduceHandoffs(std::vector<HybridState>& path) const;
@@ -70,8 +67,8 @@ class HybridPathSimplifier {
   // reduceHandoffs tries candidates in a fixed order and takes the first that checks. A FirstOf
   // finds that first one: the first i in [0, n) for which test(i, s) holds (n if none), `s` being
   // the simplifier of the thread that tests i. Without one, this simplifier tests them in order;
-  // the planner's hands some to its helper threads, each with a simplifier on its own checkers
-  // (SharedFirstOf).
+  // the polish hands some to the solve's other threads, each with a simplifier on its own
+  // checkers (path_polish.h).
   using Test = std::function<bool(size_t, const HybridPathSimplifier&)>;
   using FirstOf = std::function<size_t(size_t, const Test&)>;
   void setFirstOf(FirstOf first_of) { first_of_ = std::move(first_of); }
@@ -93,35 +90,11 @@ class HybridPathSimplifier {
   const RegraspStateValidityChecker& states_;
   const RegraspMotionValidator& motions_;
   std::chrono::steady_clock::time_point deadline_;
-  const CheckCounters* counters_;  // its search was abandoned (another won): stop too
+  const CancelToken* cancel_;
   FirstOf first_of_;
   bool late() const {
-    return (counters_ && counters_->abandoned()) || std::chrono::steady_clock::now() > deadline_;
+    return (cancel_ && cancel_->cancelled()) || std::chrono::steady_clock::now() > deadline_;
   }
-};
-
-// A FirstOf that tests the polish's candidates on every thread of a solve, each thread on its own
-// simplifier; the first thread is the caller's, the others run on `helpers`.
-// Whichever thread tests a candidate, the first in the serial order that holds wins, as in the
-// serial loop. Two threads may still answer one candidate differently: whether a handoff's
-// free path is planned depends on how many checks that thread has made, and a test begun after
-// the polish's deadline fails; the path is then valid but not always the one one thread would
-// make. Once the first thread is done, a helper testing a candidate after the winner is cut
-// short (its checks and its query watch a flag of its own).
-class SharedFirstOf {
- public:
-  struct Thread {
-    const HybridPathSimplifier* simplifier;
-    CheckCounters* counters;  // the helpers' are abandoned (their queries cancelled) when moot
-  };
-  // Thread i > 0 runs on helper i - 1.
-  SharedFirstOf(HelperThreads* helpers, std::vector<Thread> threads);
-
-  size_t operator()(size_t n, const HybridPathSimplifier::Test& test) const;
-
- private:
-  HelperThreads* helpers_;
-  std::vector<Thread> threads_;
 };
 
 }  // namespace nr

@@ -100,10 +100,7 @@ void HybridStateSpace::interpolate(const ob::State* from, const ob::State* to, d
     state->as<StateType>()->as<ob::DiscreteStateSpace::StateType>(2)->value = a.grasp;
   };
   if (a == b) return moveThePose();
-  {
-    std::lock_guard<std::mutex> lock(rng_mutex_);
-    if (rng_.uniform01() < params_.transfer_probability) return moveThePose();
-  }
+  if (rng_.uniform01() < params_.transfer_probability) return moveThePose();
   // Handoff step: the needle stays, the holder changes one handoff toward the target.
   const HeldBy next = pickHandoff(from, a, b);
   copyState(state, from);
@@ -113,7 +110,7 @@ void HybridStateSpace::interpolate(const ob::State* from, const ob::State* to, d
 
 HeldBy HybridStateSpace::pickHandoff(const ob::State* from, const HeldBy& a,
                                      const HeldBy& b) const {
-  thread_local std::vector<HeldBy> candidates;
+  std::vector<HeldBy>& candidates = candidates_;
   candidates = nextHandoffCandidates(ctx_.grasps, a, b);
   // On-route candidates first (the goal-directed setting), the others after them.
   size_t on = candidates.size();
@@ -122,7 +119,6 @@ HeldBy HybridStateSpace::pickHandoff(const ob::State* from, const HeldBy& a,
                                                    [this](const HeldBy& c) { return onRoute(c); }) -
                              candidates.begin());
   auto uniformIn = [this](size_t lo, size_t hi) {  // an index in [lo, hi)
-    std::lock_guard<std::mutex> lock(rng_mutex_);
     return lo + static_cast<size_t>(rng_.uniformInt(0, static_cast<int>(hi - lo) - 1));
   };
   if (params_.candidates_must_be_valid && hold_test_) {
@@ -145,10 +141,9 @@ HeldBy HybridStateSpace::pickHandoff(const ob::State* from, const HeldBy& a,
 bool HybridStateSpace::holds(const ob::State* at, const Pose& here, const HeldBy& h) const {
   // RRT-Connect extends from the same tree node many times: remember its answers.
   const auto* se3 = at->as<StateType>()->as<ob::SE3StateSpace::StateType>(0);
-  const HoldAnswers::Key key{se3->getX(),       se3->getY(),
-                             se3->getZ(),       se3->rotation().w,
-                             se3->rotation().x, se3->rotation().y,
-                             se3->rotation().z, static_cast<double>(h.arm * 1000 + h.grasp)};
+  const HoldAnswers::Key key{
+      se3->getX(),       se3->getY(),       se3->getZ(),       se3->rotation().w,
+      se3->rotation().x, se3->rotation().y, se3->rotation().z, static_cast<double>(holderKey(h))};
   bool known = false;
   if (holds_->find(key, &known)) {
     holds_->countHit();
@@ -165,7 +160,7 @@ ob::StateSamplerPtr HybridStateSpace::allocDefaultStateSampler() const {
 }
 
 HybridStateSampler::HybridStateSampler(const HybridStateSpace* space, std::uint_fast32_t seed)
-    : ob::StateSampler(space), hybrid_(space), seed_(seed) {
+    : ob::StateSampler(space), hybrid_(space) {
   rng_.setLocalSeed(seed);
 }
 

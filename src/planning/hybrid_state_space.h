@@ -2,7 +2,8 @@
 // index, with the distance d_SE3 + mu * N (N the handoff count of Table I) and the stochastic
 // interpolation of Table II: a pure transfer step with probability p, otherwise one handoff
 // toward the target. The sampler draws an arm's joint vector and a grasp and maps them through
-// forward kinematics (paper eq. 3).
+// forward kinematics (paper eq. 3). One space serves one thread of a solve (its interpolation and
+// samplers are that thread's); the threads share what their hold tests answered.
 #pragma once
 
 #include <ompl/base/StateSampler.h>
@@ -10,34 +11,19 @@
 #include <ompl/base/spaces/SE3StateSpace.h>
 #include <ompl/util/RandomNumbers.h>
 
-#include <algorithm>
 #include <array>
 #include <atomic>
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <optional>
+#include <vector>
 
+#include "core/seeds.h"
+#include "planning/planner_config.h"
 #include "planning/shared_answers.h"
 #include "world/world.h"
 
 namespace nr {
-
-struct HybridSpaceParams {
-  double mu = 100.0;                  // weight of one handoff in the distance
-  double transfer_probability = 0.4;  // Table II
-  // How a handoff step picks among the candidate (arm, grasp) pairs: uniformly among all of
-  // them (the paper), or uniformly among those the receiving arm can really hold at this pose.
-  bool candidates_must_be_valid = false;
-  // Goal-directed: prefer holders on a shortest handoff route from the start holder to the goal
-  // holder (N(start, h) + N(h, goal) = N(start, goal)). Table I's N is a lower bound, so some
-  // samples still use any holder: a problem whose shortest route cannot be driven stays solvable.
-  bool route_only = false;
-  double off_route_probability = 0.05;
-  // Goal-directed: the share of samples drawn where two consecutive holders of the route can
-  // both hold the needle, i.e. where a handoff can happen.
-  double bridge_probability = 0.0;
-};
 
 class HybridStateSpace : public ompl::base::CompoundStateSpace {
  public:
@@ -75,12 +61,10 @@ class HybridStateSpace : public ompl::base::CompoundStateSpace {
   // Seeds the interpolation and every sampler allocated from now on: the same seed, the same plan.
   void setSeed(std::uint_fast32_t seed) {
     rng_.setLocalSeed(seed);
-    sampler_seed_ = seed * 2654435761u + 1;
+    sampler_seed_ = seed * kSeedSpread + 1;  // in uint_fast32_t's width, not wrapped to 32 bits
   }
   const World& context() const { return ctx_; }
   const HybridSpaceParams& params() const { return params_; }
-  // Hold tests answered from the per-solve cache (for the notes).
-  long holdCacheHits() const { return holds_->hits(); }
   // Remembers its hold answers with `like`'s from now on: one solve's threads extend from the
   // same tree nodes, and a hold one thread tested is not tested again by the other.
   void shareHoldAnswers(const HybridStateSpace& like) { holds_ = like.holds_; }
@@ -103,9 +87,9 @@ class HybridStateSpace : public ompl::base::CompoundStateSpace {
   HeldBy route_start_, route_goal_;
   std::vector<HeldBy> route_holders_;
   std::vector<std::pair<HeldBy, HeldBy>> route_steps_;
-  // interpolate() is const and may run on several threads.
-  mutable std::mutex rng_mutex_;
+  // interpolate() is const to OMPL, and runs on this space's one thread.
   mutable ompl::RNG rng_;
+  mutable std::vector<HeldBy> candidates_;  // pickHandoff's scratch
   std::shared_ptr<HoldAnswers> holds_ = std::make_shared<HoldAnswers>();
   // OMPL may allocate samplers from several threads.
   mutable std::atomic<std::uint_fast32_t> sampler_seed_{1};
@@ -119,7 +103,6 @@ constexpr double kPoseBound = 0.4;
 class HybridStateSampler : public ompl::base::StateSampler {
  public:
   HybridStateSampler(const HybridStateSpace* space, std::uint_fast32_t seed);
-  std::uint_fast32_t seed() const { return seed_; }
   void sampleUniform(ompl::base::State* state) override;
   void sampleUniformNear(ompl::base::State* state, const ompl::base::State* near,
                          double distance) override;
@@ -130,7 +113,6 @@ class HybridStateSampler : public ompl::base::StateSampler {
   bool sampleBridge(ompl::base::State* state);
   Joints uniformJoints();
   const HybridStateSpace* hybrid_;
-  std::uint_fast32_t seed_;
 };
 
 }  // namespace nr

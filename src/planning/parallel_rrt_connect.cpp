@@ -1,6 +1,7 @@
 #include "planning/parallel_rrt_connect.h"
 
 #include <ompl/base/PlannerData.h>
+#include <ompl/base/ScopedState.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/geometric/PathGeometric.h>
 
@@ -13,31 +14,29 @@ namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
 ParallelRRTConnect::ParallelRRTConnect(std::vector<ob::SpaceInformationPtr> threads, double range,
-                                       HelperThreads& helpers)
+                                       WorkerPool& pool)
     : ob::Planner(threads.at(0), "ParallelRRTConnect"),
       threads_(std::move(threads)),
       range_(range),
-      helpers_(helpers) {
-  if (static_cast<int>(threads_.size()) - 1 > helpers_.size())
-    throw std::invalid_argument("ParallelRRTConnect: fewer helper threads than threads");
+      pool_(pool) {
+  if (static_cast<int>(threads_.size()) - 1 > pool_.workers())
+    throw std::invalid_argument("ParallelRRTConnect: fewer workers than threads");
   specs_.directed = true;
   specs_.multithreaded = true;
   for (Tree* t : {&start_, &goal_})
     t->nodes.setDistanceFunction(
         [this](const Motion* a, const Motion* b) { return si_->distance(a->state, b->state); });
+  extensions_.assign(threads_.size(), {0, 0});
+  for (size_t i = 0; i < threads_.size(); ++i)
+    for (size_t tree = 0; tree < 2; ++tree)
+      addPlannerProgressProperty("thread " + std::to_string(i) + (tree == 0 ? " start" : " goal") +
+                                     " tree extensions INTEGER",
+                                 [this, i, tree] { return std::to_string(extensions_[i][tree]); });
 }
 
 ParallelRRTConnect::~ParallelRRTConnect() { freeMotions(); }
 
-void ParallelRRTConnect::joinHelpers() {
-  if (!helpers_running_) return;
-  // Their jobs catch what they throw (solve() reports it).
-  for (size_t i = 1; i < threads_.size(); ++i) helpers_.wait(static_cast<int>(i) - 1);
-  helpers_running_ = false;
-}
-
 void ParallelRRTConnect::freeMotions() {
-  joinHelpers();
   for (Tree* t : {&start_, &goal_}) {
     std::vector<Motion*> all;
     t->nodes.list(all);
@@ -98,14 +97,7 @@ ParallelRRTConnect::Grow ParallelRRTConnect::grow(const ob::SpaceInformation& si
 void ParallelRRTConnect::run(size_t thread, const ob::PlannerTerminationCondition& ptc) {
   const ob::SpaceInformation& si = *threads_[thread];
   const ob::StateSamplerPtr sampler = si.allocStateSampler();
-  // Freed however the loop ends (a check may throw).
-  struct Owned {
-    const ob::SpaceInformation& si;
-    ob::State* state;
-    ~Owned() { si.freeState(state); }
-  } owned_sample{si, si.allocState()}, owned_scratch{si, si.allocState()};
-  ob::State* sample = owned_sample.state;
-  ob::State* scratch = owned_scratch.state;
+  ob::ScopedState<> sample(si.getStateSpace()), scratch(si.getStateSpace());
   // One thread alternates between the trees, as RRT-Connect does. With several, each keeps one
   // tree to extend (even threads the start's, odd ones the goal's) and connects the other to
   // what it adds: the goal's tree refuses most targets at once (the new state does not hold,
@@ -114,12 +106,8 @@ void ParallelRRTConnect::run(size_t thread, const ob::PlannerTerminationConditio
   // and its connects reach into the start's tree.
   const bool alternate = threads_.size() == 1;
   bool start_tree = thread % 2 == 0;
-  // Counted here, and stored once however the loop ends (not shared while it runs).
-  struct Counted {
-    std::array<long, 2>& out;
-    std::array<long, 2> n{0, 0};
-    ~Counted() { out = n; }
-  } counted{extensions_[thread]};
+  // Each thread writes its own entry only.
+  std::array<long, 2>& extended = extensions_[thread];
   // The second thread's first extension aims at the other tree's root (goal bias, once): the
   // straight way between the ends, which one search tries only by chance, is often the way on
   // these problems, and it costs the second thread one iteration beside the first thread's.
@@ -129,43 +117,44 @@ void ParallelRRTConnect::run(size_t thread, const ob::PlannerTerminationConditio
     Tree& other = start_tree ? goal_ : start_;
     const bool from_start = start_tree;
     if (alternate) start_tree = !start_tree;
-    ++counted.n[from_start ? 0 : 1];
+    ++extended[from_start ? 0 : 1];
     if (straight) {
-      si.copyState(sample, from_start ? goal_root_ : start_root_);
+      si.copyState(sample.get(), from_start ? goal_root_ : start_root_);
       straight = false;
     } else {
-      sampler->sampleUniform(sample);
+      sampler->sampleUniform(sample.get());
     }
     Motion* added = nullptr;
-    if (grow(si, tree, from_start, sample, scratch, &added) == Grow::kTrapped) continue;
+    if (grow(si, tree, from_start, sample.get(), scratch.get(), &added) == Grow::kTrapped) continue;
     // Connect: the other tree grows toward the new node until it is blocked or reaches it.
     Motion* last = nullptr;
     Grow g = Grow::kAdvanced;
     while (g == Grow::kAdvanced && !ptc) {
       Motion* step = nullptr;
-      g = grow(si, other, !from_start, added->state, scratch, &step);
+      g = grow(si, other, !from_start, added->state, scratch.get(), &step);
       if (g != Grow::kTrapped) last = step;
     }
-    if (g != Grow::kReached) continue;
-    // `last` is `added` again, in the other tree: the path takes one of the two.
-    std::lock_guard<std::mutex> lock(solution_mutex_);
-    if (solved_) break;
-    Motion* in_start = from_start ? added : last;
-    Motion* in_goal = from_start ? last->parent : added->parent;
-    std::vector<Motion*> path;
-    for (Motion* m = in_start; m; m = m->parent) path.push_back(m);
-    std::reverse(path.begin(), path.end());
-    for (Motion* m = in_goal; m; m = m->parent) path.push_back(m);
-    path_ = std::move(path);
-    solved_ = true;
-    if (on_solved_) on_solved_->store(true);
-    break;
+    if (g == Grow::kReached && connect(from_start, added, last)) break;
   }
 }
 
-ob::PlannerStatus ParallelRRTConnect::solve(const ob::PlannerTerminationCondition& ptc) {
-  checkValidity();
-  freeMotions();
+bool ParallelRRTConnect::connect(bool from_start, Motion* added, Motion* last) {
+  // `last` is `added` again, in the other tree: the path takes one of the two.
+  std::lock_guard<std::mutex> lock(solution_mutex_);
+  if (solved_) return true;
+  Motion* in_start = from_start ? added : last;
+  Motion* in_goal = from_start ? last->parent : added->parent;
+  std::vector<Motion*> path;
+  for (Motion* m = in_start; m; m = m->parent) path.push_back(m);
+  std::reverse(path.begin(), path.end());
+  for (Motion* m = in_goal; m; m = m->parent) path.push_back(m);
+  path_ = std::move(path);
+  solved_ = true;
+  if (on_done_) on_done_();
+  return true;
+}
+
+void ParallelRRTConnect::addRoots() {
   pis_.restart();  // a second solve starts from the problem's states again
   while (const ob::State* s = pis_.nextStart()) {
     auto* m = new Motion;
@@ -174,6 +163,12 @@ ob::PlannerStatus ParallelRRTConnect::solve(const ob::PlannerTerminationConditio
     start_.nodes.add(m);
     if (!start_root_) start_root_ = m->state;
   }
+}
+
+ob::PlannerStatus ParallelRRTConnect::solve(const ob::PlannerTerminationCondition& ptc) {
+  checkValidity();
+  freeMotions();
+  addRoots();
   if (start_.nodes.size() == 0) return ob::PlannerStatus::INVALID_START;
   if (const ob::State* g = pis_.nextGoal(ptc)) {
     auto* m = new Motion;
@@ -183,44 +178,27 @@ ob::PlannerStatus ParallelRRTConnect::solve(const ob::PlannerTerminationConditio
     goal_root_ = m->state;
   }
   if (goal_.nodes.size() == 0) return ob::PlannerStatus::INVALID_GOAL;
-
   extensions_.assign(threads_.size(), {0, 0});
-  // Only this thread asks `ptc` (a condition is not to be evaluated on two threads at once);
-  // the helpers watch what it decided.
   finished_ = false;
-  const ob::PlannerTerminationCondition until = ob::plannerOrTerminationCondition(
-      ptc, ob::PlannerTerminationCondition([this] { return solved_.load(); }));
-  helper_error_ = nullptr;
-  helpers_running_ = true;
-  for (size_t i = 1; i < threads_.size(); ++i)
-    helpers_.start(static_cast<int>(i) - 1, [this, i] {
-      try {
-        run(i,
-            ob::PlannerTerminationCondition([this] { return solved_.load() || finished_.load(); }));
-      } catch (...) {
-        // Passed to the caller; the others stop as if the time were up.
-        std::lock_guard<std::mutex> lock(solution_mutex_);
-        if (!helper_error_) helper_error_ = std::current_exception();
-        finished_ = true;
-      }
-    });
-  {
-    // However this thread's search ends (a check may throw), the helpers stop and are joined.
-    struct Finish {
-      ParallelRRTConnect* self;
-      ~Finish() {
-        self->finished_ = true;
-        if (self->on_solved_) self->on_solved_->store(true);  // their next checks answer at once
-        if (!self->solved_) self->joinHelpers();
-      }
-    } finish{this};
-    run(0, ob::plannerOrTerminationCondition(
-               until, ob::PlannerTerminationCondition([this] { return finished_.load(); })));
-  }
-  if (!solved_) {
-    if (helper_error_) std::rethrow_exception(helper_error_);
-    return ob::PlannerStatus::TIMEOUT;
-  }
+  // Only the first thread asks `ptc` (a condition is not to be evaluated on two threads at once);
+  // the others watch what it decided. When it stops, the others' checks end within a query.
+  const ob::PlannerTerminationCondition first = ob::plannerOrTerminationCondition(
+      ptc, ob::PlannerTerminationCondition([this] { return solved_.load() || finished_.load(); }));
+  const ob::PlannerTerminationCondition others(
+      [this] { return solved_.load() || finished_.load(); });
+  const auto stopped = [this] {
+    finished_ = true;
+    if (on_done_) on_done_();
+  };
+  pool_.run(
+      static_cast<int>(threads_.size()),
+      [&](int i) {
+        if (i > 0) return run(static_cast<size_t>(i), others);
+        run(0, first);
+        stopped();
+      },
+      stopped);
+  if (!solved_) return ob::PlannerStatus::TIMEOUT;
   auto path = std::make_shared<og::PathGeometric>(si_);
   for (const Motion* m : path_) path->append(m->state);
   pdef_->addSolutionPath(path, false, 0.0, getName());
@@ -228,7 +206,6 @@ ob::PlannerStatus ParallelRRTConnect::solve(const ob::PlannerTerminationConditio
 }
 
 void ParallelRRTConnect::getPlannerData(ob::PlannerData& data) const {
-  const_cast<ParallelRRTConnect*>(this)->joinHelpers();
   ob::Planner::getPlannerData(data);
   for (const auto* t : {&start_, &goal_}) {
     std::vector<Motion*> all;

@@ -17,11 +17,11 @@
 
 #include <array>
 #include <atomic>
-#include <exception>
+#include <functional>
 #include <mutex>
 #include <vector>
 
-#include "planning/helper_threads.h"
+#include "core/worker_pool.h"
 
 namespace nr {
 
@@ -29,25 +29,21 @@ class ParallelRRTConnect : public ompl::base::Planner {
  public:
   // `threads`: one SpaceInformation per thread, the first the planner's own (solve() runs it on
   // the calling thread); all on one state space type (states move between them). Thread i > 0
-  // runs on helper i - 1 of `helpers`, which outlive the planner.
+  // runs on worker i - 1 of `pool`, which outlives the planner.
   ParallelRRTConnect(std::vector<ompl::base::SpaceInformationPtr> threads, double range,
-                     HelperThreads& helpers);
+                     WorkerPool& pool);
   ~ParallelRRTConnect() override;
 
   using ompl::base::Planner::solve;
+  // Returns once every thread has stopped: the first to connect the trees calls `onDone` (so
+  // that the others' checks under way end within a query), as does the first thread when it
+  // stops for its own reasons (the termination condition, which only it asks).
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
   void clear() override;
   void getPlannerData(ompl::base::PlannerData& data) const override;
-  // Waits for the helper threads' tree jobs; call it before giving the helpers other work.
-  // solve() returns as soon as the trees are connected, leaving a helper to notice (its query
-  // is cancelled by the done flag, below). Called by getPlannerData, clear and the destructor.
-  void joinHelpers();
-  // Set once the trees are connected (or the solve ends): the helper threads' checkers and
-  // queries watch it, so that they answer at once, a check under way within one query.
-  void setDoneFlag(std::atomic<bool>* flag) { on_solved_ = flag; }
-  // The last solve's extensions by thread: [0] of the start's tree, [1] of the goal's (each
-  // thread counts its own; read once the helpers are joined).
-  const std::vector<std::array<long, 2>>& extensions() const { return extensions_; }
+  void setOnDone(std::function<void()> on_done) { on_done_ = std::move(on_done); }
+  // OMPL progress properties (Planner::getPlannerProgressProperties), one pair per thread:
+  // "thread I start tree extensions INTEGER" and "... goal tree ...", the last solve's.
 
  private:
   struct Motion {
@@ -68,6 +64,10 @@ class ParallelRRTConnect : public ompl::base::Planner {
   Grow grow(const ompl::base::SpaceInformation& si, Tree& tree, bool from_start,
             const ompl::base::State* target, ompl::base::State* scratch, Motion** added) const;
   void run(size_t thread, const ompl::base::PlannerTerminationCondition& ptc);
+  // Joins the trees where thread's `added` (in the tree it extended) and `last` (the same state
+  // in the other) meet, unless another thread did first; tells on_done_.
+  bool connect(bool from_start, Motion* added, Motion* last);
+  void addRoots();
   void freeMotions();
 
   std::vector<ompl::base::SpaceInformationPtr> threads_;
@@ -75,15 +75,13 @@ class ParallelRRTConnect : public ompl::base::Planner {
   Tree start_, goal_;
   std::mutex solution_mutex_;
   std::atomic<bool> solved_{false};
-  std::atomic<bool> finished_{false};  // the first thread has stopped
-  std::atomic<bool>* on_solved_ = nullptr;
+  std::atomic<bool> finished_{false};  // the first thread has stopped, or one threw
+  std::function<void()> on_done_;
   std::vector<std::array<long, 2>> extensions_;
   std::vector<Motion*> path_;                      // start to goal, once solved
   const ompl::base::State* start_root_ = nullptr;  // the first start and the goal, in the trees
   const ompl::base::State* goal_root_ = nullptr;
-  HelperThreads& helpers_;
-  bool helpers_running_ = false;
-  std::exception_ptr helper_error_;  // what a helper threw, rethrown by solve()
+  WorkerPool& pool_;
 };
 
 }  // namespace nr

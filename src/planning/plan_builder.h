@@ -3,7 +3,7 @@
 #pragma once
 
 #include "core/plan.h"
-#include "planning/regrasp_planner.h"
+#include "planning/planner_config.h"
 #include "world/motion_primitives.h"
 
 namespace nr {

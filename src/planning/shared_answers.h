@@ -9,6 +9,8 @@
 #include <mutex>
 #include <unordered_map>
 
+#include "core/seeds.h"
+
 namespace nr {
 
 // Keys are arrays of doubles compared exactly: the same motion or state asked again, not a
@@ -17,7 +19,7 @@ template <typename Key>
 struct ExactKeyHash {
   size_t operator()(const Key& key) const {
     size_t h = 0;
-    for (double v : key) h = h * 1000003u ^ std::hash<double>()(v);
+    for (double v : key) h = h * kFoldMultiplier ^ std::hash<double>()(v);
     return h;
   }
 };

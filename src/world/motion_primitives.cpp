@@ -133,12 +133,12 @@ MotionFailure MotionPrimitives::transferFrom(const Pose& a, const Pose& b, const
 
 MotionFailure MotionPrimitives::transferPart(const Pose& a, const Pose& b, const HeldBy& held,
                                              int from, int to, std::vector<WorldSample>* out,
-                                             const std::atomic<bool>* stop) const {
+                                             const CancelToken* stop) const {
   const int n = transferSteps(a, b);
   const int h = held.arm - 1;
   const size_t first = out->size();
   for (int i = from; i <= to; ++i) {
-    if (stop && stop->load(std::memory_order_relaxed)) return MotionFailure::kUnreachable;
+    if (stop && stop->cancelled()) return MotionFailure::kUnreachable;
     WorldSample s;
     s.needle = interpolate(a, b, double(i) / n);
     const IkResult ik = ctx_.holdingJoints(held.arm, s.needle, held.grasp);

@@ -6,9 +6,9 @@
 // (world/motion_check.h); only whether they exist (IK within limits, no branch jump).
 #pragma once
 
-#include <atomic>
 #include <vector>
 
+#include "core/cancel_token.h"
 #include "world/world.h"
 
 namespace nr {
@@ -80,11 +80,11 @@ class MotionPrimitives {
   // transferSteps(a, b) + 1 samples; transferPart appends samples `from` .. `to` of them,
   // inclusive, bit for bit as the whole transfer makes them (its continuity checked from its own
   // first sample on), so that two parts sharing a sample make the whole between them. With
-  // `stop`, it gives up (kUnreachable) once *stop is set: another thread's part has failed.
+  // `stop`, it gives up (kUnreachable) once it is cancelled: another thread's part has failed.
   int transferSteps(const Pose& a, const Pose& b) const;
   MotionFailure transferPart(const Pose& a, const Pose& b, const HeldBy& held, int from, int to,
                              std::vector<WorldSample>* out,
-                             const std::atomic<bool>* stop = nullptr) const;
+                             const CancelToken* stop = nullptr) const;
 
  private:
   MotionFailure transferFrom(const Pose& a, const Pose& b, const HeldBy& held,

@@ -59,7 +59,7 @@ unsigned SceneQuery::variantOf(const WorldSample& s) {
 
 Proximity SceneQuery::proximity(const WorldSample& c, std::vector<ContactPair>* why,
                                 bool distances) {
-  if (cancel_ && cancel_->load(std::memory_order_relaxed)) {
+  if (cancel_ && cancel_->cancelled()) {
     constexpr double kCollides = -1.0;
     std::fill(part_distance_.begin(), part_distance_.end(), kCollides);
     std::fill(bound_distance_.begin(), bound_distance_.end(), kCollides);

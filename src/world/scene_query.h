@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/cancel_token.h"
 #include "world/scene_model.h"
 #include "world/world_sample.h"
 
@@ -73,18 +74,18 @@ class SceneQuery {
   const std::vector<GeomContact>& contacts() const { return contacts_; }
   long queries() const { return queries_; }
   long distanceQueries() const { return distance_queries_; }  // of queries(), with distances
-  // While `*cancel` is true, proximity() answers at once that everything collides (every
-  // distance negative, no contacts) and counts no query: a helper thread whose search has
-  // ended stops within one query rather than one whole motion check. Such answers are not
-  // answers; the caller drops what it concludes from them. nullptr: never cancelled.
-  void setCancel(const std::atomic<bool>* cancel) { cancel_ = cancel; }
-  const std::atomic<bool>* cancel() const { return cancel_; }
+  // While `*cancel` is cancelled, proximity() answers at once that everything collides (every
+  // distance negative, no contacts) and counts no query: a thread whose work has become moot
+  // stops within one query rather than one whole motion check. Such answers are not answers;
+  // the caller drops what it concludes from them. nullptr: never cancelled. Set once, by the
+  // thread that owns the query and the token.
+  void setCancel(const CancelToken* cancel) { cancel_ = cancel; }
 
  private:
   std::shared_ptr<const SceneModel> scene_;
   mjData* data_ = nullptr;
   long queries_ = 0, distance_queries_ = 0;
-  const std::atomic<bool>* cancel_ = nullptr;
+  const CancelToken* cancel_ = nullptr;
   size_t n_parts_ = 0;
   std::vector<double> part_distance_, bound_distance_;
   std::vector<GeomContact> contacts_;
