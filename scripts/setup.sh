@@ -14,7 +14,9 @@ pkgs=(build-essential cmake pkg-config
       # simulate-and-verify --video: H.264 MP4 through the ffmpeg program (docs/DESIGN.md)
       ffmpeg
       # the fuzz build (libFuzzer)
-      clang-14 libclang-rt-14-dev)
+      clang-14 libclang-rt-14-dev
+      # scripts/function_size.sh (readability-function-size)
+      clang-tidy)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -5,9 +5,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXPORT_COMPILE_COMMANDS=ON
 cmake --build build -j2
 ctest --test-dir build --output-on-failure -j2
+
+echo "== function size (clang-tidy readability-function-size: at most 80 lines) =="
+bash scripts/function_size.sh build
 
 echo "== sanitizers (address, undefined) =="
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNR_SANITIZE=ON -DNR_BUILD_BENCHMARKS=OFF
@@ -19,7 +22,7 @@ echo "== thread sanitizer (two planner threads on one solve) =="
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNR_SANITIZE_THREAD=ON -DNR_BUILD_BENCHMARKS=OFF
 cmake --build build-tsan -j2 --target test_planning regrasp-bench
 export TSAN_OPTIONS=halt_on_error=1
-build-tsan/bin/test_planning --gtest_filter='*TwoPlanner*:*ParallelRRTConnect*:*Unreachable*:*HelperThreads*:*HoldAnswers*:*SharedFirstOf*:*DirectPoses*:*SpinLock*'
+build-tsan/bin/test_planning --gtest_filter='*TwoPlanner*:*ParallelRRTConnect*:*Unreachable*:*WorkerPool*:*HoldAnswers*:*SharedFirstOf*:*DirectPoses*:*TransfersCheckedInHalves*'
 build-tsan/bin/regrasp-bench --trials 20 --planner-threads 2
 unset TSAN_OPTIONS
 

@@ -37,6 +37,16 @@ add_test(NAME layers_check_refuses_an_upward_include
           -P ${CMAKE_SOURCE_DIR}/scripts/check_layers.cmake)
 set_tests_properties(layers_check_refuses_an_upward_include PROPERTIES WILL_FAIL TRUE)
 
+# No function is longer than 80 lines (scripts/test.sh runs the check on src/ and tools/); and the
+# check does refuse one that is.
+find_program(CLANG_TIDY clang-tidy)
+if(CLANG_TIDY)
+  add_test(NAME function_size_check_refuses_a_long_function
+    COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/function_size.sh ${CMAKE_BINARY_DIR}
+            ${CMAKE_SOURCE_DIR}/tests/function_size_fixture/long_function.cpp)
+  set_tests_properties(function_size_check_refuses_a_long_function PROPERTIES WILL_FAIL TRUE)
+endif()
+
 # The shipped scenes must be what the generator makes from models/.
 foreach(pair "default;dual_psm_needle" "pad;suture_pad")
   list(GET pair 0 variant)

@@ -4,6 +4,7 @@
 #include "io/paths.h"
 #include "io/problem_file.h"
 #include "planning/plan_builder.h"
+#include "planning/regrasp_planner.h"
 #include "rendering/offscreen_renderer.h"
 #include "scene_fixture.h"
 #include "simulation/verifier.h"

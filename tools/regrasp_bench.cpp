@@ -68,8 +68,86 @@ bool stoppedBeforeWriting() {
   return true;
 }
 
+struct Options {
+  std::string handoffs = "1,2,3", config = "default", out, ompl_log, plot, write_dir, given_dir;
+  int planner_threads = 1;
+  bool stitch = false;
+  BenchSettings s;
+};
+
+void addOptions(CLI::App& app, Options& o) {
+  BenchSettings& s = o.s;
+  app.add_option("--handoffs", o.handoffs, "which cases, comma-separated")->capture_default_str();
+  app.add_option("--trials", s.trials, "(start, goal) pairs per case")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--seed", s.seed, "seed of the problem generator")->capture_default_str();
+  app.add_option("--time-limit", s.time_limit_s, "seconds per solve, in (0, 86400]")
+      ->capture_default_str();
+  app.add_option("--threads", s.threads, "worker threads, each with its own MuJoCo data")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  app.add_option("--config", o.config, "paper | default | both (side by side on the same problems)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"paper", "default", "both"}));
+  app.add_flag("--execute", s.execute, "also execute and verify every plan in simulation");
+  app.add_option("--out", o.out, "results JSON");
+  app.add_option("--ompl-log", o.ompl_log,
+                 "OMPL benchmark log (ompl_benchmark_statistics reads it)");
+  app.add_option("--plot", o.plot, "SVG figure of the planning-time distributions");
+  app.add_option("--write-problems", o.write_dir,
+                 "save every generated problem file in this folder");
+  app.add_option("--problems", o.given_dir,
+                 "run on the problem files in this folder instead of drawing problems (the case "
+                 "of each is its Table I count; --trials and --seed do not apply)");
+  app.add_option("--planner-threads", o.planner_threads,
+                 "threads on one solve, each drawing its own samples into one pair of RRT-Connect "
+                 "trees; the first to connect them wins")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  app.add_flag("--stitch", o.stitch,
+               "random stitches on the tissue pad (scenes/suture_pad.xml) from random starts: "
+               "choose the holder, regrasp, drive (bite 8-16 mm, within 20 mm of the pad centre)");
+}
+
+// Everything that can be refused is refused here, before the first trial: outputs that cannot
+// be written among it.
+void checkOptions(const CLI::App& app, Options& o) {
+  if (o.stitch)
+    for (const auto& [flag, given] : {std::make_pair("--problems", !o.given_dir.empty()),
+                                      std::make_pair("--ompl-log", !o.ompl_log.empty()),
+                                      std::make_pair("--plot", !o.plot.empty()),
+                                      std::make_pair("--config both", o.config == "both"),
+                                      std::make_pair("--handoffs", app.count("--handoffs") > 0)})
+      if (given) throw InputError(flag, "", "does not apply with --stitch");
+  BenchSettings& s = o.s;
+  if (!validTimeLimit(s.time_limit_s)) throw InputError("--time-limit", "", kTimeLimitRule);
+  s.cases = parseCases(o.handoffs);
+  s.write_problems_dir = o.write_dir;
+  if (o.config == "paper" || o.config == "both") s.configs.push_back(PlannerConfig::paper());
+  if (o.config == "default" || o.config == "both") s.configs.push_back(PlannerConfig::defaults());
+  for (PlannerConfig& c : s.configs) c.planner_threads = o.planner_threads;
+  if (!o.given_dir.empty()) {
+    if (!o.write_dir.empty())
+      throw InputError("--write-problems", "", "cannot be used with --problems");
+    s.problems = loadProblemFolder(o.given_dir, GraspSet::paper().size());
+  }
+  for (const auto& [flag, f] :
+       {std::make_pair("--out", o.out), std::make_pair("--ompl-log", o.ompl_log),
+        std::make_pair("--plot", o.plot)}) {
+    if (f.empty()) continue;
+    const std::string why = unwritableFileProblem(f);
+    if (!why.empty()) throw InputError(f, flag, why);
+  }
+  if (!o.write_dir.empty()) {
+    const std::string why = unwritableFolderProblem(o.write_dir);
+    if (!why.empty()) throw InputError(o.write_dir, "--write-problems", why);
+  }
+}
+
 // regrasp-bench --stitch: the stitch benchmark in the suture scene.
-int runStitches(const BenchSettings& s, const std::string& out) {
+int runStitches(const Options& o) {
+  const BenchSettings& s = o.s;
   const PlannerConfig& config = s.configs.front();
   World world(SceneModel::load(sutureScenePath()), GraspSet::paper());
   const std::string machine = machineDescription();
@@ -85,124 +163,57 @@ int runStitches(const BenchSettings& s, const std::string& out) {
             << config.planner_threads << " planner thread(s) per solve\n\n";
   printStitchSummary(std::cout, results, s.execute);
   if (stoppedBeforeWriting()) throw Interrupted();
-  if (!out.empty()) writeFileAtomically(out, stitchBenchJson(results, s.seed, machine));
+  if (!o.out.empty()) writeFileAtomically(o.out, stitchBenchJson(results, s.seed, machine));
   return 0;
 }
 
-int run(int argc, char** argv) {
-  CLI::App app{"Benchmark the regrasp planner on random problems (the paper's Table IV)."};
-  std::string handoffs = "1,2,3", config = "default", out, ompl_log, plot, problems_dir;
-  BenchSettings s;
-  app.add_option("--handoffs", handoffs, "which cases, comma-separated")->capture_default_str();
-  app.add_option("--trials", s.trials, "(start, goal) pairs per case")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000000));
-  app.add_option("--seed", s.seed, "seed of the problem generator")->capture_default_str();
-  app.add_option("--time-limit", s.time_limit_s, "seconds per solve, in (0, 86400]")
-      ->capture_default_str();
-  app.add_option("--threads", s.threads, "worker threads, each with its own MuJoCo data")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 256));
-  app.add_option("--config", config, "paper | default | both (side by side on the same problems)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"paper", "default", "both"}));
-  app.add_flag("--execute", s.execute, "also execute and verify every plan in simulation");
-  app.add_option("--out", out, "results JSON");
-  app.add_option("--ompl-log", ompl_log, "OMPL benchmark log (ompl_benchmark_statistics reads it)");
-  app.add_option("--plot", plot, "SVG figure of the planning-time distributions");
-  app.add_option("--write-problems", problems_dir,
-                 "save every generated problem file in this folder");
-  std::string given_dir;
-  app.add_option("--problems", given_dir,
-                 "run on the problem files in this folder instead of drawing problems (the case "
-                 "of each is its Table I count; --trials and --seed do not apply)");
-  int planner_threads = 1;
-  app.add_option("--planner-threads", planner_threads,
-                 "threads on one solve, each drawing its own samples into one pair of RRT-Connect "
-                 "trees; the first to connect them wins")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 64));
-  bool stitch = false;
-  app.add_flag("--stitch", stitch,
-               "random stitches on the tissue pad (scenes/suture_pad.xml) from random starts: "
-               "choose the holder, regrasp, drive (bite 8-16 mm, within 20 mm of the pad centre)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : kExitBadInput;
-  }
-  if (stitch) {
-    for (const auto& [flag, given] :
-         {std::make_pair("--problems", !given_dir.empty()),
-          std::make_pair("--ompl-log", !ompl_log.empty()), std::make_pair("--plot", !plot.empty()),
-          std::make_pair("--config both", config == "both"),
-          std::make_pair("--handoffs", app.count("--handoffs") > 0)})
-      if (given) throw InputError(flag, "", "does not apply with --stitch");
-  }
-  if (!validTimeLimit(s.time_limit_s)) throw InputError("--time-limit", "", kTimeLimitRule);
-  s.cases = parseCases(handoffs);
-  s.write_problems_dir = problems_dir;
-  if (config == "paper" || config == "both") s.configs.push_back(PlannerConfig::paper());
-  if (config == "default" || config == "both") s.configs.push_back(PlannerConfig::defaults());
-  for (PlannerConfig& c : s.configs) c.planner_threads = planner_threads;
-  if (!given_dir.empty()) {
-    if (!problems_dir.empty())
-      throw InputError("--write-problems", "", "cannot be used with --problems");
-    s.problems = loadProblemFolder(given_dir, GraspSet::paper().size());
-  }
-  // Refuse unwritable outputs before the first trial, not after the last.
-  for (const auto& [flag, f] :
-       {std::make_pair("--out", out), std::make_pair("--ompl-log", ompl_log),
-        std::make_pair("--plot", plot)}) {
-    if (f.empty()) continue;
-    const std::string why = unwritableFileProblem(f);
-    if (!why.empty()) throw InputError(f, flag, why);
-  }
-  if (!problems_dir.empty()) {
-    const std::string why = unwritableFolderProblem(problems_dir);
-    if (!why.empty()) throw InputError(problems_dir, "--write-problems", why);
-  }
-  if (stitch) return runStitches(s, out);
+// The regrasp cases' trials, and what they were measured against.
+struct RegraspRun {
+  std::vector<TrialResult> results;
+  std::vector<CaseStats> stats;
+  QueryCost cost;
+  double distance_share = 0;  // of the run's scene queries, those with distances
+  std::string machine;
+  std::time_t started = 0;
+  double total_s = 0;
+};
 
+RegraspRun runRegrasps(const Options& o) {
+  const BenchSettings& s = o.s;
   auto scene = SceneModel::load(s.problems.empty() ? defaultScenePath() : s.problems.front().scene);
   World ctx(scene, GraspSet::paper());
-  const QueryCost cost = measureQueryCost(ctx, costModelSamples(ctx, 2000, 12345));
-
-  const std::string machine = machineDescription();
+  RegraspRun run;
+  run.cost = measureQueryCost(ctx, costModelSamples(ctx, 2000, 12345));
+  run.machine = machineDescription();
   const bool tty = isatty(2);
   const auto t0 = std::chrono::steady_clock::now();
-  const std::time_t started = std::time(nullptr);
+  run.started = std::time(nullptr);
   BenchRunner runner(ctx, s);
-  const std::vector<TrialResult> results = runner.run(stopRequested(), [&](int done, int total) {
+  run.results = runner.run(stopRequested(), [&](int done, int total) {
     if (tty) drawProgress(done, total, "trials");
   });
   if (tty) std::cerr << "\n";
-  const double total_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  const std::vector<CaseStats> stats = summarize(results);
-  std::cout << "machine: " << machine << "\n";
-  if (s.problems.empty())
-    std::cout << "seed " << s.seed << ", " << s.trials << " trials per case";
-  else
-    std::cout << s.problems.size() << " problems from " << given_dir;
-  std::cout << ", limit " << s.time_limit_s << " s, " << s.threads << " thread(s), "
-            << planner_threads << " planner thread(s) per solve\n\n";
-  printTable(std::cout, stats, s.execute);
+  run.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  run.stats = summarize(run.results);
   // The planner asks two kinds of query; one of its queries costs their mix in this run.
   double all = 0, with_distances = 0;
-  for (const TrialResult& r : results)
-    if (r.finished)
-      all += static_cast<double>(r.scene_queries),
-          with_distances += static_cast<double>(r.distance_queries);
-  const double share = all > 0 ? with_distances / all : 0;
-  const double query_us = cost.planner_query_us(share);
+  for (const TrialResult& r : run.results)
+    if (r.finished) {
+      all += static_cast<double>(r.scene_queries);
+      with_distances += static_cast<double>(r.distance_queries);
+    }
+  run.distance_share = all > 0 ? with_distances / all : 0;
+  return run;
+}
+
+void printCostModel(const RegraspRun& run) {
+  const QueryCost& cost = run.cost;
   std::cout << std::fixed << std::setprecision(2) << "\ncost model, measured now: a planner query "
-            << query_us << " us (validity " << cost.clearance_query_us << " us, with distances "
-            << cost.distance_query_us << " us, " << std::setprecision(0) << 100 * share
-            << std::setprecision(2) << "% of them); a full-model query " << cost.full_query_us
-            << " us\n";
-  for (const CaseStats& c : stats) {
+            << cost.planner_query_us(run.distance_share) << " us (validity "
+            << cost.clearance_query_us << " us, with distances " << cost.distance_query_us
+            << " us, " << std::setprecision(0) << 100 * run.distance_share << std::setprecision(2)
+            << "% of them); a full-model query " << cost.full_query_us << " us\n";
+  for (const CaseStats& c : run.stats) {
     const double floor_us =
         (c.mean_scene_queries - c.mean_distance_queries) * cost.clearance_query_us +
         c.mean_distance_queries * cost.distance_query_us;
@@ -211,9 +222,22 @@ int run(int argc, char** argv) {
               << " with distances) = " << floor_us * 1e-3 << " ms floor; measured mean "
               << c.mean_s * 1e3 << " ms\n";
   }
+}
+
+void printRegrasps(const Options& o, const RegraspRun& run) {
+  const BenchSettings& s = o.s;
+  std::cout << "machine: " << run.machine << "\n";
+  if (s.problems.empty())
+    std::cout << "seed " << s.seed << ", " << s.trials << " trials per case";
+  else
+    std::cout << s.problems.size() << " problems from " << o.given_dir;
+  std::cout << ", limit " << s.time_limit_s << " s, " << s.threads << " thread(s), "
+            << o.planner_threads << " planner thread(s) per solve\n\n";
+  printTable(std::cout, run.stats, s.execute);
+  printCostModel(run);
   int at_limit = 0;
   double overshoot = 0;
-  for (const TrialResult& r : results)
+  for (const TrialResult& r : run.results)
     if (r.finished && !r.solved) {
       ++at_limit;
       overshoot = std::max(overshoot, r.time_s - s.time_limit_s);
@@ -223,44 +247,63 @@ int run(int argc, char** argv) {
               << at_limit
               << " solves ended at the time limit; the most any ran past it: " << overshoot * 1e3
               << " ms\n";
-  if (config == "both") {
-    std::cout << "\npaper / default:\n";
-    for (const CaseStats& p : stats)
-      for (const CaseStats& d : stats)
-        if (p.config == "paper" && d.config == "default" && p.handoffs == d.handoffs)
-          std::cout << "  " << p.handoffs << " handoffs: mean " << p.mean_s / d.mean_s
-                    << "x, median " << p.median_s / d.median_s << "x\n";
-  }
-  if (stoppedBeforeWriting()) throw Interrupted();
-  if (!out.empty()) {
+  if (o.config != "both") return;
+  std::cout << "\npaper / default:\n";
+  for (const CaseStats& p : run.stats)
+    for (const CaseStats& d : run.stats)
+      if (p.config == "paper" && d.config == "default" && p.handoffs == d.handoffs)
+        std::cout << "  " << p.handoffs << " handoffs: mean " << p.mean_s / d.mean_s << "x, median "
+                  << p.median_s / d.median_s << "x\n";
+}
+
+void writeRegrasps(const Options& o, const RegraspRun& run) {
+  const BenchSettings& s = o.s;
+  if (!o.out.empty()) {
     BenchRunInfo info;
-    info.configs = config;
+    info.configs = o.config;
     info.seed = s.seed;
-    info.machine = machine;
-    info.problems_dir = given_dir;
-    info.planner_threads = planner_threads;
-    info.scene_query_us = query_us;
-    info.clearance_query_us = cost.clearance_query_us;
-    info.distance_query_us = cost.distance_query_us;
-    info.distance_query_share = share;
-    info.full_query_us = cost.full_query_us;
-    writeFileAtomically(out, benchJson(stats, results, info));
+    info.machine = run.machine;
+    info.problems_dir = o.given_dir;
+    info.planner_threads = o.planner_threads;
+    info.scene_query_us = run.cost.planner_query_us(run.distance_share);
+    info.clearance_query_us = run.cost.clearance_query_us;
+    info.distance_query_us = run.cost.distance_query_us;
+    info.distance_query_share = run.distance_share;
+    info.full_query_us = run.cost.full_query_us;
+    writeFileAtomically(o.out, benchJson(run.stats, run.results, info));
   }
-  if (!ompl_log.empty()) {
+  if (!o.ompl_log.empty()) {
     OmplLogInfo info;
-    info.host = machine.substr(0, machine.find(','));
-    info.cpu = machine;
-    info.setup = "needle regrasp, configs " + config + ", cases " + handoffs;
+    info.host = run.machine.substr(0, run.machine.find(','));
+    info.cpu = run.machine;
+    info.setup = "needle regrasp, configs " + o.config + ", cases " + o.handoffs;
     char when[32];
-    std::strftime(when, sizeof(when), "%Y-%m-%dT%H:%M:%S", std::gmtime(&started));
+    std::strftime(when, sizeof(when), "%Y-%m-%dT%H:%M:%S", std::gmtime(&run.started));
     info.start_time = when;
     info.seed = s.seed;
     info.time_limit_s = s.time_limit_s;
-    info.total_s = total_s;
+    info.total_s = run.total_s;
     info.runs_per_planner = s.trials;
-    writeFileAtomically(ompl_log, omplBenchmarkLog(results, info));
+    writeFileAtomically(o.ompl_log, omplBenchmarkLog(run.results, info));
   }
-  if (!plot.empty()) writeFileAtomically(plot, planningTimeSvg(results, s.time_limit_s));
+  if (!o.plot.empty()) writeFileAtomically(o.plot, planningTimeSvg(run.results, s.time_limit_s));
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"Benchmark the regrasp planner on random problems (the paper's Table IV)."};
+  Options o;
+  addOptions(app, o);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : kExitBadInput;
+  }
+  checkOptions(app, o);
+  if (o.stitch) return runStitches(o);
+  const RegraspRun run = runRegrasps(o);
+  printRegrasps(o, run);
+  if (stoppedBeforeWriting()) throw Interrupted();
+  writeRegrasps(o, run);
   return 0;
 }
 
@@ -268,6 +311,7 @@ int run(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   keepOnlyPlannerWarnings();
+  sendMujocoWarningsToStderr();
   installRunSignals();
   return runGuarded([&] { return run(argc, argv); }, std::cerr, &stopSignal());
 }

@@ -404,6 +404,7 @@ int run(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   keepOnlyPlannerWarnings();
+  sendMujocoWarningsToStderr();
   installRunSignals();
   return runGuarded([&] { return run(argc, argv); }, std::cerr, &stopSignal());
 }

@@ -32,91 +32,92 @@ unsigned BenchRunner::problemSeed(unsigned seed, int handoffs, int trial) {
   return static_cast<unsigned>(x ^ (x >> 31));
 }
 
+std::vector<BenchRunner::Job> BenchRunner::jobs() const {
+  std::vector<Job> jobs;
+  for (size_t c = 0; c < s_.configs.size(); ++c)
+    for (int n : s_.cases) {
+      if (s_.problems.empty()) {
+        for (int t = 0; t < s_.trials; ++t) jobs.push_back(Job{c, n, t, nullptr});
+        continue;
+      }
+      int trial = 0;
+      for (const Problem& p : s_.problems)
+        if (handoffCount(world_.grasps, {p.start.arm, p.start.grasp}, {p.goal.arm, p.goal.grasp}) ==
+            n)
+          jobs.push_back(Job{c, n, trial++, &p});
+    }
+  return jobs;
+}
+
 std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop,
                                           const ProgressFn& progress) {
-  struct Job {
-    size_t config;
-    int handoffs, trial;
-    const Problem* given;  // a problem file's, or null to draw one
-  };
-  std::vector<Job> jobs;
-  if (!s_.problems.empty()) {
-    for (size_t c = 0; c < s_.configs.size(); ++c)
-      for (int n : s_.cases) {
-        int trial = 0;
-        for (const Problem& p : s_.problems)
-          if (handoffCount(world_.grasps, {p.start.arm, p.start.grasp},
-                           {p.goal.arm, p.goal.grasp}) == n)
-            jobs.push_back(Job{c, n, trial++, &p});
-      }
-  } else {
-    for (size_t c = 0; c < s_.configs.size(); ++c)
-      for (int n : s_.cases)
-        for (int t = 0; t < s_.trials; ++t) jobs.push_back(Job{c, n, t, nullptr});
-  }
-  std::vector<TrialResult> results(jobs.size());
+  const std::vector<Job> all = jobs();
+  std::vector<TrialResult> results(all.size());
   if (!s_.write_problems_dir.empty()) std::filesystem::create_directories(s_.write_problems_dir);
-
-  runJobs(jobs.size(), s_.threads, stop, progress, [&] {
-    // One pipeline per configuration and thread: each owns its executor.
+  runJobs(all.size(), s_.threads, stop, progress, [&] {
+    // One pipeline per configuration and thread: each owns its planner and executor.
     std::vector<std::unique_ptr<Pipeline>> pipelines;
     for (const PlannerConfig& c : s_.configs)
       pipelines.push_back(std::make_unique<Pipeline>(world_, c, s_.execute));
     return [&, pipelines = std::move(pipelines)](size_t i) {
-      const Job& job = jobs[i];
-      TrialResult& r = results[i];
-      r.config = s_.configs[job.config].name;
-      r.handoffs_needed = job.handoffs;
-      r.trial = job.trial;
-      Problem problem;
-      if (job.given) {
-        problem = *job.given;
-        r.problem_file = problem.file;
-      } else {
-        r.problem_seed = problemSeed(s_.seed, job.handoffs, job.trial);
-        ProblemGenerator gen(world_, r.problem_seed);
-        problem = gen.generate(job.handoffs);
-        problem.file = "generated";
-      }
-      problem.time_limit_s = s_.time_limit_s;
-      r.planner_seed = problem.seed;
-      if (!s_.write_problems_dir.empty() && job.config == 0 && !job.given) {
-        char name[64];
-        std::snprintf(name, sizeof(name), "/handoffs%d_trial%03d.json", job.handoffs, job.trial);
-        saveProblem(s_.write_problems_dir + name, problem);
-      }
-      PipelineRun run;
-      try {
-        run = pipelines[job.config]->run(problem, world_.scene->path(), {}, &stop);
-      } catch (const Interrupted&) {
-        return;  // not a result: `finished` stays false
-      }
-      const PlanningResult& pr = run.planning;
-      r.solved = pr.solved;
-      r.time_s = pr.time_s;
-      r.tree_nodes = pr.tree_nodes;
-      r.state_checks = pr.state_checks;
-      r.motion_checks = pr.motion_checks;
-      r.scene_queries = pr.scene_queries;
-      r.distance_queries = pr.distance_queries;
-      r.plan_handoffs = pr.handoffs();
-      r.routes_planned = pr.routes_planned;
-      if (pr.solved && r.plan_handoffs > job.handoffs) {
-        // More handoffs than Table I's N: was a direct way there to find?
-        const DirectProbe probe = probeDirect(world_, run.start, run.goal, 20000, r.planner_seed);
-        r.direct_states = probe.states;
-        r.direct_motions = probe.motions;
-      }
-      if (run.verdict) {
-        r.executed = true;
-        r.executed_ok = run.verified();
-        r.failure = run.firstFailure();
-      }
-      // An interrupted solve is not a result.
-      r.finished = !(stop && !pr.solved);
+      results[i] = trial(*pipelines[all[i].config], all[i], stop);
     };
   });
   return results;
+}
+
+TrialResult BenchRunner::trial(Pipeline& pipeline, const Job& job,
+                               const std::atomic<bool>& stop) const {
+  TrialResult r;
+  r.config = s_.configs[job.config].name;
+  r.handoffs_needed = job.handoffs;
+  r.trial = job.trial;
+  Problem problem;
+  if (job.given) {
+    problem = *job.given;
+    r.problem_file = problem.file;
+  } else {
+    r.problem_seed = problemSeed(s_.seed, job.handoffs, job.trial);
+    problem = ProblemGenerator(world_, r.problem_seed).generate(job.handoffs);
+    problem.file = "generated";
+  }
+  problem.time_limit_s = s_.time_limit_s;
+  r.planner_seed = problem.seed;
+  if (!s_.write_problems_dir.empty() && job.config == 0 && !job.given) {
+    char name[64];
+    std::snprintf(name, sizeof(name), "/handoffs%d_trial%03d.json", job.handoffs, job.trial);
+    saveProblem(s_.write_problems_dir + name, problem);
+  }
+  PipelineRun run;
+  try {
+    run = pipeline.run(problem, world_.scene->path(), {}, &stop);
+  } catch (const Interrupted&) {
+    return r;  // not a result: `finished` stays false
+  }
+  const PlanningResult& pr = run.planning;
+  r.solved = pr.solved;
+  r.time_s = pr.time_s;
+  r.tree_nodes = pr.tree_nodes;
+  r.state_checks = pr.state_checks;
+  r.motion_checks = pr.motion_checks;
+  r.scene_queries = pr.scene_queries;
+  r.distance_queries = pr.distance_queries;
+  r.plan_handoffs = pr.handoffs();
+  r.routes_planned = pr.routes_planned;
+  if (pr.solved && r.plan_handoffs > job.handoffs) {
+    // More handoffs than Table I's N: was a direct way there to find?
+    const DirectProbe probe = probeDirect(world_, run.start, run.goal, 20000, r.planner_seed);
+    r.direct_states = probe.states;
+    r.direct_motions = probe.motions;
+  }
+  if (run.verdict) {
+    r.executed = true;
+    r.executed_ok = run.verified();
+    r.failure = run.firstFailure();
+  }
+  // An interrupted solve is not a result.
+  r.finished = !(stop && !pr.solved);
+  return r;
 }
 
 DirectProbe probeDirect(const World& world, const HybridState& start, const HybridState& goal,

@@ -6,16 +6,16 @@
 
 #include <algorithm>
 #include <atomic>
-#include <exception>
 #include <functional>
 #include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "core/bench_results.h"
 #include "core/problem.h"
-#include "planning/regrasp_planner.h"
+#include "core/worker_pool.h"
+#include "planning/planner_config.h"
+#include "world/world.h"
 
 namespace nr {
 
@@ -39,44 +39,38 @@ std::vector<Problem> loadProblemFolder(const std::string& dir, int grasp_count);
 
 using ProgressFn = std::function<void(int done, int total)>;
 
-// Runs jobs 0 .. count-1 on `threads` threads, this one among them. Each thread first makes its
-// own worker with `make_worker()` (its pipelines, its executor), then calls it with the next
-// job until none is left or `stop` is set; `progress` is told after every job, under a lock.
-// An error on any thread stops the others taking jobs and is rethrown here once all are joined
-// (an exception leaving a thread would end the process).
+// Runs jobs 0 .. count-1 on `threads` threads, this one among them (a WorkerPool). Each thread
+// first makes its own worker with `make_worker()` (its pipelines, its executor), then calls it
+// with the next job until none is left or `stop` is set; `progress` is told after every job,
+// under a lock. An error on any thread stops the others taking jobs and is rethrown here once
+// all have ended.
 template <class MakeWorker>
 void runJobs(size_t count, int threads, const std::atomic<bool>& stop, const ProgressFn& progress,
              const MakeWorker& make_worker) {
   std::atomic<size_t> next{0};
   std::atomic<int> done{0};
   std::atomic<bool> failed{false};
-  std::mutex progress_mutex, error_mutex;
-  std::exception_ptr error;
-  auto thread_body = [&] {
-    try {
-      auto job = make_worker();
-      while (!stop && !failed) {
-        const size_t i = next++;
-        if (i >= count) break;
-        job(i);
-        const int d = ++done;
-        if (progress) {
+  std::mutex progress_mutex;
+  const int n = std::max(1, threads);
+  WorkerPool pool(n - 1);
+  pool.run(
+      n,
+      [&](int) {
+        auto job = make_worker();
+        while (!stop && !failed) {
+          const size_t i = next++;
+          if (i >= count) break;
+          job(i);
+          const int d = ++done;
+          if (!progress) continue;
           std::lock_guard<std::mutex> lock(progress_mutex);
           progress(d, static_cast<int>(count));
         }
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      failed = true;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(thread_body);
-  thread_body();
-  for (std::thread& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+      },
+      [&] { failed = true; });
 }
+
+class Pipeline;
 
 class BenchRunner {
  public:
@@ -85,8 +79,17 @@ class BenchRunner {
   // (config, case, trial); unfinished ones have finished = false.
   std::vector<TrialResult> run(const std::atomic<bool>& stop, const ProgressFn& progress = {});
   static unsigned problemSeed(unsigned seed, int handoffs, int trial);
+  // One trial: of configuration `config` and Table I case `handoffs`, number `trial`; on a given
+  // problem, or (null) one drawn from the trial's seed.
+  struct Job {
+    size_t config;
+    int handoffs, trial;
+    const Problem* given;
+  };
 
  private:
+  std::vector<Job> jobs() const;
+  TrialResult trial(Pipeline& pipeline, const Job& job, const std::atomic<bool>& stop) const;
   const World& world_;
   BenchSettings s_;
 };

@@ -84,7 +84,171 @@ void savePlan(const std::string& path, const Plan& plan) {
   writeFileAtomically(path, planToJson(plan));
 }
 
-static Plan planFromJson(const JsonReader& r, const json& j, int grasp_count);
+namespace {
+
+// The fields of a plan file that are read as a plan's (path names the field in errors).
+class PlanReader {
+ public:
+  PlanReader(const JsonReader& r, int grasp_count) : r_(r), grasps_(grasp_count) {}
+  Plan plan(const json& j);
+
+ private:
+  void header(const json& j, Plan* p) const;
+  HybridState waypoint(const json& w, const std::string& at) const;
+  Motion motion(const json& mj, const std::string& at, long waypoints);
+  TrajectorySample sample(const json& sj, const std::string& at);
+  void readArm(const json& sj, const std::string& at, int arm, TrajectorySample* s) const;
+  void events(const json& mj, const std::string& at, Motion* m) const;
+  int grasp(const json& mj, const std::string& at, const char* key) const {
+    return static_cast<int>(r_.integer(r_.field(mj, at, key), at + "." + key, 0, grasps_ - 1));
+  }
+  int arm(const json& mj, const std::string& at, const char* key) const {
+    return static_cast<int>(r_.integer(r_.field(mj, at, key), at + "." + key, 1, 2));
+  }
+  Eigen::Vector3d point(const json& mj, const std::string& at, const char* key) const;
+  const JsonReader& r_;
+  int grasps_;
+  double last_t_ = -1;  // samples' times never go backwards, across motions
+};
+
+Plan PlanReader::plan(const json& j) {
+  r_.object(j, "");
+  Plan p;
+  header(j, &p);
+  const json& wps = r_.array(r_.field(j, "", "waypoints"), "waypoints", 0);
+  if (wps.empty()) r_.fail("waypoints", "is empty");
+  for (size_t i = 0; i < wps.size(); ++i)
+    p.waypoints.push_back(waypoint(wps[i], "waypoints[" + std::to_string(i) + "]"));
+  const json& ms = r_.array(r_.field(j, "", "motions"), "motions", 0);
+  for (size_t i = 0; i < ms.size(); ++i)
+    p.motions.push_back(motion(ms[i], "motions[" + std::to_string(i) + "]",
+                               static_cast<long>(p.waypoints.size()) - 1));
+  return p;
+}
+
+void PlanReader::header(const json& j, Plan* p) const {
+  if (r_.string(r_.field(j, "", "format"), "format") != kPlanFormat)
+    r_.fail("format", std::string("must be \"") + kPlanFormat + "\"");
+  if (j.contains("scene")) p->scene = r_.string(j["scene"], "scene");
+  // A plan file is a solution: one that says it is not cannot be executed as one.
+  if (j.contains("solved") && !r_.boolean(j["solved"], "solved"))
+    r_.fail("solved", "is false: the file is not a solution (a plan that reaches its goal)");
+  p->solved = true;
+  if (j.contains("planning_time_s"))
+    p->planning_time_s = r_.number(j["planning_time_s"], "planning_time_s");
+  if (j.contains("tree_nodes"))
+    p->tree_nodes = static_cast<int>(r_.integer(j["tree_nodes"], "tree_nodes", 0, 1L << 40));
+  if (j.contains("handoffs"))
+    p->handoffs = static_cast<int>(r_.integer(j["handoffs"], "handoffs", 0, 1L << 40));
+  if (j.contains("handoffs_needed"))
+    p->handoffs_needed =
+        static_cast<int>(r_.integer(j["handoffs_needed"], "handoffs_needed", 0, 3));
+}
+
+HybridState PlanReader::waypoint(const json& w, const std::string& at) const {
+  r_.object(w, at);
+  HybridState s;
+  s.held.arm = arm(w, at, "arm");
+  s.held.grasp = grasp(w, at, "grasp");
+  s.needle = toPose(r_.pose(r_.field(w, at, "needle"), at + ".needle"));
+  return s;
+}
+
+Eigen::Vector3d PlanReader::point(const json& mj, const std::string& at, const char* key) const {
+  const std::string path = at + "." + key;
+  const json& a = r_.array(r_.field(mj, at, key), path, 3);
+  Eigen::Vector3d v;
+  for (int c = 0; c < 3; ++c)
+    v[c] = r_.number(a[static_cast<size_t>(c)], path + "[" + std::to_string(c) + "]");
+  return v;
+}
+
+Motion PlanReader::motion(const json& mj, const std::string& at, long waypoints) {
+  r_.object(mj, at);
+  Motion m;
+  const std::string type = r_.string(r_.field(mj, at, "type"), at + ".type");
+  m.from = static_cast<int>(r_.integer(r_.field(mj, at, "from"), at + ".from", 0, waypoints));
+  m.to = static_cast<int>(r_.integer(r_.field(mj, at, "to"), at + ".to", 0, waypoints));
+  if (type == "transfer") {
+    m.type = Motion::Type::kTransfer;
+    m.held = HeldBy{arm(mj, at, "arm"), grasp(mj, at, "grasp")};
+  } else if (type == "drive") {
+    m.type = Motion::Type::kDrive;
+    m.held = HeldBy{arm(mj, at, "arm"), grasp(mj, at, "grasp")};
+    m.stitch.entry = point(mj, at, "entry");
+    m.stitch.exit = point(mj, at, "exit");
+    if (mj.contains("normal")) m.stitch.normal = point(mj, at, "normal");
+  } else if (type == "handoff") {
+    m.type = Motion::Type::kHandoff;
+    m.giver = HeldBy{arm(mj, at, "giver"), grasp(mj, at, "giver_grasp")};
+    m.receiver = HeldBy{arm(mj, at, "receiver"), grasp(mj, at, "receiver_grasp")};
+    if (m.giver.arm == m.receiver.arm)
+      r_.fail(at + ".receiver", "must be the other arm than the giver");
+  } else {
+    r_.fail(at + ".type", "must be \"transfer\", \"handoff\" or \"drive\"");
+  }
+  const json& traj = r_.array(r_.field(mj, at, "trajectory"), at + ".trajectory", 0);
+  if (traj.empty()) r_.fail(at + ".trajectory", "is empty");
+  for (size_t k = 0; k < traj.size(); ++k)
+    m.trajectory.push_back(sample(traj[k], at + ".trajectory[" + std::to_string(k) + "]"));
+  if (mj.contains("events")) events(mj, at, &m);
+  return m;
+}
+
+TrajectorySample PlanReader::sample(const json& sj, const std::string& at) {
+  r_.object(sj, at);
+  TrajectorySample s;
+  s.t = r_.number(r_.field(sj, at, "t"), at + ".t");
+  if (s.t < last_t_) r_.fail(at + ".t", "time goes backwards");
+  if (s.t > 1e6) r_.fail(at + ".t", "is more than 1e6 s");
+  last_t_ = s.t;
+  for (int a = 1; a <= 2; ++a) readArm(sj, at, a, &s);
+  if (sj.contains("needle_in_tissue"))
+    s.needle_in_tissue = r_.boolean(sj["needle_in_tissue"], at + ".needle_in_tissue");
+  return s;
+}
+
+void PlanReader::readArm(const json& sj, const std::string& at, int arm,
+                         TrajectorySample* s) const {
+  const std::string key = "psm" + std::to_string(arm);
+  const std::string path = at + "." + key;
+  const json& qj = r_.array(r_.field(sj, at, key), path, 7);
+  Joints& q = s->q[arm - 1];
+  for (int j = 0; j < 6; ++j)
+    q[j] = r_.number(qj[static_cast<size_t>(j)], path + "[" + std::to_string(j) + "]");
+  s->jaw[arm - 1] = r_.number(qj[6], path + "[6]");
+  int bad = -1;
+  if (!PsmKinematics::withinLimits(q, &bad))
+    r_.fail(path + "[" + std::to_string(bad) + "]",
+            std::string(PsmKinematics::jointName(bad)) + " is outside its joint limits");
+  if (s->jaw[arm - 1] < 0 || s->jaw[arm - 1] > PsmKinematics::kJawOpen + 1e-9)
+    r_.fail(path + "[6]", "jaw must be in [0, 1]");
+  const json& g = r_.field(sj, at, key + "_grasp");
+  s->grasp[arm - 1] =
+      g.is_null() ? -1 : static_cast<int>(r_.integer(g, path + "_grasp", 0, grasps_ - 1));
+  if (sj.contains(key + "_at_needle"))
+    s->at_needle[arm - 1] = r_.boolean(sj[key + "_at_needle"], path + "_at_needle");
+}
+
+void PlanReader::events(const json& mj, const std::string& at, Motion* m) const {
+  const json& ev = r_.array(mj["events"], at + ".events", 0);
+  for (size_t k = 0; k < ev.size(); ++k) {
+    const std::string eat = at + ".events[" + std::to_string(k) + "]";
+    const json& e = r_.object(ev[k], eat);
+    const std::string name = r_.string(r_.field(e, eat, "name"), eat + ".name");
+    // It names a frame file: lower-case letters, digits and underscores only.
+    if (name.empty() || name.size() > 40 ||
+        name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+      r_.fail(eat + ".name", "must be 1-40 of a-z, 0-9 and _");
+    m->events.emplace_back(r_.number(r_.field(e, eat, "t"), eat + ".t"), name);
+  }
+}
+
+Plan planFromJson(const JsonReader& r, const json& j, int grasp_count) {
+  return PlanReader(r, grasp_count).plan(j);
+}
+
+}  // namespace
 
 Plan loadPlan(const std::string& path, int grasp_count) {
   JsonReader r(path);
@@ -94,131 +258,6 @@ Plan loadPlan(const std::string& path, int grasp_count) {
 Plan parsePlan(const std::string& text, const std::string& path, int grasp_count) {
   JsonReader r(path);
   return planFromJson(r, r.parseText(text), grasp_count);
-}
-
-static Plan planFromJson(const JsonReader& r, const json& j, int grasp_count) {
-  r.object(j, "");
-  if (r.string(r.field(j, "", "format"), "format") != kPlanFormat)
-    r.fail("format", std::string("must be \"") + kPlanFormat + "\"");
-  Plan p;
-  if (j.contains("scene")) p.scene = r.string(j["scene"], "scene");
-  // A plan file is a solution: one that says it is not cannot be executed as one.
-  if (j.contains("solved") && !r.boolean(j["solved"], "solved"))
-    r.fail("solved", "is false: the file is not a solution (a plan that reaches its goal)");
-  p.solved = true;
-  if (j.contains("planning_time_s"))
-    p.planning_time_s = r.number(j["planning_time_s"], "planning_time_s");
-  if (j.contains("tree_nodes"))
-    p.tree_nodes = static_cast<int>(r.integer(j["tree_nodes"], "tree_nodes", 0, 1L << 40));
-  if (j.contains("handoffs"))
-    p.handoffs = static_cast<int>(r.integer(j["handoffs"], "handoffs", 0, 1L << 40));
-  if (j.contains("handoffs_needed"))
-    p.handoffs_needed = static_cast<int>(r.integer(j["handoffs_needed"], "handoffs_needed", 0, 3));
-  const json& wps = r.array(r.field(j, "", "waypoints"), "waypoints", 0);
-  if (wps.empty()) r.fail("waypoints", "is empty");
-  for (size_t i = 0; i < wps.size(); ++i) {
-    const std::string at = "waypoints[" + std::to_string(i) + "]";
-    r.object(wps[i], at);
-    HybridState w;
-    w.held.arm = static_cast<int>(r.integer(r.field(wps[i], at, "arm"), at + ".arm", 1, 2));
-    w.held.grasp = static_cast<int>(
-        r.integer(r.field(wps[i], at, "grasp"), at + ".grasp", 0, grasp_count - 1));
-    w.needle = toPose(r.pose(r.field(wps[i], at, "needle"), at + ".needle"));
-    p.waypoints.push_back(w);
-  }
-  const json& ms = r.array(r.field(j, "", "motions"), "motions", 0);
-  double last_t = -1;
-  for (size_t i = 0; i < ms.size(); ++i) {
-    const std::string at = "motions[" + std::to_string(i) + "]";
-    const json& mj = r.object(ms[i], at);
-    Motion m;
-    const std::string type = r.string(r.field(mj, at, "type"), at + ".type");
-    const long nw = static_cast<long>(p.waypoints.size()) - 1;
-    m.from = static_cast<int>(r.integer(r.field(mj, at, "from"), at + ".from", 0, nw));
-    m.to = static_cast<int>(r.integer(r.field(mj, at, "to"), at + ".to", 0, nw));
-    auto grasp = [&](const char* key) {
-      return static_cast<int>(r.integer(r.field(mj, at, key), at + "." + key, 0, grasp_count - 1));
-    };
-    auto arm = [&](const char* key) {
-      return static_cast<int>(r.integer(r.field(mj, at, key), at + "." + key, 1, 2));
-    };
-    auto point = [&](const char* key) {
-      const std::string path = at + "." + key;
-      const json& a = r.array(r.field(mj, at, key), path, 3);
-      Eigen::Vector3d v;
-      for (int c = 0; c < 3; ++c)
-        v[c] = r.number(a[static_cast<size_t>(c)], path + "[" + std::to_string(c) + "]");
-      return v;
-    };
-    if (type == "transfer") {
-      m.type = Motion::Type::kTransfer;
-      m.held = HeldBy{arm("arm"), grasp("grasp")};
-    } else if (type == "drive") {
-      m.type = Motion::Type::kDrive;
-      m.held = HeldBy{arm("arm"), grasp("grasp")};
-      m.stitch.entry = point("entry");
-      m.stitch.exit = point("exit");
-      if (mj.contains("normal")) m.stitch.normal = point("normal");
-    } else if (type == "handoff") {
-      m.type = Motion::Type::kHandoff;
-      m.giver = HeldBy{arm("giver"), grasp("giver_grasp")};
-      m.receiver = HeldBy{arm("receiver"), grasp("receiver_grasp")};
-      if (m.giver.arm == m.receiver.arm)
-        r.fail(at + ".receiver", "must be the other arm than the giver");
-    } else {
-      r.fail(at + ".type", "must be \"transfer\", \"handoff\" or \"drive\"");
-    }
-    const json& traj = r.array(r.field(mj, at, "trajectory"), at + ".trajectory", 0);
-    if (traj.empty()) r.fail(at + ".trajectory", "is empty");
-    for (size_t k = 0; k < traj.size(); ++k) {
-      const std::string sat = at + ".trajectory[" + std::to_string(k) + "]";
-      const json& sj = r.object(traj[k], sat);
-      TrajectorySample s;
-      s.t = r.number(r.field(sj, sat, "t"), sat + ".t");
-      if (s.t < last_t) r.fail(sat + ".t", "time goes backwards");
-      if (s.t > 1e6) r.fail(sat + ".t", "is more than 1e6 s");
-      last_t = s.t;
-      for (int a = 0; a < 2; ++a) {
-        const std::string key = "psm" + std::to_string(a + 1);
-        const json& qj = r.array(r.field(sj, sat, key), sat + "." + key, 7);
-        for (int q = 0; q < 6; ++q)
-          s.q[a][q] =
-              r.number(qj[static_cast<size_t>(q)], sat + "." + key + "[" + std::to_string(q) + "]");
-        s.jaw[a] = r.number(qj[6], sat + "." + key + "[6]");
-        int bad = -1;
-        if (!PsmKinematics::withinLimits(s.q[a], &bad))
-          r.fail(sat + "." + key + "[" + std::to_string(bad) + "]",
-                 std::string(PsmKinematics::jointName(bad)) + " is outside its joint limits");
-        if (s.jaw[a] < 0 || s.jaw[a] > PsmKinematics::kJawOpen + 1e-9)
-          r.fail(sat + "." + key + "[6]", "jaw must be in [0, 1]");
-        const json& g = r.field(sj, sat, key + "_grasp");
-        s.grasp[a] =
-            g.is_null()
-                ? -1
-                : static_cast<int>(r.integer(g, sat + "." + key + "_grasp", 0, grasp_count - 1));
-        if (sj.contains(key + "_at_needle"))
-          s.at_needle[a] = r.boolean(sj[key + "_at_needle"], sat + "." + key + "_at_needle");
-      }
-      if (sj.contains("needle_in_tissue"))
-        s.needle_in_tissue = r.boolean(sj["needle_in_tissue"], sat + ".needle_in_tissue");
-      m.trajectory.push_back(s);
-    }
-    if (mj.contains("events")) {
-      const json& ev = r.array(mj["events"], at + ".events", 0);
-      for (size_t k = 0; k < ev.size(); ++k) {
-        const std::string eat = at + ".events[" + std::to_string(k) + "]";
-        const json& e = r.object(ev[k], eat);
-        const std::string name = r.string(r.field(e, eat, "name"), eat + ".name");
-        // It names a frame file: lower-case letters, digits and underscores only.
-        if (name.empty() || name.size() > 40 ||
-            name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
-          r.fail(eat + ".name", "must be 1-40 of a-z, 0-9 and _");
-        m.events.emplace_back(r.number(r.field(e, eat, "t"), eat + ".t"), name);
-      }
-    }
-    p.motions.push_back(std::move(m));
-  }
-  return p;
 }
 
 }  // namespace nr

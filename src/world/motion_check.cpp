@@ -186,7 +186,7 @@ class Walk {
       out.why = c;
       return false;
     }
-    *distances = partDistances(query_);
+    partDistances(query_, distances);
     return true;
   }
 
@@ -449,13 +449,13 @@ class Walk {
 
 }  // namespace
 
-PartDistances partDistances(const SceneQuery& query) {
+void partDistances(const SceneQuery& query, PartDistances* out) {
   const size_t n = query.scene().collisionParts().size();
-  PartDistances d(n * n);
+  PartDistances& d = *out;
+  d.resize(n * n);
   for (size_t a = 0; a < n; ++a)
     for (size_t b = 0; b < n; ++b)
       d[a * n + b] = query.partDistance(static_cast<int>(a), static_cast<int>(b));
-  return d;
 }
 
 MotionCheck checkMotion(const World& world, SceneQuery& query,

@@ -119,7 +119,8 @@ MotionCheck checkEndStretch(const World& world, SceneQuery& query,
 // How far apart each pair of collision bodies is at one configuration (SceneQuery's body
 // distances after the configuration was queried).
 using PartDistances = std::vector<double>;
-PartDistances partDistances(const SceneQuery& query);
+// Into `*out`, reusing its storage: a motion check asks this after every query.
+void partDistances(const SceneQuery& query, PartDistances* out);
 
 // The inside of one step only, given how far apart the bodies are at its two ends (each end
 // queried with the contacts the step allows). The step is taken from its lexicographically

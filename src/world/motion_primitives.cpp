@@ -152,6 +152,27 @@ MotionFailure MotionPrimitives::transferPart(const Pose& a, const Pose& b, const
   return MotionFailure::kNone;
 }
 
+bool MotionPrimitives::approachPath(const HeldBy& who, const Joints& at_grasp,
+                                    const HandoffRoute& route, std::vector<Joints>* path,
+                                    size_t* zone) const {
+  const Pose tip_world = ctx_.base(who.arm) * PsmKinematics::forward(at_grasp);
+  const Pose pre_world = tip_world * Eigen::Translation3d(0, 0, -res_.pregrasp_back_m);
+  const IkResult pre = PsmKinematics::inverse(ctx_.base(who.arm).inverse() * pre_world);
+  if (!pre.ok()) return false;
+  // Home to the pre-grasp in joint space, through the route's waypoints if it has any.
+  Joints from = PsmKinematics::home();
+  for (const Joints& via : route.via[who.arm - 1]) {
+    if (!PsmKinematics::withinLimits(via)) return false;
+    jointPath(from, via, path);
+    path->pop_back();
+    from = via;
+  }
+  jointPath(from, pre.q, path);
+  path->pop_back();
+  *zone = path->size();
+  return cartesianPath(who.arm, pre_world, tip_world, path) && continuous(path->back(), at_grasp);
+}
+
 MotionFailure MotionPrimitives::handoffFrom(const Pose& needle, const HeldBy& giver,
                                             const HeldBy& receiver, std::vector<WorldSample>* out,
                                             const HandoffRoute& route,
@@ -160,37 +181,24 @@ MotionFailure MotionPrimitives::handoffFrom(const Pose& needle, const HeldBy& gi
   const IkResult gq = ctx_.holdingJoints(giver.arm, needle, giver.grasp);
   const IkResult rq = ctx_.holdingJoints(receiver.arm, needle, receiver.grasp);
   if (!gq.ok() || !rq.ok()) return MotionFailure::kUnreachable;
-
-  // One arm's way from home to its grasp: home -> (joint space) pre-grasp -> (straight line
-  // along the tool axis) grasp. Retreat is the same way backwards. `zone` is where the
-  // straight line starts: from there on the jaws are at the needle.
-  auto approach = [&](const HeldBy& who, const Joints& at_grasp, std::vector<Joints>* path,
-                      size_t* zone) {
-    const Pose tip_world = ctx_.base(who.arm) * PsmKinematics::forward(at_grasp);
-    const Pose pre_world = tip_world * Eigen::Translation3d(0, 0, -res_.pregrasp_back_m);
-    const IkResult pre = PsmKinematics::inverse(ctx_.base(who.arm).inverse() * pre_world);
-    if (!pre.ok()) return false;
-    // Home to the pre-grasp in joint space, through the route's waypoints if it has any.
-    Joints from = PsmKinematics::home();
-    for (const Joints& via : route.via[who.arm - 1]) {
-      if (!PsmKinematics::withinLimits(via)) return false;
-      jointPath(from, via, path);
-      path->pop_back();
-      from = via;
-    }
-    jointPath(from, pre.q, path);
-    path->pop_back();
-    *zone = path->size();
-    return cartesianPath(who.arm, pre_world, tip_world, path) && continuous(path->back(), at_grasp);
-  };
-  std::vector<Joints> in, outpath;
-  size_t in_zone = 0, out_zone = 0;
-  if (!approach(receiver, rq.q, &in, &in_zone) || !approach(giver, gq.q, &outpath, &out_zone))
+  // The receiver's way in, and the giver's way out: its way in, backwards (the zone is then
+  // the first part).
+  std::vector<Joints> in, away;
+  size_t in_zone = 0, away_zone = 0;
+  if (!approachPath(receiver, rq.q, route, &in, &in_zone) ||
+      !approachPath(giver, gq.q, route, &away, &away_zone))
     return MotionFailure::kUnreachable;
-  // Backwards, the zone is the first part.
-  std::reverse(outpath.begin(), outpath.end());
-  out_zone = outpath.size() - out_zone;
+  std::reverse(away.begin(), away.end());
+  away_zone = away.size() - away_zone;
+  handoffSamples(needle, giver, gq.q, receiver, in, in_zone, away, away_zone, out, layout);
+  return MotionFailure::kNone;
+}
 
+void MotionPrimitives::handoffSamples(const Pose& needle, const HeldBy& giver,
+                                      const Joints& giver_q, const HeldBy& receiver,
+                                      const std::vector<Joints>& in, size_t in_zone,
+                                      const std::vector<Joints>& away, size_t away_zone,
+                                      std::vector<WorldSample>* out, HandoffLayout* layout) const {
   const int g = giver.arm - 1, r = receiver.arm - 1;
   // Jaws open only at the pre-grasp and close again there on the way out: open jaws are wider
   // than the wrist, and moving them through the workspace only risks the other instrument.
@@ -198,7 +206,7 @@ MotionFailure MotionPrimitives::handoffFrom(const Pose& needle, const HeldBy& gi
   const int jaw_steps = std::max(1, static_cast<int>(std::ceil(open / res_.max_jaw_step)));
   WorldSample s;
   s.needle = needle;
-  s.q[g] = gq.q;
+  s.q[g] = giver_q;
   s.grasp[g] = giver.grasp;
   s.q[r] = PsmKinematics::home();
   const size_t first = out->size();
@@ -230,11 +238,11 @@ MotionFailure MotionPrimitives::handoffFrom(const Pose& needle, const HeldBy& gi
     s.jaw[g] = open * i / jaw_steps;
     out->push_back(s);
   }
-  for (size_t i = 0; i < outpath.size(); ++i) {
-    if (i == out_zone && layout) layout->begin[g] = out->size() - first;
-    s.q[g] = outpath[i];
-    s.at_needle[g] = i < out_zone;
-    if (i + 1 == out_zone)
+  for (size_t i = 0; i < away.size(); ++i) {
+    if (i == away_zone && layout) layout->begin[g] = out->size() - first;
+    s.q[g] = away[i];
+    s.at_needle[g] = i < away_zone;
+    if (i + 1 == away_zone)
       for (int k = 1; k <= jaw_steps; ++k) {
         out->push_back(s);
         s.jaw[g] = open * (jaw_steps - k) / jaw_steps;
@@ -245,11 +253,6 @@ MotionFailure MotionPrimitives::handoffFrom(const Pose& needle, const HeldBy& gi
     layout->begin[r] = 0;
     layout->end[g] = out->size() - first;
   }
-  if (layout) {
-    layout->begin[r] = 0;
-    layout->end[g] = out->size() - first;
-  }
-  return MotionFailure::kNone;
 }
 
 }  // namespace nr

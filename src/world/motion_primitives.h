@@ -93,6 +93,17 @@ class MotionPrimitives {
                             std::vector<WorldSample>* out, const HandoffRoute& route,
                             HandoffLayout* layout) const;
   bool cartesianPath(int arm, const Pose& a, const Pose& b, std::vector<Joints>* out) const;
+  // One arm's way from home to its grasp (home, through the route's waypoints, to the
+  // pre-grasp in joint space, then along the tool axis to the grasp), appended to `path`;
+  // `*zone`: where the straight line starts (from there on the jaws are at the needle).
+  bool approachPath(const HeldBy& who, const Joints& at_grasp, const HandoffRoute& route,
+                    std::vector<Joints>* path, size_t* zone) const;
+  // The samples of a handoff whose receiver comes in along `in` and whose giver goes out along
+  // `out` (both paths computed), with where each arm's free path lies in `layout`.
+  void handoffSamples(const Pose& needle, const HeldBy& giver, const Joints& giver_q,
+                      const HeldBy& receiver, const std::vector<Joints>& in, size_t in_zone,
+                      const std::vector<Joints>& out, size_t out_zone,
+                      std::vector<WorldSample>* samples, HandoffLayout* layout) const;
   bool continuous(const Joints& a, const Joints& b) const;
   const World& ctx_;
   MotionResolution res_;

@@ -119,111 +119,151 @@ WorldSample worldSampleOf(const World& world, const TrajectorySample& s) {
   return w;
 }
 
-PlanCheck checkPlan(const World& world, const Plan& plan, const PlanCheckTolerances& tol) {
-  PlanCheck r;
-  std::set<std::string> kinds;
-  auto fail = [&](const std::string& kind, const std::string& sentence) {
-    r.ok = false;
-    if (kinds.insert(kind).second) r.failures.push_back(sentence);
-  };
-  SceneQuery& query = world.queries.local();
-  const long queries0 = query.queries();
-  const TrajectorySample* prev = nullptr;
-  WorldSample prev_world;
-  bool prev_ok = false;
-  PartDistances prev_distances;
-  auto kindOf = [](Fault f) { return "fault " + std::to_string(static_cast<int>(f)); };
-  // The plan's first and last samples are the problem's start and goal, which may lie inside
-  // the clearance: the stretches next to them are checked by their own rule, the rest densely.
-  std::vector<WorldSample> all;
-  // A drive's samples are held to its circle (and may be in the tissue pad along it).
-  std::vector<std::unique_ptr<NeedleDrive>> drives;
+namespace {
+
+// The re-check of one plan's samples, one after another, keeping what the one before found.
+class SampleRecheck {
+ public:
+  SampleRecheck(const World& world, const PlanCheckTolerances& tol, const Fail& fail)
+      : world_(world), query_(world.queries.local()), tol_(tol), fail_(fail) {}
+  // Every sample of the plan as an instant of the world, a drive's held to its circle (and
+  // allowed in the tissue pad along it).
+  void gather(const Plan& plan);
+  // The stretches next to the plan's ends (a problem's start and goal may lie inside the
+  // clearance) by their own rule; afterwards only samples lo_ .. hi_ are checked densely.
+  void endStretches();
+  void check(const Plan& plan, long* samples);
+
+ private:
+  static std::string kindOf(Fault f) { return "fault " + std::to_string(static_cast<int>(f)); }
+  bool jumps(const TrajectorySample& prev, const TrajectorySample& s, const std::string& at) const;
+  void checkOne(size_t g, const std::string& at, bool step_from_prev);
+  const World& world_;
+  SceneQuery& query_;
+  const PlanCheckTolerances& tol_;
+  const Fail& fail_;
+  std::vector<WorldSample> all_;
+  std::vector<std::unique_ptr<NeedleDrive>> drives_;
+  size_t lo_ = 0, hi_ = 0;
+  bool prev_ok_ = false;  // the sample before was checked (not in a stretch) and valid
+  PartDistances prev_distances_, distances_;
+};
+
+void SampleRecheck::gather(const Plan& plan) {
   for (size_t mi = 0; mi < plan.motions.size(); ++mi) {
     const Motion& m = plan.motions[mi];
     const NeedleDrive* drive = nullptr;
     if (m.type == Motion::Type::kDrive) {
       try {
-        drives.push_back(std::make_unique<NeedleDrive>(m.stitch, kNeedleRadius));
-        drive = drives.back().get();
+        drives_.push_back(std::make_unique<NeedleDrive>(m.stitch, kNeedleRadius));
+        drive = drives_.back().get();
       } catch (const std::invalid_argument& e) {
-        fail("drive",
-             "motion " + std::to_string(mi) + " is not a drive the needle can make: " + e.what());
+        fail_("drive",
+              "motion " + std::to_string(mi) + " is not a drive the needle can make: " + e.what());
       }
     }
     for (const TrajectorySample& s : m.trajectory) {
-      all.push_back(worldSampleOf(world, s));
-      all.back().drive = drive;
+      all_.push_back(worldSampleOf(world_, s));
+      all_.back().drive = drive;
     }
   }
-  size_t lo = 0, hi = all.empty() ? 0 : all.size() - 1;
+}
+
+void SampleRecheck::endStretches() {
+  if (all_.empty()) return;
+  lo_ = 0;
+  hi_ = all_.size() - 1;
   for (const bool from_last : {false, true}) {
-    if (all.empty()) break;
     size_t clear = 0;
-    const MotionCheck end = checkEndStretch(world, query, all, from_last, &clear, true);
+    const MotionCheck end = checkEndStretch(world_, query_, all_, from_last, &clear, true);
     if (!end.ok) {
-      fail(kindOf(end.why.fault), std::string("next to the ") + (from_last ? "goal" : "start") +
-                                      ", sample " + std::to_string(end.step) + ": " +
-                                      end.why.describe());
+      fail_(kindOf(end.why.fault), std::string("next to the ") + (from_last ? "goal" : "start") +
+                                       ", sample " + std::to_string(end.step) + ": " +
+                                       end.why.describe());
       continue;
     }
-    (from_last ? hi : lo) = clear;
+    (from_last ? hi_ : lo_) = clear;
   }
-  size_t index = 0;
-  for (size_t mi = 0; mi < plan.motions.size(); ++mi) {
-    for (const TrajectorySample& s : plan.motions[mi].trajectory) {
-      ++r.samples;
-      const size_t g = index++;
-      std::ostringstream at;
-      at << "motion " << mi << " at t = " << s.t << " s";
-      bool jumped = false;
-      if (prev) {
-        for (int a = 0; a < 2; ++a) {
-          for (int j = 0; j < 6; ++j) {
-            const double step = std::abs(s.q[a][j] - prev->q[a][j]);
-            if (step > (j == 2 ? tol.max_insertion_step_m : tol.max_joint_step_rad)) {
-              jumped = true;
-              fail("jump", at.str() + ": PSM" + std::to_string(a + 1) + " joint " +
-                               PsmKinematics::jointName(j) + " jumps by " + std::to_string(step));
-            }
-          }
-          if (std::abs(s.jaw[a] - prev->jaw[a]) > tol.max_jaw_step) {
-            jumped = true;
-            fail("jump", at.str() + ": PSM" + std::to_string(a + 1) + " jaw jumps");
-          }
-        }
-        if (s.t < prev->t) fail("time", at.str() + ": time goes backwards");
+}
+
+bool SampleRecheck::jumps(const TrajectorySample& prev, const TrajectorySample& s,
+                          const std::string& at) const {
+  bool jumped = false;
+  for (int a = 0; a < 2; ++a) {
+    for (int j = 0; j < 6; ++j) {
+      const double step = std::abs(s.q[a][j] - prev.q[a][j]);
+      if (step > (j == 2 ? tol_.max_insertion_step_m : tol_.max_joint_step_rad)) {
+        jumped = true;
+        fail_("jump", at + ": PSM" + std::to_string(a + 1) + " joint " +
+                          PsmKinematics::jointName(j) + " jumps by " + std::to_string(step));
       }
-      const WorldSample& w = all[g];
-      if (g < lo || g > hi) {
-        // Checked as part of an end's stretch, the steps to its neighbours too.
-        prev = &s;
-        prev_world = w;
-        prev_ok = false;
-        continue;
-      }
-      const SampleCheck c =
-          world.check(query, w, true, SceneModel::kPlanningClearance, /*distances=*/true);
-      PartDistances distances;
-      if (c.ok()) distances = partDistances(query);
-      if (!c.ok()) {
-        fail(kindOf(c.fault), at.str() + ": " + c.describe());
-      } else if (prev && prev_ok && !jumped) {
-        // The inside of the step from the previous sample (both ends valid).
-        const MotionCheck inside =
-            checkStep(world, query, prev_world, w, prev_distances, distances, true);
-        if (!inside.ok)
-          fail(kindOf(inside.why.fault),
-               at.str() + ", inside the step from the sample before: " + inside.why.describe());
-      }
-      prev = &s;
-      prev_world = w;
-      prev_ok = c.ok();
-      prev_distances.swap(distances);
+    }
+    if (std::abs(s.jaw[a] - prev.jaw[a]) > tol_.max_jaw_step) {
+      jumped = true;
+      fail_("jump", at + ": PSM" + std::to_string(a + 1) + " jaw jumps");
     }
   }
+  if (s.t < prev.t) fail_("time", at + ": time goes backwards");
+  return jumped;
+}
+
+void SampleRecheck::checkOne(size_t g, const std::string& at, bool step_from_prev) {
+  const WorldSample& w = all_[g];
+  if (g < lo_ || g > hi_) {
+    // Checked as part of an end's stretch, the steps to its neighbours too.
+    prev_ok_ = false;
+    return;
+  }
+  const SampleCheck c =
+      world_.check(query_, w, true, SceneModel::kPlanningClearance, /*distances=*/true);
+  if (!c.ok()) {
+    fail_(kindOf(c.fault), at + ": " + c.describe());
+  } else {
+    partDistances(query_, &distances_);
+    if (step_from_prev && prev_ok_) {
+      // The inside of the step from the previous sample (both ends valid).
+      const MotionCheck inside =
+          checkStep(world_, query_, all_[g - 1], w, prev_distances_, distances_, true);
+      if (!inside.ok)
+        fail_(kindOf(inside.why.fault),
+              at + ", inside the step from the sample before: " + inside.why.describe());
+    }
+    prev_distances_.swap(distances_);
+  }
+  prev_ok_ = c.ok();
+}
+
+void SampleRecheck::check(const Plan& plan, long* samples) {
+  size_t index = 0;
+  const TrajectorySample* prev = nullptr;
+  for (size_t mi = 0; mi < plan.motions.size(); ++mi)
+    for (const TrajectorySample& s : plan.motions[mi].trajectory) {
+      ++*samples;
+      std::ostringstream at;
+      at << "motion " << mi << " at t = " << s.t << " s";
+      const bool jumped = prev && jumps(*prev, s, at.str());
+      checkOne(index++, at.str(), prev && !jumped);
+      prev = &s;
+    }
+}
+
+}  // namespace
+
+PlanCheck checkPlan(const World& world, const Plan& plan, const PlanCheckTolerances& tol) {
+  PlanCheck r;
+  std::set<std::string> kinds;
+  const Fail fail = [&](const std::string& kind, const std::string& sentence) {
+    r.ok = false;
+    if (kinds.insert(kind).second) r.failures.push_back(sentence);
+  };
+  const long queries0 = world.queries.local().queries();
+  SampleRecheck recheck(world, tol, fail);
+  recheck.gather(plan);
+  recheck.endStretches();
+  recheck.check(plan, &r.samples);
   if (plan.motions.empty() && plan.waypoints.size() > 1) fail("empty", "the plan has no motions");
   checkChain(world, plan, fail);
-  r.queries = query.queries() - queries0;
+  r.queries = world.queries.local().queries() - queries0;
   return r;
 }
 

@@ -2,13 +2,10 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <limits>
-#include <mutex>
 
 #include "core/input_error.h"
 #include "world/scene_files.h"
-#include "world/scene_query.h"
 
 namespace nr {
 namespace {
@@ -21,11 +18,26 @@ int require(const mjModel* m, const std::string& file, mjtObj type, const std::s
   return id;
 }
 
-// MuJoCo's default warning handler writes MUJOCO_LOG.TXT into the working directory; send
-// warnings to stderr instead.
 void warnToStderr(const char* msg) { std::fprintf(stderr, "MuJoCo warning: %s\n", msg); }
 
 }  // namespace
+
+void sendMujocoWarningsToStderr() { mju_user_warning = warnToStderr; }
+
+Pose sitePose(const mjData* d, int site) {
+  Pose p = Pose::Identity();
+  p.translation() = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
+  p.linear() =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
+  return p;
+}
+
+Pose bodyPose(const mjData* d, int body) {
+  Pose p = Pose::Identity();
+  p.translation() = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * body);
+  p.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * body);
+  return p;
+}
 
 SceneModel::~SceneModel() {
   if (model_) mj_deleteModel(model_);
@@ -35,8 +47,6 @@ SceneModel::~SceneModel() {
 }
 
 std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
-  static std::once_flag once;
-  std::call_once(once, [] { mju_user_warning = warnToStderr; });
   checkSceneFiles(path);
   char error[1000] = "";
   mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
@@ -45,68 +55,93 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
   s->model_ = m;
   s->path_ = path;
   checkCompiledScene(m, path);
+  s->indexArms();
+  const int endoscope_camera = s->indexNeedleAndCameras();
+  s->indexBodiesOfArms();
+  s->indexBounds();
+  s->indexGeomRoles();
+  s->indexCarriedGeoms();
+  s->makeCollisionParts();
+  s->readFixedFrames(endoscope_camera);
+  s->makePlanningModels();
+  s->home_clear_ = s->homeIsClearOfStaticGeoms();
+  if (s->home_clear_) s->makePlanningModels();
+  return s;
+}
 
+void SceneModel::indexArms() {
+  const mjModel* m = model_;
   for (int a = 1; a <= 2; ++a) {
-    ArmIndex& arm = s->arms_[static_cast<size_t>(a - 1)];
+    ArmIndex& arm = arms_[static_cast<size_t>(a - 1)];
     const std::string p = "psm" + std::to_string(a) + "_";
     for (int j = 0; j < 6; ++j) {
       const std::string jn = p + PsmKinematics::jointName(j);
-      const int jid = require(m, path, mjOBJ_JOINT, jn, "joint");
+      const int jid = require(m, path_, mjOBJ_JOINT, jn, "joint");
       arm.joint[j] = jid;
       arm.qpos[j] = m->jnt_qposadr[jid];
       arm.dof[j] = m->jnt_dofadr[jid];
-      arm.pos_actuator[j] = require(m, path, mjOBJ_ACTUATOR, jn + "_pos", "actuator");
-      arm.vel_actuator[j] = require(m, path, mjOBJ_ACTUATOR, jn + "_vel", "actuator");
+      arm.pos_actuator[j] = require(m, path_, mjOBJ_ACTUATOR, jn + "_pos", "actuator");
+      arm.vel_actuator[j] = require(m, path_, mjOBJ_ACTUATOR, jn + "_vel", "actuator");
     }
     for (int k = 0; k < 2; ++k) {
       const std::string jn = p + "jaw" + std::to_string(k + 1);
-      const int jid = require(m, path, mjOBJ_JOINT, jn, "joint");
+      const int jid = require(m, path_, mjOBJ_JOINT, jn, "joint");
       arm.jaw_joint[k] = jid;
       arm.jaw_qpos[k] = m->jnt_qposadr[jid];
       arm.jaw_dof[k] = m->jnt_dofadr[jid];
-      arm.jaw_actuator[k] = require(m, path, mjOBJ_ACTUATOR, jn + "_pos", "actuator");
+      arm.jaw_actuator[k] = require(m, path_, mjOBJ_ACTUATOR, jn + "_pos", "actuator");
       arm.jaw_body[k] = m->jnt_bodyid[jid];
     }
-    arm.rcm_site = require(m, path, mjOBJ_SITE, p + "rcm", "site");
-    arm.tip_site = require(m, path, mjOBJ_SITE, p + "tool_tip", "site");
-    arm.wrist_yaw_body = require(m, path, mjOBJ_BODY, p + "wrist_yaw_link", "body");
-    arm.grasp_weld = require(m, path, mjOBJ_EQUALITY, p + "grasp", "weld");
+    arm.rcm_site = require(m, path_, mjOBJ_SITE, p + "rcm", "site");
+    arm.tip_site = require(m, path_, mjOBJ_SITE, p + "tool_tip", "site");
+    arm.wrist_yaw_body = require(m, path_, mjOBJ_BODY, p + "wrist_yaw_link", "body");
+    arm.grasp_weld = require(m, path_, mjOBJ_EQUALITY, p + "grasp", "weld");
     if (m->eq_type[arm.grasp_weld] != mjEQ_WELD)
-      throw InputError(path, p + "grasp", "is not a weld equality constraint");
+      throw InputError(path_, p + "grasp", "is not a weld equality constraint");
   }
-  s->needle_body_ = require(m, path, mjOBJ_BODY, "needle", "body");
-  const int free_joint = require(m, path, mjOBJ_JOINT, "needle_free", "joint");
-  if (m->jnt_type[free_joint] != mjJNT_FREE)
-    throw InputError(path, "needle_free", "is not a free joint");
-  s->needle_qpos_ = m->jnt_qposadr[free_joint];
-  s->needle_dof_ = m->jnt_dofadr[free_joint];
-  const int endoscope_cam = require(m, path, mjOBJ_CAMERA, "endoscope", "camera");
-  require(m, path, mjOBJ_CAMERA, "overview", "camera");
+}
 
+int SceneModel::indexNeedleAndCameras() {
+  const mjModel* m = model_;
+  needle_body_ = require(m, path_, mjOBJ_BODY, "needle", "body");
+  const int free_joint = require(m, path_, mjOBJ_JOINT, "needle_free", "joint");
+  if (m->jnt_type[free_joint] != mjJNT_FREE)
+    throw InputError(path_, "needle_free", "is not a free joint");
+  needle_qpos_ = m->jnt_qposadr[free_joint];
+  require(m, path_, mjOBJ_CAMERA, "overview", "camera");
+  return require(m, path_, mjOBJ_CAMERA, "endoscope", "camera");
+}
+
+void SceneModel::indexBodiesOfArms() {
   // Which arm each body is on: walk up to the body whose parent is the world.
-  s->body_arm_.assign(static_cast<size_t>(m->nbody), 0);
+  const mjModel* m = model_;
+  body_arm_.assign(static_cast<size_t>(m->nbody), 0);
   for (int a = 1; a <= 2; ++a) {
-    const int root = m->site_bodyid[s->arm(a).rcm_site];
+    const int root = m->site_bodyid[arm(a).rcm_site];
     for (int b = 1; b < m->nbody; ++b) {
       for (int x = b; x > 0; x = m->body_parentid[x]) {
         if (x == root) {
-          s->body_arm_[static_cast<size_t>(b)] = a;
-          s->arms_[static_cast<size_t>(a - 1)].bodies.push_back(b);
+          body_arm_[static_cast<size_t>(b)] = a;
+          arms_[static_cast<size_t>(a - 1)].bodies.push_back(b);
           break;
         }
       }
     }
   }
+}
+
+void SceneModel::indexBounds() {
   // Bounds: "X_bound" encloses geom X (on X's body), "needle_bound_k" a stretch of the needle.
-  s->bound_of_.assign(static_cast<size_t>(m->ngeom), -1);
+  const mjModel* m = model_;
+  bound_of_.assign(static_cast<size_t>(m->ngeom), -1);
   for (int g = 0; g < m->ngeom; ++g) {
     const char* n = mj_id2name(m, mjOBJ_GEOM, g);
     const std::string name = n ? n : "";
     if (name.size() < 6 || name.compare(name.size() - 6, 6, "_bound") != 0) {
       if (name.rfind("needle_bound_", 0) != 0) continue;
-      if (m->geom_bodyid[g] != s->needle_body_)
-        throw InputError(path, name, "a needle bound must be on the needle body");
-      s->bound_of_[static_cast<size_t>(g)] = kNeedleBound;
+      if (m->geom_bodyid[g] != needle_body_)
+        throw InputError(path_, name, "a needle bound must be on the needle body");
+      bound_of_[static_cast<size_t>(g)] = kNeedleBound;
       continue;
     }
     const int real = mj_name2id(m, mjOBJ_GEOM, name.substr(0, name.size() - 6).c_str());
@@ -117,35 +152,43 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
                               m->body_weldid[m->geom_bodyid[g]] == 0;
     if (real < 0 || m->geom_bodyid[real] != m->geom_bodyid[g] ||
         (m->geom_type[g] != mjGEOM_CAPSULE && !plane_of_box))
-      throw InputError(path, name,
+      throw InputError(path_, name,
                        "a bound must be a capsule on the body of the geom it is named after (or "
                        "the top plane of a static box)");
     if (m->geom_contype[g] != 0 || m->geom_conaffinity[g] != 0)
-      throw InputError(path, name, "a bound must not collide in physics (contype 0)");
-    s->bound_of_[static_cast<size_t>(g)] = real;
+      throw InputError(path_, name, "a bound must not collide in physics (contype 0)");
+    bound_of_[static_cast<size_t>(g)] = real;
   }
-  s->geom_role_.assign(static_cast<size_t>(m->ngeom), kOther);
+}
+
+void SceneModel::indexGeomRoles() {
+  const mjModel* m = model_;
+  geom_role_.assign(static_cast<size_t>(m->ngeom), kOther);
   int needle_geoms = 0;
   for (int g = 0; g < m->ngeom; ++g) {
-    if (s->isBoundGeom(g)) continue;
+    if (isBoundGeom(g)) continue;
     const int b = m->geom_bodyid[g];
-    if (b == s->needle_body_) {
-      s->geom_role_[static_cast<size_t>(g)] = kNeedle;
+    if (b == needle_body_) {
+      geom_role_[static_cast<size_t>(g)] = kNeedle;
       ++needle_geoms;
     }
     for (int a = 1; a <= 2; ++a)
       for (int k = 0; k < 2; ++k)
-        if (b == s->arm(a).jaw_body[k])
-          s->geom_role_[static_cast<size_t>(g)] = a == 1 ? kJaw1 : kJaw2;
+        if (b == arm(a).jaw_body[k]) geom_role_[static_cast<size_t>(g)] = a == 1 ? kJaw1 : kJaw2;
   }
-  if (needle_geoms == 0) throw InputError(path, "needle", "body has no collision geoms");
+  if (needle_geoms == 0) throw InputError(path_, "needle", "body has no collision geoms");
   for (int a = 1; a <= 2; ++a)
     for (int k = 1; k <= 2; ++k)
-      require(m, path, mjOBJ_GEOM,
+      require(m, path_, mjOBJ_GEOM,
               "psm" + std::to_string(a) + "_jaw" + std::to_string(k) + "_bound", "geom");
+  for (int g = 0; g < m->ngeom; ++g)
+    if (isNeedleGeom(g)) needle_geoms_.push_back(g);
+}
 
+void SceneModel::indexCarriedGeoms() {
   // The collision geoms each joint carries: those of the bodies in the subtree of its body.
-  auto carried = [&](int joint) {
+  const mjModel* m = model_;
+  auto carried = [m](int joint) {
     std::vector<int> geoms;
     const int top = m->jnt_bodyid[joint];
     for (int g = 0; g < m->ngeom; ++g) {
@@ -158,57 +201,58 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
     }
     return geoms;
   };
-  for (ArmIndex& arm : s->arms_) {
+  for (ArmIndex& arm : arms_) {
     for (int j = 0; j < 6; ++j) arm.carried_geoms[static_cast<size_t>(j)] = carried(arm.joint[j]);
     for (int k = 0; k < 2; ++k)
       arm.jaw_carried_geoms[static_cast<size_t>(k)] = carried(arm.jaw_joint[k]);
   }
-  for (int g = 0; g < m->ngeom; ++g)
-    if (s->isNeedleGeom(g)) s->needle_geoms_.push_back(g);
-  // Collision parts: each geom that collides is one, but the needle's capsules make one part
-  // and so do a jaw's box and its bound (they move as one and answer as one); a bound belongs
-  // to the part of the geom it encloses.
-  s->geom_part_.assign(static_cast<size_t>(m->ngeom), -1);
+}
+
+void SceneModel::makeCollisionParts() {
+  // Each geom that collides is one part, but the needle's capsules make one part and so do a
+  // jaw's box and its bound (they move as one and answer as one); a bound belongs to the part
+  // of the geom it encloses.
+  const mjModel* m = model_;
+  geom_part_.assign(static_cast<size_t>(m->ngeom), -1);
   for (int g = 0; g < m->ngeom; ++g) {
     const bool collides = m->geom_contype[g] != 0 || m->geom_conaffinity[g] != 0;
-    if (!collides || s->isBoundGeom(g)) continue;
+    if (!collides || isBoundGeom(g)) continue;
     const int b = m->geom_bodyid[g];
-    const bool grouped = b == s->needle_body_ || s->jawArmOfGeom(g) != 0;
+    const bool grouped = b == needle_body_ || jawArmOfGeom(g) != 0;
     int index = -1;
-    for (size_t i = 0; grouped && i < s->collision_parts_.size(); ++i)
-      if (s->collision_parts_[i].body == b) index = static_cast<int>(i);
+    for (size_t i = 0; grouped && i < collision_parts_.size(); ++i)
+      if (collision_parts_[i].body == b) index = static_cast<int>(i);
     if (index < 0) {
       CollisionPart cb;
       cb.body = b;
-      cb.arm = b == s->needle_body_ ? -1 : s->armOfBody(b);
+      cb.arm = b == needle_body_ ? -1 : armOfBody(b);
       if (cb.arm > 0) {
-        const ArmIndex& arm = s->arm(cb.arm);
+        const ArmIndex& on = arm(cb.arm);
         for (int k = 0; k < 2; ++k)
-          if (arm.jaw_body[static_cast<size_t>(k)] == b) cb.jaw = k;
+          if (on.jaw_body[static_cast<size_t>(k)] == b) cb.jaw = k;
         for (size_t j = 0; j < 6; ++j) {
-          const std::vector<int>& c = arm.carried_geoms[j];
+          const std::vector<int>& c = on.carried_geoms[j];
           cb.carried_by[j] = std::find(c.begin(), c.end(), g) != c.end();
         }
       }
-      index = static_cast<int>(s->collision_parts_.size());
-      s->collision_parts_.push_back(cb);
+      index = static_cast<int>(collision_parts_.size());
+      collision_parts_.push_back(cb);
     }
-    s->collision_parts_[static_cast<size_t>(index)].geoms.push_back(g);
-    s->geom_part_[static_cast<size_t>(g)] = index;
-    if (b == s->needle_body_) s->needle_part_ = index;
+    collision_parts_[static_cast<size_t>(index)].geoms.push_back(g);
+    geom_part_[static_cast<size_t>(g)] = index;
+    if (b == needle_body_) needle_part_ = index;
   }
   for (int g = 0; g < m->ngeom; ++g) {
-    const int real = s->bound_of_[static_cast<size_t>(g)];
+    const int real = bound_of_[static_cast<size_t>(g)];
     if (real == -1) continue;
-    const int part =
-        real == kNeedleBound ? s->needle_part_ : s->geom_part_[static_cast<size_t>(real)];
+    const int part = real == kNeedleBound ? needle_part_ : geom_part_[static_cast<size_t>(real)];
     if (part < 0)
-      throw InputError(path, mj_id2name(m, mjOBJ_GEOM, g), "bounds a geom that never collides");
-    s->collision_parts_[static_cast<size_t>(part)].geoms.push_back(g);
-    s->geom_part_[static_cast<size_t>(g)] = part;
+      throw InputError(path_, mj_id2name(m, mjOBJ_GEOM, g), "bounds a geom that never collides");
+    collision_parts_[static_cast<size_t>(part)].geoms.push_back(g);
+    geom_part_[static_cast<size_t>(g)] = part;
   }
   // Each part's bounding sphere, centred at the mean of its geoms' centres (body frame).
-  for (CollisionPart& cb : s->collision_parts_) {
+  for (CollisionPart& cb : collision_parts_) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     for (int g : cb.geoms) c += Eigen::Map<const Eigen::Vector3d>(m->geom_pos + 3 * g);
     c /= static_cast<double>(cb.geoms.size());
@@ -221,19 +265,26 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
                          (Eigen::Map<const Eigen::Vector3d>(m->geom_pos + 3 * g) - c).norm() +
                              m->geom_rbound[g]);
   }
-  // Base frames are fixed: read them once at the reference configuration.
+}
+
+void SceneModel::readFixedFrames(int endoscope_camera) {
+  // Base frames, the camera and the pad are fixed: read them once at the reference
+  // configuration.
+  const mjModel* m = model_;
   mjData* d = mj_makeData(m);
   mj_kinematics(m, d);
-  for (ArmIndex& arm : s->arms_) arm.base = sitePose(d, arm.rcm_site);
+  for (ArmIndex& arm : arms_) arm.base = sitePose(d, arm.rcm_site);
   mj_forward(m, d);  // camera frames need mj_camlight
-  s->endoscope_.translation() = Eigen::Map<const Eigen::Vector3d>(d->cam_xpos + 3 * endoscope_cam);
-  s->endoscope_.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
-      d->cam_xmat + 9 * endoscope_cam);
-  s->endoscope_fovy_ = m->cam_fovy[endoscope_cam] * 3.14159265358979323846 / 180.0;
+  endoscope_.translation() = Eigen::Map<const Eigen::Vector3d>(d->cam_xpos + 3 * endoscope_camera);
+  endoscope_.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
+      d->cam_xmat + 9 * endoscope_camera);
+  endoscope_fovy_ = m->cam_fovy[endoscope_camera] * 3.14159265358979323846 / 180.0;
   const int pad = mj_name2id(m, mjOBJ_GEOM, "tissue_pad");
   if (pad >= 0) {
-    if (m->geom_type[pad] != mjGEOM_BOX || m->body_weldid[m->geom_bodyid[pad]] != 0)
-      throw InputError(path, "tissue_pad", "must be a box on a static body");
+    if (m->geom_type[pad] != mjGEOM_BOX || m->body_weldid[m->geom_bodyid[pad]] != 0) {
+      mj_deleteData(d);
+      throw InputError(path_, "tissue_pad", "must be a box on a static body");
+    }
     TissuePad t;
     t.geom = pad;
     t.axes = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * pad);
@@ -242,13 +293,9 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
     t.half_z = m->geom_size[3 * pad + 2];
     t.normal = t.axes.col(2);
     t.top = Eigen::Map<const Eigen::Vector3d>(d->geom_xpos + 3 * pad) + t.half_z * t.normal;
-    s->pad_ = t;
+    pad_ = t;
   }
   mj_deleteData(d);
-  s->makePlanningModels();
-  s->home_clear_ = s->homeIsClearOfStaticGeoms();
-  if (s->home_clear_) s->makePlanningModels();
-  return s;
 }
 
 bool SceneModel::homeIsClearOfStaticGeoms() const {
@@ -271,6 +318,32 @@ bool SceneModel::homeIsClearOfStaticGeoms() const {
   return clear;
 }
 
+namespace {
+
+// The planning models' collision filter: each collision geom belongs to one group, its bounds to
+// the same group in the bounds' own bits (real geometry is asked against real, bounds against
+// bounds); a variant decides which groups collide. The tissue pad is static but never asked
+// against the needle (World checks the needle against its top plane).
+enum FilterGroup {
+  kStaticGroup,
+  kArm1Group,
+  kJaw1Group,
+  kArm2Group,
+  kJaw2Group,
+  kNeedleGroup,
+  kPadGroup,
+  kGroups
+};
+constexpr int kBoundBits = 8;
+
+int armOfGroup(int group) {
+  return group == kArm1Group || group == kJaw1Group   ? 1
+         : group == kArm2Group || group == kJaw2Group ? 2
+                                                      : 0;
+}
+
+}  // namespace
+
 void SceneModel::makePlanningModels() {
   far_geoms_.clear();
   for (int a = 1; a <= 2; ++a) {
@@ -281,100 +354,101 @@ void SceneModel::makePlanningModels() {
   for (auto* models : {&planning_models_, &clearance_models_})
     for (mjModel*& old : *models)
       if (old) mj_deleteModel(old), old = nullptr;
-  // Each collision geom belongs to one group, its bounds to the same group in the bounds' own
-  // bits (real geometry is asked against real, bounds against bounds); a variant decides which
-  // groups collide.
-  // The tissue pad is static but never asked against the needle (World checks the needle
-  // against its top plane).
-  enum Group { kStatic, kArm1, kJaw1, kArm2, kJaw2, kNeedleGroup, kPad, kGroups };
-  constexpr int kBoundBits = 8;
-  auto groupOf = [&](int g) {
-    const int real = bound_of_[static_cast<size_t>(g)];
-    if (real == kNeedleBound) return kNeedleGroup;
-    if (real >= 0) g = real;
-    if (pad_ && g == pad_->geom) return kPad;
-    if (isNeedleGeom(g)) return kNeedleGroup;
-    const int jaw = jawArmOfGeom(g);
-    if (jaw != 0) return jaw == 1 ? kJaw1 : kJaw2;
-    const int arm = armOfBody(model_->geom_bodyid[g]);
-    return arm == 0 ? kStatic : arm == 1 ? kArm1 : kArm2;
-  };
-  auto armOf = [](int group) {
-    return group == kArm1 || group == kJaw1 ? 1 : group == kArm2 || group == kJaw2 ? 2 : 0;
-  };
-  auto collide = [&](int a, int b, unsigned variant) {
-    if (a > b) std::swap(a, b);
-    if (b == kPad) {  // like a static geom, but not against the needle
-      if (a == kNeedleGroup || a == kStatic || a == kPad) return false;
-      b = a;
-      a = kStatic;
-    }
-    if (a == kStatic && b == kStatic) return false;
-    if (a == kStatic && armOf(b) != 0)
-      return !(variant & (armOf(b) == 1 ? kArm1Home : kArm2Home)) || !home_clear_;
-    if ((a == kJaw1 || a == kJaw2) && b == kNeedleGroup)
-      return !(variant & (a == kJaw1 ? kJaws1Allowed : kJaws2Allowed));
-    return true;
-  };
   for (unsigned v = 0; v < kVariants; ++v) {
-    mjModel* p = mj_copyModel(nullptr, model_);
-    mjModel* c = mj_copyModel(nullptr, model_);
-    // Every pair within the margin becomes a contact: room for all of them.
-    p->nconmax = c->nconmax = std::max(p->nconmax, 1000);
-    for (int g = 0; g < p->ngeom; ++g) {
-      const bool bound = isBoundGeom(g);
-      const bool collides = model_->geom_contype[g] != 0 || model_->geom_conaffinity[g] != 0;
-      if (!collides && !bound) continue;
-      const int group = groupOf(g), shift = bound ? kBoundBits : 0;
-      int affinity = 0;
-      for (int h = 0; h < kGroups; ++h)
-        if (collide(group, h, v)) affinity |= 1 << (h + shift);
-      // Real geometry only to the clearance (the verdict); bounds to the query margins (the
-      // distances), the outer shaft's further.
-      const int real = bound ? bound_of_[static_cast<size_t>(g)] : -1;
-      p->geom_margin[g] = !bound                   ? kPlanningClearance
-                          : far_geoms_.count(real) ? kFarQueryMargin
-                                                   : kQueryMargin;
-      p->geom_contype[g] = 1 << (group + shift);
-      p->geom_conaffinity[g] = affinity;
-      // The clearance models: the same real geometry, no bounds: the verdict alone.
-      c->geom_margin[g] = kPlanningClearance;
-      c->geom_contype[g] = bound ? 0 : p->geom_contype[g];
-      c->geom_conaffinity[g] = bound ? 0 : affinity;
-    }
-    planning_models_[v] = p;
-    clearance_models_[v] = c;
-    planning_pairs_[v] = narrowPairsOf(p);
-    clearance_pairs_[v] = narrowPairsOf(c);
-    // Which part pairs this variant asks: a geom pair with compatible bits, not within one arm
-    // (excluded or parent and child by construction) and not within one part. Not reported, a
-    // pair is at least as far as its margin: its geoms' (the clearance), its bounds'.
-    const size_t n = collision_parts_.size();
-    asked_[v].assign(n * n, false);
-    floor_[v].assign(n * n, std::numeric_limits<double>::infinity());
-    bound_floor_[v] = floor_[v];
-    for (size_t a = 0; a < n; ++a)
-      for (size_t b = 0; b < n; ++b) {
-        const CollisionPart &pa = collision_parts_[a], &pb = collision_parts_[b];
-        if (a == b || (pa.arm == pb.arm && pa.arm != -1)) continue;
-        double real = std::numeric_limits<double>::infinity(), bounds = real;
-        for (int g1 : pa.geoms)
-          for (int g2 : pb.geoms)
-            if ((p->geom_contype[g1] & p->geom_conaffinity[g2]) ||
-                (p->geom_contype[g2] & p->geom_conaffinity[g1])) {
-              asked_[v][a * n + b] = true;
-              double& f = isBoundGeom(g1) ? bounds : real;
-              f = std::min(f, std::max(p->geom_margin[g1], p->geom_margin[g2]));
-            }
-        floor_[v][a * n + b] = real;
-        bound_floor_[v][a * n + b] = bounds;
-      }
-    asked_pairs_[v].clear();
-    for (size_t a = 0; a < n; ++a)
-      for (size_t b = a + 1; b < n; ++b)
-        if (asked_[v][a * n + b])
-          asked_pairs_[v].emplace_back(static_cast<int>(a), static_cast<int>(b));
+    makeVariant(v);
+    indexAskedPairs(v);
   }
+}
+
+int SceneModel::filterGroup(int g) const {
+  const int real = bound_of_[static_cast<size_t>(g)];
+  if (real == kNeedleBound) return kNeedleGroup;
+  if (real >= 0) g = real;
+  if (pad_ && g == pad_->geom) return kPadGroup;
+  if (isNeedleGeom(g)) return kNeedleGroup;
+  const int jaw = jawArmOfGeom(g);
+  if (jaw != 0) return jaw == 1 ? kJaw1Group : kJaw2Group;
+  const int arm = armOfBody(model_->geom_bodyid[g]);
+  return arm == 0 ? kStaticGroup : arm == 1 ? kArm1Group : kArm2Group;
+}
+
+bool SceneModel::groupsCollide(int a, int b, unsigned variant) const {
+  if (a > b) std::swap(a, b);
+  if (b == kPadGroup) {  // like a static geom, but not against the needle
+    if (a == kNeedleGroup || a == kStaticGroup || a == kPadGroup) return false;
+    b = a;
+    a = kStaticGroup;
+  }
+  if (a == kStaticGroup && b == kStaticGroup) return false;
+  if (a == kStaticGroup && armOfGroup(b) != 0)
+    return !(variant & (armOfGroup(b) == 1 ? kArm1Home : kArm2Home)) || !home_clear_;
+  if ((a == kJaw1Group || a == kJaw2Group) && b == kNeedleGroup)
+    return !(variant & (a == kJaw1Group ? kJaws1Allowed : kJaws2Allowed));
+  return true;
+}
+
+void SceneModel::makeVariant(unsigned v) {
+  mjModel* p = mj_copyModel(nullptr, model_);
+  mjModel* c = mj_copyModel(nullptr, model_);
+  // Every pair within the margin becomes a contact: room for all of them.
+  p->nconmax = c->nconmax = std::max(p->nconmax, 1000);
+  for (int g = 0; g < p->ngeom; ++g) {
+    const bool bound = isBoundGeom(g);
+    const bool collides = model_->geom_contype[g] != 0 || model_->geom_conaffinity[g] != 0;
+    if (!collides && !bound) continue;
+    const int group = filterGroup(g), shift = bound ? kBoundBits : 0;
+    int affinity = 0;
+    for (int h = 0; h < kGroups; ++h)
+      if (groupsCollide(group, h, v)) affinity |= 1 << (h + shift);
+    // Real geometry only to the clearance (the verdict); bounds to the query margins (the
+    // distances), the outer shaft's further.
+    const int real = bound ? bound_of_[static_cast<size_t>(g)] : -1;
+    p->geom_margin[g] = !bound                   ? kPlanningClearance
+                        : far_geoms_.count(real) ? kFarQueryMargin
+                                                 : kQueryMargin;
+    p->geom_contype[g] = 1 << (group + shift);
+    p->geom_conaffinity[g] = affinity;
+    // The clearance models: the same real geometry, no bounds: the verdict alone.
+    c->geom_margin[g] = kPlanningClearance;
+    c->geom_contype[g] = bound ? 0 : p->geom_contype[g];
+    c->geom_conaffinity[g] = bound ? 0 : affinity;
+  }
+  planning_models_[v] = p;
+  clearance_models_[v] = c;
+  planning_pairs_[v] = narrowPairsOf(p);
+  clearance_pairs_[v] = narrowPairsOf(c);
+}
+
+void SceneModel::indexAskedPairs(unsigned v) {
+  // Which part pairs this variant asks: a geom pair with compatible bits, not within one arm
+  // (excluded or parent and child by construction) and not within one part. Not reported, a
+  // pair is at least as far as its margin: its geoms' (the clearance), its bounds'.
+  const mjModel* p = planning_models_[v];
+  const size_t n = collision_parts_.size();
+  asked_[v].assign(n * n, false);
+  floor_[v].assign(n * n, std::numeric_limits<double>::infinity());
+  bound_floor_[v] = floor_[v];
+  for (size_t a = 0; a < n; ++a)
+    for (size_t b = 0; b < n; ++b) {
+      const CollisionPart &pa = collision_parts_[a], &pb = collision_parts_[b];
+      if (a == b || (pa.arm == pb.arm && pa.arm != -1)) continue;
+      double real = std::numeric_limits<double>::infinity(), bounds = real;
+      for (int g1 : pa.geoms)
+        for (int g2 : pb.geoms)
+          if ((p->geom_contype[g1] & p->geom_conaffinity[g2]) ||
+              (p->geom_contype[g2] & p->geom_conaffinity[g1])) {
+            asked_[v][a * n + b] = true;
+            double& f = isBoundGeom(g1) ? bounds : real;
+            f = std::min(f, std::max(p->geom_margin[g1], p->geom_margin[g2]));
+          }
+      floor_[v][a * n + b] = real;
+      bound_floor_[v][a * n + b] = bounds;
+    }
+  asked_pairs_[v].clear();
+  for (size_t a = 0; a < n; ++a)
+    for (size_t b = a + 1; b < n; ++b)
+      if (asked_[v][a * n + b])
+        asked_pairs_[v].emplace_back(static_cast<int>(a), static_cast<int>(b));
 }
 
 std::vector<PartPairGeoms> SceneModel::narrowPairsOf(const mjModel* m) const {

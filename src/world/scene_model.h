@@ -79,6 +79,14 @@ struct TissuePad {
   }
 };
 
+// A frame of a computed mjData (after mj_kinematics) in the world.
+Pose sitePose(const mjData* d, int site);
+Pose bodyPose(const mjData* d, int body);
+
+// MuJoCo's warnings go to MUJOCO_LOG.TXT in the working folder by default; the tools call this
+// once, from main(), to print them on stderr instead (a process-wide setting of MuJoCo's).
+void sendMujocoWarningsToStderr();
+
 class SceneModel {
  public:
   // Compiles the MJCF file. Throws InputError naming the file and what is wrong (compile error,
@@ -119,7 +127,6 @@ class SceneModel {
   const ArmIndex& arm(int arm) const { return arms_.at(static_cast<size_t>(arm - 1)); }
   int needleBody() const { return needle_body_; }
   int needleQpos() const { return needle_qpos_; }
-  int needleDof() const { return needle_dof_; }
   bool isNeedleGeom(int geom) const { return geom_role_[static_cast<size_t>(geom)] == kNeedle; }
   const std::vector<int>& needleGeoms() const { return needle_geoms_; }
   // 1 or 2 when the geom is one of that arm's jaws, else 0.
@@ -178,7 +185,22 @@ class SceneModel {
   static constexpr int kNeedleBound = -2;
   std::vector<int> bound_of_;  // per geom: the geom it bounds, kNeedleBound, or -1
   SceneModel() = default;
+  // The steps of load(), in order, each on model_ and throwing InputError naming the element.
+  void indexArms();
+  int indexNeedleAndCameras();  // returns the endoscope camera's id
+  void indexBodiesOfArms();
+  void indexBounds();
+  void indexGeomRoles();
+  void indexCarriedGeoms();
+  void makeCollisionParts();
+  void readFixedFrames(int endoscope_camera);
   void makePlanningModels();
+  void makeVariant(unsigned variant);
+  void indexAskedPairs(unsigned variant);
+  // The planning models' collision filter group of a geom, and whether a variant lets two
+  // groups collide.
+  int filterGroup(int geom) const;
+  bool groupsCollide(int a, int b, unsigned variant) const;
   bool homeIsClearOfStaticGeoms() const;
   mjModel* model_ = nullptr;
   std::array<mjModel*, kVariants> planning_models_{};
@@ -187,7 +209,7 @@ class SceneModel {
   std::vector<PartPairGeoms> narrowPairsOf(const mjModel* m) const;
   std::string path_;
   std::array<ArmIndex, 2> arms_;
-  int needle_body_ = -1, needle_qpos_ = -1, needle_dof_ = -1;
+  int needle_body_ = -1, needle_qpos_ = -1;
   std::vector<int> geom_role_;
   std::vector<int> needle_geoms_;
   std::vector<CollisionPart> collision_parts_;

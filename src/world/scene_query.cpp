@@ -5,21 +5,6 @@
 
 namespace nr {
 
-Pose sitePose(const mjData* d, int site) {
-  Pose p = Pose::Identity();
-  p.translation() = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
-  p.linear() =
-      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
-  return p;
-}
-
-Pose bodyPose(const mjData* d, int body) {
-  Pose p = Pose::Identity();
-  p.translation() = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * body);
-  p.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * body);
-  return p;
-}
-
 void writeSample(const SceneModel& scene, const WorldSample& c, double* qpos) {
   for (int a = 1; a <= 2; ++a) {
     const ArmIndex& arm = scene.arm(a);

@@ -95,7 +95,5 @@ class SceneQuery {
 
 // Writes an instant of the world into any qpos (the executor uses it to start the simulation).
 void writeSample(const SceneModel& scene, const WorldSample& s, double* qpos);
-Pose sitePose(const mjData* d, int site);
-Pose bodyPose(const mjData* d, int body);
 
 }  // namespace nr
