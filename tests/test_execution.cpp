@@ -105,7 +105,7 @@ TEST_F(ExecutionTest, PlansForOneTwoThreeHandoffsAndThePaperExampleExecuteAndVer
     EXPECT_LT(v.final_grasp_error_deg, 1.0) << name;
     EXPECT_GT(v.final_grasp_error_mm, 0.0) << name << ": measured, not copied from the plan";
     EXPECT_EQ(v.unexpected_contacts, 0) << name;
-    EXPECT_NEAR(v.sim_time_s, plan.motions.back().trajectory.back().t + executor.settleTime(),
+    EXPECT_NEAR(v.sim_time_s, plan.motions.back().trajectory.back().t + Executor::kSettleTime,
                 0.01);
     std::printf(
         "[ note ] %s: %d handoffs, sim %.2f s, tracking %.3f mm, needle %.3f mm / %.3f deg, final "

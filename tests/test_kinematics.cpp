@@ -39,7 +39,7 @@ TEST(PsmKinematics, MujocoToolTipSiteEqualsForwardKinematics) {
     query.set(c);
     for (int arm = 1; arm <= 2; ++arm) {
       const Pose expected = scene->arm(arm).base * PsmKinematics::forward(c.q[arm - 1]);
-      const Pose got = query.tipPose(arm);
+      const Pose got = sitePose(query.data(), scene->arm(arm).tip_site);
       ASSERT_LT(translationDistance(expected, got), 1e-9)
           << "arm " << arm << " q " << c.q[arm - 1].transpose();
       ASSERT_LT(rotationDistance(expected, got), 1e-9);

@@ -446,8 +446,10 @@ TEST_F(WorldTest, ApproachOfPartsOnOneArmBoundsTheirRelativeTravel) {
   const mjModel* m = scene_->planningModel();
   SceneQuery query(scene_);
   std::normal_distribution<double> step(0, 0.05);
-  const int needle = scene_->needleCollisionPart();
   const std::vector<CollisionPart>& parts = scene_->collisionParts();
+  int needle = -1;  // the needle's part: the one its holder carries (arm -1)
+  for (size_t p = 0; p < parts.size(); ++p)
+    if (parts[p].arm == -1) needle = static_cast<int>(p);
   int pairs = 0;
   for (int trial = 0; trial < 100; ++trial) {
     const WorldSample a = held(PsmKinematics::uniformWithinLimits(rng));

@@ -30,8 +30,6 @@ using namespace nr;
 
 namespace {
 
-constexpr double kVideoFps = 30;
-
 struct Options {
   std::string problem_path = defaultProblemPath(), plan_path, out = "out";
   bool problem_given = false;

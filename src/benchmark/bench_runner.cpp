@@ -156,8 +156,8 @@ DirectProbe probeDirect(const World& world, const HybridState& start, const Hybr
       const IkResult other = world.holdingJoints(to.arm, at, to.grasp);
       if (!other.ok()) continue;
       WorldSample both = world.holding(from, q, at);
-      both.q[to.arm - 1] = other.q;
-      both.grasp[to.arm - 1] = to.grasp;
+      both.joints(to.arm) = other.q;
+      both.graspOf(to.arm) = to.grasp;
       if (!world.check(query, both).ok()) continue;
       ++states;
       if (tried++ < kMotionsTried) motions += handoffs.check(at, from, at, to);

@@ -13,6 +13,11 @@
 
 namespace nr {
 
+// Arms are named by their numbers wherever a value names one: 1 is PSM1, 2 is PSM2, as in the
+// files, HeldBy and SceneModel::arm(). Per-arm arrays hold PSM1 first; code that names an arm
+// reads them through accessors that take its number.
+inline constexpr int kArmNumbers[2] = {1, 2};
+
 // Both arms at one instant: joints, jaws, which grasp each holds (-1: none) and whether it is
 // in its grasp zone (final approach, closing, opening, retreat), where its jaws may touch the
 // needle without holding it. The world's samples and the plan's samples share it.
@@ -21,6 +26,15 @@ struct ArmsState {
   double jaw[2] = {0, 0};
   int grasp[2] = {-1, -1};
   bool at_needle[2] = {false, false};
+  // By arm number.
+  Joints& joints(int arm) { return q[arm - 1]; }
+  const Joints& joints(int arm) const { return q[arm - 1]; }
+  double& jawOf(int arm) { return jaw[arm - 1]; }
+  double jawOf(int arm) const { return jaw[arm - 1]; }
+  int& graspOf(int arm) { return grasp[arm - 1]; }
+  int graspOf(int arm) const { return grasp[arm - 1]; }
+  bool& atNeedle(int arm) { return at_needle[arm - 1]; }
+  bool atNeedle(int arm) const { return at_needle[arm - 1]; }
   // The first holding arm (1 or 2), 0 when nobody holds.
   int holder() const { return grasp[0] >= 0 ? 1 : grasp[1] >= 0 ? 2 : 0; }
 };

@@ -6,6 +6,8 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "kinematics/psm_kinematics.h"
+
 namespace nr {
 
 constexpr double kNeedleRadius = 0.012;
@@ -35,6 +37,13 @@ struct GraspGrid {
   bool append_nominal = true;
   GraspParams nominal{};
 };
+
+// Where an arm whose base (remote centre of motion) is at `base`, at joints `q`, holds the
+// needle with `grasp`: the needle's pose in the world. The one definition every part uses.
+inline Eigen::Isometry3d heldNeedle(const Eigen::Isometry3d& base, const Joints& q,
+                                    const Grasp& grasp) {
+  return base * PsmKinematics::forward(q) * grasp.needle_in_tip;
+}
 
 class GraspSet {
  public:

@@ -11,13 +11,13 @@ namespace {
 
 json sampleJson(const TrajectorySample& s) {
   json j{{"t", s.t}};
-  for (int a = 0; a < 2; ++a) {
-    json q = toJson(s.q[a]);
-    q.push_back(s.jaw[a]);
-    const std::string arm = "psm" + std::to_string(a + 1);
+  for (int a : kArmNumbers) {
+    json q = toJson(s.joints(a));
+    q.push_back(s.jawOf(a));
+    const std::string arm = "psm" + std::to_string(a);
     j[arm] = q;
-    j[arm + "_grasp"] = s.grasp[a] >= 0 ? json(s.grasp[a]) : json(nullptr);
-    if (s.at_needle[a]) j[arm + "_at_needle"] = true;
+    j[arm + "_grasp"] = s.graspOf(a) >= 0 ? json(s.graspOf(a)) : json(nullptr);
+    if (s.atNeedle(a)) j[arm + "_at_needle"] = true;
   }
   if (s.needle_in_tissue) j["needle_in_tissue"] = true;
   return j;
@@ -213,21 +213,22 @@ void PlanReader::readArm(const json& sj, const std::string& at, int arm,
   const std::string key = "psm" + std::to_string(arm);
   const std::string path = at + "." + key;
   const json& qj = r_.array(r_.field(sj, at, key), path, 7);
-  Joints& q = s->q[arm - 1];
+  Joints& q = s->joints(arm);
   for (int j = 0; j < 6; ++j)
     q[j] = r_.number(qj[static_cast<size_t>(j)], path + "[" + std::to_string(j) + "]");
-  s->jaw[arm - 1] = r_.number(qj[6], path + "[6]");
+  s->jawOf(arm) = r_.number(qj[6], path + "[6]");
   int bad = -1;
   if (!PsmKinematics::withinLimits(q, &bad))
     r_.fail(path + "[" + std::to_string(bad) + "]",
             std::string(PsmKinematics::jointName(bad)) + " is outside its joint limits");
-  if (s->jaw[arm - 1] < 0 || s->jaw[arm - 1] > PsmKinematics::kJawOpen + 1e-9)
+  constexpr double kRounding = 1e-9;  // rad: a jaw written at its widest, up to rounding
+  if (s->jawOf(arm) < 0 || s->jawOf(arm) > PsmKinematics::kJawOpen + kRounding)
     r_.fail(path + "[6]", "jaw must be in [0, 1]");
   const json& g = r_.field(sj, at, key + "_grasp");
-  s->grasp[arm - 1] =
+  s->graspOf(arm) =
       g.is_null() ? -1 : static_cast<int>(r_.integer(g, path + "_grasp", 0, grasps_ - 1));
   if (sj.contains(key + "_at_needle"))
-    s->at_needle[arm - 1] = r_.boolean(sj[key + "_at_needle"], path + "_at_needle");
+    s->atNeedle(arm) = r_.boolean(sj[key + "_at_needle"], path + "_at_needle");
 }
 
 void PlanReader::events(const json& mj, const std::string& at, Motion* m) const {

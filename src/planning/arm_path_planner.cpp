@@ -49,10 +49,10 @@ class SeededSimplifier : public og::PathSimplifier {
 // The world with `arm` at joints q, jaws closed, holding nothing; the rest as given.
 WorldSample withArm(const WorldSample& others, int arm, const Joints& q) {
   WorldSample s = others;
-  s.q[arm - 1] = q;
-  s.jaw[arm - 1] = 0;
-  s.grasp[arm - 1] = -1;
-  s.at_needle[arm - 1] = false;
+  s.joints(arm) = q;
+  s.jawOf(arm) = 0;
+  s.graspOf(arm) = -1;
+  s.atNeedle(arm) = false;
   return s;
 }
 
@@ -128,7 +128,8 @@ std::optional<std::vector<Joints>> ArmPathPlanner::plan(int arm, const Joints& t
   setJoints(start.get(), PsmKinematics::home());
   setJoints(goal.get(), to);
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  pdef->setStartAndGoalStates(start, goal, 1e-9);
+  constexpr double kGoalThreshold = 1e-9;  // the goal is the pre-grasp itself, up to rounding
+  pdef->setStartAndGoalStates(start, goal, kGoalThreshold);
   og::RRTConnect rrt(si);
   rrt.setRange(budget_.range);
   rrt.setProblemDefinition(pdef);

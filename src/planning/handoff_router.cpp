@@ -10,8 +10,8 @@ namespace nr {
 bool HandoffRouter::coreHolds(const HandoffLayout& layout, const HeldBy& giver,
                               const HeldBy& receiver) const {
   const auto begin = samples_.begin();
-  piece_.assign(begin + static_cast<long>(layout.end[receiver.arm - 1]),
-                begin + static_cast<long>(layout.begin[giver.arm - 1]));
+  piece_.assign(begin + static_cast<long>(layout.endOf(receiver.arm)),
+                begin + static_cast<long>(layout.beginOf(giver.arm)));
   return checkMotion(mp_.world(), query_, piece_).ok;
 }
 
@@ -20,7 +20,7 @@ MotionCheck HandoffRouter::freePaths(const HandoffLayout& layout, const HeldBy& 
   // Each free path with its step into or out of the part at the needle (every sample and every
   // step of the handoff is in one of the three pieces). They rarely collide: walked from their
   // first sample, without the middle probe.
-  const size_t core_begin = layout.end[receiver.arm - 1], core_end = layout.begin[giver.arm - 1];
+  const size_t core_begin = layout.endOf(receiver.arm), core_end = layout.beginOf(giver.arm);
   piece_.assign(samples_.begin(), samples_.begin() + static_cast<long>(core_begin) + 1);
   MotionCheck c = checkMotion(mp_.world(), query_, piece_, false, {}, false);
   if (!c.ok) return c;
@@ -54,7 +54,7 @@ MotionAnswer HandoffRouter::check(const Pose& at, const HeldBy& giver, const Hel
       return answer;
     }
     const int arm = layout.freeArmAt(c.step);
-    if (arm == 0 || !answer.route.via[arm - 1].empty()) return MotionAnswer{};
+    if (arm == 0 || !answer.route.of(arm).empty()) return MotionAnswer{};
     if (!routing()) {
       MotionAnswer later;
       later.unrouted = plan_routes_;
@@ -81,7 +81,7 @@ bool HandoffRouter::route(int arm, const Pose& at, const HeldBy& giver, const He
   const ArmPathPlanner planner(mp_, query_);
   const auto via = planner.plan(arm, pre.q, others, seed + static_cast<unsigned>(arm));
   if (!via || via->empty()) return false;
-  route->via[arm - 1] = *via;
+  route->of(arm) = *via;
   return true;
 }
 

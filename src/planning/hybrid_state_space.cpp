@@ -146,7 +146,6 @@ bool HybridStateSpace::holds(const ob::State* at, const Pose& here, const HeldBy
       se3->rotation().x, se3->rotation().y, se3->rotation().z, static_cast<double>(holderKey(h))};
   bool known = false;
   if (holds_->find(key, &known)) {
-    holds_->countHit();
     return known;
   }
   const std::optional<bool> ok = hold_test_(here, h);

@@ -70,7 +70,6 @@ bool RegraspMotionValidator::check(const Pose& a, const HeldBy& ha, const Pose& 
   const MotionKey key = motionKey(a, ha, b, hb);
   MotionAnswer known;
   if (answers_->find(key, &known) && !(known.unrouted && handoffs_.routing())) {
-    answers_->countHit();
     return known.ok;
   }
   const MotionAnswer found = answer(a, ha, b, hb, key);

@@ -44,14 +44,10 @@ class SharedAnswers {
     const auto [it, fresh] = answers_.emplace(key, answer);
     if (!fresh && Replaces()(it->second, answer)) it->second = answer;
   }
-  // Answers that spared a check (counted by the callers, who know which ones did).
-  long hits() const { return hits_; }
-  void countHit() const { ++hits_; }
 
  private:
   mutable std::mutex mutex_;
   std::unordered_map<Key, Answer, ExactKeyHash<Key>> answers_;
-  mutable std::atomic<long> hits_{0};
 };
 
 }  // namespace nr

@@ -23,7 +23,8 @@ ExecutionVideo::ExecutionVideo(const Plan& plan, OffscreenRenderer& renderer, Vi
 void ExecutionVideo::step(const mjData* d, const TrajectorySample& planned) {
   // Frame k shows simulated time k * speed / fps; a step may pass more than one when the
   // speed is high.
-  while (!failure_ && d->time + 1e-9 >= frames_ * sim_per_frame_) {
+  constexpr double kRounding = 1e-9;  // s: a frame due at this step up to its float rounding
+  while (!failure_ && d->time + kRounding >= frames_ * sim_per_frame_) {
     try {
       encoder_.add(renderer_.render(d, camera_, caption(motions_, d->time, planned)));
     } catch (const std::runtime_error&) {

@@ -17,10 +17,13 @@
 
 namespace nr {
 
+// The videos' frame rate (frames per second of playback).
+inline constexpr double kVideoFps = 30;
+
 class ExecutionVideo {
  public:
   ExecutionVideo(const Plan& plan, OffscreenRenderer& renderer, VideoEncoder& encoder,
-                 std::string camera, double speed, double fps = 30);
+                 std::string camera, double speed, double fps = kVideoFps);
   // After every physics step: renders the frames whose instants the step reached. An encoder
   // that fails is not thrown through the executor: the video stops, and failure() holds what
   // it threw (null while it works).

@@ -1,6 +1,7 @@
 #include "rendering/video_encoder.h"
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -48,6 +49,25 @@ pid_t spawn(const std::vector<std::string>& args, int in_fd, int out_fd,
   return rc == 0 ? pid : -1;
 }
 
+// One write to the pipe with SIGPIPE blocked on this thread: a dead ffmpeg is an error (EPIPE)
+// that is reported, not a signal that ends the process, and no process-wide setting changes.
+// The SIGPIPE the write raised is taken off the pending set before it is unblocked.
+ssize_t writeWithoutSigpipe(int fd, const void* data, size_t size) {
+  sigset_t pipe_signal, old;
+  sigemptyset(&pipe_signal);
+  sigaddset(&pipe_signal, SIGPIPE);
+  pthread_sigmask(SIG_BLOCK, &pipe_signal, &old);
+  const ssize_t n = ::write(fd, data, size);
+  const int error = errno;
+  if (n < 0 && error == EPIPE) {
+    const timespec now{0, 0};
+    sigtimedwait(&pipe_signal, nullptr, &now);
+  }
+  pthread_sigmask(SIG_SETMASK, &old, nullptr);
+  errno = error;
+  return n;
+}
+
 int waitFor(pid_t pid) {
   int status = 0;
   while (waitpid(pid, &status, 0) < 0)
@@ -85,8 +105,6 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, doubl
     throw std::invalid_argument("an H.264 video needs an even width and height");
   temp_ = path_ + ".partial." + std::to_string(getpid());
   log_ = temp_ + ".log";
-  // A dead ffmpeg must be an error we report, not a signal that ends the process.
-  std::signal(SIGPIPE, SIG_IGN);
   // Close-on-exec: no other child may hold the write end, or ffmpeg would never see the end.
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) throw EnvironmentError::writing(path_, errno);
@@ -124,7 +142,7 @@ void VideoEncoder::add(const Image& frame) {
   const uint8_t* p = frame.rgb.data();
   size_t left = frame.rgb.size();
   while (left > 0) {
-    const ssize_t n = write(pipe_, p, left);
+    const ssize_t n = writeWithoutSigpipe(pipe_, p, left);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       stop();

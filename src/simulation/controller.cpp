@@ -25,14 +25,15 @@ void TrajectoryController::command(double t, ArmCommand out[2]) const {
 }
 
 void TrajectoryController::apply(const ArmCommand cmd[2], const mjModel* m, mjData* d) const {
-  for (int a = 0; a < 2; ++a) {
-    const ArmIndex& arm = scene_.arm(a + 1);
+  for (int number : kArmNumbers) {
+    const ArmIndex& arm = scene_.arm(number);
+    const ArmCommand& c = cmd[number - 1];
     for (size_t j = 0; j < 6; ++j) {
-      d->ctrl[arm.pos_actuator[j]] = cmd[a].q[static_cast<int>(j)];
-      d->ctrl[arm.vel_actuator[j]] = cmd[a].v[static_cast<int>(j)];
+      d->ctrl[arm.pos_actuator[j]] = c.q[static_cast<int>(j)];
+      d->ctrl[arm.vel_actuator[j]] = c.v[static_cast<int>(j)];
     }
-    d->ctrl[arm.jaw_actuator[0]] = 0.5 * cmd[a].jaw;
-    d->ctrl[arm.jaw_actuator[1]] = -0.5 * cmd[a].jaw;
+    d->ctrl[arm.jaw_actuator[0]] = 0.5 * c.jaw;
+    d->ctrl[arm.jaw_actuator[1]] = -0.5 * c.jaw;
   }
   mju_zero(d->qfrc_applied, m->nv);
   for (int a = 1; a <= 2; ++a) {

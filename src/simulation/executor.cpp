@@ -35,9 +35,7 @@ double Executor::run(const Plan& plan, const GraspSet& grasps,
   WorldSample start;
   static_cast<ArmsState&>(start) = first;
   const int h = first.holder();
-  if (h != 0)
-    start.needle = sc.arm(h).base * PsmKinematics::forward(first.q[h - 1]) *
-                   grasps[first.grasp[h - 1]].needle_in_tip;
+  if (h != 0) start.needle = heldNeedle(sc.arm(h).base, first.joints(h), grasps[first.graspOf(h)]);
   writeSample(sc, start, d->qpos);
   mju_zero(d->qvel, m->nv);
   GraspWelds welds(sc, m);
@@ -48,19 +46,19 @@ double Executor::run(const Plan& plan, const GraspSet& grasps,
   ArmCommand cmd[2];
   controller.command(0, cmd);
   auto viewNow = [&]() { return StepView{m, d, sc, grasps, controller.current(), cmd, welds}; };
-  int welded[2] = {-1, -1};
+  ArmsState welded;  // the grasp each arm's weld holds (-1: none)
   auto applyGraspFlags = [&](const TrajectorySample& s) {
-    for (int a = 0; a < 2; ++a) {
-      if (s.grasp[a] == welded[a]) continue;
-      welded[a] = s.grasp[a];
-      if (s.grasp[a] < 0) {
-        welds.release(a + 1);
+    for (int arm : kArmNumbers) {
+      if (s.graspOf(arm) == welded.graspOf(arm)) continue;
+      welded.graspOf(arm) = s.graspOf(arm);
+      if (s.graspOf(arm) < 0) {
+        welds.release(arm);
         continue;
       }
-      const bool allowed = !faults || faults->weldEngages(a + 1, d->time);
-      if (!allowed || !welds.engage(a + 1, d, grasps[s.grasp[a]].needle_in_tip)) {
-        welds.release(a + 1);
-        for (Monitor* mon : monitors) mon->weldFailed(a + 1, d->time);
+      const bool allowed = !faults || faults->weldEngages(arm, d->time);
+      if (!allowed || !welds.engage(arm, d, grasps[s.graspOf(arm)].needle_in_tip)) {
+        welds.release(arm);
+        for (Monitor* mon : monitors) mon->weldFailed(arm, d->time);
       }
     }
   };
@@ -68,7 +66,7 @@ double Executor::run(const Plan& plan, const GraspSet& grasps,
   for (Monitor* mon : monitors) mon->start(viewNow());
   if (frames) frames("000_start", d);
 
-  const double t_end = tl.samples.back().t + settle_s_;
+  const double t_end = tl.samples.back().t + kSettleTime;
   size_t next_frame = 0;
   while (d->time < t_end) {
     if (stop && stop->load(std::memory_order_relaxed)) throw Interrupted();

@@ -25,19 +25,19 @@ class Executor {
   Executor(const Executor&) = delete;
   Executor& operator=(const Executor&) = delete;
 
-  // Runs the plan and `settleTime()` beyond its end; returns the simulated time. Throws
+  // Runs the plan and kSettleTime beyond its end; returns the simulated time. Throws
   // Interrupted at the first step after `*stop` is set.
   double run(const Plan& plan, const GraspSet& grasps, const std::vector<Monitor*>& monitors,
              const FrameHook& frames = {}, FaultHook* faults = nullptr,
              const std::atomic<bool>* stop = nullptr);
-  double settleTime() const { return settle_s_; }
+  // Simulated past the plan's end, so that the arms and the needle settle before the verdict.
+  static constexpr double kSettleTime = 0.3;
   const SceneModel& scene() const { return *scene_; }
 
  private:
   std::shared_ptr<const SceneModel> scene_;
   mjModel* model_ = nullptr;  // own copy: eq_active and eq_data live in mjModel in 2.2.2
   mjData* data_ = nullptr;
-  double settle_s_ = 0.3;
 };
 
 }  // namespace nr

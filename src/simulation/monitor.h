@@ -18,7 +18,8 @@ struct StepView {
   const SceneModel& scene;
   const GraspSet& grasps;
   const TrajectorySample& planned;  // the sample in force (its grasp and grasp-zone flags)
-  const ArmCommand* command;        // both arms' commands this step
+  const ArmCommand* command;        // both arms' commands this step, PSM1's first
+  const ArmCommand& commandOf(int arm) const { return command[arm - 1]; }
   const GraspWelds& welds;
 };
 

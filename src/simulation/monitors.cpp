@@ -23,8 +23,8 @@ std::string fmt(double v, int digits = 3) {
 void NeedleMonitor::step(const StepView& v) {
   const int h = v.planned.holder();
   if (h == 0) return;
-  const Pose planned = v.scene.arm(h).base * PsmKinematics::forward(v.command[h - 1].q) *
-                       v.grasps[v.planned.grasp[h - 1]].needle_in_tip;
+  const Pose planned =
+      heldNeedle(v.scene.arm(h).base, v.commandOf(h).q, v.grasps[v.planned.graspOf(h)]);
   const Pose actual = bodyPose(v.d, v.scene.needleBody());
   const double e = translationDistance(planned, actual);
   max_rad_ = std::max(max_rad_, rotationDistance(planned, actual));
@@ -70,7 +70,7 @@ void ContactMonitor::step(const StepView& v) {
     const mjContact& c = v.d->contact[i];
     const int jaw_arm = sc.jawArmOfGeom(c.geom1) | sc.jawArmOfGeom(c.geom2);
     const bool with_needle = sc.isNeedleGeom(c.geom1) || sc.isNeedleGeom(c.geom2);
-    if (with_needle && jaw_arm != 0 && (v.welds.on(jaw_arm) || v.planned.at_needle[jaw_arm - 1]))
+    if (with_needle && jaw_arm != 0 && (v.welds.on(jaw_arm) || v.planned.atNeedle(jaw_arm)))
       continue;
     std::string b1 = sc.bodyName(v.m->geom_bodyid[c.geom1]),
                 b2 = sc.bodyName(v.m->geom_bodyid[c.geom2]);
@@ -89,7 +89,8 @@ void ContactMonitor::judge(Verdict& v) const {
 void SaturationMonitor::step(const StepView& v) {
   for (int i = 0; i < v.m->nu; ++i) {
     if (!v.m->actuator_forcelimited[i]) continue;
-    if (std::abs(v.d->actuator_force[i]) >= v.m->actuator_forcerange[2 * i + 1] - 1e-9) {
+    constexpr double kAtLimit = 1e-9;  // N or N m: at the limit up to its float rounding
+    if (std::abs(v.d->actuator_force[i]) >= v.m->actuator_forcerange[2 * i + 1] - kAtLimit) {
       if (steps_++ == 0) {
         const char* n = mj_id2name(v.m, mjOBJ_ACTUATOR, i);
         first_ = n ? n : "actuator";
@@ -107,7 +108,7 @@ void SaturationMonitor::judge(Verdict& v) const {
 void TrackingMonitor::step(const StepView& v) {
   for (int a = 1; a <= 2; ++a) {
     const Eigen::Vector3d cmd =
-        v.scene.arm(a).base * PsmKinematics::forward(v.command[a - 1].q).translation();
+        v.scene.arm(a).base * PsmKinematics::forward(v.commandOf(a).q).translation();
     const Eigen::Vector3d got =
         Eigen::Map<const Eigen::Vector3d>(v.d->site_xpos + 3 * v.scene.arm(a).tip_site);
     max_m_ = std::max(max_m_, (cmd - got).norm());
@@ -118,10 +119,10 @@ void TrackingMonitor::judge(Verdict& v) const { v.max_tracking_error_mm = max_m_
 
 void FinalGraspMonitor::finish(const StepView& v) {
   needle_ = bodyPose(v.d, v.scene.needleBody());
-  for (int a = 1; a <= 2; ++a) {
-    holding_[a - 1] = v.welds.on(a);
-    got_[a - 1] =
-        sitePose(v.d, v.scene.arm(a).tip_site).inverse() * bodyPose(v.d, v.scene.needleBody());
+  // The goal is set after the run (Verifier::verdict): both arms are read.
+  for (int arm : kArmNumbers) {
+    holding_[arm - 1] = v.welds.on(arm);
+    got_[arm - 1] = sitePose(v.d, v.scene.arm(arm).tip_site).inverse() * needle_;
   }
 }
 
@@ -134,7 +135,7 @@ void FinalGraspMonitor::judge(Verdict& v) const {
                            fmt(v.final_needle_error_deg) + " deg from the goal pose (limit " +
                            fmt(tol_.final_m * 1000) + " mm / " + fmt(tol_.final_deg) + " deg)");
   }
-  const int g = goal_.held.arm - 1;
+  const int g = goal_.held.arm - 1;  // index of the goal's arm in the per-arm arrays
   if (!holding_[g]) {
     v.failures.push_back("PSM" + std::to_string(goal_.held.arm) +
                          " does not hold the needle at the end");

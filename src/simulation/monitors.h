@@ -112,9 +112,11 @@ class FinalGraspMonitor : public Monitor {
   VerifyTolerances tol_;
   VerifyGoal goal_;
   Pose want_ = Pose::Identity();
+  // At the end, per arm (PSM1's first): whether it holds, the needle in its tool tip; and the
+  // needle in the world.
   bool holding_[2] = {false, false};
   Pose got_[2] = {Pose::Identity(), Pose::Identity()};
-  Pose needle_ = Pose::Identity();  // in the world, at the end
+  Pose needle_ = Pose::Identity();
 };
 
 class StitchMonitor : public Monitor {

@@ -135,8 +135,8 @@ WorldSample between(const World& world, const WorldSample& a, const WorldSample&
     s.at_needle[k] = s.grasp[k] < 0 && ka.jaws_needle[k] && kb.jaws_needle[k];
   }
   const int h = s.holder();
-  if (h != 0 && a.q[h - 1] != b.q[h - 1])
-    s.needle = world.needleFromJoints(h, s.q[h - 1], s.grasp[h - 1]);
+  if (h != 0 && a.joints(h) != b.joints(h))
+    s.needle = world.needleFromJoints(h, s.joints(h), s.graspOf(h));
   if (a.drive && a.drive == b.drive) {
     s.drive = a.drive;
     s.drive_step = true;
@@ -180,7 +180,7 @@ class Walk {
 
   // Queries s (valid with at least `required`): the body distances, or false with the fault.
   bool query(const WorldSample& s, double required, PartDistances* distances) {
-    const SampleCheck c = world_.check(query_, s, explain_, required, true);
+    const SampleCheck c = world_.check(query_, s, explain_, required, true, &implied_);
     if (!c.ok()) {
       out.ok = false;
       out.why = c;
@@ -306,7 +306,8 @@ class Walk {
       // Samples i+1 .. good are clear of everything without a query; the other rules are cheap
       // and asked as always.
       for (size_t j = i + 1; j <= good; ++j) {
-        const SampleCheck rules = world_.checkRules(s[j]);
+        const SampleCheck rules =
+            world_.checkRules(s[j], SceneModel::kPlanningClearance, &implied_);
         if (!rules.ok()) {
           out.ok = false;
           out.why = rules;
@@ -444,6 +445,7 @@ class Walk {
   bool explain_;
   size_t n_;
   std::vector<PathLength> prefix_;  // path lengths from the first sample
+  ImpliedNeedles implied_;
   mutable std::vector<double> travel_;
 };
 

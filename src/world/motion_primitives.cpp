@@ -161,7 +161,7 @@ bool MotionPrimitives::approachPath(const HeldBy& who, const Joints& at_grasp,
   if (!pre.ok()) return false;
   // Home to the pre-grasp in joint space, through the route's waypoints if it has any.
   Joints from = PsmKinematics::home();
-  for (const Joints& via : route.via[who.arm - 1]) {
+  for (const Joints& via : route.of(who.arm)) {
     if (!PsmKinematics::withinLimits(via)) return false;
     jointPath(from, via, path);
     path->pop_back();
@@ -199,59 +199,59 @@ void MotionPrimitives::handoffSamples(const Pose& needle, const HeldBy& giver,
                                       const std::vector<Joints>& in, size_t in_zone,
                                       const std::vector<Joints>& away, size_t away_zone,
                                       std::vector<WorldSample>* out, HandoffLayout* layout) const {
-  const int g = giver.arm - 1, r = receiver.arm - 1;
+  const int g = giver.arm, r = receiver.arm;
   // Jaws open only at the pre-grasp and close again there on the way out: open jaws are wider
   // than the wrist, and moving them through the workspace only risks the other instrument.
   const double open = PsmKinematics::kJawApproach;
   const int jaw_steps = std::max(1, static_cast<int>(std::ceil(open / res_.max_jaw_step)));
   WorldSample s;
   s.needle = needle;
-  s.q[g] = giver_q;
-  s.grasp[g] = giver.grasp;
-  s.q[r] = PsmKinematics::home();
+  s.joints(g) = giver_q;
+  s.graspOf(g) = giver.grasp;
+  s.joints(r) = PsmKinematics::home();
   const size_t first = out->size();
   out->push_back(s);
   // Receiver comes in closed, opens at the pre-grasp, approaches open, closes on the wire.
   for (size_t i = 0; i < in.size(); ++i) {
-    if (i == in_zone && layout) layout->end[r] = out->size() - first;
-    s.q[r] = in[i];
-    s.at_needle[r] = i >= in_zone;
+    if (i == in_zone && layout) layout->endOf(r) = out->size() - first;
+    s.joints(r) = in[i];
+    s.atNeedle(r) = i >= in_zone;
     out->push_back(s);
     if (i == in_zone)
       for (int k = 1; k <= jaw_steps; ++k) {
-        s.jaw[r] = open * k / jaw_steps;
+        s.jawOf(r) = open * k / jaw_steps;
         out->push_back(s);
       }
   }
   for (int i = 1; i <= jaw_steps; ++i) {
-    s.jaw[r] = open * (jaw_steps - i) / jaw_steps;
+    s.jawOf(r) = open * (jaw_steps - i) / jaw_steps;
     if (i == jaw_steps) {
-      s.grasp[r] = receiver.grasp;  // both hold from here
-      s.at_needle[r] = false;
+      s.graspOf(r) = receiver.grasp;  // both hold from here
+      s.atNeedle(r) = false;
     }
     out->push_back(s);
   }
   // Giver lets go, backs out open to its pre-grasp, closes there and goes home.
-  s.grasp[g] = -1;
-  s.at_needle[g] = true;
+  s.graspOf(g) = -1;
+  s.atNeedle(g) = true;
   for (int i = 1; i <= jaw_steps; ++i) {
-    s.jaw[g] = open * i / jaw_steps;
+    s.jawOf(g) = open * i / jaw_steps;
     out->push_back(s);
   }
   for (size_t i = 0; i < away.size(); ++i) {
-    if (i == away_zone && layout) layout->begin[g] = out->size() - first;
-    s.q[g] = away[i];
-    s.at_needle[g] = i < away_zone;
+    if (i == away_zone && layout) layout->beginOf(g) = out->size() - first;
+    s.joints(g) = away[i];
+    s.atNeedle(g) = i < away_zone;
     if (i + 1 == away_zone)
       for (int k = 1; k <= jaw_steps; ++k) {
         out->push_back(s);
-        s.jaw[g] = open * (jaw_steps - k) / jaw_steps;
+        s.jawOf(g) = open * (jaw_steps - k) / jaw_steps;
       }
     out->push_back(s);
   }
   if (layout) {
-    layout->begin[r] = 0;
-    layout->end[g] = out->size() - first;
+    layout->beginOf(r) = 0;
+    layout->endOf(g) = out->size() - first;
   }
 }
 

@@ -30,13 +30,19 @@ enum class MotionFailure { kNone, kUnreachable, kJointJump, kIllegalHandoff, kPo
 // goes out along them, the giver comes back along them reversed); none, the straight joint-space
 // line. Per arm, so a handoff and its reverse use the same route.
 struct HandoffRoute {
-  std::vector<Joints> via[2];
+  std::vector<Joints> via[2];  // PSM1's, PSM2's
+  std::vector<Joints>& of(int arm) { return via[arm - 1]; }
+  const std::vector<Joints>& of(int arm) const { return via[arm - 1]; }
   bool straight() const { return via[0].empty() && via[1].empty(); }
 };
 
 // Where each arm's free path lies in a handoff's samples: [begin, end) per arm (1, 2 at 0, 1).
 struct HandoffLayout {
   size_t begin[2] = {0, 0}, end[2] = {0, 0};
+  size_t& beginOf(int arm) { return begin[arm - 1]; }
+  size_t beginOf(int arm) const { return begin[arm - 1]; }
+  size_t& endOf(int arm) { return end[arm - 1]; }
+  size_t endOf(int arm) const { return end[arm - 1]; }
   // The arm whose free path holds sample i, 0 when it lies elsewhere (at the needle).
   int freeArmAt(size_t i) const {
     for (int k = 0; k < 2; ++k)

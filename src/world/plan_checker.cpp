@@ -35,9 +35,9 @@ std::string distance(const Pose& a, const Pose& b) {
 std::string offState(const World& world, const TrajectorySample& s, const HybridState& want,
                      double m, double rad) {
   const HeldBy& h = want.held;
-  if (h.arm < 1 || h.arm > 2 || s.grasp[h.arm - 1] != h.grasp)
+  if (h.arm < 1 || h.arm > 2 || s.graspOf(h.arm) != h.grasp)
     return holderName(h) + " does not hold the needle there";
-  const Pose at = world.needleFromJoints(h.arm, s.q[h.arm - 1], h.grasp);
+  const Pose at = world.needleFromJoints(h.arm, s.joints(h.arm), h.grasp);
   if (translationDistance(at, want.needle) > m || rotationDistance(at, want.needle) > rad)
     return "the needle is " + distance(at, want.needle) + " from it";
   return "";
@@ -114,8 +114,8 @@ WorldSample worldSampleOf(const World& world, const TrajectorySample& s) {
   WorldSample w;
   static_cast<ArmsState&>(w) = s;
   const int h = s.holder();
-  if (h != 0 && world.grasps.contains(s.grasp[h - 1]))
-    w.needle = world.needleFromJoints(h, s.q[h - 1], s.grasp[h - 1]);
+  if (h != 0 && world.grasps.contains(s.graspOf(h)))
+    w.needle = world.needleFromJoints(h, s.joints(h), s.graspOf(h));
   return w;
 }
 
@@ -189,18 +189,18 @@ void SampleRecheck::endStretches() {
 bool SampleRecheck::jumps(const TrajectorySample& prev, const TrajectorySample& s,
                           const std::string& at) const {
   bool jumped = false;
-  for (int a = 0; a < 2; ++a) {
+  for (int a : kArmNumbers) {
     for (int j = 0; j < 6; ++j) {
-      const double step = std::abs(s.q[a][j] - prev.q[a][j]);
+      const double step = std::abs(s.joints(a)[j] - prev.joints(a)[j]);
       if (step > (j == 2 ? tol_.max_insertion_step_m : tol_.max_joint_step_rad)) {
         jumped = true;
-        fail_("jump", at + ": PSM" + std::to_string(a + 1) + " joint " +
-                          PsmKinematics::jointName(j) + " jumps by " + std::to_string(step));
+        fail_("jump", at + ": PSM" + std::to_string(a) + " joint " + PsmKinematics::jointName(j) +
+                          " jumps by " + std::to_string(step));
       }
     }
-    if (std::abs(s.jaw[a] - prev.jaw[a]) > tol_.max_jaw_step) {
+    if (std::abs(s.jawOf(a) - prev.jawOf(a)) > tol_.max_jaw_step) {
       jumped = true;
-      fail_("jump", at + ": PSM" + std::to_string(a + 1) + " jaw jumps");
+      fail_("jump", at + ": PSM" + std::to_string(a) + " jaw jumps");
     }
   }
   if (s.t < prev.t) fail_("time", at + ": time goes backwards");

@@ -137,7 +137,6 @@ class SceneModel {
   // Every body with collision geometry; a geom's index into it (-1: none).
   const std::vector<CollisionPart>& collisionParts() const { return collision_parts_; }
   int collisionPartOfGeom(int geom) const { return geom_part_[static_cast<size_t>(geom)]; }
-  int needleCollisionPart() const { return needle_part_; }
   // Whether a planning query of this variant asks any geom pair of two collision bodies, and
   // every such pair (a < b).
   bool asked(unsigned variant, int a, int b) const {
@@ -176,9 +175,6 @@ class SceneModel {
   int armOfBody(int body) const;
   // The geom named "tissue_pad", when the scene has one.
   const std::optional<TissuePad>& tissuePad() const { return pad_; }
-  bool isPadGeom(int geom) const {
-    return pad_ && (geom == pad_->geom || bound_of_[static_cast<size_t>(geom)] == pad_->geom);
-  }
 
  private:
   enum Role { kOther = 0, kNeedle, kJaw1, kJaw2 };

@@ -8,9 +8,9 @@ namespace nr {
 void writeSample(const SceneModel& scene, const WorldSample& c, double* qpos) {
   for (int a = 1; a <= 2; ++a) {
     const ArmIndex& arm = scene.arm(a);
-    for (int j = 0; j < 6; ++j) qpos[arm.qpos[static_cast<size_t>(j)]] = c.q[a - 1][j];
-    qpos[arm.jaw_qpos[0]] = 0.5 * c.jaw[a - 1];
-    qpos[arm.jaw_qpos[1]] = -0.5 * c.jaw[a - 1];
+    for (int j = 0; j < 6; ++j) qpos[arm.qpos[static_cast<size_t>(j)]] = c.joints(a)[j];
+    qpos[arm.jaw_qpos[0]] = 0.5 * c.jawOf(a);
+    qpos[arm.jaw_qpos[1]] = -0.5 * c.jawOf(a);
   }
   const PoseData n = toPoseData(c.needle);
   double* q = qpos + scene.needleQpos();
@@ -125,8 +125,5 @@ void SceneQuery::collide(const mjModel* m, const std::vector<PartPairGeoms>& gro
     }
   }
 }
-
-Pose SceneQuery::tipPose(int arm) const { return sitePose(data_, scene_->arm(arm).tip_site); }
-Pose SceneQuery::needlePose() const { return bodyPose(data_, scene_->needleBody()); }
 
 }  // namespace nr

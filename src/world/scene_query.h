@@ -54,9 +54,6 @@ class SceneQuery {
   }
   // The planning model variant a sample is asked on (SceneModel::Variant bits).
   static unsigned variantOf(const WorldSample& s);
-  // Frames after set(): the tool tip of an arm and the needle body, in the world.
-  Pose tipPose(int arm) const;
-  Pose needlePose() const;
 
   // After proximity(): how far apart each pair of collision bodies is, up to the query margin
   // (SceneModel::collisionParts(); the query margin where no pair of their geoms was near).

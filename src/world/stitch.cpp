@@ -111,8 +111,8 @@ DriveCandidate DriveChecker::check(const NeedleDrive& d, const HeldBy& held,
   c.reached = s.size();
   c.margin = c.manipulability = std::numeric_limits<double>::infinity();
   for (const WorldSample& x : s) {
-    c.margin = std::min(c.margin, jointLimitMargin(x.q[held.arm - 1]));
-    c.manipulability = std::min(c.manipulability, manipulability(x.q[held.arm - 1], d.radius()));
+    c.margin = std::min(c.margin, jointLimitMargin(x.joints(held.arm)));
+    c.manipulability = std::min(c.manipulability, manipulability(x.joints(held.arm), d.radius()));
   }
   return c;
 }

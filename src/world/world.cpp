@@ -13,13 +13,6 @@ SceneQuery& SceneQueryPool::local() const {
   return *q;
 }
 
-long SceneQueryPool::totalQueries() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  long n = 0;
-  for (const auto& kv : queries_) n += kv.second->queries();
-  return n;
-}
-
 bool World::needleInView(const Pose& needle) const {
   const Pose& cam = scene->endoscopeCamera();
   const Eigen::Vector3d v = cam.linear().transpose() * (needle.translation() - cam.translation());
@@ -76,7 +69,16 @@ std::string SampleCheck::describe() const {
   return "";
 }
 
-SampleCheck World::checkRules(const WorldSample& s, double required) const {
+const Pose& ImpliedNeedles::of(const World& world, int arm, const WorldSample& s) {
+  Entry& e = last_[arm - 1];
+  if (!e.valid || e.grasp != s.graspOf(arm) || e.q != s.joints(arm))
+    e = Entry{true, s.joints(arm), s.graspOf(arm),
+              world.needleFromJoints(arm, s.joints(arm), s.graspOf(arm))};
+  return e.needle;
+}
+
+SampleCheck World::checkRules(const WorldSample& s, double required,
+                              ImpliedNeedles* implied_needles) const {
   SampleCheck r;
   auto fail = [&r](Fault f) {
     r.fault = f;
@@ -91,24 +93,15 @@ SampleCheck World::checkRules(const WorldSample& s, double required) const {
       return fail(Fault::kJointLimits);
     }
   }
-  // Where each holder puts the needle. A motion check asks this for every sample, and in a
-  // handoff the holders stand still for most of them: the last answer per arm is kept.
-  struct Implied {
-    const World* world = nullptr;
-    Joints q;
-    int grasp = -1;
-    Pose needle;
-  };
-  thread_local Implied last[2];
-  for (int a = 0; a < 2; ++a) {
-    if (s.grasp[a] < 0) continue;
-    Implied& l = last[a];
-    if (l.world != this || l.grasp != s.grasp[a] || l.q != s.q[a])
-      l = Implied{this, s.q[a], s.grasp[a], needleFromJoints(a + 1, s.q[a], s.grasp[a])};
+  // Where each holder puts the needle.
+  for (int arm : kArmNumbers) {
+    if (s.graspOf(arm) < 0) continue;
+    const Pose implied = implied_needles ? implied_needles->of(*this, arm, s)
+                                         : needleFromJoints(arm, s.joints(arm), s.graspOf(arm));
     // |R1 - R2| (Frobenius) is 2 sqrt(2) sin(angle / 2): sqrt(2) times the angle, to far
     // below the tolerance's own precision.
-    if (translationDistance(l.needle, s.needle) > kAgreeM ||
-        (l.needle.linear() - s.needle.linear()).norm() > std::sqrt(2.0) * kAgreeRad)
+    if (translationDistance(implied, s.needle) > kAgreeM ||
+        (implied.linear() - s.needle.linear()).norm() > std::sqrt(2.0) * kAgreeRad)
       return fail(Fault::kHoldersDisagree);
   }
   if (s.grasp[0] >= 0 && s.grasp[1] >= 0 && grasps.sector(s.grasp[0]) == grasps.sector(s.grasp[1]))
@@ -129,8 +122,8 @@ SampleCheck World::checkRules(const WorldSample& s, double required) const {
 }
 
 SampleCheck World::check(SceneQuery& query, const WorldSample& s, bool explain, double required,
-                         bool distances) const {
-  SampleCheck r = checkRules(s, required);
+                         bool distances, ImpliedNeedles* implied_needles) const {
+  SampleCheck r = checkRules(s, required, implied_needles);
   r.required = required;
   // Out of view is cheaper to see than a collision; explaining, a collision is the more useful
   // of the two reasons, so it is looked for too.
@@ -146,8 +139,8 @@ SampleCheck World::check(SceneQuery& query, const WorldSample& s, bool explain, 
 
 WorldSample World::holding(const HeldBy& held, const Joints& q, const Pose& needle) const {
   WorldSample s;
-  s.q[held.arm - 1] = q;
-  s.grasp[held.arm - 1] = held.grasp;
+  s.joints(held.arm) = q;
+  s.graspOf(held.arm) = held.grasp;
   s.needle = needle;
   return s;
 }

@@ -24,7 +24,6 @@ class SceneQueryPool {
  public:
   explicit SceneQueryPool(std::shared_ptr<const SceneModel> scene) : scene_(std::move(scene)) {}
   SceneQuery& local() const;
-  long totalQueries() const;
 
  private:
   std::shared_ptr<const SceneModel> scene_;
@@ -45,6 +44,25 @@ enum class Fault {
   kInTissue,         // the needle enters the tissue pad, or its clearance, outside a drive
   kOffDrive,         // a drive sample whose needle is not on its drive circle
   kCollision,        // something comes within the planning clearance that may not
+};
+
+struct World;
+
+// Where the holders of a motion's samples put the needle, the last answer per arm kept: a motion
+// check asks for every sample, and in a handoff the holders stand still for most of them. One
+// motion check owns one (it is scratch, for one world).
+class ImpliedNeedles {
+ public:
+  const Pose& of(const World& world, int arm, const WorldSample& s);
+
+ private:
+  struct Entry {
+    bool valid = false;
+    Joints q;
+    int grasp = -1;
+    Pose needle;
+  };
+  Entry last_[2];  // PSM1's, PSM2's
 };
 
 struct SampleCheck {
@@ -78,7 +96,7 @@ struct World {
     return base(arm).inverse() * needle * grasps[grasp].needle_in_tip.inverse();
   }
   Pose needleFromJoints(int arm, const Joints& q, int grasp) const {
-    return base(arm) * PsmKinematics::forward(q) * grasps[grasp].needle_in_tip;
+    return heldNeedle(base(arm), q, grasps[grasp]);
   }
   // Joints for `arm` holding the needle at `needle` with `grasp`. The roll range is narrower
   // than a turn, so IK has one answer within limits: the same pose always gives the same joints.
@@ -103,13 +121,15 @@ struct World {
   // The needle keeps `required` from the tissue pad's top plane (the whole plane, not only the
   // pad's face: the needle has no business below it) except in a drive, where it must be on
   // the drive's circle.
-  SampleCheck checkRules(const WorldSample& s,
-                         double required = SceneModel::kPlanningClearance) const;
+  SampleCheck checkRules(const WorldSample& s, double required = SceneModel::kPlanningClearance,
+                         ImpliedNeedles* implied_needles = nullptr) const;
   // `required` is the clearance to keep: the planning clearance at samples, half of it inside
   // the steps between them (world/motion_check.h). With `distances`, the query also leaves how
   // far each pair of parts is in `query` (SceneQuery::partDistance), for motion checks.
+  // `implied_needles`: a motion check's scratch (none: computed afresh).
   SampleCheck check(SceneQuery& query, const WorldSample& s, bool explain = false,
-                    double required = SceneModel::kPlanningClearance, bool distances = false) const;
+                    double required = SceneModel::kPlanningClearance, bool distances = false,
+                    ImpliedNeedles* implied_needles = nullptr) const;
   // The same on this thread's query from the pool.
   SampleCheck check(const WorldSample& s, bool explain = false,
                     double required = SceneModel::kPlanningClearance) const {
