@@ -18,6 +18,14 @@ namespace nr {
 // reads them through accessors that take its number.
 inline constexpr int kArmNumbers[2] = {1, 2};
 
+// A value per arm, read by arm number.
+template <typename T>
+struct PerArm {
+  T value[2] = {};  // PSM1's, PSM2's
+  T& operator()(int arm) { return value[arm - 1]; }
+  const T& operator()(int arm) const { return value[arm - 1]; }
+};
+
 // Both arms at one instant: joints, jaws, which grasp each holds (-1: none) and whether it is
 // in its grasp zone (final approach, closing, opening, retreat), where its jaws may touch the
 // needle without holding it. The world's samples and the plan's samples share it.

@@ -121,8 +121,8 @@ void FinalGraspMonitor::finish(const StepView& v) {
   needle_ = bodyPose(v.d, v.scene.needleBody());
   // The goal is set after the run (Verifier::verdict): both arms are read.
   for (int arm : kArmNumbers) {
-    holding_[arm - 1] = v.welds.on(arm);
-    got_[arm - 1] = sitePose(v.d, v.scene.arm(arm).tip_site).inverse() * needle_;
+    holding_(arm) = v.welds.on(arm);
+    got_(arm) = sitePose(v.d, v.scene.arm(arm).tip_site).inverse() * needle_;
   }
 }
 
@@ -135,15 +135,15 @@ void FinalGraspMonitor::judge(Verdict& v) const {
                            fmt(v.final_needle_error_deg) + " deg from the goal pose (limit " +
                            fmt(tol_.final_m * 1000) + " mm / " + fmt(tol_.final_deg) + " deg)");
   }
-  const int g = goal_.held.arm - 1;  // index of the goal's arm in the per-arm arrays
-  if (!holding_[g]) {
+  const int g = goal_.held.arm;
+  if (!holding_(g)) {
     v.failures.push_back("PSM" + std::to_string(goal_.held.arm) +
                          " does not hold the needle at the end");
     v.final_grasp_error_mm = v.final_grasp_error_deg = std::nan("");
     return;
   }
-  v.final_grasp_error_mm = translationDistance(want_, got_[g]) * 1000;
-  v.final_grasp_error_deg = rotationDistance(want_, got_[g]) * kRadToDeg;
+  v.final_grasp_error_mm = translationDistance(want_, got_(g)) * 1000;
+  v.final_grasp_error_deg = rotationDistance(want_, got_(g)) * kRadToDeg;
   if (v.final_grasp_error_mm > tol_.final_m * 1000 || v.final_grasp_error_deg > tol_.final_deg)
     v.failures.push_back("final grasp is off the goal grasp " + std::to_string(goal_.held.grasp) +
                          " by " + fmt(v.final_grasp_error_mm) + " mm / " +

@@ -114,8 +114,8 @@ class FinalGraspMonitor : public Monitor {
   Pose want_ = Pose::Identity();
   // At the end, per arm (PSM1's first): whether it holds, the needle in its tool tip; and the
   // needle in the world.
-  bool holding_[2] = {false, false};
-  Pose got_[2] = {Pose::Identity(), Pose::Identity()};
+  PerArm<bool> holding_;
+  PerArm<Pose> got_;
   Pose needle_ = Pose::Identity();
 };
 

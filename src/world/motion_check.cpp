@@ -85,13 +85,12 @@ Reach MotionBound::reach(const mjData* d, const WorldSample& at) const {
 
 double MotionBound::travel(const Reach::Part& body, int shared, const PathLength& l) const {
   if (body.arm == 0) return 0;
-  const int k = body.arm - 1;
   const ArmIndex& arm = scene_.arm(body.arm);
   const mjModel* m = scene_.planningModel();
-  double s = body.jaw >= 0 ? l.jaw[k] * body.r[6] : 0;  // path length bound below joint j
+  double s = body.jaw >= 0 ? l.jawOf(body.arm) * body.r[6] : 0;  // path length bound below joint j
   for (int j = 5; j >= shared; --j) {
     if (!(body.joints & (1u << j))) continue;
-    const double dq = l.joint[k][j];
+    const double dq = l.jointsOf(body.arm)[j];
     if (dq == 0) continue;
     if (m->jnt_type[arm.joint[static_cast<size_t>(j)]] == mjJNT_SLIDE)
       s += dq;

@@ -41,8 +41,10 @@ struct Reach {
 
 // How far each joint and jaw moves along a path (sums of absolute changes).
 struct PathLength {
-  Joints joint[2] = {Joints::Zero(), Joints::Zero()};
+  Joints joint[2] = {Joints::Zero(), Joints::Zero()};  // PSM1's, PSM2's
   double jaw[2] = {0, 0};
+  const Joints& jointsOf(int arm) const { return joint[arm - 1]; }
+  double jawOf(int arm) const { return jaw[arm - 1]; }
   void add(const WorldSample& from, const WorldSample& to, double fraction = 1.0);
   // The lengths from a point of a path to a later one, from their lengths from its start.
   PathLength minus(const PathLength& earlier) const;

@@ -56,7 +56,7 @@ MotionFailure MotionPrimitives::handoff(const Pose& needle, const HeldBy& giver,
 
 MotionFailure MotionPrimitives::drive(const NeedleDrive& d, const HeldBy& holder,
                                       std::vector<WorldSample>* out, size_t* failed_at) const {
-  const int h = holder.arm - 1;
+  const int h = holder.arm;
   const std::vector<double> psis = d.samplePsis();
   const size_t first = out->size();
   for (size_t i = 0; i < psis.size(); ++i) {
@@ -67,14 +67,14 @@ MotionFailure MotionPrimitives::drive(const NeedleDrive& d, const HeldBy& holder
     MotionFailure f = MotionFailure::kNone;
     if (!ik.ok())
       f = MotionFailure::kUnreachable;
-    else if (out->size() > first && !continuous(out->back().q[h], ik.q))
+    else if (out->size() > first && !continuous(out->back().joints(h), ik.q))
       f = MotionFailure::kJointJump;
     if (f != MotionFailure::kNone) {
       if (failed_at) *failed_at = i;
       return f;
     }
-    s.q[h] = ik.q;
-    s.grasp[h] = holder.grasp;
+    s.joints(h) = ik.q;
+    s.graspOf(h) = holder.grasp;
     out->push_back(s);
   }
   return MotionFailure::kNone;
@@ -135,7 +135,7 @@ MotionFailure MotionPrimitives::transferPart(const Pose& a, const Pose& b, const
                                              int from, int to, std::vector<WorldSample>* out,
                                              const CancelToken* stop) const {
   const int n = transferSteps(a, b);
-  const int h = held.arm - 1;
+  const int h = held.arm;
   const size_t first = out->size();
   for (int i = from; i <= to; ++i) {
     if (stop && stop->cancelled()) return MotionFailure::kUnreachable;
@@ -143,10 +143,10 @@ MotionFailure MotionPrimitives::transferPart(const Pose& a, const Pose& b, const
     s.needle = interpolate(a, b, double(i) / n);
     const IkResult ik = ctx_.holdingJoints(held.arm, s.needle, held.grasp);
     if (!ik.ok()) return MotionFailure::kUnreachable;
-    if (out->size() > first && !continuous(out->back().q[h], ik.q))
+    if (out->size() > first && !continuous(out->back().joints(h), ik.q))
       return MotionFailure::kJointJump;
-    s.q[h] = ik.q;
-    s.grasp[h] = held.grasp;
+    s.joints(h) = ik.q;
+    s.graspOf(h) = held.grasp;
     out->push_back(s);
   }
   return MotionFailure::kNone;

@@ -70,7 +70,7 @@ std::string SampleCheck::describe() const {
 }
 
 const Pose& ImpliedNeedles::of(const World& world, int arm, const WorldSample& s) {
-  Entry& e = last_[arm - 1];
+  Entry& e = last_(arm);
   if (!e.valid || e.grasp != s.graspOf(arm) || e.q != s.joints(arm))
     e = Entry{true, s.joints(arm), s.graspOf(arm),
               world.needleFromJoints(arm, s.joints(arm), s.graspOf(arm))};
@@ -87,9 +87,9 @@ SampleCheck World::checkRules(const WorldSample& s, double required,
   for (int a = 0; a < 2; ++a)
     if (s.grasp[a] >= 0 && !grasps.contains(s.grasp[a])) return fail(Fault::kBadHolder);
   if (s.holder() == 0) return fail(Fault::kNoHolder);
-  for (int a = 0; a < 2; ++a) {
-    if (!PsmKinematics::withinLimits(s.q[a], &r.joint)) {
-      r.arm = a + 1;
+  for (int arm : kArmNumbers) {
+    if (!PsmKinematics::withinLimits(s.joints(arm), &r.joint)) {
+      r.arm = arm;
       return fail(Fault::kJointLimits);
     }
   }

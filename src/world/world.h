@@ -62,7 +62,7 @@ class ImpliedNeedles {
     int grasp = -1;
     Pose needle;
   };
-  Entry last_[2];  // PSM1's, PSM2's
+  PerArm<Entry> last_;
 };
 
 struct SampleCheck {
