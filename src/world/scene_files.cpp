@@ -5,8 +5,10 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <regex>
+#include <set>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "core/input_error.h"
 #include "core/input_file.h"
@@ -73,11 +75,40 @@ MeshCount mshCount(const std::string& bytes) {
   return c;
 }
 
+// The value of attribute `name` in an element's attribute text ("" when it has none).
 std::string attribute(const std::string& attrs, const std::string& name) {
-  const std::regex re("(?:^|\\s)" + name + "\\s*=\\s*(\"([^\"]*)\"|'([^']*)')");
-  std::smatch m;
-  if (!std::regex_search(attrs, m, re)) return "";
-  return m[2].matched ? m[2].str() : m[3].str();
+  for (size_t at = attrs.find(name); at != std::string::npos; at = attrs.find(name, at + 1)) {
+    if (at > 0 && !std::isspace(static_cast<unsigned char>(attrs[at - 1]))) continue;
+    size_t i = at + name.size();
+    while (i < attrs.size() && std::isspace(static_cast<unsigned char>(attrs[i]))) ++i;
+    if (i >= attrs.size() || attrs[i] != '=') continue;
+    ++i;
+    while (i < attrs.size() && std::isspace(static_cast<unsigned char>(attrs[i]))) ++i;
+    if (i >= attrs.size() || (attrs[i] != '"' && attrs[i] != '\'')) continue;
+    const size_t end = attrs.find(attrs[i], i + 1);
+    if (end == std::string::npos) return "";
+    return attrs.substr(i + 1, end - i - 1);
+  }
+  return "";
+}
+
+// Each element of the MJCF text named one of `tags`: its name and its attribute text.
+std::vector<std::pair<std::string, std::string>> elements(const std::string& text,
+                                                          const std::set<std::string>& tags) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (size_t at = text.find('<'); at != std::string::npos; at = text.find('<', at + 1)) {
+    size_t i = at + 1;
+    while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+    size_t j = i;
+    while (j < text.size() && (std::isalnum(static_cast<unsigned char>(text[j])) || text[j] == '_'))
+      ++j;
+    const std::string tag = text.substr(i, j - i);
+    if (!tags.count(tag)) continue;
+    const size_t end = text.find('>', j);
+    if (end == std::string::npos) break;
+    out.emplace_back(tag, text.substr(j, end - j));
+  }
+  return out;
 }
 
 class SceneFileScan {
@@ -150,10 +181,8 @@ void SceneFileScan::scan(const std::string& file, int depth) {
     const size_t b = text.find("-->", a);
     text.erase(a, b == std::string::npos ? std::string::npos : b + 3 - a);
   }
-  static const std::regex element("<\\s*(include|compiler|mesh|hfield|texture|skin)\\b([^>]*)>");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), element);
-       it != std::sregex_iterator(); ++it) {
-    const std::string tag = (*it)[1], attrs = (*it)[2];
+  for (const auto& [tag, attrs] :
+       elements(text, {"include", "compiler", "mesh", "hfield", "texture", "skin"})) {
     if (tag == "compiler") {
       const std::string assets = attribute(attrs, "assetdir");
       const std::string mesh = attribute(attrs, "meshdir"), tex = attribute(attrs, "texturedir");
