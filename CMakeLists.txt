@@ -45,6 +45,7 @@ add_compile_definitions(NR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 #   world       the MuJoCo scene, queries, the one validity rule, motion samples and checks
 #   planning    the hybrid state space on OMPL        simulation  executor, monitors, verifier
 #   rendering   OSMesa frames and PNG files
+#   suture      the running suture: a task above the motion planner (choice, throws in order)
 #   pipeline    validate -> plan -> re-check -> execute -> verify, shared by both tools
 #   benchmark   regrasp-bench's trials and what they print
 if(NR_FUZZ)
@@ -134,13 +135,17 @@ add_library(nr_rendering STATIC
 target_include_directories(nr_rendering PUBLIC ${OSMESA_INCLUDE_DIR})
 target_link_libraries(nr_rendering PUBLIC nr_world nr_io PNG::PNG ${OSMESA_LIBRARY})
 
+add_library(nr_suture STATIC src/suture/throw_choice.cpp src/suture/suture_planner.cpp)
+target_link_libraries(nr_suture PUBLIC nr_planning)
+
 add_library(nr_pipeline STATIC src/pipeline/pipeline.cpp src/pipeline/run_signals.cpp)
-target_link_libraries(nr_pipeline PUBLIC nr_planning nr_simulation)
+target_link_libraries(nr_pipeline PUBLIC nr_suture nr_simulation)
 
 add_library(nr_benchmark STATIC
   src/benchmark/bench_runner.cpp
   src/benchmark/bench_report.cpp
-  src/benchmark/stitch_bench.cpp)
+  src/benchmark/stitch_bench.cpp
+  src/benchmark/suture_bench.cpp)
 target_link_libraries(nr_benchmark PUBLIC nr_pipeline nr_io)
 
 add_executable(simulate-and-verify tools/simulate_and_verify.cpp)

@@ -70,6 +70,29 @@ std::string stitch(const std::function<void(json&)>& f) {
   return p.dump();
 }
 
+// The shipped running-suture example, edited.
+std::string suture(const std::function<void(json&)>& f) {
+  std::ifstream in(sourceDir() + "/scenes/problems/running_suture_example.json");
+  json p = json::parse(in);
+  p["scene"] = sourceDir() + "/scenes/suture_pad.xml";
+  f(p);
+  return p.dump();
+}
+
+// A suture given throw by throw: the example's first two, then `third`.
+std::string stitches(const json& third) {
+  return suture([&](json& p) {
+    p["goal"]["suture"] = {{"stitches",
+                            {{{"entry", {0.0075, 0.005, -0.03}}, {"exit", {0.0075, 0.015, -0.03}}},
+                             {{"entry", {0.0025, 0.005, -0.03}}, {"exit", {0.0025, 0.015, -0.03}}},
+                             third}}};
+  });
+}
+
+json wound(double from_x, double to_x) {
+  return {{"from", {from_x, 0.01, -0.03}}, {"to", {to_x, 0.01, -0.03}}};
+}
+
 }  // namespace
 
 TEST(BadInputTable, ProblemFilesAreRefusedWithExitTwoNamingFileAndField) {
@@ -201,6 +224,52 @@ TEST(BadInputTable, ProblemFilesAreRefusedWithExitTwoNamingFileAndField) {
        "no arm and grasp can drive this stitch; the best candidate, PSM1"},
       {"stitch_grasp_unusable", [] { return stitch([](json& p) { p["goal"]["grasp"] = 6; }); },
        "jaws would reach the tissue"},
+      // A running suture: every throw is checked before anything is planned.
+      {"suture_nine_throws",
+       [] { return suture([](json& p) { p["goal"]["suture"]["throws"] = 9; }); },
+       "goal.suture.throws"},
+      {"suture_spacing_short",
+       [] { return suture([](json& p) { p["goal"]["suture"]["wound"] = wound(0.003, -0.003); }); },
+       "goal.suture throw 2: lies 2.00 mm from throw 1"},
+      {"suture_spacing_long",
+       [] { return suture([](json& p) { p["goal"]["suture"]["wound"] = wound(0.024, -0.024); }); },
+       "goal.suture throw 2: lies 16.00 mm from throw 1"},
+      {"suture_bite_short",
+       [] { return suture([](json& p) { p["goal"]["suture"]["bite"] = 0.004; }); },
+       "goal.suture throw 1: exit the bite (entry to exit) is 4 mm"},
+      {"suture_throw_off_pad",
+       [] {
+         return suture([](json& p) {
+           p["goal"]["suture"] = {
+               {"stitches", {{{"entry", {0.0, 0.052, -0.03}}, {"exit", {0.0, 0.042, -0.03}}}}}};
+         });
+       },
+       "goal.suture throw 1: entry lies outside the tissue pad's top face"},
+      {"suture_both_forms",
+       [] { return suture([](json& p) { p["goal"]["suture"]["stitches"] = json::array(); }); },
+       "goal.suture: must give exactly one of"},
+      {"suture_wound_one_point",
+       [] { return suture([](json& p) { p["goal"]["suture"]["wound"] = wound(0.0, 0.0); }); },
+       "goal.suture.wound"},
+      {"suture_driver_arm",
+       [] {
+         json t{{"entry", {-0.0025, 0.005, -0.03}}, {"exit", {-0.0025, 0.015, -0.03}}};
+         t["driver"] = {{"arm", 3}};
+         return stitches(t);
+       },
+       "goal.suture.stitches[2].driver.arm"},
+      {"suture_unknown_field",
+       [] { return suture([](json& p) { p["goal"]["suture"]["throwz"] = 4; }); },
+       "goal.suture.throwz"},
+      {"suture_without_pad",
+       [] { return suture([](json& p) { p["scene"] = defaultScenePath(); }); }, "no tissue_pad"},
+      // Its bite runs along x, where no tip grasp of either arm can take the whole pull: the
+      // throw is named, with why.
+      {"suture_infeasible_throw",
+       [] {
+         return stitches({{"entry", {-0.0075, 0.01, -0.03}}, {"exit", {0.0025, 0.01, -0.03}}});
+       },
+       "goal.suture throw 3: no (driver, puller) pair on different arms can make this throw"},
   };
   ASSERT_GE(table.size(), 30u);
   for (const BadProblem& b : table) {

@@ -373,6 +373,131 @@ TEST(StitchBench, GivenProblemsRefuseAStitchProblem) {
   EXPECT_NE(err.find("is a stitch problem"), std::string::npos) << err;
 }
 
+TEST(SutureBench, RandomWoundsAreOnThePadWithinTheirBoundsAndRepeatPerSeed) {
+  World w(SceneModel::load(sutureScenePath()), GraspSet::paper());
+  const TissuePad& pad = *w.scene->tissuePad();
+  int along_x = 0;
+  for (int t = 0; t < 40; ++t) {
+    const Problem p = ProblemGenerator(w, 300 + t).generateSuture();
+    ASSERT_TRUE(p.suture && p.suture->wound);
+    const SutureGoal::Wound& wound = *p.suture->wound;
+    const std::vector<ThrowGoal>& throws = p.suture->throws;
+    ASSERT_EQ(throws.size(), 4u);
+    const Eigen::Vector3d mid = 0.5 * (wound.from + wound.to);
+    EXPECT_LE((mid - pad.top).norm(), 0.015 + 1e-12);
+    EXPECT_GE(wound.bite, 0.008 - 1e-12);
+    EXPECT_LE(wound.bite, 0.012 + 1e-12);
+    const Eigen::Vector3d d = (wound.to - wound.from).normalized(), side = pad.normal.cross(d);
+    for (size_t i = 0; i < throws.size(); ++i) {
+      const StitchSpec& s = throws[i].spec;
+      const Eigen::Vector3d centre = 0.5 * (s.entry + s.exit);
+      EXPECT_NEAR((s.exit - s.entry).norm(), wound.bite, 1e-12);
+      EXPECT_GT(side.dot(s.entry - centre), 0) << "every entry on one side of the wound";
+      for (const Eigen::Vector3d& q : {s.entry, s.exit}) EXPECT_NEAR(pad.height(q), 0, 1e-12);
+      if (i == 0) continue;
+      const double spacing =
+          (centre - 0.5 * (throws[i - 1].spec.entry + throws[i - 1].spec.exit)).norm();
+      EXPECT_GE(spacing, 0.004 - 1e-12);
+      EXPECT_LE(spacing, 0.008 + 1e-12);
+    }
+    along_x += std::abs(d.x()) > std::abs(d.y());
+  }
+  EXPECT_TRUE(ProblemGenerator(w, 300).generateSuture().suture->wound->from.isApprox(
+      ProblemGenerator(w, 300).generateSuture().suture->wound->from));
+  // Directions cover the plane (a fair coin: 40 draws land within 8..32 with probability above
+  // 0.9999).
+  EXPECT_GE(along_x, 8);
+  EXPECT_LE(along_x, 32);
+}
+
+TEST(SutureBench, SmallRunPlansExecutesVerifiesAndWritesItsResults) {
+  fs::remove_all("bench_suture");
+  fs::create_directories("bench_suture");
+  ASSERT_EQ(sh(bench() + " --suture --throws 2 --trials 3 --seed 1 --execute --out "
+                         "bench_suture/r.json --write-problems bench_suture/problems > "
+                         "bench_suture/stdout.txt 2>&1"),
+            0);
+  const json r = readJson("bench_suture/r.json");
+  EXPECT_EQ(r["format"], "needle-regrasp-suture-bench/1");
+  ASSERT_EQ(r["trials"].size(), 3u);
+  int verified = 0, infeasible = 0;
+  for (const auto& t : r["trials"]) {
+    EXPECT_EQ(t["throws"], 2);
+    if (t["infeasible"].get<bool>()) {
+      ++infeasible;
+      EXPECT_GE(t["infeasible_throw"].get<int>(), 1);
+      EXPECT_NE(t["failure"].get<std::string>().find("no (driver, puller) pair"),
+                std::string::npos);
+      continue;
+    }
+    EXPECT_TRUE(t["solved"].get<bool>());
+    EXPECT_EQ(t["psi_out"].size(), 2u);
+    EXPECT_NEAR(t["time_s"].get<double>(),
+                t["choice_s"].get<double>() + t["regrasp_s"].get<double>() +
+                    t["drive_s"].get<double>() + t["pull_s"].get<double>(),
+                1e-9);
+    if (!t.value("verified", false)) continue;
+    ++verified;
+    EXPECT_EQ(t["throws_verified"], 2);
+    for (const char* k :
+         {"entry_error_mm", "exit_error_mm", "max_off_circle_mm", "pull_max_off_circle_mm"}) {
+      EXPECT_GT(t[k].get<double>(), 0) << k;
+      EXPECT_LE(t[k].get<double>(), 0.5) << k;
+    }
+    EXPECT_GE(t["pulled_height_mm"].get<double>(), 2.0);
+  }
+  // Seed 1's three wounds: two the arms can make, one with a throw they cannot.
+  EXPECT_EQ(verified, 2);
+  EXPECT_EQ(infeasible, 1);
+  EXPECT_EQ(r["verified"], verified);
+  EXPECT_EQ(r["infeasible"], infeasible);
+  const std::string out = test::readFile("bench_suture/stdout.txt");
+  for (const char* says : {"sutures: 2 feasible (1 infeasible wounds)", "throws completed 4 of 4",
+                           "handoffs per throw", "planning time per suture, ms",
+                           "infeasible wounds", "lowest needle point after a pull"})
+    EXPECT_NE(out.find(says), std::string::npos) << says;
+  // The problems written run again, given, to the same choices.
+  ASSERT_EQ(sh(bench() + " --suture --problems bench_suture/problems --out bench_suture/again.json"
+                         " > /dev/null 2>&1"),
+            0);
+  const json again = readJson("bench_suture/again.json");
+  ASSERT_EQ(again["trials"].size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(again["trials"][i]["infeasible"], r["trials"][i]["infeasible"]) << i;
+    EXPECT_EQ(again["trials"][i].value("psi_out", json()), r["trials"][i].value("psi_out", json()));
+  }
+}
+
+TEST(SutureBench, FlagsThatDoNotApplyAreRefused) {
+  for (const char* f :
+       {" --suture --config both", " --suture --handoffs 1", " --suture --plot x.svg",
+        " --suture --ompl-log x.log", " --suture --stitch", " --throws 3", " --suture --throws 9",
+        " --suture --throws 0"}) {
+    EXPECT_EQ(sh(bench() + " --trials 1" + f + " > /dev/null 2> bench_suture_flag.err"), 2) << f;
+    EXPECT_FALSE(test::readFile("bench_suture_flag.err").empty()) << f;
+  }
+  // Given problems must be sutures, and a suture is no regrasp problem.
+  fs::remove_all("bench_suture_given");
+  fs::create_directories("bench_suture_given");
+  for (const char* name : {"running_suture_example.json", "paper_example.json"}) {
+    std::ifstream in(sourceDir() + "/scenes/problems/" + name);
+    json p = json::parse(in);
+    p["scene"] = sutureScenePath();
+    fs::create_directories(std::string("bench_suture_given/") + name);
+    std::ofstream(std::string("bench_suture_given/") + name + "/a.json") << p.dump();
+  }
+  EXPECT_EQ(sh(bench() + " --suture --problems bench_suture_given/paper_example.json > /dev/null "
+                         "2> bench_suture_given.err"),
+            2);
+  EXPECT_NE(test::readFile("bench_suture_given.err").find("is not a suture goal"),
+            std::string::npos);
+  EXPECT_EQ(sh(bench() + " --problems bench_suture_given/running_suture_example.json > /dev/null "
+                         "2> bench_suture_given.err"),
+            2);
+  EXPECT_NE(test::readFile("bench_suture_given.err").find("is a suture problem"),
+            std::string::npos);
+}
+
 }  // namespace nr
 
 namespace nr {

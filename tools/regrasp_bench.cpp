@@ -13,6 +13,7 @@
 #include "benchmark/bench_report.h"
 #include "benchmark/bench_runner.h"
 #include "benchmark/stitch_bench.h"
+#include "benchmark/suture_bench.h"
 #include "core/input_error.h"
 #include "core/run_errors.h"
 #include "io/atomic_file.h"
@@ -70,8 +71,8 @@ bool stoppedBeforeWriting() {
 
 struct Options {
   std::string handoffs = "1,2,3", config = "default", out, ompl_log, plot, write_dir, given_dir;
-  int planner_threads = 1;
-  bool stitch = false;
+  int planner_threads = 1, throws = 4;
+  bool stitch = false, suture = false;
   BenchSettings s;
 };
 
@@ -108,18 +109,31 @@ void addOptions(CLI::App& app, Options& o) {
   app.add_flag("--stitch", o.stitch,
                "random stitches on the tissue pad (scenes/suture_pad.xml) from random starts: "
                "choose the holder, regrasp, drive (bite 8-16 mm, within 20 mm of the pad centre)");
+  app.add_flag("--suture", o.suture,
+               "random running sutures on the tissue pad from random starts: per throw choose "
+               "driver and puller, regrasp, drive, tip handoff, pull (wound midpoint within 15 mm "
+               "of the pad centre, throws 4-8 mm apart, bites 8-12 mm)");
+  app.add_option("--throws", o.throws, "throws per suture, with --suture")
+      ->capture_default_str()
+      ->check(CLI::Range(1, kMaxThrows));
 }
 
 // Everything that can be refused is refused here, before the first trial: outputs that cannot
 // be written among it.
 void checkOptions(const CLI::App& app, Options& o) {
-  if (o.stitch)
-    for (const auto& [flag, given] : {std::make_pair("--problems", !o.given_dir.empty()),
-                                      std::make_pair("--ompl-log", !o.ompl_log.empty()),
-                                      std::make_pair("--plot", !o.plot.empty()),
-                                      std::make_pair("--config both", o.config == "both"),
-                                      std::make_pair("--handoffs", app.count("--handoffs") > 0)})
-      if (given) throw InputError(flag, "", "does not apply with --stitch");
+  if (o.stitch && o.suture) throw InputError("--stitch", "", "does not apply with --suture");
+  if (app.count("--throws") > 0 && !o.suture)
+    throw InputError("--throws", "", "applies only with --suture");
+  if (o.stitch || o.suture) {
+    const char* mode = o.stitch ? "--stitch" : "--suture";
+    for (const auto& [flag, given] :
+         {std::make_pair("--problems", o.stitch && !o.given_dir.empty()),
+          std::make_pair("--ompl-log", !o.ompl_log.empty()),
+          std::make_pair("--plot", !o.plot.empty()),
+          std::make_pair("--config both", o.config == "both"),
+          std::make_pair("--handoffs", app.count("--handoffs") > 0)})
+      if (given) throw InputError(flag, "", std::string("does not apply with ") + mode);
+  }
   BenchSettings& s = o.s;
   if (!validTimeLimit(s.time_limit_s)) throw InputError("--time-limit", "", kTimeLimitRule);
   s.cases = parseCases(o.handoffs);
@@ -130,7 +144,8 @@ void checkOptions(const CLI::App& app, Options& o) {
   if (!o.given_dir.empty()) {
     if (!o.write_dir.empty())
       throw InputError("--write-problems", "", "cannot be used with --problems");
-    s.problems = loadProblemFolder(o.given_dir, GraspSet::paper().size());
+    s.problems = loadProblemFolder(o.given_dir, GraspSet::paper().size(),
+                                   o.suture ? ProblemKind::kSuture : ProblemKind::kRegrasp);
   }
   for (const auto& [flag, f] :
        {std::make_pair("--out", o.out), std::make_pair("--ompl-log", o.ompl_log),
@@ -164,6 +179,35 @@ int runStitches(const Options& o) {
   printStitchSummary(std::cout, results, s.execute);
   if (stoppedBeforeWriting()) throw Interrupted();
   if (!o.out.empty()) writeFileAtomically(o.out, stitchBenchJson(results, s.seed, machine));
+  return 0;
+}
+
+// regrasp-bench --suture: the running-suture benchmark in the suture scene (or the given
+// problems' scene).
+int runSutures(const Options& o) {
+  const BenchSettings& s = o.s;
+  const PlannerConfig& config = s.configs.front();
+  const std::string scene = s.problems.empty() ? sutureScenePath() : s.problems.front().scene;
+  World world(SceneModel::load(scene), GraspSet::paper());
+  const std::string machine = machineDescription();
+  const bool tty = isatty(2);
+  SutureDrawParams draw;
+  draw.throws = o.throws;
+  const std::vector<SutureTrialResult> results =
+      runSutureTrials(world, s, draw, stopRequested(), [&](int done, int total) {
+        if (tty) drawProgress(done, total, "sutures");
+      });
+  if (tty) std::cerr << "\n";
+  std::cout << "machine: " << machine << "\n";
+  if (s.problems.empty())
+    std::cout << "sutures of " << o.throws << " throws in " << scene << ", seed " << s.seed;
+  else
+    std::cout << s.problems.size() << " suture problems from " << o.given_dir;
+  std::cout << ", config " << config.name << ", limit " << s.time_limit_s << " s, " << s.threads
+            << " thread(s), " << config.planner_threads << " planner thread(s) per solve\n\n";
+  printSutureSummary(std::cout, results, s.execute);
+  if (stoppedBeforeWriting()) throw Interrupted();
+  if (!o.out.empty()) writeFileAtomically(o.out, sutureBenchJson(results, s.seed, machine));
   return 0;
 }
 
@@ -300,6 +344,7 @@ int run(int argc, char** argv) {
   }
   checkOptions(app, o);
   if (o.stitch) return runStitches(o);
+  if (o.suture) return runSutures(o);
   const RegraspRun run = runRegrasps(o);
   printRegrasps(o, run);
   if (stoppedBeforeWriting()) throw Interrupted();

@@ -328,6 +328,25 @@ void printVerdict(const Report& report, const Verdict& v) {
               << " mm off its circle in the tissue\n";
 }
 
+// A running suture's throws: who drives and pulls each, as chosen, and how each was executed.
+void printSuture(const Report& report) {
+  for (const ThrowReport& t : report.suture) {
+    std::cerr << "throw " << t.number << ": PSM" << t.driver.arm << " grasp " << t.driver.grasp
+              << " drives (margin " << t.driver.margin << "), PSM" << t.puller.arm << " grasp "
+              << t.puller.grasp << " pulls (margin " << t.puller.margin << "), tip out "
+              << t.psi_out << " rad";
+    if (t.planned) std::cerr << ", " << t.handoffs_before << " handoffs before";
+    std::cerr << "\n";
+  }
+  if (!report.execution) return;
+  for (const Verdict::Throw& w : report.execution->throws)
+    std::cerr << "throw " << w.number << " as executed: tip " << w.entry_error_mm
+              << " mm from the entry, " << w.exit_error_mm << " mm from the exit; needle at most "
+              << w.max_off_circle_mm << " mm off its circle in the drive, "
+              << w.pull_max_off_circle_mm << " mm in the pull; lowest point " << w.pulled_height_mm
+              << " mm above the pad after it" << (w.verified ? "" : " (NOT VERIFIED)") << "\n";
+}
+
 PipelineRun runPipeline(const Options& o, const Inputs& in, RunOutputs& outputs) {
   PlannerConfig config = PlannerConfig::defaults();
   config.planner_threads = o.planner_threads;
@@ -352,9 +371,10 @@ int runAndReport(const Options& o, const Inputs& in, RunOutputs& outputs) {
   if (report.stitch) {
     const StitchReport& st = *report.stitch;
     std::cerr << "stitch: PSM" << st.chosen.arm << " grasp " << st.chosen.grasp
-              << " drives it (drive margin " << st.chosen.drive_margin << "; "
-              << st.candidates_feasible << " of the holders allowed can)\n";
+              << " drives it (drive margin " << st.chosen.margin << "; " << st.candidates_feasible
+              << " of the holders allowed can)\n";
   }
+  printSuture(report);
   if (!run.plan)
     report.failures.push_back("no plan found within " + std::to_string(in.problem->time_limit_s) +
                               " s");

@@ -169,7 +169,7 @@ DirectProbe probeDirect(const World& world, const HybridState& start, const Hybr
   return probe;
 }
 
-std::vector<Problem> loadProblemFolder(const std::string& dir, int grasp_count) {
+std::vector<Problem> loadProblemFolder(const std::string& dir, int grasp_count, ProblemKind kind) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec))
     throw InputError(dir, "--problems", "is not a folder");
@@ -182,10 +182,14 @@ std::vector<Problem> loadProblemFolder(const std::string& dir, int grasp_count) 
   std::vector<Problem> problems;
   for (const std::string& f : files) {
     problems.push_back(loadProblem(f, grasp_count));
-    if (problems.back().stitch)
-      throw InputError(f, "goal.stitch",
-                       "is a stitch problem; --problems runs regrasp problems (their case is the "
-                       "Table I count between start and goal)");
+    const Problem& p = problems.back();
+    if (kind == ProblemKind::kSuture && !p.suture)
+      throw InputError(f, "goal", "is not a suture goal; --suture --problems runs sutures");
+    if (kind == ProblemKind::kRegrasp && (p.stitch || p.suture))
+      throw InputError(f, p.stitch ? "goal.stitch" : "goal.suture",
+                       std::string("is a ") + (p.stitch ? "stitch" : "suture") +
+                           " problem; --problems runs regrasp problems (their case is the "
+                           "Table I count between start and goal)");
     if (problems.back().scene != problems.front().scene)
       throw InputError(f, "scene",
                        "differs from the first problem's (" + problems.front().scene +

@@ -33,9 +33,13 @@ struct BenchSettings {
   std::vector<Problem> problems;
 };
 
+// What a benchmark runs: regrasp problems (a goal holder), or running sutures.
+enum class ProblemKind { kRegrasp, kSuture };
+
 // The problem files in a folder (*.json, in name order), read and checked; InputError names
-// the folder or the file. All must name the same scene.
-std::vector<Problem> loadProblemFolder(const std::string& dir, int grasp_count);
+// the folder or the file. All must name the same scene and be of `kind`.
+std::vector<Problem> loadProblemFolder(const std::string& dir, int grasp_count,
+                                       ProblemKind kind = ProblemKind::kRegrasp);
 
 using ProgressFn = std::function<void(int done, int total)>;
 

@@ -66,19 +66,41 @@ inline int countHandoffs(const std::vector<HybridState>& path) {
 }
 
 struct Motion {
-  enum class Type { kTransfer, kHandoff, kDrive };
+  // A running suture's throw adds a tip handoff (the other arm takes the tip that came out, the
+  // needle still in the tissue) and a pull (it turns the needle on out of the tissue and lifts
+  // it) after the drive.
+  enum class Type { kTransfer, kHandoff, kDrive, kTipHandoff, kPull };
   Type type = Type::kTransfer;
   int from = 0, to = 1;    // waypoint indices
-  HeldBy held;             // transfer, drive: the holder
-  HeldBy giver, receiver;  // handoff
-  StitchSpec stitch;       // drive: entry, exit, surface normal
+  HeldBy held;             // transfer, drive, pull: the holder; tip handoff: the receiver
+  HeldBy giver, receiver;  // handoff, tip handoff
+  StitchSpec stitch;       // drive, tip handoff, pull: entry, exit, surface normal
+  double psi_out = NeedleDrive::kExtraDrive;  // drive, tip handoff, pull: the tip's protrusion
+  int throw_number = 0;  // a running suture's throw it belongs to, from 1; 0 for none
   std::vector<TrajectorySample> trajectory;
   // Instants inside the motion that deserve a key frame of their own (the tip at the exit),
   // with the event's name.
   std::vector<std::pair<double, std::string>> events;
   const char* typeName() const {
-    return type == Type::kTransfer ? "transfer" : type == Type::kHandoff ? "handoff" : "drive";
+    switch (type) {
+      case Type::kTransfer:
+        return "transfer";
+      case Type::kHandoff:
+        return "handoff";
+      case Type::kDrive:
+        return "drive";
+      case Type::kTipHandoff:
+        return "tip_handoff";
+      case Type::kPull:
+        return "pull";
+    }
+    return "";
   }
+  // The needle may be in the tissue, on the motion's circle.
+  bool inTissue() const {
+    return type == Type::kDrive || type == Type::kTipHandoff || type == Type::kPull;
+  }
+  bool isHandoff() const { return type == Type::kHandoff || type == Type::kTipHandoff; }
 };
 
 struct Plan {

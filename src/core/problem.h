@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "kinematics/needle_drive.h"
 #include "kinematics/psm_kinematics.h"
@@ -32,11 +33,41 @@ struct StitchGoal {
   int grasp = -1;  // -1: any
 };
 
+// One throw of a running suture: its stitch, and the problem's limits on who drives and who
+// pulls it (0 / -1: any).
+struct ThrowGoal {
+  StitchSpec spec;
+  int driver_arm = 0, driver_grasp = -1;
+  int puller_arm = 0, puller_grasp = -1;
+};
+
+// A goal given as a running suture (docs/INTERFACES.md, "Running suture"): its throws in order,
+// listed one by one or placed along a wound.
+struct SutureGoal {
+  struct Wound {
+    Eigen::Vector3d from = Eigen::Vector3d::Zero(), to = Eigen::Vector3d::Zero();
+    int throws = 1;
+    double bite = 0.010;
+  };
+  std::vector<ThrowGoal> throws;
+  std::optional<Wound> wound;  // when the throws were placed along one (kept to save it back)
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+};
+inline constexpr int kMaxThrows = 8;
+// Throws' centres are this far apart, from one to the next (m).
+inline constexpr double kMinThrowSpacing = 0.003, kMaxThrowSpacing = 0.015;
+
+// The throws a wound places: direction d = (to - from)/|to - from|, side s = n x d; throw i's
+// centre m_i = from + i/(k - 1) (to - from) (from when k = 1), entry m_i + (b/2) s, exit
+// m_i - (b/2) s, every entry on one side of the wound.
+std::vector<ThrowGoal> throwsAlong(const SutureGoal::Wound& wound, const Eigen::Vector3d& normal);
+
 struct Problem {
   std::string file;       // where it was read from ("" when made in memory)
   std::string scene;      // resolved path
-  StateSpec start, goal;  // goal: unused when `stitch` is given
+  StateSpec start, goal;  // goal: unused when `stitch` or `suture` is given
   std::optional<StitchGoal> stitch;
+  std::optional<SutureGoal> suture;
   double time_limit_s = 60;
   unsigned seed = 1;
 };

@@ -3,6 +3,7 @@
 // fill it; io writes it as report.json.
 #pragma once
 
+#include <Eigen/Core>
 #include <limits>
 #include <optional>
 #include <string>
@@ -27,20 +28,53 @@ struct Verdict {
   double entry_error_mm = std::numeric_limits<double>::quiet_NaN();
   double exit_error_mm = std::numeric_limits<double>::quiet_NaN();
   double max_off_circle_mm = std::numeric_limits<double>::quiet_NaN();
+  // Per throw of a running suture (its number from 1), measured likewise; and the pull's: how
+  // far any needle point below the surface strays from the circle while the other arm takes
+  // the tip and pulls, and how high the needle's lowest point is when the pull has ended.
+  struct Throw {
+    int number = 0;
+    double entry_error_mm = std::numeric_limits<double>::quiet_NaN();
+    double exit_error_mm = std::numeric_limits<double>::quiet_NaN();
+    double max_off_circle_mm = std::numeric_limits<double>::quiet_NaN();
+    double pull_max_off_circle_mm = std::numeric_limits<double>::quiet_NaN();
+    double pulled_height_mm = std::numeric_limits<double>::quiet_NaN();
+    bool pulled_out = false;
+    bool verified = false;
+  };
+  std::vector<Throw> throws;
   std::vector<std::string> failures;  // one sentence per failed check
 };
 
 // The stitch of a run with a stitch goal: the holder chosen and why (the executed drive's
-// errors are the verdict's).
+// errors are the verdict's). A holder's margin is the least normalised joint-limit margin over
+// its motion (the drive; a puller's, the pull).
 struct HolderRank {
   int arm = 0, grasp = -1;
-  double drive_margin = 0, manipulability = 0;
+  double margin = 0, manipulability = 0;
 };
 struct StitchReport {
   HolderRank chosen;
   int candidates_feasible = 0;
   std::vector<HolderRank> ranking;             // the best five feasible holders, best first
   double choice_time_s = 0, drive_time_s = 0;  // choosing the holder; making the drive
+};
+
+// A running suture's throws as planned: who drives and who pulls each, how far the tip comes
+// out, how many regrasp handoffs came before, the best pairs and what each part cost (the
+// executed errors are the verdict's throws).
+struct ThrowReport {
+  int number = 0;  // from 1
+  Eigen::Vector3d entry = Eigen::Vector3d::Zero(), exit = Eigen::Vector3d::Zero();
+  HolderRank driver, puller;
+  double psi_out = 0;
+  int handoffs_before = 0;
+  bool planned = false;  // its regrasp was found and its motions made
+  struct Pair {
+    HolderRank driver, puller;
+    double score = 0;  // min(drive margin, pull margin)
+  };
+  std::vector<Pair> ranking;  // the best five feasible pairs, best first
+  double choice_time_s = 0, regrasp_time_s = 0, drive_time_s = 0, pull_time_s = 0;
 };
 
 struct Report {
@@ -51,6 +85,7 @@ struct Report {
   long state_checks = 0, motion_checks = 0;
   std::optional<Verdict> execution;    // absent when nothing was executed
   std::optional<StitchReport> stitch;  // a stitch goal's
+  std::vector<ThrowReport> suture;     // a suture goal's throws
   long plan_samples_checked = 0;
   std::vector<std::string> frames;
   // Every file of the run's output folder, relative to it (report.json among them).

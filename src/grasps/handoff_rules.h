@@ -3,6 +3,7 @@
 // target, never letting both grippers hold the same arc sector at once.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "grasps/grasp_set.h"
@@ -16,6 +17,11 @@ struct HeldBy {
 };
 
 inline int otherArm(int arm) { return arm == 1 ? 2 : 1; }
+
+// "PSM2 grasp 17": how messages name a holder.
+inline std::string holderName(const HeldBy& h) {
+  return "PSM" + std::to_string(h.arm) + " grasp " + std::to_string(h.grasp);
+}
 
 // One number naming a holder, for keys of caches: arm * 1000 + grasp (a grasp set has fewer
 // than 1000 grasps).

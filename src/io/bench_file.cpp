@@ -125,4 +125,58 @@ std::string stitchBenchJson(const std::vector<StitchTrialResult>& results, unsig
   return j.dump(2) + "\n";
 }
 
+std::string sutureBenchJson(const std::vector<SutureTrialResult>& results, unsigned seed,
+                            const std::string& machine) {
+  using nlohmann::json;
+  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  json trials = json::array();
+  int verified = 0, infeasible = 0, n = 0;
+  for (const SutureTrialResult& r : results) {
+    if (!r.finished) continue;
+    ++n;
+    verified += r.verified;
+    infeasible += r.infeasible;
+    json t{{"trial", r.trial},
+           {"throws", r.throws},
+           {"bite_mm", r.bite_mm},
+           {"spacing_mm", r.spacing_mm},
+           {"infeasible", r.infeasible}};
+    if (r.problem.empty())
+      t["problem_seed"] = r.problem_seed;
+    else
+      t["problem"] = r.problem;
+    if (r.infeasible) t["infeasible_throw"] = r.infeasible_throw;
+    if (!r.infeasible) {
+      t["solved"] = r.solved;
+      t["psi_out"] = r.psi_out;
+      t["handoffs"] = r.handoffs;
+      t["throw_time_s"] = r.throw_time_s;
+      t["choice_s"] = r.choice_s;
+      t["regrasp_s"] = r.regrasp_s;
+      t["drive_s"] = r.drive_s;
+      t["pull_s"] = r.pull_s;
+      t["time_s"] = r.time_s;
+    }
+    if (r.executed) {
+      t["verified"] = r.verified;
+      t["throws_verified"] = r.throws_verified;
+      t["entry_error_mm"] = num(r.entry_error_mm);
+      t["exit_error_mm"] = num(r.exit_error_mm);
+      t["max_off_circle_mm"] = num(r.max_off_circle_mm);
+      t["pull_max_off_circle_mm"] = num(r.pull_off_circle_mm);
+      t["pulled_height_mm"] = num(r.pulled_height_mm);
+    }
+    if (!r.failure.empty()) t["failure"] = r.failure;
+    trials.push_back(t);
+  }
+  const json j{{"format", "needle-regrasp-suture-bench/1"},
+               {"seed", seed},
+               {"machine", machine},
+               {"trials_run", n},
+               {"infeasible", infeasible},
+               {"verified", verified},
+               {"trials", trials}};
+  return j.dump(2) + "\n";
+}
+
 }  // namespace nr

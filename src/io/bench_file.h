@@ -1,5 +1,5 @@
 // Owns the benchmark results file (format "needle-regrasp-bench/1", INTERFACES.md): the
-// per-case statistics and every finished trial; and the stitch benchmark's.
+// per-case statistics and every finished trial; and the stitch and suture benchmarks'.
 #pragma once
 
 #include <string>
@@ -27,6 +27,11 @@ std::string benchJson(const std::vector<CaseStats>& stats, const std::vector<Tri
 // The stitch benchmark's results (format "needle-regrasp-stitch-bench/1", docs/INTERFACES.md):
 // every finished trial as it ran.
 std::string stitchBenchJson(const std::vector<StitchTrialResult>& results, unsigned seed,
+                            const std::string& machine);
+
+// The running-suture benchmark's results (format "needle-regrasp-suture-bench/1",
+// docs/INTERFACES.md): every finished trial.
+std::string sutureBenchJson(const std::vector<SutureTrialResult>& results, unsigned seed,
                             const std::string& machine);
 
 }  // namespace nr

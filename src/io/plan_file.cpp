@@ -1,5 +1,8 @@
 #include "io/plan_file.h"
 
+#include <map>
+
+#include "core/problem.h"
 #include "io/atomic_file.h"
 #include "io/json_fields.h"
 
@@ -23,6 +26,37 @@ json sampleJson(const TrajectorySample& s) {
   return j;
 }
 
+json motionJson(const Motion& m) {
+  auto vec = [](const Eigen::Vector3d& v) { return json{v.x(), v.y(), v.z()}; };
+  json mj{{"type", m.typeName()}, {"from", m.from}, {"to", m.to}};
+  if (m.isHandoff()) {
+    mj["giver"] = m.giver.arm;
+    mj["receiver"] = m.receiver.arm;
+    mj["giver_grasp"] = m.giver.grasp;
+    mj["receiver_grasp"] = m.receiver.grasp;
+  }
+  if (m.type != Motion::Type::kHandoff) {
+    mj["arm"] = m.held.arm;
+    mj["grasp"] = m.held.grasp;
+  }
+  if (m.inTissue()) {
+    mj["entry"] = vec(m.stitch.entry);
+    mj["exit"] = vec(m.stitch.exit);
+    mj["normal"] = vec(m.stitch.normal);
+    mj["psi_out"] = m.psi_out;
+  }
+  if (m.throw_number > 0) mj["throw"] = m.throw_number;
+  json traj = json::array();
+  for (const TrajectorySample& s : m.trajectory) traj.push_back(sampleJson(s));
+  mj["trajectory"] = traj;
+  if (!m.events.empty()) {
+    json ev = json::array();
+    for (const auto& [t, name] : m.events) ev.push_back({{"t", t}, {"name", name}});
+    mj["events"] = ev;
+  }
+  return mj;
+}
+
 }  // namespace
 
 std::string planToJson(const Plan& plan) {
@@ -39,43 +73,7 @@ std::string planToJson(const Plan& plan) {
         {{"arm", w.held.arm}, {"grasp", w.held.grasp}, {"needle", toJson(toPoseData(w.needle))}});
   j["waypoints"] = wps;
   json ms = json::array();
-  for (const Motion& m : plan.motions) {
-    json mj;
-    if (m.type == Motion::Type::kTransfer) {
-      mj = {{"type", "transfer"},
-            {"from", m.from},
-            {"to", m.to},
-            {"arm", m.held.arm},
-            {"grasp", m.held.grasp}};
-    } else if (m.type == Motion::Type::kDrive) {
-      auto vec = [](const Eigen::Vector3d& v) { return json{v.x(), v.y(), v.z()}; };
-      mj = {{"type", "drive"},
-            {"from", m.from},
-            {"to", m.to},
-            {"arm", m.held.arm},
-            {"grasp", m.held.grasp},
-            {"entry", vec(m.stitch.entry)},
-            {"exit", vec(m.stitch.exit)},
-            {"normal", vec(m.stitch.normal)}};
-    } else {
-      mj = {{"type", "handoff"},
-            {"from", m.from},
-            {"to", m.to},
-            {"giver", m.giver.arm},
-            {"receiver", m.receiver.arm},
-            {"giver_grasp", m.giver.grasp},
-            {"receiver_grasp", m.receiver.grasp}};
-    }
-    json traj = json::array();
-    for (const TrajectorySample& s : m.trajectory) traj.push_back(sampleJson(s));
-    mj["trajectory"] = traj;
-    if (!m.events.empty()) {
-      json ev = json::array();
-      for (const auto& [t, name] : m.events) ev.push_back({{"t", t}, {"name", name}});
-      mj["events"] = ev;
-    }
-    ms.push_back(mj);
-  }
+  for (const Motion& m : plan.motions) ms.push_back(motionJson(m));
   j["motions"] = ms;
   return j.dump(1) + "\n";
 }
@@ -96,6 +94,8 @@ class PlanReader {
   void header(const json& j, Plan* p) const;
   HybridState waypoint(const json& w, const std::string& at) const;
   Motion motion(const json& mj, const std::string& at, long waypoints);
+  void holders(const json& mj, const std::string& at, Motion* m) const;
+  void stitch(const json& mj, const std::string& at, Motion* m) const;
   TrajectorySample sample(const json& sj, const std::string& at);
   void readArm(const json& sj, const std::string& at, int arm, TrajectorySample* s) const;
   void events(const json& mj, const std::string& at, Motion* m) const;
@@ -141,8 +141,9 @@ void PlanReader::header(const json& j, Plan* p) const {
   if (j.contains("handoffs"))
     p->handoffs = static_cast<int>(r_.integer(j["handoffs"], "handoffs", 0, 1L << 40));
   if (j.contains("handoffs_needed"))
+    // Table I's count (at most 3) for each regrasp of the plan: one, or one per suture throw.
     p->handoffs_needed =
-        static_cast<int>(r_.integer(j["handoffs_needed"], "handoffs_needed", 0, 3));
+        static_cast<int>(r_.integer(j["handoffs_needed"], "handoffs_needed", 0, 3 * kMaxThrows));
 }
 
 HybridState PlanReader::waypoint(const json& w, const std::string& at) const {
@@ -169,30 +170,49 @@ Motion PlanReader::motion(const json& mj, const std::string& at, long waypoints)
   const std::string type = r_.string(r_.field(mj, at, "type"), at + ".type");
   m.from = static_cast<int>(r_.integer(r_.field(mj, at, "from"), at + ".from", 0, waypoints));
   m.to = static_cast<int>(r_.integer(r_.field(mj, at, "to"), at + ".to", 0, waypoints));
-  if (type == "transfer") {
-    m.type = Motion::Type::kTransfer;
-    m.held = HeldBy{arm(mj, at, "arm"), grasp(mj, at, "grasp")};
-  } else if (type == "drive") {
-    m.type = Motion::Type::kDrive;
-    m.held = HeldBy{arm(mj, at, "arm"), grasp(mj, at, "grasp")};
-    m.stitch.entry = point(mj, at, "entry");
-    m.stitch.exit = point(mj, at, "exit");
-    if (mj.contains("normal")) m.stitch.normal = point(mj, at, "normal");
-  } else if (type == "handoff") {
-    m.type = Motion::Type::kHandoff;
-    m.giver = HeldBy{arm(mj, at, "giver"), grasp(mj, at, "giver_grasp")};
-    m.receiver = HeldBy{arm(mj, at, "receiver"), grasp(mj, at, "receiver_grasp")};
-    if (m.giver.arm == m.receiver.arm)
-      r_.fail(at + ".receiver", "must be the other arm than the giver");
-  } else {
-    r_.fail(at + ".type", "must be \"transfer\", \"handoff\" or \"drive\"");
-  }
+  const std::map<std::string, Motion::Type> types{{"transfer", Motion::Type::kTransfer},
+                                                  {"handoff", Motion::Type::kHandoff},
+                                                  {"drive", Motion::Type::kDrive},
+                                                  {"tip_handoff", Motion::Type::kTipHandoff},
+                                                  {"pull", Motion::Type::kPull}};
+  const auto it = types.find(type);
+  if (it == types.end())
+    r_.fail(at + ".type",
+            "must be \"transfer\", \"handoff\", \"drive\", \"tip_handoff\" or \"pull\"");
+  m.type = it->second;
+  holders(mj, at, &m);
+  if (m.inTissue()) stitch(mj, at, &m);
+  if (mj.contains("throw"))
+    m.throw_number = static_cast<int>(r_.integer(mj["throw"], at + ".throw", 1, kMaxThrows));
   const json& traj = r_.array(r_.field(mj, at, "trajectory"), at + ".trajectory", 0);
   if (traj.empty()) r_.fail(at + ".trajectory", "is empty");
   for (size_t k = 0; k < traj.size(); ++k)
     m.trajectory.push_back(sample(traj[k], at + ".trajectory[" + std::to_string(k) + "]"));
   if (mj.contains("events")) events(mj, at, &m);
   return m;
+}
+
+void PlanReader::holders(const json& mj, const std::string& at, Motion* m) const {
+  if (m->isHandoff()) {
+    m->giver = HeldBy{arm(mj, at, "giver"), grasp(mj, at, "giver_grasp")};
+    m->receiver = HeldBy{arm(mj, at, "receiver"), grasp(mj, at, "receiver_grasp")};
+    if (m->giver.arm == m->receiver.arm)
+      r_.fail(at + ".receiver", "must be the other arm than the giver");
+  }
+  if (m->type == Motion::Type::kTipHandoff)
+    m->held = m->receiver;
+  else if (m->type != Motion::Type::kHandoff)
+    m->held = HeldBy{arm(mj, at, "arm"), grasp(mj, at, "grasp")};
+}
+
+void PlanReader::stitch(const json& mj, const std::string& at, Motion* m) const {
+  m->stitch.entry = point(mj, at, "entry");
+  m->stitch.exit = point(mj, at, "exit");
+  if (mj.contains("normal")) m->stitch.normal = point(mj, at, "normal");
+  if (!mj.contains("psi_out")) return;
+  m->psi_out = r_.number(mj["psi_out"], at + ".psi_out");
+  if (!(m->psi_out > 0 && m->psi_out < NeedleDrive::kPi))
+    r_.fail(at + ".psi_out", "must be in (0, pi) rad");
 }
 
 TrajectorySample PlanReader::sample(const json& sj, const std::string& at) {

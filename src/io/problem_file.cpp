@@ -1,6 +1,7 @@
 #include "io/problem_file.h"
 
 #include <filesystem>
+#include <tuple>
 
 #include "core/input_file.h"
 #include "io/atomic_file.h"
@@ -49,6 +50,66 @@ StitchGoal readStitchGoal(const JsonReader& r, const json& j, int grasp_count) {
   return g;
 }
 
+// A holder limit of a throw: {"arm": 1|2, "grasp": i}, either optional.
+void readHolderLimit(const JsonReader& r, const json& j, const std::string& path, int grasp_count,
+                     int* arm, int* grasp) {
+  r.object(j, path);
+  r.onlyKnownKeys(j, path, {"arm", "grasp"});
+  if (j.contains("arm")) *arm = static_cast<int>(r.integer(j["arm"], path + ".arm", 1, 2));
+  if (j.contains("grasp"))
+    *grasp = static_cast<int>(r.integer(j["grasp"], path + ".grasp", 0, grasp_count - 1));
+}
+
+ThrowGoal readThrow(const JsonReader& r, const json& j, const std::string& path, int grasp_count,
+                    const Eigen::Vector3d& normal) {
+  r.object(j, path);
+  r.onlyKnownKeys(j, path, {"entry", "exit", "normal", "driver", "puller"});
+  ThrowGoal t;
+  t.spec.entry = point(r, r.field(j, path, "entry"), path + ".entry");
+  t.spec.exit = point(r, r.field(j, path, "exit"), path + ".exit");
+  t.spec.normal = j.contains("normal") ? point(r, j["normal"], path + ".normal") : normal;
+  if (j.contains("driver"))
+    readHolderLimit(r, j["driver"], path + ".driver", grasp_count, &t.driver_arm, &t.driver_grasp);
+  if (j.contains("puller"))
+    readHolderLimit(r, j["puller"], path + ".puller", grasp_count, &t.puller_arm, &t.puller_grasp);
+  return t;
+}
+
+SutureGoal readSutureGoal(const JsonReader& r, const json& goal, int grasp_count) {
+  r.onlyKnownKeys(goal, "goal", {"suture"});
+  const json& j = r.object(goal["suture"], "goal.suture");
+  r.onlyKnownKeys(j, "goal.suture", {"stitches", "wound", "throws", "bite", "normal"});
+  SutureGoal g;
+  if (j.contains("normal")) g.normal = point(r, j["normal"], "goal.suture.normal");
+  if (j.contains("stitches") == j.contains("wound"))
+    r.fail("goal.suture", "must give exactly one of \"stitches\" or \"wound\"");
+  const std::string limit = "at most " + std::to_string(kMaxThrows) + " throws";
+  if (j.contains("stitches")) {
+    for (const char* k : {"throws", "bite"})
+      if (j.contains(k)) r.fail(std::string("goal.suture.") + k, "only applies with \"wound\"");
+    const json& list = r.array(j["stitches"], "goal.suture.stitches", 0);
+    if (list.empty() || list.size() > static_cast<size_t>(kMaxThrows))
+      r.fail("goal.suture.stitches", "must hold 1 to " + std::to_string(kMaxThrows) + " stitches");
+    for (size_t i = 0; i < list.size(); ++i)
+      g.throws.push_back(readThrow(r, list[i], "goal.suture.stitches[" + std::to_string(i) + "]",
+                                   grasp_count, g.normal));
+    return g;
+  }
+  const json& w = r.object(j["wound"], "goal.suture.wound");
+  r.onlyKnownKeys(w, "goal.suture.wound", {"from", "to"});
+  SutureGoal::Wound wound;
+  wound.from = point(r, r.field(w, "goal.suture.wound", "from"), "goal.suture.wound.from");
+  wound.to = point(r, r.field(w, "goal.suture.wound", "to"), "goal.suture.wound.to");
+  wound.throws = static_cast<int>(
+      r.integer(r.field(j, "goal.suture", "throws"), "goal.suture.throws", 1, kMaxThrows));
+  wound.bite = r.number(r.field(j, "goal.suture", "bite"), "goal.suture.bite");
+  if (wound.throws > 1 && !((wound.to - wound.from).norm() > 0))
+    r.fail("goal.suture.wound", "from and to are one point: the throws have nowhere to go");
+  g.wound = wound;
+  g.throws = throwsAlong(wound, g.normal);
+  return g;
+}
+
 }  // namespace
 
 static Problem parseProblemJson(const JsonReader& r, const json& j, int grasp_count);
@@ -82,6 +143,8 @@ static Problem parseProblemJson(const JsonReader& r, const json& j, int grasp_co
   const json& goal = r.field(j, "", "goal");
   if (r.object(goal, "goal").contains("stitch"))
     p.stitch = readStitchGoal(r, goal, grasp_count);
+  else if (goal.contains("suture"))
+    p.suture = readSutureGoal(r, goal, grasp_count);
   else
     p.goal = readState(r, goal, "goal", grasp_count);
   if (j.contains("time_limit_s")) {
@@ -93,6 +156,39 @@ static Problem parseProblemJson(const JsonReader& r, const json& j, int grasp_co
   return p;
 }
 
+namespace {
+
+json vec3(const Eigen::Vector3d& v) { return json{v.x(), v.y(), v.z()}; }
+
+json sutureJson(const SutureGoal& g) {
+  json out{{"normal", vec3(g.normal)}};
+  if (g.wound) {
+    out["wound"] = {{"from", vec3(g.wound->from)}, {"to", vec3(g.wound->to)}};
+    out["throws"] = g.wound->throws;
+    out["bite"] = g.wound->bite;
+    return out;
+  }
+  json stitches = json::array();
+  for (const ThrowGoal& t : g.throws) {
+    json s{{"entry", vec3(t.spec.entry)},
+           {"exit", vec3(t.spec.exit)},
+           {"normal", vec3(t.spec.normal)}};
+    for (const auto& [key, arm, grasp] :
+         {std::make_tuple("driver", t.driver_arm, t.driver_grasp),
+          std::make_tuple("puller", t.puller_arm, t.puller_grasp)}) {
+      json limit = json::object();
+      if (arm != 0) limit["arm"] = arm;
+      if (grasp >= 0) limit["grasp"] = grasp;
+      if (!limit.empty()) s[key] = limit;
+    }
+    stitches.push_back(s);
+  }
+  out["stitches"] = stitches;
+  return out;
+}
+
+}  // namespace
+
 void saveProblem(const std::string& path, const Problem& p) {
   auto state = [](const StateSpec& s) {
     json j{{"arm", s.arm}, {"grasp", s.grasp}};
@@ -102,6 +198,7 @@ void saveProblem(const std::string& path, const Problem& p) {
   };
   auto vec = [](const Eigen::Vector3d& v) { return json{v.x(), v.y(), v.z()}; };
   json goal = state(p.goal);
+  if (p.suture) goal = {{"suture", sutureJson(*p.suture)}};
   if (p.stitch) {
     goal = {{"stitch",
              {{"entry", vec(p.stitch->spec.entry)},

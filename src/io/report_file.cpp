@@ -10,8 +10,62 @@ namespace nr {
 using nlohmann::json;
 
 namespace {
+
 // JSON has no NaN: an unmeasured number is null.
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json holderJson(const HolderRank& h, const char* margin) {
+  return json{{"arm", h.arm},
+              {"grasp", h.grasp},
+              {margin, num(h.margin)},
+              {"manipulability", num(h.manipulability)}};
+}
+
+// One throw: as planned, and as executed (the verdict's throw of that number, if it ran).
+json throwJson(const ThrowReport& t, const Verdict::Throw* ran) {
+  json ranking = json::array();
+  for (const ThrowReport::Pair& p : t.ranking)
+    ranking.push_back({{"driver", holderJson(p.driver, "drive_margin")},
+                       {"puller", holderJson(p.puller, "pull_margin")},
+                       {"score", num(p.score)}});
+  const double nan = std::nan("");
+  return json{{"throw", t.number},
+              {"entry", {t.entry.x(), t.entry.y(), t.entry.z()}},
+              {"exit", {t.exit.x(), t.exit.y(), t.exit.z()}},
+              {"driver", holderJson(t.driver, "drive_margin")},
+              {"puller", holderJson(t.puller, "pull_margin")},
+              {"psi_out", t.psi_out},
+              {"planned", t.planned},
+              {"handoffs_before", t.handoffs_before},
+              {"entry_error_mm", num(ran ? ran->entry_error_mm : nan)},
+              {"exit_error_mm", num(ran ? ran->exit_error_mm : nan)},
+              {"max_off_circle_mm", num(ran ? ran->max_off_circle_mm : nan)},
+              {"pull_max_off_circle_mm", num(ran ? ran->pull_max_off_circle_mm : nan)},
+              {"pulled_height_mm", num(ran ? ran->pulled_height_mm : nan)},
+              {"pulled_out", ran && ran->pulled_out},
+              {"verified", ran && ran->verified},
+              {"choice_time_s", t.choice_time_s},
+              {"regrasp_time_s", t.regrasp_time_s},
+              {"drive_time_s", t.drive_time_s},
+              {"pull_time_s", t.pull_time_s},
+              {"ranking", ranking}};
+}
+
+json sutureJson(const Report& r) {
+  json throws = json::array();
+  int planned = 0, verified = 0;
+  for (const ThrowReport& t : r.suture) {
+    const Verdict::Throw* ran = nullptr;
+    if (r.execution)
+      for (const Verdict::Throw& v : r.execution->throws)
+        if (v.number == t.number) ran = &v;
+    planned += t.planned;
+    verified += ran && ran->verified;
+    throws.push_back(throwJson(t, ran));
+  }
+  return json{{"throws_planned", planned}, {"throws_verified", verified}, {"throws", throws}};
+}
+
 }  // namespace
 
 std::string reportToJson(const Report& r) {
@@ -47,19 +101,13 @@ std::string reportToJson(const Report& r) {
   }
   if (r.stitch) {
     const StitchReport& s = *r.stitch;
-    auto holder = [](const HolderRank& h) {
-      return json{{"arm", h.arm},
-                  {"grasp", h.grasp},
-                  {"drive_margin", num(h.drive_margin)},
-                  {"manipulability", num(h.manipulability)}};
-    };
     json ranking = json::array();
-    for (const HolderRank& h : s.ranking) ranking.push_back(holder(h));
+    for (const HolderRank& h : s.ranking) ranking.push_back(holderJson(h, "drive_margin"));
     // The errors are the executed run's; null when nothing was executed.
     const bool ran = r.execution.has_value();
     j["stitch"] = {{"arm", s.chosen.arm},
                    {"grasp", s.chosen.grasp},
-                   {"drive_margin", num(s.chosen.drive_margin)},
+                   {"drive_margin", num(s.chosen.margin)},
                    {"manipulability", num(s.chosen.manipulability)},
                    {"candidates_feasible", s.candidates_feasible},
                    {"entry_error_mm", num(ran ? r.execution->entry_error_mm : NAN)},
@@ -69,6 +117,7 @@ std::string reportToJson(const Report& r) {
                    {"drive_time_s", s.drive_time_s},
                    {"ranking", ranking}};
   }
+  if (!r.suture.empty()) j["suture"] = sutureJson(r);
   return j.dump(2) + "\n";
 }
 

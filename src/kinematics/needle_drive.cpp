@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/problem.h"
+
 namespace nr {
 
 double arcLowestHeight(const Pose& needle, double r, const Eigen::Vector3d& p0,
@@ -18,7 +20,8 @@ double arcLowestHeight(const Pose& needle, double r, const Eigen::Vector3d& p0,
   return lowest;
 }
 
-NeedleDrive::NeedleDrive(const StitchSpec& stitch, double radius) : stitch_(stitch), r_(radius) {
+NeedleDrive::NeedleDrive(const StitchSpec& stitch, double radius, double psi_out)
+    : stitch_(stitch), r_(radius), psi_out_(psi_out) {
   if (!(stitch.normal.norm() > 1e-12)) throw std::invalid_argument("the normal has zero length");
   n_ = stitch.normal.normalized();
   const Eigen::Vector3d d = stitch.exit - stitch.entry;
@@ -77,6 +80,46 @@ std::vector<double> NeedleDrive::samplePsis() const {
                                  std::make_pair(beta_, psiEnd())}) {
     const int n = std::max(1, static_cast<int>(std::ceil((to - from) / kMaxStep - 1e-9)));
     for (int i = 1; i <= n; ++i) out.push_back(i == n ? to : from + (to - from) * i / n);
+  }
+  return out;
+}
+
+std::vector<ThrowGoal> throwsAlong(const SutureGoal::Wound& wound, const Eigen::Vector3d& normal) {
+  const Eigen::Vector3d line = wound.to - wound.from;
+  const Eigen::Vector3d d = line.normalized(), side = normal.normalized().cross(d);
+  std::vector<ThrowGoal> out;
+  for (int i = 0; i < wound.throws; ++i) {
+    const double f = wound.throws > 1 ? static_cast<double>(i) / (wound.throws - 1) : 0.0;
+    const Eigen::Vector3d m = wound.from + f * line;
+    ThrowGoal t;
+    t.spec.entry = m + 0.5 * wound.bite * side;
+    t.spec.exit = m - 0.5 * wound.bite * side;
+    t.spec.normal = normal;
+    out.push_back(t);
+  }
+  return out;
+}
+
+Pose NeedleDrive::pulledPose() const {
+  Pose p = needleAt(psiPull());
+  p.translation() += std::max(0.0, kPullLift - lowestHeight(p)) * n_;
+  return p;
+}
+
+std::vector<Pose> NeedleDrive::pullPoses(size_t* turns) const {
+  std::vector<Pose> out;
+  const double from = psiEnd(), to = psiPull();
+  const int n = std::max(1, static_cast<int>(std::ceil((to - from) / kMaxStep - 1e-9)));
+  for (int i = 0; i <= n; ++i) out.push_back(needleAt(i == n ? to : from + (to - from) * i / n));
+  if (turns) *turns = out.size();
+  const Pose top = needleAt(to), lifted = pulledPose();
+  const double lift = (lifted.translation() - top.translation()).norm();
+  if (lift == 0) return out;
+  const int m = std::max(1, static_cast<int>(std::ceil(lift / kMaxLiftStep - 1e-9)));
+  for (int i = 1; i <= m; ++i) {
+    Pose p = top;
+    p.translation() += (lifted.translation() - top.translation()) * (static_cast<double>(i) / m);
+    out.push_back(i == m ? lifted : p);
   }
   return out;
 }

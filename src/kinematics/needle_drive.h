@@ -9,7 +9,10 @@
 // (the needle frame's z). At psi = 0 the needle centre is C and the tip at E (the needle's x
 // axis is (C - E)/r); driving turns the needle by +psi about a through C, so every point of it
 // stays on the circle; the tip comes out at X when psi = beta, the angle between C->E and
-// C->X, and the drive ends at beta + 0.5 rad.
+// C->X, and the drive ends at psi_end = beta + psi_out (the tip's protrusion; 0.5 rad for a
+// stitch). A running suture's throw then pulls the needle through (docs/INTERFACES.md,
+// "Running suture"): on around the same circle until the tail has passed the exit by 0.15 rad
+// (psi_pull = pi + beta + 0.15), then up along n until every point is kPullLift above.
 #pragma once
 
 #include <vector>
@@ -29,16 +32,24 @@ class NeedleDrive {
   static constexpr double kJawKeepOut = 0.15;     // rad of arc between the jaws and the tissue
   static constexpr double kPreDriveLift = 0.002;  // m: every needle point this far above
   static constexpr double kMaxStep = 3.14159265358979323846 / 180;  // 1 deg between samples
+  static constexpr double kTailOut = 0.15;  // rad the pull takes the tail past the exit
+  // m every needle point is lifted above the surface at the pull's end: the 2 mm a throw asks,
+  // and 0.5 mm for the executed deviation.
+  static constexpr double kPullLift = 0.0025;
+  static constexpr double kMaxLiftStep = 0.0005;  // m between the lift's samples
 
   // The bite must be shorter than the needle's diameter, entry and exit distinct and the normal
   // of non-zero length (callers validate and say why; this throws std::invalid_argument).
-  NeedleDrive(const StitchSpec& stitch, double radius);
+  // `psi_out`: how far past the exit the drive takes the tip (rad).
+  NeedleDrive(const StitchSpec& stitch, double radius, double psi_out = kExtraDrive);
 
   const StitchSpec& stitch() const { return stitch_; }
   double radius() const { return r_; }
   double bite() const { return w_; }
   double beta() const { return beta_; }
-  double psiEnd() const { return beta_ + kExtraDrive; }
+  double psiOut() const { return psi_out_; }
+  double psiEnd() const { return beta_ + psi_out_; }
+  double psiPull() const { return kPi + beta_ + kTailOut; }
   // The pre-drive angle -psi_0: the smallest back-rotation that puts every point of the
   // needle's centre line kPreDriveLift above the surface.
   double psiStart() const { return psi_start_; }
@@ -53,6 +64,14 @@ class NeedleDrive {
   std::vector<double> samplePsis() const;
   // A grasp at arc angle t keeps its jaws out of the tissue for the whole drive.
   bool usable(double grasp_arc) const { return grasp_arc + psiEnd() < kPi - kJawKeepOut; }
+  // A tip grasp (for the pull) holds the protruding part, its jaws clear of the exit.
+  bool usableTip(double grasp_arc) const { return grasp_arc > kPi - psi_out_ + kJawKeepOut; }
+  // The pull's needle poses: on around the circle from psiEnd() to psiPull(), at most kMaxStep
+  // apart, then up along the normal, at most kMaxLiftStep apart, to pulledPose(). `*turns`: how
+  // many of them (from the first) are on the circle.
+  std::vector<Pose> pullPoses(size_t* turns = nullptr) const;
+  // Where the pull ends: psiPull()'s pose lifted until every point is kPullLift above.
+  Pose pulledPose() const;
   // How far a point lies from the drive circle (in its plane and out of it).
   double offCircle(const Eigen::Vector3d& p) const;
   // Whether a needle pose is one of the drive's (on the circle: centre at C, plane normal a).
@@ -65,7 +84,7 @@ class NeedleDrive {
 
  private:
   StitchSpec stitch_;
-  double r_, w_, beta_, psi_start_ = 0;
+  double r_, w_, beta_, psi_start_ = 0, psi_out_;
   Eigen::Vector3d n_, u_, c_, a_;
   Eigen::Matrix3d r0_;  // the needle's orientation at psi = 0
 };

@@ -36,6 +36,41 @@ int runGuarded(const std::function<int()>& body, std::ostream& err,
   }
 }
 
+namespace {
+
+HolderRank holderRank(const DriveCandidate& c) {
+  return HolderRank{c.held.arm, c.held.grasp, c.margin, c.manipulability};
+}
+
+std::vector<ThrowReport> sutureReport(const SuturePlanning& s) {
+  std::vector<ThrowReport> out;
+  for (size_t i = 0; i < s.choices.size(); ++i) {
+    const ThrowChoice& c = s.choices[i];
+    ThrowReport t;
+    t.number = static_cast<int>(i) + 1;
+    t.entry = c.drive->stitch().entry;
+    t.exit = c.drive->stitch().exit;
+    t.driver = holderRank(c.chosen().driver);
+    t.puller = holderRank(c.chosen().puller);
+    t.psi_out = c.drive->psiOut();
+    for (const ThrowPair& p : c.ranking)
+      t.ranking.push_back({holderRank(p.driver), holderRank(p.puller), p.score()});
+    t.choice_time_s = c.time_s;
+    if (i < s.throws.size()) {
+      const ThrowPlanning& p = s.throws[i];
+      t.planned = p.regrasp.solved;
+      t.handoffs_before = p.regrasp.handoffs();
+      t.regrasp_time_s = p.regrasp.time_s;
+      t.drive_time_s = p.drive_time_s;
+      t.pull_time_s = p.pull_time_s;
+    }
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+}  // namespace
+
 int PipelineRun::exitCode() const {
   if (!plan) return kExitNoPlan;
   return verified() ? kExitVerified : kExitNotVerified;
@@ -66,17 +101,15 @@ Report PipelineRun::report() const {
   }
   if (stitch) {
     StitchReport s;
-    auto rank = [](const DriveCandidate& c) {
-      return HolderRank{c.held.arm, c.held.grasp, c.margin, c.manipulability};
-    };
-    s.chosen = rank(stitch->chosen());
+    s.chosen = holderRank(stitch->chosen());
     s.candidates_feasible = stitch->feasible();
     for (int i = 0; i < std::min(5, s.candidates_feasible); ++i)
-      s.ranking.push_back(rank(stitch->ranking[static_cast<size_t>(i)]));
+      s.ranking.push_back(holderRank(stitch->ranking[static_cast<size_t>(i)]));
     s.choice_time_s = stitch->choice_time_s;
     s.drive_time_s = stitch->drive_time_s;
     r.stitch = s;
   }
+  if (suture) r.suture = sutureReport(*suture);
   if (verdict) {
     r.execution = *verdict;
     for (const std::string& f : verdict->failures) r.failures.push_back(f);
@@ -88,8 +121,15 @@ Pipeline::Pipeline(const World& world, PlannerConfig config, bool execute)
     : world_(world), planner_(world, std::move(config)), execute_(execute) {}
 
 std::pair<HybridState, HybridState> Pipeline::validate(const Problem& problem,
-                                                       std::optional<StitchChoice>* stitch) const {
+                                                       std::optional<StitchChoice>* stitch,
+                                                       std::vector<ThrowChoice>* throws) const {
   const HybridState start = resolveState(world_, problem.start, problem.file, "start");
+  if (problem.suture) {
+    std::vector<ThrowChoice> c = chooseThrows(world_, *problem.suture, problem.seed, problem.file);
+    const HybridState goal = SuturePlanner::pulledState(c.back());
+    if (throws) *throws = std::move(c);
+    return {start, goal};
+  }
   if (!problem.stitch) return {start, resolveState(world_, problem.goal, problem.file, "goal")};
   const auto t0 = std::chrono::steady_clock::now();
   StitchChoice c;
@@ -111,6 +151,7 @@ std::pair<HybridState, HybridState> Pipeline::validate(const Problem& problem,
 
 PipelineRun Pipeline::run(const Problem& problem, const std::string& scene_name,
                           const PipelineHooks& hooks, const std::atomic<bool>* stop) {
+  if (problem.suture) return runSuture(problem, scene_name, hooks, stop);
   PipelineRun r;
   std::tie(r.start, r.goal) = validate(problem, &r.stitch);
   if (hooks.validated) hooks.validated(problem);
@@ -141,6 +182,26 @@ PipelineRun Pipeline::run(const Problem& problem, const std::string& scene_name,
   return r;
 }
 
+PipelineRun Pipeline::runSuture(const Problem& problem, const std::string& scene_name,
+                                const PipelineHooks& hooks, const std::atomic<bool>* stop) {
+  PipelineRun r;
+  r.suture.emplace();
+  std::tie(r.start, r.goal) = validate(problem, nullptr, &r.suture->choices);
+  if (hooks.validated) hooks.validated(problem);
+  r.plan = SuturePlanner(planner_).plan(r.start, problem.time_limit_s, problem.seed, scene_name,
+                                        &*r.suture, stop);
+  if (stop && stop->load()) throw Interrupted();
+  r.planning = r.suture->regrasps();
+  r.target.start = r.start;
+  r.target.goal = r.goal;
+  r.target.suture = problem.suture->throws;
+  if (!r.plan) return r;
+  r.handoffs_needed = r.plan->handoffs_needed;
+  if (hooks.planned) hooks.planned(*r.plan);
+  checkAndExecute(r, hooks, stop);
+  return r;
+}
+
 PipelineRun Pipeline::replay(const Plan& plan, const PlanTarget& target, const PipelineHooks& hooks,
                              const std::atomic<bool>* stop) {
   if (!target.goal) throw std::invalid_argument("Pipeline::replay: the target has no goal");
@@ -156,6 +217,19 @@ PipelineRun Pipeline::replay(const Plan& plan, const PlanTarget& target, const P
 PlanTarget Pipeline::targetFor(const Problem& problem, const Plan& plan) const {
   PlanTarget t;
   t.start = resolveState(world_, problem.start, problem.file, "start");
+  if (problem.suture) {
+    validateSuture(world_, *problem.suture, problem.file);
+    t.suture = problem.suture->throws;
+    // Whoever the plan pulls the last throw with (the checks say whether the throw allows it):
+    // the goal's pose is where that pull ends either way.
+    const ThrowGoal& last = t.suture.back();
+    const bool pulls = !plan.motions.empty() && plan.motions.back().type == Motion::Type::kPull;
+    const HeldBy holder = pulls                    ? plan.motions.back().held
+                          : plan.waypoints.empty() ? HeldBy{}
+                                                   : plan.waypoints.back().held;
+    t.goal = HybridState{NeedleDrive(last.spec, kNeedleRadius).pulledPose(), holder};
+    return t;
+  }
   if (!problem.stitch) {
     t.goal = resolveState(world_, problem.goal, problem.file, "goal");
     return t;
@@ -179,7 +253,14 @@ PlanTarget Pipeline::ownTarget(const Plan& plan) {
   if (plan.waypoints.empty()) return t;
   t.start = plan.waypoints.front();
   t.goal = plan.waypoints.back();
-  if (!plan.motions.empty() && plan.motions.back().type == Motion::Type::kDrive)
+  // Its own throws: each drive of a throw, with any driver and puller.
+  for (const Motion& m : plan.motions)
+    if (m.throw_number > 0 && m.type == Motion::Type::kDrive) {
+      ThrowGoal g;
+      g.spec = m.stitch;
+      t.suture.push_back(g);
+    }
+  if (t.suture.empty() && !plan.motions.empty() && plan.motions.back().type == Motion::Type::kDrive)
     t.stitch = plan.motions.back().stitch;
   return t;
 }

@@ -16,6 +16,7 @@
 #include "core/report.h"
 #include "planning/regrasp_planner.h"
 #include "simulation/verifier.h"
+#include "suture/suture_planner.h"
 #include "world/plan_checker.h"
 #include "world/stitch.h"
 
@@ -62,12 +63,15 @@ struct StitchChoice {
 };
 
 struct PipelineRun {
-  HybridState start, goal;  // with a stitch goal: the pre-drive state of the chosen holder
-  PlanTarget target;        // what the plan was checked against; its goal the run's end
+  // With a stitch goal, the goal is the pre-drive state of the chosen holder; with a suture
+  // goal, the last throw's pulled needle held by its puller.
+  HybridState start, goal;
+  PlanTarget target;  // what the plan was checked against; its goal the run's end
   std::optional<StitchChoice> stitch;
-  int handoffs_needed = 0;   // Table I's count from the start holder to the goal holder
-  PlanningResult planning;   // empty when the plan was given
-  std::optional<Plan> plan;  // absent when no plan was found
+  std::optional<SuturePlanning> suture;  // a suture goal's choices and what each throw cost
+  int handoffs_needed = 0;               // Table I's count from the start holder to the goal holder
+  PlanningResult planning;               // empty when the plan was given
+  std::optional<Plan> plan;              // absent when no plan was found
   std::optional<PlanCheck> check;
   std::optional<Verdict> verdict;  // absent when not executed
   bool verified() const { return check && check->ok && verdict && verdict->verified; }
@@ -84,9 +88,12 @@ class Pipeline {
   Pipeline(const World& world, PlannerConfig config, bool execute = true);
   // Throws InputError naming `problem.file` when a state is not valid in the world, or a stitch
   // goal is not one (world/stitch.h) or no allowed holder can drive it (naming the best
-  // candidate's first failure). For a stitch the goal is the chosen holder's pre-drive state.
+  // candidate's first failure), or a suture's throw is not one or no pair can make it
+  // (suture/suture_planner.h). For a stitch the goal is the chosen holder's pre-drive state,
+  // for a suture the last throw's pulled state.
   std::pair<HybridState, HybridState> validate(const Problem& problem,
-                                               std::optional<StitchChoice>* stitch = nullptr) const;
+                                               std::optional<StitchChoice>* stitch = nullptr,
+                                               std::vector<ThrowChoice>* throws = nullptr) const;
   // validate, plan, build, re-check, execute and verify. `scene_name` goes into the plan.
   // Throws Interrupted once `*stop` is set.
   PipelineRun run(const Problem& problem, const std::string& scene_name,
@@ -96,15 +103,18 @@ class Pipeline {
   PipelineRun replay(const Plan& plan, const PlanTarget& target, const PipelineHooks& hooks = {},
                      const std::atomic<bool>* stop = nullptr);
   // What a plan must do for `problem`: start at its start and end at its goal; for a stitch,
-  // end with its drive (the goal is then the drive's end, held by the plan's driving holder).
-  // Throws InputError as validate() does.
+  // end with its drive (the goal is then the drive's end, held by the plan's driving holder);
+  // for a suture, make its throws (the goal the last pull's end, held by the plan's last
+  // puller). Throws InputError as validate() does, but chooses no holders.
   PlanTarget targetFor(const Problem& problem, const Plan& plan) const;
   // What a plan given alone must do: go from its first waypoint to its last (and drive its own
-  // stitch whole, when it ends with a drive).
+  // stitch whole, when it ends with a drive; make its own throws whole, when it has any).
   static PlanTarget ownTarget(const Plan& plan);
   const RegraspPlanner& planner() const { return planner_; }
 
  private:
+  PipelineRun runSuture(const Problem& problem, const std::string& scene_name,
+                        const PipelineHooks& hooks, const std::atomic<bool>* stop);
   void checkAndExecute(PipelineRun& r, const PipelineHooks& hooks, const std::atomic<bool>* stop);
   const World& world_;
   RegraspPlanner planner_;

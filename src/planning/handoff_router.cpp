@@ -31,7 +31,8 @@ MotionCheck HandoffRouter::freePaths(const HandoffLayout& layout, const HeldBy& 
 }
 
 MotionAnswer HandoffRouter::check(const Pose& at, const HeldBy& giver, const HeldBy& receiver,
-                                  const MotionEnds& ends, const MotionKey& key) const {
+                                  const MotionEnds& ends, const MotionKey& key,
+                                  const NeedleDrive* in_tissue) const {
   // Checked in three pieces, the part at the needle (approach, both holding, retreat) first: a
   // handoff fails mostly there, at the jaws of both instruments, often at the first query, and
   // then its free paths are not walked (nor routed: where it fails the handoff fails whatever
@@ -43,7 +44,8 @@ MotionAnswer HandoffRouter::check(const Pose& at, const HeldBy& giver, const Hel
   for (int attempt = 0; attempt < 3; ++attempt) {
     samples_.clear();
     HandoffLayout layout;
-    if (mp_.handoff(at, giver, receiver, &samples_, answer.route, &layout) != MotionFailure::kNone)
+    if (mp_.handoff(at, giver, receiver, &samples_, answer.route, &layout, in_tissue) !=
+        MotionFailure::kNone)
       return MotionAnswer{};
     // The part at the needle is the same whatever the route: checked once.
     if (in_pieces && attempt == 0 && !coreHolds(layout, giver, receiver)) return MotionAnswer{};

@@ -32,9 +32,11 @@ class HandoffRouter {
   }
   bool routing() const { return plan_routes_ && motion_checks_ >= route_after_; }
   // The handoff from `giver` to `receiver` at `at` (the lower-numbered arm giving: the
-  // canonical direction); `ends` as MotionEnds, `key` the motion's (it seeds the routes).
+  // canonical direction); `ends` as MotionEnds, `key` the motion's (it seeds the routes);
+  // `in_tissue`: a tip handoff's drive (the needle stays in the tissue on its circle).
   MotionAnswer check(const Pose& at, const HeldBy& giver, const HeldBy& receiver,
-                     const MotionEnds& ends, const MotionKey& key) const;
+                     const MotionEnds& ends, const MotionKey& key,
+                     const NeedleDrive* in_tissue = nullptr) const;
   long routesPlanned() const { return routes_planned_; }
 
  private:

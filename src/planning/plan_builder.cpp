@@ -37,21 +37,30 @@ Plan buildPlan(const MotionPrimitives& mp, const PlanningResult& result, const s
   Plan plan;
   plan.scene = scene;
   plan.solved = result.solved;
-  plan.planning_time_s = result.time_s;
-  plan.tree_nodes = result.tree_nodes;
-  plan.handoffs = result.handoffs();
+  appendRegrasp(plan, mp, result, limits);
+  return plan;
+}
+
+void appendRegrasp(Plan& plan, const MotionPrimitives& mp, const PlanningResult& result,
+                   const VelocityLimits& limits) {
+  plan.planning_time_s += result.time_s;
+  plan.tree_nodes += result.tree_nodes;
+  plan.handoffs += result.handoffs();
   if (!result.path.empty())
-    plan.handoffs_needed =
+    plan.handoffs_needed +=
         handoffCount(mp.world().grasps, result.path.front().held, result.path.back().held);
-  plan.waypoints = result.path;
-  double t = 0;
+  // The path's first waypoint is the plan's last when the plan goes on from there.
+  const int first = plan.waypoints.empty() ? 0 : static_cast<int>(plan.waypoints.size()) - 1;
+  plan.waypoints.insert(plan.waypoints.end(),
+                        result.path.begin() + (plan.waypoints.empty() ? 0 : 1), result.path.end());
+  double t = endTime(plan);
   std::vector<WorldSample> samples;
   for (size_t i = 1; i < result.path.size(); ++i) {
     const HybridState& a = result.path[i - 1];
     const HybridState& b = result.path[i];
     Motion m;
-    m.from = static_cast<int>(i - 1);
-    m.to = static_cast<int>(i);
+    m.from = first + static_cast<int>(i - 1);
+    m.to = m.from + 1;
     samples.clear();
     MotionFailure f;
     if (a.held == b.held) {
@@ -71,7 +80,39 @@ Plan buildPlan(const MotionPrimitives& mp, const PlanningResult& result, const s
     t = m.trajectory.back().t;
     plan.motions.push_back(std::move(m));
   }
-  return plan;
+}
+
+namespace {
+
+// Appends motion `m` made of `samples` (the needle on `drive`'s circle or leaving it), timed
+// from the plan's end and ending at waypoint `end`; samples with part of the needle below the
+// surface are marked `needle_in_tissue`. Returns the motion as appended.
+Motion& appendOnCircle(Plan& plan, const MotionPrimitives& mp, Motion m,
+                       const std::vector<WorldSample>& samples, const HybridState& end,
+                       const VelocityLimits& limits) {
+  m.from = static_cast<int>(plan.waypoints.size()) - 1;
+  m.to = m.from + 1;
+  plan.waypoints.push_back(end);
+  m.trajectory = timeSamples(samples, endTime(plan), limits);
+  const std::optional<TissuePad>& pad = mp.world().scene->tissuePad();
+  for (size_t i = 0; i < m.trajectory.size(); ++i)
+    if (pad) m.trajectory[i].needle_in_tissue = pad->needleHeight(samples[i].needle) < 0;
+  plan.motions.push_back(std::move(m));
+  return plan.motions.back();
+}
+
+Motion onCircle(Motion::Type type, const NeedleDrive& drive) {
+  Motion m;
+  m.type = type;
+  m.stitch = drive.stitch();
+  m.psi_out = drive.psiOut();
+  return m;
+}
+
+}  // namespace
+
+double endTime(const Plan& plan) {
+  return plan.motions.empty() ? 0.0 : plan.motions.back().trajectory.back().t;
 }
 
 void appendDrive(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& drive,
@@ -79,23 +120,47 @@ void appendDrive(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& driv
   std::vector<WorldSample> samples;
   if (mp.drive(drive, holder, &samples) != MotionFailure::kNone)
     throw std::runtime_error("the stitch's drive cannot be made for this holder");
-  Motion m;
-  m.type = Motion::Type::kDrive;
+  Motion m = onCircle(Motion::Type::kDrive, drive);
   m.held = holder;
-  m.stitch = drive.stitch();
-  m.from = static_cast<int>(plan.waypoints.size()) - 1;
-  plan.waypoints.push_back(HybridState{samples.back().needle, holder});
-  m.to = m.from + 1;
-  const double t0 = plan.motions.empty() ? 0.0 : plan.motions.back().trajectory.back().t;
-  m.trajectory = timeSamples(samples, t0, limits);
-  const std::optional<TissuePad>& pad = mp.world().scene->tissuePad();
+  Motion& made = appendOnCircle(plan, mp, std::move(m), samples,
+                                HybridState{samples.back().needle, holder}, limits);
   const std::vector<double> psis = drive.samplePsis();
-  for (size_t i = 0; i < m.trajectory.size(); ++i) {
-    if (pad) m.trajectory[i].needle_in_tissue = pad->needleHeight(samples[i].needle) < 0;
-    if (psis[i] == drive.beta()) m.events.emplace_back(m.trajectory[i].t, "tip_at_exit");
-  }
-  m.events.insert(m.events.begin(), std::make_pair(t0, std::string("pre_drive")));
-  plan.motions.push_back(std::move(m));
+  for (size_t i = 0; i < made.trajectory.size(); ++i)
+    if (psis[i] == drive.beta()) made.events.emplace_back(made.trajectory[i].t, "tip_at_exit");
+  made.events.insert(made.events.begin(),
+                     std::make_pair(made.trajectory.front().t, std::string("pre_drive")));
+}
+
+void appendTipHandoff(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& drive,
+                      const HeldBy& driver, const HeldBy& puller, const HandoffRoute& route,
+                      const VelocityLimits& limits) {
+  const Pose at = drive.needleAt(drive.psiEnd());
+  std::vector<WorldSample> samples;
+  if (mp.handoff(at, driver, puller, &samples, route, nullptr, &drive) != MotionFailure::kNone)
+    throw std::runtime_error("the throw's tip handoff cannot be made for these holders");
+  Motion m = onCircle(Motion::Type::kTipHandoff, drive);
+  m.held = m.receiver = puller;
+  m.giver = driver;
+  Motion& made = appendOnCircle(plan, mp, std::move(m), samples, HybridState{at, puller}, limits);
+  double first = -1, last = -1;
+  for (const TrajectorySample& s : made.trajectory)
+    if (s.grasp[0] >= 0 && s.grasp[1] >= 0) {
+      if (first < 0) first = s.t;
+      last = s.t;
+    }
+  if (first >= 0) made.events.emplace_back(0.5 * (first + last), "tip_handoff");
+}
+
+void appendPull(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& drive,
+                const HeldBy& puller, const VelocityLimits& limits) {
+  std::vector<WorldSample> samples;
+  if (mp.pull(drive, puller, &samples) != MotionFailure::kNone)
+    throw std::runtime_error("the throw's pull cannot be made for this holder");
+  Motion m = onCircle(Motion::Type::kPull, drive);
+  m.held = puller;
+  Motion& made = appendOnCircle(plan, mp, std::move(m), samples,
+                                HybridState{samples.back().needle, puller}, limits);
+  made.events.emplace_back(made.trajectory.back().t, "pulled");
 }
 
 }  // namespace nr

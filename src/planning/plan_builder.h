@@ -1,5 +1,6 @@
 // Owns turning a hybrid path into an executable plan: each step becomes a transfer or a handoff
-// whose world samples (from MotionPrimitives) are timed under per-joint velocity limits.
+// whose world samples (from MotionPrimitives) are timed under per-joint velocity limits; and
+// appending the motions that follow the needle's circle (a drive, a tip handoff, a pull).
 #pragma once
 
 #include "core/plan.h"
@@ -19,14 +20,31 @@ struct VelocityLimits {
 // not come from a successful check with the same primitives).
 Plan buildPlan(const MotionPrimitives& mp, const PlanningResult& result, const std::string& scene,
                const VelocityLimits& limits = {});
+// The same, appended to a plan that ends where the path starts (its first waypoint is the
+// plan's last); the plan's counts and planning time grow by the result's.
+void appendRegrasp(Plan& plan, const MotionPrimitives& mp, const PlanningResult& result,
+                   const VelocityLimits& limits = {});
 
-// Appends a stitch's drive to a plan that ends at its pre-drive pose, held by `holder`: the
-// drive's samples (MotionPrimitives::drive), timed from the plan's end, a waypoint where the
-// drive ends, samples with part of the needle below the surface marked `needle_in_tissue`, and
-// key-frame events at the pre-drive pose and where the tip comes out at the exit. Throws
-// std::runtime_error when the drive cannot be made (it was not checked with these primitives).
+// Motions with the needle on a drive's circle, appended to a plan that ends where they start,
+// timed from its end, each ending at a new waypoint, with samples where part of the needle is
+// below the surface marked `needle_in_tissue`. Each throws std::runtime_error when the motion
+// cannot be made (it was not checked with these primitives).
+//
+// A stitch's drive by `holder` from its pre-drive pose, with key-frame events at the pre-drive
+// pose ("pre_drive") and where the tip comes out at the exit ("tip_at_exit").
 void appendDrive(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& drive,
                  const HeldBy& holder, const VelocityLimits& limits = {});
+// A throw's tip handoff where the drive ends (MotionPrimitives::handoff with the needle in the
+// tissue), along `route`, with an event where both hold ("tip_handoff").
+void appendTipHandoff(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& drive,
+                      const HeldBy& driver, const HeldBy& puller, const HandoffRoute& route,
+                      const VelocityLimits& limits = {});
+// A throw's pull by `puller` (MotionPrimitives::pull), with an event at its end ("pulled").
+void appendPull(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& drive,
+                const HeldBy& puller, const VelocityLimits& limits = {});
+
+// When the plan's last motion ends (0 for none).
+double endTime(const Plan& plan);
 
 // Adds time stamps to world samples, starting at t0; returns the samples as trajectory samples.
 std::vector<TrajectorySample> timeSamples(const std::vector<WorldSample>& samples, double t0,

@@ -1,5 +1,6 @@
 #include "rendering/execution_video.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 
@@ -15,6 +16,7 @@ ExecutionVideo::ExecutionVideo(const Plan& plan, OffscreenRenderer& renderer, Vi
   for (const Motion& m : plan.motions) {
     Motion brief;
     brief.type = m.type;
+    brief.throw_number = m.throw_number;
     if (!m.trajectory.empty()) brief.trajectory = {m.trajectory.front(), m.trajectory.back()};
     motions_.motions.push_back(std::move(brief));
   }
@@ -48,14 +50,21 @@ std::string ExecutionVideo::caption(const Plan& plan, double t, const Trajectory
                       : h1     ? "PSM1 holds"
                       : h2     ? "PSM2 holds"
                                : "no arm holds";
-  char text[160];
+  // A running suture's captions say which throw runs: "throw K/k".
+  int throws = 0;
+  for (const Motion& m : plan.motions) throws = std::max(throws, m.throw_number);
+  char throw_text[32] = "";
+  if (n > 0 && !after && plan.motions[k].throw_number > 0)
+    std::snprintf(throw_text, sizeof(throw_text), "throw %d/%d   ", plan.motions[k].throw_number,
+                  throws);
+  char text[192];
   if (n == 0)
     std::snprintf(text, sizeof(text), "t %.2f s   %s", t, holds);
   else if (after)
     std::snprintf(text, sizeof(text), "t %.2f s   done (%zu motions), settling   %s", t, n, holds);
   else
-    std::snprintf(text, sizeof(text), "t %.2f s   motion %zu/%zu %s   %s", t, k + 1, n,
-                  plan.motions[k].typeName(), holds);
+    std::snprintf(text, sizeof(text), "t %.2f s   %smotion %zu/%zu %s   %s", t, throw_text, k + 1,
+                  n, plan.motions[k].typeName(), holds);
   return text;
 }
 

@@ -1,7 +1,8 @@
 // Owns filming an execution: one frame every 1/fps of playback (speed x that of simulated
-// time), each captioned with the simulated time, the motion under way (k/n and its type) and
-// who holds the needle, handed to the encoder as it is rendered. Rendering at the video's rate,
-// not at every physics step, is what keeps a 16 s execution to seconds of rendering.
+// time), each captioned with the simulated time, the throw under way in a running suture
+// (throw K/k), the motion under way (k/n and its type) and who holds the needle, handed to the
+// encoder as it is rendered. Rendering at the video's rate, not at every physics step, is what
+// keeps a 16 s execution to seconds of rendering.
 #pragma once
 
 #include <mujoco/mujoco.h>

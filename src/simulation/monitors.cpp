@@ -46,6 +46,9 @@ void NeedleMonitor::judge(Verdict& v) const {
 }
 
 void HoldMonitor::step(const StepView& v) {
+  const int g1 = v.planned.graspOf(1), g2 = v.planned.graspOf(2);
+  if (g1 >= 0 && g2 >= 0 && v.grasps.sector(g1) == v.grasps.sector(g2) && shared_sector_t_ < 0)
+    shared_sector_t_ = v.d->time;
   if (v.welds.on(1) || v.welds.on(2)) return;
   if (first_without_ < 0) first_without_ = v.d->time;
   without_s_ += v.m->opt.timestep;
@@ -56,6 +59,9 @@ void HoldMonitor::weldFailed(int arm, double t) {
 }
 
 void HoldMonitor::judge(Verdict& v) const {
+  if (shared_sector_t_ >= 0)
+    v.failures.push_back("two grippers hold one arc sector at once, first at t = " +
+                         fmt(shared_sector_t_, 4) + " s");
   if (first_without_ >= 0)
     v.failures.push_back("no gripper held the needle for " + fmt(without_s_, 3) +
                          " s, first at t = " + fmt(first_without_, 4) + " s");
@@ -155,16 +161,53 @@ void FinalGraspMonitor::judge(Verdict& v) const {
 
 namespace nr {
 
-StitchMonitor::StitchMonitor(const Plan& plan, double tolerance_m) : tol_(tolerance_m) {
+StitchMonitor::StitchMonitor(const Plan& plan, double tolerance_m, double pulled_m)
+    : tol_(tolerance_m), pulled_m_(pulled_m) {
   for (const Motion& m : plan.motions) {
-    if (m.type != Motion::Type::kDrive || m.trajectory.empty()) continue;
-    try {
-      drive_ = std::make_unique<NeedleDrive>(m.stitch, kNeedleRadius);
-    } catch (const std::invalid_argument&) {
-      bad_drive_ = true;  // the plan checker says why
+    if (!m.inTissue() || m.trajectory.empty()) continue;
+    const double from = m.trajectory.front().t, to = m.trajectory.back().t;
+    if (m.type == Motion::Type::kDrive) {
+      Throw w;
+      w.number = m.throw_number;
+      try {
+        w.drive = std::make_unique<NeedleDrive>(m.stitch, kNeedleRadius, m.psi_out);
+      } catch (const std::invalid_argument&) {
+        bad_drive_ = true;  // the plan checker says why
+        continue;
+      }
+      w.drive_from = from;
+      w.drive_to = to;
+      throws_.push_back(std::move(w));
+    } else if (!throws_.empty()) {  // the tip handoff and the pull of the throw before
+      Throw& w = throws_.back();
+      if (w.pull_to < 0) w.pull_from = from;
+      w.pull_to = to;
+      w.pulled |= m.type == Motion::Type::kPull;
     }
-    drive_from_ = m.trajectory.front().t;
-    break;
+  }
+}
+
+void StitchMonitor::measureInTissue(Throw& w, const Pose& needle, const TissuePad& pad, double t) {
+  const bool driving = t <= w.drive_to;
+  if (driving) {
+    const Eigen::Vector3d tip = needle * Eigen::Vector3d(-kNeedleRadius, 0, 0);
+    w.entry = std::min(w.entry, (tip - w.drive->stitch().entry).norm());
+    w.exit = std::min(w.exit, (tip - w.drive->stitch().exit).norm());
+  }
+  // The needle's points below the surface, every 2 deg of arc (0.4 mm apart).
+  constexpr int kPoints = 91;
+  double& worst = driving ? w.off : w.pull_off;
+  double& worst_t = driving ? w.off_t : w.pull_off_t;
+  for (int i = 0; i < kPoints; ++i) {
+    const double a = NeedleDrive::kPi * i / (kPoints - 1);
+    const Eigen::Vector3d p =
+        needle * Eigen::Vector3d(kNeedleRadius * std::cos(a), kNeedleRadius * std::sin(a), 0);
+    if (pad.height(p) >= 0) continue;
+    const double off = w.drive->offCircle(p);
+    if (off > worst) {
+      worst = off;
+      worst_t = t;
+    }
   }
 }
 
@@ -173,31 +216,62 @@ void StitchMonitor::step(const StepView& v) {
   if (!pad) return;
   const Pose needle = bodyPose(v.d, v.scene.needleBody());
   const double t = v.d->time;
-  if (!drive_ || t < drive_from_) {
-    // Touching is entering: the wire's surface below the top plane.
-    const double depth = -pad->needleHeight(needle);
-    if (depth > deepest_) {
-      deepest_ = depth;
-      deepest_t_ = t;
-    }
+  for (size_t i = 0; i < throws_.size(); ++i) {
+    Throw& w = throws_[i];
+    // A stitch's last drive leaves the needle in the tissue: it may stay there to the end.
+    const bool last_open = !w.pulled && i + 1 == throws_.size();
+    const double until =
+        last_open ? std::numeric_limits<double>::infinity() : std::max(w.drive_to, w.pull_to);
+    if (w.pulled && t >= w.pull_to && std::isnan(w.pulled_height))
+      w.pulled_height = arcLowestHeight(needle, kNeedleRadius, pad->top, pad->normal);
+    if (t < w.drive_from || t > until) continue;
+    measureInTissue(w, needle, *pad, t);
     return;
   }
-  const Eigen::Vector3d tip = needle * Eigen::Vector3d(-kNeedleRadius, 0, 0);
-  entry_ = std::min(entry_, (tip - drive_->stitch().entry).norm());
-  exit_ = std::min(exit_, (tip - drive_->stitch().exit).norm());
-  // The needle's points below the surface, every 2 deg of arc (0.4 mm apart).
-  constexpr int kPoints = 91;
-  for (int i = 0; i < kPoints; ++i) {
-    const double a = NeedleDrive::kPi * i / (kPoints - 1);
-    const Eigen::Vector3d p =
-        needle * Eigen::Vector3d(kNeedleRadius * std::cos(a), kNeedleRadius * std::sin(a), 0);
-    if (pad->height(p) >= 0) continue;
-    const double off = drive_->offCircle(p);
-    if (off > off_) {
-      off_ = off;
-      off_t_ = t;
-    }
+  // Touching is entering: the wire's surface below the top plane.
+  const double depth = -pad->needleHeight(needle);
+  if (depth > deepest_) {
+    deepest_ = depth;
+    deepest_t_ = t;
   }
+}
+
+void StitchMonitor::judgeThrow(const Throw& w, Verdict& v) const {
+  const std::string who = w.number > 0 ? "throw " + std::to_string(w.number) + ": " : "";
+  const size_t before = v.failures.size();
+  const std::string limit = " (limit " + fmt(tol_ * 1000) + " mm)";
+  if (w.entry > tol_)
+    v.failures.push_back(who + "the needle tip misses the entry point by " + fmt(w.entry * 1000) +
+                         " mm" + limit);
+  if (w.exit > tol_)
+    v.failures.push_back(who + "the needle tip misses the exit point by " + fmt(w.exit * 1000) +
+                         " mm" + limit);
+  if (w.off > tol_)
+    v.failures.push_back(who + "the needle strays " + fmt(w.off * 1000) +
+                         " mm from its drive circle below the surface at t = " + fmt(w.off_t, 4) +
+                         " s" + limit);
+  if (w.pull_off > tol_)
+    v.failures.push_back(who + "the needle strays " + fmt(w.pull_off * 1000) +
+                         " mm from its circle below the surface while it is taken and pulled, at "
+                         "t = " +
+                         fmt(w.pull_off_t, 4) + " s" + limit);
+  const bool pulled_out = w.pulled && w.pulled_height >= pulled_m_;
+  if (w.pulled && !pulled_out)
+    v.failures.push_back(who + "the pull leaves the needle's lowest point " +
+                         fmt(w.pulled_height * 1000) + " mm above the pad (it must be out, " +
+                         fmt(pulled_m_ * 1000) + " mm above)");
+  Verdict::Throw out;
+  out.number = w.number;
+  out.entry_error_mm = w.entry * 1000;
+  out.exit_error_mm = w.exit * 1000;
+  out.max_off_circle_mm = w.off * 1000;
+  if (w.pulled) {
+    out.pull_max_off_circle_mm = w.pull_off * 1000;
+    out.pulled_height_mm = w.pulled_height * 1000;
+  }
+  out.pulled_out = pulled_out;
+  out.verified = v.failures.size() == before;
+  v.throws.push_back(out);
 }
 
 void StitchMonitor::judge(Verdict& v) const {
@@ -205,20 +279,12 @@ void StitchMonitor::judge(Verdict& v) const {
     v.failures.push_back("the needle enters the tissue pad outside a drive (" +
                          fmt(deepest_ * 1000) + " mm deep at t = " + fmt(deepest_t_, 4) + " s)");
   if (bad_drive_) v.failures.push_back("the plan's drive is not a stitch the needle can make");
-  if (!drive_) return;
-  v.entry_error_mm = entry_ * 1000;
-  v.exit_error_mm = exit_ * 1000;
-  v.max_off_circle_mm = off_ * 1000;
-  if (entry_ > tol_)
-    v.failures.push_back("the needle tip misses the entry point by " + fmt(entry_ * 1000) +
-                         " mm (limit " + fmt(tol_ * 1000) + " mm)");
-  if (exit_ > tol_)
-    v.failures.push_back("the needle tip misses the exit point by " + fmt(exit_ * 1000) +
-                         " mm (limit " + fmt(tol_ * 1000) + " mm)");
-  if (off_ > tol_)
-    v.failures.push_back("the needle strays " + fmt(off_ * 1000) +
-                         " mm from its drive circle below the surface at t = " + fmt(off_t_, 4) +
-                         " s (limit " + fmt(tol_ * 1000) + " mm)");
+  for (const Throw& w : throws_) judgeThrow(w, v);
+  if (throws_.empty()) return;
+  // A stitch's errors (the first throw's), as the report's stitch section gives them.
+  v.entry_error_mm = v.throws.front().entry_error_mm;
+  v.exit_error_mm = v.throws.front().exit_error_mm;
+  v.max_off_circle_mm = v.throws.front().max_off_circle_mm;
 }
 
 }  // namespace nr

@@ -1,17 +1,20 @@
 // Owns the verifier's checks, one small class each, watching every step of a run:
 //   NeedleMonitor      the needle stays within 1 mm / 2 deg of where the plan puts it (FK of the
 //                      commanded holder joints times its grasp), else it was dropped;
-//   HoldMonitor        a weld holds the needle at every instant, and every planned grasp takes;
+//   HoldMonitor        a weld holds the needle at every instant, every planned grasp takes, and
+//                      never two grippers in one arc sector;
 //   ContactMonitor     no contact but the needle with the jaws of an arm that holds it or is in
 //                      its grasp zone;
 //   SaturationMonitor  no servo at its force limit;
 //   TrackingMonitor    the commanded against the simulated tool tips (measured, not judged);
 //   FinalGraspMonitor  at the end, the goal arm holds the needle in the goal grasp, within
 //                      0.5 mm / 1 deg, and the needle is at the goal pose, within as much;
-//   StitchMonitor      in a scene with a tissue pad: the needle never in the pad before a drive;
-//                      in a drive, the executed tip passes within 0.5 mm of the entry and the
-//                      exit, and no needle point below the surface strays more than 0.5 mm from
-//                      the drive circle. (Instruments touching the pad are contacts, above.)
+//   StitchMonitor      in a scene with a tissue pad: the needle in the pad only in a drive, a
+//                      tip handoff or a pull (and after a stitch's last drive); in a drive, the
+//                      executed tip passes within 0.5 mm of the entry and the exit; no needle
+//                      point below the surface strays more than 0.5 mm from the circle; a
+//                      throw's pull leaves every point 2 mm above the pad. (Instruments
+//                      touching the pad are contacts, above.)
 #pragma once
 
 #include <limits>
@@ -52,6 +55,7 @@ class HoldMonitor : public Monitor {
 
  private:
   double without_s_ = 0, first_without_ = -1;
+  double shared_sector_t_ = -1;  // when both held one sector first
   std::vector<std::string> failed_;
 };
 
@@ -121,18 +125,29 @@ class FinalGraspMonitor : public Monitor {
 
 class StitchMonitor : public Monitor {
  public:
-  // The plan's first drive (none: only the needle kept out of the pad is checked).
-  explicit StitchMonitor(const Plan& plan, double tolerance_m = 0.0005);
+  // The plan's drives, tip handoffs and pulls (none: only the needle kept out of the pad is
+  // checked). The pull must leave every needle point `pulled_m` above the pad.
+  explicit StitchMonitor(const Plan& plan, double tolerance_m = 0.0005, double pulled_m = 0.002);
   void step(const StepView& v) override;
   void judge(Verdict& v) const override;
-  // The plan's drive, if any (its circle the executed needle is held to).
-  const NeedleDrive* drive() const { return drive_.get(); }
 
  private:
-  std::unique_ptr<NeedleDrive> drive_;
-  double drive_from_ = 0, tol_;
-  double deepest_ = 0, deepest_t_ = -1;  // the needle in the pad before the drive
-  double entry_ = std::numeric_limits<double>::infinity(), exit_ = entry_, off_ = 0, off_t_ = 0;
+  // One throw (a stitch's drive is throw 0): its circle, when its drive, tip handoff and pull
+  // run, and what was measured.
+  struct Throw {
+    int number = 0;
+    std::unique_ptr<NeedleDrive> drive;
+    double drive_from = 0, drive_to = 0, pull_from = 0, pull_to = -1;
+    bool pulled = false;  // it has a pull (a suture's throw)
+    double entry = std::numeric_limits<double>::infinity(), exit = entry;
+    double off = 0, off_t = 0, pull_off = 0, pull_off_t = 0;
+    double pulled_height = std::numeric_limits<double>::quiet_NaN();
+  };
+  void measureInTissue(Throw& w, const Pose& needle, const TissuePad& pad, double t);
+  void judgeThrow(const Throw& w, Verdict& v) const;
+  std::vector<Throw> throws_;
+  double tol_, pulled_m_;
+  double deepest_ = 0, deepest_t_ = -1;  // the needle in the pad outside the throws
   bool bad_drive_ = false;
 };
 

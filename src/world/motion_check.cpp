@@ -139,6 +139,7 @@ WorldSample between(const World& world, const WorldSample& a, const WorldSample&
   if (a.drive && a.drive == b.drive) {
     s.drive = a.drive;
     s.drive_step = true;
+    s.lifting = a.lifting && b.lifting;
   }
   return s;
 }

@@ -35,12 +35,13 @@ MotionFailure MotionPrimitives::transfer(const Pose& a, const Pose& b, const Hel
 
 MotionFailure MotionPrimitives::handoff(const Pose& needle, const HeldBy& giver,
                                         const HeldBy& receiver, std::vector<WorldSample>* out,
-                                        const HandoffRoute& route, HandoffLayout* layout) const {
+                                        const HandoffRoute& route, HandoffLayout* layout,
+                                        const NeedleDrive* in_tissue) const {
   const bool reverse = receiver.arm < giver.arm;
   const size_t first = out->size();
   const MotionFailure f = appendMaybeReversed(out, reverse, [&] {
-    return reverse ? handoffFrom(needle, receiver, giver, out, route, layout)
-                   : handoffFrom(needle, giver, receiver, out, route, layout);
+    return reverse ? handoffFrom(needle, receiver, giver, out, route, layout, in_tissue)
+                   : handoffFrom(needle, giver, receiver, out, route, layout, in_tissue);
   });
   if (layout && reverse && f == MotionFailure::kNone) {
     // Ranges counted from the first sample, then mirrored with the samples.
@@ -54,15 +55,16 @@ MotionFailure MotionPrimitives::handoff(const Pose& needle, const HeldBy& giver,
   return f;
 }
 
-MotionFailure MotionPrimitives::drive(const NeedleDrive& d, const HeldBy& holder,
-                                      std::vector<WorldSample>* out, size_t* failed_at) const {
+MotionFailure MotionPrimitives::holdAlong(const std::vector<Pose>& poses, const HeldBy& holder,
+                                          const NeedleDrive* drive, bool lifting,
+                                          std::vector<WorldSample>* out, size_t* failed_at) const {
   const int h = holder.arm;
-  const std::vector<double> psis = d.samplePsis();
   const size_t first = out->size();
-  for (size_t i = 0; i < psis.size(); ++i) {
+  for (size_t i = 0; i < poses.size(); ++i) {
     WorldSample s;
-    s.needle = d.needleAt(psis[i]);
-    s.drive = &d;
+    s.needle = poses[i];
+    s.drive = drive;
+    s.lifting = lifting;
     const IkResult ik = ctx_.holdingJoints(holder.arm, s.needle, holder.grasp);
     MotionFailure f = MotionFailure::kNone;
     if (!ik.ok())
@@ -78,6 +80,18 @@ MotionFailure MotionPrimitives::drive(const NeedleDrive& d, const HeldBy& holder
     out->push_back(s);
   }
   return MotionFailure::kNone;
+}
+
+MotionFailure MotionPrimitives::drive(const NeedleDrive& d, const HeldBy& holder,
+                                      std::vector<WorldSample>* out, size_t* failed_at) const {
+  std::vector<Pose> poses;
+  for (double psi : d.samplePsis()) poses.push_back(d.needleAt(psi));
+  return holdAlong(poses, holder, &d, false, out, failed_at);
+}
+
+MotionFailure MotionPrimitives::pull(const NeedleDrive& d, const HeldBy& holder,
+                                     std::vector<WorldSample>* out, size_t* failed_at) const {
+  return holdAlong(d.pullPoses(), holder, &d, true, out, failed_at);
 }
 
 IkResult MotionPrimitives::preGrasp(const HeldBy& who, const Pose& needle) const {
@@ -175,8 +189,8 @@ bool MotionPrimitives::approachPath(const HeldBy& who, const Joints& at_grasp,
 
 MotionFailure MotionPrimitives::handoffFrom(const Pose& needle, const HeldBy& giver,
                                             const HeldBy& receiver, std::vector<WorldSample>* out,
-                                            const HandoffRoute& route,
-                                            HandoffLayout* layout) const {
+                                            const HandoffRoute& route, HandoffLayout* layout,
+                                            const NeedleDrive* in_tissue) const {
   if (!isLegalHandoff(ctx_.grasps, giver, receiver)) return MotionFailure::kIllegalHandoff;
   const IkResult gq = ctx_.holdingJoints(giver.arm, needle, giver.grasp);
   const IkResult rq = ctx_.holdingJoints(receiver.arm, needle, receiver.grasp);
@@ -190,24 +204,26 @@ MotionFailure MotionPrimitives::handoffFrom(const Pose& needle, const HeldBy& gi
     return MotionFailure::kUnreachable;
   std::reverse(away.begin(), away.end());
   away_zone = away.size() - away_zone;
-  handoffSamples(needle, giver, gq.q, receiver, in, in_zone, away, away_zone, out, layout);
+  WorldSample first;
+  first.needle = needle;
+  first.drive = in_tissue;
+  first.joints(giver.arm) = gq.q;
+  first.graspOf(giver.arm) = giver.grasp;
+  handoffSamples(first, giver, receiver, in, in_zone, away, away_zone, out, layout);
   return MotionFailure::kNone;
 }
 
-void MotionPrimitives::handoffSamples(const Pose& needle, const HeldBy& giver,
-                                      const Joints& giver_q, const HeldBy& receiver,
-                                      const std::vector<Joints>& in, size_t in_zone,
-                                      const std::vector<Joints>& away, size_t away_zone,
-                                      std::vector<WorldSample>* out, HandoffLayout* layout) const {
+void MotionPrimitives::handoffSamples(const WorldSample& start, const HeldBy& giver,
+                                      const HeldBy& receiver, const std::vector<Joints>& in,
+                                      size_t in_zone, const std::vector<Joints>& away,
+                                      size_t away_zone, std::vector<WorldSample>* out,
+                                      HandoffLayout* layout) const {
   const int g = giver.arm, r = receiver.arm;
   // Jaws open only at the pre-grasp and close again there on the way out: open jaws are wider
   // than the wrist, and moving them through the workspace only risks the other instrument.
   const double open = PsmKinematics::kJawApproach;
   const int jaw_steps = std::max(1, static_cast<int>(std::ceil(open / res_.max_jaw_step)));
-  WorldSample s;
-  s.needle = needle;
-  s.joints(g) = giver_q;
-  s.graspOf(g) = giver.grasp;
+  WorldSample s = start;  // the giver holding, the receiver at home
   s.joints(r) = PsmKinematics::home();
   const size_t first = out->size();
   out->push_back(s);

@@ -61,15 +61,22 @@ class MotionPrimitives {
   // B -> A are the same samples in opposite order, bit for bit.
   MotionFailure transfer(const Pose& a, const Pose& b, const HeldBy& held,
                          std::vector<WorldSample>* out) const;
+  // `in_tissue`: a tip handoff's, whose needle stays in the tissue on that drive's circle.
   MotionFailure handoff(const Pose& needle, const HeldBy& giver, const HeldBy& receiver,
                         std::vector<WorldSample>* out, const HandoffRoute& route = {},
-                        HandoffLayout* layout = nullptr) const;
+                        HandoffLayout* layout = nullptr,
+                        const NeedleDrive* in_tissue = nullptr) const;
   // A needle drive (a stitch): the holder at the joints that hold the needle at each of the
   // drive's angles (NeedleDrive::samplePsis, at most 1 deg apart: the needle's points move at
   // most 0.21 mm), the other arm at home; every sample is the drive's (it may be in the tissue
   // pad, on the circle). `*failed_at`, on failure: the index of the first angle it failed at.
   MotionFailure drive(const NeedleDrive& d, const HeldBy& holder, std::vector<WorldSample>* out,
                       size_t* failed_at = nullptr) const;
+  // A throw's pull: the holder at the joints that hold the needle at each of its pull poses
+  // (NeedleDrive::pullPoses: on around the circle, then up along the normal), the other arm at
+  // home; every sample is the drive's, lifting (world_sample.h). `*failed_at` as for drive().
+  MotionFailure pull(const NeedleDrive& d, const HeldBy& holder, std::vector<WorldSample>* out,
+                     size_t* failed_at = nullptr) const;
   // The joints of `who` at its pre-grasp for holding the needle at `needle`.
   IkResult preGrasp(const HeldBy& who, const Pose& needle) const;
   // The straight joint-space line from a to b at the resolution (1 deg / 1 mm), both ends
@@ -97,7 +104,11 @@ class MotionPrimitives {
                              std::vector<WorldSample>* out) const;
   MotionFailure handoffFrom(const Pose& needle, const HeldBy& giver, const HeldBy& receiver,
                             std::vector<WorldSample>* out, const HandoffRoute& route,
-                            HandoffLayout* layout) const;
+                            HandoffLayout* layout, const NeedleDrive* in_tissue) const;
+  // The holder at the joints that hold the needle at each pose, continuing from the last.
+  MotionFailure holdAlong(const std::vector<Pose>& poses, const HeldBy& holder,
+                          const NeedleDrive* drive, bool lifting, std::vector<WorldSample>* out,
+                          size_t* failed_at) const;
   bool cartesianPath(int arm, const Pose& a, const Pose& b, std::vector<Joints>* out) const;
   // One arm's way from home to its grasp (home, through the route's waypoints, to the
   // pre-grasp in joint space, then along the tool axis to the grasp), appended to `path`;
@@ -106,10 +117,10 @@ class MotionPrimitives {
                     std::vector<Joints>* path, size_t* zone) const;
   // The samples of a handoff whose receiver comes in along `in` and whose giver goes out along
   // `out` (both paths computed), with where each arm's free path lies in `layout`.
-  void handoffSamples(const Pose& needle, const HeldBy& giver, const Joints& giver_q,
-                      const HeldBy& receiver, const std::vector<Joints>& in, size_t in_zone,
-                      const std::vector<Joints>& out, size_t out_zone,
-                      std::vector<WorldSample>* samples, HandoffLayout* layout) const;
+  void handoffSamples(const WorldSample& first, const HeldBy& giver, const HeldBy& receiver,
+                      const std::vector<Joints>& in, size_t in_zone, const std::vector<Joints>& out,
+                      size_t out_zone, std::vector<WorldSample>* samples,
+                      HandoffLayout* layout) const;
   bool continuous(const Joints& a, const Joints& b) const;
   const World& ctx_;
   MotionResolution res_;

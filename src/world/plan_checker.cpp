@@ -19,10 +19,6 @@ constexpr double kSameSample = 1e-9;
 
 using Fail = std::function<void(const std::string& kind, const std::string& sentence)>;
 
-std::string holderName(const HeldBy& h) {
-  return "PSM" + std::to_string(h.arm) + " grasp " + std::to_string(h.grasp);
-}
-
 std::string distance(const Pose& a, const Pose& b) {
   std::ostringstream s;
   s.precision(3);
@@ -61,7 +57,7 @@ std::string sampleDifference(const TrajectorySample& a, const TrajectorySample& 
 }
 
 bool joinsItsHolders(const Motion& m, const HeldBy& a, const HeldBy& b) {
-  if (m.type == Motion::Type::kHandoff) return m.giver == a && m.receiver == b;
+  if (m.isHandoff()) return m.giver == a && m.receiver == b;
   return m.held == a && m.held == b;
 }
 
@@ -153,9 +149,9 @@ void SampleRecheck::gather(const Plan& plan) {
   for (size_t mi = 0; mi < plan.motions.size(); ++mi) {
     const Motion& m = plan.motions[mi];
     const NeedleDrive* drive = nullptr;
-    if (m.type == Motion::Type::kDrive) {
+    if (m.inTissue()) {
       try {
-        drives_.push_back(std::make_unique<NeedleDrive>(m.stitch, kNeedleRadius));
+        drives_.push_back(std::make_unique<NeedleDrive>(m.stitch, kNeedleRadius, m.psi_out));
         drive = drives_.back().get();
       } catch (const std::invalid_argument& e) {
         fail_("drive",
@@ -165,6 +161,7 @@ void SampleRecheck::gather(const Plan& plan) {
     for (const TrajectorySample& s : m.trajectory) {
       all_.push_back(worldSampleOf(world_, s));
       all_.back().drive = drive;
+      all_.back().lifting = drive && m.type == Motion::Type::kPull;
     }
   }
 }
@@ -312,6 +309,68 @@ void checkStitch(const World& world, const Plan& plan, const PlanTarget& target,
     fail("stitch", "the drive does not reach its end (the tip 0.5 rad past the exit): " + to);
 }
 
+bool allows(int arm, int grasp, const HeldBy& h) {
+  return (arm == 0 || h.arm == arm) && (grasp < 0 || h.grasp == grasp);
+}
+
+// What is wrong with a throw's drive, tip handoff and pull against its goal ("" when nothing).
+std::string throwFault(const World& world, const Motion& drive, const Motion& tip,
+                       const Motion& pull, const ThrowGoal& goal, const PlanTargetTolerances& tol) {
+  for (const Motion* m : {&drive, &tip, &pull})
+    if (!sameStitch(m->stitch, goal.spec, tol.stitch_m) || m->psi_out != drive.psi_out)
+      return std::string("its ") + m->typeName() + " is not for the throw's stitch";
+  if (!allows(goal.driver_arm, goal.driver_grasp, drive.held))
+    return "its driver, " + holderName(drive.held) + ", is not one the throw allows";
+  if (!allows(goal.puller_arm, goal.puller_grasp, pull.held))
+    return "its puller, " + holderName(pull.held) + ", is not one the throw allows";
+  if (!(tip.giver == drive.held && tip.receiver == pull.held))
+    return "its tip handoff is not from the driver to the puller";
+  const NeedleDrive d(goal.spec, kNeedleRadius, drive.psi_out);
+  if (!d.usable(world.grasps[drive.held.grasp].params.arc) ||
+      !d.usableTip(world.grasps[pull.held.grasp].params.arc))
+    return "a grasp of it would put its jaws in the tissue";
+  const std::pair<const TrajectorySample*, HybridState> ends[] = {
+      {&drive.trajectory.front(), {d.needleAt(d.psiStart()), drive.held}},
+      {&drive.trajectory.back(), {d.needleAt(d.psiEnd()), drive.held}},
+      {&tip.trajectory.back(), {d.needleAt(d.psiEnd()), pull.held}},
+      {&pull.trajectory.back(), {d.pulledPose(), pull.held}}};
+  const char* what[] = {"its drive does not start at the pre-drive pose",
+                        "its drive does not reach its end", "its tip handoff moves the needle",
+                        "its pull does not take the needle out of the tissue"};
+  for (size_t i = 0; i < 4; ++i) {
+    const std::string off = offState(world, *ends[i].first, ends[i].second, tol.m, tol.rad);
+    if (!off.empty()) return std::string(what[i]) + ": " + off;
+  }
+  return "";
+}
+
+// The plan makes every throw of the suture, in order, and nothing else in the tissue.
+void checkSuture(const World& world, const Plan& plan, const PlanTarget& target,
+                 const PlanTargetTolerances& tol, const Fail& fail) {
+  int in_tissue = 0;
+  for (const Motion& m : plan.motions) in_tissue += m.inTissue();
+  if (in_tissue != 3 * static_cast<int>(target.suture.size()))
+    fail("suture",
+         "the plan's motions in the tissue are not one drive, tip handoff and pull for "
+         "each of the suture's " +
+             std::to_string(target.suture.size()) + " throws");
+  for (size_t i = 0; i < target.suture.size(); ++i) {
+    const int number = static_cast<int>(i) + 1;
+    std::vector<const Motion*> tissue;
+    for (const Motion& m : plan.motions)
+      if (m.throw_number == number && m.inTissue()) tissue.push_back(&m);
+    const std::string name = "the plan's throw " + std::to_string(number);
+    if (tissue.size() != 3 || tissue[0]->type != Motion::Type::kDrive ||
+        tissue[1]->type != Motion::Type::kTipHandoff || tissue[2]->type != Motion::Type::kPull) {
+      fail("suture", name + " is not a drive, a tip handoff and a pull");
+      continue;
+    }
+    const std::string why =
+        throwFault(world, *tissue[0], *tissue[1], *tissue[2], target.suture[i], tol);
+    if (!why.empty()) fail("suture", name + ": " + why);
+  }
+}
+
 }  // namespace
 
 PlanCheck checkPlanTarget(const World& world, const Plan& plan, const PlanTarget& target,
@@ -341,11 +400,13 @@ PlanCheck checkPlanTarget(const World& world, const Plan& plan, const PlanTarget
       fail("goal",
            "the plan does not end at the goal (" + holderName(target.goal->held) + "): " + off);
   }
-  bool drives = false;
-  for (const Motion& m : plan.motions) drives |= m.type == Motion::Type::kDrive;
+  bool in_tissue = false;
+  for (const Motion& m : plan.motions) in_tissue |= m.inTissue();
   if (target.stitch)
     checkStitch(world, plan, target, tol, fail);
-  else if (drives)
+  else if (!target.suture.empty())
+    checkSuture(world, plan, target, tol, fail);
+  else if (in_tissue)
     fail("stitch", "the plan drives a stitch, but the problem asks for none");
   return r;
 }

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/plan.h"
+#include "core/problem.h"
 #include "world/world.h"
 
 namespace nr {
@@ -45,6 +46,9 @@ struct PlanTarget {
   std::optional<HybridState> goal;        // the last sample's: where the run must end
   std::optional<StitchSpec> stitch;       // the plan's last motion drives this stitch
   int stitch_arm = 0, stitch_grasp = -1;  // the problem's limits on the driver (0, -1: any)
+  // A running suture's throws, in order: the plan makes each one's drive, tip handoff and pull,
+  // with a driver and a puller the throw allows.
+  std::vector<ThrowGoal> suture;
 };
 
 // How closely a plan's ends must meet its target. The planner makes its first and last samples

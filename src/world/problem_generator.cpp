@@ -43,6 +43,19 @@ Problem ProblemGenerator::generate(int handoffs) {
   return p;
 }
 
+Eigen::Vector3d ProblemGenerator::drawOnPad(const TissuePad& pad, double r) {
+  std::uniform_real_distribution<double> unit(0, 1);
+  // Uniform over the disc: the radius goes as the square root of a uniform draw.
+  const double at_r = r * std::sqrt(unit(rng_));
+  const double at = 2 * M_PI * unit(rng_);
+  return pad.top + at_r * (std::cos(at) * pad.axes.col(0) + std::sin(at) * pad.axes.col(1));
+}
+
+Eigen::Vector3d ProblemGenerator::drawDirection(const TissuePad& pad) {
+  const double dir = 2 * M_PI * std::uniform_real_distribution<double>(0, 1)(rng_);
+  return std::cos(dir) * pad.axes.col(0) + std::sin(dir) * pad.axes.col(1);
+}
+
 Problem ProblemGenerator::generateStitch(const StitchDrawParams& params) {
   const std::optional<TissuePad>& pad = ctx_.scene->tissuePad();
   if (!pad) throw std::invalid_argument("the scene has no tissue_pad to stitch");
@@ -52,18 +65,40 @@ Problem ProblemGenerator::generateStitch(const StitchDrawParams& params) {
   p.start = drawState(start_arm, [](int) { return true; });
   std::uniform_real_distribution<double> unit(0, 1);
   const double bite = params.min_bite_m + (params.max_bite_m - params.min_bite_m) * unit(rng_);
-  const double dir = 2 * M_PI * unit(rng_);
-  // Uniform over the disc: the radius goes as the square root of a uniform draw.
-  const double r = (params.within_m - bite / 2) * std::sqrt(unit(rng_));
-  const double at = 2 * M_PI * unit(rng_);
-  const Eigen::Vector3d ex = pad->axes.col(0), ey = pad->axes.col(1);
-  const Eigen::Vector3d mid = pad->top + r * (std::cos(at) * ex + std::sin(at) * ey);
-  const Eigen::Vector3d u = std::cos(dir) * ex + std::sin(dir) * ey;
+  const Eigen::Vector3d u = drawDirection(*pad);
+  const Eigen::Vector3d mid = drawOnPad(*pad, params.within_m - bite / 2);
   StitchGoal g;
   g.spec.entry = mid - bite / 2 * u;
   g.spec.exit = mid + bite / 2 * u;
   g.spec.normal = pad->normal;
   p.stitch = g;
+  p.seed = static_cast<unsigned>(rng_());
+  return p;
+}
+
+Problem ProblemGenerator::generateSuture(const SutureDrawParams& params) {
+  const std::optional<TissuePad>& pad = ctx_.scene->tissuePad();
+  if (!pad) throw std::invalid_argument("the scene has no tissue_pad to suture");
+  Problem p;
+  p.scene = ctx_.scene->path();
+  const int start_arm = std::uniform_int_distribution<int>(1, 2)(rng_);
+  p.start = drawState(start_arm, [](int) { return true; });
+  std::uniform_real_distribution<double> unit(0, 1);
+  SutureGoal::Wound w;
+  w.throws = params.throws;
+  const Eigen::Vector3d d = drawDirection(*pad);
+  const Eigen::Vector3d mid = drawOnPad(*pad, params.within_m);
+  const double spacing =
+      params.min_spacing_m + (params.max_spacing_m - params.min_spacing_m) * unit(rng_);
+  w.bite = params.min_bite_m + (params.max_bite_m - params.min_bite_m) * unit(rng_);
+  const double half = 0.5 * spacing * (params.throws - 1);
+  w.from = mid - half * d;
+  w.to = mid + half * d;
+  SutureGoal g;
+  g.normal = pad->normal;
+  g.wound = w;
+  g.throws = throwsAlong(w, g.normal);
+  p.suture = g;
   p.seed = static_cast<unsigned>(rng_());
   return p;
 }

@@ -27,6 +27,16 @@ struct StitchDrawParams {
   double within_m = 0.020;
 };
 
+// Where random running sutures go (docs/INTERFACES.md, "regrasp-bench --suture"): the wound's
+// direction uniform over the pad's plane, its midpoint uniform over the disc of `within_m`
+// about the pad's centre, the spacing between throws uniform in [min, max], the bite too.
+struct SutureDrawParams {
+  int throws = 4;
+  double min_spacing_m = 0.004, max_spacing_m = 0.008;
+  double min_bite_m = 0.008, max_bite_m = 0.012;
+  double within_m = 0.015;
+};
+
 class ProblemGenerator {
  public:
   ProblemGenerator(const World& ctx, unsigned seed, GeneratorParams params = {});
@@ -35,9 +45,15 @@ class ProblemGenerator {
   // A start held by either arm (as `generate` draws them) and a stitch goal on the scene's tissue
   // pad (std::invalid_argument when it has none); arm and grasp left to the choice.
   Problem generateStitch(const StitchDrawParams& params = {});
+  // A start drawn as for a stitch and a suture goal along a random wound on the pad.
+  Problem generateSuture(const SutureDrawParams& params = {});
 
  private:
   StateSpec drawState(int arm, const std::function<bool(int)>& grasp_ok);
+  // A point uniform over the disc of radius r about the pad's centre, on its top face.
+  Eigen::Vector3d drawOnPad(const TissuePad& pad, double r);
+  // A unit direction uniform over the pad's plane.
+  Eigen::Vector3d drawDirection(const TissuePad& pad);
   const World& ctx_;
   std::mt19937 rng_;
   GeneratorParams params_;

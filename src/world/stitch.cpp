@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 
@@ -31,32 +32,40 @@ std::string rad(double r) {
 
 }  // namespace
 
-NeedleDrive stitchDrive(const World& world, const StitchGoal& goal, const std::string& file) {
+std::string stitchProblem(const World& world, const StitchSpec& s, std::string* field) {
   const std::optional<TissuePad>& pad = world.scene->tissuePad();
-  if (!pad)
-    throw InputError(file, "goal.stitch",
-                     "the scene has no tissue_pad to stitch (use scenes/suture_pad.xml)");
-  const StitchSpec& s = goal.spec;
-  for (const auto& [p, field] :
-       {std::make_pair(s.entry, "goal.stitch.entry"), std::make_pair(s.exit, "goal.stitch.exit")}) {
+  *field = "";
+  if (!pad) return "the scene has no tissue_pad to stitch (use scenes/suture_pad.xml)";
+  for (const auto& [p, name] : {std::make_pair(s.entry, "entry"), std::make_pair(s.exit, "exit")}) {
+    *field = name;
     const double off = pad->height(p);
     if (std::abs(off) > kOnSurface)
-      throw InputError(file, field,
-                       "is " + mm(std::abs(off)) + (off > 0 ? " above" : " below") +
-                           " the tissue pad's surface (it must be within 0.1 mm of it)");
-    if (!pad->onTop(p)) throw InputError(file, field, "lies outside the tissue pad's top face");
+      return "is " + mm(std::abs(off)) + (off > 0 ? " above" : " below") +
+             " the tissue pad's surface (it must be within 0.1 mm of it)";
+    if (!pad->onTop(p)) return "lies outside the tissue pad's top face";
   }
-  if (!(s.normal.norm() > 1e-12)) throw InputError(file, "goal.stitch.normal", "has zero length");
+  *field = "normal";
+  if (!(s.normal.norm() > 1e-12)) return "has zero length";
+  *field = "exit";
   const double bite = (s.exit - s.entry).norm();
-  if (bite < 1e-9) throw InputError(file, "goal.stitch.exit", "is the same point as the entry");
+  if (bite < 1e-9) return "is the same point as the entry";
   if (bite < kMinBite || bite > kMaxBite)
-    throw InputError(file, "goal.stitch.exit",
-                     "the bite (entry to exit) is " + mm(bite) + "; it must be in [6, 20] mm");
+    return "the bite (entry to exit) is " + mm(bite) + "; it must be in [6, 20] mm";
+  *field = "";
   try {
-    return NeedleDrive(s, kNeedleRadius);
+    NeedleDrive(s, kNeedleRadius);
   } catch (const std::invalid_argument& e) {
-    throw InputError(file, "goal.stitch", e.what());
+    return e.what();
   }
+  return "";
+}
+
+NeedleDrive stitchDrive(const World& world, const StitchGoal& goal, const std::string& file) {
+  std::string field;
+  const std::string why = stitchProblem(world, goal.spec, &field);
+  if (!why.empty())
+    throw InputError(file, field.empty() ? "goal.stitch" : "goal.stitch." + field, why);
+  return NeedleDrive(goal.spec, kNeedleRadius);
 }
 
 double jointLimitMargin(const Joints& q) {
@@ -74,15 +83,51 @@ double manipulability(const Joints& q, double length_unit) {
   return std::sqrt(std::max(0.0, (jac * jac.transpose()).determinant()));
 }
 
+namespace {
+
+// A holder's motion along the drive's circle, judged: made (`f`, failing at sample
+// `failed_at`), then the world's one rule over its samples `s`, then its margins. `where(i)`
+// names sample i in a failure.
+DriveCandidate judgeHeld(const World& world, DriveCandidate c, MotionFailure f, size_t failed_at,
+                         std::vector<WorldSample>& s,
+                         const std::function<std::string(size_t)>& where, double radius) {
+  const std::string who = holderName(c.held);
+  if (f != MotionFailure::kNone) {
+    c.reached = failed_at;
+    c.failure = who + " " + where(failed_at) + ": " +
+                (f == MotionFailure::kJointJump ? "its joints jump (an IK branch change)"
+                                                : "it cannot hold the needle there within its "
+                                                  "joint limits");
+    s.clear();
+    return c;
+  }
+  const MotionCheck m = checkMotion(world, s, true);
+  if (!m.ok) {
+    c.reached = m.step;
+    c.failure = who + " " + where(std::min(m.step, s.size() - 1)) + ": " + m.why.describe();
+    s.clear();
+    return c;
+  }
+  c.feasible = true;
+  c.reached = s.size();
+  c.margin = c.manipulability = std::numeric_limits<double>::infinity();
+  for (const WorldSample& x : s) {
+    c.margin = std::min(c.margin, jointLimitMargin(x.joints(c.held.arm)));
+    c.manipulability = std::min(c.manipulability, manipulability(x.joints(c.held.arm), radius));
+  }
+  return c;
+}
+
+}  // namespace
+
 DriveCandidate DriveChecker::check(const NeedleDrive& d, const HeldBy& held,
                                    std::vector<WorldSample>* samples) const {
   DriveCandidate c;
   c.held = held;
-  const std::string who = "PSM" + std::to_string(held.arm) + " grasp " + std::to_string(held.grasp);
   const double arc = world_.grasps[held.grasp].params.arc;
   if (!d.usable(arc)) {
-    c.failure = who + ": its jaws would reach the tissue (grasp arc " + rad(arc) + " + drive " +
-                rad(d.psiEnd()) + " is not below pi - 0.15)";
+    c.failure = holderName(held) + ": its jaws would reach the tissue (grasp arc " + rad(arc) +
+                " + drive " + rad(d.psiEnd()) + " is not below pi - 0.15)";
     return c;
   }
   const std::vector<double> psis = d.samplePsis();
@@ -91,30 +136,35 @@ DriveCandidate DriveChecker::check(const NeedleDrive& d, const HeldBy& held,
   s.clear();
   size_t failed_at = 0;
   const MotionFailure f = mp_.drive(d, held, &s, &failed_at);
-  if (f != MotionFailure::kNone) {
-    c.reached = failed_at;
-    c.failure = who + " at drive angle " + rad(psis[failed_at]) + ": " +
-                (f == MotionFailure::kJointJump ? "its joints jump (an IK branch change)"
-                                                : "it cannot hold the needle there within its "
-                                                  "joint limits");
+  return judgeHeld(
+      world_, c, f, failed_at, s, [&](size_t i) { return "at drive angle " + rad(psis[i]); },
+      d.radius());
+}
+
+DriveCandidate DriveChecker::checkPull(const NeedleDrive& d, const HeldBy& held,
+                                       std::vector<WorldSample>* samples) const {
+  DriveCandidate c;
+  c.held = held;
+  const double arc = world_.grasps[held.grasp].params.arc;
+  if (!d.usableTip(arc)) {
+    c.failure = holderName(held) +
+                ": not a tip grasp, its jaws would reach the tissue (grasp arc " + rad(arc) +
+                " is not above pi - psi_out + 0.15 = " +
+                rad(NeedleDrive::kPi - d.psiOut() + NeedleDrive::kJawKeepOut) + ")";
     return c;
   }
-  const MotionCheck m = checkMotion(world_, s, true);
-  if (!m.ok) {
-    c.reached = m.step;
-    c.failure = who + " at drive angle " + rad(psis[std::min(m.step, psis.size() - 1)]) + ": " +
-                m.why.describe();
-    s.clear();
-    return c;
-  }
-  c.feasible = true;
-  c.reached = s.size();
-  c.margin = c.manipulability = std::numeric_limits<double>::infinity();
-  for (const WorldSample& x : s) {
-    c.margin = std::min(c.margin, jointLimitMargin(x.joints(held.arm)));
-    c.manipulability = std::min(c.manipulability, manipulability(x.joints(held.arm), d.radius()));
-  }
-  return c;
+  size_t turns = 0;
+  const size_t n = d.pullPoses(&turns).size();
+  std::vector<WorldSample> local;
+  std::vector<WorldSample>& s = samples ? *samples : local;
+  s.clear();
+  size_t failed_at = 0;
+  const MotionFailure f = mp_.pull(d, held, &s, &failed_at);
+  auto where = [&](size_t i) {
+    return (i < turns ? "turning the needle out, pull sample " : "lifting it, pull sample ") +
+           std::to_string(i + 1) + " of " + std::to_string(n);
+  };
+  return judgeHeld(world_, c, f, failed_at, s, where, d.radius());
 }
 
 std::vector<DriveCandidate> DriveChecker::rank(const NeedleDrive& d, int arm, int grasp) const {

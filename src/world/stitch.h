@@ -19,12 +19,16 @@ namespace nr {
 // scene, a point off the pad's top face (more than 0.1 mm off its plane, or past its edges),
 // a bite outside [6, 20] mm, entry equal to exit, a normal of zero length.
 NeedleDrive stitchDrive(const World& world, const StitchGoal& goal, const std::string& file);
+// The same rules for any stitch: why it is not one the pad can take ("" when it is), with the
+// field at fault in `*field` ("entry", "exit", "normal", or "" for the stitch as a whole).
+std::string stitchProblem(const World& world, const StitchSpec& spec, std::string* field);
 
+// A holder of a drive (or of a throw's pull), judged.
 struct DriveCandidate {
   HeldBy held;
   bool feasible = false;
-  // Over the drive: the least normalised joint-limit margin, min_j min(q_j - lo_j, hi_j - q_j)
-  // / (hi_j - lo_j); and the least manipulability sqrt(det(J J^T)) of the tool-tip Jacobian
+  // Over the drive (the pull): the least normalised joint-limit margin, min_j min(q_j - lo_j, hi_j
+  // - q_j) / (hi_j - lo_j); and the least manipulability sqrt(det(J J^T)) of the tool-tip Jacobian
   // with positions in needle radii.
   double margin = -std::numeric_limits<double>::infinity(), manipulability = 0;
   size_t reached = 0;   // drive samples made before the first failure (how far it got)
@@ -37,6 +41,11 @@ class DriveChecker {
   // One holder. `samples`, when given and feasible, receives the drive's samples.
   DriveCandidate check(const NeedleDrive& d, const HeldBy& held,
                        std::vector<WorldSample>* samples = nullptr) const;
+  // One holder's pull of a running suture's throw (MotionPrimitives::pull), judged as a drive
+  // is, its margins over the pull: a grasp that is not a tip grasp (NeedleDrive::usableTip) is
+  // refused.
+  DriveCandidate checkPull(const NeedleDrive& d, const HeldBy& held,
+                           std::vector<WorldSample>* samples = nullptr) const;
   // Every holder `arm` (0: both) and `grasp` (-1: any) allow: the feasible ones first, by
   // margin, then manipulability; then the others, furthest first.
   std::vector<DriveCandidate> rank(const NeedleDrive& d, int arm = 0, int grasp = -1) const;

@@ -109,7 +109,14 @@ SampleCheck World::checkRules(const WorldSample& s, double required,
   if (!needleInView(s.needle)) return fail(Fault::kOutOfView);
   if (scene->tissuePad()) {
     if (s.drive) {
-      if (!s.drive_step && !s.drive->onCircle(s.needle)) return fail(Fault::kOffDrive);
+      if (!s.drive_step && !s.drive->onCircle(s.needle)) {
+        if (!s.lifting) return fail(Fault::kOffDrive);
+        r.tissue = scene->tissuePad()->needleHeight(s.needle);
+        if (r.tissue < 0) {
+          r.required = 0;
+          return fail(Fault::kInTissue);
+        }
+      }
     } else {
       r.tissue = scene->tissuePad()->needleHeight(s.needle);
       if (r.tissue < required) {

@@ -21,6 +21,9 @@ struct WorldSample : ArmsState {
   // interpolation's small deviation, which the verifier measures in the executed run).
   const NeedleDrive* drive = nullptr;
   bool drive_step = false;
+  // A pull's lift (with `drive`): the needle leaves the tissue along the normal, off the
+  // circle; it may be within the clearance of the surface, never below it.
+  bool lifting = false;
   AllowedContacts allowed() const {
     AllowedContacts a;
     for (int k = 0; k < 2; ++k) a.jaws_needle[k] = grasp[k] >= 0 || at_needle[k];
