@@ -61,6 +61,7 @@ add_library(nr_core STATIC
   src/grasps/handoff_rules.cpp
   src/core/bench_results.cpp
   src/core/input_file.cpp
+  src/core/problem.cpp
   src/core/worker_pool.cpp)
 target_include_directories(nr_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(nr_core PUBLIC Eigen3::Eigen Threads::Threads)

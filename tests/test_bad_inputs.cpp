@@ -236,7 +236,7 @@ TEST(BadInputTable, ProblemFilesAreRefusedWithExitTwoNamingFileAndField) {
        "goal.suture throw 2: lies 16.00 mm from throw 1"},
       {"suture_bite_short",
        [] { return suture([](json& p) { p["goal"]["suture"]["bite"] = 0.004; }); },
-       "goal.suture throw 1: exit the bite (entry to exit) is 4 mm"},
+       "goal.suture throw 1 exit: the bite (entry to exit) is 4 mm"},
       {"suture_throw_off_pad",
        [] {
          return suture([](json& p) {
@@ -244,7 +244,7 @@ TEST(BadInputTable, ProblemFilesAreRefusedWithExitTwoNamingFileAndField) {
                {"stitches", {{{"entry", {0.0, 0.052, -0.03}}, {"exit", {0.0, 0.042, -0.03}}}}}};
          });
        },
-       "goal.suture throw 1: entry lies outside the tissue pad's top face"},
+       "goal.suture throw 1 entry: lies outside the tissue pad's top face"},
       {"suture_both_forms",
        [] { return suture([](json& p) { p["goal"]["suture"]["stitches"] = json::array(); }); },
        "goal.suture: must give exactly one of"},
@@ -263,6 +263,18 @@ TEST(BadInputTable, ProblemFilesAreRefusedWithExitTwoNamingFileAndField) {
        "goal.suture.throwz"},
       {"suture_without_pad",
        [] { return suture([](json& p) { p["scene"] = defaultScenePath(); }); }, "no tissue_pad"},
+      // A wound whose first three throws the arms can make and whose fourth, up by the pad's
+      // far side, no tip handoff reaches: that throw is named, with why.
+      {"suture_wound_infeasible_throw",
+       [] {
+         return suture([](json& p) {
+           p["goal"]["suture"] = {
+               {"wound", {{"from", {-0.0187, 0.0081, -0.03}}, {"to", {-0.0086, 0.0218, -0.03}}}},
+               {"throws", 4},
+               {"bite", 0.011}};
+         });
+       },
+       "goal.suture throw 4: no (driver, puller) pair on different arms can make this throw"},
       // Its bite runs along x, where no tip grasp of either arm can take the whole pull: the
       // throw is named, with why.
       {"suture_infeasible_throw",

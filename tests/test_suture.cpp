@@ -3,12 +3,17 @@
 // executed and verified with every check measured.
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "core/input_error.h"
 #include "io/paths.h"
+#include "io/plan_file.h"
 #include "io/problem_file.h"
+#include "io/report_file.h"
 #include "pipeline/pipeline.h"
+#include "rendering/execution_video.h"
 #include "scene_fixture.h"
 #include "simulation/timeline.h"
 #include "simulation/verifier.h"
@@ -78,10 +83,10 @@ TEST(NeedlePull, EveryPullSampleKeepsTheNeedleOnTheCircleAndTheTailEndsPastTheEx
   std::uniform_real_distribution<double> dir(0, 2 * kPi), bite(0.006, 0.020), out(0.5, 1.2);
   for (int trial = 0; trial < 40; ++trial) {
     StitchSpec s;
-    const Eigen::Vector3d c(0, 0.01, -0.03), u(std::cos(dir(rng)), std::sin(dir(rng)), 0);
-    const double w = bite(rng);
-    s.entry = c - 0.5 * w * u.normalized();
-    s.exit = c + 0.5 * w * u.normalized();
+    const double angle = dir(rng), w = bite(rng);
+    const Eigen::Vector3d c(0, 0.01, -0.03), u(std::cos(angle), std::sin(angle), 0);
+    s.entry = c - 0.5 * w * u;
+    s.exit = c + 0.5 * w * u;
     const NeedleDrive d(s, kNeedleRadius, out(rng));
     size_t turns = 0;
     const std::vector<Pose> poses = d.pullPoses(&turns);
@@ -152,6 +157,7 @@ TEST_F(SutureTest, ADriverAndAPullerOnTheSameArmAreRefused) {
   HandoffRoute route;
   std::string why;
   EXPECT_FALSE(chooser.tipHandoff(*c.drive, chosen.driver.held, same_arm, 1, &route, &why));
+  EXPECT_NE(why.find("is no handoff: the two hold on one arm"), std::string::npos) << why;
   // And a throw limited to one arm for both is refused, saying why.
   ThrowGoal goal = example().suture->throws.front();
   goal.driver_arm = goal.puller_arm = chosen.driver.held.arm;
@@ -163,6 +169,7 @@ TEST_F(SutureTest, ADriverAndAPullerOnTheSameArmAreRefused) {
     EXPECT_NE(m.find("suture.json: goal.suture throw 2: no (driver, puller) pair"),
               std::string::npos)
         << m;
+    EXPECT_NE(m.find("one arm cannot both drive and pull"), std::string::npos) << m;
   }
 }
 
@@ -209,7 +216,7 @@ TEST_F(SutureTest, APullPushedOffTheCircleIsCaught) {
 TEST_F(SutureTest, APullStoppedBeforeTheTailIsOutIsCaught) {
   Plan plan = *one_->plan;
   Motion& pull = motionOf(plan, Motion::Type::kPull);
-  // Halfway round: the tail is still in the tissue.
+  // A third of the way round: the tail is still in the tissue.
   pull.trajectory.resize(pull.trajectory.size() / 3);
   const WorldSample end = worldSampleOf(world(), pull.trajectory.back());
   plan.waypoints.back().needle = end.needle;
@@ -295,6 +302,139 @@ TEST_F(SutureTest, TheExampleRunsFourThrowsEveryCheckMeasuredAndVerified) {
         found |= l.size() == want.size() + 3 && l.substr(3) == want;
       EXPECT_TRUE(found) << want;
     }
+  // report.json's suture section: every throw, as planned and as executed.
+  const nlohmann::json j = nlohmann::json::parse(reportToJson(report))["suture"];
+  EXPECT_EQ(j["throws_planned"], 4);
+  EXPECT_EQ(j["throws_verified"], 4);
+  ASSERT_EQ(j["throws"].size(), 4u);
+  for (const auto& t : j["throws"]) {
+    EXPECT_GT(t["driver"]["drive_margin"].get<double>(), 0);
+    EXPECT_GT(t["puller"]["pull_margin"].get<double>(), 0);
+    EXPECT_GT(t["pull_max_off_circle_mm"].get<double>(), 0);
+    EXPECT_TRUE(t["pulled_out"].get<bool>());
+  }
+  // Captions say which throw runs: throw 2's drive, halfway.
+  const Motion& drive2 = [&]() -> const Motion& {
+    for (const Motion& m : run.plan->motions)
+      if (m.throw_number == 2 && m.type == Motion::Type::kDrive) return m;
+    throw std::logic_error("no drive of throw 2");
+  }();
+  const TrajectorySample& mid = drive2.trajectory[drive2.trajectory.size() / 2];
+  const std::string caption = ExecutionVideo::caption(*run.plan, mid.t, mid);
+  EXPECT_NE(caption.find("throw 2/4"), std::string::npos) << caption;
+  EXPECT_NE(caption.find("drive"), std::string::npos) << caption;
+}
+
+TEST_F(SutureTest, ThePlanCheckerHoldsEveryThrowToItsGoal) {
+  ASSERT_TRUE(one_->plan);
+  const PlanCheck clean = checkPlanTarget(world(), *one_->plan, one_->target);
+  ASSERT_TRUE(clean.ok) << clean.failures.front();
+  const Motion& drive = motionOf(*one_->plan, Motion::Type::kDrive);
+  const Motion& pull = motionOf(*one_->plan, Motion::Type::kPull);
+  struct Edit {
+    std::string says;
+    std::function<void(Plan&, PlanTarget&)> edit;
+  };
+  const std::vector<Edit> edits = {
+      {"its pull is not for the throw's stitch",
+       [](Plan& p, PlanTarget&) { motionOf(p, Motion::Type::kPull).psi_out = 0.9; }},
+      {"is not for the throw's stitch",
+       [](Plan&, PlanTarget& t) { t.suture[0].spec.entry.x() += 0.001; }},
+      {"its puller, " + holderName(pull.held) + ", is not one the throw allows",
+       [&](Plan&, PlanTarget& t) { t.suture[0].puller_arm = otherArm(pull.held.arm); }},
+      {"its driver, " + holderName(drive.held) + ", is not one the throw allows",
+       [&](Plan&, PlanTarget& t) { t.suture[0].driver_grasp = (drive.held.grasp + 1) % 148; }},
+      {"its tip handoff is not from the driver to the puller",
+       [](Plan& p, PlanTarget&) { motionOf(p, Motion::Type::kTipHandoff).giver.grasp += 1; }},
+      {"the plan's throws are out of order",
+       [](Plan& p, PlanTarget&) { p.motions.front().throw_number = 2; }},
+      {"not one drive, tip handoff and pull for each of the suture's 2 throws",
+       [](Plan&, PlanTarget& t) { t.suture.push_back(t.suture.front()); }},
+      {"is not a drive, a tip handoff and a pull, in that order",
+       [](Plan& p, PlanTarget&) {
+         Motion& tip = motionOf(p, Motion::Type::kTipHandoff);
+         motionOf(p, Motion::Type::kPull).type = Motion::Type::kTipHandoff;
+         tip.type = Motion::Type::kPull;
+       }},
+  };
+  for (const Edit& e : edits) {
+    Plan plan = *one_->plan;
+    PlanTarget target = one_->target;
+    e.edit(plan, target);
+    const PlanCheck c = checkPlanTarget(world(), plan, target);
+    EXPECT_FALSE(c.ok) << e.says;
+    EXPECT_TRUE(says(c.failures, e.says))
+        << e.says << ": " << (c.failures.empty() ? "" : c.failures.front());
+  }
+}
+
+TEST_F(SutureTest, TheLiftMayLeaveTheCircleButNeverEnterThePad) {
+  const ThrowChoice& c = one_->suture->choices.front();
+  const HeldBy puller = c.chosen().puller.held;
+  std::vector<WorldSample> samples;
+  ASSERT_EQ(MotionPrimitives(world()).pull(*c.drive, puller, &samples), MotionFailure::kNone);
+  WorldSample lifted = samples.back();
+  ASSERT_TRUE(lifted.lifting);
+  ASSERT_TRUE(world().check(lifted).ok()) << world().check(lifted).describe();
+  // 4 mm lower (every point was 2.5 mm above): part of the needle in the pad, off the circle.
+  lifted.needle.translation() -= 0.004 * c.drive->normal();
+  const IkResult ik = world().holdingJoints(puller.arm, lifted.needle, puller.grasp);
+  ASSERT_TRUE(ik.ok());
+  lifted.joints(puller.arm) = ik.q;
+  const SampleCheck in = world().check(lifted);
+  EXPECT_EQ(in.fault, Fault::kInTissue);
+  EXPECT_NE(in.describe().find("enters the tissue pad"), std::string::npos) << in.describe();
+  // Not lifting, the same instant is off the drive's circle.
+  lifted.lifting = false;
+  EXPECT_EQ(world().check(lifted).fault, Fault::kOffDrive);
+}
+
+TEST_F(SutureTest, TwoGrippersOnOneSectorAreCaughtInExecution) {
+  Plan plan = *one_->plan;
+  Motion& tip = motionOf(plan, Motion::Type::kTipHandoff);
+  const int puller = tip.receiver.arm;
+  const int driver_sector = world().grasps.sector(tip.giver.grasp);
+  int same = 0;
+  while (world().grasps.sector(same) != driver_sector || same == tip.giver.grasp) ++same;
+  for (TrajectorySample& s : tip.trajectory)
+    if (s.graspOf(puller) >= 0 && s.graspOf(tip.giver.arm) >= 0) s.graspOf(puller) = same;
+  EXPECT_FALSE(checkPlan(world(), plan).ok);
+  const Verdict v = execute(plan, one_->goal);
+  EXPECT_FALSE(v.verified);
+  EXPECT_TRUE(says(v.failures, "two grippers hold one arc sector")) << v.failures.front();
+}
+
+TEST_F(SutureTest, APlanFileKeepsItsThrowsAndRefusesBadOnes) {
+  const Plan& plan = *one_->plan;
+  const std::string text = planToJson(plan);
+  const Plan back = parsePlan(text, "suture_plan.json", 148);
+  ASSERT_EQ(back.motions.size(), plan.motions.size());
+  for (size_t i = 0; i < plan.motions.size(); ++i) {
+    const Motion &a = plan.motions[i], &b = back.motions[i];
+    EXPECT_EQ(a.type, b.type) << i;
+    EXPECT_EQ(a.throw_number, b.throw_number) << i;
+    EXPECT_EQ(a.held, b.held) << i;
+    if (!a.inTissue()) continue;
+    EXPECT_EQ(a.psi_out, b.psi_out) << i;
+    EXPECT_EQ(a.stitch.entry, b.stitch.entry) << i;
+    EXPECT_EQ(a.giver, b.giver) << i;
+  }
+  EXPECT_TRUE(checkPlanTarget(world(), back, one_->target).ok);
+  // A motion's psi_out and throw are checked where they are read.
+  size_t pull = 0;
+  while (plan.motions[pull].type != Motion::Type::kPull) ++pull;
+  const std::string at = "motions[" + std::to_string(pull) + "]";
+  for (const auto& [key, value] :
+       {std::make_pair("psi_out", "4.0"), std::make_pair("throw", "9")}) {
+    nlohmann::json j = nlohmann::json::parse(text);
+    j["motions"][pull][key] = nlohmann::json::parse(value);
+    try {
+      parsePlan(j.dump(), "suture_plan.json", 148);
+      ADD_FAILURE() << key << " " << value << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(at + "." + key), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -124,6 +124,8 @@ void checkOptions(const CLI::App& app, Options& o) {
   if (o.stitch && o.suture) throw InputError("--stitch", "", "does not apply with --suture");
   if (app.count("--throws") > 0 && !o.suture)
     throw InputError("--throws", "", "applies only with --suture");
+  if (app.count("--throws") > 0 && !o.given_dir.empty())
+    throw InputError("--throws", "", "does not apply with --problems (the files give the throws)");
   if (o.stitch || o.suture) {
     const char* mode = o.stitch ? "--stitch" : "--suture";
     for (const auto& [flag, given] :

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <limits>
@@ -14,6 +13,7 @@
 #include "core/run_errors.h"
 #include "io/problem_file.h"
 #include "pipeline/pipeline.h"
+#include "suture/suture_planner.h"
 
 namespace nr {
 
@@ -94,18 +94,12 @@ SutureTrialResult runOne(Pipeline& pipeline, const World& world, const BenchSett
     run = pipeline.run(problem, world.scene->path(), {}, &stop);
   } catch (const Interrupted&) {
     return r;  // not a result: `finished` stays false
-  } catch (const InputError& e) {
-    // The start is valid by construction: what is refused is a throw, named in the message.
+  } catch (const InfeasibleThrow& e) {
+    // The throws were checked before the trials: what is refused here is a throw no pair of
+    // arms can make.
     r.infeasible = true;
-    r.failure = e.what();
-    // "<file>: goal.suture throw N: <why>": the throw, and why.
-    const std::string field = "goal.suture throw ";
-    const size_t at = r.failure.find(field);
-    if (at != std::string::npos) {
-      r.infeasible_throw = std::atoi(r.failure.c_str() + at + field.size());
-      const size_t why = r.failure.find(": ", at);
-      if (why != std::string::npos) r.failure = r.failure.substr(why + 2);
-    }
+    r.infeasible_throw = e.number();
+    r.failure = e.reason();
     r.finished = true;
     return r;
   }
@@ -128,8 +122,12 @@ std::vector<SutureTrialResult> runSutureTrials(const World& world, const BenchSe
   if (s.configs.empty()) throw std::invalid_argument("no planner configuration to run");
   if (!world.scene->tissuePad())
     throw InputError(world.scene->path(), "--suture", "the scene has no tissue_pad to suture");
-  for (const Problem& p : s.problems)
+  // Given problems are refused before the first trial when they are not sutures the pad can
+  // take; a throw no pair can make is a result (an infeasible wound), not bad input.
+  for (const Problem& p : s.problems) {
     if (!p.suture) throw InputError(p.file, "goal", "is not a suture goal; --suture runs sutures");
+    validateSuture(world, *p.suture, p.file);
+  }
   if (!s.write_problems_dir.empty()) std::filesystem::create_directories(s.write_problems_dir);
   const size_t n = s.problems.empty() ? static_cast<size_t>(s.trials) : s.problems.size();
   std::vector<SutureTrialResult> results(n);

@@ -1,5 +1,6 @@
-// Owns a regrasp problem as plain data: the start and goal states as a problem file gives them
-// (a needle pose or the holder's joints), the scene, the time limit and the seed.
+// Owns a problem as plain data: the start and the goal as a problem file gives them (a state:
+// a needle pose or the holder's joints; a stitch; or a running suture's throws, and where a
+// wound places them), the scene, the time limit and the seed.
 #pragma once
 
 #include <optional>

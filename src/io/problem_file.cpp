@@ -103,8 +103,9 @@ SutureGoal readSutureGoal(const JsonReader& r, const json& goal, int grasp_count
   wound.throws = static_cast<int>(
       r.integer(r.field(j, "goal.suture", "throws"), "goal.suture.throws", 1, kMaxThrows));
   wound.bite = r.number(r.field(j, "goal.suture", "bite"), "goal.suture.bite");
-  if (wound.throws > 1 && !((wound.to - wound.from).norm() > 0))
-    r.fail("goal.suture.wound", "from and to are one point: the throws have nowhere to go");
+  // The wound's direction puts every throw's entry on one side: it needs one, with one throw too.
+  if (!((wound.to - wound.from).norm() > 0))
+    r.fail("goal.suture.wound", "from and to are one point: the wound has no direction");
   g.wound = wound;
   g.throws = throwsAlong(wound, g.normal);
   return g;

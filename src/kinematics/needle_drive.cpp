@@ -4,8 +4,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/problem.h"
-
 namespace nr {
 
 double arcLowestHeight(const Pose& needle, double r, const Eigen::Vector3d& p0,
@@ -80,22 +78,6 @@ std::vector<double> NeedleDrive::samplePsis() const {
                                  std::make_pair(beta_, psiEnd())}) {
     const int n = std::max(1, static_cast<int>(std::ceil((to - from) / kMaxStep - 1e-9)));
     for (int i = 1; i <= n; ++i) out.push_back(i == n ? to : from + (to - from) * i / n);
-  }
-  return out;
-}
-
-std::vector<ThrowGoal> throwsAlong(const SutureGoal::Wound& wound, const Eigen::Vector3d& normal) {
-  const Eigen::Vector3d line = wound.to - wound.from;
-  const Eigen::Vector3d d = line.normalized(), side = normal.normalized().cross(d);
-  std::vector<ThrowGoal> out;
-  for (int i = 0; i < wound.throws; ++i) {
-    const double f = wound.throws > 1 ? static_cast<double>(i) / (wound.throws - 1) : 0.0;
-    const Eigen::Vector3d m = wound.from + f * line;
-    ThrowGoal t;
-    t.spec.entry = m + 0.5 * wound.bite * side;
-    t.spec.exit = m - 0.5 * wound.bite * side;
-    t.spec.normal = normal;
-    out.push_back(t);
   }
   return out;
 }

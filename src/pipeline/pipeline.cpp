@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <stdexcept>
 
@@ -69,6 +70,53 @@ std::vector<ThrowReport> sutureReport(const SuturePlanning& s) {
   return out;
 }
 
+// A given plan's throws, read from its motions (no choice was made here: no margins, no
+// ranking, no times).
+std::vector<ThrowReport> throwsOfPlan(const Plan& plan) {
+  std::vector<ThrowReport> out;
+  auto of = [&](int number) -> ThrowReport& {
+    for (ThrowReport& t : out)
+      if (t.number == number) return t;
+    out.emplace_back();
+    out.back().number = number;
+    out.back().driver.margin = out.back().puller.margin = std::nan("");
+    out.back().driver.manipulability = out.back().puller.manipulability = std::nan("");
+    return out.back();
+  };
+  for (const Motion& m : plan.motions) {
+    if (m.throw_number <= 0) continue;
+    ThrowReport& t = of(m.throw_number);
+    t.handoffs_before += m.type == Motion::Type::kHandoff;
+    if (m.type == Motion::Type::kDrive) {
+      t.entry = m.stitch.entry;
+      t.exit = m.stitch.exit;
+      t.psi_out = m.psi_out;
+      t.driver.arm = m.held.arm;
+      t.driver.grasp = m.held.grasp;
+    } else if (m.type == Motion::Type::kPull) {
+      t.puller.arm = m.held.arm;
+      t.puller.grasp = m.held.grasp;
+      t.planned = true;
+    }
+  }
+  return out;
+}
+
+// Table I's count of each throw's regrasp (from the holder the throw starts with to its
+// driver), summed; a plan without throws: from its first holder to the goal's.
+int handoffsNeeded(const GraspSet& grasps, const Plan& plan, const HybridState& goal) {
+  if (plan.waypoints.empty()) return 0;
+  int sum = 0, number = 0;
+  HeldBy from = plan.waypoints.front().held;
+  for (const Motion& m : plan.motions) {
+    if (m.throw_number != number && m.from >= 0 && m.from < static_cast<int>(plan.waypoints.size()))
+      from = plan.waypoints[static_cast<size_t>(m.from)].held;
+    number = m.throw_number;
+    if (number > 0 && m.type == Motion::Type::kDrive) sum += handoffCount(grasps, from, m.held);
+  }
+  return number > 0 ? sum : handoffCount(grasps, plan.waypoints.front().held, goal.held);
+}
+
 }  // namespace
 
 int PipelineRun::exitCode() const {
@@ -109,10 +157,16 @@ Report PipelineRun::report() const {
     s.drive_time_s = stitch->drive_time_s;
     r.stitch = s;
   }
-  if (suture) r.suture = sutureReport(*suture);
+  if (suture)
+    r.suture = sutureReport(*suture);
+  else if (plan)
+    r.suture = throwsOfPlan(*plan);
   if (verdict) {
     r.execution = *verdict;
     for (const std::string& f : verdict->failures) r.failures.push_back(f);
+    // A plan the re-check refused completes no throw, whatever its execution shows.
+    if (check && !check->ok)
+      for (Verdict::Throw& t : r.execution->throws) t.verified = false;
   }
   return r;
 }
@@ -125,7 +179,8 @@ std::pair<HybridState, HybridState> Pipeline::validate(const Problem& problem,
                                                        std::vector<ThrowChoice>* throws) const {
   const HybridState start = resolveState(world_, problem.start, problem.file, "start");
   if (problem.suture) {
-    std::vector<ThrowChoice> c = chooseThrows(world_, *problem.suture, problem.seed, problem.file);
+    std::vector<ThrowChoice> c = chooseThrows(world_, *problem.suture, problem.seed, problem.file,
+                                              planner_.primitives().resolution());
     const HybridState goal = SuturePlanner::pulledState(c.back());
     if (throws) *throws = std::move(c);
     return {start, goal};
@@ -134,7 +189,8 @@ std::pair<HybridState, HybridState> Pipeline::validate(const Problem& problem,
   const auto t0 = std::chrono::steady_clock::now();
   StitchChoice c;
   c.drive = std::make_shared<const NeedleDrive>(stitchDrive(world_, *problem.stitch, problem.file));
-  c.ranking = DriveChecker(world_).rank(*c.drive, problem.stitch->arm, problem.stitch->grasp);
+  c.ranking = DriveChecker(world_, planner_.primitives().resolution())
+                  .rank(*c.drive, problem.stitch->arm, problem.stitch->grasp);
   if (c.ranking.empty() || !c.ranking.front().feasible) {
     const std::string field = problem.stitch->grasp >= 0 ? "goal.grasp"
                               : problem.stitch->arm != 0 ? "goal.arm"
@@ -208,8 +264,7 @@ PipelineRun Pipeline::replay(const Plan& plan, const PlanTarget& target, const P
   PipelineRun r;
   r.plan = plan;
   r.target = target;
-  if (!plan.waypoints.empty())
-    r.handoffs_needed = handoffCount(world_.grasps, plan.waypoints.front().held, target.goal->held);
+  r.handoffs_needed = handoffsNeeded(world_.grasps, plan, *target.goal);
   checkAndExecute(r, hooks, stop);
   return r;
 }

@@ -163,6 +163,7 @@ namespace nr {
 
 StitchMonitor::StitchMonitor(const Plan& plan, double tolerance_m, double pulled_m)
     : tol_(tolerance_m), pulled_m_(pulled_m) {
+  bool after_bad_drive = false;
   for (const Motion& m : plan.motions) {
     if (!m.inTissue() || m.trajectory.empty()) continue;
     const double from = m.trajectory.front().t, to = m.trajectory.back().t;
@@ -173,12 +174,14 @@ StitchMonitor::StitchMonitor(const Plan& plan, double tolerance_m, double pulled
         w.drive = std::make_unique<NeedleDrive>(m.stitch, kNeedleRadius, m.psi_out);
       } catch (const std::invalid_argument&) {
         bad_drive_ = true;  // the plan checker says why
+        after_bad_drive = true;
         continue;
       }
+      after_bad_drive = false;
       w.drive_from = from;
       w.drive_to = to;
       throws_.push_back(std::move(w));
-    } else if (!throws_.empty()) {  // the tip handoff and the pull of the throw before
+    } else if (!throws_.empty() && !after_bad_drive) {  // the throw's tip handoff and pull
       Throw& w = throws_.back();
       if (w.pull_to < 0) w.pull_from = from;
       w.pull_to = to;

@@ -39,7 +39,9 @@ Timeline Timeline::of(const Plan& plan) {
     }
     std::snprintf(label, sizeof(label), "%03zu_%s", i + 1, m.typeName());
     tl.motion_ends.emplace_back(m.trajectory.back().t, label);
-    tl.key_frames.emplace_back(m.trajectory.back().t, label);
+    // An event at the motion's end (a pull's "pulled") is already that instant's frame.
+    const bool end_has_event = !m.events.empty() && m.events.back().first == m.trajectory.back().t;
+    if (!end_has_event) tl.key_frames.emplace_back(m.trajectory.back().t, label);
   }
   // Events before their motion's end, in time order (stable: a motion's own order kept).
   std::stable_sort(tl.key_frames.begin(), tl.key_frames.end(),

@@ -1,5 +1,7 @@
 #include "simulation/verifier.h"
 
+#include <algorithm>
+
 namespace nr {
 
 std::vector<Monitor*> Verifier::monitors(const std::vector<Monitor*>& extra) {
@@ -18,6 +20,12 @@ Verdict Verifier::verdict(const VerifyGoal& goal, const GraspSet& grasps, double
     m->judge(v);
   for (const Monitor* m : extra_) m->judge(v);
   v.verified = v.failures.empty();
+  // A failure of the run as a whole (a drop, a contact, one sector held twice) is no throw's
+  // own, and no throw of such a run counts as verified.
+  const bool run_wide = std::any_of(v.failures.begin(), v.failures.end(),
+                                    [](const std::string& f) { return f.rfind("throw ", 0) != 0; });
+  if (run_wide)
+    for (Verdict::Throw& t : v.throws) t.verified = false;
   return v;
 }
 

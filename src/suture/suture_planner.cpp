@@ -31,16 +31,17 @@ void validateSuture(const World& world, const SutureGoal& goal, const std::strin
   for (size_t i = 0; i < k; ++i) {
     std::string field;
     const std::string why = stitchProblem(world, goal.throws[i].spec, &field);
+    // "goal.suture throw 2 exit: the bite ...": the throw, and which of its points.
     if (!why.empty())
-      throw InputError(file, throwField(i), (field.empty() ? "" : field + " ") + why);
+      throw InputError(file, throwField(i) + (field.empty() ? "" : " " + field), why);
     if (i == 0) continue;
     const double spacing = (centreOf(goal.throws[i]) - centreOf(goal.throws[i - 1])).norm();
     if (spacing < kMinThrowSpacing || spacing > kMaxThrowSpacing) {
       char s[128];
       std::snprintf(s, sizeof(s),
-                    "lies %.2f mm from throw %zu (centre to centre); throws must be 3 to 15 mm "
+                    "lies %.2f mm from throw %zu (centre to centre); throws must be %g to %g mm "
                     "apart",
-                    spacing * 1000, i);
+                    spacing * 1000, i, kMinThrowSpacing * 1000, kMaxThrowSpacing * 1000);
       throw InputError(file, throwField(i), s);
     }
   }
@@ -83,9 +84,9 @@ double SuturePlanning::pullTime() const {
 }
 
 std::vector<ThrowChoice> chooseThrows(const World& world, const SutureGoal& goal, unsigned seed,
-                                      const std::string& file) {
+                                      const std::string& file, const MotionResolution& res) {
   validateSuture(world, goal, file);
-  ThrowChooser chooser(world);
+  ThrowChooser chooser(world, res);
   std::vector<ThrowChoice> out;
   for (size_t i = 0; i < goal.throws.size(); ++i) {
     const int number = static_cast<int>(i) + 1;

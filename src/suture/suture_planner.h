@@ -29,9 +29,10 @@ struct ThrowPlanning {
 };
 
 // validateSuture, then every throw's choice (throw_choice.h), in order; `seed` seeds the tip
-// handoffs' routes.
+// handoffs' routes, `res` is the resolution the motions are then made at. Throws InputError
+// for a throw that is not one the pad can take, InfeasibleThrow for one no pair can make.
 std::vector<ThrowChoice> chooseThrows(const World& world, const SutureGoal& goal, unsigned seed,
-                                      const std::string& file);
+                                      const std::string& file, const MotionResolution& res = {});
 
 struct SuturePlanning {
   std::vector<ThrowChoice> choices;   // every throw's, in order

@@ -25,8 +25,8 @@ bool better(const ThrowPair& a, const ThrowPair& b) {
 
 }  // namespace
 
-ThrowChooser::ThrowChooser(const World& world)
-    : world_(world), mp_(world), drives_(world), query_(world.scene) {}
+ThrowChooser::ThrowChooser(const World& world, MotionResolution res)
+    : world_(world), mp_(world, res), drives_(world, res), query_(world.scene) {}
 
 std::vector<DriveCandidate> ThrowChooser::feasible(
     int arm, int grasp, const std::function<DriveCandidate(const HeldBy&)>& judge,
@@ -74,7 +74,12 @@ bool ThrowChooser::tipHandoff(const NeedleDrive& d, const HeldBy& driver, const 
   const std::string who =
       "the tip handoff from " + holderName(driver) + " to " + holderName(puller);
   std::vector<WorldSample> samples;
-  if (mp_.handoff(at, driver, puller, &samples, {}, nullptr, &d) != MotionFailure::kNone) {
+  const MotionFailure f = mp_.handoff(at, driver, puller, &samples, {}, nullptr, &d);
+  if (f == MotionFailure::kIllegalHandoff) {
+    *why = who + " is no handoff: the two hold on one arm or in one arc sector";
+    return false;
+  }
+  if (f != MotionFailure::kNone) {
     // Both hold the needle there (each passed its own motion's check): what fails is a way in
     // or out, 12 mm back along a tool's axis.
     for (const auto& [h, role] :
@@ -170,10 +175,11 @@ ThrowChoice ThrowChooser::choose(const ThrowGoal& goal, int number, unsigned see
       closest_psi_out = psiOut(k);
     }
   }
-  throw InputError(file, "goal.suture throw " + std::to_string(number),
-                   "no (driver, puller) pair on different arms can make this throw at any psi_out "
-                   "in [0.5, 1.2] rad; closest at psi_out " +
-                       radText(closest_psi_out) + ", " + closest.describe());
+  throw InfeasibleThrow(
+      file, number,
+      "no (driver, puller) pair on different arms can make this throw at any psi_out "
+      "in [0.5, 1.2] rad; closest at psi_out " +
+          radText(closest_psi_out) + ", " + closest.describe());
 }
 
 std::string ThrowChooser::Attempt::describe() const {

@@ -15,12 +15,28 @@
 #include <string>
 #include <vector>
 
+#include "core/input_error.h"
 #include "core/problem.h"
 #include "world/motion_primitives.h"
 #include "world/scene_query.h"
 #include "world/stitch.h"
 
 namespace nr {
+
+// A throw that no (driver, puller) pair can make: bad input (exit 2) that names the throw.
+class InfeasibleThrow : public InputError {
+ public:
+  InfeasibleThrow(const std::string& file, int number, const std::string& reason)
+      : InputError(file, "goal.suture throw " + std::to_string(number), reason),
+        number_(number),
+        reason_(reason) {}
+  int number() const { return number_; }  // from 1
+  const std::string& reason() const { return reason_; }
+
+ private:
+  int number_;
+  std::string reason_;
+};
 
 struct ThrowPair {
   DriveCandidate driver, puller;
@@ -42,11 +58,13 @@ class ThrowChooser {
   static constexpr int kPsiOutSteps = 8;  // psi_out = 0.5 + 0.1 k, k < kPsiOutSteps
   static double psiOut(int k) { return 0.5 + 0.1 * k; }
 
-  explicit ThrowChooser(const World& world);
+  // `res`: the resolution the throw's motions are then made at (the planner's), so that what
+  // is checked is what is made.
+  explicit ThrowChooser(const World& world, MotionResolution res = {});
   // The choice for a throw whose stitch the pad can take; `seed` seeds the tip handoffs'
-  // routes. Throws InputError (`file`, "goal.suture throw N" for `number` N from 1) when no pair
-  // is feasible at any psi_out, with the first failure of the best candidate at the psi_out
-  // whose checks got furthest.
+  // routes. Throws InfeasibleThrow (`file`, throw `number` from 1) when no pair is feasible at
+  // any psi_out, with the first failure of the best candidate at the psi_out whose checks got
+  // furthest.
   ThrowChoice choose(const ThrowGoal& goal, int number, unsigned seed, const std::string& file);
   // Whether `puller` can take the tip from `driver` where the drive `d` ends (the needle in
   // the tissue): `*route` receives the free paths it takes, `*why` else why not.

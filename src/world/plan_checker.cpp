@@ -1,5 +1,6 @@
 #include "world/plan_checker.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -274,6 +275,11 @@ bool sameStitch(const StitchSpec& a, const StitchSpec& b, double tol) {
 // The plan's last motion drives the target's stitch, whole, with a holder the problem allows.
 void checkStitch(const World& world, const Plan& plan, const PlanTarget& target,
                  const PlanTargetTolerances& tol, const Fail& fail) {
+  const long in_tissue = std::count_if(plan.motions.begin(), plan.motions.end(),
+                                       [](const Motion& x) { return x.inTissue(); });
+  if (in_tissue > 1)
+    fail("stitch", "the plan has " + std::to_string(in_tissue) +
+                       " motions in the tissue; a stitch has one, its drive");
   const Motion& m = plan.motions.back();
   if (m.type != Motion::Type::kDrive) {
     fail("stitch",
@@ -344,29 +350,43 @@ std::string throwFault(const World& world, const Motion& drive, const Motion& ti
   return "";
 }
 
-// The plan makes every throw of the suture, in order, and nothing else in the tissue.
+// The plan makes every throw of the suture, in order, and nothing else in the tissue: its
+// motions in the tissue are throw 1's drive, tip handoff and pull, then throw 2's, and so on,
+// and the throw numbers its motions carry never go down.
 void checkSuture(const World& world, const Plan& plan, const PlanTarget& target,
                  const PlanTargetTolerances& tol, const Fail& fail) {
-  int in_tissue = 0;
-  for (const Motion& m : plan.motions) in_tissue += m.inTissue();
-  if (in_tissue != 3 * static_cast<int>(target.suture.size()))
+  std::vector<const Motion*> tissue;
+  int number = 0;
+  for (const Motion& m : plan.motions) {
+    if (m.throw_number < number)
+      fail("suture", "the plan's throws are out of order (a motion of throw " +
+                         std::to_string(m.throw_number) + " after throw " + std::to_string(number) +
+                         "'s)");
+    number = std::max(number, m.throw_number);
+    if (m.inTissue()) tissue.push_back(&m);
+  }
+  const size_t k = target.suture.size();
+  if (tissue.size() != 3 * k) {
     fail("suture",
          "the plan's motions in the tissue are not one drive, tip handoff and pull for "
          "each of the suture's " +
-             std::to_string(target.suture.size()) + " throws");
-  for (size_t i = 0; i < target.suture.size(); ++i) {
-    const int number = static_cast<int>(i) + 1;
-    std::vector<const Motion*> tissue;
-    for (const Motion& m : plan.motions)
-      if (m.throw_number == number && m.inTissue()) tissue.push_back(&m);
-    const std::string name = "the plan's throw " + std::to_string(number);
-    if (tissue.size() != 3 || tissue[0]->type != Motion::Type::kDrive ||
-        tissue[1]->type != Motion::Type::kTipHandoff || tissue[2]->type != Motion::Type::kPull) {
-      fail("suture", name + " is not a drive, a tip handoff and a pull");
+             std::to_string(k) + " throws");
+    return;
+  }
+  const Motion::Type kinds[3] = {Motion::Type::kDrive, Motion::Type::kTipHandoff,
+                                 Motion::Type::kPull};
+  for (size_t i = 0; i < k; ++i) {
+    const std::string name = "the plan's throw " + std::to_string(i + 1);
+    bool whole = true;
+    for (size_t j = 0; j < 3; ++j)
+      whole = whole && tissue[3 * i + j]->type == kinds[j] &&
+              tissue[3 * i + j]->throw_number == static_cast<int>(i) + 1;
+    if (!whole) {
+      fail("suture", name + " is not a drive, a tip handoff and a pull, in that order");
       continue;
     }
-    const std::string why =
-        throwFault(world, *tissue[0], *tissue[1], *tissue[2], target.suture[i], tol);
+    const std::string why = throwFault(world, *tissue[3 * i], *tissue[3 * i + 1],
+                                       *tissue[3 * i + 2], target.suture[i], tol);
     if (!why.empty()) fail("suture", name + ": " + why);
   }
 }

@@ -91,9 +91,11 @@ Problem ProblemGenerator::generateSuture(const SutureDrawParams& params) {
   const double spacing =
       params.min_spacing_m + (params.max_spacing_m - params.min_spacing_m) * unit(rng_);
   w.bite = params.min_bite_m + (params.max_bite_m - params.min_bite_m) * unit(rng_);
+  // The throws span the wound, centred on its midpoint; one throw sits at `from`, and `to`
+  // only gives the wound its direction.
   const double half = 0.5 * spacing * (params.throws - 1);
   w.from = mid - half * d;
-  w.to = mid + half * d;
+  w.to = params.throws > 1 ? mid + half * d : mid + spacing * d;
   SutureGoal g;
   g.normal = pad->normal;
   g.wound = w;

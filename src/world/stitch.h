@@ -37,7 +37,10 @@ struct DriveCandidate {
 
 class DriveChecker {
  public:
-  explicit DriveChecker(const World& world) : world_(world), mp_(world) {}
+  // `res`: the resolution the drive is then made at (the planner's), so that what is checked
+  // is what is made.
+  explicit DriveChecker(const World& world, MotionResolution res = {})
+      : world_(world), mp_(world, res) {}
   // One holder. `samples`, when given and feasible, receives the drive's samples.
   DriveCandidate check(const NeedleDrive& d, const HeldBy& held,
                        std::vector<WorldSample>* samples = nullptr) const;

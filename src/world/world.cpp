@@ -43,7 +43,8 @@ std::string SampleCheck::describe() const {
       return "the needle is outside the endoscope's view";
     case Fault::kInTissue:
       if (tissue < 0) {
-        s << "the needle enters the tissue pad (" << -tissue * 1000 << " mm deep) outside a drive";
+        s << "the needle enters the tissue pad (" << -tissue * 1000
+          << " mm deep) off every drive's circle";
       } else {
         s << "the needle comes within the " << required * 1000
           << " mm clearance of the tissue pad (" << tissue * 1000 << " mm)";
@@ -112,10 +113,7 @@ SampleCheck World::checkRules(const WorldSample& s, double required,
       if (!s.drive_step && !s.drive->onCircle(s.needle)) {
         if (!s.lifting) return fail(Fault::kOffDrive);
         r.tissue = scene->tissuePad()->needleHeight(s.needle);
-        if (r.tissue < 0) {
-          r.required = 0;
-          return fail(Fault::kInTissue);
-        }
+        if (r.tissue < 0) return fail(Fault::kInTissue);
       }
     } else {
       r.tissue = scene->tissuePad()->needleHeight(s.needle);

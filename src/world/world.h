@@ -41,7 +41,8 @@ enum class Fault {
   kHoldersDisagree,  // two holders put the needle in different places
   kSameSector,       // both grippers hold one arc sector
   kOutOfView,        // the needle outside the endoscope's view
-  kInTissue,         // the needle enters the tissue pad, or its clearance, outside a drive
+  kInTissue,         // the needle enters the tissue pad (or, outside a drive, its clearance)
+                     // off a drive's circle
   kOffDrive,         // a drive sample whose needle is not on its drive circle
   kCollision,        // something comes within the planning clearance that may not
 };
