@@ -124,7 +124,8 @@ add_library(nr_simulation STATIC
   src/simulation/grasp_welds.cpp
   src/simulation/monitors.cpp
   src/simulation/executor.cpp
-  src/simulation/verifier.cpp)
+  src/simulation/verifier.cpp
+  src/simulation/trace_recorder.cpp)
 target_link_libraries(nr_simulation PUBLIC nr_world)
 
 add_library(nr_rendering STATIC
@@ -146,7 +147,8 @@ add_library(nr_benchmark STATIC
   src/benchmark/bench_runner.cpp
   src/benchmark/bench_report.cpp
   src/benchmark/stitch_bench.cpp
-  src/benchmark/suture_bench.cpp)
+  src/benchmark/suture_bench.cpp
+  src/benchmark/regrasp_bench_run.cpp)
 target_link_libraries(nr_benchmark PUBLIC nr_pipeline nr_io)
 
 add_executable(simulate-and-verify tools/simulate_and_verify.cpp)

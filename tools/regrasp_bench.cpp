@@ -12,6 +12,7 @@
 
 #include "benchmark/bench_report.h"
 #include "benchmark/bench_runner.h"
+#include "benchmark/regrasp_bench_run.h"
 #include "benchmark/stitch_bench.h"
 #include "benchmark/suture_bench.h"
 #include "core/input_error.h"
@@ -25,33 +26,6 @@
 using namespace nr;
 
 namespace {
-
-std::string machineDescription() {
-  char host[256] = "unknown";
-  gethostname(host, sizeof(host) - 1);
-  std::ifstream cpu("/proc/cpuinfo");
-  std::string line, model = "unknown CPU";
-  while (std::getline(cpu, line))
-    if (line.rfind("model name", 0) == 0) {
-      model = line.substr(line.find(':') + 2);
-      break;
-    }
-  return std::string(host) + ", " + model + ", " +
-         std::to_string(std::thread::hardware_concurrency()) + " threads";
-}
-
-std::vector<int> parseCases(const std::string& text) {
-  std::vector<int> cases;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (item != "1" && item != "2" && item != "3")
-      throw InputError("--handoffs", "", "each case must be 1, 2 or 3, got \"" + item + "\"");
-    cases.push_back(std::stoi(item));
-  }
-  if (cases.empty()) throw InputError("--handoffs", "", "no cases given");
-  return cases;
-}
 
 void drawProgress(int done, int total, const char* what) {
   const int w = 40, filled = w * done / total;
@@ -69,11 +43,11 @@ bool stoppedBeforeWriting() {
   return true;
 }
 
-struct Options {
-  std::string handoffs = "1,2,3", config = "default", out, ompl_log, plot, write_dir, given_dir;
-  int planner_threads = 1, throws = 4;
+// The regrasp run's own options, and the stitch and suture benchmarks'.
+struct Options : RegraspBenchOptions {
+  std::string write_dir;
+  int throws = 4;
   bool stitch = false, suture = false;
-  BenchSettings s;
 };
 
 void addOptions(CLI::App& app, Options& o) {
@@ -138,11 +112,9 @@ void checkOptions(const CLI::App& app, Options& o) {
   }
   BenchSettings& s = o.s;
   if (!validTimeLimit(s.time_limit_s)) throw InputError("--time-limit", "", kTimeLimitRule);
-  s.cases = parseCases(o.handoffs);
+  s.cases = parseHandoffCases(o.handoffs);
   s.write_problems_dir = o.write_dir;
-  if (o.config == "paper" || o.config == "both") s.configs.push_back(PlannerConfig::paper());
-  if (o.config == "default" || o.config == "both") s.configs.push_back(PlannerConfig::defaults());
-  for (PlannerConfig& c : s.configs) c.planner_threads = o.planner_threads;
+  s.configs = benchConfigs(o.config, o.planner_threads);
   if (!o.given_dir.empty()) {
     if (!o.write_dir.empty())
       throw InputError("--write-problems", "", "cannot be used with --problems");
@@ -213,126 +185,22 @@ int runSutures(const Options& o) {
   return 0;
 }
 
-// The regrasp cases' trials, and what they were measured against.
-struct RegraspRun {
-  std::vector<TrialResult> results;
-  std::vector<CaseStats> stats;
-  QueryCost cost;
-  double distance_share = 0;  // of the run's scene queries, those with distances
-  std::string machine;
-  std::time_t started = 0;
-  double total_s = 0;
-};
-
+// The regrasp cases' trials on this machine's threads.
 RegraspRun runRegrasps(const Options& o) {
   const BenchSettings& s = o.s;
   auto scene = SceneModel::load(s.problems.empty() ? defaultScenePath() : s.problems.front().scene);
-  World ctx(scene, GraspSet::paper());
-  RegraspRun run;
-  run.cost = measureQueryCost(ctx, costModelSamples(ctx, 2000, 12345));
-  run.machine = machineDescription();
+  World world(scene, GraspSet::paper());
+  RegraspRun run = beginRegraspRun(world);
   const bool tty = isatty(2);
   const auto t0 = std::chrono::steady_clock::now();
-  run.started = std::time(nullptr);
-  BenchRunner runner(ctx, s);
-  run.results = runner.run(stopRequested(), [&](int done, int total) {
+  BenchRunner runner(world, s);
+  std::vector<TrialResult> results = runner.run(stopRequested(), [&](int done, int total) {
     if (tty) drawProgress(done, total, "trials");
   });
   if (tty) std::cerr << "\n";
-  run.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  run.stats = summarize(run.results);
-  // The planner asks two kinds of query; one of its queries costs their mix in this run.
-  double all = 0, with_distances = 0;
-  for (const TrialResult& r : run.results)
-    if (r.finished) {
-      all += static_cast<double>(r.scene_queries);
-      with_distances += static_cast<double>(r.distance_queries);
-    }
-  run.distance_share = all > 0 ? with_distances / all : 0;
+  finishRegraspRun(run, std::move(results),
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return run;
-}
-
-void printCostModel(const RegraspRun& run) {
-  const QueryCost& cost = run.cost;
-  std::cout << std::fixed << std::setprecision(2) << "\ncost model, measured now: a planner query "
-            << cost.planner_query_us(run.distance_share) << " us (validity "
-            << cost.clearance_query_us << " us, with distances " << cost.distance_query_us
-            << " us, " << std::setprecision(0) << 100 * run.distance_share << std::setprecision(2)
-            << "% of them); a full-model query " << cost.full_query_us << " us\n";
-  for (const CaseStats& c : run.stats) {
-    const double floor_us =
-        (c.mean_scene_queries - c.mean_distance_queries) * cost.clearance_query_us +
-        c.mean_distance_queries * cost.distance_query_us;
-    std::cout << "  " << c.config << ", " << c.handoffs << " handoffs: " << c.mean_scene_queries
-              << " queries/solve (" << c.mean_distance_queries
-              << " with distances) = " << floor_us * 1e-3 << " ms floor; measured mean "
-              << c.mean_s * 1e3 << " ms\n";
-  }
-}
-
-void printRegrasps(const Options& o, const RegraspRun& run) {
-  const BenchSettings& s = o.s;
-  std::cout << "machine: " << run.machine << "\n";
-  if (s.problems.empty())
-    std::cout << "seed " << s.seed << ", " << s.trials << " trials per case";
-  else
-    std::cout << s.problems.size() << " problems from " << o.given_dir;
-  std::cout << ", limit " << s.time_limit_s << " s, " << s.threads << " thread(s), "
-            << o.planner_threads << " planner thread(s) per solve\n\n";
-  printTable(std::cout, run.stats, s.execute);
-  printCostModel(run);
-  int at_limit = 0;
-  double overshoot = 0;
-  for (const TrialResult& r : run.results)
-    if (r.finished && !r.solved) {
-      ++at_limit;
-      overshoot = std::max(overshoot, r.time_s - s.time_limit_s);
-    }
-  if (at_limit > 0)
-    std::cout << "\n"
-              << at_limit
-              << " solves ended at the time limit; the most any ran past it: " << overshoot * 1e3
-              << " ms\n";
-  if (o.config != "both") return;
-  std::cout << "\npaper / default:\n";
-  for (const CaseStats& p : run.stats)
-    for (const CaseStats& d : run.stats)
-      if (p.config == "paper" && d.config == "default" && p.handoffs == d.handoffs)
-        std::cout << "  " << p.handoffs << " handoffs: mean " << p.mean_s / d.mean_s << "x, median "
-                  << p.median_s / d.median_s << "x\n";
-}
-
-void writeRegrasps(const Options& o, const RegraspRun& run) {
-  const BenchSettings& s = o.s;
-  if (!o.out.empty()) {
-    BenchRunInfo info;
-    info.configs = o.config;
-    info.seed = s.seed;
-    info.machine = run.machine;
-    info.problems_dir = o.given_dir;
-    info.planner_threads = o.planner_threads;
-    info.scene_query_us = run.cost.planner_query_us(run.distance_share);
-    info.clearance_query_us = run.cost.clearance_query_us;
-    info.distance_query_us = run.cost.distance_query_us;
-    info.distance_query_share = run.distance_share;
-    info.full_query_us = run.cost.full_query_us;
-    writeFileAtomically(o.out, benchJson(run.stats, run.results, info));
-  }
-  if (!o.ompl_log.empty()) {
-    OmplLogInfo info;
-    info.host = run.machine.substr(0, run.machine.find(','));
-    info.cpu = run.machine;
-    info.setup = "needle regrasp, configs " + o.config + ", cases " + o.handoffs;
-    char when[32];
-    std::strftime(when, sizeof(when), "%Y-%m-%dT%H:%M:%S", std::gmtime(&run.started));
-    info.start_time = when;
-    info.seed = s.seed;
-    info.time_limit_s = s.time_limit_s;
-    info.total_s = run.total_s;
-    info.runs_per_planner = s.trials;
-    writeFileAtomically(o.ompl_log, omplBenchmarkLog(run.results, info));
-  }
-  if (!o.plot.empty()) writeFileAtomically(o.plot, planningTimeSvg(run.results, s.time_limit_s));
 }
 
 int run(int argc, char** argv) {
@@ -348,9 +216,9 @@ int run(int argc, char** argv) {
   if (o.stitch) return runStitches(o);
   if (o.suture) return runSutures(o);
   const RegraspRun run = runRegrasps(o);
-  printRegrasps(o, run);
+  printRegraspRun(std::cout, o, run);
   if (stoppedBeforeWriting()) throw Interrupted();
-  writeRegrasps(o, run);
+  writeRegraspRun(o, run);
   return 0;
 }
 

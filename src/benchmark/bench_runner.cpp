@@ -8,6 +8,8 @@
 #include <limits>
 #include <memory>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include "core/input_error.h"
 #include "core/run_errors.h"
@@ -51,7 +53,20 @@ std::vector<BenchRunner::Job> BenchRunner::jobs() const {
 
 std::vector<TrialResult> BenchRunner::run(const std::atomic<bool>& stop,
                                           const ProgressFn& progress) {
-  const std::vector<Job> all = jobs();
+  std::vector<size_t> every(jobCount());
+  for (size_t i = 0; i < every.size(); ++i) every[i] = i;
+  return run(every, stop, progress);
+}
+
+std::vector<TrialResult> BenchRunner::run(const std::vector<size_t>& which,
+                                          const std::atomic<bool>& stop,
+                                          const ProgressFn& progress) {
+  const std::vector<Job> every = jobs();
+  std::vector<Job> all;
+  for (size_t i : which) {
+    if (i >= every.size()) throw std::out_of_range("no benchmark job " + std::to_string(i));
+    all.push_back(every[i]);
+  }
   std::vector<TrialResult> results(all.size());
   if (!s_.write_problems_dir.empty()) std::filesystem::create_directories(s_.write_problems_dir);
   runJobs(all.size(), s_.threads, stop, progress, [&] {

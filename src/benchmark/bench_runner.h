@@ -82,6 +82,11 @@ class BenchRunner {
   // Runs every trial; stops starting new ones once `stop` is set. Results are in a fixed order
   // (config, case, trial); unfinished ones have finished = false.
   std::vector<TrialResult> run(const std::atomic<bool>& stop, const ProgressFn& progress = {});
+  // Only jobs `which` (indices into the fixed order), their results in that order: a job's
+  // result depends on its index alone, so any split of the jobs gives the same results.
+  std::vector<TrialResult> run(const std::vector<size_t>& which, const std::atomic<bool>& stop,
+                               const ProgressFn& progress = {});
+  size_t jobCount() const { return jobs().size(); }
   static unsigned problemSeed(unsigned seed, int handoffs, int trial);
   // One trial: of configuration `config` and Table I case `handoffs`, number `trial`; on a given
   // problem, or (null) one drawn from the trial's seed.

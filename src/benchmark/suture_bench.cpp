@@ -19,9 +19,6 @@ namespace nr {
 
 namespace {
 
-// The seed mix's case of suture problems: they never repeat a regrasp or a stitch problem.
-constexpr int kSutureCase = 4;
-
 Problem trialProblem(const World& world, const BenchSettings& s, const SutureDrawParams& draw,
                      int trial, SutureTrialResult* r) {
   Problem p;

@@ -15,6 +15,10 @@
 
 namespace nr {
 
+// The case number in a suture trial's problem seed (BenchRunner::problemSeed): the regrasp
+// cases are 1-3 and the stitch's 0.
+inline constexpr int kSutureCase = 4;
+
 // `world` must be a suture scene's (one with a tissue pad). Of `settings`, the first config,
 // `trials`, `seed`, `time_limit_s`, `threads`, `execute`, `write_problems_dir` and `problems`
 // (suture problems, run instead of drawn ones) apply.

@@ -190,7 +190,7 @@ json sutureJson(const SutureGoal& g) {
 
 }  // namespace
 
-void saveProblem(const std::string& path, const Problem& p) {
+std::string problemToJson(const Problem& p) {
   auto state = [](const StateSpec& s) {
     json j{{"arm", s.arm}, {"grasp", s.grasp}};
     if (s.needle) j["needle"] = toJson(*s.needle);
@@ -213,7 +213,11 @@ void saveProblem(const std::string& path, const Problem& p) {
          {"goal", goal},
          {"time_limit_s", p.time_limit_s},
          {"seed", p.seed}};
-  writeFileAtomically(path, j.dump(2) + "\n");
+  return j.dump(2) + "\n";
+}
+
+void saveProblem(const std::string& path, const Problem& p) {
+  writeFileAtomically(path, problemToJson(p));
 }
 
 }  // namespace nr

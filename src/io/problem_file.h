@@ -15,6 +15,8 @@ Problem loadProblem(const std::string& path, int grasp_count);
 // scene path.
 Problem parseProblem(const std::string& text, const std::string& path, int grasp_count);
 
+// The problem file's text (scene written as given).
+std::string problemToJson(const Problem& p);
 // Writes a problem file whole or not at all (scene written as given).
 void saveProblem(const std::string& path, const Problem& p);
 

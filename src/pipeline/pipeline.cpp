@@ -337,7 +337,7 @@ void Pipeline::checkAndExecute(PipelineRun& r, const PipelineHooks& hooks,
     void step(const StepView& v) override { hook(v.d, v.planned); }
     void judge(Verdict&) const override {}
   } watcher(hooks.steps);
-  std::vector<Monitor*> extra;
+  std::vector<Monitor*> extra = hooks.watchers;
   if (hooks.steps) extra.push_back(&watcher);
   r.verdict = executeAndVerify(*executor_, *r.plan, *r.target.goal, world_.grasps, hooks.frames,
                                hooks.faults, extra, stop);

@@ -11,6 +11,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "core/problem.h"
 #include "core/report.h"
@@ -45,6 +46,8 @@ struct PipelineHooks {
   FrameHook frames;                               // key frames while executing
   // After every physics step while executing, with the planned sample in force (a video).
   std::function<void(const mjData*, const TrajectorySample&)> steps;
+  // Watch every step of the execution and judge nothing (a TraceRecorder).
+  std::vector<Monitor*> watchers;
   FaultHook* faults = nullptr;  // tests only
 };
 
