@@ -158,6 +158,7 @@ TEST(RegraspBench, CtrlCOrSigtermStopsCleanlyKeepingThePreviousOutputs) {
   const std::string before = test::readFile("bench_sigint/r.json");
   const std::string plot_before = test::readFile("bench_sigint/p.svg");
   for (const int sig : {SIGINT, SIGTERM}) {
+    fs::remove_all("bench_sigint_problems");
     const pid_t pid = fork();
     ASSERT_GE(pid, 0);
     if (pid == 0) {
@@ -165,11 +166,24 @@ TEST(RegraspBench, CtrlCOrSigtermStopsCleanlyKeepingThePreviousOutputs) {
       dup2(fd, 1);
       const std::string b = bench();
       execl(b.c_str(), b.c_str(), "--trials", "100000", "--out", "bench_sigint/r.json", "--plot",
-            "bench_sigint/p.svg", static_cast<char*>(nullptr));
+            "bench_sigint/p.svg", "--write-problems", "bench_sigint_problems",
+            static_cast<char*>(nullptr));
       _exit(127);
     }
-    // Let it finish some trials (each takes milliseconds), then stop it.
-    std::this_thread::sleep_for(std::chrono::seconds(3));
+    // Stop it once a trial has finished, whatever the machine's speed: on one thread, trial k's
+    // problem file is written as it starts, so a second file means the first trial is done. (A
+    // fixed wait failed under the sanitizers on a loaded machine.)
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+    auto started = [] {
+      std::error_code ec;
+      int n = 0;
+      for (auto it = fs::directory_iterator("bench_sigint_problems", ec);
+           !ec && it != fs::directory_iterator(); ++it)
+        ++n;
+      return n;
+    };
+    while (started() < 3 && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     kill(pid, sig);
     int status = 0;
     waitpid(pid, &status, 0);
