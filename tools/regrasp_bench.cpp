@@ -46,7 +46,6 @@ bool stoppedBeforeWriting() {
 // The regrasp run's own options, and the stitch and suture benchmarks'.
 struct Options : RegraspBenchOptions {
   std::string write_dir;
-  int throws = 4;
   bool stitch = false, suture = false;
 };
 
@@ -137,7 +136,6 @@ void checkOptions(const CLI::App& app, Options& o) {
 // regrasp-bench --stitch: the stitch benchmark in the suture scene.
 int runStitches(const Options& o) {
   const BenchSettings& s = o.s;
-  const PlannerConfig& config = s.configs.front();
   World world(SceneModel::load(sutureScenePath()), GraspSet::paper());
   const std::string machine = machineDescription();
   const bool tty = isatty(2);
@@ -146,13 +144,9 @@ int runStitches(const Options& o) {
         if (tty) drawProgress(done, total, "stitches");
       });
   if (tty) std::cerr << "\n";
-  std::cout << "machine: " << machine << "\n"
-            << "stitches in " << sutureScenePath() << ", seed " << s.seed << ", config "
-            << config.name << ", limit " << s.time_limit_s << " s, " << s.threads << " thread(s), "
-            << config.planner_threads << " planner thread(s) per solve\n\n";
-  printStitchSummary(std::cout, results, s.execute);
+  printStitchRun(std::cout, o, sutureScenePath(), machine, results);
   if (stoppedBeforeWriting()) throw Interrupted();
-  if (!o.out.empty()) writeFileAtomically(o.out, stitchBenchJson(results, s.seed, machine));
+  writeStitchRun(o, machine, results);
   return 0;
 }
 
@@ -160,7 +154,6 @@ int runStitches(const Options& o) {
 // problems' scene).
 int runSutures(const Options& o) {
   const BenchSettings& s = o.s;
-  const PlannerConfig& config = s.configs.front();
   const std::string scene = s.problems.empty() ? sutureScenePath() : s.problems.front().scene;
   World world(SceneModel::load(scene), GraspSet::paper());
   const std::string machine = machineDescription();
@@ -172,16 +165,9 @@ int runSutures(const Options& o) {
         if (tty) drawProgress(done, total, "sutures");
       });
   if (tty) std::cerr << "\n";
-  std::cout << "machine: " << machine << "\n";
-  if (s.problems.empty())
-    std::cout << "sutures of " << o.throws << " throws in " << scene << ", seed " << s.seed;
-  else
-    std::cout << s.problems.size() << " suture problems from " << o.given_dir;
-  std::cout << ", config " << config.name << ", limit " << s.time_limit_s << " s, " << s.threads
-            << " thread(s), " << config.planner_threads << " planner thread(s) per solve\n\n";
-  printSutureSummary(std::cout, results, s.execute);
+  printSutureRun(std::cout, o, scene, machine, results);
   if (stoppedBeforeWriting()) throw Interrupted();
-  if (!o.out.empty()) writeFileAtomically(o.out, sutureBenchJson(results, s.seed, machine));
+  writeSutureRun(o, machine, results);
   return 0;
 }
 

@@ -9,6 +9,8 @@
 #include <thread>
 
 #include "benchmark/bench_report.h"
+#include "benchmark/stitch_bench.h"
+#include "benchmark/suture_bench.h"
 #include "core/input_error.h"
 #include "io/atomic_file.h"
 #include "io/bench_file.h"
@@ -158,6 +160,45 @@ void writeRegraspRun(const RegraspBenchOptions& o, const RegraspRun& run) {
     writeFileAtomically(o.ompl_log, omplBenchmarkLog(run.results, info));
   }
   if (!o.plot.empty()) writeFileAtomically(o.plot, planningTimeSvg(run.results, s.time_limit_s));
+}
+
+namespace {
+
+void printSettings(std::ostream& out, const RegraspBenchOptions& o) {
+  const PlannerConfig& config = o.s.configs.front();
+  out << ", config " << config.name << ", limit " << o.s.time_limit_s << " s, " << o.s.threads
+      << " thread(s), " << config.planner_threads << " planner thread(s) per solve\n\n";
+}
+
+}  // namespace
+
+void printStitchRun(std::ostream& out, const RegraspBenchOptions& o, const std::string& scene,
+                    const std::string& machine, const std::vector<StitchTrialResult>& results) {
+  out << "machine: " << machine << "\n"
+      << "stitches in " << scene << ", seed " << o.s.seed;
+  printSettings(out, o);
+  printStitchSummary(out, results, o.s.execute);
+}
+
+void writeStitchRun(const RegraspBenchOptions& o, const std::string& machine,
+                    const std::vector<StitchTrialResult>& results) {
+  if (!o.out.empty()) writeFileAtomically(o.out, stitchBenchJson(results, o.s.seed, machine));
+}
+
+void printSutureRun(std::ostream& out, const RegraspBenchOptions& o, const std::string& scene,
+                    const std::string& machine, const std::vector<SutureTrialResult>& results) {
+  out << "machine: " << machine << "\n";
+  if (o.s.problems.empty())
+    out << "sutures of " << o.throws << " throws in " << scene << ", seed " << o.s.seed;
+  else
+    out << o.s.problems.size() << " suture problems from " << o.given_dir;
+  printSettings(out, o);
+  printSutureSummary(out, results, o.s.execute);
+}
+
+void writeSutureRun(const RegraspBenchOptions& o, const std::string& machine,
+                    const std::vector<SutureTrialResult>& results) {
+  if (!o.out.empty()) writeFileAtomically(o.out, sutureBenchJson(results, o.s.seed, machine));
 }
 
 }  // namespace nr

@@ -1,8 +1,8 @@
-// Owns one regrasp benchmark run as regrasp-bench makes it, from its settings to its outputs:
+// Owns finishing a regrasp-bench run, from its settings to its outputs: for the regrasp cases
 // the cost model it is measured against, its trials' statistics, the printed table and the
-// results JSON, OMPL log and figure. regrasp-bench runs the trials on its threads; the Python
-// sweep runs the same trials on a Dask cluster and finishes them here, so both print and write
-// the same.
+// results JSON, OMPL log and figure; for --stitch and --suture their summaries and results
+// JSON. regrasp-bench runs the trials on its threads; the Python sweep runs the same trials on a
+// Dask cluster and finishes them here, so both print and write the same.
 #pragma once
 
 #include <ctime>
@@ -11,13 +11,15 @@
 #include <vector>
 
 #include "benchmark/bench_runner.h"
+#include "core/bench_results.h"
 
 namespace nr {
 
-// The flags of a regrasp run that shape its outputs, as regrasp-bench takes them.
+// The flags of a run that shape its outputs, as regrasp-bench takes them.
 struct RegraspBenchOptions {
   std::string handoffs = "1,2,3", config = "default", out, ompl_log, plot, given_dir;
   int planner_threads = 1;
+  int throws = 4;  // --suture
   BenchSettings s;
 };
 
@@ -51,5 +53,16 @@ void finishRegraspRun(RegraspRun& run, std::vector<TrialResult> results, double 
 void printRegraspRun(std::ostream& out, const RegraspBenchOptions& o, const RegraspRun& run);
 // Writes --out, --ompl-log and --plot, each whole, those that were asked for.
 void writeRegraspRun(const RegraspBenchOptions& o, const RegraspRun& run);
+
+// regrasp-bench --stitch's and --suture's finish: the machine, the run's settings and the
+// summary; and the results JSON when --out is given. `scene`: where the trials ran.
+void printStitchRun(std::ostream& out, const RegraspBenchOptions& o, const std::string& scene,
+                    const std::string& machine, const std::vector<StitchTrialResult>& results);
+void writeStitchRun(const RegraspBenchOptions& o, const std::string& machine,
+                    const std::vector<StitchTrialResult>& results);
+void printSutureRun(std::ostream& out, const RegraspBenchOptions& o, const std::string& scene,
+                    const std::string& machine, const std::vector<SutureTrialResult>& results);
+void writeSutureRun(const RegraspBenchOptions& o, const std::string& machine,
+                    const std::vector<SutureTrialResult>& results);
 
 }  // namespace nr

@@ -82,19 +82,33 @@ Spread spread(std::vector<double> v) {
 
 }  // namespace
 
+size_t stitchTrialCount(const BenchSettings& s) { return static_cast<size_t>(s.trials); }
+
 std::vector<StitchTrialResult> runStitchTrials(const World& world, const BenchSettings& s,
                                                const StitchDrawParams& draw,
+                                               const std::atomic<bool>& stop,
+                                               const ProgressFn& progress) {
+  std::vector<size_t> every(stitchTrialCount(s));
+  for (size_t i = 0; i < every.size(); ++i) every[i] = i;
+  return runStitchTrials(world, s, draw, every, stop, progress);
+}
+
+std::vector<StitchTrialResult> runStitchTrials(const World& world, const BenchSettings& s,
+                                               const StitchDrawParams& draw,
+                                               const std::vector<size_t>& which,
                                                const std::atomic<bool>& stop,
                                                const ProgressFn& progress) {
   if (s.configs.empty()) throw std::invalid_argument("no planner configuration to run");
   if (!world.scene->tissuePad())
     throw InputError(world.scene->path(), "--stitch", "the scene has no tissue_pad to stitch");
+  for (size_t i : which)
+    if (i >= stitchTrialCount(s)) throw std::out_of_range("no stitch trial " + std::to_string(i));
   if (!s.write_problems_dir.empty()) std::filesystem::create_directories(s.write_problems_dir);
-  std::vector<StitchTrialResult> results(static_cast<size_t>(s.trials));
+  std::vector<StitchTrialResult> results(which.size());
   runJobs(results.size(), s.threads, stop, progress, [&] {
     auto pipeline = std::make_unique<Pipeline>(world, s.configs.front(), s.execute);
-    return [&, pipeline = std::move(pipeline)](size_t i) {
-      results[i] = runOne(*pipeline, world, s, draw, static_cast<int>(i), stop);
+    return [&, pipeline = std::move(pipeline)](size_t k) {
+      results[k] = runOne(*pipeline, world, s, draw, static_cast<int>(which[k]), stop);
     };
   });
   return results;

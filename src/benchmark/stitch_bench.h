@@ -21,6 +21,15 @@ std::vector<StitchTrialResult> runStitchTrials(const World& world, const BenchSe
                                                const StitchDrawParams& draw,
                                                const std::atomic<bool>& stop,
                                                const ProgressFn& progress = {});
+// Only trials `which`, their results in that order (a trial's result depends on its number
+// alone, so any split gives the same results).
+std::vector<StitchTrialResult> runStitchTrials(const World& world, const BenchSettings& settings,
+                                               const StitchDrawParams& draw,
+                                               const std::vector<size_t>& which,
+                                               const std::atomic<bool>& stop,
+                                               const ProgressFn& progress = {});
+// The trials that run: `trials`, or the given problems.
+size_t stitchTrialCount(const BenchSettings& settings);
 
 // Success, holders feasible per stitch, the chosen margin, planning time and executed errors
 // (median and extremes), and every miss with its reason.

@@ -112,8 +112,22 @@ SutureTrialResult runOne(Pipeline& pipeline, const World& world, const BenchSett
 
 }  // namespace
 
+size_t sutureTrialCount(const BenchSettings& s) {
+  return s.problems.empty() ? static_cast<size_t>(s.trials) : s.problems.size();
+}
+
 std::vector<SutureTrialResult> runSutureTrials(const World& world, const BenchSettings& s,
                                                const SutureDrawParams& draw,
+                                               const std::atomic<bool>& stop,
+                                               const ProgressFn& progress) {
+  std::vector<size_t> every(sutureTrialCount(s));
+  for (size_t i = 0; i < every.size(); ++i) every[i] = i;
+  return runSutureTrials(world, s, draw, every, stop, progress);
+}
+
+std::vector<SutureTrialResult> runSutureTrials(const World& world, const BenchSettings& s,
+                                               const SutureDrawParams& draw,
+                                               const std::vector<size_t>& which,
                                                const std::atomic<bool>& stop,
                                                const ProgressFn& progress) {
   if (s.configs.empty()) throw std::invalid_argument("no planner configuration to run");
@@ -125,13 +139,14 @@ std::vector<SutureTrialResult> runSutureTrials(const World& world, const BenchSe
     if (!p.suture) throw InputError(p.file, "goal", "is not a suture goal; --suture runs sutures");
     validateSuture(world, *p.suture, p.file);
   }
+  for (size_t i : which)
+    if (i >= sutureTrialCount(s)) throw std::out_of_range("no suture trial " + std::to_string(i));
   if (!s.write_problems_dir.empty()) std::filesystem::create_directories(s.write_problems_dir);
-  const size_t n = s.problems.empty() ? static_cast<size_t>(s.trials) : s.problems.size();
-  std::vector<SutureTrialResult> results(n);
+  std::vector<SutureTrialResult> results(which.size());
   runJobs(results.size(), s.threads, stop, progress, [&] {
     auto pipeline = std::make_unique<Pipeline>(world, s.configs.front(), s.execute);
-    return [&, pipeline = std::move(pipeline)](size_t i) {
-      results[i] = runOne(*pipeline, world, s, draw, static_cast<int>(i), stop);
+    return [&, pipeline = std::move(pipeline)](size_t k) {
+      results[k] = runOne(*pipeline, world, s, draw, static_cast<int>(which[k]), stop);
     };
   });
   return results;

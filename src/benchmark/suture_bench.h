@@ -26,6 +26,15 @@ std::vector<SutureTrialResult> runSutureTrials(const World& world, const BenchSe
                                                const SutureDrawParams& draw,
                                                const std::atomic<bool>& stop,
                                                const ProgressFn& progress = {});
+// Only trials `which`, their results in that order (a trial's result depends on its number
+// alone, so any split gives the same results).
+std::vector<SutureTrialResult> runSutureTrials(const World& world, const BenchSettings& settings,
+                                               const SutureDrawParams& draw,
+                                               const std::vector<size_t>& which,
+                                               const std::atomic<bool>& stop,
+                                               const ProgressFn& progress = {});
+// The trials that run: `trials`, or the given problems.
+size_t sutureTrialCount(const BenchSettings& settings);
 
 // Sutures and throws completed, psi_out and handoffs per throw, planning time per throw and per
 // suture by part (median, mean, max), executed errors (max over throws), and every infeasible
