@@ -16,6 +16,26 @@ option(NR_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(NR_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 option(NR_FUZZ "Build only the libFuzzer targets for the file readers (needs clang)" OFF)
 
+# The Python module (docs/INTERFACES.md, "Python") is for Debian's python3, where numpy, h5py and
+# distributed are installed: a python3 earlier on PATH (pyenv, a venv) would have none of them.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(NR_PYTHON_DEFAULT OFF)
+if(NOT NR_SANITIZE AND NOT NR_SANITIZE_THREAD AND NOT NR_FUZZ)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(pybind11_FOUND)
+    set(NR_PYTHON_DEFAULT ON)
+  endif()
+endif()
+option(NR_PYTHON "Build the needle_regrasp Python module (needs pybind11)" ${NR_PYTHON_DEFAULT})
+if(NR_PYTHON)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+  # The libraries are linked into the module as well as into the tools.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 add_compile_options(-Wall -Wextra)
 if(NR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -156,6 +176,25 @@ target_link_libraries(simulate-and-verify PRIVATE nr_pipeline nr_rendering nr_io
 
 add_executable(regrasp-bench tools/regrasp_bench.cpp)
 target_link_libraries(regrasp-bench PRIVATE nr_benchmark CLI11::CLI11)
+
+if(NR_PYTHON)
+  # build/python/needle_regrasp: the compiled _core beside the pure-Python parts.
+  set(NR_PY_DIR ${CMAKE_BINARY_DIR}/python/needle_regrasp)
+  pybind11_add_module(_core MODULE NO_EXTRAS
+    src/python/module.cpp src/python/py_values.cpp src/python/py_types.cpp src/python/py_plan.cpp
+    src/python/py_runs.cpp src/python/py_sweep.cpp)
+  target_link_libraries(_core PRIVATE nr_benchmark nr_rendering nr_io)
+  set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${NR_PY_DIR})
+  file(GLOB NR_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/python/needle_regrasp/*.py)
+  add_custom_target(needle_regrasp_python ALL
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${NR_PY_DIR}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${NR_PY_SOURCES} ${NR_PY_DIR}
+    DEPENDS ${NR_PY_SOURCES})
+  set(NR_PYTHON_INSTALL_DIR ${Python_SITEARCH} CACHE PATH
+      "Where cmake --install puts the needle_regrasp package")
+  install(TARGETS _core LIBRARY DESTINATION ${NR_PYTHON_INSTALL_DIR}/needle_regrasp)
+  install(FILES ${NR_PY_SOURCES} DESTINATION ${NR_PYTHON_INSTALL_DIR}/needle_regrasp)
+endif()
 
 if(NR_BUILD_TESTS)
   enable_testing()

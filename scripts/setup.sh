@@ -16,7 +16,9 @@ pkgs=(build-essential cmake pkg-config
       # the fuzz build (libFuzzer)
       clang-14 libclang-rt-14-dev
       # scripts/function_size.sh (readability-function-size)
-      clang-tidy)
+      clang-tidy
+      # the Python module, its demonstrations (HDF5) and sweeps (Dask distributed), its tests
+      pybind11-dev python3-dev python3-numpy python3-pytest python3-h5py python3-distributed)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

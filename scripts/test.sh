@@ -1,13 +1,18 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs every test: the suite (CTest), the suite again
 # under AddressSanitizer + UndefinedBehaviorSanitizer, the planner's threads under
-# ThreadSanitizer, and a bounded fuzz run of the file readers. Used by .ci/run. FUZZ_SECONDS (default 60) bounds each fuzz target.
+# ThreadSanitizer, the Python suites (pytest), and a bounded fuzz run of the file readers. Used by .ci/run. FUZZ_SECONDS (default 60) bounds each fuzz target.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXPORT_COMPILE_COMMANDS=ON
 cmake --build build -j2
 ctest --test-dir build --output-on-failure -j2
+
+echo "== Python (pytest: the module, demonstrations, Dask sweeps) =="
+# Debian's python3, which CMake built the module for (not a python3 earlier on PATH).
+PYTHON=$(sed -n 's/^_Python_EXECUTABLE:INTERNAL=//p' build/CMakeCache.txt)
+PYTHONPATH=$PWD/build/python "${PYTHON:-/usr/bin/python3}" -m pytest -q -p no:cacheprovider python/tests
 
 echo "== function size (clang-tidy readability-function-size: at most 80 lines) =="
 bash scripts/function_size.sh build

@@ -1,0 +1,173 @@
+"""python3 -m needle_regrasp.demos: verified demonstrations in robomimic's HDF5 layout.
+
+Demo attempt i plans and executes problem i (regrasp-bench's trial i of the case, from --seed)
+in MuJoCo; only verified executions are written, in attempt order, each with its problem, seed
+and report. The file is written whole (a temporary file, then renamed), and it is the same for a
+seed whatever the number of workers (but for the measured times inside each report)."""
+
+import argparse
+import json
+import os
+import sys
+
+import numpy as np
+
+import needle_regrasp as nr
+from . import _cluster
+
+CASES = ("1", "2", "3", "mixed", "stitch", "suture")
+VERSION = "needle-regrasp-demos/1"
+
+
+def problem_for(case, seed, i):
+    """Attempt i's problem: regrasp-bench's trial i (mixed: case 1 + i % 3)."""
+    kind = case if case in ("stitch", "suture") else "regrasp"
+    handoffs = 1 + i % 3 if case == "mixed" else (int(case) if kind == "regrasp" else 1)
+    path = "scenes/suture_pad.xml" if kind != "regrasp" else "scenes/dual_psm_needle.xml"
+    scene = nr.scene_of(os.path.join(_source_dir(), path))
+    return nr.generate_problems(scene, handoffs=handoffs, n=1, seed=seed, kind=kind,
+                                first=i)[0], scene
+
+
+def _source_dir():
+    return nr._core._source_dir()
+
+
+def demo_arrays(trace):
+    """The robomimic arrays of one executed run's trace."""
+    q, jaw, needle = trace["q"], trace["jaw"], trace["needle"]
+    n = len(trace["t"])
+    states = np.concatenate([q[:, 0], jaw[:, :1], q[:, 1], jaw[:, 1:], needle], axis=1)
+    targets = np.concatenate([trace["q_target"][:, 0], trace["jaw_target"][:, :1],
+                              trace["q_target"][:, 1], trace["jaw_target"][:, 1:]], axis=1)
+    # The action at sample i is where the arms are driven next: the targets of sample i + 1.
+    actions = np.concatenate([targets[1:], targets[-1:]], axis=0)
+    obs = {"psm1_joints": q[:, 0], "psm2_joints": q[:, 1], "psm1_jaw": jaw[:, :1],
+           "psm2_jaw": jaw[:, 1:], "needle_pose": needle, "holder": trace["holder"]}
+    if "image" in trace:
+        obs["endoscope_image"] = trace["image"]
+    ends = np.zeros(n)
+    ends[-1] = 1
+    return dict(t=trace["t"], states=states, actions=actions.astype(np.float32), rewards=ends,
+                dones=ends.copy(), obs=obs)
+
+
+def run_batch(settings, which):
+    """Attempts `which`: per attempt its arrays and attributes, or why it was not verified."""
+    out = []
+    for i in which:
+        prob, scene = problem_for(settings["case"], settings["seed"], i)
+        try:
+            rep = nr.run(prob, rate=settings["rate"], images=settings["images"],
+                         camera=settings["camera"], scene=scene)
+        except (nr.VerificationFailed, nr.NoPlan) as e:
+            out.append({"attempt": i, "failure": str(e)})
+            continue
+        out.append({"attempt": i, "arrays": demo_arrays(rep.trace),
+                    "problem": json.dumps(prob.to_dict(), sort_keys=True), "seed": prob.seed,
+                    "report": json.dumps(rep.to_dict(), sort_keys=True)})
+    return out
+
+
+def write_hdf5(path, demos, settings):
+    """Writes the demos whole: a temporary file beside `path`, then renamed onto it."""
+    import h5py
+    tmp = "%s.tmp.%d" % (path, os.getpid())
+    try:
+        with h5py.File(tmp, "w", track_order=True) as f:
+            data = f.create_group("data")
+            total = 0
+            for k, d in enumerate(demos):
+                total += _write_demo(data.create_group("demo_%d" % k), d)
+            data.attrs["total"] = total
+            data.attrs["env_args"] = json.dumps({
+                "scene": settings["scene"], "rate": settings["rate"],
+                "cameras": [settings["camera"]] if settings["images"] else [],
+                "version": VERSION}, sort_keys=True)
+            names = ["demo_%d" % k for k in range(len(demos))]
+            mask = f.create_group("mask")
+            mask["train"] = np.array([n for k, n in enumerate(names) if k % 10 != 9], dtype="S")
+            mask["valid"] = np.array([n for k, n in enumerate(names) if k % 10 == 9], dtype="S")
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def _write_demo(g, d):
+    a = d["arrays"]
+    n = len(a["t"])
+    g.attrs["num_samples"] = n
+    g.attrs["problem"] = d["problem"]
+    g.attrs["seed"] = d["seed"]
+    g.attrs["report"] = d["report"]
+    for name in ("actions", "states", "rewards", "dones"):
+        g.create_dataset(name, data=a[name])
+    for group, shift in (("obs", 0), ("next_obs", 1)):
+        og = g.create_group(group)
+        for key, value in a["obs"].items():
+            v = np.concatenate([value[shift:], value[-1:]], axis=0) if shift else value
+            if key.endswith("_image"):
+                # One chunk per frame, compressed: a learner reads frames, not whole films.
+                og.create_dataset(key, data=v, chunks=(1,) + v.shape[1:], compression="gzip")
+            else:
+                og.create_dataset(key, data=v)
+    return n
+
+
+def parse_size(text):
+    try:
+        w, h = (int(x) for x in text.lower().split("x"))
+    except ValueError:
+        raise SystemExit("error: --images: must be WIDTHxHEIGHT, like 128x128, not %r" % text)
+    if w <= 0 or h <= 0:
+        raise SystemExit("error: --images: width and height must be positive")
+    return (w, h)
+
+
+def parser():
+    p = argparse.ArgumentParser(prog="python3 -m needle_regrasp.demos", description=__doc__)
+    p.add_argument("--n", type=int, required=True, help="demonstration attempts")
+    p.add_argument("--out", required=True, help="the HDF5 file")
+    p.add_argument("--case", default="mixed", choices=CASES)
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--rate", type=float, default=10.0, help="samples per second (Hz)")
+    p.add_argument("--images", default="", help="WIDTHxHEIGHT: a picture per sample")
+    p.add_argument("--camera", default="endoscope", help="camera of the pictures")
+    p.add_argument("--batch", type=int, default=1, help="attempts per Dask task")
+    _cluster.add_cluster_args(p)
+    return p
+
+
+def main(argv=None):
+    args = parser().parse_args(argv)
+    if args.n < 1:
+        sys.exit("error: --n: must be at least 1")
+    if not 0 < args.rate <= 1000:
+        sys.exit("error: --rate: must be in (0, 1000] Hz")
+    if args.batch < 1:
+        sys.exit("error: --batch: must be at least 1")
+    folder = os.path.dirname(os.path.abspath(args.out))
+    if not os.path.isdir(folder) or not os.access(folder, os.W_OK):
+        sys.exit("error: --out: %s: the folder %s is not a writable folder" % (args.out, folder))
+    settings = dict(case=args.case, seed=args.seed, rate=args.rate, camera=args.camera,
+                    images=parse_size(args.images) if args.images else None)
+    settings["scene"] = problem_for(args.case, args.seed, 0)[0].scene
+    from needle_regrasp import demos as this  # by the module's name: a Dask worker imports it so
+    with _cluster.client_for(args) as client:
+        parts = _cluster.map_batches(client, this.run_batch, settings,
+                                     _cluster.batches(args.n, args.batch))
+    attempts = [a for part in parts for a in part]
+    demos = [a for a in attempts if "arrays" in a]
+    for a in attempts:
+        if "failure" in a:
+            print("attempt %d not written: %s" % (a["attempt"], a["failure"]), file=sys.stderr)
+    write_hdf5(args.out, demos, settings)
+    print("%d demonstrations of %d attempts verified and written to %s (%d samples)"
+          % (len(demos), len(attempts), args.out, sum(len(d["arrays"]["t"]) for d in demos)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

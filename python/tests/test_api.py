@@ -1,0 +1,152 @@
+"""The module's API: problems, plans, execution, rendering, the generator, typed errors."""
+import json
+import threading
+
+import numpy as np
+import pytest
+
+import needle_regrasp as nr
+from conftest import source
+
+
+def rounded(x, digits=12):
+    """Floats to 12 digits: the plan file normalises quaternions again when read (1 ulp)."""
+    if isinstance(x, float):
+        return round(x, digits)
+    if isinstance(x, list):
+        return [rounded(v, digits) for v in x]
+    if isinstance(x, dict):
+        return {k: rounded(v, digits) for k, v in x.items()}
+    return x
+
+
+def test_a_plan_has_numpy_motions_and_survives_its_file(paper_plan, tmp_path):
+    assert paper_plan.solved and paper_plan.handoffs == paper_plan.handoffs_needed == 3
+    for m in paper_plan.motions:
+        n = len(m.t)
+        assert m.q.shape == (n, 2, 6) and m.jaw.shape == (n, 2)
+        assert np.all(np.diff(m.t) > 0)
+        assert m.type in ("transfer", "handoff") and m.arm in (1, 2)
+    path = str(tmp_path / "plan.json")
+    paper_plan.save(path)
+    back = nr.Plan.load(path)
+    assert rounded(back.to_dict()) == rounded(paper_plan.to_dict())
+    assert rounded(nr.Plan.from_dict(paper_plan.to_dict()).to_dict()) == rounded(
+        paper_plan.to_dict())
+
+
+def test_a_problem_from_a_dict_is_the_file_s(paper):
+    d = paper.to_dict()
+    again = nr.Problem.from_dict(d)
+    assert again.to_dict() == d and again.kind == "regrasp"
+
+
+def test_execute_verifies_and_traces_at_its_rate(paper, paper_plan):
+    rep = nr.execute(paper, paper_plan, rate=20.0)
+    assert rep.verified, rep.failures
+    tr = rep.trace
+    n = len(tr["t"])
+    # 20 Hz over the run: one sample per 50 ms from t = 0 to the end (settling included).
+    assert abs(n - (rep.errors["sim_time_s"] * 20 + 1)) <= 1
+    assert np.allclose(np.diff(tr["t"]), 0.05, atol=1e-3)
+    assert tr["q"].shape == (n, 2, 6) and tr["needle"].shape == (n, 7)
+    assert np.allclose(np.linalg.norm(tr["needle"][:, 3:], axis=1), 1, atol=1e-9)
+    # Someone holds the needle at every instant, and the start holder is the problem's.
+    assert np.all((tr["holder"] >= 0).any(axis=1))
+    assert tr["holder"][0, paper.to_dict()["start"]["arm"] - 1] == 0
+    # The arms follow their targets: within the 0.5 mm-scale tracking the verifier allows.
+    assert np.abs(tr["q"] - tr["q_target"]).max() < 0.05
+    assert rep.errors["max_tracking_error_mm"] < 1.0
+    assert rep.to_dict()["execution"]["verified"] is True
+
+
+def test_a_plan_that_misses_the_goal_is_not_verified(paper, paper_plan):
+    d = paper_plan.to_dict()
+    d["motions"] = d["motions"][:-1]
+    d["waypoints"] = d["waypoints"][:-1]
+    rep = nr.execute(paper, nr.Plan.from_dict(d))
+    assert not rep.verified
+    assert any("goal" in f for f in rep.failures), rep.failures
+
+
+def test_run_is_the_tool_s_pipeline_and_refuses_a_bad_goal(paper):
+    rep = nr.run(paper, rate=5.0)
+    assert rep.verified and rep.to_dict()["planning"]["solved"] is True
+    bad = paper.to_dict()
+    bad["goal"]["joints"] = [0.0, 0.0, 0.3, 0.0, 0.0, 0.0]
+    with pytest.raises(nr.InputError, match="goal"):
+        nr.run(nr.Problem.from_dict(bad, base_dir=source("scenes", "problems")))
+
+
+def test_render_gives_a_picture_of_the_state(scene):
+    state = nr.State(arm=2, grasp=0, needle=([0.0, 0.0, 0.02], [0.7245, -0.5455, 0.4068, -0.1094]))
+    img = nr.render(scene, state, camera="endoscope", size=(160, 120))
+    assert img.shape == (120, 160, 3) and img.dtype == np.uint8
+    assert img.std() > 5  # a picture, not a blank buffer
+    with pytest.raises(nr.InputError, match="camera"):
+        nr.render(scene, state, camera="nowhere")
+
+
+def test_generated_problems_are_the_bench_s_and_plan(scene):
+    probs = nr.generate_problems(scene, handoffs=2, n=3, seed=7)
+    again = nr.generate_problems(scene, handoffs=2, n=1, seed=7, first=2)
+    assert again[0].to_dict() == probs[2].to_dict()
+    plan = nr.plan(probs[0], scene=scene)
+    assert plan.handoffs >= 2
+
+
+@pytest.mark.parametrize("edit, field", [
+    (lambda d: d["start"].update(arm=3), "start.arm"),
+    (lambda d: d["start"].update(grasp=148), "start.grasp"),
+    (lambda d: d.update(time_limit_s=-1), "time_limit_s"),
+    (lambda d: d.update(surprise=1), "surprise"),
+])
+def test_bad_input_is_an_input_error_naming_the_field(paper, edit, field):
+    d = json.loads(json.dumps(paper.to_dict()))
+    edit(d)
+    with pytest.raises(nr.InputError, match=field.replace(".", r"\.")):
+        nr.Problem.from_dict(d)
+
+
+def test_bad_arguments_are_input_errors(paper, paper_plan):
+    with pytest.raises(nr.InputError, match="time_limit"):
+        nr.plan(paper, time_limit=float("nan"))
+    with pytest.raises(nr.InputError, match="threads"):
+        nr.plan(paper, threads=0)
+    with pytest.raises(nr.InputError, match="grasp"):
+        nr.State(arm=1, grasp=148, joints=[0, 0, 0.1, 0, 0, 0])
+    with pytest.raises(nr.InputError):
+        nr.Problem.load(source("no_such_problem.json"))
+    with pytest.raises(nr.InputError, match="camera"):
+        nr.execute(paper, paper_plan, images=(64, 64), camera="nowhere")
+    with pytest.raises(nr.InputError, match="rate"):
+        nr.execute(paper, paper_plan, rate=0)
+    with pytest.raises(nr.InputError, match="images"):
+        nr.execute(paper, paper_plan, images=(0, 64))
+
+
+def test_no_plan_is_no_plan(scene):
+    # Three handoffs cannot be found in a millisecond.
+    prob = nr.generate_problems(scene, handoffs=3, n=1, seed=3)[0]
+    with pytest.raises(nr.NoPlan):
+        nr.plan(prob, time_limit=1e-6, scene=scene)
+
+
+def test_two_python_threads_plan_at_once_as_each_would_alone(scene):
+    probs = nr.generate_problems(scene, handoffs=1, n=4, seed=11)
+    alone = [nr.plan(p, scene=scene).to_dict() for p in probs]
+    together = [None] * len(probs)
+
+    def work(k):
+        for i in range(k, len(probs), 2):
+            together[i] = nr.plan(probs[i], scene=scene).to_dict()
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for a, b in zip(alone, together):
+        a.pop("planning_time_s")
+        b.pop("planning_time_s")
+        assert a == b

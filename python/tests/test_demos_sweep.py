@@ -1,0 +1,195 @@
+"""Demonstrations (robomimic HDF5, replayable) and sweeps on Dask distributed."""
+import json
+import os
+import subprocess
+import sys
+import threading
+
+import h5py
+import numpy as np
+import pytest
+
+import needle_regrasp as nr
+from needle_regrasp import demos, sweep
+from conftest import source
+
+ENV = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))
+
+
+def module(name, *args, cwd):
+    return subprocess.run([sys.executable, "-m", name, *map(str, args)], cwd=cwd, env=ENV,
+                          capture_output=True, text=True, timeout=600)
+
+
+def without_times(report):
+    """A report without what a clock measured: the same for a seed on any worker."""
+    r = json.loads(report)
+    r["planning"].pop("time_s")
+    return r
+
+
+@pytest.fixture(scope="module")
+def demo_file(tmp_path_factory):
+    out = tmp_path_factory.mktemp("demos") / "demos.hdf5"
+    r = module("needle_regrasp.demos", "--n", 3, "--case", "1", "--seed", 2, "--rate", 20,
+               "--images", "32x32", "--out", out, cwd=out.parent)
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+def test_a_demonstration_file_has_robomimic_s_layout(demo_file):
+    with h5py.File(demo_file, "r") as f:
+        data = f["data"]
+        names = sorted(data.keys())
+        assert names == ["demo_0", "demo_1", "demo_2"]
+        assert data.attrs["total"] == sum(data[n].attrs["num_samples"] for n in names)
+        env = json.loads(data.attrs["env_args"])
+        assert env["rate"] == 20 and env["cameras"] == ["endoscope"]
+        d = data["demo_0"]
+        n = d.attrs["num_samples"]
+        assert d["actions"].shape == (n, 14) and d["actions"].dtype == np.float32
+        assert d["states"].shape == (n, 21) and d["rewards"][-1] == 1 and d["dones"][-1] == 1
+        assert d["obs/endoscope_image"].shape == (n, 32, 32, 3)
+        assert d["obs/endoscope_image"].chunks == (1, 32, 32, 3)
+        assert d["obs/endoscope_image"].compression == "gzip"
+        assert np.array_equal(d["next_obs/psm1_joints"][:-1], d["obs/psm1_joints"][1:])
+        assert json.loads(d.attrs["report"])["execution"]["verified"] is True
+        assert nr.Problem.from_dict(json.loads(d.attrs["problem"])).kind == "regrasp"
+        assert sorted(f["mask/train"][()].tolist() + f["mask/valid"][()].tolist()) == [
+            n.encode() for n in names]
+    assert not [p for p in os.listdir(demo_file.parent) if ".tmp." in p]
+
+
+def test_a_demonstration_s_actions_replay_to_its_states(demo_file, scene):
+    with h5py.File(demo_file, "r") as f:
+        d = f["data/demo_0"]
+        states, actions = d["states"][()], d["actions"][()]
+        holder = d["obs/holder"][()]
+        rate = json.loads(f["data"].attrs["env_args"])["rate"]
+    t = np.arange(len(states)) / rate
+    plan = nr.Plan.from_actions(scene, t, actions.astype(np.float64), holder, states[0])
+    rep = nr.execute(None, plan, rate=rate, scene=scene)
+    replayed = np.concatenate([rep.trace["q"][:, 0], rep.trace["jaw"][:, :1],
+                               rep.trace["q"][:, 1], rep.trace["jaw"][:, 1:],
+                               rep.trace["needle"]], axis=1)
+    n = min(len(replayed), len(states))
+    assert n >= len(states) - 1
+    # The replay commands the recorded targets at the recording rate, linearly between them,
+    # where the plan had its own denser samples. At 20 Hz: arm joints within 0.01 rad (measured
+    # 0.005; prismatic 0.01 m), the jaws within 0.05 rad (they close in a fifth of a second, so
+    # a 50 ms sample shifts them most; measured 0.022), the needle within 1 mm (measured 0.1).
+    err = np.abs(replayed[:n] - states[:n])
+    arm = [c for c in range(14) if c not in (6, 13)]
+    assert err[:, arm].max() < 0.01, err[:, arm].max()
+    assert err[:, [6, 13]].max() < 0.05, err[:, [6, 13]].max()
+    assert err[:, 14:17].max() < 0.001, err[:, 14:17].max()
+
+
+def test_demonstrations_are_the_same_on_two_workers(demo_file, tmp_path):
+    out = tmp_path / "two.hdf5"
+    r = module("needle_regrasp.demos", "--n", 3, "--case", "1", "--seed", 2, "--rate", 20,
+               "--images", "32x32", "--workers", 2, "--out", out, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(demo_file, "r") as a, h5py.File(out, "r") as b:
+        for name in a["data"]:
+            x, y = a["data"][name], b["data"][name]
+            assert without_times(x.attrs["report"]) == without_times(y.attrs["report"])
+            for key in ("actions", "states", "obs/endoscope_image", "obs/needle_pose"):
+                assert np.array_equal(x[key][()], y[key][()]), key
+
+
+def sweep_results(path):
+    with open(path) as f:
+        r = json.load(f)
+    return [{k: v for k, v in t.items() if k != "time_s"} for t in r["trials"]]
+
+
+def test_a_two_worker_sweep_equals_the_serial_run_trial_for_trial(tmp_path):
+    args = ["--handoffs", "1,2", "--trials", 6, "--seed", 5, "--batch", 2]
+    serial = module("needle_regrasp.sweep", *args, "--out", tmp_path / "serial.json",
+                    cwd=tmp_path)
+    assert serial.returncode == 0, serial.stderr
+    dask = module("needle_regrasp.sweep", *args, "--workers", 2, "--out",
+                  tmp_path / "dask.json", "--ompl-log", tmp_path / "dask.log", cwd=tmp_path)
+    assert dask.returncode == 0, dask.stderr
+    assert len(sweep_results(tmp_path / "serial.json")) == 12
+    assert sweep_results(tmp_path / "serial.json") == sweep_results(tmp_path / "dask.json")
+    assert (tmp_path / "dask.log").stat().st_size > 0
+    assert "handoffs" in dask.stdout
+    # And regrasp-bench itself, on the same trials.
+    bench = subprocess.run([source("build", "bin", "regrasp-bench"), *map(str, args[:6]), "--out",
+                            str(tmp_path / "bench.json")], capture_output=True, text=True)
+    assert bench.returncode == 0, bench.stderr
+    assert sweep_results(tmp_path / "bench.json") == sweep_results(tmp_path / "dask.json")
+
+
+def test_a_worker_killed_mid_sweep_loses_nothing_and_counts_nothing_twice():
+    from distributed import Client, LocalCluster
+    from needle_regrasp import _cluster
+    # Executed trials take a second or two each: the killed worker is mid-trial.
+    settings = dict(mode="regrasp", handoffs="1", trials=6, seed=9, time_limit=60.0,
+                    config="default", execute=True, planner_threads=1, throws=4)
+    serial = sweep.run_batch(settings, list(range(6)))
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster, Client(cluster) as client:
+        before = set(client.run(os.getpid).values())
+        victim = min(before)
+        killed = []
+
+        def kill_after_first(done, total, show):
+            if done == 1 and not killed:
+                killed.append(victim)
+                os.kill(victim, 9)
+
+        original = _cluster._progress
+        _cluster._progress = kill_after_first
+        try:
+            parts = _cluster.map_batches(client, sweep.run_batch, settings,
+                                         [[i] for i in range(6)])
+        finally:
+            _cluster._progress = original
+        client.wait_for_workers(2, timeout=60)
+        after = set(client.run(os.getpid).values())
+    assert killed and victim not in after  # the nanny started a new worker in its place
+    merged = [r for part in parts for r in part]
+    assert [r["trial"] for r in merged] == list(range(6))
+    strip = lambda rs: [{k: v for k, v in r.items() if k != "time_s"} for r in rs]
+    assert strip(merged) == strip(serial)
+    assert all(r["executed_ok"] for r in merged)
+
+
+def bench_trials(path, drop):
+    with open(path) as f:
+        r = json.load(f)
+    return [{k: v for k, v in t.items() if k not in drop} for t in r["trials"]]
+
+
+@pytest.mark.parametrize("mode", [["--stitch"], ["--suture", "--throws", "2"]])
+def test_stitch_and_suture_sweeps_are_regrasp_bench_s(tmp_path, mode):
+    args = [*mode, "--trials", 3, "--seed", 4]
+    dask = module("needle_regrasp.sweep", *args, "--workers", 2, "--batch", 1, "--out",
+                  tmp_path / "dask.json", cwd=tmp_path)
+    assert dask.returncode == 0, dask.stderr
+    bench = subprocess.run([source("build", "bin", "regrasp-bench"), *map(str, args), "--out",
+                            str(tmp_path / "bench.json")], capture_output=True, text=True)
+    assert bench.returncode == 0, bench.stderr
+    times = {"time_s", "choice_s", "regrasp_s", "drive_s", "pull_s", "throw_time_s"}
+    assert bench_trials(tmp_path / "dask.json", times) == bench_trials(tmp_path / "bench.json",
+                                                                       times)
+    assert len(bench_trials(tmp_path / "dask.json", times)) == 3
+    # The printed summary is the tool's, line for line, but for the times it measured.
+    strip = lambda text: [l for l in text.splitlines() if " ms" not in l and "ms," not in l]
+    assert strip(dask.stdout) == strip(bench.stdout)
+
+
+@pytest.mark.parametrize("args, says", [
+    (["--suture", "--plot", "x.svg"], "--plot: does not apply with --suture"),
+    (["--stitch", "--suture"], "--stitch: does not apply with --suture"),
+    (["--throws", "3"], "--throws: applies only with --suture"),
+    (["--time-limit", "nan"], "--time-limit"),
+    (["--config", "fast"], "--config"),
+    (["--handoffs", "4"], "--handoffs"),
+])
+def test_the_sweep_refuses_what_regrasp_bench_refuses(tmp_path, args, says):
+    r = module("needle_regrasp.sweep", *args, cwd=tmp_path)
+    assert r.returncode == 2 and says in r.stderr, r.stderr

@@ -1,0 +1,19 @@
+// needle_regrasp._core: the C++ layers as a Python module (docs/INTERFACES.md, "Python").
+#include "core/input_error.h"
+#include "planning/regrasp_planner.h"
+#include "python/py_values.h"
+#include "world/scene_model.h"
+
+PYBIND11_MODULE(_core, m) {
+  namespace pyb = pybind11;
+  m.doc() = "The planner, the simulator and the verifier of dual-arm needle regrasp";
+  // As the tools do at start: OMPL says only warnings, MuJoCo's warnings go to stderr.
+  nr::keepOnlyPlannerWarnings();
+  nr::sendMujocoWarningsToStderr();
+  pyb::register_exception<nr::InputError>(m, "InputError", PyExc_ValueError);
+  pyb::register_exception<nr::py::NoPlan>(m, "NoPlan");
+  pyb::register_exception<nr::py::VerificationFailed>(m, "VerificationFailed");
+  nr::py::bindValues(m);
+  nr::py::bindRuns(m);
+  nr::py::bindSweep(m);
+}

@@ -1,0 +1,219 @@
+// The module's verbs: plan, execute, run (both, as simulate-and-verify does), render, and the
+// problem generator. Each releases the GIL while it plans, executes or renders.
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+
+#include "benchmark/bench_runner.h"
+#include "benchmark/suture_bench.h"
+#include "core/input_error.h"
+#include "io/paths.h"
+#include "pipeline/pipeline.h"
+#include "python/py_values.h"
+#include "rendering/offscreen_renderer.h"
+#include "world/problem_generator.h"
+#include "world/problem_states.h"
+#include "world/scene_query.h"
+
+namespace nr::py {
+
+namespace {
+
+using SceneArg = std::shared_ptr<Scene>;
+using Size = std::pair<int, int>;
+
+// The problem's scene unless one is given (loading a scene costs more than a solve).
+SceneArg sceneOf(const SceneArg& given, const std::string& path) {
+  return given ? given : Scene::load(path);
+}
+
+Problem withOverrides(Problem p, std::optional<unsigned> seed, std::optional<double> time_limit) {
+  if (seed) p.seed = *seed;
+  if (time_limit) {
+    if (!validTimeLimit(*time_limit)) throw InputError("plan", "time_limit", kTimeLimitRule);
+    p.time_limit_s = *time_limit;
+  }
+  return p;
+}
+
+PlannerConfig configWith(int threads) {
+  if (threads < 1 || threads > 64) throw InputError("plan", "threads", "must be in [1, 64]");
+  PlannerConfig c = PlannerConfig::defaults();
+  c.planner_threads = threads;
+  return c;
+}
+
+// What execution records and draws: the trace at `rate`, optionally a picture per trace
+// sample, and optionally the key frames of both cameras (named as the tool's files).
+struct Recording {
+  double rate = 10;
+  std::optional<Size> images;
+  std::string camera = "endoscope";
+  bool frames = false;
+  Size size{640, 480};
+};
+
+std::unique_ptr<OffscreenRenderer> renderer(const Scene& scene, Size size, const char* field) {
+  try {
+    return std::make_unique<OffscreenRenderer>(scene.model, size.first, size.second);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("execute", field, e.what());
+  }
+}
+
+// Executes through `body` (a pipeline run or replay) with the recording's watchers and hooks.
+template <class Body>
+std::shared_ptr<RunReport> recorded(const Scene& scene, const Recording& rec, const Body& body) {
+  auto out = std::make_shared<RunReport>();
+  std::unique_ptr<OffscreenRenderer> sampler, framer;
+  if (rec.images) sampler = renderer(scene, *rec.images, "images");
+  if (rec.frames) framer = renderer(scene, rec.size, "size");
+  TraceRecorder trace(rec.rate, [&](const mjData* d) {
+    if (sampler) out->trace_images.push_back(sampler->render(d, rec.camera));
+  });
+  PipelineHooks hooks;
+  hooks.watchers.push_back(&trace);
+  if (framer)
+    hooks.frames = [&](const std::string& label, const mjData* d) {
+      for (const char* cam : {"endoscope", "overview"})
+        out->frames[label + "_" + cam] = framer->render(d, cam);
+    };
+  const PipelineRun run = body(hooks);
+  out->report = run.report();
+  out->verified = run.verified();
+  out->trace = trace.samples();
+  return out;
+}
+
+void checkCamera(const Scene& scene, const std::string& camera) {
+  if (mj_name2id(scene.model->model(), mjOBJ_CAMERA, camera.c_str()) < 0)
+    throw InputError("execute", "camera",
+                     "the scene has no camera named \"" + camera + "\" (endoscope, overview)");
+}
+
+Plan planProblem(const Problem& problem, std::optional<unsigned> seed,
+                 std::optional<double> time_limit, int threads, const SceneArg& given) {
+  const Problem p = withOverrides(problem, seed, time_limit);
+  const PlannerConfig config = configWith(threads);
+  pyb::gil_scoped_release release;
+  const SceneArg scene = sceneOf(given, p.scene);
+  Pipeline pipeline(*scene->world, config, /*execute=*/false);
+  PipelineRun r = pipeline.run(p, p.scene);
+  if (!r.plan)
+    throw NoPlan("no plan within the time limit (" + std::to_string(p.time_limit_s) + " s)");
+  return *r.plan;
+}
+
+std::shared_ptr<RunReport> executePlan(const std::optional<Problem>& problem, const Plan& plan,
+                                       const Recording& rec, const SceneArg& given) {
+  pyb::gil_scoped_release release;
+  const SceneArg scene = sceneOf(given, problem ? problem->scene : plan.scene);
+  checkCamera(*scene, rec.camera);
+  Pipeline pipeline(*scene->world, PlannerConfig::defaults());
+  const PlanTarget target =
+      problem ? pipeline.targetFor(*problem, plan) : Pipeline::ownTarget(plan);
+  return recorded(*scene, rec,
+                  [&](const PipelineHooks& h) { return pipeline.replay(plan, target, h); });
+}
+
+std::shared_ptr<RunReport> runProblem(const Problem& problem, std::optional<unsigned> seed,
+                                      std::optional<double> time_limit, int threads,
+                                      const Recording& rec, const SceneArg& given) {
+  const Problem p = withOverrides(problem, seed, time_limit);
+  const PlannerConfig config = configWith(threads);
+  std::shared_ptr<RunReport> out;
+  {
+    pyb::gil_scoped_release release;
+    const SceneArg scene = sceneOf(given, p.scene);
+    checkCamera(*scene, rec.camera);
+    Pipeline pipeline(*scene->world, config);
+    out =
+        recorded(*scene, rec, [&](const PipelineHooks& h) { return pipeline.run(p, p.scene, h); });
+  }
+  if (!out->report.solved) throw NoPlan("no plan within the time limit");
+  return out;
+}
+
+Image renderState(const SceneArg& scene, const StateSpec& spec, const std::string& camera,
+                  Size size) {
+  checkCamera(*scene, camera);
+  pyb::gil_scoped_release release;
+  const World& world = *scene->world;
+  const HybridState h = resolveState(world, spec, "State", "state");
+  WorldSample s;
+  s.needle = h.needle;
+  s.graspOf(h.held.arm) = h.held.grasp;
+  s.joints(h.held.arm) =
+      spec.joints ? *spec.joints : world.holdingJoints(h.held.arm, h.needle, h.held.grasp).q;
+  mjData* d = mj_makeData(scene->model->model());
+  writeSample(*scene->model, s, d->qpos);
+  mj_forward(scene->model->model(), d);
+  try {
+    Image image = renderer(*scene, size, "size")->render(d, camera);
+    mj_deleteData(d);
+    return image;
+  } catch (...) {
+    mj_deleteData(d);
+    throw;
+  }
+}
+
+// Problem i as regrasp-bench draws trial i of the case (and --stitch, --suture theirs).
+std::vector<Problem> generateProblems(const SceneArg& scene, int handoffs, int n, unsigned seed,
+                                      const std::string& kind, int throws, int first) {
+  if (n < 0 || first < 0)
+    throw InputError("generate_problems", n < 0 ? "n" : "first", "must not be negative");
+  if (kind == "regrasp" && (handoffs < 1 || handoffs > 3))
+    throw InputError("generate_problems", "handoffs", "must be 1, 2 or 3");
+  if (kind != "regrasp" && kind != "stitch" && kind != "suture")
+    throw InputError("generate_problems", "kind", "must be regrasp, stitch or suture");
+  if (kind != "regrasp" && !scene->model->tissuePad())
+    throw InputError(scene->model->path(), "kind", "the scene has no tissue_pad for a " + kind);
+  if (throws < 1 || throws > kMaxThrows)
+    throw InputError("generate_problems", "throws", "must be in [1, 8]");
+  pyb::gil_scoped_release release;
+  std::vector<Problem> out;
+  for (int i = first; i < first + n; ++i) {
+    const int c = kind == "regrasp" ? handoffs : kind == "stitch" ? 0 : kSutureCase;
+    ProblemGenerator gen(*scene->world, BenchRunner::problemSeed(seed, c, i));
+    SutureDrawParams draw;
+    draw.throws = throws;
+    out.push_back(kind == "regrasp"  ? gen.generate(handoffs)
+                  : kind == "stitch" ? gen.generateStitch()
+                                     : gen.generateSuture(draw));
+    out.back().scene = scene->model->path();
+  }
+  return out;
+}
+
+}  // namespace
+
+void bindRuns(pyb::module_& m) {
+  using pyb::arg;
+  pyb::class_<Recording>(m, "Recording", "What execute records: trace rate, pictures, frames")
+      .def(pyb::init([](double rate, std::optional<Size> images, std::string camera, bool frames,
+                        Size size) {
+             if (!(rate > 0 && rate <= 1000))
+               throw InputError("execute", "rate", "must be in (0, 1000] Hz");
+             return Recording{rate, images, std::move(camera), frames, size};
+           }),
+           pyb::kw_only(), arg("rate") = 10.0, arg("images") = pyb::none(),
+           arg("camera") = "endoscope", arg("frames") = false, arg("size") = Size{640, 480});
+  m.def("_plan", &planProblem, arg("problem"), arg("seed"), arg("time_limit"), arg("threads"),
+        arg("scene"));
+  m.def("_execute", &executePlan, arg("problem"), arg("plan"), arg("recording"), arg("scene"));
+  m.def("_run", &runProblem, arg("problem"), arg("seed"), arg("time_limit"), arg("threads"),
+        arg("recording"), arg("scene"));
+  m.def(
+      "_render",
+      [](const SceneArg& scene, const StateSpec& state, const std::string& camera, Size size) {
+        return imageArray(renderState(scene, state, camera, size));
+      },
+      arg("scene"), arg("state"), arg("camera"), arg("size"));
+  m.def("_generate_problems", &generateProblems, arg("scene"), arg("handoffs"), arg("n"),
+        arg("seed"), arg("kind"), arg("throws"), arg("first"));
+  m.def("_source_dir", &sourceDir);
+}
+
+}  // namespace nr::py

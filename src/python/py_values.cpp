@@ -1,0 +1,96 @@
+#include "python/py_values.h"
+
+#include <pybind11/stl.h>
+
+#include "core/input_error.h"
+#include "grasps/grasp_set.h"
+#include "io/plan_file.h"
+#include "io/problem_file.h"
+#include "io/report_file.h"
+#include "world/scene_model.h"
+
+namespace nr::py {
+
+std::shared_ptr<Scene> Scene::load(const std::string& path) {
+  auto s = std::make_shared<Scene>();
+  s->model = SceneModel::load(path);
+  s->world = std::make_shared<const World>(s->model, GraspSet::paper());
+  return s;
+}
+
+pyb::array_t<uint8_t> imageArray(const Image& image) {
+  pyb::array_t<uint8_t> a({image.height, image.width, 3});
+  std::copy(image.rgb.begin(), image.rgb.end(), a.mutable_data());
+  return a;
+}
+
+namespace {
+
+// Per trace sample, one row of `width` doubles filled by `fill`.
+template <class Fill>
+pyb::array_t<double> rows(const std::vector<TraceSample>& trace, std::vector<ssize_t> shape,
+                          const Fill& fill) {
+  shape.insert(shape.begin(), static_cast<ssize_t>(trace.size()));
+  pyb::array_t<double> a(shape);
+  double* out = a.mutable_data();
+  const ssize_t width = a.size() / std::max<ssize_t>(1, static_cast<ssize_t>(trace.size()));
+  for (const TraceSample& s : trace) {
+    fill(s, out);
+    out += width;
+  }
+  return a;
+}
+
+void fillJoints(const Joints (&q)[2], double* out) {
+  for (int a = 0; a < 2; ++a)
+    for (int j = 0; j < 6; ++j) out[6 * a + j] = q[a][j];
+}
+
+}  // namespace
+
+pyb::dict traceDict(const RunReport& r) {
+  const std::vector<TraceSample>& tr = r.trace;
+  pyb::dict d;
+  d["t"] = rows(tr, {}, [](const TraceSample& s, double* o) { o[0] = s.t; });
+  d["q"] = rows(tr, {2, 6}, [](const TraceSample& s, double* o) { fillJoints(s.q, o); });
+  d["jaw"] = rows(tr, {2}, [](const TraceSample& s, double* o) {
+    o[0] = s.jaw[0];
+    o[1] = s.jaw[1];
+  });
+  d["needle"] = rows(tr, {7}, [](const TraceSample& s, double* o) {
+    for (int i = 0; i < 3; ++i) o[i] = s.needle_pos[i];
+    o[3] = s.needle_quat.w();
+    o[4] = s.needle_quat.x();
+    o[5] = s.needle_quat.y();
+    o[6] = s.needle_quat.z();
+  });
+  pyb::array_t<int> holder({static_cast<ssize_t>(tr.size()), ssize_t{2}});
+  for (size_t i = 0; i < tr.size(); ++i)
+    for (int a = 0; a < 2; ++a) holder.mutable_at(i, a) = tr[i].grasp[a];
+  d["holder"] = holder;
+  d["q_target"] =
+      rows(tr, {2, 6}, [](const TraceSample& s, double* o) { fillJoints(s.target_q, o); });
+  d["jaw_target"] = rows(tr, {2}, [](const TraceSample& s, double* o) {
+    o[0] = s.target_jaw[0];
+    o[1] = s.target_jaw[1];
+  });
+  if (!r.trace_images.empty()) {
+    const Image& first = r.trace_images.front();
+    pyb::array_t<uint8_t> images({static_cast<ssize_t>(r.trace_images.size()),
+                                  ssize_t{first.height}, ssize_t{first.width}, ssize_t{3}});
+    uint8_t* out = images.mutable_data();
+    for (const Image& im : r.trace_images) out = std::copy(im.rgb.begin(), im.rgb.end(), out);
+    d["image"] = images;
+  }
+  return d;
+}
+
+pyb::object jsonToPython(const std::string& text) {
+  return pyb::module_::import("json").attr("loads")(text);
+}
+
+std::string pythonToJson(const pyb::handle& value) {
+  return pyb::module_::import("json").attr("dumps")(value).cast<std::string>();
+}
+
+}  // namespace nr::py

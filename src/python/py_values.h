@@ -1,0 +1,66 @@
+// Owns the values the Python module hands out, as plain C++ around the library's own types: a
+// loaded scene with its world, an executed run's report with its trace and pictures, and their
+// conversions to numpy arrays and to the files' dicts. No logic of planning or execution lives
+// here: that is the layers below.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/plan.h"
+#include "core/problem.h"
+#include "core/report.h"
+#include "rendering/png_io.h"
+#include "simulation/trace_recorder.h"
+#include "world/world.h"
+
+namespace nr::py {
+
+namespace pyb = pybind11;
+
+// A scene file loaded once: its model and the world the planner and the checks ask.
+struct Scene {
+  std::shared_ptr<const SceneModel> model;
+  std::shared_ptr<const World> world;
+  static std::shared_ptr<Scene> load(const std::string& path);
+};
+
+// An executed run: what report.json holds, the run recorded at its rate, and the pictures
+// asked for (key frames by name; one picture per trace sample).
+struct RunReport {
+  Report report;
+  bool verified = false;
+  std::vector<TraceSample> trace;
+  std::vector<Image> trace_images;
+  std::map<std::string, Image> frames;
+};
+
+// The errors the tools exit with, as Python exceptions: InputError (exit 2), NoPlan (exit 3),
+// VerificationFailed (exit 1, from run() only).
+struct NoPlan : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+struct VerificationFailed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// An (H, W, 3) uint8 array.
+pyb::array_t<uint8_t> imageArray(const Image& image);
+// The trace as a dict of arrays: t (n,), q (n,2,6), jaw (n,2), needle (n,7: position, wxyz),
+// holder (n,2: the grasp each arm holds, -1 none), q_target (n,2,6), jaw_target (n,2), and
+// with pictures image (n,H,W,3).
+pyb::dict traceDict(const RunReport& r);
+// A JSON text as Python objects, through the json module.
+pyb::object jsonToPython(const std::string& text);
+std::string pythonToJson(const pyb::handle& value);
+
+void bindValues(pyb::module_& m);
+void bindRuns(pyb::module_& m);
+void bindSweep(pyb::module_& m);
+
+}  // namespace nr::py
