@@ -6,6 +6,12 @@ import contextlib
 import sys
 
 
+def bad_input(message):
+    """Exit 2 with the message, as the tools do for bad input."""
+    print("error: " + message, file=sys.stderr)
+    raise SystemExit(2)
+
+
 def add_cluster_args(parser):
     where = parser.add_mutually_exclusive_group()
     where.add_argument("--workers", type=int, default=0,
@@ -18,7 +24,7 @@ def add_cluster_args(parser):
 def client_for(args):
     """A dask.distributed Client for --workers / --scheduler, or None to run in-process."""
     if args.workers < 0:
-        raise SystemExit("error: --workers must not be negative")
+        bad_input("--workers must not be negative")
     if not args.workers and not args.scheduler:
         yield None
         return
@@ -37,23 +43,30 @@ def batches(count, size):
     return [list(range(i, min(count, i + size))) for i in range(0, count, size)]
 
 
-def map_batches(client, fn, settings, batch_list, progress=True):
-    """[fn(settings, batch) for batch in batch_list], in that order."""
+def map_batches(client, fn, settings, batch_list, consume=None, progress=True):
+    """fn(settings, batch) for each batch; the results in batch order, as a list, or handed to
+    consume(result) in that order and not kept (large results, such as demonstrations)."""
     total = len(batch_list)
-    out = [None] * total
+    out = [] if consume is None else None
+    take = out.append if consume is None else consume
     if client is None:
         for k, b in enumerate(batch_list):
-            out[k] = fn(settings, b)
+            take(fn(settings, b))
             _progress(k + 1, total, progress)
         return out
     from distributed import as_completed
-    # pure=False: every batch is its own task even when two carry equal arguments.
-    futures = [client.submit(fn, settings, b, pure=False, retries=2) for b in batch_list]
+    # pure=False: every batch is its own task even when two carry equal arguments. No retries:
+    # a task whose worker died is run again by the scheduler; one that raised would raise again.
+    futures = [client.submit(fn, settings, b, pure=False) for b in batch_list]
     index = {f.key: k for k, f in enumerate(futures)}
-    done = 0
+    waiting, next_k, done = {}, 0, 0
     for future in as_completed(futures):
-        out[index[future.key]] = future.result()
+        waiting[index[future.key]] = future.result()
+        future.release()  # the worker may drop it: the result is here now
         done += 1
+        while next_k in waiting:
+            take(waiting.pop(next_k))
+            next_k += 1
         _progress(done, total, progress)
     return out
 

@@ -14,6 +14,7 @@ import numpy as np
 
 import needle_regrasp as nr
 from . import _cluster
+from ._cluster import bad_input
 
 CASES = ("1", "2", "3", "mixed", "stitch", "suture")
 VERSION = "needle-regrasp-demos/1"
@@ -33,7 +34,7 @@ def _source_dir():
     return nr._core._source_dir()
 
 
-def demo_arrays(trace):
+def demo_arrays(trace, camera="endoscope"):
     """The robomimic arrays of one executed run's trace."""
     q, jaw, needle = trace["q"], trace["jaw"], trace["needle"]
     n = len(trace["t"])
@@ -45,7 +46,7 @@ def demo_arrays(trace):
     obs = {"psm1_joints": q[:, 0], "psm2_joints": q[:, 1], "psm1_jaw": jaw[:, :1],
            "psm2_jaw": jaw[:, 1:], "needle_pose": needle, "holder": trace["holder"]}
     if "image" in trace:
-        obs["endoscope_image"] = trace["image"]
+        obs[camera + "_image"] = trace["image"]
     ends = np.zeros(n)
     ends[-1] = 1
     return dict(t=trace["t"], states=states, actions=actions.astype(np.float32), rewards=ends,
@@ -60,39 +61,54 @@ def run_batch(settings, which):
         try:
             rep = nr.run(prob, rate=settings["rate"], images=settings["images"],
                          camera=settings["camera"], scene=scene)
-        except (nr.VerificationFailed, nr.NoPlan) as e:
+        except (nr.VerificationFailed, nr.NoPlan, nr.InputError) as e:
+            # InputError: a drawn stitch or suture no arm can make (the bench's "infeasible").
             out.append({"attempt": i, "failure": str(e)})
             continue
-        out.append({"attempt": i, "arrays": demo_arrays(rep.trace),
+        out.append({"attempt": i, "arrays": demo_arrays(rep.trace, settings["camera"]),
                     "problem": json.dumps(prob.to_dict(), sort_keys=True), "seed": prob.seed,
                     "report": json.dumps(rep.to_dict(), sort_keys=True)})
     return out
 
 
-def write_hdf5(path, demos, settings):
-    """Writes the demos whole: a temporary file beside `path`, then renamed onto it."""
-    import h5py
-    tmp = "%s.tmp.%d" % (path, os.getpid())
-    try:
-        with h5py.File(tmp, "w", track_order=True) as f:
-            data = f.create_group("data")
-            total = 0
-            for k, d in enumerate(demos):
-                total += _write_demo(data.create_group("demo_%d" % k), d)
-            data.attrs["total"] = total
-            data.attrs["env_args"] = json.dumps({
-                "scene": settings["scene"], "rate": settings["rate"],
-                "cameras": [settings["camera"]] if settings["images"] else [],
-                "version": VERSION}, sort_keys=True)
-            names = ["demo_%d" % k for k in range(len(demos))]
-            mask = f.create_group("mask")
-            mask["train"] = np.array([n for k, n in enumerate(names) if k % 10 != 9], dtype="S")
-            mask["valid"] = np.array([n for k, n in enumerate(names) if k % 10 == 9], dtype="S")
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+class DemoFile:
+    """The HDF5 file, written whole: demos go into a temporary file beside `path` as they come,
+    and it is renamed onto `path` only when closed after the last (removed on any error)."""
+
+    def __init__(self, path, settings):
+        import h5py
+        self.path, self.settings = path, settings
+        self.tmp = "%s.tmp.%d" % (path, os.getpid())
+        self.file = h5py.File(self.tmp, "w", track_order=True)
+        self.data = self.file.create_group("data")
+        self.demos = self.samples = 0
+
+    def add(self, demo):
+        self.samples += _write_demo(self.data.create_group("demo_%d" % self.demos), demo)
+        self.demos += 1
+
+    def commit(self):
+        s = self.settings
+        self.data.attrs["total"] = self.samples
+        # robomimic's env_meta keys; its dataset readers need only the arrays. It has no
+        # environment wrapper for this simulator: "type" names none of its own.
+        self.data.attrs["env_args"] = json.dumps({
+            "env_name": "needle_regrasp", "type": "needle_regrasp",
+            "scene": s["scene"], "rate": s["rate"],
+            "cameras": [s["camera"]] if s["images"] else [], "version": VERSION,
+            "env_kwargs": {"scene": s["scene"], "rate": s["rate"]}}, sort_keys=True)
+        names = ["demo_%d" % k for k in range(self.demos)]
+        mask = self.file.create_group("mask")
+        mask["train"] = np.array([n for k, n in enumerate(names) if k % 10 != 9], dtype="S")
+        mask["valid"] = np.array([n for k, n in enumerate(names) if k % 10 == 9], dtype="S")
+        self.file.close()
+        os.replace(self.tmp, self.path)
+
+    def abandon(self):
+        if self.file:
+            self.file.close()
+        if os.path.exists(self.tmp):
+            os.unlink(self.tmp)
 
 
 def _write_demo(g, d):
@@ -120,14 +136,15 @@ def parse_size(text):
     try:
         w, h = (int(x) for x in text.lower().split("x"))
     except ValueError:
-        raise SystemExit("error: --images: must be WIDTHxHEIGHT, like 128x128, not %r" % text)
+        bad_input("--images: must be WIDTHxHEIGHT, like 128x128, not %r" % text)
     if w <= 0 or h <= 0:
-        raise SystemExit("error: --images: width and height must be positive")
+        bad_input("--images: width and height must be positive")
     return (w, h)
 
 
 def parser():
-    p = argparse.ArgumentParser(prog="python3 -m needle_regrasp.demos", description=__doc__)
+    p = argparse.ArgumentParser(prog="python3 -m needle_regrasp.demos", description=__doc__,
+                                allow_abbrev=False)
     p.add_argument("--n", type=int, required=True, help="demonstration attempts")
     p.add_argument("--out", required=True, help="the HDF5 file")
     p.add_argument("--case", default="mixed", choices=CASES)
@@ -143,29 +160,49 @@ def parser():
 def main(argv=None):
     args = parser().parse_args(argv)
     if args.n < 1:
-        sys.exit("error: --n: must be at least 1")
+        bad_input("--n: must be at least 1")
     if not 0 < args.rate <= 1000:
-        sys.exit("error: --rate: must be in (0, 1000] Hz")
+        bad_input("--rate: must be in (0, 1000] Hz")
     if args.batch < 1:
-        sys.exit("error: --batch: must be at least 1")
+        bad_input("--batch: must be at least 1")
     folder = os.path.dirname(os.path.abspath(args.out))
     if not os.path.isdir(folder) or not os.access(folder, os.W_OK):
-        sys.exit("error: --out: %s: the folder %s is not a writable folder" % (args.out, folder))
+        bad_input("--out: %s: the folder %s is not a writable folder" % (args.out, folder))
     settings = dict(case=args.case, seed=args.seed, rate=args.rate, camera=args.camera,
                     images=parse_size(args.images) if args.images else None)
-    settings["scene"] = problem_for(args.case, args.seed, 0)[0].scene
+    first, scene = problem_for(args.case, args.seed, 0)
+    settings["scene"] = first.scene
+    # Refused here, before any work: not on the workers, try by try.
+    if args.camera not in scene.cameras:
+        bad_input("--camera: the scene has no camera named %r (%s)"
+                 % (args.camera, ", ".join(scene.cameras)))
+    side = nr._core._max_image_side
+    if settings["images"] and max(settings["images"]) > side:
+        bad_input("--images: at most %d pixels a side" % side)
     from needle_regrasp import demos as this  # by the module's name: a Dask worker imports it so
-    with _cluster.client_for(args) as client:
-        parts = _cluster.map_batches(client, this.run_batch, settings,
-                                     _cluster.batches(args.n, args.batch))
-    attempts = [a for part in parts for a in part]
-    demos = [a for a in attempts if "arrays" in a]
-    for a in attempts:
-        if "failure" in a:
+    out = DemoFile(args.out, settings)
+    failures = attempts = 0
+
+    def consume(part):
+        nonlocal failures, attempts
+        for a in part:
+            attempts += 1
+            if "arrays" in a:
+                out.add(a)
+                continue
+            failures += 1
             print("attempt %d not written: %s" % (a["attempt"], a["failure"]), file=sys.stderr)
-    write_hdf5(args.out, demos, settings)
+
+    try:
+        with _cluster.client_for(args) as client:
+            _cluster.map_batches(client, this.run_batch, settings,
+                                 _cluster.batches(args.n, args.batch), consume=consume)
+        out.commit()
+    except BaseException:
+        out.abandon()
+        raise
     print("%d demonstrations of %d attempts verified and written to %s (%d samples)"
-          % (len(demos), len(attempts), args.out, sum(len(d["arrays"]["t"]) for d in demos)))
+          % (out.demos, attempts, args.out, out.samples))
     return 0
 
 

@@ -35,7 +35,8 @@ def run_batch(settings, which):
 
 
 def parser():
-    p = argparse.ArgumentParser(prog="python3 -m needle_regrasp.sweep", description=__doc__)
+    p = argparse.ArgumentParser(prog="python3 -m needle_regrasp.sweep", description=__doc__,
+                                allow_abbrev=False)
     p.add_argument("--handoffs", default="1,2,3", help="which cases, comma-separated")
     p.add_argument("--trials", type=int, default=100, help="(start, goal) pairs per case")
     p.add_argument("--seed", type=int, default=1, help="seed of the problem generator")
@@ -74,6 +75,12 @@ def refuse(p, args, argv):
                 p.error("%s: does not apply with %s" % (flag, mode))
     if not 1 <= args.trials <= 1000000:
         p.error("--trials: must be in [1, 1000000]")
+    if not 1 <= args.planner_threads <= 64:
+        p.error("--planner-threads: must be in [1, 64]")
+    if not 0 <= args.seed < 2 ** 32:
+        p.error("--seed: must be in [0, 4294967295]")
+    if not 1 <= args.throws <= 8:
+        p.error("--throws: must be in [1, 8]")
     if args.batch < 0:
         p.error("--batch: must not be negative")
 
@@ -91,14 +98,17 @@ def main(argv=None):
         return 2
     # A plan is milliseconds, an execution seconds: batches of about a second of work.
     size = args.batch or (1 if args.execute else 5 if args.suture else 100)
-    t0 = time.monotonic()
     # By the module's name, not __main__'s: a Dask worker imports it so.
     from needle_regrasp import sweep as this
     with _cluster.client_for(args) as client:
+        # As regrasp-bench: the start time, this machine and the cost model, then the trials.
+        finisher.begin()
+        t0 = time.monotonic()
         parts = _cluster.map_batches(client, this.run_batch, settings,
                                      _cluster.batches(finisher.job_count(), size))
+        elapsed = time.monotonic() - t0
     results = [r for part in parts for r in part]
-    sys.stdout.write(finisher.finish(results, time.monotonic() - t0))
+    sys.stdout.write(finisher.finish(results, elapsed))
     return 0
 
 

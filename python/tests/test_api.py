@@ -1,6 +1,7 @@
 """The module's API: problems, plans, execution, rendering, the generator, typed errors."""
 import json
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -123,6 +124,15 @@ def test_bad_arguments_are_input_errors(paper, paper_plan):
         nr.execute(paper, paper_plan, rate=0)
     with pytest.raises(nr.InputError, match="images"):
         nr.execute(paper, paper_plan, images=(0, 64))
+    with pytest.raises(TypeError):
+        nr.render(None, nr.State(arm=1, grasp=147, joints=[0, 0, 0.1, 0, 0, 0]))
+    t = np.arange(4) / 10.0
+    with pytest.raises(nr.InputError, match="actions"):
+        nr.Plan.from_actions(nr.scene_of(paper.scene), t, np.zeros((4, 14)),
+                             np.zeros((4, 2), dtype=np.int32), np.zeros((1, 21)))
+    with pytest.raises(nr.InputError, match="t: must increase"):
+        nr.Plan.from_actions(nr.scene_of(paper.scene), t[::-1].copy(), np.zeros((4, 14)),
+                             np.zeros((4, 2), dtype=np.int32), np.zeros(21))
 
 
 def test_no_plan_is_no_plan(scene):
@@ -144,8 +154,14 @@ def test_two_python_threads_plan_at_once_as_each_would_alone(scene):
     threads = [threading.Thread(target=work, args=(k,)) for k in range(2)]
     for t in threads:
         t.start()
+    # The GIL is released while they plan: this thread runs meanwhile.
+    spins = 0
+    while any(t.is_alive() for t in threads):
+        spins += 1
+        time.sleep(0.001)
     for t in threads:
         t.join()
+    assert spins > 5, spins
     for a, b in zip(alone, together):
         a.pop("planning_time_s")
         b.pop("planning_time_s")

@@ -91,8 +91,13 @@ def test_demonstrations_are_the_same_on_two_workers(demo_file, tmp_path):
                "--images", "32x32", "--workers", 2, "--out", out, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     with h5py.File(demo_file, "r") as a, h5py.File(out, "r") as b:
+        assert sorted(a["data"].keys()) == sorted(b["data"].keys())
+        assert a["data"].attrs["total"] == b["data"].attrs["total"]
+        for m in ("mask/train", "mask/valid"):
+            assert a[m][()].tolist() == b[m][()].tolist()
         for name in a["data"]:
             x, y = a["data"][name], b["data"][name]
+            assert x.attrs["problem"] == y.attrs["problem"] and x.attrs["seed"] == y.attrs["seed"]
             assert without_times(x.attrs["report"]) == without_times(y.attrs["report"])
             for key in ("actions", "states", "obs/endoscope_image", "obs/needle_pose"):
                 assert np.array_equal(x[key][()], y[key][()]), key
@@ -132,14 +137,17 @@ def test_a_worker_killed_mid_sweep_loses_nothing_and_counts_nothing_twice():
     serial = sweep.run_batch(settings, list(range(6)))
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                       dashboard_address=None) as cluster, Client(cluster) as client:
-        before = set(client.run(os.getpid).values())
-        victim = min(before)
+        pids = client.run(os.getpid)  # worker address -> pid
         killed = []
 
         def kill_after_first(done, total, show):
-            if done == 1 and not killed:
-                killed.append(victim)
-                os.kill(victim, 9)
+            if done != 1 or killed:
+                return
+            # A worker that is running a trial right now (each has one thread).
+            busy = [w for w, tasks in client.processing().items() if tasks]
+            assert busy, "no worker is running a trial"
+            killed.append(pids[busy[0]])
+            os.kill(killed[0], 9)
 
         original = _cluster._progress
         _cluster._progress = kill_after_first
@@ -150,7 +158,7 @@ def test_a_worker_killed_mid_sweep_loses_nothing_and_counts_nothing_twice():
             _cluster._progress = original
         client.wait_for_workers(2, timeout=60)
         after = set(client.run(os.getpid).values())
-    assert killed and victim not in after  # the nanny started a new worker in its place
+    assert killed and killed[0] not in after  # the nanny started a new worker in its place
     merged = [r for part in parts for r in part]
     assert [r["trial"] for r in merged] == list(range(6))
     strip = lambda rs: [{k: v for k, v in r.items() if k != "time_s"} for r in rs]
@@ -189,7 +197,31 @@ def test_stitch_and_suture_sweeps_are_regrasp_bench_s(tmp_path, mode):
     (["--time-limit", "nan"], "--time-limit"),
     (["--config", "fast"], "--config"),
     (["--handoffs", "4"], "--handoffs"),
+    (["--planner-threads", "0"], "--planner-threads"),
+    (["--seed", "-1"], "--seed"),
+    (["--throw", "3"], "--throw"),  # no abbreviations: regrasp-bench takes none
 ])
 def test_the_sweep_refuses_what_regrasp_bench_refuses(tmp_path, args, says):
     r = module("needle_regrasp.sweep", *args, cwd=tmp_path)
     assert r.returncode == 2 and says in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("args, says", [
+    (["--n", "0"], "--n"),
+    (["--rate", "0"], "--rate"),
+    (["--images", "3x"], "--images"),
+    (["--images", "9000x10"], "--images"),
+    (["--camera", "nowhere"], "--camera"),
+    (["--case", "4"], "--case"),
+    (["--out", "/nonexistent/d.hdf5"], "--out"),
+])
+def test_demos_refuse_bad_flags_before_any_work(tmp_path, args, says):
+    full = ["--n", "1", "--out", tmp_path / "d.hdf5"]
+    for k in range(0, len(args), 2):
+        if args[k] in full:
+            full[full.index(args[k]) + 1] = args[k + 1]
+        else:
+            full += args[k:k + 2]
+    r = module("needle_regrasp.demos", *full, cwd=tmp_path)
+    assert r.returncode == 2 and says in r.stderr, r.stderr
+    assert not list(tmp_path.iterdir())

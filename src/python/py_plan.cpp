@@ -3,6 +3,8 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
+
 #include "core/input_error.h"
 #include "grasps/grasp_set.h"
 #include "io/plan_file.h"
@@ -57,13 +59,16 @@ Plan planFromActions(const Scene& scene, const pyb::array_t<double>& t,
                      const pyb::array_t<double>& actions, const pyb::array_t<int>& holder,
                      const pyb::array_t<double>& first_state) {
   const ssize_t n = t.size();
-  if (n < 2 || actions.ndim() != 2 || actions.shape(0) != n || actions.shape(1) != 14 ||
-      holder.ndim() != 2 || holder.shape(0) != n || holder.shape(1) != 2 || first_state.size() < 14)
+  if (t.ndim() != 1 || n < 2 || actions.ndim() != 2 || actions.shape(0) != n ||
+      actions.shape(1) != 14 || holder.ndim() != 2 || holder.shape(0) != n ||
+      holder.shape(1) != 2 || first_state.ndim() != 1 || first_state.size() < 14)
     throw InputError(
         "Plan.from_actions", "actions",
         "needs t (n,), actions (n, 14), holder (n, 2) and a first state of at least 14 "
         "values, n >= 2");
   auto ta = t.unchecked<1>();
+  for (ssize_t i = 1; i < n; ++i)
+    if (!(ta(i) > ta(i - 1))) throw InputError("Plan.from_actions", "t", "must increase strictly");
   auto a = actions.unchecked<2>();
   auto h = holder.unchecked<2>();
   auto s0 = first_state.unchecked<1>();
@@ -135,8 +140,13 @@ void bindReport(pyb::module_& m) {
                                pyb::dict all = jsonToPython(reportToJson(r.report));
                                pyb::dict errors;
                                if (!all.contains("execution")) return errors;
+                               // Measured errors are floats; one not measured (null) is NaN.
+                               const pyb::object nan = pyb::float_(std::nan(""));
                                for (auto [k, v] : pyb::dict(all["execution"]))
-                                 if (pyb::isinstance<pyb::float_>(v)) errors[k] = v;
+                                 if (pyb::isinstance<pyb::float_>(v))
+                                   errors[k] = v;
+                                 else if (v.is_none())
+                                   errors[k] = nan;
                                return errors;
                              })
       .def_property_readonly("trace", &traceDict)

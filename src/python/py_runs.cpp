@@ -98,8 +98,8 @@ Plan planProblem(const Problem& problem, std::optional<unsigned> seed,
   const PlannerConfig config = configWith(threads);
   pyb::gil_scoped_release release;
   const SceneArg scene = sceneOf(given, p.scene);
-  Pipeline pipeline(*scene->world, config, /*execute=*/false);
-  PipelineRun r = pipeline.run(p, p.scene);
+  const Scene::Lease pipeline(*scene, config, /*execute=*/false);
+  PipelineRun r = pipeline->run(p, p.scene);
   if (!r.plan)
     throw NoPlan("no plan within the time limit (" + std::to_string(p.time_limit_s) + " s)");
   return *r.plan;
@@ -110,11 +110,11 @@ std::shared_ptr<RunReport> executePlan(const std::optional<Problem>& problem, co
   pyb::gil_scoped_release release;
   const SceneArg scene = sceneOf(given, problem ? problem->scene : plan.scene);
   checkCamera(*scene, rec.camera);
-  Pipeline pipeline(*scene->world, PlannerConfig::defaults());
+  const Scene::Lease pipeline(*scene, PlannerConfig::defaults(), /*execute=*/true);
   const PlanTarget target =
-      problem ? pipeline.targetFor(*problem, plan) : Pipeline::ownTarget(plan);
+      problem ? pipeline->targetFor(*problem, plan) : Pipeline::ownTarget(plan);
   return recorded(*scene, rec,
-                  [&](const PipelineHooks& h) { return pipeline.replay(plan, target, h); });
+                  [&](const PipelineHooks& h) { return pipeline->replay(plan, target, h); });
 }
 
 std::shared_ptr<RunReport> runProblem(const Problem& problem, std::optional<unsigned> seed,
@@ -127,9 +127,9 @@ std::shared_ptr<RunReport> runProblem(const Problem& problem, std::optional<unsi
     pyb::gil_scoped_release release;
     const SceneArg scene = sceneOf(given, p.scene);
     checkCamera(*scene, rec.camera);
-    Pipeline pipeline(*scene->world, config);
+    const Scene::Lease pipeline(*scene, config, /*execute=*/true);
     out =
-        recorded(*scene, rec, [&](const PipelineHooks& h) { return pipeline.run(p, p.scene, h); });
+        recorded(*scene, rec, [&](const PipelineHooks& h) { return pipeline->run(p, p.scene, h); });
   }
   if (!out->report.solved) throw NoPlan("no plan within the time limit");
   return out;
@@ -210,10 +210,11 @@ void bindRuns(pyb::module_& m) {
       [](const SceneArg& scene, const StateSpec& state, const std::string& camera, Size size) {
         return imageArray(renderState(scene, state, camera, size));
       },
-      arg("scene"), arg("state"), arg("camera"), arg("size"));
-  m.def("_generate_problems", &generateProblems, arg("scene"), arg("handoffs"), arg("n"),
-        arg("seed"), arg("kind"), arg("throws"), arg("first"));
+      arg("scene").none(false), arg("state"), arg("camera"), arg("size"));
+  m.def("_generate_problems", &generateProblems, arg("scene").none(false), arg("handoffs"),
+        arg("n"), arg("seed"), arg("kind"), arg("throws"), arg("first"));
   m.def("_source_dir", &sourceDir);
+  m.attr("_max_image_side") = OffscreenRenderer::kMaxSide;
 }
 
 }  // namespace nr::py

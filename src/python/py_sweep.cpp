@@ -3,6 +3,7 @@
 // as regrasp-bench finishes it (the same table or summary, results JSON, OMPL log and figure).
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <sstream>
 
 #include "benchmark/regrasp_bench_run.h"
@@ -151,13 +152,21 @@ class Sweep {
     return BenchRunner(*scene_->world, o_.s).jobCount();
   }
   pyb::list run(const std::vector<size_t>& which) const;
+  // Before the trials, on the client: the start time, this machine, and (regrasp cases) the
+  // cost model, measured here as regrasp-bench measures them before its trials.
+  void begin() {
+    pyb::gil_scoped_release release;
+    run_ = mode_ == Mode::kRegrasp ? beginRegraspRun(*scene_->world) : RegraspRun{};
+    run_->machine = machineDescription();
+  }
   // Prints nothing itself: returns the printed summary, and writes the files asked for.
-  std::string finish(const pyb::list& results, double total_s) const;
+  std::string finish(const pyb::list& results, double total_s);
 
  private:
   RegraspBenchOptions o_;
   Mode mode_;
   std::shared_ptr<Scene> scene_;
+  std::optional<RegraspRun> run_;
 };
 
 pyb::list Sweep::run(const std::vector<size_t>& which) const {
@@ -189,9 +198,10 @@ pyb::list Sweep::run(const std::vector<size_t>& which) const {
   return toList(std::move(r));
 }
 
-std::string Sweep::finish(const pyb::list& results, double total_s) const {
+std::string Sweep::finish(const pyb::list& results, double total_s) {
+  if (!run_) begin();
   std::ostringstream out;
-  const std::string machine = machineDescription();
+  const std::string machine = run_->machine;
   if (mode_ == Mode::kStitch) {
     const auto all = fromList<StitchTrialResult>(results);
     printStitchRun(out, o_, scene_->model->path(), machine, all);
@@ -206,10 +216,9 @@ std::string Sweep::finish(const pyb::list& results, double total_s) const {
   }
   std::vector<TrialResult> all = fromList<TrialResult>(results);
   pyb::gil_scoped_release release;
-  RegraspRun run = beginRegraspRun(*scene_->world);
-  finishRegraspRun(run, std::move(all), total_s);
-  printRegraspRun(out, o_, run);
-  writeRegraspRun(o_, run);
+  finishRegraspRun(*run_, std::move(all), total_s);
+  printRegraspRun(out, o_, *run_);
+  writeRegraspRun(o_, *run_);
   return out.str();
 }
 
@@ -244,6 +253,7 @@ void bindSweep(pyb::module_& m) {
            arg("time_limit"), arg("config"), arg("execute"), arg("planner_threads"), arg("throws"),
            arg("threads"), arg("out"), arg("ompl_log"), arg("plot"))
       .def("job_count", &Sweep::jobCount)
+      .def("begin", &Sweep::begin)
       .def("run", &Sweep::run, arg("which"))
       .def("finish", &Sweep::finish, arg("results"), arg("total_s"));
 }

@@ -80,7 +80,13 @@ void bindReport(pyb::module_& m);
 void bindValues(pyb::module_& m) {
   pyb::class_<Scene, std::shared_ptr<Scene>>(m, "Scene", "A scene file (MJCF) and its world")
       .def(pyb::init(&Scene::load), pyb::arg("path"))
-      .def_property_readonly("path", [](const Scene& s) { return s.model->path(); });
+      .def_property_readonly("path", [](const Scene& s) { return s.model->path(); })
+      .def_property_readonly("cameras", [](const Scene& s) {
+        std::vector<std::string> names;
+        const mjModel* m = s.model->model();
+        for (int i = 0; i < m->ncam; ++i) names.emplace_back(mj_id2name(m, mjOBJ_CAMERA, i));
+        return names;
+      });
   bindProblem(m);
   bindState(m);
   bindPlan(m);

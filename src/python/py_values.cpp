@@ -18,6 +18,25 @@ std::shared_ptr<Scene> Scene::load(const std::string& path) {
   return s;
 }
 
+Scene::Lease::Lease(Scene& scene, const PlannerConfig& config, bool execute)
+    : scene_(scene), key_(config.planner_threads, execute) {
+  // Only the default configuration is pooled: its planner threads are all that differ.
+  {
+    std::lock_guard<std::mutex> lock(scene_.mutex_);
+    auto& idle = scene_.idle_[key_];
+    if (!idle.empty()) {
+      pipeline_ = std::move(idle.back());
+      idle.pop_back();
+    }
+  }
+  if (!pipeline_) pipeline_ = std::make_unique<Pipeline>(*scene_.world, config, execute);
+}
+
+Scene::Lease::~Lease() {
+  std::lock_guard<std::mutex> lock(scene_.mutex_);
+  scene_.idle_[key_].push_back(std::move(pipeline_));
+}
+
 pyb::array_t<uint8_t> imageArray(const Image& image) {
   pyb::array_t<uint8_t> a({image.height, image.width, 3});
   std::copy(image.rgb.begin(), image.rgb.end(), a.mutable_data());

@@ -9,12 +9,15 @@
 
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/plan.h"
 #include "core/problem.h"
 #include "core/report.h"
+#include "pipeline/pipeline.h"
 #include "rendering/png_io.h"
 #include "simulation/trace_recorder.h"
 #include "world/world.h"
@@ -23,11 +26,37 @@ namespace nr::py {
 
 namespace pyb = pybind11;
 
-// A scene file loaded once: its model and the world the planner and the checks ask.
-struct Scene {
+// A scene file loaded once: its model, the world the planner and the checks ask, and the
+// pipelines its calls have finished with. Making a pipeline (its planner's spaces and caches,
+// its executor's copy of the model) costs about as much as a solve, so a call borrows an idle
+// one, as each benchmark thread keeps its own; a call has one to itself, so two Python threads
+// never share one. A pipeline's result depends on its problem and seed alone.
+class Scene {
+ public:
+  static std::shared_ptr<Scene> load(const std::string& path);
   std::shared_ptr<const SceneModel> model;
   std::shared_ptr<const World> world;
-  static std::shared_ptr<Scene> load(const std::string& path);
+
+  // A pipeline of `config`'s planner threads, executing or not, for one call.
+  class Lease {
+   public:
+    Lease(Scene& scene, const PlannerConfig& config, bool execute);
+    ~Lease();
+    Lease(const Lease&) = delete;
+    Lease& operator=(const Lease&) = delete;
+    Pipeline& operator*() const { return *pipeline_; }
+    Pipeline* operator->() const { return pipeline_.get(); }
+
+   private:
+    Scene& scene_;
+    std::pair<int, bool> key_;
+    std::unique_ptr<Pipeline> pipeline_;
+  };
+
+ private:
+  std::mutex mutex_;
+  // Declared after the world they refer to: destroyed before it.
+  std::map<std::pair<int, bool>, std::vector<std::unique_ptr<Pipeline>>> idle_;
 };
 
 // An executed run: what report.json holds, the run recorded at its rate, and the pictures
