@@ -1,5 +1,6 @@
 """The module's API: problems, plans, execution, rendering, the generator, typed errors."""
 import json
+import os
 import threading
 import time
 
@@ -166,3 +167,19 @@ def test_two_python_threads_plan_at_once_as_each_would_alone(scene):
         a.pop("planning_time_s")
         b.pop("planning_time_s")
         assert a == b
+
+
+def test_cmake_install_puts_an_importable_package(tmp_path):
+    import subprocess
+    import sys
+    env = dict(os.environ, DESTDIR=str(tmp_path))
+    r = subprocess.run(["cmake", "--install", source("build")], env=env, capture_output=True,
+                       text=True)
+    assert r.returncode == 0, r.stderr
+    inits = list(tmp_path.rglob("needle_regrasp/__init__.py"))
+    assert len(inits) == 1 and list(inits[0].parent.glob("_core*.so"))
+    site = str(inits[0].parent.parent)
+    r = subprocess.run([sys.executable, "-c", "import needle_regrasp as nr; print(nr.__file__)"],
+                       env=dict(os.environ, PYTHONPATH=site), capture_output=True, text=True,
+                       cwd=tmp_path)
+    assert r.returncode == 0 and r.stdout.startswith(site), r.stderr
