@@ -66,6 +66,7 @@ add_compile_definitions(NR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 #   planning    the hybrid state space on OMPL        simulation  executor, monitors, verifier
 #   rendering   OSMesa frames and PNG files
 #   suture      the running suture: a task above the motion planner (choice, throws in order)
+#   uncertainty the grasp-error model and the closed loop that observes and replans
 #   pipeline    validate -> plan -> re-check -> execute -> verify, shared by both tools
 #   benchmark   regrasp-bench's trials and what they print
 if(NR_FUZZ)
@@ -79,6 +80,7 @@ add_library(nr_core STATIC
   src/kinematics/se3.cpp
   src/grasps/grasp_set.cpp
   src/grasps/handoff_rules.cpp
+  src/grasps/grasp_capture.cpp
   src/core/bench_results.cpp
   src/core/input_file.cpp
   src/core/problem.cpp
@@ -160,15 +162,19 @@ target_link_libraries(nr_rendering PUBLIC nr_world nr_io PNG::PNG ${OSMESA_LIBRA
 add_library(nr_suture STATIC src/suture/throw_choice.cpp src/suture/suture_planner.cpp)
 target_link_libraries(nr_suture PUBLIC nr_planning)
 
+add_library(nr_uncertainty STATIC src/uncertainty/grasp_noise.cpp src/uncertainty/belief_loop.cpp)
+target_link_libraries(nr_uncertainty PUBLIC nr_planning nr_simulation)
+
 add_library(nr_pipeline STATIC src/pipeline/pipeline.cpp src/pipeline/run_signals.cpp)
-target_link_libraries(nr_pipeline PUBLIC nr_suture nr_simulation)
+target_link_libraries(nr_pipeline PUBLIC nr_suture nr_simulation nr_uncertainty)
 
 add_library(nr_benchmark STATIC
   src/benchmark/bench_runner.cpp
   src/benchmark/bench_report.cpp
   src/benchmark/stitch_bench.cpp
   src/benchmark/suture_bench.cpp
-  src/benchmark/regrasp_bench_run.cpp)
+  src/benchmark/regrasp_bench_run.cpp
+  src/benchmark/noise_sweep.cpp)
 target_link_libraries(nr_benchmark PUBLIC nr_pipeline nr_io)
 
 add_executable(simulate-and-verify tools/simulate_and_verify.cpp)

@@ -29,6 +29,7 @@ nr_test(test_execution)
 nr_test(test_handoffs)
 nr_test(test_stitch)
 nr_test(test_suture)
+nr_test(test_uncertainty)
 
 # Every include of src/ points down the layers; and the check does refuse a tree that does not.
 add_test(NAME layers_include_graph

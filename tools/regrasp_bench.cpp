@@ -12,6 +12,7 @@
 
 #include "benchmark/bench_report.h"
 #include "benchmark/bench_runner.h"
+#include "benchmark/noise_sweep.h"
 #include "benchmark/regrasp_bench_run.h"
 #include "benchmark/stitch_bench.h"
 #include "benchmark/suture_bench.h"
@@ -47,6 +48,9 @@ bool stoppedBeforeWriting() {
 struct Options : RegraspBenchOptions {
   std::string write_dir;
   bool stitch = false, suture = false;
+  NoiseFlags noise;
+  std::string noise_sweep;
+  std::vector<double> levels;
 };
 
 void addOptions(CLI::App& app, Options& o) {
@@ -65,6 +69,16 @@ void addOptions(CLI::App& app, Options& o) {
       ->capture_default_str()
       ->check(CLI::IsMember({"paper", "default", "both"}));
   app.add_flag("--execute", s.execute, "also execute and verify every plan in simulation");
+  app.add_option("--grasp-noise", o.noise.grasp_noise,
+                 "with --execute: grasp error at every closure, 'mm,deg' (slide, roll)");
+  app.add_option("--observe-noise", o.noise.observe_noise,
+                 "observation error of a grasp, 'mm,deg' (default 0.3,2 under noise)");
+  app.add_option("--grasp-perturbation", o.noise.perturbation_rad,
+                 "with --execute: closures but the first and last roll the needle by +-RAD");
+  app.add_option("--noise-seed", o.noise.seed, "seed of the noise draws (default: each problem's)");
+  app.add_flag("--open-loop", o.noise.open_loop, "under noise, run each plan unchanged");
+  app.add_option("--noise-sweep", o.noise_sweep,
+                 "with --execute: LEVELS like 0,0.5,1,2,3 (x mm, 5x deg), closed and open loop");
   app.add_option("--out", o.out, "results JSON");
   app.add_option("--ompl-log", o.ompl_log,
                  "OMPL benchmark log (ompl_benchmark_statistics reads it)");
@@ -91,6 +105,33 @@ void addOptions(CLI::App& app, Options& o) {
       ->check(CLI::Range(1, kMaxThrows));
 }
 
+// The noise flags: the grasp-error model of every trial, or the levels of a sweep.
+void checkNoise(Options& o) {
+  BenchSettings& s = o.s;
+  if (!o.noise_sweep.empty()) {
+    o.levels = parseNoiseLevels(o.noise_sweep);
+    for (const auto& [flag, given] :
+         {std::make_pair("--grasp-noise", o.noise.grasp_noise.has_value()),
+          std::make_pair("--grasp-perturbation", o.noise.perturbation_rad.has_value()),
+          std::make_pair("--open-loop", o.noise.open_loop), std::make_pair("--stitch", o.stitch),
+          std::make_pair("--suture", o.suture), std::make_pair("--ompl-log", !o.ompl_log.empty()),
+          std::make_pair("--config both", o.config == "both")})
+      if (given) throw InputError(flag, "", "does not apply with --noise-sweep");
+    // The sweep sets the grasp noise; the observation noise and the seed are the flags'.
+    NoiseFlags sweep = o.noise;
+    sweep.grasp_noise = "0,0";
+    s.noise = noiseSettings(sweep);
+    if (!s.execute) throw InputError("--noise-sweep", "", "needs --execute");
+    return;
+  }
+  s.noise = noiseSettings(o.noise);
+  if (s.noise.on && !s.execute)
+    throw InputError(o.noise.grasp_noise ? "--grasp-noise" : "--grasp-perturbation", "",
+                     "needs --execute (the noise is in execution)");
+  if (s.noise.on && o.suture)
+    throw InputError("--suture", "", "does not run under the grasp-error model");
+}
+
 // Everything that can be refused is refused here, before the first trial: outputs that cannot
 // be written among it.
 void checkOptions(const CLI::App& app, Options& o) {
@@ -110,6 +151,7 @@ void checkOptions(const CLI::App& app, Options& o) {
       if (given) throw InputError(flag, "", std::string("does not apply with ") + mode);
   }
   BenchSettings& s = o.s;
+  checkNoise(o);
   if (!validTimeLimit(s.time_limit_s)) throw InputError("--time-limit", "", kTimeLimitRule);
   s.cases = parseHandoffCases(o.handoffs);
   s.write_problems_dir = o.write_dir;
@@ -171,6 +213,33 @@ int runSutures(const Options& o) {
   return 0;
 }
 
+// regrasp-bench --noise-sweep: every level closed-loop and open-loop on the same problems.
+int runSweep(const Options& o) {
+  const BenchSettings& s = o.s;
+  auto scene = SceneModel::load(s.problems.empty() ? defaultScenePath() : s.problems.front().scene);
+  World world(scene, GraspSet::paper());
+  const bool tty = isatty(2);
+  const std::vector<NoiseSweepEntry> sweep =
+      runNoiseSweep(world, s, o.levels, stopRequested(), [&](int done, int total) {
+        if (tty) drawProgress(done, total, "trials");
+      });
+  if (tty) std::cerr << "\n";
+  std::cout << "machine: " << machineDescription() << "\n";
+  printNoiseSweep(std::cout, sweep);
+  if (stoppedBeforeWriting()) throw Interrupted();
+  BenchRunInfo info;
+  info.configs = o.config;
+  info.seed = s.seed;
+  info.machine = machineDescription();
+  info.problems_dir = o.given_dir;
+  info.planner_threads = o.planner_threads;
+  if (!o.out.empty())
+    writeFileAtomically(o.out,
+                        noiseSweepJson(sweep, s.noise.observe_mm, s.noise.observe_deg, info));
+  if (!o.plot.empty()) writeFileAtomically(o.plot, noiseSweepSvg(sweep));
+  return 0;
+}
+
 // The regrasp cases' trials on this machine's threads.
 RegraspRun runRegrasps(const Options& o) {
   const BenchSettings& s = o.s;
@@ -201,6 +270,7 @@ int run(int argc, char** argv) {
   checkOptions(app, o);
   if (o.stitch) return runStitches(o);
   if (o.suture) return runSutures(o);
+  if (!o.levels.empty()) return runSweep(o);
   const RegraspRun run = runRegrasps(o);
   printRegraspRun(std::cout, o, run);
   if (stoppedBeforeWriting()) throw Interrupted();

@@ -41,6 +41,8 @@ struct Options {
   bool video = false;
   double video_speed = 1;
   int width = 640, height = 480;
+  NoiseFlags noise;
+  NoiseSettings noise_settings;
 };
 
 // "640x480": both even (H.264 halves the colour planes), neither zero; the renderer then
@@ -95,6 +97,15 @@ void addOptions(CLI::App& app, Options& o) {
       ->check(CLI::Range(0.01, 100.0));
   app.add_option("--size", o.size_text, "size of the frames and the video, WIDTHxHEIGHT")
       ->capture_default_str();
+  app.add_option("--grasp-noise", o.noise.grasp_noise,
+                 "grasp error at every closure, 'mm,deg' standard deviations of slide and roll");
+  app.add_option("--observe-noise", o.noise.observe_noise,
+                 "observation error of a grasp, 'mm,deg' (default 0.3,2 under noise)");
+  app.add_option("--grasp-perturbation", o.noise.perturbation_rad,
+                 "every closure but the first and last rolls the needle by exactly +-RAD");
+  app.add_option("--noise-seed", o.noise.seed, "seed of the noise draws (default: the problem's)");
+  app.add_flag("--open-loop", o.noise.open_loop,
+               "under noise, run the plan unchanged (no observation, no replanning)");
   app.footer(
       "Exit status: 0 verified, 1 executed but not verified, 2 bad input, 3 no plan within the "
       "time limit, 4 internal error, 5 the system refused a write (a full disk, a folder), 130 "
@@ -106,6 +117,7 @@ void checkOptions(const CLI::App& app, Options& o) {
   o.problem_given = app.count("--problem") > 0;
   o.video = app.count("--video") > 0;
   std::tie(o.width, o.height) = parseSize(o.size_text);
+  o.noise_settings = noiseSettings(o.noise);
   if (o.time_limit && !validTimeLimit(*o.time_limit))
     throw InputError("--time-limit", "", kTimeLimitRule);
   if (!o.video) {
@@ -351,6 +363,7 @@ PipelineRun runPipeline(const Options& o, const Inputs& in, RunOutputs& outputs)
   PlannerConfig config = PlannerConfig::defaults();
   config.planner_threads = o.planner_threads;
   Pipeline pipeline(outputs.world(), config);
+  pipeline.setNoise(o.noise_settings);
   PipelineHooks hooks = outputs.hooks();
   if (in.plan) {
     const PlanTarget target =

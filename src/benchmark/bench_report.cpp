@@ -34,6 +34,9 @@ void printTable(std::ostream& out, const std::vector<CaseStats>& stats, bool exe
         << s.extra_missed;
     if (executed)
       out << std::setw(10) << (std::to_string(s.executed_ok) + "/" + std::to_string(s.executed));
+    if (s.noisy)
+      out << "  misses " << s.misses << ", replans " << s.replans << ", drops " << s.drops
+          << ", replanning " << std::setprecision(4) << s.mean_replan_s << " s per trial";
     out << "\n";
   }
   out.unsetf(std::ios::fixed);

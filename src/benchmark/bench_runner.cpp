@@ -74,6 +74,7 @@ std::vector<TrialResult> BenchRunner::run(const std::vector<size_t>& which,
     std::vector<std::unique_ptr<Pipeline>> pipelines;
     for (const PlannerConfig& c : s_.configs)
       pipelines.push_back(std::make_unique<Pipeline>(world_, c, s_.execute));
+    for (auto& p : pipelines) p->setNoise(s_.noise);
     return [&, pipelines = std::move(pipelines)](size_t i) {
       results[i] = trial(*pipelines[all[i].config], all[i], stop);
     };
@@ -129,6 +130,14 @@ TrialResult BenchRunner::trial(Pipeline& pipeline, const Job& job,
     r.executed = true;
     r.executed_ok = run.verified();
     r.failure = run.firstFailure();
+  }
+  if (run.uncertainty) {
+    r.noisy = true;
+    r.dropped = run.uncertainty->dropped;
+    r.misses = run.uncertainty->misses;
+    r.replans = run.uncertainty->replans;
+    r.corrections = run.uncertainty->corrections;
+    r.replan_s = run.uncertainty->replan_time_s;
   }
   // An interrupted solve is not a result.
   r.finished = !(stop && !pr.solved);

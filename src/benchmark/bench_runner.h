@@ -15,6 +15,7 @@
 #include "core/problem.h"
 #include "core/worker_pool.h"
 #include "planning/planner_config.h"
+#include "uncertainty/grasp_noise.h"
 #include "world/world.h"
 
 namespace nr {
@@ -31,6 +32,7 @@ struct BenchSettings {
   // When not empty: these problems instead of drawn ones (the case of each is its Table I
   // count; `trials` and `seed` then do not apply).
   std::vector<Problem> problems;
+  NoiseSettings noise;  // every executed trial under this grasp-error model (off: none)
 };
 
 // What a benchmark runs: regrasp problems (a goal holder), or running sutures.

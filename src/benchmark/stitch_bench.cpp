@@ -107,6 +107,7 @@ std::vector<StitchTrialResult> runStitchTrials(const World& world, const BenchSe
   std::vector<StitchTrialResult> results(which.size());
   runJobs(results.size(), s.threads, stop, progress, [&] {
     auto pipeline = std::make_unique<Pipeline>(world, s.configs.front(), s.execute);
+    pipeline->setNoise(s.noise);
     return [&, pipeline = std::move(pipeline)](size_t k) {
       results[k] = runOne(*pipeline, world, s, draw, static_cast<int>(which[k]), stop);
     };

@@ -52,6 +52,13 @@ std::vector<CaseStats> summarize(const std::vector<TrialResult>& results) {
     }
     if (r.executed) ++s.executed;
     if (r.executed_ok) ++s.executed_ok;
+    if (r.noisy) {
+      s.noisy = true;
+      s.misses += r.misses;
+      s.replans += r.replans;
+      s.drops += r.dropped;
+      s.mean_replan_s += r.replan_s;
+    }
   }
   for (size_t i = 0; i < out.size(); ++i) {
     CaseStats& s = out[i];
@@ -61,6 +68,7 @@ std::vector<CaseStats> summarize(const std::vector<TrialResult>& results) {
       s.mean_validity_checks /= s.trials;
       s.mean_scene_queries /= s.trials;
       s.mean_distance_queries /= s.trials;
+      s.mean_replan_s /= s.trials;
     }
     if (t.empty()) {
       s.mean_s = s.std_s = s.min_s = s.median_s = s.p95_s = s.max_s = std::nan("");

@@ -26,6 +26,10 @@ struct TrialResult {
   int direct_states = -1, direct_motions = -1;
   bool executed = false, executed_ok = false;
   std::string failure;  // why execution or the re-check failed
+  // Under a grasp-error model: what the run met and did (report.json's "uncertainty").
+  bool noisy = false, dropped = false;
+  int misses = 0, replans = 0, corrections = 0;
+  double replan_s = 0;
 };
 
 struct CaseStats {
@@ -35,6 +39,11 @@ struct CaseStats {
   double mean_tree_nodes = 0, mean_validity_checks = 0, mean_scene_queries = 0;
   double mean_distance_queries = 0;  // of the scene queries, those with distances
   int executed_ok = 0, executed = 0;
+  // Under a grasp-error model: misses, replans and drops summed over the trials, and the
+  // planning time replanning added, per trial.
+  bool noisy = false;
+  int misses = 0, replans = 0, drops = 0;
+  double mean_replan_s = 0;
   int extra_handoff_plans = 0;  // solved plans with more handoffs than Table I's N
   // Of those: no both-holding state found (infeasible), states but no handoff motion, and a
   // direct handoff motion found (the planner missed it).
@@ -47,6 +56,14 @@ double quantile(std::vector<double> values, double q);
 // Over the finished trials of each (config, case), in order of first appearance; times of
 // solved trials only (NaN when none solved).
 std::vector<CaseStats> summarize(const std::vector<TrialResult>& results);
+
+// One level and mode of regrasp-bench --noise-sweep: grasp noise of `level` mm and 5 x `level`
+// deg, closed-loop or open-loop, and its cases' statistics.
+struct NoiseSweepEntry {
+  double level = 0;
+  bool closed_loop = true;
+  std::vector<CaseStats> stats;
+};
 
 // One random stitch (regrasp-bench --stitch): the holder choice, the regrasp into its pre-drive
 // state, the drive, and with execution the stitch errors measured in the executed run.

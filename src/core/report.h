@@ -45,6 +45,22 @@ struct Verdict {
   std::vector<std::string> failures;  // one sentence per failed check
 };
 
+// What a run under a grasp-error model met and did (docs/INTERFACES.md, "Uncertainty"): the
+// noise, closures and misses, replans and corrective cycles and what they cost, how far the
+// belief was from the truth, and the final grasp's error along the wire and in roll.
+struct UncertaintyReport {
+  double grasp_noise[2] = {0, 0}, observe_noise[2] = {0, 0};  // mm, deg
+  std::optional<double> perturbation_rad;
+  bool closed_loop = true;
+  int closures = 0, misses = 0, replans = 0, corrections = 0;
+  double replan_time_s = 0;
+  double max_belief_error_mm = 0, max_belief_error_deg = 0;
+  double final_grasp_error_mm = std::numeric_limits<double>::quiet_NaN();
+  double final_grasp_error_deg = std::numeric_limits<double>::quiet_NaN();
+  bool dropped = false;
+  std::string gave_up;  // why the loop stopped short ("" when it did not)
+};
+
 // The stitch of a run with a stitch goal: the holder chosen and why (the executed drive's
 // errors are the verdict's). A holder's margin is the least normalised joint-limit margin over
 // its motion (the drive; a puller's, the pull).
@@ -83,9 +99,10 @@ struct Report {
   int handoffs = 0, motions = 0, tree_nodes = 0;
   int handoffs_needed = 0;  // Table I's count between the start and goal holders
   long state_checks = 0, motion_checks = 0;
-  std::optional<Verdict> execution;    // absent when nothing was executed
-  std::optional<StitchReport> stitch;  // a stitch goal's
-  std::vector<ThrowReport> suture;     // a suture goal's throws
+  std::optional<Verdict> execution;              // absent when nothing was executed
+  std::optional<UncertaintyReport> uncertainty;  // a run under a grasp-error model
+  std::optional<StitchReport> stitch;            // a stitch goal's
+  std::vector<ThrowReport> suture;               // a suture goal's throws
   long plan_samples_checked = 0;
   std::vector<std::string> frames;
   // Every file of the run's output folder, relative to it (report.json among them).

@@ -1,5 +1,6 @@
 #include "grasps/grasp_set.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace nr {
@@ -37,6 +38,21 @@ GraspSet::GraspSet(const GraspGrid& grid) {
         add(GraspParams{depth, grid.tilt, grid.plane_start + ib * grid.plane_step,
                         grid.arc_start + it * grid.arc_step});
   if (grid.append_nominal) add(grid.nominal);
+  plannable_ = size();
+}
+
+int GraspSet::addExtra(const Eigen::Isometry3d& needle_in_tip) {
+  // The wire point at the jaws: the tip z axis point nearest the needle's circle, in the
+  // needle's frame; its angle is the arc, its distance behind the tip the depth.
+  const Eigen::Vector3d jaw_in_needle = needle_in_tip.inverse().translation();
+  const double pi = 3.14159265358979323846;
+  GraspParams p;
+  p.arc = std::clamp(std::atan2(jaw_in_needle.y(), jaw_in_needle.x()), 0.0, pi);
+  const Eigen::Vector3d wire = needle_in_tip * Eigen::Vector3d(kNeedleRadius * std::cos(p.arc),
+                                                               kNeedleRadius * std::sin(p.arc), 0);
+  p.depth = -wire.z();
+  grasps_.push_back(Grasp{p, needle_in_tip, sectorOf(p.arc)});
+  return size() - 1;
 }
 
 const GraspSet& GraspSet::paper() {

@@ -1,6 +1,9 @@
 // Owns the discrete set of needle grasps: each grasp is the needle frame expressed in the tool-tip
 // frame, made from four parameters (depth, tilt, plane angle, arc angle), with the arc sector it
 // occupies. The default set is the paper's 148; the grid is data so finer sets can be tried.
+// A set may also carry extra grasps after the grid's (a grasp a gripper was observed to hold,
+// in general none of the grid's): they are held and planned with, but never sampled, handed
+// off to or chosen as a goal; `plannable()` counts the grid's.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -51,6 +54,12 @@ class GraspSet {
   static const GraspSet& paper();  // the default 148
 
   int size() const { return static_cast<int>(grasps_.size()); }
+  // The grid's grasps, indices [0, plannable()): the ones a planner may choose.
+  int plannable() const { return plannable_; }
+  bool isExtra(int i) const { return i >= plannable_ && i < size(); }
+  // Appends an extra grasp (needle in tool tip, wire through the tip's z axis as every grasp
+  // has it); its arc and sector come from the wire point at the jaws. Returns its index.
+  int addExtra(const Eigen::Isometry3d& needle_in_tip);
   const Grasp& operator[](int i) const { return grasps_.at(static_cast<size_t>(i)); }
   int sector(int i) const { return (*this)[i].sector; }
   bool contains(int i) const { return i >= 0 && i < size(); }
@@ -60,6 +69,7 @@ class GraspSet {
 
  private:
   std::vector<Grasp> grasps_;
+  int plannable_ = 0;
 };
 
 }  // namespace nr

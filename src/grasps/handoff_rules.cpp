@@ -19,7 +19,7 @@ std::vector<HeldBy> nextHandoffCandidates(const GraspSet& grasps, const HeldBy& 
   const int arm = n == 2 ? otherArm(from.arm) : to.arm;
   const int s_from = grasps.sector(from.grasp), s_to = grasps.sector(to.grasp);
   std::vector<HeldBy> out;
-  for (int g = 0; g < grasps.size(); ++g) {
+  for (int g = 0; g < grasps.plannable(); ++g) {
     const int s = grasps.sector(g);
     if (s != s_from && s != s_to) out.push_back(HeldBy{arm, g});
   }

@@ -5,35 +5,51 @@
 
 namespace nr {
 
+namespace {
+
+using nlohmann::json;
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json caseJson(const CaseStats& s, const BenchRunInfo& info) {
+  json c{
+      {"config", s.config},
+      {"handoffs", s.handoffs},
+      {"trials", s.trials},
+      {"successes", s.successes},
+      {"mean_s", num(s.mean_s)},
+      {"std_s", num(s.std_s)},
+      {"min_s", num(s.min_s)},
+      {"median_s", num(s.median_s)},
+      {"p95_s", num(s.p95_s)},
+      {"max_s", num(s.max_s)},
+      {"mean_tree_nodes", s.mean_tree_nodes},
+      {"mean_validity_checks", s.mean_validity_checks},
+      {"mean_scene_queries", s.mean_scene_queries},
+      {"mean_distance_queries", s.mean_distance_queries},
+      {"cost_floor_s", ((s.mean_scene_queries - s.mean_distance_queries) * info.clearance_query_us +
+                        s.mean_distance_queries * info.distance_query_us) *
+                           1e-6},
+      {"extra_handoff_plans", s.extra_handoff_plans},
+      {"extra_infeasible", s.extra_infeasible},
+      {"extra_no_direct_motion", s.extra_no_motion},
+      {"extra_missed", s.extra_missed},
+      {"executed_ok", s.executed_ok}};
+  if (s.noisy) {
+    c["misses"] = s.misses;
+    c["replans"] = s.replans;
+    c["drops"] = s.drops;
+    c["mean_replan_s"] = s.mean_replan_s;
+  }
+  return c;
+}
+
+}  // namespace
+
 std::string benchJson(const std::vector<CaseStats>& stats, const std::vector<TrialResult>& results,
                       const BenchRunInfo& info) {
-  using nlohmann::json;
-  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   json cases = json::array();
-  for (const CaseStats& s : stats)
-    cases.push_back({{"config", s.config},
-                     {"handoffs", s.handoffs},
-                     {"trials", s.trials},
-                     {"successes", s.successes},
-                     {"mean_s", num(s.mean_s)},
-                     {"std_s", num(s.std_s)},
-                     {"min_s", num(s.min_s)},
-                     {"median_s", num(s.median_s)},
-                     {"p95_s", num(s.p95_s)},
-                     {"max_s", num(s.max_s)},
-                     {"mean_tree_nodes", s.mean_tree_nodes},
-                     {"mean_validity_checks", s.mean_validity_checks},
-                     {"mean_scene_queries", s.mean_scene_queries},
-                     {"mean_distance_queries", s.mean_distance_queries},
-                     {"cost_floor_s",
-                      ((s.mean_scene_queries - s.mean_distance_queries) * info.clearance_query_us +
-                       s.mean_distance_queries * info.distance_query_us) *
-                          1e-6},
-                     {"extra_handoff_plans", s.extra_handoff_plans},
-                     {"extra_infeasible", s.extra_infeasible},
-                     {"extra_no_direct_motion", s.extra_no_motion},
-                     {"extra_missed", s.extra_missed},
-                     {"executed_ok", s.executed_ok}});
+  for (const CaseStats& s : stats) cases.push_back(caseJson(s, info));
   json trials = json::array();
   for (const TrialResult& r : results) {
     if (!r.finished) continue;
@@ -60,6 +76,13 @@ std::string benchJson(const std::vector<CaseStats>& stats, const std::vector<Tri
       t["executed_ok"] = r.executed_ok;
       if (!r.failure.empty()) t["failure"] = r.failure;
     }
+    if (r.noisy) {
+      t["misses"] = r.misses;
+      t["replans"] = r.replans;
+      t["corrections"] = r.corrections;
+      t["dropped"] = r.dropped;
+      t["replan_s"] = r.replan_s;
+    }
     trials.push_back(t);
   }
   json j{{"format", "needle-regrasp-bench/1"},
@@ -74,6 +97,27 @@ std::string benchJson(const std::vector<CaseStats>& stats, const std::vector<Tri
          {"planner_threads", info.planner_threads},
          {"cases", cases},
          {"trials", trials}};
+  if (!info.problems_dir.empty()) j["problems"] = info.problems_dir;
+  return j.dump(2) + "\n";
+}
+
+std::string noiseSweepJson(const std::vector<NoiseSweepEntry>& sweep, double observe_mm,
+                           double observe_deg, const BenchRunInfo& info) {
+  json levels = json::array();
+  for (const NoiseSweepEntry& e : sweep) {
+    json cases = json::array();
+    for (const CaseStats& s : e.stats) cases.push_back(caseJson(s, info));
+    levels.push_back({{"level", e.level},
+                      {"mode", e.closed_loop ? "closed" : "open"},
+                      {"grasp_noise", {e.level, 5 * e.level}},
+                      {"observe_noise", {observe_mm, observe_deg}},
+                      {"cases", cases}});
+  }
+  json j{{"format", "needle-regrasp-noise-sweep/1"},
+         {"config", info.configs},
+         {"seed", info.seed},
+         {"machine", info.machine},
+         {"levels", levels}};
   if (!info.problems_dir.empty()) j["problems"] = info.problems_dir;
   return j.dump(2) + "\n";
 }

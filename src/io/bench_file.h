@@ -24,6 +24,11 @@ struct BenchRunInfo {
 std::string benchJson(const std::vector<CaseStats>& stats, const std::vector<TrialResult>& results,
                       const BenchRunInfo& info);
 
+// regrasp-bench --noise-sweep's results (format "needle-regrasp-noise-sweep/1"): one entry per
+// level and mode, its grasp and observation noise and its cases as benchJson gives them.
+std::string noiseSweepJson(const std::vector<NoiseSweepEntry>& sweep, double observe_mm,
+                           double observe_deg, const BenchRunInfo& info);
+
 // The stitch benchmark's results (format "needle-regrasp-stitch-bench/1", docs/INTERFACES.md):
 // every finished trial as it ran.
 std::string stitchBenchJson(const std::vector<StitchTrialResult>& results, unsigned seed,

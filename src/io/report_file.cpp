@@ -68,6 +68,25 @@ json sutureJson(const Report& r) {
 
 }  // namespace
 
+json uncertaintyJson(const UncertaintyReport& u) {
+  json j = {{"grasp_noise", {u.grasp_noise[0], u.grasp_noise[1]}},
+            {"observe_noise", {u.observe_noise[0], u.observe_noise[1]}},
+            {"perturbation_rad", u.perturbation_rad ? json(*u.perturbation_rad) : json(nullptr)},
+            {"closed_loop", u.closed_loop},
+            {"closures", u.closures},
+            {"misses", u.misses},
+            {"replans", u.replans},
+            {"corrections", u.corrections},
+            {"replan_time_s", u.replan_time_s},
+            {"max_belief_error_mm", u.max_belief_error_mm},
+            {"max_belief_error_deg", u.max_belief_error_deg},
+            {"final_grasp_error_mm", num(u.final_grasp_error_mm)},
+            {"final_grasp_error_deg", num(u.final_grasp_error_deg)},
+            {"dropped", u.dropped}};
+  if (!u.gave_up.empty()) j["gave_up"] = u.gave_up;
+  return j;
+}
+
 std::string reportToJson(const Report& r) {
   json j{{"format", "needle-regrasp-report/1"},
          {"planning",
@@ -118,6 +137,7 @@ std::string reportToJson(const Report& r) {
                    {"ranking", ranking}};
   }
   if (!r.suture.empty()) j["suture"] = sutureJson(r);
+  if (r.uncertainty) j["uncertainty"] = uncertaintyJson(*r.uncertainty);
   return j.dump(2) + "\n";
 }
 

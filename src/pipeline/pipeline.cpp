@@ -161,6 +161,7 @@ Report PipelineRun::report() const {
     r.suture = sutureReport(*suture);
   else if (plan)
     r.suture = throwsOfPlan(*plan);
+  r.uncertainty = uncertainty;
   if (verdict) {
     r.execution = *verdict;
     for (const std::string& f : verdict->failures) r.failures.push_back(f);
@@ -207,6 +208,12 @@ std::pair<HybridState, HybridState> Pipeline::validate(const Problem& problem,
 
 PipelineRun Pipeline::run(const Problem& problem, const std::string& scene_name,
                           const PipelineHooks& hooks, const std::atomic<bool>* stop) {
+  seed_ = problem.seed;
+  time_limit_s_ = problem.time_limit_s;
+  if (problem.suture && noise_.on)
+    throw InputError(problem.file, "goal.suture",
+                     "the grasp-error model (--grasp-noise, --grasp-perturbation) runs regrasps "
+                     "and stitches; a running suture under noise is not supported");
   if (problem.suture) return runSuture(problem, scene_name, hooks, stop);
   PipelineRun r;
   std::tie(r.start, r.goal) = validate(problem, &r.stitch);
@@ -261,6 +268,12 @@ PipelineRun Pipeline::runSuture(const Problem& problem, const std::string& scene
 PipelineRun Pipeline::replay(const Plan& plan, const PlanTarget& target, const PipelineHooks& hooks,
                              const std::atomic<bool>* stop) {
   if (!target.goal) throw std::invalid_argument("Pipeline::replay: the target has no goal");
+  if (noise_.on && (target.stitch || !target.suture.empty()))
+    throw InputError("--plan", "",
+                     "a given plan runs under the grasp-error model only when it "
+                     "is a regrasp (no drive, no throws)");
+  seed_ = 1;
+  time_limit_s_ = 60;
   PipelineRun r;
   r.plan = plan;
   r.target = target;
@@ -339,8 +352,35 @@ void Pipeline::checkAndExecute(PipelineRun& r, const PipelineHooks& hooks,
   } watcher(hooks.steps);
   std::vector<Monitor*> extra = hooks.watchers;
   if (hooks.steps) extra.push_back(&watcher);
+  if (!noise_.on) {
+    r.verdict = executeAndVerify(*executor_, *r.plan, *r.target.goal, world_.grasps, hooks.frames,
+                                 hooks.faults, extra, stop);
+    return;
+  }
+  executeUnderNoise(r, hooks, extra, stop);
+}
+
+void Pipeline::executeUnderNoise(PipelineRun& r, const PipelineHooks& hooks,
+                                 const std::vector<Monitor*>& extra,
+                                 const std::atomic<bool>* stop) {
+  LoopTask task{*r.target.goal, nullptr};
+  if (r.stitch) task = LoopTask{r.goal, r.stitch->drive};
+  LoopSetup setup;
+  setup.noise = noise_;
+  setup.seed = noise_.seed.value_or(seed_);
+  setup.plan_seed = seed_;
+  setup.time_limit_s = time_limit_s_;
+  setup.scene_name = r.plan->scene;
+  setup.may_replan = hooks.may_replan;
+  BeliefLoop loop(world_, planner_.config(), task, setup);
+  loop.follows(*r.plan);
   r.verdict = executeAndVerify(*executor_, *r.plan, *r.target.goal, world_.grasps, hooks.frames,
-                               hooks.faults, extra, stop);
+                               hooks.faults, extra, stop, &loop);
+  r.uncertainty = loop.report(*r.verdict);
+  if (!r.uncertainty->gave_up.empty()) {
+    r.verdict->failures.push_back("the closed loop gave up: " + r.uncertainty->gave_up);
+    r.verdict->verified = false;
+  }
 }
 
 }  // namespace nr

@@ -18,6 +18,7 @@
 #include "planning/regrasp_planner.h"
 #include "simulation/verifier.h"
 #include "suture/suture_planner.h"
+#include "uncertainty/belief_loop.h"
 #include "world/plan_checker.h"
 #include "world/stitch.h"
 
@@ -49,6 +50,8 @@ struct PipelineHooks {
   // Watch every step of the execution and judge nothing (a TraceRecorder).
   std::vector<Monitor*> watchers;
   FaultHook* faults = nullptr;  // tests only
+  // Tests only: under noise, false keeps the closed loop from replanning.
+  std::function<bool()> may_replan;
 };
 
 // A stitch goal, chosen: its drive, every allowed holder ranked (docs/INTERFACES.md), and what
@@ -76,7 +79,8 @@ struct PipelineRun {
   PlanningResult planning;               // empty when the plan was given
   std::optional<Plan> plan;              // absent when no plan was found
   std::optional<PlanCheck> check;
-  std::optional<Verdict> verdict;  // absent when not executed
+  std::optional<Verdict> verdict;                // absent when not executed
+  std::optional<UncertaintyReport> uncertainty;  // a run under a grasp-error model
   bool verified() const { return check && check->ok && verdict && verdict->verified; }
   // The exit status this run earns.
   int exitCode() const;
@@ -114,8 +118,14 @@ class Pipeline {
   // stitch whole, when it ends with a drive; make its own throws whole, when it has any).
   static PlanTarget ownTarget(const Plan& plan);
   const RegraspPlanner& planner() const { return planner_; }
+  // Executes every run under this grasp-error model (docs/INTERFACES.md, "Uncertainty");
+  // settings with `on` false (the default) change nothing.
+  void setNoise(const NoiseSettings& noise) { noise_ = noise; }
 
  private:
+  // Under noise: the closed (or open) loop's verdict and report for the run's plan.
+  void executeUnderNoise(PipelineRun& r, const PipelineHooks& hooks,
+                         const std::vector<Monitor*>& extra, const std::atomic<bool>* stop);
   PipelineRun runSuture(const Problem& problem, const std::string& scene_name,
                         const PipelineHooks& hooks, const std::atomic<bool>* stop);
   void checkAndExecute(PipelineRun& r, const PipelineHooks& hooks, const std::atomic<bool>* stop);
@@ -123,6 +133,9 @@ class Pipeline {
   RegraspPlanner planner_;
   bool execute_;
   std::unique_ptr<Executor> executor_;
+  NoiseSettings noise_;
+  unsigned seed_ = 1;         // the run's problem seed (replay: 1)
+  double time_limit_s_ = 60;  // the run's planning limit
 };
 
 }  // namespace nr

@@ -59,8 +59,13 @@ void HybridStateSpace::setRoute(const HeldBy& start, const HeldBy& goal) {
   route_goal_ = goal;
   route_holders_.clear();
   for (int arm = 1; arm <= 2; ++arm)
-    for (int g = 0; g < ctx_.grasps.size(); ++g)
+    for (int g = 0; g < ctx_.grasps.plannable(); ++g)
       if (onRoute(HeldBy{arm, g})) route_holders_.push_back(HeldBy{arm, g});
+  // An extra grasp (an observed one) is on the route only as the end that holds it.
+  for (const HeldBy& end : {start, goal})
+    if (ctx_.grasps.isExtra(end.grasp) &&
+        std::find(route_holders_.begin(), route_holders_.end(), end) == route_holders_.end())
+      route_holders_.push_back(end);
   route_steps_.clear();
   for (const HeldBy& a : route_holders_)
     for (const HeldBy& b : route_holders_)
@@ -179,7 +184,7 @@ void HybridStateSampler::sampleUniform(ob::State* state) {
       sampleBridge(state))
     return;
   int arm = rng_.uniformInt(1, 2);
-  int grasp = rng_.uniformInt(0, ctx.grasps.size() - 1);
+  int grasp = rng_.uniformInt(0, ctx.grasps.plannable() - 1);
   if (params.route_only && !hybrid_->routeHolders().empty() &&
       rng_.uniform01() >= params.off_route_probability) {
     const auto& holders = hybrid_->routeHolders();

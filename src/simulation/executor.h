@@ -1,7 +1,9 @@
 // Owns running a plan in MuJoCo dynamics: the needle a free body under gravity, the arms on PD
 // position servos that track the plan (TrajectoryController), grasps as the psmN_grasp welds
 // switched when the plan says an arm starts or stops holding (GraspWelds). It plays the
-// timeline step by step and shows every step to the monitors; it judges nothing itself.
+// timeline step by step and shows every step to the monitors; it judges nothing itself. With a
+// RunSupervisor, each closure takes the grasp the supervisor says (or misses), and the rest of
+// the run is what the supervisor gives at the start, after a closure or at a motion's end.
 #pragma once
 
 #include <atomic>
@@ -12,6 +14,7 @@
 
 #include "core/plan.h"
 #include "simulation/monitor.h"
+#include "simulation/run_supervisor.h"
 
 namespace nr {
 
@@ -25,11 +28,12 @@ class Executor {
   Executor(const Executor&) = delete;
   Executor& operator=(const Executor&) = delete;
 
-  // Runs the plan and kSettleTime beyond its end; returns the simulated time. Throws
-  // Interrupted at the first step after `*stop` is set.
+  // Runs the plan and kSettleTime beyond its end (of the last rest a supervisor gave); returns
+  // the simulated time. Throws Interrupted at the first step after `*stop` is set. Under a
+  // supervisor, its grasps() stand for `grasps`.
   double run(const Plan& plan, const GraspSet& grasps, const std::vector<Monitor*>& monitors,
              const FrameHook& frames = {}, FaultHook* faults = nullptr,
-             const std::atomic<bool>* stop = nullptr);
+             const std::atomic<bool>* stop = nullptr, RunSupervisor* supervisor = nullptr);
   // Simulated past the plan's end, so that the arms and the needle settle before the verdict.
   static constexpr double kSettleTime = 0.3;
   const SceneModel& scene() const { return *scene_; }

@@ -29,6 +29,8 @@ class Monitor {
   virtual void start(const StepView&) {}
   virtual void step(const StepView& v) = 0;  // after every physics step
   virtual void weldFailed(int /*arm*/, double /*t*/) {}
+  // A supervisor replaced the rest of the run at time t0 by `rest` (its times from 0).
+  virtual void replanned(const Plan& /*rest*/, double /*t0*/) {}
   virtual void finish(const StepView&) {}
   // Adds its measurements to the verdict and one sentence per failed check.
   virtual void judge(Verdict& v) const = 0;

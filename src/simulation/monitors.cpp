@@ -23,8 +23,10 @@ std::string fmt(double v, int digits = 3) {
 void NeedleMonitor::step(const StepView& v) {
   const int h = v.planned.holder();
   if (h == 0) return;
-  const Pose planned =
-      heldNeedle(v.scene.arm(h).base, v.commandOf(h).q, v.grasps[v.planned.graspOf(h)]);
+  const std::optional<Pose>& caught = v.welds.held(h);
+  if (caught && v.d->time < v.welds.settledAt() + kSettleS) return;
+  const Pose planned = v.scene.arm(h).base * PsmKinematics::forward(v.commandOf(h).q) *
+                       (caught ? *caught : v.grasps[v.planned.graspOf(h)].needle_in_tip);
   const Pose actual = bodyPose(v.d, v.scene.needleBody());
   const double e = translationDistance(planned, actual);
   max_rad_ = std::max(max_rad_, rotationDistance(planned, actual));
@@ -148,6 +150,7 @@ void FinalGraspMonitor::judge(Verdict& v) const {
     v.final_grasp_error_mm = v.final_grasp_error_deg = std::nan("");
     return;
   }
+  if (tol_.along_wire) return judgeAlongWire(v);
   v.final_grasp_error_mm = translationDistance(want_, got_(g)) * 1000;
   v.final_grasp_error_deg = rotationDistance(want_, got_(g)) * kRadToDeg;
   if (v.final_grasp_error_mm > tol_.final_m * 1000 || v.final_grasp_error_deg > tol_.final_deg)
@@ -157,16 +160,40 @@ void FinalGraspMonitor::judge(Verdict& v) const {
                          " mm / " + fmt(tol_.final_deg) + " deg)");
 }
 
+void FinalGraspMonitor::judgeAlongWire(Verdict& v) const {
+  const GraspDifference d = graspDifference(want_, got_(goal_.held.arm));
+  const int sector = graspDifference(want_, want_).sector;
+  v.final_grasp_error_mm = d.slide_m * 1000;
+  v.final_grasp_error_deg = d.roll_rad * kRadToDeg;
+  if (v.final_grasp_error_mm > tol_.final_slide_m * 1000 ||
+      v.final_grasp_error_deg > tol_.final_roll_deg || d.sector != sector)
+    v.failures.push_back("final grasp is off the goal grasp " + std::to_string(goal_.held.grasp) +
+                         " by " + fmt(v.final_grasp_error_mm) + " mm along the wire / " +
+                         fmt(v.final_grasp_error_deg) + " deg of roll, in sector " +
+                         std::to_string(d.sector) + " (limit " + fmt(tol_.final_slide_m * 1000) +
+                         " mm / " + fmt(tol_.final_roll_deg) + " deg, sector " +
+                         std::to_string(sector) + ")");
+}
+
 }  // namespace nr
 
 namespace nr {
 
 StitchMonitor::StitchMonitor(const Plan& plan, double tolerance_m, double pulled_m)
     : tol_(tolerance_m), pulled_m_(pulled_m) {
+  addThrows(plan, 0);
+}
+
+void StitchMonitor::replanned(const Plan& rest, double t0) {
+  while (!throws_.empty() && throws_.back().drive_from >= t0) throws_.pop_back();
+  addThrows(rest, t0);
+}
+
+void StitchMonitor::addThrows(const Plan& plan, double t0) {
   bool after_bad_drive = false;
   for (const Motion& m : plan.motions) {
     if (!m.inTissue() || m.trajectory.empty()) continue;
-    const double from = m.trajectory.front().t, to = m.trajectory.back().t;
+    const double from = t0 + m.trajectory.front().t, to = t0 + m.trajectory.back().t;
     if (m.type == Motion::Type::kDrive) {
       Throw w;
       w.number = m.throw_number;

@@ -1,6 +1,8 @@
 // Owns the verifier's checks, one small class each, watching every step of a run:
 //   NeedleMonitor      the needle stays within 1 mm / 2 deg of where the plan puts it (FK of the
-//                      commanded holder joints times its grasp), else it was dropped;
+//                      commanded holder joints times its grasp: the grasp really caught, under
+//                      a grasp-error model, out of the moments it settles there), else it was
+//                      dropped;
 //   HoldMonitor        a weld holds the needle at every instant, every planned grasp takes, and
 //                      never two grippers in one arc sector;
 //   ContactMonitor     no contact but the needle with the jaws of an arm that holds it or is in
@@ -8,7 +10,9 @@
 //   SaturationMonitor  no servo at its force limit;
 //   TrackingMonitor    the commanded against the simulated tool tips (measured, not judged);
 //   FinalGraspMonitor  at the end, the goal arm holds the needle in the goal grasp, within
-//                      0.5 mm / 1 deg, and the needle is at the goal pose, within as much;
+//                      0.5 mm / 1 deg, and the needle is at the goal pose, within as much
+//                      (under a grasp-error model: 1 mm along the wire and 5 deg of roll, in
+//                      the goal's sector, and the needle within 1.5 mm / 7 deg);
 //   StitchMonitor      in a scene with a tissue pad: the needle in the pad only in a drive, a
 //                      tip handoff or a pull (and after a stitch's last drive); in a drive, the
 //                      executed tip passes within 0.5 mm of the entry and the exit; no needle
@@ -26,6 +30,7 @@
 #include <vector>
 
 #include "core/report.h"
+#include "grasps/grasp_capture.h"
 #include "grasps/handoff_rules.h"
 #include "simulation/monitor.h"
 
@@ -34,6 +39,21 @@ namespace nr {
 struct VerifyTolerances {
   double needle_m = 0.001, needle_deg = 2.0;
   double final_m = 0.0005, final_deg = 1.0;
+  // Under a grasp-error model the final grasp is judged along the wire and in roll, as a grasp
+  // error is drawn, and the needle's pose within what such a grasp allows: a 5 deg roll at the
+  // jaws moves the needle's centre 12 mm x sin 5 deg = 1.05 mm, a 1 mm slide turns it 4.8 deg.
+  bool along_wire = false;
+  double final_slide_m = 0.001, final_roll_deg = 5.0;
+  // The stitch's entry, exit and off-circle limit.
+  double stitch_m = 0.0005;
+  static VerifyTolerances underNoise() {
+    VerifyTolerances t;
+    t.along_wire = true;
+    t.final_m = 0.0015;
+    t.final_deg = 7.0;
+    t.stitch_m = 0.001;
+    return t;
+  }
 };
 
 class NeedleMonitor : public Monitor {
@@ -45,6 +65,8 @@ class NeedleMonitor : public Monitor {
  private:
   VerifyTolerances tol_;
   double max_m_ = 0, max_rad_ = 0, worst_t_ = 0;
+  // A weld settling the needle into a caught grasp moves it there over this long.
+  static constexpr double kSettleS = 0.15;
 };
 
 class HoldMonitor : public Monitor {
@@ -113,6 +135,7 @@ class FinalGraspMonitor : public Monitor {
   }
 
  private:
+  void judgeAlongWire(Verdict& v) const;
   VerifyTolerances tol_;
   VerifyGoal goal_;
   Pose want_ = Pose::Identity();
@@ -129,6 +152,8 @@ class StitchMonitor : public Monitor {
   // checked). The pull must leave every needle point `pulled_m` above the pad.
   explicit StitchMonitor(const Plan& plan, double tolerance_m = 0.0005, double pulled_m = 0.002);
   void step(const StepView& v) override;
+  // The throws not begun by t0 give way to the rest's.
+  void replanned(const Plan& rest, double t0) override;
   void judge(Verdict& v) const override;
 
  private:
@@ -143,6 +168,7 @@ class StitchMonitor : public Monitor {
     double off = 0, off_t = 0, pull_off = 0, pull_off_t = 0;
     double pulled_height = std::numeric_limits<double>::quiet_NaN();
   };
+  void addThrows(const Plan& plan, double t0);
   void measureInTissue(Throw& w, const Pose& needle, const TissuePad& pad, double t);
   void judgeThrow(const Throw& w, Verdict& v) const;
   std::vector<Throw> throws_;

@@ -5,11 +5,12 @@
 
 namespace nr {
 
-Timeline Timeline::of(const Plan& plan) {
+Timeline Timeline::of(const Plan& plan, double t0, size_t first_number) {
   Timeline tl;
   for (size_t i = 0; i < plan.motions.size(); ++i) {
     const Motion& m = plan.motions[i];
-    for (const TrajectorySample& s : m.trajectory) {
+    for (TrajectorySample s : m.trajectory) {
+      s.t += t0;
       if (!tl.samples.empty() && s.t <= tl.samples.back().t) {
         tl.samples.back() = s;
         tl.motion_of.back() = &m;
@@ -20,8 +21,8 @@ Timeline Timeline::of(const Plan& plan) {
     }
     char label[64];
     for (const auto& [t, name] : m.events) {
-      std::snprintf(label, sizeof(label), "%03zu_%s", i + 1, name.c_str());
-      tl.key_frames.emplace_back(t, label);
+      std::snprintf(label, sizeof(label), "%03zu_%s", first_number + i + 1, name.c_str());
+      tl.key_frames.emplace_back(t + t0, label);
     }
     // A handoff's key moment: both arms hold the needle. Its frame is at the middle of the
     // both-holding stretch (the plan's samples say who holds; the welds switch on them).
@@ -33,15 +34,15 @@ Timeline Timeline::of(const Plan& plan) {
           last = s.t;
         }
       if (first >= 0) {
-        std::snprintf(label, sizeof(label), "%03zu_both_hold", i + 1);
-        tl.key_frames.emplace_back(0.5 * (first + last), label);
+        std::snprintf(label, sizeof(label), "%03zu_both_hold", first_number + i + 1);
+        tl.key_frames.emplace_back(t0 + 0.5 * (first + last), label);
       }
     }
-    std::snprintf(label, sizeof(label), "%03zu_%s", i + 1, m.typeName());
-    tl.motion_ends.emplace_back(m.trajectory.back().t, label);
+    std::snprintf(label, sizeof(label), "%03zu_%s", first_number + i + 1, m.typeName());
+    tl.motion_ends.emplace_back(t0 + m.trajectory.back().t, label);
     // An event at the motion's end (a pull's "pulled") is already that instant's frame.
     const bool end_has_event = !m.events.empty() && m.events.back().first == m.trajectory.back().t;
-    if (!end_has_event) tl.key_frames.emplace_back(m.trajectory.back().t, label);
+    if (!end_has_event) tl.key_frames.emplace_back(t0 + m.trajectory.back().t, label);
   }
   // Events before their motion's end, in time order (stable: a motion's own order kept).
   std::stable_sort(tl.key_frames.begin(), tl.key_frames.end(),

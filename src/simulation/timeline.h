@@ -18,7 +18,9 @@ struct Timeline {
   std::vector<std::pair<double, std::string>> motion_ends;  // time, label
   std::vector<std::pair<double, std::string>> key_frames;   // time, label; sorted by time
   std::vector<const Motion*> motion_of;                     // per sample: its motion
-  static Timeline of(const Plan& plan);
+  // `t0` shifts every time (a plan played from the middle of a run); the key frames are
+  // numbered from `first_number` + 1.
+  static Timeline of(const Plan& plan, double t0 = 0, size_t first_number = 0);
 };
 
 }  // namespace nr

@@ -31,14 +31,17 @@ Verdict Verifier::verdict(const VerifyGoal& goal, const GraspSet& grasps, double
 
 Verdict executeAndVerify(Executor& executor, const Plan& plan, const VerifyGoal& goal,
                          const GraspSet& grasps, const FrameHook& frames, FaultHook* faults,
-                         const std::vector<Monitor*>& extra, const std::atomic<bool>* stop) {
-  Verifier verifier;
+                         const std::vector<Monitor*>& extra, const std::atomic<bool>* stop,
+                         RunSupervisor* supervisor) {
+  const VerifyTolerances tol = supervisor ? supervisor->tolerances() : VerifyTolerances{};
+  Verifier verifier(tol);
   // In a scene with a tissue pad, the stitch's checks too.
-  StitchMonitor stitch(plan);
+  StitchMonitor stitch(plan, tol.stitch_m);
   std::vector<Monitor*> all = extra;
   if (executor.scene().tissuePad()) all.push_back(&stitch);
-  const double t = executor.run(plan, grasps, verifier.monitors(all), frames, faults, stop);
-  return verifier.verdict(goal, grasps, t);
+  const double t =
+      executor.run(plan, grasps, verifier.monitors(all), frames, faults, stop, supervisor);
+  return verifier.verdict(goal, supervisor ? supervisor->grasps() : grasps, t);
 }
 
 }  // namespace nr

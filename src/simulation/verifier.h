@@ -30,10 +30,12 @@ class Verifier {
   std::vector<Monitor*> extra_;
 };
 
-// Executes the plan and judges it: the common case of the above.
+// Executes the plan and judges it: the common case of the above. Under a supervisor (a grasp
+// error model), judged with the supervisor's tolerances and grasps.
 Verdict executeAndVerify(Executor& executor, const Plan& plan, const VerifyGoal& goal,
                          const GraspSet& grasps, const FrameHook& frames = {},
                          FaultHook* faults = nullptr, const std::vector<Monitor*>& extra = {},
-                         const std::atomic<bool>* stop = nullptr);
+                         const std::atomic<bool>* stop = nullptr,
+                         RunSupervisor* supervisor = nullptr);
 
 }  // namespace nr

@@ -36,7 +36,9 @@ std::vector<DriveCandidate> ThrowChooser::feasible(
   bool any = false;
   for (int a : kArmNumbers) {
     if (arm != 0 && a != arm) continue;
-    for (int g = 0; g < world_.grasps.size(); ++g) {
+    // Extra grasps only when asked for by index: a choice is among the grid's.
+    const int n = grasp >= 0 ? world_.grasps.size() : world_.grasps.plannable();
+    for (int g = 0; g < n; ++g) {
       if (grasp >= 0 && g != grasp) continue;
       DriveCandidate c = judge(HeldBy{a, g});
       if (c.feasible) {

@@ -9,7 +9,7 @@ ProblemGenerator::ProblemGenerator(const World& ctx, unsigned seed, GeneratorPar
     : ctx_(ctx), rng_(seed), params_(params) {}
 
 StateSpec ProblemGenerator::drawState(int arm, const std::function<bool(int)>& grasp_ok) {
-  std::uniform_int_distribution<int> grasp_dist(0, ctx_.grasps.size() - 1);
+  std::uniform_int_distribution<int> grasp_dist(0, ctx_.grasps.plannable() - 1);
   for (int draw = 0; draw < params_.max_draws; ++draw) {
     int grasp;
     do grasp = grasp_dist(rng_);

@@ -171,7 +171,9 @@ std::vector<DriveCandidate> DriveChecker::rank(const NeedleDrive& d, int arm, in
   std::vector<DriveCandidate> out;
   for (int a = 1; a <= 2; ++a) {
     if (arm != 0 && a != arm) continue;
-    for (int g = 0; g < world_.grasps.size(); ++g) {
+    // Extra grasps only when asked for by index: a choice is among the grid's.
+    const int n = grasp >= 0 ? world_.grasps.size() : world_.grasps.plannable();
+    for (int g = 0; g < n; ++g) {
       if (grasp >= 0 && g != grasp) continue;
       out.push_back(check(d, HeldBy{a, g}));
     }

@@ -1,0 +1,179 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "grasps/grasp_capture.h"
+#include "io/paths.h"
+#include "io/problem_file.h"
+#include "pipeline/pipeline.h"
+#include "scene_fixture.h"
+#include "uncertainty/grasp_noise.h"
+
+namespace nr {
+namespace {
+
+constexpr double kDeg = 0.017453292519943295;
+
+// The aimed grasp's needle moved by `offset` in the tool-tip frame.
+Pose shifted(const Grasp& g, const Eigen::Vector3d& offset) {
+  Pose p = g.needle_in_tip;
+  p.translation() += offset;
+  return p;
+}
+
+// The wire leaves the jaws along tip x, so tip y is across the jaws.
+TEST(Capture, AWireHalfAMillimetreInsideTheWindowIsCaught) {
+  const Grasp& g = GraspSet::paper()[10];
+  EXPECT_TRUE(capturedGrasp(g, shifted(g, Eigen::Vector3d(0, 0.0005, 0))).has_value());
+  EXPECT_TRUE(capturedGrasp(g, shifted(g, Eigen::Vector3d(0, 0.001, 0))).has_value());
+}
+
+TEST(Capture, AWireJustOutsideTheWindowIsAMiss) {
+  const Grasp& g = GraspSet::paper()[10];
+  EXPECT_FALSE(capturedGrasp(g, shifted(g, Eigen::Vector3d(0, 0.00151, 0))).has_value());
+  EXPECT_FALSE(capturedGrasp(g, shifted(g, Eigen::Vector3d(0, 0, 0.002))).has_value());
+  // In reach but crossing the jaws at 35 deg (the window is 30 deg).
+  Pose crossed = g.needle_in_tip;
+  const Eigen::Vector3d jaw = jawPoint(g);
+  crossed = Eigen::Translation3d(jaw) * Eigen::AngleAxisd(35 * kDeg, Eigen::Vector3d::UnitZ()) *
+            Eigen::Translation3d(-jaw) * crossed;
+  EXPECT_FALSE(capturedGrasp(g, crossed).has_value());
+}
+
+TEST(Capture, TheCaughtGraspIsTheWireStraightenedIntoTheJaws) {
+  const Grasp& g = GraspSet::paper()[10];
+  const Eigen::Vector3d jaw = jawPoint(g);
+  // 0.6 mm off across the jaws and turned 20 deg about tip z: caught, then straightened.
+  const Pose off = Eigen::Translation3d(Eigen::Vector3d(0, 0.0006, 0)) * Eigen::Translation3d(jaw) *
+                   Eigen::AngleAxisd(20 * kDeg, Eigen::Vector3d::UnitZ()) *
+                   Eigen::Translation3d(-jaw) * g.needle_in_tip;
+  const std::optional<Pose> caught = capturedGrasp(g, off);
+  ASSERT_TRUE(caught.has_value());
+  // The jaw point is on the caught wire (to rounding), and the wire there runs along the jaws
+  // as the aimed grasp's does.
+  const Eigen::Vector3d in_needle = caught->inverse() * jaw;
+  EXPECT_NEAR(in_needle.head<2>().norm(), kNeedleRadius, 1e-12);
+  EXPECT_NEAR(in_needle.z(), 0, 1e-12);
+  const double t = std::atan2(in_needle.y(), in_needle.x()), t0 = g.params.arc;
+  const Eigen::Vector3d along = caught->linear() * Eigen::Vector3d(-std::sin(t), std::cos(t), 0);
+  const Eigen::Vector3d aimed =
+      g.needle_in_tip.linear() * Eigen::Vector3d(-std::sin(t0), std::cos(t0), 0);
+  EXPECT_NEAR(along.dot(aimed), 1.0, 1e-12);
+  // So it is the aimed grasp slid along the wire (the wire crossed the jaw point about
+  // 0.6 mm / tan 20 deg away) with the needle plane turned by a fraction of a degree (the
+  // jaws turn the tangent of another point of the arc onto theirs).
+  const GraspDifference d = graspDifference(g.needle_in_tip, *caught);
+  EXPECT_LT(d.slide_m, 0.003);
+  EXPECT_LT(d.roll_rad, 0.5 * kDeg);
+  EXPECT_EQ(d.sector, g.sector);
+}
+
+TEST(GraspError, ASlideAndARollAreMeasuredBackAsThemselves) {
+  const Pose g = GraspSet::paper()[30].needle_in_tip;
+  const GraspDifference d = graspDifference(g, offsetGrasp(g, 0.0005, 2 * kDeg));
+  EXPECT_NEAR(d.slide_m, 0.0005, 1e-12);
+  EXPECT_NEAR(d.roll_rad, 2 * kDeg, 1e-9);
+}
+
+TEST(NoiseDraws, AreTheSameForOneSeedAndDifferForAnother) {
+  NoiseSettings s;
+  s.on = true;
+  s.grasp_mm = 0.5;
+  s.grasp_deg = 2.5;
+  NoiseDraws a(s, 7), b(s, 7), c(s, 8);
+  for (int i = 0; i < 5; ++i) {
+    const auto da = a.closure(i, false), db = b.closure(i, false), dc = c.closure(i, false);
+    EXPECT_EQ(da, db);
+    EXPECT_NE(da, dc);
+    EXPECT_EQ(a.observation(), b.observation());
+  }
+  // The world's draws do not depend on how often the observer drew.
+  NoiseDraws d(s, 7), e(s, 7);
+  for (int i = 0; i < 3; ++i) d.observation();
+  EXPECT_EQ(d.closure(0, false), e.closure(0, false));
+}
+
+TEST(NoiseSettings, RefuseWhatTheFlagsCannotMean) {
+  NoiseFlags f;
+  f.grasp_noise = "0.5";
+  EXPECT_THROW(noiseSettings(f), InputError);
+  f.grasp_noise = "-1,2";
+  EXPECT_THROW(noiseSettings(f), InputError);
+  f.grasp_noise = "nan,2";
+  EXPECT_THROW(noiseSettings(f), InputError);
+  NoiseFlags open;
+  open.open_loop = true;
+  EXPECT_THROW(noiseSettings(open), InputError);  // nothing to run open-loop
+  NoiseFlags ok;
+  ok.grasp_noise = "0.5,2.5";
+  const NoiseSettings s = noiseSettings(ok);
+  EXPECT_TRUE(s.on);
+  EXPECT_TRUE(s.closed_loop);
+  EXPECT_DOUBLE_EQ(s.observe_mm, 0.3);
+  EXPECT_FALSE(noiseSettings(NoiseFlags{}).on);
+}
+
+class UnderNoise : public SceneFixture {
+ protected:
+  PipelineRun runPaperExample(const NoiseSettings& noise, const PipelineHooks& hooks = {}) {
+    Pipeline pipeline(ctx(), PlannerConfig::defaults());
+    pipeline.setNoise(noise);
+    return pipeline.run(loadProblem(defaultProblemPath(), ctx().grasps.size()), "s", hooks);
+  }
+  static NoiseSettings perturbation(bool closed_loop) {
+    NoiseSettings s;
+    s.on = true;
+    s.perturbation_rad = 0.5;
+    s.closed_loop = closed_loop;
+    return s;
+  }
+};
+
+// The reference's test: every closure but the first and last rolls the needle by 0.5 rad.
+TEST_F(UnderNoise, APerturbedRunPassesClosedLoopAndFailsWithoutReplanning) {
+  const PipelineRun closed = runPaperExample(perturbation(true));
+  ASSERT_TRUE(closed.uncertainty.has_value());
+  EXPECT_TRUE(closed.verified()) << closed.firstFailure();
+  EXPECT_GE(closed.uncertainty->replans, 1);
+  EXPECT_FALSE(closed.uncertainty->dropped);
+  PipelineHooks no_replanning;
+  no_replanning.may_replan = [] { return false; };
+  const PipelineRun held = runPaperExample(perturbation(true), no_replanning);
+  EXPECT_FALSE(held.verified());
+  EXPECT_EQ(held.uncertainty->replans, 0);
+}
+
+TEST_F(UnderNoise, OpenLoopAMissDropsTheNeedleAndTheVerifierSaysSo) {
+  const PipelineRun open = runPaperExample(perturbation(false));
+  ASSERT_TRUE(open.uncertainty.has_value());
+  EXPECT_GE(open.uncertainty->misses, 1);
+  EXPECT_TRUE(open.uncertainty->dropped);
+  ASSERT_TRUE(open.verdict.has_value());
+  EXPECT_FALSE(open.verdict->verified);
+  bool said = false;
+  for (const std::string& f : open.verdict->failures)
+    said = said || f.rfind("no gripper held the needle", 0) == 0;
+  EXPECT_TRUE(said);
+}
+
+TEST_F(UnderNoise, GraspNoiseClosedLoopEndsInTheGoalGraspAndReportsWhatItDid) {
+  NoiseSettings s;
+  s.on = true;
+  s.grasp_mm = 0.5;
+  s.grasp_deg = 2.5;
+  const PipelineRun r = runPaperExample(s);
+  EXPECT_TRUE(r.verified()) << r.firstFailure();
+  ASSERT_TRUE(r.uncertainty.has_value());
+  EXPECT_GE(r.uncertainty->closures, 4);  // the start and three handoffs at least
+  EXPECT_LE(r.uncertainty->final_grasp_error_mm, 1.0);
+  EXPECT_GT(r.uncertainty->max_belief_error_mm, 0);
+  const Report rep = r.report();
+  ASSERT_TRUE(rep.uncertainty.has_value());
+  // Noise off: no section, and the report is the one without the model.
+  const PipelineRun off = runPaperExample(NoiseSettings{});
+  EXPECT_FALSE(off.uncertainty.has_value());
+  EXPECT_FALSE(off.report().uncertainty.has_value());
+}
+
+}  // namespace
+}  // namespace nr
