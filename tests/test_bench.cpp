@@ -100,12 +100,57 @@ TEST(RegraspBench, SmallRunWritesWellFormedResultsLogFigureAndProblems) {
   }
 }
 
+// The noise sweep: every level closed and open loop on the same problems, its JSON and figure.
+TEST(RegraspBench, ANoiseSweepWritesOneEntryPerLevelAndModeAndItsFigure) {
+  fs::remove_all("bench_sweep");
+  fs::create_directories("bench_sweep");
+  ASSERT_EQ(sh(bench() + " --trials 2 --handoffs 1 --execute --noise-sweep 0,2 --out "
+                         "bench_sweep/s.json --plot bench_sweep/s.svg > bench_sweep/out.txt "
+                         "2> bench_sweep/err.txt"),
+            0)
+      << test::readFile("bench_sweep/err.txt");
+  std::ifstream in("bench_sweep/s.json");
+  const nlohmann::json r = nlohmann::json::parse(in);
+  EXPECT_EQ(r["format"], "needle-regrasp-noise-sweep/1");
+  ASSERT_EQ(r["levels"].size(), 4u);
+  const std::vector<std::pair<double, std::string>> want{
+      {0, "closed"}, {0, "open"}, {2, "closed"}, {2, "open"}};
+  for (size_t i = 0; i < 4; ++i) {
+    const nlohmann::json& e = r["levels"][i];
+    EXPECT_EQ(e["level"].get<double>(), want[i].first);
+    EXPECT_EQ(e["mode"], want[i].second);
+    EXPECT_EQ(e["grasp_noise"][1].get<double>(), 5 * want[i].first);
+    ASSERT_EQ(e["cases"].size(), 1u);
+    EXPECT_EQ(e["cases"][0]["trials"], 2);
+    for (const char* key : {"misses", "replans", "drops", "mean_replan_s", "executed_ok"})
+      EXPECT_TRUE(e["cases"][0].contains(key)) << key;
+    // Open loop never replans; closed loop replans at least after the start's observation.
+    if (want[i].second == "open") {
+      EXPECT_EQ(e["cases"][0]["replans"], 0);
+    }
+  }
+  const std::string svg = test::readFile("bench_sweep/s.svg");
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("1 handoffs, closed"), std::string::npos);
+  EXPECT_NE(svg.find("stroke-dasharray"), std::string::npos);
+  EXPECT_NE(test::readFile("bench_sweep/out.txt").find("grasp noise sweep"), std::string::npos);
+  fs::remove_all("bench_sweep");
+}
+
 TEST(RegraspBench, BadFlagsAreRefused) {
   EXPECT_EQ(sh(bench() + " --handoffs 4 > /dev/null 2>&1"), 2);
   EXPECT_EQ(sh(bench() + " --config fast > /dev/null 2>&1"), 2);
   EXPECT_EQ(sh(bench() + " --trials 0 > /dev/null 2>&1"), 2);
   EXPECT_EQ(sh(bench() + " --trials 1 --out /nonexistent/dir/r.json > /dev/null 2>&1"), 2);
   EXPECT_EQ(sh(bench() + " --help > /dev/null 2>&1"), 0);
+  // The noise is in execution; a sweep sets the grasp noise itself.
+  EXPECT_EQ(sh(bench() + " --trials 1 --grasp-noise 0.5,2 > /dev/null 2>&1"), 2);
+  EXPECT_EQ(sh(bench() + " --trials 1 --noise-sweep 0,1 > /dev/null 2>&1"), 2);
+  EXPECT_EQ(sh(bench() + " --trials 1 --execute --noise-sweep 1,0.5 > /dev/null 2>&1"), 2);
+  EXPECT_EQ(
+      sh(bench() + " --trials 1 --execute --noise-sweep 0,1 --grasp-noise 1,2 > /dev/null 2>&1"),
+      2);
+  EXPECT_EQ(sh(bench() + " --trials 1 --execute --suture --grasp-noise 1,2 > /dev/null 2>&1"), 2);
   // Time limits that mean nothing, or past a day (a deadline from 1e308 s overflows), are
   // refused as simulate-and-verify refuses them; so are outputs that cannot be written, before
   // the first trial (a folder named as the results file, a folder for problems under a file).

@@ -245,3 +245,41 @@ TEST(RunGuarded, BadInputExitsTwoAndAnyOtherErrorIsAnInternalErrorExitingFour) {
 }
 
 }  // namespace nr
+
+namespace nr {
+
+// The grasp-error model as a user runs it: the report's section, and the flags refused before
+// any planning.
+TEST(NoiseFlags, APerturbedRunReportsItsUncertaintyAndBadFlagsAreRefused) {
+  const std::string out = "noise_out_" + std::to_string(::getpid());
+  fs::remove_all(out);
+  const ToolRun run = runTool("--no-render --grasp-perturbation 0.5 --out " + out, "noise");
+  ASSERT_EQ(run.code, 0) << run.err;
+  const json u = readJson(fs::path(out) / "report.json")["uncertainty"];
+  EXPECT_TRUE(u["closed_loop"].get<bool>());
+  EXPECT_EQ(u["perturbation_rad"], 0.5);
+  EXPECT_GE(u["closures"].get<int>(), 4);
+  EXPECT_GE(u["replans"].get<int>(), 1);
+  EXPECT_FALSE(u["dropped"].get<bool>());
+  for (const char* key :
+       {"misses", "corrections", "replan_time_s", "max_belief_error_mm", "max_belief_error_deg",
+        "final_grasp_error_mm", "final_grasp_error_deg", "grasp_noise", "observe_noise"})
+    EXPECT_TRUE(u.contains(key)) << key;
+  fs::remove_all(out);
+  for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
+           {"--grasp-noise 0.5", "--grasp-noise"},
+           {"--grasp-noise -1,2", "--grasp-noise"},
+           {"--grasp-noise 0.5,nan", "--grasp-noise"},
+           {"--grasp-noise 0.5,2 --grasp-perturbation 0.5", "--grasp-perturbation"},
+           {"--grasp-perturbation 4", "--grasp-perturbation"},
+           {"--open-loop", "--open-loop"},
+           {"--observe-noise 0.3,2", "--observe-noise"},
+           {"--noise-seed 3", "--noise-seed"}}) {
+    const ToolRun bad = runTool(args + " --out " + out, "noise_bad");
+    EXPECT_EQ(bad.code, 2) << args << ": " << bad.err;
+    EXPECT_NE(bad.err.find(says), std::string::npos) << args << ": " << bad.err;
+    EXPECT_EQ(bad.err.find("planning"), std::string::npos) << args << ": " << bad.err;
+  }
+}
+
+}  // namespace nr

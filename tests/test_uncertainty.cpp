@@ -156,6 +156,48 @@ TEST_F(UnderNoise, OpenLoopAMissDropsTheNeedleAndTheVerifierSaysSo) {
   EXPECT_TRUE(said);
 }
 
+// Rolls of 6 deg (s.d.) at every closure: with seed 1 the last one lands 7 deg off the goal
+// grasp. Open loop that fails the final check along the wire; closed loop regrasps once and
+// ends within it.
+TEST_F(UnderNoise, ALastClosureOutsideToleranceFailsOpenLoopAndIsCorrectedClosedLoop) {
+  NoiseSettings s;
+  s.on = true;
+  s.grasp_mm = 0.2;
+  s.grasp_deg = 6;
+  s.seed = 1;
+  s.closed_loop = false;
+  const PipelineRun open = runPaperExample(s);
+  ASSERT_TRUE(open.verdict.has_value());
+  bool said = false;
+  for (const std::string& f : open.verdict->failures)
+    said = said || (f.rfind("final grasp is off the goal grasp", 0) == 0 &&
+                    f.find("deg of roll") != std::string::npos);
+  EXPECT_TRUE(said);
+  EXPECT_GT(open.uncertainty->final_grasp_error_deg, 5);
+  s.closed_loop = true;
+  const PipelineRun closed = runPaperExample(s);
+  EXPECT_TRUE(closed.verified()) << closed.firstFailure();
+  EXPECT_GE(closed.uncertainty->corrections, 1);
+  EXPECT_LE(closed.uncertainty->final_grasp_error_deg, 5);
+}
+
+// A belief 1.2 mm / 8 deg off (observation noise far past a tracker's) sends receivers to close
+// beside the wire: each miss is backed off and the handoff replanned, and the run still ends
+// in the goal grasp. Seed 2 gives three misses in this run (fixed draws, one planner thread).
+TEST_F(UnderNoise, AMissIsBackedOffAndRetriedNotAFailure) {
+  NoiseSettings s;
+  s.on = true;
+  s.grasp_mm = s.grasp_deg = 0.1;
+  s.observe_mm = 1.2;
+  s.observe_deg = 8;
+  s.seed = 2;
+  const PipelineRun r = runPaperExample(s);
+  ASSERT_TRUE(r.uncertainty.has_value());
+  EXPECT_GE(r.uncertainty->misses, 1);
+  EXPECT_FALSE(r.uncertainty->dropped);
+  EXPECT_TRUE(r.verified()) << r.firstFailure();
+}
+
 TEST_F(UnderNoise, GraspNoiseClosedLoopEndsInTheGoalGraspAndReportsWhatItDid) {
   NoiseSettings s;
   s.on = true;

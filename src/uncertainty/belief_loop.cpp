@@ -6,6 +6,7 @@
 
 #include "grasps/grasp_capture.h"
 #include "planning/plan_builder.h"
+#include "world/plan_checker.h"
 #include "world/stitch.h"
 
 namespace nr {
@@ -46,7 +47,6 @@ VerifyTolerances BeliefLoop::tolerances() const {
 
 std::optional<Pose> BeliefLoop::close(int arm, int aimed, bool start, const mjData* d) {
   const int index = r_.closures++;
-  const bool last = start || lastClosure(d->time);
   Pose taken = grasps_[aimed].needle_in_tip;
   if (!start) {
     const SceneModel& sc = *world_.scene;
@@ -59,7 +59,7 @@ std::optional<Pose> BeliefLoop::close(int arm, int aimed, bool start, const mjDa
     }
     taken = *caught;
   }
-  const auto [slide, roll] = draws_.closure(index, last && !start);
+  const auto [slide, roll] = draws_.closure(index, !start && lastClosure(d->time));
   truth_(arm) = offsetGrasp(taken, slide, roll);
   const auto [o_slide, o_roll] = draws_.observation();
   belief_(arm) = offsetGrasp(*truth_(arm), o_slide, o_roll);
@@ -141,6 +141,7 @@ const Plan* BeliefLoop::afterMiss(int receiver, const TrajectorySample& at, cons
   retreat.solved = true;
   retreat.waypoints = {b, b};
   Motion back = *m;
+  back.type = Motion::Type::kTransfer;  // the giver holds throughout; the receiver comes and goes
   back.from = 0;
   back.to = 1;
   back.held = back.giver = b.held;
@@ -151,6 +152,8 @@ const Plan* BeliefLoop::afterMiss(int receiver, const TrajectorySample& at, cons
     if (s->t > t_close + 1e-12) continue;
     TrajectorySample r = *s;
     r.t = t_close - s->t;
+    // Its jaws were at the needle (closing, or about to): they may touch it as they open.
+    r.atNeedle(receiver) = s->atNeedle(receiver) || s->graspOf(receiver) >= 0;
     r.graspOf(receiver) = -1;
     r.graspOf(giver) = b.held.grasp;
     back.trajectory.push_back(r);
@@ -185,6 +188,7 @@ const Plan* BeliefLoop::replan(const HybridState& from, const std::optional<Hybr
   const PlanningResult result = planner.solve(
       from, to, setup_.time_limit_s, setup_.plan_seed + static_cast<unsigned>(r_.replans + 1));
   ++r_.replans;
+  const size_t prefix_motions = prefix.motions.size();
   Plan rest = std::move(prefix);
   if (result.solved) {
     if (rest.motions.empty()) {
@@ -193,10 +197,15 @@ const Plan* BeliefLoop::replan(const HybridState& from, const std::optional<Hybr
     }
     appendRegrasp(rest, planner.primitives(), result);
     if (task_.drive) appendDrive(rest, planner.primitives(), *task_.drive, to.held);
-  } else if (rest.motions.empty()) {
-    r_.gave_up = "no plan from the believed grasp: " + holderName(from.held);
+    // A rest is re-checked as every plan is before it runs.
+    const PlanCheck check = checkPlan(w, rest);
+    if (!check.ok) {
+      r_.gave_up = "a replanned rest failed its check: " + check.failures.front();
+      rest.motions.resize(prefix_motions);
+    }
   } else {
-    r_.gave_up = "no plan from the believed grasp after a miss: " + holderName(from.held);
+    r_.gave_up = "no plan from the believed grasp " + holderName(from.held) +
+                 (prefix_motions > 0 ? " after a miss" : "");
   }
   r_.replan_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (rest.motions.empty()) return nullptr;
