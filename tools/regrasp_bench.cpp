@@ -50,6 +50,7 @@ struct Options : RegraspBenchOptions {
   bool stitch = false, suture = false;
   NoiseFlags noise;
   std::string noise_sweep;
+  bool noise_sweep_given = false;
   std::vector<double> levels;
 };
 
@@ -108,7 +109,7 @@ void addOptions(CLI::App& app, Options& o) {
 // The noise flags: the grasp-error model of every trial, or the levels of a sweep.
 void checkNoise(Options& o) {
   BenchSettings& s = o.s;
-  if (!o.noise_sweep.empty()) {
+  if (o.noise_sweep_given) {
     o.levels = parseNoiseLevels(o.noise_sweep);
     for (const auto& [flag, given] :
          {std::make_pair("--grasp-noise", o.noise.grasp_noise.has_value()),
@@ -135,6 +136,7 @@ void checkNoise(Options& o) {
 // Everything that can be refused is refused here, before the first trial: outputs that cannot
 // be written among it.
 void checkOptions(const CLI::App& app, Options& o) {
+  o.noise_sweep_given = app.count("--noise-sweep") > 0;
   if (o.stitch && o.suture) throw InputError("--stitch", "", "does not apply with --suture");
   if (app.count("--throws") > 0 && !o.suture)
     throw InputError("--throws", "", "applies only with --suture");
@@ -270,7 +272,7 @@ int run(int argc, char** argv) {
   checkOptions(app, o);
   if (o.stitch) return runStitches(o);
   if (o.suture) return runSutures(o);
-  if (!o.levels.empty()) return runSweep(o);
+  if (o.noise_sweep_given) return runSweep(o);
   const RegraspRun run = runRegrasps(o);
   printRegraspRun(std::cout, o, run);
   if (stoppedBeforeWriting()) throw Interrupted();

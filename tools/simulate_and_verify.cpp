@@ -363,7 +363,10 @@ PipelineRun runPipeline(const Options& o, const Inputs& in, RunOutputs& outputs)
   PlannerConfig config = PlannerConfig::defaults();
   config.planner_threads = o.planner_threads;
   Pipeline pipeline(outputs.world(), config);
-  pipeline.setNoise(o.noise_settings);
+  NoiseSettings noise = o.noise_settings;
+  // A given plan's draws come from the problem's seed, as a planned run's do.
+  if (in.plan && in.problem && !noise.seed) noise.seed = in.problem->seed;
+  pipeline.setNoise(noise);
   PipelineHooks hooks = outputs.hooks();
   if (in.plan) {
     const PlanTarget target =

@@ -10,16 +10,16 @@ namespace nr {
 
 std::vector<double> parseNoiseLevels(const std::string& text) {
   std::vector<double> levels;
-  std::istringstream in(text);
+  std::istringstream in(text + ",");  // so that a trailing comma leaves an empty last level
   std::string item;
   while (std::getline(in, item, ',')) {
-    size_t used = 0;
-    double x = std::nan("");
-    try {
-      x = std::stod(item, &used);
-    } catch (const std::exception&) {
-    }
-    if (used != item.size() || !std::isfinite(x) || x < 0 || x > 12)
+    // Plain decimals only ("0.5", "3"): no sign, exponent, hex, inf or nan.
+    const bool decimal = !item.empty() &&
+                         item.find_first_not_of("0123456789.") == std::string::npos &&
+                         item.find_first_of("0123456789") != std::string::npos &&
+                         item.find('.') == item.rfind('.') && item.size() <= 12;
+    const double x = decimal ? std::stod(item) : std::nan("");
+    if (!decimal || !std::isfinite(x) || x < 0 || x > 12)
       throw InputError("--noise-sweep", "",
                        "'" + item + "' is not a level in [0, 12] mm (levels like 0,0.5,1,2,3)");
     if (!levels.empty() && x <= levels.back())

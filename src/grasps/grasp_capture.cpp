@@ -15,10 +15,15 @@ Eigen::Vector3d wireTangent(double arc) {
   return Eigen::Vector3d(-std::sin(arc), std::cos(arc), 0);
 }
 
-// The arc angle of the needle point nearest `p` (in the needle's frame), on the arc [0, pi].
+}  // namespace
+
 double nearestArc(const Eigen::Vector3d& p) {
-  return std::clamp(std::atan2(p.y(), p.x()), 0.0, kPi);
+  const double a = std::atan2(p.y(), p.x());
+  // Below the arc's chord: the nearer end (angles past -pi/2 are nearer the tail at pi).
+  return a >= 0 ? a : a < -kPi / 2 ? kPi : 0.0;
 }
+
+namespace {
 
 // The arc angle of the wire point at the jaws of `grasp`: nearest the tip's z axis.
 double arcAtJaws(const Eigen::Isometry3d& grasp) {

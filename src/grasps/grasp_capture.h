@@ -17,6 +17,9 @@ struct CaptureWindow {
   double angle_rad = 0.523598775598299;  // 30 deg
 };
 
+// The arc angle, in [0, pi], of the needle point nearest `p` (in the needle's frame).
+double nearestArc(const Eigen::Vector3d& p);
+
 // The aimed grasp's grasp point: the wire point it puts between the jaws, in the tip frame.
 Eigen::Vector3d jawPoint(const Grasp& aimed);
 

@@ -47,7 +47,8 @@ int GraspSet::addExtra(const Eigen::Isometry3d& needle_in_tip) {
   const Eigen::Vector3d jaw_in_needle = needle_in_tip.inverse().translation();
   const double pi = 3.14159265358979323846;
   GraspParams p;
-  p.arc = std::clamp(std::atan2(jaw_in_needle.y(), jaw_in_needle.x()), 0.0, pi);
+  const double a = std::atan2(jaw_in_needle.y(), jaw_in_needle.x());
+  p.arc = a >= 0 ? a : a < -pi / 2 ? pi : 0.0;  // below the chord: the nearer end
   const Eigen::Vector3d wire = needle_in_tip * Eigen::Vector3d(kNeedleRadius * std::cos(p.arc),
                                                                kNeedleRadius * std::sin(p.arc), 0);
   p.depth = -wire.z();

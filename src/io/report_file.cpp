@@ -77,6 +77,7 @@ json uncertaintyJson(const UncertaintyReport& u) {
             {"misses", u.misses},
             {"replans", u.replans},
             {"corrections", u.corrections},
+            {"replans_failed", u.replans_failed},
             {"replan_time_s", u.replan_time_s},
             {"max_belief_error_mm", u.max_belief_error_mm},
             {"max_belief_error_deg", u.max_belief_error_deg},

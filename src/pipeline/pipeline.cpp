@@ -372,6 +372,7 @@ void Pipeline::executeUnderNoise(PipelineRun& r, const PipelineHooks& hooks,
   setup.time_limit_s = time_limit_s_;
   setup.scene_name = r.plan->scene;
   setup.may_replan = hooks.may_replan;
+  setup.stop = stop;
   BeliefLoop loop(world_, planner_.config(), task, setup);
   loop.follows(*r.plan);
   r.verdict = executeAndVerify(*executor_, *r.plan, *r.target.goal, world_.grasps, hooks.frames,

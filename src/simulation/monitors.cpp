@@ -165,6 +165,7 @@ void FinalGraspMonitor::judgeAlongWire(Verdict& v) const {
   const int sector = graspDifference(want_, want_).sector;
   v.final_grasp_error_mm = d.slide_m * 1000;
   v.final_grasp_error_deg = d.roll_rad * kRadToDeg;
+  if (!tol_.judge_final_grasp) return;
   if (v.final_grasp_error_mm > tol_.final_slide_m * 1000 ||
       v.final_grasp_error_deg > tol_.final_roll_deg || d.sector != sector)
     v.failures.push_back("final grasp is off the goal grasp " + std::to_string(goal_.held.grasp) +

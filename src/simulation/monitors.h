@@ -44,6 +44,8 @@ struct VerifyTolerances {
   // jaws moves the needle's centre 12 mm x sin 5 deg = 1.05 mm, a 1 mm slide turns it 4.8 deg.
   bool along_wire = false;
   double final_slide_m = 0.001, final_roll_deg = 5.0;
+  // A stitch's drive is made for the grasp its driver got: that grasp is measured, not judged.
+  bool judge_final_grasp = true;
   // The stitch's entry, exit and off-circle limit.
   double stitch_m = 0.0005;
   static VerifyTolerances underNoise() {

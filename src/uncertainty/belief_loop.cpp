@@ -41,7 +41,7 @@ BeliefLoop::BeliefLoop(const World& world, const PlannerConfig& config, const Lo
 
 VerifyTolerances BeliefLoop::tolerances() const {
   VerifyTolerances t = VerifyTolerances::underNoise();
-  if (task_.drive) t.final_slide_m = t.final_roll_deg = std::numeric_limits<double>::infinity();
+  if (task_.drive) t.judge_final_grasp = false;
   return t;
 }
 
@@ -59,7 +59,7 @@ std::optional<Pose> BeliefLoop::close(int arm, int aimed, bool start, const mjDa
     }
     taken = *caught;
   }
-  const auto [slide, roll] = draws_.closure(index, !start && lastClosure(d->time));
+  const auto [slide, roll] = draws_.closure(index, !start && lastClosure(d->time, false));
   truth_(arm) = offsetGrasp(taken, slide, roll);
   const auto [o_slide, o_roll] = draws_.observation();
   belief_(arm) = offsetGrasp(*truth_(arm), o_slide, o_roll);
@@ -76,7 +76,7 @@ const Plan* BeliefLoop::next(RunMoment moment, int arm, const TrajectorySample& 
   if (!setup_.noise.closed_loop || !r_.gave_up.empty()) return nullptr;
   if (setup_.may_replan && !setup_.may_replan()) return nullptr;
   if (moment == RunMoment::kClosure) return truth_(arm) ? nullptr : afterMiss(arm, at, d);
-  return afterMotion(at, d);
+  return afterMotion(at, d, moment == RunMoment::kStart);
 }
 
 bool BeliefLoop::beliefMoved(int arm, int assumed) const {
@@ -84,22 +84,23 @@ bool BeliefLoop::beliefMoved(int arm, int assumed) const {
   return !within(e, NoiseSettings::kReplanMm, NoiseSettings::kReplanDeg);
 }
 
-const Plan* BeliefLoop::afterMotion(const TrajectorySample& at, const mjData* d) {
+const Plan* BeliefLoop::afterMotion(const TrajectorySample& at, const mjData* d, bool start) {
   if (!fresh_) return nullptr;
   fresh_ = false;
   const int h = at.holder();
   if (h == 0 || at.graspOf(otherArm(h)) >= 0 || !belief_(h)) return nullptr;
-  // Whether the motion that just ended made the plan's last closure.
-  if (!lastClosure(at.t)) {
+  // Whether the closure observed was the plan's last: at the start, none of the plan has run.
+  if (!lastClosure(at.t, start)) {
     if (!beliefMoved(h, at.graspOf(h))) return nullptr;
-    return replan(believed(h, at.joints(h)), std::nullopt, {}, d);
+    return replan(believed(h, at.joints(h)), std::nullopt, {}, d, false);
   }
+  const bool moved = beliefMoved(h, at.graspOf(h));
   const HybridState b = believed(h, at.joints(h));
   const HybridState end_here{task_.goal.needle, b.held};  // the believed grasp ends the task
   if (task_.drive) {
     World w(world_.scene, grasps_);
     if (DriveChecker(w, config_.resolution).check(*task_.drive, b.held).feasible)
-      return replan(b, end_here, {}, d);
+      return moved ? replan(b, end_here, {}, d, false) : nullptr;
   } else {
     const HeldBy& want = task_.goal.held;
     const GraspDifference e = graspDifference(grasps_[want.grasp].needle_in_tip, *belief_(h));
@@ -109,13 +110,12 @@ const Plan* BeliefLoop::afterMotion(const TrajectorySample& at, const mjData* d)
     // The believed grasp ends the task where its holder can take the goal pose with it (its
     // joints there may pass a limit the planned grasp's do not: then the plan goes on as is).
     if (ends_it || r_.corrections >= NoiseSettings::kCorrectiveCycles)
-      return beliefMoved(h, at.graspOf(h)) && h == want.arm && standsAt(end_here)
-                 ? replan(b, end_here, {}, d)
-                 : nullptr;
+      return moved && h == want.arm && standsAt(end_here) ? replan(b, end_here, {}, d, false)
+                                                          : nullptr;
   }
   if (r_.corrections >= NoiseSettings::kCorrectiveCycles) return nullptr;
   ++r_.corrections;
-  return replan(b, std::nullopt, {}, d);
+  return replan(b, std::nullopt, {}, d, false);
 }
 
 bool BeliefLoop::standsAt(const HybridState& s) const {
@@ -129,7 +129,7 @@ HybridState BeliefLoop::believed(int arm, const Joints& q) {
 }
 
 const Plan* BeliefLoop::afterMiss(int receiver, const TrajectorySample& at, const mjData* d) {
-  const Motion* m = motionAt(d->time);
+  const Motion* m = motionAt(at.t);
   const int giver = otherArm(receiver);
   if (!m || at.graspOf(giver) < 0 || !truth_(giver)) return nullptr;
   // The receiver opens and backs off along its approach; the giver holds on, observed afresh.
@@ -158,57 +158,69 @@ const Plan* BeliefLoop::afterMiss(int receiver, const TrajectorySample& at, cons
     r.graspOf(giver) = b.held.grasp;
     back.trajectory.push_back(r);
   }
+  if (back.trajectory.empty()) return nullptr;
   retreat.motions.push_back(std::move(back));
   if (++tries_ >= NoiseSettings::kTriesPerHandoff) {
     r_.gave_up = "PSM" + std::to_string(receiver) + " missed the needle " + std::to_string(tries_) +
                  " times at one handoff";
-    rests_.push_back(std::move(retreat));
-    current_ = &rests_.back();
-    t0_ = d->time;
-    return current_;
+    return follow(std::move(retreat), d);
   }
-  return replan(b, std::nullopt, std::move(retreat), d);
+  // Without a rest the giver would let go of a needle nobody holds: this replan is required.
+  return replan(b, std::nullopt, std::move(retreat), d, true);
 }
 
 const Plan* BeliefLoop::replan(const HybridState& from, const std::optional<HybridState>& goal,
-                               Plan prefix, const mjData* d) {
+                               Plan prefix, const mjData* d, bool required) {
   const auto t0 = std::chrono::steady_clock::now();
+  const Plan* rest = plan(from, goal ? *goal : task_.goal, std::move(prefix), required, d);
+  r_.replan_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return rest;
+}
+
+const Plan* BeliefLoop::plan(const HybridState& from, const HybridState& to, Plan rest,
+                             bool required, const mjData* d) {
   World w(world_.scene, grasps_);
-  const HybridState to = goal ? *goal : task_.goal;
   // Ends the planner could not stand on (as a problem's, they may touch, nothing more) would
   // only run out its time: say why instead.
   for (const auto& [end, name] : {std::make_pair(&from, "from"), std::make_pair(&to, "to")}) {
     const SampleCheck c = w.checkState(end->needle, end->held, false, nullptr, 0.0);
-    if (c.ok()) continue;
-    r_.gave_up = std::string("no plan ") + name + " the believed state of " +
-                 holderName(end->held) + ": " + c.describe();
-    return nullptr;
+    if (!c.ok())
+      return failed(std::string("no plan ") + name + " the believed state of " +
+                        holderName(end->held) + ": " + c.describe(),
+                    required, std::move(rest), d);
   }
   RegraspPlanner planner(w, config_);
-  const PlanningResult result = planner.solve(
-      from, to, setup_.time_limit_s, setup_.plan_seed + static_cast<unsigned>(r_.replans + 1));
+  const PlanningResult result =
+      planner.solve(from, to, setup_.time_limit_s,
+                    setup_.plan_seed + static_cast<unsigned>(r_.replans + 1), setup_.stop);
   ++r_.replans;
-  const size_t prefix_motions = prefix.motions.size();
-  Plan rest = std::move(prefix);
-  if (result.solved) {
-    if (rest.motions.empty()) {
-      rest.scene = setup_.scene_name;
-      rest.solved = true;
-    }
-    appendRegrasp(rest, planner.primitives(), result);
-    if (task_.drive) appendDrive(rest, planner.primitives(), *task_.drive, to.held);
-    // A rest is re-checked as every plan is before it runs.
-    const PlanCheck check = checkPlan(w, rest);
-    if (!check.ok) {
-      r_.gave_up = "a replanned rest failed its check: " + check.failures.front();
-      rest.motions.resize(prefix_motions);
-    }
-  } else {
-    r_.gave_up = "no plan from the believed grasp " + holderName(from.held) +
-                 (prefix_motions > 0 ? " after a miss" : "");
+  if (!result.solved)
+    return failed("no plan from the believed grasp " + holderName(from.held), required,
+                  std::move(rest), d);
+  const size_t prefix = rest.motions.size();
+  if (prefix == 0) {
+    rest.scene = setup_.scene_name;
+    rest.solved = true;
   }
-  r_.replan_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (rest.motions.empty()) return nullptr;
+  appendRegrasp(rest, planner.primitives(), result);
+  if (task_.drive) appendDrive(rest, planner.primitives(), *task_.drive, to.held);
+  // A rest is re-checked as every plan is before it runs.
+  const PlanCheck check = checkPlan(w, rest);
+  if (check.ok) return follow(std::move(rest), d);
+  rest.motions.resize(prefix);
+  return failed("a replanned rest failed its check: " + check.failures.front(), required,
+                std::move(rest), d);
+}
+
+const Plan* BeliefLoop::failed(const std::string& why, bool required, Plan prefix,
+                               const mjData* d) {
+  ++r_.replans_failed;
+  if (!required) return nullptr;  // the plan in force goes on
+  r_.gave_up = why;
+  return prefix.motions.empty() ? nullptr : follow(std::move(prefix), d);
+}
+
+const Plan* BeliefLoop::follow(Plan rest, const mjData* d) {
   rests_.push_back(std::move(rest));
   current_ = &rests_.back();
   t0_ = d->time;
@@ -223,11 +235,12 @@ const Motion* BeliefLoop::motionAt(double t) const {
   return nullptr;
 }
 
-bool BeliefLoop::lastClosure(double t) const {
+bool BeliefLoop::lastClosure(double t, bool counting_now) const {
   if (!current_) return true;
   const Motion* now = motionAt(t);
   bool after = false;
   for (const Motion& m : current_->motions) {
+    if (counting_now) after = after || &m == now;
     if (after && m.isHandoff()) return false;
     after = after || &m == now;
   }

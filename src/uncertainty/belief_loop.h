@@ -7,6 +7,7 @@
 // stitch's drive is made anew for the believed grasp instead. In open loop it only draws.
 #pragma once
 
+#include <atomic>
 #include <deque>
 #include <functional>
 #include <memory>
@@ -35,7 +36,8 @@ struct LoopSetup {
   unsigned plan_seed = 1;    // the replans' planner seed
   double time_limit_s = 60;  // each replan's
   std::string scene_name;
-  std::function<bool()> may_replan;  // tests only: false keeps the plan as it is
+  std::function<bool()> may_replan;         // tests only: false keeps the plan as it is
+  const std::atomic<bool>* stop = nullptr;  // Ctrl-C: a replan under way ends early
 };
 
 class BeliefLoop : public RunSupervisor {
@@ -56,15 +58,24 @@ class BeliefLoop : public RunSupervisor {
   // The needle's belief state of holder `arm` at planned joints `q`: a new extra grasp.
   HybridState believed(int arm, const Joints& q);
   const Plan* afterMiss(int receiver, const TrajectorySample& at, const mjData* d);
-  const Plan* afterMotion(const TrajectorySample& at, const mjData* d);
+  const Plan* afterMotion(const TrajectorySample& at, const mjData* d, bool start);
   // Plans from `from` toward the task (to `goal` when given, the task's otherwise), after
-  // `prefix` (a plan ending at `from`, or none); the rest to follow, null when none was found.
+  // `prefix` (a plan ending at `from`, or none), timed into replan_time_s; the rest to follow.
+  // When none can be made: a `required` replan (the run cannot go on as planned) ends the loop
+  // (gave_up) after the prefix; any other leaves the plan in force (null).
   const Plan* replan(const HybridState& from, const std::optional<HybridState>& goal, Plan prefix,
-                     const mjData* d);
+                     const mjData* d, bool required);
+  const Plan* plan(const HybridState& from, const HybridState& to, Plan rest, bool required,
+                   const mjData* d);
+  const Plan* failed(const std::string& why, bool required, Plan prefix, const mjData* d);
+  // `rest` is played from now on.
+  const Plan* follow(Plan rest, const mjData* d);
   bool beliefMoved(int arm, int assumed) const;
   // Whether the state is one a plan may end at (touching, at most).
   bool standsAt(const HybridState& s) const;
-  bool lastClosure(double t) const;
+  // No handoff of the plan in force follows the motion at time t (`counting_now`: nor is it
+  // one itself).
+  bool lastClosure(double t, bool counting_now) const;
   const Motion* motionAt(double t) const;
   const World& world_;
   PlannerConfig config_;
