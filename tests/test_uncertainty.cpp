@@ -2,12 +2,15 @@
 
 #include <cmath>
 
+#include "benchmark/bench_runner.h"
+#include "benchmark/stitch_bench.h"
 #include "grasps/grasp_capture.h"
 #include "io/paths.h"
 #include "io/problem_file.h"
 #include "pipeline/pipeline.h"
 #include "scene_fixture.h"
 #include "uncertainty/grasp_noise.h"
+#include "world/problem_generator.h"
 
 namespace nr {
 namespace {
@@ -215,6 +218,30 @@ TEST_F(UnderNoise, GraspNoiseClosedLoopEndsInTheGoalGraspAndReportsWhatItDid) {
   const PipelineRun off = runPaperExample(NoiseSettings{});
   EXPECT_FALSE(off.uncertainty.has_value());
   EXPECT_FALSE(off.report().uncertainty.has_value());
+}
+
+// regrasp-bench --stitch's trial 15 (seed 1): the last handoff ends at the pre-drive pose, so
+// the drive made for the believed grasp replaces one due to begin at that very step. The
+// stitch checks must judge the drive that ran, once.
+TEST(UnderNoiseStitch, ADriveMadeForTheBelievedGraspReplacesThePlannedOne) {
+  const World world(SceneModel::load(sutureScenePath()), GraspSet::paper());
+  Problem problem = ProblemGenerator(world, BenchRunner::problemSeed(1, 0, 15))
+                        .generateStitch(StitchDrawParams{});
+  problem.file = "stitch trial 15";
+  NoiseSettings s;
+  s.on = true;
+  s.grasp_mm = 0.5;
+  s.grasp_deg = 2.5;
+  Pipeline pipeline(world, PlannerConfig::defaults());
+  pipeline.setNoise(s);
+  const PipelineRun r = pipeline.run(problem, "s");
+  ASSERT_TRUE(r.verdict.has_value());
+  ASSERT_TRUE(r.uncertainty.has_value());
+  EXPECT_GE(r.uncertainty->replans, 1);
+  EXPECT_EQ(r.verdict->throws.size(), 1u);
+  EXPECT_TRUE(r.verified()) << r.firstFailure();
+  EXPECT_LE(r.verdict->entry_error_mm, 1.0);
+  EXPECT_LE(r.verdict->exit_error_mm, 1.0);
 }
 
 }  // namespace

@@ -186,7 +186,9 @@ StitchMonitor::StitchMonitor(const Plan& plan, double tolerance_m, double pulled
 }
 
 void StitchMonitor::replanned(const Plan& rest, double t0) {
-  while (!throws_.empty() && throws_.back().drive_from >= t0) throws_.pop_back();
+  // A rest starts where a motion ended, at the first step past it: a drive it replaces may be
+  // due to begin at that very instant, so every drive not over by t0 gives way.
+  while (!throws_.empty() && throws_.back().drive_to > t0) throws_.pop_back();
   addThrows(rest, t0);
 }
 

@@ -154,7 +154,7 @@ class StitchMonitor : public Monitor {
   // checked). The pull must leave every needle point `pulled_m` above the pad.
   explicit StitchMonitor(const Plan& plan, double tolerance_m = 0.0005, double pulled_m = 0.002);
   void step(const StepView& v) override;
-  // The throws not begun by t0 give way to the rest's.
+  // The throws whose drive is not over by t0 give way to the rest's.
   void replanned(const Plan& rest, double t0) override;
   void judge(Verdict& v) const override;
 
