@@ -109,14 +109,13 @@ TEST(RegraspBench, ANoiseSweepWritesOneEntryPerLevelAndModeAndItsFigure) {
                          "2> bench_sweep/err.txt"),
             0)
       << test::readFile("bench_sweep/err.txt");
-  std::ifstream in("bench_sweep/s.json");
-  const nlohmann::json r = nlohmann::json::parse(in);
+  const json r = readJson("bench_sweep/s.json");
   EXPECT_EQ(r["format"], "needle-regrasp-noise-sweep/1");
   ASSERT_EQ(r["levels"].size(), 4u);
   const std::vector<std::pair<double, std::string>> want{
       {0, "closed"}, {0, "open"}, {2, "closed"}, {2, "open"}};
   for (size_t i = 0; i < 4; ++i) {
-    const nlohmann::json& e = r["levels"][i];
+    const json& e = r["levels"][i];
     EXPECT_EQ(e["level"].get<double>(), want[i].first);
     EXPECT_EQ(e["mode"], want[i].second);
     EXPECT_EQ(e["grasp_noise"][1].get<double>(), 5 * want[i].first);

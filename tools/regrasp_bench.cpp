@@ -21,6 +21,7 @@
 #include "io/atomic_file.h"
 #include "io/bench_file.h"
 #include "io/paths.h"
+#include "noise_options.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/run_signals.h"
 
@@ -70,14 +71,7 @@ void addOptions(CLI::App& app, Options& o) {
       ->capture_default_str()
       ->check(CLI::IsMember({"paper", "default", "both"}));
   app.add_flag("--execute", s.execute, "also execute and verify every plan in simulation");
-  app.add_option("--grasp-noise", o.noise.grasp_noise,
-                 "with --execute: grasp error at every closure, 'mm,deg' (slide, roll)");
-  app.add_option("--observe-noise", o.noise.observe_noise,
-                 "observation error of a grasp, 'mm,deg' (default 0.3,2 under noise)");
-  app.add_option("--grasp-perturbation", o.noise.perturbation_rad,
-                 "with --execute: closures but the first and last roll the needle by +-RAD");
-  app.add_option("--noise-seed", o.noise.seed, "seed of the noise draws (default: each problem's)");
-  app.add_flag("--open-loop", o.noise.open_loop, "under noise, run each plan unchanged");
+  addNoiseOptions(app, o.noise, "with --execute: ");
   app.add_option("--noise-sweep", o.noise_sweep,
                  "with --execute: LEVELS like 0,0.5,1,2,3 (x mm, 5x deg), closed and open loop");
   app.add_option("--out", o.out, "results JSON");

@@ -18,6 +18,7 @@
 #include "io/problem_file.h"
 #include "io/report_file.h"
 #include "io/run_folder.h"
+#include "noise_options.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/run_signals.h"
 #include "rendering/contact_sheet.h"
@@ -97,15 +98,7 @@ void addOptions(CLI::App& app, Options& o) {
       ->check(CLI::Range(0.01, 100.0));
   app.add_option("--size", o.size_text, "size of the frames and the video, WIDTHxHEIGHT")
       ->capture_default_str();
-  app.add_option("--grasp-noise", o.noise.grasp_noise,
-                 "grasp error at every closure, 'mm,deg' standard deviations of slide and roll");
-  app.add_option("--observe-noise", o.noise.observe_noise,
-                 "observation error of a grasp, 'mm,deg' (default 0.3,2 under noise)");
-  app.add_option("--grasp-perturbation", o.noise.perturbation_rad,
-                 "every closure but the first and last rolls the needle by exactly +-RAD");
-  app.add_option("--noise-seed", o.noise.seed, "seed of the noise draws (default: the problem's)");
-  app.add_flag("--open-loop", o.noise.open_loop,
-               "under noise, run the plan unchanged (no observation, no replanning)");
+  addNoiseOptions(app, o.noise);
   app.footer(
       "Exit status: 0 verified, 1 executed but not verified, 2 bad input, 3 no plan within the "
       "time limit, 4 internal error, 5 the system refused a write (a full disk, a folder), 130 "

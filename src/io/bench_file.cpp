@@ -3,13 +3,13 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "io/json_fields.h"
+
 namespace nr {
 
 namespace {
 
 using nlohmann::json;
-
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 json caseJson(const CaseStats& s, const BenchRunInfo& info) {
   json c{
@@ -17,12 +17,12 @@ json caseJson(const CaseStats& s, const BenchRunInfo& info) {
       {"handoffs", s.handoffs},
       {"trials", s.trials},
       {"successes", s.successes},
-      {"mean_s", num(s.mean_s)},
-      {"std_s", num(s.std_s)},
-      {"min_s", num(s.min_s)},
-      {"median_s", num(s.median_s)},
-      {"p95_s", num(s.p95_s)},
-      {"max_s", num(s.max_s)},
+      {"mean_s", finiteOrNull(s.mean_s)},
+      {"std_s", finiteOrNull(s.std_s)},
+      {"min_s", finiteOrNull(s.min_s)},
+      {"median_s", finiteOrNull(s.median_s)},
+      {"p95_s", finiteOrNull(s.p95_s)},
+      {"max_s", finiteOrNull(s.max_s)},
       {"mean_tree_nodes", s.mean_tree_nodes},
       {"mean_validity_checks", s.mean_validity_checks},
       {"mean_scene_queries", s.mean_scene_queries},
@@ -125,7 +125,6 @@ std::string noiseSweepJson(const std::vector<NoiseSweepEntry>& sweep, double obs
 std::string stitchBenchJson(const std::vector<StitchTrialResult>& results, unsigned seed,
                             const std::string& machine) {
   using nlohmann::json;
-  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   json trials = json::array();
   int verified = 0, infeasible = 0, n = 0;
   for (const StitchTrialResult& r : results) {
@@ -152,9 +151,9 @@ std::string stitchBenchJson(const std::vector<StitchTrialResult>& results, unsig
     }
     if (r.executed) {
       t["verified"] = r.verified;
-      t["entry_error_mm"] = num(r.entry_error_mm);
-      t["exit_error_mm"] = num(r.exit_error_mm);
-      t["max_off_circle_mm"] = num(r.max_off_circle_mm);
+      t["entry_error_mm"] = finiteOrNull(r.entry_error_mm);
+      t["exit_error_mm"] = finiteOrNull(r.exit_error_mm);
+      t["max_off_circle_mm"] = finiteOrNull(r.max_off_circle_mm);
     }
     if (!r.failure.empty()) t["failure"] = r.failure;
     trials.push_back(t);
@@ -172,7 +171,6 @@ std::string stitchBenchJson(const std::vector<StitchTrialResult>& results, unsig
 std::string sutureBenchJson(const std::vector<SutureTrialResult>& results, unsigned seed,
                             const std::string& machine) {
   using nlohmann::json;
-  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   json trials = json::array();
   int verified = 0, infeasible = 0, n = 0;
   for (const SutureTrialResult& r : results) {
@@ -204,11 +202,11 @@ std::string sutureBenchJson(const std::vector<SutureTrialResult>& results, unsig
     if (r.executed) {
       t["verified"] = r.verified;
       t["throws_verified"] = r.throws_verified;
-      t["entry_error_mm"] = num(r.entry_error_mm);
-      t["exit_error_mm"] = num(r.exit_error_mm);
-      t["max_off_circle_mm"] = num(r.max_off_circle_mm);
-      t["pull_max_off_circle_mm"] = num(r.pull_off_circle_mm);
-      t["pulled_height_mm"] = num(r.pulled_height_mm);
+      t["entry_error_mm"] = finiteOrNull(r.entry_error_mm);
+      t["exit_error_mm"] = finiteOrNull(r.exit_error_mm);
+      t["max_off_circle_mm"] = finiteOrNull(r.max_off_circle_mm);
+      t["pull_max_off_circle_mm"] = finiteOrNull(r.pull_off_circle_mm);
+      t["pulled_height_mm"] = finiteOrNull(r.pulled_height_mm);
     }
     if (!r.failure.empty()) t["failure"] = r.failure;
     trials.push_back(t);

@@ -154,6 +154,8 @@ PoseData JsonReader::pose(const json& j, const std::string& path) const {
   return p;
 }
 
+json finiteOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
 json toJson(const PoseData& p) {
   return json{{"position", {p.position[0], p.position[1], p.position[2]}},
               {"orientation_wxyz",

@@ -44,6 +44,9 @@ class JsonReader {
   std::string file_;
 };
 
+// A measured number as JSON: null when it is NaN or infinite (JSON has neither).
+nlohmann::json finiteOrNull(double v);
+
 nlohmann::json toJson(const PoseData& p);
 nlohmann::json toJson(const Joints& q);
 

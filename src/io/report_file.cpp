@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
+#include "io/json_fields.h"
 
 namespace nr {
 
@@ -11,14 +12,11 @@ using nlohmann::json;
 
 namespace {
 
-// JSON has no NaN: an unmeasured number is null.
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
 json holderJson(const HolderRank& h, const char* margin) {
   return json{{"arm", h.arm},
               {"grasp", h.grasp},
-              {margin, num(h.margin)},
-              {"manipulability", num(h.manipulability)}};
+              {margin, finiteOrNull(h.margin)},
+              {"manipulability", finiteOrNull(h.manipulability)}};
 }
 
 // One throw: as planned, and as executed (the verdict's throw of that number, if it ran).
@@ -27,7 +25,7 @@ json throwJson(const ThrowReport& t, const Verdict::Throw* ran) {
   for (const ThrowReport::Pair& p : t.ranking)
     ranking.push_back({{"driver", holderJson(p.driver, "drive_margin")},
                        {"puller", holderJson(p.puller, "pull_margin")},
-                       {"score", num(p.score)}});
+                       {"score", finiteOrNull(p.score)}});
   const double nan = std::nan("");
   return json{{"throw", t.number},
               {"entry", {t.entry.x(), t.entry.y(), t.entry.z()}},
@@ -37,11 +35,11 @@ json throwJson(const ThrowReport& t, const Verdict::Throw* ran) {
               {"psi_out", t.psi_out},
               {"planned", t.planned},
               {"handoffs_before", t.handoffs_before},
-              {"entry_error_mm", num(ran ? ran->entry_error_mm : nan)},
-              {"exit_error_mm", num(ran ? ran->exit_error_mm : nan)},
-              {"max_off_circle_mm", num(ran ? ran->max_off_circle_mm : nan)},
-              {"pull_max_off_circle_mm", num(ran ? ran->pull_max_off_circle_mm : nan)},
-              {"pulled_height_mm", num(ran ? ran->pulled_height_mm : nan)},
+              {"entry_error_mm", finiteOrNull(ran ? ran->entry_error_mm : nan)},
+              {"exit_error_mm", finiteOrNull(ran ? ran->exit_error_mm : nan)},
+              {"max_off_circle_mm", finiteOrNull(ran ? ran->max_off_circle_mm : nan)},
+              {"pull_max_off_circle_mm", finiteOrNull(ran ? ran->pull_max_off_circle_mm : nan)},
+              {"pulled_height_mm", finiteOrNull(ran ? ran->pulled_height_mm : nan)},
               {"pulled_out", ran && ran->pulled_out},
               {"verified", ran && ran->verified},
               {"choice_time_s", t.choice_time_s},
@@ -81,8 +79,8 @@ json uncertaintyJson(const UncertaintyReport& u) {
             {"replan_time_s", u.replan_time_s},
             {"max_belief_error_mm", u.max_belief_error_mm},
             {"max_belief_error_deg", u.max_belief_error_deg},
-            {"final_grasp_error_mm", num(u.final_grasp_error_mm)},
-            {"final_grasp_error_deg", num(u.final_grasp_error_deg)},
+            {"final_grasp_error_mm", finiteOrNull(u.final_grasp_error_mm)},
+            {"final_grasp_error_deg", finiteOrNull(u.final_grasp_error_deg)},
             {"dropped", u.dropped}};
   if (!u.gave_up.empty()) j["gave_up"] = u.gave_up;
   return j;
@@ -107,13 +105,13 @@ std::string reportToJson(const Report& r) {
     const Verdict& v = *r.execution;
     j["execution"] = {{"verified", v.verified},
                       {"needle_dropped", v.needle_dropped},
-                      {"max_tracking_error_mm", num(v.max_tracking_error_mm)},
-                      {"max_needle_error_mm", num(v.max_needle_error_mm)},
-                      {"max_needle_error_deg", num(v.max_needle_error_deg)},
-                      {"final_grasp_error_mm", num(v.final_grasp_error_mm)},
-                      {"final_grasp_error_deg", num(v.final_grasp_error_deg)},
-                      {"final_needle_error_mm", num(v.final_needle_error_mm)},
-                      {"final_needle_error_deg", num(v.final_needle_error_deg)},
+                      {"max_tracking_error_mm", finiteOrNull(v.max_tracking_error_mm)},
+                      {"max_needle_error_mm", finiteOrNull(v.max_needle_error_mm)},
+                      {"max_needle_error_deg", finiteOrNull(v.max_needle_error_deg)},
+                      {"final_grasp_error_mm", finiteOrNull(v.final_grasp_error_mm)},
+                      {"final_grasp_error_deg", finiteOrNull(v.final_grasp_error_deg)},
+                      {"final_needle_error_mm", finiteOrNull(v.final_needle_error_mm)},
+                      {"final_needle_error_deg", finiteOrNull(v.final_needle_error_deg)},
                       {"unexpected_contacts", v.unexpected_contacts},
                       {"sim_time_s", v.sim_time_s}};
   } else {
@@ -127,12 +125,12 @@ std::string reportToJson(const Report& r) {
     const bool ran = r.execution.has_value();
     j["stitch"] = {{"arm", s.chosen.arm},
                    {"grasp", s.chosen.grasp},
-                   {"drive_margin", num(s.chosen.margin)},
-                   {"manipulability", num(s.chosen.manipulability)},
+                   {"drive_margin", finiteOrNull(s.chosen.margin)},
+                   {"manipulability", finiteOrNull(s.chosen.manipulability)},
                    {"candidates_feasible", s.candidates_feasible},
-                   {"entry_error_mm", num(ran ? r.execution->entry_error_mm : NAN)},
-                   {"exit_error_mm", num(ran ? r.execution->exit_error_mm : NAN)},
-                   {"max_off_circle_mm", num(ran ? r.execution->max_off_circle_mm : NAN)},
+                   {"entry_error_mm", finiteOrNull(ran ? r.execution->entry_error_mm : NAN)},
+                   {"exit_error_mm", finiteOrNull(ran ? r.execution->exit_error_mm : NAN)},
+                   {"max_off_circle_mm", finiteOrNull(ran ? r.execution->max_off_circle_mm : NAN)},
                    {"choice_time_s", s.choice_time_s},
                    {"drive_time_s", s.drive_time_s},
                    {"ranking", ranking}};
