@@ -60,15 +60,19 @@ add_compile_definitions(NR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The layers of docs/DESIGN.md, each its own library that links only the layers below it, so the
 # linker keeps the arrows pointing down (scripts/check_layers.cmake holds the includes to it):
-#   core        kinematics, SE(3), grasps, handoff rules, plain data: no MuJoCo, OMPL or JSON
-#   io          problem, plan, report and benchmark files (nlohmann-json), atomic writes
-#   world       the MuJoCo scene, queries, the one validity rule, motion samples and checks
+#   core        kinematics, SE(3), grasps, handoff rules, plain data (plan, problem, report,
+#               records and field tables): no MuJoCo, OMPL or JSON
+#   io          problem, plan, report and results files (nlohmann-json), atomic writes
+#   scene       the MuJoCo scene model, its files, and the scene queries
+#   world       the one validity rule, problem states, the problem generator's draws, query cost
+#   motion      motion samples (transfer, handoff, drive, pull) and the motion checks
+#   plan_check  the independent re-check of a finished plan
 #   planning    the hybrid state space on OMPL        simulation  executor, monitors, verifier
 #   rendering   OSMesa frames and PNG files
-#   suture      the running suture: a task above the motion planner (choice, throws in order)
 #   uncertainty the grasp-error model and the closed loop that observes and replans
+#   tasks       regrasp, stitch, suture: one folder each (goal, plan, checks, report, trials)
 #   pipeline    validate -> plan -> re-check -> execute -> verify, shared by both tools
-#   benchmark   regrasp-bench's trials and what they print
+#   benchmark   running a task's trials, regrasp-bench's flags
 if(NR_FUZZ)
   # The fuzz build is io and what it stands on, instrumented, and nothing else.
   add_compile_options(-g -fsanitize=fuzzer-no-link,address,undefined)
@@ -81,9 +85,10 @@ add_library(nr_core STATIC
   src/grasps/grasp_set.cpp
   src/grasps/handoff_rules.cpp
   src/grasps/grasp_capture.cpp
-  src/core/bench_results.cpp
   src/core/input_file.cpp
-  src/core/problem.cpp
+  src/core/record.cpp
+  src/core/report.cpp
+  src/core/stats.cpp
   src/core/worker_pool.cpp)
 target_include_directories(nr_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(nr_core PUBLIC Eigen3::Eigen Threads::Threads)
@@ -95,14 +100,21 @@ add_library(nr_io STATIC
   src/io/plan_file.cpp
   src/io/report_file.cpp
   src/io/run_folder.cpp
-  src/io/bench_file.cpp)
+  src/io/record_json.cpp)
 target_link_libraries(nr_io PUBLIC nr_core nlohmann_json::nlohmann_json)
+
+# Every task's goal as problem files give it (src/tasks/*/*_goal.cpp): core and io only, so that
+# the file readers' fuzzers link it. A new task's folder is found here and below.
+file(GLOB NR_TASK_GOAL_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/src/tasks/goals.cpp ${CMAKE_SOURCE_DIR}/src/tasks/*/*_goal.cpp)
+add_library(nr_task_goals STATIC ${NR_TASK_GOAL_SOURCES})
+target_link_libraries(nr_task_goals PUBLIC nr_io)
 
 if(NR_FUZZ)
   foreach(target fuzz_problem_file fuzz_plan_file)
     add_executable(${target} tests/fuzz/${target}.cpp)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
-    target_link_libraries(${target} PRIVATE nr_io)
+    target_link_libraries(${target} PRIVATE nr_task_goals)
   endforeach()
   return()
 endif()
@@ -110,18 +122,27 @@ endif()
 find_package(mujoco 2.2.2 REQUIRED)
 find_package(ompl 1.5 REQUIRED)
 
+add_library(nr_scene STATIC
+  src/scene/scene_model.cpp
+  src/scene/scene_files.cpp
+  src/scene/scene_query.cpp)
+target_link_libraries(nr_scene PUBLIC nr_core mujoco::mujoco)
+
 add_library(nr_world STATIC
-  src/world/scene_model.cpp
-  src/world/scene_files.cpp
-  src/world/scene_query.cpp
   src/world/world.cpp
-  src/world/motion_primitives.cpp
-  src/world/motion_check.cpp
-  src/world/plan_checker.cpp
   src/world/problem_states.cpp
   src/world/problem_generator.cpp
-  src/world/stitch.cpp)
-target_link_libraries(nr_world PUBLIC nr_core mujoco::mujoco)
+  src/world/query_cost.cpp)
+target_link_libraries(nr_world PUBLIC nr_scene)
+
+add_library(nr_motion STATIC
+  src/motion/motion_primitives.cpp
+  src/motion/motion_check.cpp
+  src/motion/drive_check.cpp)
+target_link_libraries(nr_motion PUBLIC nr_world)
+
+add_library(nr_plan_check STATIC src/plan_check/plan_checker.cpp)
+target_link_libraries(nr_plan_check PUBLIC nr_motion)
 
 add_library(nr_planning STATIC
   src/planning/planner_config.cpp
@@ -138,7 +159,7 @@ add_library(nr_planning STATIC
   src/planning/plan_builder.cpp
   src/planning/arm_path_planner.cpp)
 target_include_directories(nr_planning PUBLIC ${OMPL_INCLUDE_DIRS})
-target_link_libraries(nr_planning PUBLIC nr_world ${OMPL_LIBRARIES} Threads::Threads)
+target_link_libraries(nr_planning PUBLIC nr_motion ${OMPL_LIBRARIES} Threads::Threads)
 
 add_library(nr_simulation STATIC
   src/simulation/timeline.cpp
@@ -147,8 +168,12 @@ add_library(nr_simulation STATIC
   src/simulation/monitors.cpp
   src/simulation/executor.cpp
   src/simulation/verifier.cpp
+  src/simulation/tissue_stretches.cpp
+  src/simulation/grasp_noise.cpp
+  src/simulation/grasp_errors.cpp
+  src/simulation/observer.cpp
   src/simulation/trace_recorder.cpp)
-target_link_libraries(nr_simulation PUBLIC nr_world)
+target_link_libraries(nr_simulation PUBLIC nr_scene)
 
 add_library(nr_rendering STATIC
   src/rendering/offscreen_renderer.cpp
@@ -157,24 +182,30 @@ add_library(nr_rendering STATIC
   src/rendering/execution_video.cpp
   src/rendering/video_encoder.cpp)
 target_include_directories(nr_rendering PUBLIC ${OSMESA_INCLUDE_DIR})
-target_link_libraries(nr_rendering PUBLIC nr_world nr_io PNG::PNG ${OSMESA_LIBRARY})
+target_link_libraries(nr_rendering PUBLIC nr_scene nr_io PNG::PNG ${OSMESA_LIBRARY})
 
-add_library(nr_suture STATIC src/suture/throw_choice.cpp src/suture/suture_planner.cpp)
-target_link_libraries(nr_suture PUBLIC nr_planning)
+add_library(nr_uncertainty STATIC
+  src/uncertainty/belief.cpp
+  src/uncertainty/belief_loop.cpp
+  src/uncertainty/loop_task.cpp
+  src/uncertainty/uncertainty_report.cpp)
+target_link_libraries(nr_uncertainty PUBLIC nr_planning nr_plan_check nr_simulation)
 
-add_library(nr_uncertainty STATIC src/uncertainty/grasp_noise.cpp src/uncertainty/belief_loop.cpp)
-target_link_libraries(nr_uncertainty PUBLIC nr_planning nr_simulation)
+# The tasks (regrasp, stitch, suture), each a folder of src/tasks: everything that differs
+# between them, above planning, simulation and the closed loop.
+file(GLOB NR_TASK_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/src/tasks/*.cpp ${CMAKE_SOURCE_DIR}/src/tasks/*/*.cpp)
+list(REMOVE_ITEM NR_TASK_SOURCES ${NR_TASK_GOAL_SOURCES})
+add_library(nr_tasks STATIC ${NR_TASK_SOURCES})
+target_include_directories(nr_tasks PUBLIC ${OMPL_INCLUDE_DIRS})
+target_link_libraries(nr_tasks PUBLIC nr_task_goals nr_uncertainty)
 
 add_library(nr_pipeline STATIC src/pipeline/pipeline.cpp src/pipeline/run_signals.cpp)
-target_link_libraries(nr_pipeline PUBLIC nr_suture nr_simulation nr_uncertainty)
+target_link_libraries(nr_pipeline PUBLIC nr_tasks)
 
 add_library(nr_benchmark STATIC
-  src/benchmark/bench_runner.cpp
-  src/benchmark/bench_report.cpp
-  src/benchmark/stitch_bench.cpp
-  src/benchmark/suture_bench.cpp
-  src/benchmark/regrasp_bench_run.cpp
-  src/benchmark/noise_sweep.cpp)
+  src/benchmark/trial_runner.cpp
+  src/benchmark/bench_options.cpp)
 target_link_libraries(nr_benchmark PUBLIC nr_pipeline nr_io)
 
 add_executable(simulate-and-verify tools/simulate_and_verify.cpp)

@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 build=${1:-build}
 [ $# -gt 0 ] && shift
 files=("$@")
-[ ${#files[@]} -gt 0 ] || files=(src/*/*.cpp tools/*.cpp)
+[ ${#files[@]} -gt 0 ] || files=(src/*/*.cpp src/*/*/*.cpp tools/*.cpp)
 config='{CheckOptions: [{key: readability-function-size.LineThreshold, value: 80}]}'
 found=$(printf '%s\n' "${files[@]}" |
   xargs -P2 -I{} clang-tidy -p "$build" --quiet --header-filter='/src/' \

@@ -5,7 +5,7 @@
 #include "io/paths.h"
 #include "rendering/offscreen_renderer.h"
 #include "rendering/video_encoder.h"
-#include "world/scene_query.h"
+#include "scene/scene_query.h"
 #include "world/world.h"
 
 namespace nr {

@@ -3,9 +3,9 @@
 // physics model, at the same states.
 #include <benchmark/benchmark.h>
 
-#include "benchmark/bench_runner.h"
 #include "io/paths.h"
-#include "world/scene_query.h"
+#include "scene/scene_query.h"
+#include "world/query_cost.h"
 
 namespace nr {
 namespace {

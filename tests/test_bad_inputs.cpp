@@ -15,8 +15,8 @@
 #include "core/input_error.h"
 #include "io/paths.h"
 #include "io/plan_file.h"
-#include "io/problem_file.h"
 #include "read_file.h"
+#include "tasks/goals.h"
 
 namespace nr {
 namespace fs = std::filesystem;
@@ -387,7 +387,7 @@ TEST(FuzzRegressions, KeptInputsAreRefusedCleanly) {
     for (const auto& e : fs::directory_iterator(dir)) {
       const std::string text = test::readFile(e.path());
       if (std::string(kind) == "problem_file")
-        EXPECT_THROW(parseProblem(text, e.path().string(), 148), InputError) << e.path();
+        EXPECT_THROW(readProblemText(text, e.path().string()), InputError) << e.path();
       else
         EXPECT_THROW(parsePlan(text, e.path().string(), 148), InputError) << e.path();
       ++n;

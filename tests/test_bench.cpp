@@ -16,12 +16,16 @@
 #include <sstream>
 #include <thread>
 
-#include "benchmark/bench_runner.h"
+#include "benchmark/trial_runner.h"
 #include "grasps/handoff_rules.h"
 #include "io/paths.h"
-#include "io/problem_file.h"
 #include "read_file.h"
-#include "world/problem_generator.h"
+#include "tasks/goals.h"
+#include "tasks/regrasp/regrasp_goal.h"
+#include "tasks/regrasp/regrasp_results.h"
+#include "tasks/stitch/stitch_task.h"
+#include "tasks/suture/suture_task.h"
+#include "world/query_cost.h"
 
 namespace nr {
 namespace fs = std::filesystem;
@@ -67,11 +71,11 @@ TEST(RegraspBench, SmallRunWritesWellFormedResultsLogFigureAndProblems) {
   // Problem files written by the generator load and need exactly their case's handoffs.
   int files = 0;
   for (const auto& e : fs::directory_iterator("bench_small/problems")) {
-    const Problem p = loadProblem(e.path().string(), GraspSet::paper().size());
+    const Problem p = readProblem(e.path().string());
     const int n = e.path().filename().string()[8] - '0';  // "handoffsN_..."
-    EXPECT_EQ(
-        handoffCount(GraspSet::paper(), {p.start.arm, p.start.grasp}, {p.goal.arm, p.goal.grasp}),
-        n);
+    EXPECT_EQ(handoffCount(GraspSet::paper(), {p.start.arm, p.start.grasp},
+                           {regraspGoalOf(p).arm, regraspGoalOf(p).grasp}),
+              n);
     ++files;
   }
   EXPECT_EQ(files, 4);
@@ -254,14 +258,14 @@ TEST(CostModel, StatesAreQueriedWithTheirOwnHoldersContacts) {
   World world(scene, GraspSet::paper());
   const std::vector<WorldSample> samples = costModelSamples(world, 400, 12345);
   int held[2] = {0, 0}, colliding[2] = {0, 0};
-  SceneQuery& query = world.queries.local();
+  SceneQuery query(world.scene);
   for (const WorldSample& s : samples) {
     const int h = s.holder();
     ASSERT_NE(h, 0);
     ++held[h - 1];
     const bool hit = query.inCollision(s);
     colliding[h - 1] += hit;
-    EXPECT_EQ(hit, world.check(s, true).fault == Fault::kCollision);
+    EXPECT_EQ(hit, world.check(query, s, true).fault == Fault::kCollision);
   }
   for (int a = 0; a < 2; ++a) {
     EXPECT_GT(held[a], 100);
@@ -330,10 +334,9 @@ TEST(StitchBench, RandomStitchesAreOnThePadWithinTheirBoundsAndRepeatPerSeed) {
   std::vector<Eigen::Vector3d> first;
   int along_x = 0;
   for (int t = 0; t < 40; ++t) {
-    ProblemGenerator gen(w, 100 + t);
-    const Problem p = gen.generateStitch();
-    ASSERT_TRUE(p.stitch);
-    const StitchSpec& s = p.stitch->spec;
+    const Problem p = drawStitch(w, 100 + t);
+    const StitchGoal& g = p.goalAs<StitchGoal>();
+    const StitchSpec& s = g.spec;
     const double bite = (s.exit - s.entry).norm();
     EXPECT_GE(bite, 0.008 - 1e-12);
     EXPECT_LE(bite, 0.016 + 1e-12);
@@ -341,22 +344,22 @@ TEST(StitchBench, RandomStitchesAreOnThePadWithinTheirBoundsAndRepeatPerSeed) {
       EXPECT_NEAR(pad.height(q), 0, 1e-12);
       EXPECT_LE((q - centre).norm(), 0.020 + 1e-12);
     }
-    EXPECT_EQ(p.stitch->arm, 0);  // the choice is the planner's
-    EXPECT_TRUE(w.check(w.holding(HeldBy{p.start.arm, p.start.grasp}, *p.start.joints,
-                                  w.needleFromJoints(p.start.arm, *p.start.joints, p.start.grasp)))
-                    .ok());
+    EXPECT_EQ(g.arm, 0);  // the choice is the planner's
+    SceneQuery query(w.scene);
+    EXPECT_TRUE(
+        w.check(query, w.holding(HeldBy{p.start.arm, p.start.grasp}, *p.start.joints,
+                                 w.needleFromJoints(p.start.arm, *p.start.joints, p.start.grasp)))
+            .ok());
     first.push_back(s.entry);
     along_x += (s.exit - s.entry).x() > 0;
   }
-  ProblemGenerator again(w, 100);
-  EXPECT_TRUE(again.generateStitch().stitch->spec.entry.isApprox(first[0]));
+  EXPECT_TRUE(drawStitch(w, 100).goalAs<StitchGoal>().spec.entry.isApprox(first[0]));
   // Directions cover the plane: about half run along +x (a fair coin: 40 draws land within
   // 8..32 with probability above 0.9999).
   EXPECT_GE(along_x, 8);
   EXPECT_LE(along_x, 32);
   World plain(SceneModel::load(defaultScenePath()), GraspSet::paper());
-  ProblemGenerator no_pad(plain, 1);
-  EXPECT_THROW(no_pad.generateStitch(), std::invalid_argument);
+  EXPECT_THROW(drawStitch(plain, 1), std::invalid_argument);
 }
 
 TEST(StitchBench, SmallRunPlansExecutesVerifiesAndWritesItsResults) {
@@ -395,7 +398,7 @@ TEST(StitchBench, SmallRunPlansExecutesVerifiesAndWritesItsResults) {
   // The problems written replay as stitch problems.
   int files = 0;
   for (const auto& e : fs::directory_iterator("bench_stitch/problems")) {
-    EXPECT_TRUE(loadProblem(e.path().string(), GraspSet::paper().size()).stitch);
+    EXPECT_EQ(std::string(readProblem(e.path().string()).goal->task()), "stitch");
     ++files;
   }
   EXPECT_EQ(files, 3);
@@ -436,10 +439,11 @@ TEST(SutureBench, RandomWoundsAreOnThePadWithinTheirBoundsAndRepeatPerSeed) {
   const TissuePad& pad = *w.scene->tissuePad();
   int along_x = 0;
   for (int t = 0; t < 40; ++t) {
-    const Problem p = ProblemGenerator(w, 300 + t).generateSuture();
-    ASSERT_TRUE(p.suture && p.suture->wound);
-    const SutureGoal::Wound& wound = *p.suture->wound;
-    const std::vector<ThrowGoal>& throws = p.suture->throws;
+    const Problem p = drawSuture(w, 300 + t);
+    const SutureGoal& g = p.goalAs<SutureGoal>();
+    ASSERT_TRUE(g.wound);
+    const SutureGoal::Wound& wound = *g.wound;
+    const std::vector<ThrowGoal>& throws = g.throws;
     ASSERT_EQ(throws.size(), 4u);
     const Eigen::Vector3d mid = 0.5 * (wound.from + wound.to);
     EXPECT_LE((mid - pad.top).norm(), 0.015 + 1e-12);
@@ -460,8 +464,8 @@ TEST(SutureBench, RandomWoundsAreOnThePadWithinTheirBoundsAndRepeatPerSeed) {
     }
     along_x += std::abs(d.x()) > std::abs(d.y());
   }
-  EXPECT_TRUE(ProblemGenerator(w, 300).generateSuture().suture->wound->from.isApprox(
-      ProblemGenerator(w, 300).generateSuture().suture->wound->from));
+  EXPECT_TRUE(drawSuture(w, 300).goalAs<SutureGoal>().wound->from.isApprox(
+      drawSuture(w, 300).goalAs<SutureGoal>().wound->from));
   // Directions cover the plane (a fair coin: 40 draws land within 8..32 with probability above
   // 0.9999).
   EXPECT_GE(along_x, 8);
@@ -559,6 +563,58 @@ TEST(SutureBench, FlagsThatDoNotApplyAreRefused) {
 }  // namespace nr
 
 namespace nr {
+
+TrialResult trial(const std::string& config, int n, bool solved, double t, int handoffs = -1) {
+  TrialResult r;
+  r.config = config;
+  r.handoffs_needed = n;
+  r.finished = true;
+  r.solved = solved;
+  r.time_s = t;
+  r.plan_handoffs = handoffs < 0 ? n : handoffs;
+  r.tree_nodes = 10;
+  r.state_checks = 100;
+  r.motion_checks = 20;
+  r.scene_queries = 1000;
+  return r;
+}
+
+TEST(Summarize, GroupsByConfigAndCaseAndCountsOnlyFinishedTrials) {
+  std::vector<TrialResult> results = {
+      trial("default", 1, true, 0.01), trial("default", 1, true, 0.03, 3),
+      trial("default", 1, false, 60.0), trial("paper", 1, true, 0.5),
+      trial("default", 2, true, 0.02)};
+  TrialResult unfinished = trial("default", 1, true, 99.0);
+  unfinished.finished = false;
+  results.push_back(unfinished);
+  results[0].executed = results[1].executed = true;
+  results[0].executed_ok = true;
+
+  const std::vector<CaseStats> s = summarize(results);
+  ASSERT_EQ(s.size(), 3u);
+  EXPECT_EQ(s[0].config, "default");
+  EXPECT_EQ(s[0].handoffs, 1);
+  EXPECT_EQ(s[0].trials, 3) << "the unfinished trial is not counted";
+  EXPECT_EQ(s[0].successes, 2);
+  EXPECT_DOUBLE_EQ(s[0].mean_s, 0.02) << "times of solved trials only";
+  EXPECT_NEAR(s[0].std_s, std::sqrt(0.0002), 1e-15);  // sample deviation of {0.01, 0.03}
+  EXPECT_DOUBLE_EQ(s[0].min_s, 0.01);
+  EXPECT_DOUBLE_EQ(s[0].max_s, 0.03);
+  EXPECT_DOUBLE_EQ(s[0].median_s, 0.02);
+  EXPECT_EQ(s[0].extra_handoff_plans, 1);
+  EXPECT_EQ(s[0].executed, 2);
+  EXPECT_EQ(s[0].executed_ok, 1);
+  EXPECT_DOUBLE_EQ(s[0].mean_validity_checks, 120.0);
+  EXPECT_DOUBLE_EQ(s[0].mean_scene_queries, 1000.0);
+  EXPECT_EQ(s[1].config, "paper");
+  EXPECT_EQ(s[1].std_s, 0.0) << "one time has no spread";
+  EXPECT_EQ(s[2].handoffs, 2);
+
+  const std::vector<CaseStats> none = summarize({trial("default", 3, false, 60.0)});
+  ASSERT_EQ(none.size(), 1u);
+  EXPECT_TRUE(std::isnan(none[0].mean_s));
+  EXPECT_TRUE(std::isnan(none[0].median_s));
+}
 
 // The benchmarks' worker pool: every job runs once; an error on a worker thread comes back to
 // the caller instead of ending the process, and the others stop taking jobs.

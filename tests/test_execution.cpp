@@ -1,17 +1,19 @@
 #include <gtest/gtest.h>
 
-#include "benchmark/bench_runner.h"
+#include "execution_options.h"
 #include "io/paths.h"
-#include "io/problem_file.h"
+#include "plan_check/plan_checker.h"
 #include "planning/plan_builder.h"
 #include "planning/regrasp_planner.h"
 #include "rendering/offscreen_renderer.h"
+#include "scene/scene_query.h"
 #include "scene_fixture.h"
 #include "simulation/verifier.h"
-#include "world/plan_checker.h"
+#include "tasks/goals.h"
+#include "tasks/regrasp/regrasp_goal.h"
+#include "tasks/regrasp/regrasp_task.h"
 #include "world/problem_generator.h"
 #include "world/problem_states.h"
-#include "world/scene_query.h"
 
 namespace nr {
 
@@ -70,8 +72,8 @@ class KnockWithRestingArm : public FaultHook {
 class ExecutionTest : public SceneFixture {
  protected:
   Plan planFor(const Problem& p, HeldBy* goal) const {
-    const HybridState s = resolveState(ctx(), p.start, "t", "start");
-    const HybridState g = resolveState(ctx(), p.goal, "t", "goal");
+    const HybridState s = resolveState(ctx(), query(), p.start, "t", "start");
+    const HybridState g = resolveState(ctx(), query(), regraspGoalOf(p), "t", "goal");
     *goal = g.held;
     RegraspPlanner planner(ctx());
     const PlanningResult r = planner.solve(s, g, 30.0, p.seed);
@@ -89,10 +91,10 @@ class ExecutionTest : public SceneFixture {
 // example execute in dynamics and verify; the final grasp is the goal grasp within 0.5 mm / 1 deg.
 TEST_F(ExecutionTest, PlansForOneTwoThreeHandoffsAndThePaperExampleExecuteAndVerify) {
   std::vector<std::pair<std::string, Problem>> problems;
-  problems.emplace_back("paper example", loadProblem(defaultProblemPath(), ctx().grasps.size()));
+  problems.emplace_back("paper example", readProblem(defaultProblemPath()));
   for (int n = 1; n <= 3; ++n) {
     ProblemGenerator gen(ctx(), 100 + static_cast<unsigned>(n));
-    problems.emplace_back(std::to_string(n) + " handoffs", gen.generate(n));
+    problems.emplace_back(std::to_string(n) + " handoffs", drawRegrasp(gen, n));
   }
   Executor executor(scene_);
   for (const auto& [name, problem] : problems) {
@@ -120,13 +122,13 @@ TEST_F(ExecutionTest, PlansForOneTwoThreeHandoffsAndThePaperExampleExecuteAndVer
 // wide open from home, no direct handoff existed and the plan took 3; it now takes the one
 // Table I says and executes.
 TEST_F(ExecutionTest, AdjacentGraspsAreHandedOverDirectlyAndVerify) {
-  ProblemGenerator gen(ctx(), BenchRunner::problemSeed(1, 1, 12));
-  const Problem p = gen.generate(1);
-  const double arc_gap =
-      std::abs(ctx().grasps[p.start.grasp].params.arc - ctx().grasps[p.goal.grasp].params.arc);
+  ProblemGenerator gen(ctx(), ProblemGenerator::trialSeed(1, 1, 12));
+  const Problem p = drawRegrasp(gen, 1);
+  const double arc_gap = std::abs(ctx().grasps[p.start.grasp].params.arc -
+                                  ctx().grasps[regraspGoalOf(p).grasp].params.arc);
   ASSERT_NEAR(arc_gap, GraspGrid{}.arc_step, 1e-9) << "the premise: neighbouring grasps";
-  const HybridState s = resolveState(ctx(), p.start, "t", "start");
-  const HybridState g = resolveState(ctx(), p.goal, "t", "goal");
+  const HybridState s = resolveState(ctx(), query(), p.start, "t", "start");
+  const HybridState g = resolveState(ctx(), query(), regraspGoalOf(p), "t", "goal");
   RegraspPlanner planner(ctx());
   const PlanningResult r = planner.solve(s, g, 30.0, p.seed);
   ASSERT_TRUE(r.solved);
@@ -140,7 +142,7 @@ TEST_F(ExecutionTest, AdjacentGraspsAreHandedOverDirectlyAndVerify) {
 
 TEST_F(ExecutionTest, VerifierCatchesAReceiverThatClosesAfterTheGiverLetsGo) {
   HeldBy goal;
-  const Plan good = planFor(loadProblem(defaultProblemPath(), ctx().grasps.size()), &goal);
+  const Plan good = planFor(readProblem(defaultProblemPath()), &goal);
   Plan bad = good;
   // In the first handoff the receiver takes hold only once the giver has backed away.
   for (Motion& m : bad.motions) {
@@ -184,7 +186,7 @@ TEST_F(ExecutionTest, VerifierCatchesATransferPushedThroughTheEndoscope) {
   m.held = held;
   m.trajectory = timeSamples(samples, 0.0);
   plan.motions.push_back(m);
-  EXPECT_FALSE(checkPlan(ctx(), plan).ok) << "the independent re-check sees it too";
+  EXPECT_FALSE(checkPlan(ctx(), query(), plan).ok) << "the independent re-check sees it too";
   Executor executor(scene_);
   const Verdict v = executeAndVerify(executor, plan, held, ctx().grasps);
   EXPECT_FALSE(v.verified);
@@ -194,10 +196,10 @@ TEST_F(ExecutionTest, VerifierCatchesATransferPushedThroughTheEndoscope) {
 
 TEST_F(ExecutionTest, VerifierCatchesAPlanEndingInTheWrongGrasp) {
   HeldBy goal;
-  const Plan plan = planFor(loadProblem(defaultProblemPath(), ctx().grasps.size()), &goal);
+  const Plan plan = planFor(readProblem(defaultProblemPath()), &goal);
   Executor executor(scene_);
-  Verifier verifier;
-  const double t = executor.run(plan, ctx().grasps, verifier.monitors());
+  Verifier verifier(plan);
+  const double t = executor.run(plan, ctx().grasps, verifier.monitors(*scene_));
   ASSERT_TRUE(verifier.verdict(goal, ctx().grasps, t).verified);
   // The same run judged against goals it did not reach.
   const HeldBy wrong{goal.arm, goal.grasp == 147 ? 146 : 147};
@@ -212,7 +214,7 @@ TEST_F(ExecutionTest, VerifierCatchesAPlanEndingInTheWrongGrasp) {
 // Faults in execution: the verifier catches each one on an otherwise good plan.
 TEST_F(ExecutionTest, VerifierCatchesAReceivingWeldThatFails) {
   HeldBy goal;
-  const Plan plan = planFor(loadProblem(defaultProblemPath(), ctx().grasps.size()), &goal);
+  const Plan plan = planFor(readProblem(defaultProblemPath()), &goal);
   int receiver = 0;
   for (const Motion& m : plan.motions)
     if (m.type == Motion::Type::kHandoff) {
@@ -222,7 +224,7 @@ TEST_F(ExecutionTest, VerifierCatchesAReceivingWeldThatFails) {
   ASSERT_NE(receiver, 0);
   WeldNeverEngages fault(receiver);
   Executor executor(scene_);
-  const Verdict v = executeAndVerify(executor, plan, goal, ctx().grasps, {}, &fault);
+  const Verdict v = executeAndVerify(executor, plan, goal, ctx().grasps, withFaults(&fault));
   EXPECT_FALSE(v.verified);
   EXPECT_TRUE(mentions(v, "grasp weld failed to engage"));
   EXPECT_TRUE(v.needle_dropped);
@@ -230,10 +232,10 @@ TEST_F(ExecutionTest, VerifierCatchesAReceivingWeldThatFails) {
 
 TEST_F(ExecutionTest, VerifierCatchesAnActuatorThatSaturates) {
   HeldBy goal;
-  const Plan plan = planFor(loadProblem(defaultProblemPath(), ctx().grasps.size()), &goal);
+  const Plan plan = planFor(readProblem(defaultProblemPath()), &goal);
   WeakServos fault(1);
   Executor executor(scene_);
-  const Verdict v = executeAndVerify(executor, plan, goal, ctx().grasps, {}, &fault);
+  const Verdict v = executeAndVerify(executor, plan, goal, ctx().grasps, withFaults(&fault));
   EXPECT_FALSE(v.verified);
   EXPECT_TRUE(mentions(v, "saturated")) << (v.failures.empty() ? "" : v.failures[0]);
   // The same executor, fault cleared, runs the plan clean again.
@@ -242,10 +244,10 @@ TEST_F(ExecutionTest, VerifierCatchesAnActuatorThatSaturates) {
 
 TEST_F(ExecutionTest, VerifierCatchesTheNeedleKnockedByTheRestingArm) {
   HeldBy goal;
-  const Plan plan = planFor(loadProblem(defaultProblemPath(), ctx().grasps.size()), &goal);
+  const Plan plan = planFor(readProblem(defaultProblemPath()), &goal);
   KnockWithRestingArm fault(0.5);
   Executor executor(scene_);
-  const Verdict v = executeAndVerify(executor, plan, goal, ctx().grasps, {}, &fault);
+  const Verdict v = executeAndVerify(executor, plan, goal, ctx().grasps, withFaults(&fault));
   EXPECT_FALSE(v.verified);
   EXPECT_TRUE(mentions(v, "unexpected contact")) << (v.failures.empty() ? "" : v.failures[0]);
   EXPECT_TRUE(mentions(v, "needle"));
@@ -253,18 +255,18 @@ TEST_F(ExecutionTest, VerifierCatchesTheNeedleKnockedByTheRestingArm) {
 
 TEST_F(ExecutionTest, KeyFramesShowTheNeedleInTheEndoscope) {
   HeldBy goal;
-  const Plan plan = planFor(loadProblem(defaultProblemPath(), ctx().grasps.size()), &goal);
+  const Plan plan = planFor(readProblem(defaultProblemPath()), &goal);
   OffscreenRenderer renderer(scene_, 320, 240);
   std::vector<std::string> labels;
   int frames_with_needle = 0;
   Executor executor(scene_);
-  executor.run(plan, ctx().grasps, {}, [&](const std::string& label, const mjData* d) {
-    labels.push_back(label);
-    int n = 0;
-    for (int id : renderer.renderGeomIds(d, "endoscope"))
-      if (id >= 0 && scene_->isNeedleGeom(id)) ++n;
-    if (n > 20) ++frames_with_needle;
-  });
+  executor.run(plan, ctx().grasps, {}, withFrames([&](const std::string& label, const mjData* d) {
+                 labels.push_back(label);
+                 int n = 0;
+                 for (int id : renderer.renderGeomIds(d, "endoscope"))
+                   if (id >= 0 && scene_->isNeedleGeom(id)) ++n;
+                 if (n > 20) ++frames_with_needle;
+               }));
   // The start, each motion's end, each handoff's both-hold instant, the end.
   ASSERT_EQ(labels.size(), plan.motions.size() + 2 + static_cast<size_t>(plan.handoffs));
   EXPECT_EQ(labels.front(), "000_start");

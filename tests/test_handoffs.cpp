@@ -8,13 +8,13 @@
 #include <random>
 
 #include "core/input_error.h"
+#include "motion/motion_check.h"
+#include "plan_check/plan_checker.h"
 #include "planning/plan_builder.h"
 #include "planning/regrasp_checkers.h"
 #include "planning/regrasp_planner.h"
 #include "scene_fixture.h"
 #include "simulation/verifier.h"
-#include "world/motion_check.h"
-#include "world/plan_checker.h"
 #include "world/problem_states.h"
 
 namespace nr {
@@ -67,26 +67,26 @@ class HandoffTest : public SceneFixture {
 
 TEST_F(HandoffTest, ABlockedStraightApproachIsPlannedSymmetricallyAndExecutes) {
   const Pose at = ctx().needleFromJoints(1, kGiver, kGiverHolds.grasp);
-  ASSERT_TRUE(ctx().checkState(at, kGiverHolds).ok());
-  ASSERT_TRUE(ctx().checkState(at, kReceiverHolds).ok());
+  ASSERT_TRUE(ctx().checkState(query(), at, kGiverHolds).ok());
+  ASSERT_TRUE(ctx().checkState(query(), at, kReceiverHolds).ok());
   const MotionPrimitives mp(ctx());
   // The premise: the straight handoff is blocked in the receiver's free path, nowhere else.
   std::vector<WorldSample> samples;
   HandoffLayout layout;
   ASSERT_EQ(mp.handoff(at, kGiverHolds, kReceiverHolds, &samples, {}, &layout),
             MotionFailure::kNone);
-  const MotionCheck straight = checkMotion(ctx(), samples);
+  const MotionCheck straight = checkMotion(ctx(), query(), samples);
   ASSERT_FALSE(straight.ok);
   EXPECT_EQ(layout.freeArmAt(straight.step), 2);
 
   auto space = std::make_shared<HybridStateSpace>(ctx(), HybridSpaceParams{});
   auto si = std::make_shared<ob::SpaceInformation>(space);
-  SceneQuery& query = ctx().queries.local();
+  SceneQuery& q = query();
   CheckCounters c1, c2, c3;
   CancelToken never;
-  RegraspMotionValidator unrouted(si, mp, query, c1, never, false);
-  RegraspMotionValidator routed(si, mp, query, c2, never, true);
-  RegraspMotionValidator reversed(si, mp, query, c3, never, true);
+  RegraspMotionValidator unrouted(si, mp, q, c1, never, false);
+  RegraspMotionValidator routed(si, mp, q, c2, never, true);
+  RegraspMotionValidator reversed(si, mp, q, c3, never, true);
   // Routes seeded as a solve with seed 7 seeds them, each with answers of its own.
   for (RegraspMotionValidator* v : {&unrouted, &routed, &reversed})
     v->startSolve(7, std::make_shared<MotionAnswers>());
@@ -103,7 +103,7 @@ TEST_F(HandoffTest, ABlockedStraightApproachIsPlannedSymmetricallyAndExecutes) {
   // The routed samples are what the check passed: they keep the rule, densely too.
   samples.clear();
   ASSERT_EQ(mp.handoff(at, kGiverHolds, kReceiverHolds, &samples, route), MotionFailure::kNone);
-  EXPECT_TRUE(checkMotion(ctx(), samples).ok);
+  EXPECT_TRUE(checkMotion(ctx(), query(), samples).ok);
 
   // Planned with routing from the first motion check: one handoff, taken along a route, and
   // the plan passes the independent re-check and executes.
@@ -118,7 +118,7 @@ TEST_F(HandoffTest, ABlockedStraightApproachIsPlannedSymmetricallyAndExecutes) {
   for (const HandoffRoute& h : r.routes) used |= !h.via[0].empty() || !h.via[1].empty();
   EXPECT_TRUE(used);
   const Plan plan = buildPlan(planner.primitives(), r, "t");
-  const PlanCheck check = checkPlan(ctx(), plan);
+  const PlanCheck check = checkPlan(ctx(), query(), plan);
   EXPECT_TRUE(check.ok) << (check.failures.empty() ? "" : check.failures[0]);
   Executor executor(scene_);
   const Verdict v = executeAndVerify(executor, plan, kReceiverHolds, ctx().grasps);
@@ -129,7 +129,7 @@ TEST_F(HandoffTest, AStartInsideTheClearanceIsAcceptedAndPlanned) {
   const HeldBy held{2, 37};
   const WorldSample near = ctx().holding(held, kNear, ctx().needleFromJoints(2, kNear, 37));
   // The premise, measured: 0.5 mm from the instrument (to the bisection's precision).
-  const SampleCheck strict = ctx().check(near, true);
+  const SampleCheck strict = ctx().check(query(), near, true);
   ASSERT_EQ(strict.fault, Fault::kCollision);
   EXPECT_NEAR(strict.clearance, 0.0005, 1e-6);
   const std::string said = strict.describe();
@@ -137,14 +137,14 @@ TEST_F(HandoffTest, AStartInsideTheClearanceIsAcceptedAndPlanned) {
   EXPECT_NE(said.find("psm2_tool_roll_link"), std::string::npos) << said;
   EXPECT_EQ(said.find("touches"), std::string::npos) << said;
 
-  const HybridState start = resolveState(ctx(), spec(2, 37, kNear), "t", "start");
-  const HybridState goal = resolveState(ctx(), spec(1, 3, kNearGoal), "t", "goal");
+  const HybridState start = resolveState(ctx(), query(), spec(2, 37, kNear), "t", "start");
+  const HybridState goal = resolveState(ctx(), query(), spec(1, 3, kNearGoal), "t", "goal");
   RegraspPlanner planner(ctx());
   const PlanningResult r = planner.solve(start, goal, 30.0, 1);
   ASSERT_TRUE(r.solved);
   EXPECT_EQ(r.handoffs(), 1);
   const Plan plan = buildPlan(planner.primitives(), r, "t");
-  const PlanCheck check = checkPlan(ctx(), plan);
+  const PlanCheck check = checkPlan(ctx(), query(), plan);
   EXPECT_TRUE(check.ok) << (check.failures.empty() ? "" : check.failures[0]);
   Executor executor(scene_);
   const Verdict v = executeAndVerify(executor, plan, goal.held, ctx().grasps);
@@ -153,7 +153,7 @@ TEST_F(HandoffTest, AStartInsideTheClearanceIsAcceptedAndPlanned) {
 
 TEST_F(HandoffTest, AStartThatTouchesIsRefusedSayingSo) {
   try {
-    resolveState(ctx(), spec(2, 37, kInside), "start.json", "start");
+    resolveState(ctx(), query(), spec(2, 37, kInside), "start.json", "start");
     FAIL() << "a needle 0.1 mm inside the instrument was accepted";
   } catch (const InputError& e) {
     const std::string m = e.what();
@@ -179,25 +179,25 @@ TEST_F(HandoffTest, LeavingAnEndMayOnlyMoveAwayFromWhatItIsNear) {
   const Joints away = kNear + 3.0 * (kNear - kInside);
   const std::vector<WorldSample> leaving = carried(held, kNear, away);
   ASSERT_GE(leaving.size(), 3u);
-  EXPECT_FALSE(checkMotion(ctx(), leaving).ok) << "strictly, the first sample is inside";
-  const MotionCheck from_end = checkMotion(ctx(), leaving, false, MotionEnds{true, false});
+  EXPECT_FALSE(checkMotion(ctx(), query(), leaving).ok) << "strictly, the first sample is inside";
+  const MotionCheck from_end = checkMotion(ctx(), query(), leaving, false, MotionEnds{true, false});
   EXPECT_TRUE(from_end.ok) << from_end.why.describe();
   // The same motion arriving at the end: allowed at its last sample, the same samples.
   std::vector<WorldSample> arriving(leaving.rbegin(), leaving.rend());
-  EXPECT_TRUE(checkMotion(ctx(), arriving, false, MotionEnds{false, true}).ok);
+  EXPECT_TRUE(checkMotion(ctx(), query(), arriving, false, MotionEnds{false, true}).ok);
   // First towards the instrument, though never touching (0.5 mm to about 0.25 mm), then away
   // and out of the clearance within the stretch: refused, for coming closer.
   const Joints mid = kNear + 0.5 * (kInside - kNear);
   std::vector<WorldSample> closer = carried(held, kNear, mid);
   const std::vector<WorldSample> out = carried(held, mid, away);
   closer.insert(closer.end(), out.begin() + 1, out.end());
-  const MotionCheck towards = checkMotion(ctx(), closer, true, MotionEnds{true, false});
+  const MotionCheck towards = checkMotion(ctx(), query(), closer, true, MotionEnds{true, false});
   EXPECT_FALSE(towards.ok);
   EXPECT_EQ(towards.why.fault, Fault::kCollision);
   // Staying inside longer than the stretch: refused too (towards the instrument and stopping
   // there never leaves).
   const std::vector<WorldSample> stays = carried(held, kNear, mid);
-  EXPECT_FALSE(checkMotion(ctx(), stays, false, MotionEnds{true, false}).ok);
+  EXPECT_FALSE(checkMotion(ctx(), query(), stays, false, MotionEnds{true, false}).ok);
   // The plan checker holds a plan's first samples to the same rule: a plan that moves closer
   // to what its start is near is refused.
   Plan plan;
@@ -212,7 +212,7 @@ TEST_F(HandoffTest, LeavingAnEndMayOnlyMoveAwayFromWhatItIsNear) {
   plan.motions.push_back(m);
   plan.waypoints = {HybridState{closer.front().needle, held},
                     HybridState{closer.back().needle, held}};
-  EXPECT_FALSE(checkPlan(ctx(), plan).ok);
+  EXPECT_FALSE(checkPlan(ctx(), query(), plan).ok);
 }
 
 // The validator checks a handoff in three pieces, the part at the needle first: it answers as
@@ -224,24 +224,25 @@ TEST_F(HandoffTest, AHandoffThatCollidesAtTheNeedleIsRefused) {
   const MotionPrimitives mp(ctx());
   auto space = std::make_shared<HybridStateSpace>(ctx(), HybridSpaceParams{});
   auto si = std::make_shared<ob::SpaceInformation>(space);
-  SceneQuery& query = ctx().queries.local();
+  SceneQuery& q = query();
   std::mt19937 rng(1);
   int at_needle = 0, tried = 0;
   for (int draw = 0; draw < 20000 && tried < 8; ++draw) {
     const Pose at = ctx().needleFromJoints(1, PsmKinematics::uniformWithinLimits(rng), giver.grasp);
-    if (!ctx().checkState(at, giver).ok() || !ctx().checkState(at, receiver).ok()) continue;
+    if (!ctx().checkState(query(), at, giver).ok() || !ctx().checkState(query(), at, receiver).ok())
+      continue;
     std::vector<WorldSample> whole;
     HandoffLayout layout;
     if (mp.handoff(at, giver, receiver, &whole, {}, &layout) != MotionFailure::kNone) continue;
     ++tried;
     const std::vector<WorldSample> core(whole.begin() + static_cast<long>(layout.end[1]),
                                         whole.begin() + static_cast<long>(layout.begin[0]));
-    const bool core_ok = checkMotion(ctx(), query, core).ok;
-    const bool whole_ok = checkMotion(ctx(), query, whole).ok;
+    const bool core_ok = checkMotion(ctx(), q, core).ok;
+    const bool whole_ok = checkMotion(ctx(), q, whole).ok;
     // Without routes, so that the answer is the straight handoff's.
     CheckCounters counters;
     CancelToken never;
-    const RegraspMotionValidator validator(si, mp, query, counters, never);
+    const RegraspMotionValidator validator(si, mp, q, counters, never);
     EXPECT_EQ(validator.check(at, giver, at, receiver), whole_ok) << "draw " << draw;
     EXPECT_TRUE(core_ok || !whole_ok) << "draw " << draw;
     at_needle += !core_ok;

@@ -14,9 +14,10 @@
 #include "io/atomic_file.h"
 #include "io/json_fields.h"
 #include "io/plan_file.h"
-#include "io/problem_file.h"
 #include "io/run_folder.h"
 #include "read_file.h"
+#include "tasks/goals.h"
+#include "tasks/stitch/stitch_goal.h"
 
 namespace nr {
 namespace {
@@ -88,7 +89,7 @@ TEST(JsonReader, ReadsPosesNormalisingTheQuaternion) {
 TEST(ProblemFile, RefusesADuplicateKeyInAProblem) {
   const std::string text = R"({"start": {"arm": 2, "grasp": 0, "joints": [0, 0, 0.1, 0, 0, 0]},
     "goal": {"arm": 1, "grasp": 3, "joints": [0, 0, 0.1, 0, 0, 0]}, "seed": 1, "seed": 7})";
-  EXPECT_EQ(messageOf([&] { parseProblem(text, "dup.json", 148); }),
+  EXPECT_EQ(messageOf([&] { readProblemText(text, "dup.json"); }),
             "dup.json: seed: is given twice");
 }
 
@@ -96,22 +97,23 @@ TEST(ProblemFile, AStitchGoalSurvivesSaveAndLoad) {
   const std::string text = R"({"start": {"arm": 2, "grasp": 0, "joints": [0, 0, 0.1, 0, 0, 0]},
     "goal": {"stitch": {"entry": [-0.006, 0.01, -0.03], "exit": [0.006, 0.012, -0.03],
                         "normal": [0, 0, 2]}, "arm": 2, "grasp": 100}, "seed": 3})";
-  const Problem p = parseProblem(text, "stitch.json", 148);
-  ASSERT_TRUE(p.stitch);
-  EXPECT_EQ(p.stitch->arm, 2);
-  EXPECT_EQ(p.stitch->grasp, 100);
+  const Problem p = readProblemText(text, "stitch.json");
+  ASSERT_EQ(std::string(p.goal->task()), "stitch");
+  const StitchGoal& g = p.goalAs<StitchGoal>();
+  EXPECT_EQ(g.arm, 2);
+  EXPECT_EQ(g.grasp, 100);
   // Kept as given: the drive normalises it, and a zero one is refused with the stitch checks.
-  EXPECT_TRUE(p.stitch->spec.normal.isApprox(Eigen::Vector3d(0, 0, 2)));
+  EXPECT_TRUE(g.spec.normal.isApprox(Eigen::Vector3d(0, 0, 2)));
   const fs::path f = fs::temp_directory_path() / ("nr_stitch_" + std::to_string(::getpid()));
-  saveProblem(f.string(), p);
-  const Problem q = loadProblem(f.string(), 148);
+  writeProblem(f.string(), p);
+  const Problem q = readProblem(f.string());
   fs::remove(f);
-  ASSERT_TRUE(q.stitch);
-  EXPECT_EQ(q.stitch->arm, 2);
-  EXPECT_EQ(q.stitch->grasp, 100);
-  EXPECT_TRUE(q.stitch->spec.entry.isApprox(p.stitch->spec.entry, 1e-12));
-  EXPECT_TRUE(q.stitch->spec.exit.isApprox(p.stitch->spec.exit, 1e-12));
-  EXPECT_TRUE(q.stitch->spec.normal.isApprox(p.stitch->spec.normal, 1e-12));
+  const StitchGoal& h = q.goalAs<StitchGoal>();
+  EXPECT_EQ(h.arm, 2);
+  EXPECT_EQ(h.grasp, 100);
+  EXPECT_TRUE(h.spec.entry.isApprox(g.spec.entry, 1e-12));
+  EXPECT_TRUE(h.spec.exit.isApprox(g.spec.exit, 1e-12));
+  EXPECT_TRUE(h.spec.normal.isApprox(g.spec.normal, 1e-12));
   EXPECT_EQ(q.seed, 3u);
 }
 

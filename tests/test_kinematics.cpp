@@ -4,7 +4,7 @@
 
 #include "io/paths.h"
 #include "kinematics/psm_kinematics.h"
-#include "world/scene_query.h"
+#include "scene/scene_query.h"
 
 namespace nr {
 namespace {

@@ -19,12 +19,11 @@
 #include <stdexcept>
 #include <thread>
 
-#include "benchmark/bench_runner.h"
 #include "core/input_error.h"
 #include "core/seeds.h"
 #include "core/worker_pool.h"
 #include "io/paths.h"
-#include "io/problem_file.h"
+#include "plan_check/plan_checker.h"
 #include "planning/hybrid_path_simplifier.h"
 #include "planning/parallel_rrt_connect.h"
 #include "planning/path_polish.h"
@@ -32,7 +31,9 @@
 #include "planning/regrasp_checkers.h"
 #include "planning/regrasp_planner.h"
 #include "scene_fixture.h"
-#include "world/plan_checker.h"
+#include "tasks/goals.h"
+#include "tasks/regrasp/regrasp_goal.h"
+#include "tasks/regrasp/regrasp_task.h"
 #include "world/problem_generator.h"
 #include "world/problem_states.h"
 
@@ -41,7 +42,9 @@ namespace ob = ompl::base;
 
 class PlanningTest : public SceneFixture {
  protected:
-  HybridState state(const StateSpec& s) const { return resolveState(ctx(), s, "test", "state"); }
+  HybridState state(const StateSpec& s) const {
+    return resolveState(ctx(), query(), s, "test", "state");
+  }
   // The default planner with its budgets in seconds (the polish's, the direct search's floor, a
   // leg's) far above what these solves spend (a polish of about 20 ms here): two solves then
   // compare check for check on any machine. With the defaults, on a machine about ten times
@@ -168,7 +171,7 @@ TEST_F(PlanningTest, ValidityCheckerRefusesUnreachableAndCollidingStates) {
   MotionPrimitives mp(ctx());
   CheckCounters counters;
   CancelToken never;
-  RegraspStateValidityChecker checker(si, mp, ctx().queries.local(), counters, never);
+  RegraspStateValidityChecker checker(si, mp, query(), counters, never);
   Joints q;
   q << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
   const Pose held = ctx().needleFromJoints(1, q, 147);
@@ -190,7 +193,7 @@ TEST_F(PlanningTest, MotionValidatorCatchesBadMotionsAndAgreesBothWays) {
   MotionPrimitives mp(ctx());
   CheckCounters counters;
   CancelToken never;
-  RegraspMotionValidator mv(si, mp, ctx().queries.local(), counters, never);
+  RegraspMotionValidator mv(si, mp, query(), counters, never);
   Joints q;
   q << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
   const Pose a = ctx().needleFromJoints(1, q, 147);
@@ -263,7 +266,7 @@ TEST_F(PlanningTest, TransfersCheckedInHalvesAnswerAsWhole) {
     sampler->sampleUniform(st.get());
     const HeldBy h = HybridStateSpace::heldBy(st.get());
     const Pose a = HybridStateSpace::pose(st.get());
-    if (!ctx().checkState(a, h).ok()) continue;
+    if (!ctx().checkState(query(), a, h).ok()) continue;
     Pose b = a;
     b.translation() += Eigen::Vector3d(offset(rng), offset(rng), offset(rng));
     const bool swap = MotionPrimitives::poseBefore(b, a);
@@ -350,17 +353,17 @@ TEST_F(PlanningTest, HandoffOpensTheJawsOnlyInTheGraspZone) {
 TEST_F(PlanningTest, ApproachOpeningClearsTheWireAtEveryDepth) {
   Joints q;
   q << 0.1, -0.05, 0.16, 0.3, 0.0, 0.2;
-  SceneQuery& query = ctx().queries.local();
+  SceneQuery& scratch = query();
   for (int grasp : {0, 49, 98}) {  // depth 2, 3, 4 mm
     WorldSample c;                 // nobody's jaws allowed at the needle
     c.q[0] = q;
     c.needle = ctx().needleFromJoints(1, q, grasp);
     c.jaw[0] = PsmKinematics::kJawApproach;
     std::vector<ContactPair> why;
-    EXPECT_FALSE(query.inCollision(c, &why))
+    EXPECT_FALSE(scratch.inCollision(c, &why))
         << "grasp " << grasp << ": " << (why.empty() ? "" : why[0].body1 + "-" + why[0].body2);
     c.jaw[0] = 0;
-    EXPECT_TRUE(query.inCollision(c)) << "grasp " << grasp << ": closed jaws hold the wire";
+    EXPECT_TRUE(scratch.inCollision(c)) << "grasp " << grasp << ": closed jaws hold the wire";
   }
 }
 
@@ -375,8 +378,8 @@ class SolveTest : public PlanningTest, public ::testing::WithParamInterface<Case
 // an independent pass and uses at least Table I's number of handoffs.
 TEST_P(SolveTest, GeneratedProblemIsSolvedAndPassesTheIndependentRecheck) {
   ProblemGenerator gen(ctx(), GetParam().seed);
-  const Problem p = gen.generate(GetParam().handoffs);
-  const HybridState s = state(p.start), g = state(p.goal);
+  const Problem p = drawRegrasp(gen, GetParam().handoffs);
+  const HybridState s = state(p.start), g = state(regraspGoalOf(p));
   ASSERT_EQ(handoffCount(ctx().grasps, s.held, g.held), GetParam().handoffs);
   for (const PlannerConfig& cfg : {PlannerConfig::defaults(), PlannerConfig::paper()}) {
     RegraspPlanner planner(ctx(), cfg);
@@ -387,7 +390,7 @@ TEST_P(SolveTest, GeneratedProblemIsSolvedAndPassesTheIndependentRecheck) {
     EXPECT_TRUE(r.path.back().held == g.held);
     EXPECT_LT(translationDistance(r.path.back().needle, g.needle), 1e-9);
     const Plan plan = buildPlan(planner.primitives(), r, "scene.xml");
-    const PlanCheck check = checkPlan(ctx(), plan);
+    const PlanCheck check = checkPlan(ctx(), query(), plan);
     EXPECT_TRUE(check.ok) << cfg.name << ": " << (check.failures.empty() ? "" : check.failures[0]);
     EXPECT_GT(check.samples, 50);
     std::printf(
@@ -404,8 +407,8 @@ INSTANTIATE_TEST_SUITE_P(Handoffs, SolveTest,
                          });
 
 TEST_F(PlanningTest, PaperExampleIsSolvedAndTheSameSeedGivesTheSamePlan) {
-  const Problem p = loadProblem(defaultProblemPath(), ctx().grasps.size());
-  const HybridState s = state(p.start), g = state(p.goal);
+  const Problem p = readProblem(defaultProblemPath());
+  const HybridState s = state(p.start), g = state(regraspGoalOf(p));
   EXPECT_EQ(s.held.arm, 2);
   EXPECT_EQ(s.held.grasp, 0);
   EXPECT_EQ(g.held.arm, 1);
@@ -415,7 +418,7 @@ TEST_F(PlanningTest, PaperExampleIsSolvedAndTheSameSeedGivesTheSamePlan) {
   const PlanningResult a = planner.solve(s, g, 30.0, p.seed);
   const PlanningResult b = planner.solve(s, g, 30.0, p.seed);
   ASSERT_TRUE(a.solved);
-  EXPECT_TRUE(checkPlan(ctx(), buildPlan(planner.primitives(), a, "s")).ok);
+  EXPECT_TRUE(checkPlan(ctx(), query(), buildPlan(planner.primitives(), a, "s")).ok);
   std::printf(
       "[ note ] paper example: %.4f s, %d tree nodes, %ld state checks, %ld motion checks, %d "
       "handoffs\n",
@@ -435,18 +438,18 @@ TEST_F(PlanningTest, PaperExampleIsSolvedAndTheSameSeedGivesTheSamePlan) {
 // not ask: they are rebuilt for it), is solved as the first time, check for check.
 TEST_F(PlanningTest, ASolveAfterAnotherIsTheSameAsTheFirst) {
   // The seed-1 benchmark's 3-handoff trial 23, whose solve plans a route; then the default one.
-  ProblemGenerator gen(ctx(), BenchRunner::problemSeed(1, 3, 23));
-  const Problem p = gen.generate(3);
-  const Problem q = loadProblem(defaultProblemPath(), ctx().grasps.size());
+  ProblemGenerator gen(ctx(), ProblemGenerator::trialSeed(1, 3, 23));
+  const Problem p = drawRegrasp(gen, 3);
+  const Problem q = readProblem(defaultProblemPath());
   RegraspPlanner planner(ctx(), withoutTimeBudgets());
-  const PlanningResult first = planner.solve(state(p.start), state(p.goal), 30.0, p.seed);
+  const PlanningResult first = planner.solve(state(p.start), state(regraspGoalOf(p)), 30.0, p.seed);
   ASSERT_TRUE(first.solved);
   ASSERT_GT(first.routes_planned, 0);
-  ASSERT_TRUE(planner.solve(state(q.start), state(q.goal), 30.0, q.seed).solved);
-  const PlanningResult again = planner.solve(state(p.start), state(p.goal), 30.0, p.seed);
+  ASSERT_TRUE(planner.solve(state(q.start), state(regraspGoalOf(q)), 30.0, q.seed).solved);
+  const PlanningResult again = planner.solve(state(p.start), state(regraspGoalOf(p)), 30.0, p.seed);
   PlanningResult elsewhere;
   std::thread([&] {
-    elsewhere = planner.solve(state(p.start), state(p.goal), 30.0, p.seed);
+    elsewhere = planner.solve(state(p.start), state(regraspGoalOf(p)), 30.0, p.seed);
   }).join();
   std::printf("[ note ] %ld state checks, %ld motion checks, %ld scene queries, %ld routes\n",
               first.state_checks, first.motion_checks, first.scene_queries, first.routes_planned);
@@ -472,9 +475,9 @@ TEST_F(PlanningTest, ASolveAfterAnotherIsTheSameAsTheFirst) {
 // no floor, too; with none, or a hundred-thousandth of the search's time, the extra handoff
 // stays (that much of the 1000 s limit, 10 ms, would find it: the budget is the search's).
 TEST_F(PlanningTest, TheDirectSearchForFewerHandoffsHasABudgetFromTheSearch) {
-  ProblemGenerator gen(ctx(), BenchRunner::problemSeed(1, 1, 6));
-  const Problem p = gen.generate(1);
-  const HybridState s = state(p.start), g = state(p.goal);
+  ProblemGenerator gen(ctx(), ProblemGenerator::trialSeed(1, 1, 6));
+  const Problem p = drawRegrasp(gen, 1);
+  const HybridState s = state(p.start), g = state(regraspGoalOf(p));
   auto solve = [&](double multiple, double floor_s) {
     PlannerConfig config = PlannerConfig::defaults();
     config.fewest_handoff_search_multiple = multiple;
@@ -500,15 +503,16 @@ TEST_F(PlanningTest, TheDirectSearchForFewerHandoffsHasABudgetFromTheSearch) {
 
 // Two threads on one solve share the trees; the plan is as valid as any, on every case.
 TEST_F(PlanningTest, TwoPlannerThreadsGiveAValidPlan) {
-  const Problem p = loadProblem(defaultProblemPath(), ctx().grasps.size());
+  const Problem p = readProblem(defaultProblemPath());
   PlannerConfig config = PlannerConfig::defaults();
   config.planner_threads = 2;
   RegraspPlanner planner(ctx(), config);
-  std::vector<std::pair<HybridState, HybridState>> problems{{state(p.start), state(p.goal)}};
+  std::vector<std::pair<HybridState, HybridState>> problems{
+      {state(p.start), state(regraspGoalOf(p))}};
   for (int n = 1; n <= 3; ++n) {
     ProblemGenerator gen(ctx(), 40 + static_cast<unsigned>(n));
-    const Problem q = gen.generate(n);
-    problems.emplace_back(state(q.start), state(q.goal));
+    const Problem q = drawRegrasp(gen, n);
+    problems.emplace_back(state(q.start), state(regraspGoalOf(q)));
   }
   for (int run = 0; run < 2; ++run)  // helper queries are kept and reused
     for (const auto& [start, goal] : problems) {
@@ -516,17 +520,17 @@ TEST_F(PlanningTest, TwoPlannerThreadsGiveAValidPlan) {
       ASSERT_TRUE(r.solved);
       EXPECT_EQ(r.searches, 2);
       EXPECT_GT(r.scene_queries, 0);
-      const PlanCheck check = checkPlan(ctx(), buildPlan(planner.primitives(), r, "s"));
+      const PlanCheck check = checkPlan(ctx(), query(), buildPlan(planner.primitives(), r, "s"));
       EXPECT_TRUE(check.ok) << (check.failures.empty() ? "" : check.failures[0]);
       // The calling thread's query may be cancelled while the trees grow; after the solve it
       // answers again (a plan's states hold on it).
       for (const HybridState& h : r.path)
-        EXPECT_TRUE(ctx().checkState(h.needle, h.held, false, nullptr, 0.0).ok());
+        EXPECT_TRUE(ctx().checkState(query(), h.needle, h.held, false, nullptr, 0.0).ok());
     }
 }
 
 TEST_F(PlanningTest, UnreachableGoalEndsAtTheTimeLimitWithNoPlan) {
-  const Problem p = loadProblem(defaultProblemPath(), ctx().grasps.size());
+  const Problem p = readProblem(defaultProblemPath());
   const HybridState s = state(p.start);
   HybridState g = s;
   g.held = HeldBy{1, 147};
@@ -583,8 +587,8 @@ TEST_F(PlanningTest, GeneratorGivesValidProblemsNeedingExactlyTheAskedHandoffs) 
   ProblemGenerator gen(ctx(), 77);
   for (int n = 1; n <= 3; ++n) {
     for (int i = 0; i < 5; ++i) {
-      const Problem p = gen.generate(n);
-      const HybridState s = state(p.start), g = state(p.goal);  // throws if invalid
+      const Problem p = drawRegrasp(gen, n);
+      const HybridState s = state(p.start), g = state(regraspGoalOf(p));  // throws if invalid
       EXPECT_EQ(handoffCount(ctx().grasps, s.held, g.held), n);
       EXPECT_LE(s.needle.translation().norm(), 0.05);
       EXPECT_LE(g.needle.translation().norm(), 0.05);
@@ -593,25 +597,26 @@ TEST_F(PlanningTest, GeneratorGivesValidProblemsNeedingExactlyTheAskedHandoffs) 
 }
 
 TEST_F(PlanningTest, PlanCheckerCatchesABadPlan) {
-  const Problem p = loadProblem(defaultProblemPath(), ctx().grasps.size());
+  const Problem p = readProblem(defaultProblemPath());
   RegraspPlanner planner(ctx());
-  const PlanningResult r = planner.solve(state(p.start), state(p.goal), 30.0, p.seed);
+  const PlanningResult r = planner.solve(state(p.start), state(regraspGoalOf(p)), 30.0, p.seed);
   ASSERT_TRUE(r.solved);
   const Plan good = buildPlan(planner.primitives(), r, "s");
-  ASSERT_TRUE(checkPlan(ctx(), good).ok);
+  ASSERT_TRUE(checkPlan(ctx(), query(), good).ok);
   Plan jump = good;
   jump.motions[0].trajectory[5].q[0][0] += 0.5;
-  EXPECT_FALSE(checkPlan(ctx(), jump).ok);
+  EXPECT_FALSE(checkPlan(ctx(), query(), jump).ok);
   Plan nobody = good;
   for (auto& s : nobody.motions[0].trajectory) s.grasp[0] = s.grasp[1] = -1;
-  const PlanCheck c = checkPlan(ctx(), nobody);
+  const PlanCheck c = checkPlan(ctx(), query(), nobody);
   ASSERT_FALSE(c.ok);
   EXPECT_NE(c.failures[0].find("no arm holds"), std::string::npos);
   Plan wrong_grasp = good;
   for (auto& m : wrong_grasp.motions)
     for (auto& s : m.trajectory)
       if (s.grasp[0] >= 0 && s.grasp[1] >= 0) s.grasp[0] = (s.grasp[0] + 1) % 147;
-  EXPECT_FALSE(checkPlan(ctx(), wrong_grasp).ok) << "holders' implied needle poses disagree";
+  EXPECT_FALSE(checkPlan(ctx(), query(), wrong_grasp).ok)
+      << "holders' implied needle poses disagree";
 }
 
 }  // namespace nr
@@ -621,11 +626,11 @@ namespace nr {
 // The planner leaves OMPL's global log level alone (the tools set it once, on their main
 // thread); setting it from every solve was a data race between benchmark worker threads.
 TEST_F(PlanningTest, SolvingDoesNotTouchOmplsLogLevel) {
-  const Problem p = loadProblem(defaultProblemPath(), ctx().grasps.size());
+  const Problem p = readProblem(defaultProblemPath());
   const ompl::msg::LogLevel before = ompl::msg::getLogLevel();
   ompl::msg::setLogLevel(ompl::msg::LOG_DEBUG);
   RegraspPlanner planner(ctx());
-  const PlanningResult r = planner.solve(state(p.start), state(p.goal), 30.0, p.seed);
+  const PlanningResult r = planner.solve(state(p.start), state(regraspGoalOf(p)), 30.0, p.seed);
   EXPECT_EQ(ompl::msg::getLogLevel(), ompl::msg::LOG_DEBUG);
   ompl::msg::setLogLevel(before);
   EXPECT_TRUE(r.solved);
@@ -723,8 +728,7 @@ TEST_F(PlanningTest, RouteAndBridgeSamplingDrawWhereTheRouteCanGo) {
   auto si = std::make_shared<ob::SpaceInformation>(space);
   CheckCounters counters;
   CancelToken never;
-  auto checker =
-      std::make_shared<RegraspStateValidityChecker>(si, mp, ctx().queries.local(), counters, never);
+  auto checker = std::make_shared<RegraspStateValidityChecker>(si, mp, query(), counters, never);
   params.bridge_probability = 1.0;
   auto bridging = std::make_shared<HybridStateSpace>(ctx(), params);
   bridging->setSeed(3);
@@ -782,10 +786,8 @@ class SimplifierTest : public PlanningTest {
   void SetUp() override {
     space_ = std::make_shared<HybridStateSpace>(ctx(), HybridSpaceParams{});
     si_ = std::make_shared<ob::SpaceInformation>(space_);
-    checker_ = std::make_shared<RegraspStateValidityChecker>(si_, mp_, ctx().queries.local(),
-                                                             counters_, never_);
-    validator_ = std::make_shared<RegraspMotionValidator>(si_, mp_, ctx().queries.local(),
-                                                          counters_, never_);
+    checker_ = std::make_shared<RegraspStateValidityChecker>(si_, mp_, query(), counters_, never_);
+    validator_ = std::make_shared<RegraspMotionValidator>(si_, mp_, query(), counters_, never_);
   }
   MotionPrimitives mp_{ctx()};
   CheckCounters counters_;
@@ -884,8 +886,8 @@ TEST_F(SimplifierTest, SimplifyingNeverAddsAHandoff) {
   int reduced = 0;
   for (unsigned seed = 1; seed <= 4; ++seed) {
     ProblemGenerator gen(ctx(), 200 + seed);
-    const Problem p = gen.generate(1 + static_cast<int>(seed % 3));
-    const HybridState s = state(p.start), g = state(p.goal);
+    const Problem p = drawRegrasp(gen, 1 + static_cast<int>(seed % 3));
+    const HybridState s = state(p.start), g = state(regraspGoalOf(p));
     const PlanningResult r = paper.solve(s, g, 30.0, p.seed);
     ASSERT_TRUE(r.solved);
     std::vector<HybridState> path = r.path;

@@ -5,7 +5,7 @@
 
 #include "io/paths.h"
 #include "rendering/offscreen_renderer.h"
-#include "world/scene_query.h"
+#include "scene/scene_query.h"
 
 namespace nr {
 namespace {

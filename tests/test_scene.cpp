@@ -6,7 +6,7 @@
 #include "core/input_error.h"
 #include "grasps/grasp_set.h"
 #include "io/paths.h"
-#include "world/scene_query.h"
+#include "scene/scene_query.h"
 
 namespace nr {
 namespace {

@@ -5,16 +5,18 @@
 #include <random>
 
 #include "core/input_error.h"
+#include "execution_options.h"
 #include "io/paths.h"
-#include "io/problem_file.h"
+#include "motion/drive_check.h"
+#include "motion/motion_check.h"
 #include "pipeline/pipeline.h"
+#include "plan_check/plan_checker.h"
 #include "planning/plan_builder.h"
 #include "scene_fixture.h"
 #include "simulation/verifier.h"
-#include "world/motion_check.h"
-#include "world/plan_checker.h"
+#include "tasks/goals.h"
+#include "tasks/stitch/stitch_task.h"
 #include "world/problem_states.h"
-#include "world/stitch.h"
 
 namespace nr {
 namespace {
@@ -133,11 +135,13 @@ TEST_F(StitchTest, TheArmThatCanDriveIsChosenAndForcingTheOtherIsRefusedWithTheR
     start.position << 0, 0, 0.02;
     start.orientation_wxyz << 0.724548, -0.545479, 0.406826, -0.109434;
     p.start.needle = start;
-    p.stitch = StitchGoal{stitchAt(0, 0.01, dir, 0.012)};
-    Pipeline pipeline(world(), PlannerConfig::defaults(), false);
-    std::optional<StitchChoice> choice;
-    const auto [s, g] = pipeline.validate(p, &choice);
+    const auto goal = std::make_shared<StitchGoal>(stitchAt(0, 0.01, dir, 0.012));
+    p.goal = goal;
+    const TaskContext c{world(), query(), MotionResolution{}};
+    const std::unique_ptr<TaskRun> run = stitchTask().prepare(c, p);
+    const std::optional<StitchChoice>& choice = dynamic_cast<const StitchRun&>(*run).choice();
     ASSERT_TRUE(choice);
+    const HybridState& g = run->goal();
     EXPECT_EQ(g.held.arm, able);
     EXPECT_EQ(choice->chosen().held, g.held);
     for (const DriveCandidate& c : choice->ranking)
@@ -147,9 +151,9 @@ TEST_F(StitchTest, TheArmThatCanDriveIsChosenAndForcingTheOtherIsRefusedWithTheR
     // Best first: margins never increase down the feasible ones.
     for (size_t i = 1; i < choice->ranking.size() && choice->ranking[i].feasible; ++i)
       EXPECT_GE(choice->ranking[i - 1].margin, choice->ranking[i].margin);
-    p.stitch->arm = 3 - able;
+    goal->arm = 3 - able;
     try {
-      pipeline.validate(p);
+      stitchTask().prepare(c, p);
       FAIL() << "forcing PSM" << 3 - able << " was accepted";
     } catch (const InputError& e) {
       const std::string m = e.what();
@@ -213,38 +217,46 @@ class PushOffTheCircle : public FaultHook {
 };
 
 TEST_F(StitchTest, TheExampleStitchPlansExecutesAndVerifiesWithMeasuredErrors) {
-  const Problem p = loadProblem(sourceDir() + "/scenes/problems/stitch_example.json", 148);
-  ASSERT_TRUE(p.stitch);
+  const Problem p = readProblem(sourceDir() + "/scenes/problems/stitch_example.json");
+  ASSERT_EQ(std::string(p.goal->task()), "stitch");
   Pipeline pipeline(world(), PlannerConfig::defaults());
   const PipelineRun run = pipeline.run(p, "scenes/suture_pad.xml");
+  const StitchRun& stitch = dynamic_cast<const StitchRun&>(*run.task);
   ASSERT_TRUE(run.plan);
   EXPECT_TRUE(run.check->ok) << (run.check->failures.empty() ? "" : run.check->failures[0]);
   ASSERT_TRUE(run.verdict);
   EXPECT_TRUE(run.verdict->verified) << run.firstFailure();
   // Measured in the executed run: never exactly zero, within the limits.
-  EXPECT_GT(run.verdict->entry_error_mm, 0);
-  EXPECT_GT(run.verdict->exit_error_mm, 0);
-  EXPECT_GT(run.verdict->max_off_circle_mm, 0);
-  EXPECT_LE(run.verdict->entry_error_mm, 0.5);
-  EXPECT_LE(run.verdict->exit_error_mm, 0.5);
-  EXPECT_LE(run.verdict->max_off_circle_mm, 0.5);
+  ASSERT_EQ(stitch.measured().size(), 1u);
+  const DriveMeasure m = stitch.measured().front();
+  EXPECT_GT(m.entry_error_mm, 0);
+  EXPECT_GT(m.exit_error_mm, 0);
+  EXPECT_GT(m.max_off_circle_mm, 0);
+  EXPECT_LE(m.entry_error_mm, 0.5);
+  EXPECT_LE(m.exit_error_mm, 0.5);
+  EXPECT_LE(m.max_off_circle_mm, 0.5);
   const Motion& drive = run.plan->motions.back();
   ASSERT_EQ(drive.type, Motion::Type::kDrive);
-  EXPECT_EQ(drive.held, run.stitch->chosen().held);
+  EXPECT_EQ(drive.held, stitch.choice()->chosen().held);
   bool in = false;
   for (const TrajectorySample& s : drive.trajectory) in |= s.needle_in_tissue;
   EXPECT_TRUE(in);
   const Report report = run.report();
-  ASSERT_TRUE(report.stitch);
-  EXPECT_GE(report.stitch->candidates_feasible, 1);
-  EXPECT_LE(report.stitch->ranking.size(), 5u);
+  const Record* section = report.section("stitch");
+  ASSERT_TRUE(section);
+  EXPECT_GE(fieldOf(*section, "candidates_feasible").whole(), 1);
+  EXPECT_LE(fieldOf(*section, "ranking").list().size(), 5u);
+  EXPECT_DOUBLE_EQ(fieldOf(*section, "entry_error_mm").number(), m.entry_error_mm);
 
   // The same plan, its needle pushed 1 mm off the circle while in the tissue: caught.
   Executor executor(scene_);
-  PushOffTheCircle push(*run.stitch->drive, 0.001);
-  const Verdict v = executeAndVerify(executor, *run.plan, drive.held, world().grasps, {}, &push);
+  PushOffTheCircle push(*stitch.choice()->drive, 0.001);
+  DriveMonitor drives(*run.plan);
+  ExecutionOptions pushed = withFaults(&push);
+  pushed.monitors = {&drives};
+  const Verdict v = executeAndVerify(executor, *run.plan, drive.held, world().grasps, pushed);
   EXPECT_FALSE(v.verified);
-  EXPECT_GT(v.max_off_circle_mm, 0.5);
+  EXPECT_GT(drives.measures().front().max_off_circle_mm, 0.5);
   bool said = false;
   for (const std::string& f : v.failures)
     said |= f.find("from its drive circle") != std::string::npos;
@@ -263,12 +275,12 @@ TEST_F(StitchTest, ARegraspMotionThatDipsTheNeedleIntoThePadIsCaught) {
   std::vector<WorldSample> down, up;
   ASSERT_EQ(mp.transfer(above, below, held, &down), MotionFailure::kNone);
   ASSERT_EQ(mp.transfer(below, above, held, &up), MotionFailure::kNone);
-  ASSERT_TRUE(world().check(down.front()).ok()) << "the premise: it starts valid";
-  const SampleCheck deep = world().check(down.back());
+  ASSERT_TRUE(world().check(query(), down.front()).ok()) << "the premise: it starts valid";
+  const SampleCheck deep = world().check(query(), down.back());
   EXPECT_EQ(deep.fault, Fault::kInTissue);
   EXPECT_NE(deep.describe().find("enters the tissue pad"), std::string::npos) << deep.describe();
   // The motion check refuses it.
-  EXPECT_FALSE(checkMotion(world(), down).ok);
+  EXPECT_FALSE(checkMotion(world(), query(), down).ok);
   Plan plan;
   plan.waypoints = {HybridState{above, held}, HybridState{below, held}, HybridState{above, held}};
   Motion m;
@@ -280,7 +292,7 @@ TEST_F(StitchTest, ARegraspMotionThatDipsTheNeedleIntoThePadIsCaught) {
   m.to = 2;
   m.trajectory = timeSamples(up, plan.motions.back().trajectory.back().t);
   plan.motions.push_back(m);
-  const PlanCheck check = checkPlan(world(), plan);
+  const PlanCheck check = checkPlan(world(), query(), plan);
   EXPECT_FALSE(check.ok);
   bool named = false;
   for (const std::string& f : check.failures) named |= f.find("tissue pad") != std::string::npos;

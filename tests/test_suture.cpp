@@ -8,18 +8,22 @@
 #include <random>
 
 #include "core/input_error.h"
+#include "execution_options.h"
 #include "io/paths.h"
 #include "io/plan_file.h"
-#include "io/problem_file.h"
 #include "io/report_file.h"
 #include "pipeline/pipeline.h"
+#include "plan_check/plan_checker.h"
 #include "rendering/execution_video.h"
 #include "scene_fixture.h"
 #include "simulation/timeline.h"
 #include "simulation/verifier.h"
-#include "suture/suture_planner.h"
-#include "suture/throw_choice.h"
-#include "world/plan_checker.h"
+#include "tasks/goals.h"
+#include "tasks/stitch/drive_monitor.h"
+#include "tasks/suture/suture_check.h"
+#include "tasks/suture/suture_planner.h"
+#include "tasks/suture/suture_task.h"
+#include "tasks/suture/throw_choice.h"
 
 namespace nr {
 namespace {
@@ -27,16 +31,26 @@ namespace {
 constexpr double kPi = NeedleDrive::kPi;
 
 Problem example() {
-  return loadProblem(sourceDir() + "/scenes/problems/running_suture_example.json", 148);
+  return readProblem(sourceDir() + "/scenes/problems/running_suture_example.json");
 }
+
+const SutureGoal& sutureOf(const Problem& p) { return p.goalAs<SutureGoal>(); }
 
 // The example with its first throw only: what the fault tests execute (one throw, not four).
 Problem oneThrow() {
   Problem p = example();
-  p.suture->throws.resize(1);
-  p.suture->wound.reset();
+  auto g = std::make_shared<SutureGoal>(sutureOf(p));
+  g->throws.resize(1);
+  g->wound.reset();
+  p.goal = g;
   return p;
 }
+
+// What a run of a plan measured: its verdict, and every throw as its drive monitor judged it.
+struct Executed {
+  Verdict v;
+  std::vector<DriveMeasure> throws;
+};
 
 Eigen::Vector3d pointAt(const Pose& needle, double t) {
   return needle * Eigen::Vector3d(kNeedleRadius * std::cos(t), kNeedleRadius * std::sin(t), 0);
@@ -64,9 +78,23 @@ class SutureTest : public SceneFixtureOf<sutureScenePath> {
   static Motion& motionOf(Plan& plan, Motion::Type type) {
     return const_cast<Motion&>(motionOf(static_cast<const Plan&>(plan), type));
   }
-  Verdict execute(const Plan& plan, const HybridState& goal, FaultHook* faults = nullptr) const {
+  Executed execute(const Plan& plan, const HybridState& goal, FaultHook* faults = nullptr) const {
     Executor executor(scene_);
-    return executeAndVerify(executor, plan, goal, world().grasps, {}, faults);
+    DriveMonitor drives(plan);
+    ExecutionOptions o = withFaults(faults);
+    o.monitors = {&drives};
+    Executed e{executeAndVerify(executor, plan, goal, world().grasps, o), {}};
+    e.throws = drives.measures();
+    return e;
+  }
+  // The one-throw run's task: its choices, its start and its end.
+  static const SutureRun& oneRun() { return dynamic_cast<const SutureRun&>(*one_->task); }
+  static const SuturePlanning& onePlanning() { return oneRun().planning(); }
+  // The plan checked as its task checks it, against `throws` (the task's own unless given).
+  PlanCheck checkAgainst(const Plan& plan, const std::vector<ThrowGoal>* throws = nullptr) const {
+    const std::vector<ThrowGoal> want = throws ? *throws : sutureOf(oneThrow()).throws;
+    return checkPlanTarget(world(), plan, PlanTarget{oneRun().start(), oneRun().end(plan)}, {},
+                           [&](PlanFaults& f) { checkSuture(world(), plan, want, f); });
   }
   static bool says(const std::vector<std::string>& failures, const std::string& what) {
     for (const std::string& f : failures)
@@ -122,7 +150,7 @@ TEST(NeedlePull, EveryPullSampleKeepsTheNeedleOnTheCircleAndTheTailEndsPastTheEx
 }
 
 TEST_F(SutureTest, ATipGraspWhoseJawsWouldReachTheTissueIsRefused) {
-  const ThrowGoal t = example().suture->throws.front();
+  const ThrowGoal t = sutureOf(example()).throws.front();
   // At psi_out 1.2 two of the grid's arc angles lie past pi - psi_out + 0.15 and five do not.
   const NeedleDrive d(t.spec, kNeedleRadius, 1.2);
   const DriveChecker checker(world());
@@ -146,8 +174,7 @@ TEST_F(SutureTest, ATipGraspWhoseJawsWouldReachTheTissueIsRefused) {
 }
 
 TEST_F(SutureTest, ADriverAndAPullerOnTheSameArmAreRefused) {
-  ASSERT_TRUE(one_->suture);
-  const ThrowChoice& c = one_->suture->choices.front();
+  const ThrowChoice& c = onePlanning().choices.front();
   const ThrowPair& chosen = c.chosen();
   ASSERT_NE(chosen.driver.held.arm, chosen.puller.held.arm);
   for (const ThrowPair& p : c.ranking) EXPECT_NE(p.driver.held.arm, p.puller.held.arm);
@@ -159,7 +186,7 @@ TEST_F(SutureTest, ADriverAndAPullerOnTheSameArmAreRefused) {
   EXPECT_FALSE(chooser.tipHandoff(*c.drive, chosen.driver.held, same_arm, 1, &route, &why));
   EXPECT_NE(why.find("is no handoff: the two hold on one arm"), std::string::npos) << why;
   // And a throw limited to one arm for both is refused, saying why.
-  ThrowGoal goal = example().suture->throws.front();
+  ThrowGoal goal = sutureOf(example()).throws.front();
   goal.driver_arm = goal.puller_arm = chosen.driver.held.arm;
   try {
     chooser.choose(goal, 2, 1, "suture.json");
@@ -198,19 +225,19 @@ TEST_F(SutureTest, APullPushedOffTheCircleIsCaught) {
   ASSERT_TRUE(one_->plan);
   const Motion& pull = motionOf(*one_->plan, Motion::Type::kPull);
   // The plan as it is verifies (the premise), ...
-  const Verdict clean = execute(*one_->plan, one_->goal);
-  ASSERT_TRUE(clean.verified) << clean.failures.front();
+  const Executed clean = execute(*one_->plan, one_->goal);
+  ASSERT_TRUE(clean.v.verified) << clean.v.failures.front();
   ASSERT_EQ(clean.throws.size(), 1u);
   EXPECT_LE(clean.throws[0].pull_max_off_circle_mm, 0.5);
   // ... pushed 1 mm off the circle in the pull, it does not.
-  PushDuring push(*one_->suture->choices[0].drive, 0.001, pull.trajectory.front().t,
+  PushDuring push(*onePlanning().choices[0].drive, 0.001, pull.trajectory.front().t,
                   pull.trajectory.back().t);
-  const Verdict v = execute(*one_->plan, one_->goal, &push);
-  EXPECT_FALSE(v.verified);
+  const Executed v = execute(*one_->plan, one_->goal, &push);
+  EXPECT_FALSE(v.v.verified);
   ASSERT_EQ(v.throws.size(), 1u);
   EXPECT_GT(v.throws[0].pull_max_off_circle_mm, 0.5);
   EXPECT_FALSE(v.throws[0].verified);
-  EXPECT_TRUE(says(v.failures, "throw 1: the needle strays")) << v.failures.front();
+  EXPECT_TRUE(says(v.v.failures, "throw 1: the needle strays")) << v.v.failures.front();
 }
 
 TEST_F(SutureTest, APullStoppedBeforeTheTailIsOutIsCaught) {
@@ -220,16 +247,16 @@ TEST_F(SutureTest, APullStoppedBeforeTheTailIsOutIsCaught) {
   pull.trajectory.resize(pull.trajectory.size() / 3);
   const WorldSample end = worldSampleOf(world(), pull.trajectory.back());
   plan.waypoints.back().needle = end.needle;
-  const PlanCheck check = checkPlanTarget(world(), plan, one_->target);
+  const PlanCheck check = checkAgainst(plan);
   EXPECT_FALSE(check.ok);
   EXPECT_TRUE(says(check.failures, "its pull does not take the needle out of the tissue"))
       << (check.failures.empty() ? "" : check.failures.front());
-  const Verdict v = execute(plan, HybridState{end.needle, pull.held});
-  EXPECT_FALSE(v.verified);
+  const Executed v = execute(plan, HybridState{end.needle, pull.held});
+  EXPECT_FALSE(v.v.verified);
   ASSERT_EQ(v.throws.size(), 1u);
   EXPECT_FALSE(v.throws[0].pulled_out);
   EXPECT_LT(v.throws[0].pulled_height_mm, 0);
-  EXPECT_TRUE(says(v.failures, "throw 1: the pull leaves the needle's lowest point"));
+  EXPECT_TRUE(says(v.v.failures, "throw 1: the pull leaves the needle's lowest point"));
 }
 
 TEST_F(SutureTest, ATipHandoffWhoseDriverReleasesBeforeThePullerHoldsIsCaught) {
@@ -244,11 +271,11 @@ TEST_F(SutureTest, ATipHandoffWhoseDriverReleasesBeforeThePullerHoldsIsCaught) {
       ++emptied;
     }
   ASSERT_GT(emptied, 0);
-  const PlanCheck check = checkPlan(world(), plan);
+  const PlanCheck check = checkPlan(world(), query(), plan);
   EXPECT_FALSE(check.ok);
   EXPECT_TRUE(says(check.failures, "no arm holds the needle"))
       << (check.failures.empty() ? "" : check.failures.front());
-  const Verdict v = execute(plan, one_->goal);
+  const Verdict v = execute(plan, one_->goal).v;
   EXPECT_FALSE(v.verified);
   EXPECT_TRUE(v.needle_dropped);
   EXPECT_TRUE(says(v.failures, "needle dropped")) << v.failures.front();
@@ -261,8 +288,9 @@ TEST_F(SutureTest, TheExampleRunsFourThrowsEveryCheckMeasuredAndVerified) {
   EXPECT_TRUE(run.check->ok) << (run.check->failures.empty() ? "" : run.check->failures[0]);
   ASSERT_TRUE(run.verdict);
   EXPECT_TRUE(run.verdict->verified) << run.firstFailure();
-  ASSERT_EQ(run.verdict->throws.size(), 4u);
-  for (const Verdict::Throw& t : run.verdict->throws) {
+  const SutureRun& suture = dynamic_cast<const SutureRun&>(*run.task);
+  ASSERT_EQ(suture.measured().size(), 4u);
+  for (const DriveMeasure& t : suture.measured()) {
     SCOPED_TRACE("throw " + std::to_string(t.number));
     // Measured in the executed run: never exactly zero, within the limits.
     for (double e :
@@ -282,8 +310,8 @@ TEST_F(SutureTest, TheExampleRunsFourThrowsEveryCheckMeasuredAndVerified) {
   }
   EXPECT_EQ(last, 4);
   const Report report = run.report();
-  ASSERT_EQ(report.suture.size(), 4u);
-  for (const ThrowReport& t : report.suture) {
+  ASSERT_EQ(suture.throwReports(run).size(), 4u);
+  for (const ThrowReport& t : suture.throwReports(run)) {
     EXPECT_TRUE(t.planned);
     EXPECT_GE(t.psi_out, 0.5);
     EXPECT_LE(t.psi_out, 1.2 + 1e-12);
@@ -327,31 +355,33 @@ TEST_F(SutureTest, TheExampleRunsFourThrowsEveryCheckMeasuredAndVerified) {
 
 TEST_F(SutureTest, ThePlanCheckerHoldsEveryThrowToItsGoal) {
   ASSERT_TRUE(one_->plan);
-  const PlanCheck clean = checkPlanTarget(world(), *one_->plan, one_->target);
+  const PlanCheck clean = checkAgainst(*one_->plan);
   ASSERT_TRUE(clean.ok) << clean.failures.front();
   const Motion& drive = motionOf(*one_->plan, Motion::Type::kDrive);
   const Motion& pull = motionOf(*one_->plan, Motion::Type::kPull);
   struct Edit {
     std::string says;
-    std::function<void(Plan&, PlanTarget&)> edit;
+    std::function<void(Plan&, std::vector<ThrowGoal>&)> edit;
   };
   const std::vector<Edit> edits = {
       {"its pull is not for the throw's stitch",
-       [](Plan& p, PlanTarget&) { motionOf(p, Motion::Type::kPull).psi_out = 0.9; }},
+       [](Plan& p, std::vector<ThrowGoal>&) { motionOf(p, Motion::Type::kPull).psi_out = 0.9; }},
       {"is not for the throw's stitch",
-       [](Plan&, PlanTarget& t) { t.suture[0].spec.entry.x() += 0.001; }},
+       [](Plan&, std::vector<ThrowGoal>& t) { t[0].spec.entry.x() += 0.001; }},
       {"its puller, " + holderName(pull.held) + ", is not one the throw allows",
-       [&](Plan&, PlanTarget& t) { t.suture[0].puller_arm = otherArm(pull.held.arm); }},
+       [&](Plan&, std::vector<ThrowGoal>& t) { t[0].puller_arm = otherArm(pull.held.arm); }},
       {"its driver, " + holderName(drive.held) + ", is not one the throw allows",
-       [&](Plan&, PlanTarget& t) { t.suture[0].driver_grasp = (drive.held.grasp + 1) % 148; }},
+       [&](Plan&, std::vector<ThrowGoal>& t) { t[0].driver_grasp = (drive.held.grasp + 1) % 148; }},
       {"its tip handoff is not from the driver to the puller",
-       [](Plan& p, PlanTarget&) { motionOf(p, Motion::Type::kTipHandoff).giver.grasp += 1; }},
+       [](Plan& p, std::vector<ThrowGoal>&) {
+         motionOf(p, Motion::Type::kTipHandoff).giver.grasp += 1;
+       }},
       {"the plan's throws are out of order",
-       [](Plan& p, PlanTarget&) { p.motions.front().throw_number = 2; }},
+       [](Plan& p, std::vector<ThrowGoal>&) { p.motions.front().throw_number = 2; }},
       {"not one drive, tip handoff and pull for each of the suture's 2 throws",
-       [](Plan&, PlanTarget& t) { t.suture.push_back(t.suture.front()); }},
+       [](Plan&, std::vector<ThrowGoal>& t) { t.push_back(t.front()); }},
       {"is not a drive, a tip handoff and a pull, in that order",
-       [](Plan& p, PlanTarget&) {
+       [](Plan& p, std::vector<ThrowGoal>&) {
          Motion& tip = motionOf(p, Motion::Type::kTipHandoff);
          motionOf(p, Motion::Type::kPull).type = Motion::Type::kTipHandoff;
          tip.type = Motion::Type::kPull;
@@ -359,9 +389,9 @@ TEST_F(SutureTest, ThePlanCheckerHoldsEveryThrowToItsGoal) {
   };
   for (const Edit& e : edits) {
     Plan plan = *one_->plan;
-    PlanTarget target = one_->target;
-    e.edit(plan, target);
-    const PlanCheck c = checkPlanTarget(world(), plan, target);
+    std::vector<ThrowGoal> throws = sutureOf(oneThrow()).throws;
+    e.edit(plan, throws);
+    const PlanCheck c = checkAgainst(plan, &throws);
     EXPECT_FALSE(c.ok) << e.says;
     EXPECT_TRUE(says(c.failures, e.says))
         << e.says << ": " << (c.failures.empty() ? "" : c.failures.front());
@@ -369,24 +399,24 @@ TEST_F(SutureTest, ThePlanCheckerHoldsEveryThrowToItsGoal) {
 }
 
 TEST_F(SutureTest, TheLiftMayLeaveTheCircleButNeverEnterThePad) {
-  const ThrowChoice& c = one_->suture->choices.front();
+  const ThrowChoice& c = onePlanning().choices.front();
   const HeldBy puller = c.chosen().puller.held;
   std::vector<WorldSample> samples;
   ASSERT_EQ(MotionPrimitives(world()).pull(*c.drive, puller, &samples), MotionFailure::kNone);
   WorldSample lifted = samples.back();
   ASSERT_TRUE(lifted.lifting);
-  ASSERT_TRUE(world().check(lifted).ok()) << world().check(lifted).describe();
+  ASSERT_TRUE(world().check(query(), lifted).ok()) << world().check(query(), lifted).describe();
   // 4 mm lower (every point was 2.5 mm above): part of the needle in the pad, off the circle.
   lifted.needle.translation() -= 0.004 * c.drive->normal();
   const IkResult ik = world().holdingJoints(puller.arm, lifted.needle, puller.grasp);
   ASSERT_TRUE(ik.ok());
   lifted.joints(puller.arm) = ik.q;
-  const SampleCheck in = world().check(lifted);
+  const SampleCheck in = world().check(query(), lifted);
   EXPECT_EQ(in.fault, Fault::kInTissue);
   EXPECT_NE(in.describe().find("enters the tissue pad"), std::string::npos) << in.describe();
   // Not lifting, the same instant is off the drive's circle.
   lifted.lifting = false;
-  EXPECT_EQ(world().check(lifted).fault, Fault::kOffDrive);
+  EXPECT_EQ(world().check(query(), lifted).fault, Fault::kOffDrive);
 }
 
 TEST_F(SutureTest, TwoGrippersOnOneSectorAreCaughtInExecution) {
@@ -398,8 +428,8 @@ TEST_F(SutureTest, TwoGrippersOnOneSectorAreCaughtInExecution) {
   while (world().grasps.sector(same) != driver_sector || same == tip.giver.grasp) ++same;
   for (TrajectorySample& s : tip.trajectory)
     if (s.graspOf(puller) >= 0 && s.graspOf(tip.giver.arm) >= 0) s.graspOf(puller) = same;
-  EXPECT_FALSE(checkPlan(world(), plan).ok);
-  const Verdict v = execute(plan, one_->goal);
+  EXPECT_FALSE(checkPlan(world(), query(), plan).ok);
+  const Verdict v = execute(plan, one_->goal).v;
   EXPECT_FALSE(v.verified);
   EXPECT_TRUE(says(v.failures, "two grippers hold one arc sector")) << v.failures.front();
 }
@@ -419,7 +449,7 @@ TEST_F(SutureTest, APlanFileKeepsItsThrowsAndRefusesBadOnes) {
     EXPECT_EQ(a.stitch.entry, b.stitch.entry) << i;
     EXPECT_EQ(a.giver, b.giver) << i;
   }
-  EXPECT_TRUE(checkPlanTarget(world(), back, one_->target).ok);
+  EXPECT_TRUE(checkAgainst(back).ok);
   // A motion's psi_out and throw are checked where they are read.
   size_t pull = 0;
   while (plan.motions[pull].type != Motion::Type::kPull) ++pull;

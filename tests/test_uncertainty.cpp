@@ -2,14 +2,13 @@
 
 #include <cmath>
 
-#include "benchmark/bench_runner.h"
-#include "benchmark/stitch_bench.h"
 #include "grasps/grasp_capture.h"
 #include "io/paths.h"
-#include "io/problem_file.h"
 #include "pipeline/pipeline.h"
 #include "scene_fixture.h"
-#include "uncertainty/grasp_noise.h"
+#include "tasks/goals.h"
+#include "tasks/stitch/stitch_task.h"
+#include "simulation/grasp_noise.h"
 #include "world/problem_generator.h"
 
 namespace nr {
@@ -83,17 +82,21 @@ TEST(NoiseDraws, AreTheSameForOneSeedAndDifferForAnother) {
   s.on = true;
   s.grasp_mm = 0.5;
   s.grasp_deg = 2.5;
-  NoiseDraws a(s, 7), b(s, 7), c(s, 8);
+  ClosureDraws a(s, 7), b(s, 7), c(s, 8);
+  ObservationDraws oa(s, 7), ob(s, 7);
   for (int i = 0; i < 5; ++i) {
     const auto da = a.closure(i, false), db = b.closure(i, false), dc = c.closure(i, false);
     EXPECT_EQ(da, db);
     EXPECT_NE(da, dc);
-    EXPECT_EQ(a.observation(), b.observation());
+    EXPECT_EQ(oa.observation(), ob.observation());
   }
-  // The world's draws do not depend on how often the observer drew.
-  NoiseDraws d(s, 7), e(s, 7);
-  for (int i = 0; i < 3; ++i) d.observation();
-  EXPECT_EQ(d.closure(0, false), e.closure(0, false));
+  // The two streams of one seed share no draws: with the same spread for both, one stream's
+  // draws would repeat the other's.
+  s.observe_mm = s.grasp_mm;
+  s.observe_deg = s.grasp_deg;
+  ClosureDraws d(s, 7);
+  ObservationDraws e(s, 7);
+  for (int i = 0; i < 3; ++i) EXPECT_NE(d.closure(i, false), e.observation());
 }
 
 TEST(NoiseSettings, RefuseWhatTheFlagsCannotMean) {
@@ -121,7 +124,7 @@ class UnderNoise : public SceneFixture {
   PipelineRun runPaperExample(const NoiseSettings& noise, const PipelineHooks& hooks = {}) {
     Pipeline pipeline(ctx(), PlannerConfig::defaults());
     pipeline.setNoise(noise);
-    return pipeline.run(loadProblem(defaultProblemPath(), ctx().grasps.size()), "s", hooks);
+    return pipeline.run(readProblem(defaultProblemPath()), "s", hooks);
   }
   static NoiseSettings perturbation(bool closed_loop) {
     NoiseSettings s;
@@ -213,11 +216,11 @@ TEST_F(UnderNoise, GraspNoiseClosedLoopEndsInTheGoalGraspAndReportsWhatItDid) {
   EXPECT_LE(r.uncertainty->final_grasp_error_mm, 1.0);
   EXPECT_GT(r.uncertainty->max_belief_error_mm, 0);
   const Report rep = r.report();
-  ASSERT_TRUE(rep.uncertainty.has_value());
+  ASSERT_TRUE(rep.section("uncertainty"));
   // Noise off: no section, and the report is the one without the model.
   const PipelineRun off = runPaperExample(NoiseSettings{});
   EXPECT_FALSE(off.uncertainty.has_value());
-  EXPECT_FALSE(off.report().uncertainty.has_value());
+  EXPECT_FALSE(off.report().section("uncertainty"));
 }
 
 // regrasp-bench --stitch's trial 15 (seed 1): the last handoff ends at the pre-drive pose, so
@@ -225,8 +228,7 @@ TEST_F(UnderNoise, GraspNoiseClosedLoopEndsInTheGoalGraspAndReportsWhatItDid) {
 // stitch checks must judge the drive that ran, once.
 TEST(UnderNoiseStitch, ADriveMadeForTheBelievedGraspReplacesThePlannedOne) {
   const World world(SceneModel::load(sutureScenePath()), GraspSet::paper());
-  Problem problem = ProblemGenerator(world, BenchRunner::problemSeed(1, 0, 15))
-                        .generateStitch(StitchDrawParams{});
+  Problem problem = drawStitch(world, ProblemGenerator::trialSeed(1, 0, 15));
   problem.file = "stitch trial 15";
   NoiseSettings s;
   s.on = true;
@@ -238,10 +240,11 @@ TEST(UnderNoiseStitch, ADriveMadeForTheBelievedGraspReplacesThePlannedOne) {
   ASSERT_TRUE(r.verdict.has_value());
   ASSERT_TRUE(r.uncertainty.has_value());
   EXPECT_GE(r.uncertainty->replans, 1);
-  EXPECT_EQ(r.verdict->throws.size(), 1u);
+  const std::vector<DriveMeasure> drives = dynamic_cast<const StitchRun&>(*r.task).measured();
+  EXPECT_EQ(drives.size(), 1u);
   EXPECT_TRUE(r.verified()) << r.firstFailure();
-  EXPECT_LE(r.verdict->entry_error_mm, 1.0);
-  EXPECT_LE(r.verdict->exit_error_mm, 1.0);
+  EXPECT_LE(drives.front().entry_error_mm, 1.0);
+  EXPECT_LE(drives.front().exit_error_mm, 1.0);
 }
 
 }  // namespace

@@ -14,11 +14,11 @@
 #include <sstream>
 
 #include "io/paths.h"
-#include "io/problem_file.h"
 #include "pipeline/pipeline.h"
 #include "read_file.h"
 #include "rendering/offscreen_renderer.h"
 #include "rendering/video_encoder.h"
+#include "tasks/goals.h"
 
 namespace nr {
 namespace {
@@ -51,7 +51,7 @@ TEST(KeyFrames, EveryEndoscopeKeyFrameShowsTheNeedleAndEachHandoffHasABothHoldFr
       if (id >= 0 && scene->isNeedleGeom(id)) ++n;
     seen.emplace_back(label, n);
   };
-  const PipelineRun run = pipeline.run(loadProblem(defaultProblemPath(), 148), "s", hooks);
+  const PipelineRun run = pipeline.run(readProblem(defaultProblemPath()), "s", hooks);
   ASSERT_TRUE(run.verified()) << run.firstFailure();
   int both_hold = 0;
   for (const auto& [label, n] : seen) {

@@ -9,10 +9,10 @@
 #include <tuple>
 #include <vector>
 
+#include "motion/motion_check.h"
+#include "motion/motion_primitives.h"
+#include "plan_check/plan_checker.h"
 #include "scene_fixture.h"
-#include "world/motion_check.h"
-#include "world/motion_primitives.h"
-#include "world/plan_checker.h"
 
 namespace nr {
 namespace {
@@ -32,21 +32,21 @@ class WorldTest : public SceneFixture {
 
 TEST_F(WorldTest, CheckRefusesEachBrokenRuleWithItsFault) {
   const WorldSample good = held(reference());
-  ASSERT_TRUE(ctx().check(good).ok()) << ctx().check(good, true).describe();
+  ASSERT_TRUE(ctx().check(query(), good).ok()) << ctx().check(query(), good, true).describe();
 
   WorldSample nobody = good;
   nobody.grasp[0] = -1;
-  EXPECT_EQ(ctx().check(nobody).fault, Fault::kNoHolder);
+  EXPECT_EQ(ctx().check(query(), nobody).fault, Fault::kNoHolder);
 
   WorldSample past = good;
   past.q[1][4] = 2.0;  // the resting arm's wrist pitch past 1.57
-  const SampleCheck limits = ctx().check(past, true);
+  const SampleCheck limits = ctx().check(query(), past, true);
   EXPECT_EQ(limits.fault, Fault::kJointLimits);
   EXPECT_NE(limits.describe().find("PSM2 joint wrist_pitch"), std::string::npos);
 
   WorldSample moved = good;
   moved.needle.translation().x() += 1e-4;  // 0.1 mm off where the holder puts it
-  EXPECT_EQ(ctx().check(moved).fault, Fault::kHoldersDisagree);
+  EXPECT_EQ(ctx().check(query(), moved).fault, Fault::kHoldersDisagree);
 
   // Both arms holding in one sector (147 and 0 are both in sector 0), at a pose both reach.
   ASSERT_EQ(ctx().grasps.sector(0), ctx().grasps.sector(147));
@@ -59,18 +59,18 @@ TEST_F(WorldTest, CheckRefusesEachBrokenRuleWithItsFault) {
     both.q[1] = ik.q;
     both.grasp[1] = 0;
     found = true;
-    EXPECT_EQ(ctx().check(both).fault, Fault::kSameSector);
+    EXPECT_EQ(ctx().check(query(), both).fault, Fault::kSameSector);
   }
   EXPECT_TRUE(found);
 
   // Outside the view: the needle held far to the side, straight up from PSM1's RCM.
   Joints up = PsmKinematics::home();
   up[2] = 0.06;
-  EXPECT_EQ(ctx().check(held(up)).fault, Fault::kOutOfView);
+  EXPECT_EQ(ctx().check(query(), held(up)).fault, Fault::kOutOfView);
 
   Joints into_scope;
   into_scope << -0.2, 0.6, 0.2, 0, 0, 0;
-  const SampleCheck hit = ctx().check(held(into_scope), true);
+  const SampleCheck hit = ctx().check(query(), held(into_scope), true);
   EXPECT_EQ(hit.fault, Fault::kCollision);
   EXPECT_NE(hit.describe().find("endoscope_column"), std::string::npos) << hit.describe();
 }
@@ -78,15 +78,15 @@ TEST_F(WorldTest, CheckRefusesEachBrokenRuleWithItsFault) {
 TEST_F(WorldTest, CheckStateFindsTheJointsOrSaysWhyNot) {
   WorldSample at;
   const Pose p = ctx().needleFromJoints(1, reference(), 147);
-  ASSERT_TRUE(ctx().checkState(p, {1, 147}, false, &at).ok());
+  ASSERT_TRUE(ctx().checkState(query(), p, {1, 147}, false, &at).ok());
   EXPECT_LT((at.q[0] - reference()).norm(), 1e-8);
   EXPECT_EQ(at.q[1], PsmKinematics::home()) << "the other arm rests at home";
   Pose far = p;
   far.translation() << 0, 0, -0.5;
-  const SampleCheck c = ctx().checkState(far, {1, 147}, true);
+  const SampleCheck c = ctx().checkState(query(), far, {1, 147}, true);
   EXPECT_EQ(c.fault, Fault::kUnreachable);
-  EXPECT_EQ(ctx().checkState(p, {3, 147}).fault, Fault::kBadHolder);
-  EXPECT_EQ(ctx().checkState(p, {1, 148}).fault, Fault::kBadHolder);
+  EXPECT_EQ(ctx().checkState(query(), p, {3, 147}).fault, Fault::kBadHolder);
+  EXPECT_EQ(ctx().checkState(query(), p, {1, 148}).fault, Fault::kBadHolder);
 }
 
 // Points tracked along a step: each collision geom's centre and the ends of its long axis.
@@ -158,7 +158,7 @@ struct HiddenCrossing {
 };
 HiddenCrossing findHiddenCrossing(const World& world, const WorldSample& holding) {
   std::mt19937 rng(17);
-  SceneQuery& query = world.queries.local();
+  SceneQuery query(world.scene);
   auto with = [&](const Joints& q2) {
     WorldSample s = holding;
     s.q[1] = q2;
@@ -175,7 +175,7 @@ HiddenCrossing findHiddenCrossing(const World& world, const WorldSample& holding
       qa[j] -= 0.125;
       qb[j] += 0.125;
       const WorldSample a = with(qa), b = with(qb);
-      if (world.check(a).ok() && world.check(b).ok()) return HiddenCrossing{a, b};
+      if (world.check(query, a).ok() && world.check(query, b).ok()) return HiddenCrossing{a, b};
     }
   }
   return {};
@@ -183,10 +183,11 @@ HiddenCrossing findHiddenCrossing(const World& world, const WorldSample& holding
 
 TEST_F(WorldTest, AStepThroughTheEndoscopeIsCaughtBetweenValidSamples) {
   const HiddenCrossing x = findHiddenCrossing(ctx(), held(reference()));
-  ASSERT_TRUE(ctx().check(x.a).ok() && ctx().check(x.b).ok()) << "no such step found";
+  ASSERT_TRUE(ctx().check(query(), x.a).ok() && ctx().check(query(), x.b).ok())
+      << "no such step found";
 
   // As a motion the planner would check.
-  const MotionCheck motion = checkMotion(ctx(), {x.a, x.b}, true);
+  const MotionCheck motion = checkMotion(ctx(), query(), {x.a, x.b}, true);
   EXPECT_FALSE(motion.ok);
   EXPECT_TRUE(motion.inside);
   EXPECT_NE(motion.why.describe().find("endoscope_column"), std::string::npos)
@@ -206,7 +207,7 @@ TEST_F(WorldTest, AStepThroughTheEndoscopeIsCaughtBetweenValidSamples) {
   plan.motions.push_back(m);
   PlanCheckTolerances tol;
   tol.max_joint_step_rad = 0.3;  // let this one long step through the jump guard
-  const PlanCheck check = checkPlan(ctx(), plan, tol);
+  const PlanCheck check = checkPlan(ctx(), query(), plan, tol);
   ASSERT_FALSE(check.ok);
   ASSERT_EQ(check.failures.size(), 1u) << "the samples themselves are valid";
   EXPECT_NE(check.failures[0].find("inside the step"), std::string::npos) << check.failures[0];
@@ -505,7 +506,7 @@ TEST_F(WorldTest, ApproachOfPartsOnOneArmBoundsTheirRelativeTravel) {
 TEST_F(WorldTest, MotionCheckNeverPassesWhatADenseCheckRefuses) {
   std::mt19937 rng(31);
   const MotionPrimitives mp(ctx());
-  SceneQuery& query = ctx().queries.local();
+  SceneQuery& scratch = query();
   int motions = 0, passed = 0, refused_by_both = 0;
   long fast_queries = 0, dense_queries = 0;
   std::uniform_int_distribution<int> grasp(0, 146);
@@ -513,7 +514,7 @@ TEST_F(WorldTest, MotionCheckNeverPassesWhatADenseCheckRefuses) {
     const Joints q = PsmKinematics::uniformWithinLimits(rng);
     const HeldBy h{1 + static_cast<int>(rng() % 2), grasp(rng)};
     const Pose p = ctx().needleFromJoints(h.arm, q, h.grasp);
-    if (!ctx().checkState(p, h).ok()) continue;
+    if (!ctx().checkState(scratch, p, h).ok()) continue;
     std::vector<WorldSample> s;
     if (rng() % 2) {
       Pose to = p;
@@ -526,20 +527,20 @@ TEST_F(WorldTest, MotionCheckNeverPassesWhatADenseCheckRefuses) {
       if (mp.handoff(p, h, r, &s) != MotionFailure::kNone) continue;
     }
     ++motions;
-    const long q0 = query.queries();
-    const MotionCheck fast = checkMotion(ctx(), query, s);
-    fast_queries += query.queries() - q0;
+    const long q0 = scratch.queries();
+    const MotionCheck fast = checkMotion(ctx(), scratch, s);
+    fast_queries += scratch.queries() - q0;
     bool dense = true;
-    const long q1 = query.queries();
+    const long q1 = scratch.queries();
     for (size_t i = 0; i < s.size() && dense; ++i) {
-      dense = ctx().check(query, s[i]).ok();
+      dense = ctx().check(scratch, s[i]).ok();
       for (int k = 1; k < 20 && dense && i + 1 < s.size(); ++k)
         dense = ctx()
-                    .check(query, between(ctx(), s[i], s[i + 1], k / 20.0), false,
+                    .check(scratch, between(ctx(), s[i], s[i + 1], k / 20.0), false,
                            0.5 * SceneModel::kPlanningClearance)
                     .ok();
     }
-    dense_queries += query.queries() - q1;
+    dense_queries += scratch.queries() - q1;
     if (fast.ok) {
       ++passed;
       ASSERT_TRUE(dense) << "motion " << motions << " passed but a dense check refuses it";

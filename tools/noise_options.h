@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "uncertainty/grasp_noise.h"
+#include "simulation/grasp_noise.h"
 
 namespace nr {
 

@@ -1,58 +1,42 @@
 // regrasp-bench: the paper's Table IV on seeded random problems, for the paper's settings and
-// the project's default side by side, with an OMPL benchmark log, a results JSON and a figure.
+// the project's default side by side, with an OMPL benchmark log, a results JSON and a figure;
+// and the stitch and running-suture benchmarks. Which task's benchmark runs is the flags'
+// choice; the task says what applies, runs its trials through the pipeline and writes its files.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
-#include <chrono>
-#include <ctime>
-#include <fstream>
-#include <iomanip>
 #include <iostream>
-#include <sstream>
 
-#include "benchmark/bench_report.h"
-#include "benchmark/bench_runner.h"
-#include "benchmark/noise_sweep.h"
-#include "benchmark/regrasp_bench_run.h"
-#include "benchmark/stitch_bench.h"
-#include "benchmark/suture_bench.h"
+#include "benchmark/bench_options.h"
+#include "benchmark/trial_runner.h"
 #include "core/input_error.h"
 #include "core/run_errors.h"
 #include "io/atomic_file.h"
-#include "io/bench_file.h"
 #include "io/paths.h"
 #include "noise_options.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/run_signals.h"
+#include "tasks/suture/suture_goal.h"
+#include "tasks/tasks.h"
 
 using namespace nr;
 
 namespace {
 
-void drawProgress(int done, int total, const char* what) {
+void drawProgress(int done, int total) {
   const int w = 40, filled = w * done / total;
   std::cerr << "\r[" << std::string(static_cast<size_t>(filled), '#')
             << std::string(static_cast<size_t>(w - filled), ' ') << "] " << done << "/" << total
-            << " " << what << std::flush;
+            << " trials" << std::flush;
 }
 
-// A stopped benchmark prints what it finished but writes none of its files: each of them holds
-// the previous complete run or this one, never a part.
-bool stoppedBeforeWriting() {
-  if (!stopRequested()) return false;
-  std::cerr << "interrupted: the finished trials are printed; no output file was written (the "
-               "previous ones are kept)\n";
-  return true;
-}
-
-// The regrasp run's own options, and the stitch and suture benchmarks'.
-struct Options : RegraspBenchOptions {
+// The benchmark's options as the flags give them, and which task's benchmark runs.
+struct Options : BenchOptions {
   std::string write_dir;
   bool stitch = false, suture = false;
   NoiseFlags noise;
   std::string noise_sweep;
   bool noise_sweep_given = false;
-  std::vector<double> levels;
 };
 
 void addOptions(CLI::App& app, Options& o) {
@@ -95,7 +79,7 @@ void addOptions(CLI::App& app, Options& o) {
                "random running sutures on the tissue pad from random starts: per throw choose "
                "driver and puller, regrasp, drive, tip handoff, pull (wound midpoint within 15 mm "
                "of the pad centre, throws 4-8 mm apart, bites 8-12 mm)");
-  app.add_option("--throws", o.throws, "throws per suture, with --suture")
+  app.add_option("--throws", o.s.throws, "throws per suture, with --suture")
       ->capture_default_str()
       ->check(CLI::Range(1, kMaxThrows));
 }
@@ -104,12 +88,12 @@ void addOptions(CLI::App& app, Options& o) {
 void checkNoise(Options& o) {
   BenchSettings& s = o.s;
   if (o.noise_sweep_given) {
-    o.levels = parseNoiseLevels(o.noise_sweep);
+    o.noise_levels = parseNoiseLevels(o.noise_sweep);
     for (const auto& [flag, given] :
          {std::make_pair("--grasp-noise", o.noise.grasp_noise.has_value()),
           std::make_pair("--grasp-perturbation", o.noise.perturbation_rad.has_value()),
-          std::make_pair("--open-loop", o.noise.open_loop), std::make_pair("--stitch", o.stitch),
-          std::make_pair("--suture", o.suture), std::make_pair("--ompl-log", !o.ompl_log.empty()),
+          std::make_pair("--open-loop", o.noise.open_loop),
+          std::make_pair("--ompl-log", !o.ompl_log.empty()),
           std::make_pair("--config both", o.config == "both")})
       if (given) throw InputError(flag, "", "does not apply with --noise-sweep");
     // The sweep sets the grasp noise; the observation noise and the seed are the flags'.
@@ -123,31 +107,30 @@ void checkNoise(Options& o) {
   if (s.noise.on && !s.execute)
     throw InputError(o.noise.grasp_noise ? "--grasp-noise" : "--grasp-perturbation", "",
                      "needs --execute (the noise is in execution)");
-  if (s.noise.on && o.suture)
-    throw InputError("--suture", "", "does not run under the grasp-error model");
+}
+
+// The flags a task's benchmark may refuse, as given.
+std::vector<std::string> givenFlags(const CLI::App& app, const Options& o) {
+  std::vector<std::string> given;
+  for (const auto& [flag, yes] : {std::make_pair("--problems", !o.given_dir.empty()),
+                                  std::make_pair("--ompl-log", !o.ompl_log.empty()),
+                                  std::make_pair("--plot", !o.plot.empty()),
+                                  std::make_pair("--config both", o.config == "both"),
+                                  std::make_pair("--handoffs", app.count("--handoffs") > 0),
+                                  std::make_pair("--noise-sweep", o.noise_sweep_given)})
+    if (yes) given.push_back(flag);
+  return given;
 }
 
 // Everything that can be refused is refused here, before the first trial: outputs that cannot
 // be written among it.
-void checkOptions(const CLI::App& app, Options& o) {
-  o.noise_sweep_given = app.count("--noise-sweep") > 0;
-  if (o.stitch && o.suture) throw InputError("--stitch", "", "does not apply with --suture");
-  if (app.count("--throws") > 0 && !o.suture)
-    throw InputError("--throws", "", "applies only with --suture");
+void checkOptions(const CLI::App& app, Options& o, const Task& task) {
   if (app.count("--throws") > 0 && !o.given_dir.empty())
     throw InputError("--throws", "", "does not apply with --problems (the files give the throws)");
-  if (o.stitch || o.suture) {
-    const char* mode = o.stitch ? "--stitch" : "--suture";
-    for (const auto& [flag, given] :
-         {std::make_pair("--problems", o.stitch && !o.given_dir.empty()),
-          std::make_pair("--ompl-log", !o.ompl_log.empty()),
-          std::make_pair("--plot", !o.plot.empty()),
-          std::make_pair("--config both", o.config == "both"),
-          std::make_pair("--handoffs", app.count("--handoffs") > 0)})
-      if (given) throw InputError(flag, "", std::string("does not apply with ") + mode);
-  }
-  BenchSettings& s = o.s;
+  o.given = givenFlags(app, o);
   checkNoise(o);
+  task.bench(o)->check(o);
+  BenchSettings& s = o.s;
   if (!validTimeLimit(s.time_limit_s)) throw InputError("--time-limit", "", kTimeLimitRule);
   s.cases = parseHandoffCases(o.handoffs);
   s.write_problems_dir = o.write_dir;
@@ -155,8 +138,7 @@ void checkOptions(const CLI::App& app, Options& o) {
   if (!o.given_dir.empty()) {
     if (!o.write_dir.empty())
       throw InputError("--write-problems", "", "cannot be used with --problems");
-    s.problems = loadProblemFolder(o.given_dir, GraspSet::paper().size(),
-                                   o.suture ? ProblemKind::kSuture : ProblemKind::kRegrasp);
+    s.problems = loadProblemFolder(o.given_dir, task);
   }
   for (const auto& [flag, f] :
        {std::make_pair("--out", o.out), std::make_pair("--ompl-log", o.ompl_log),
@@ -171,87 +153,34 @@ void checkOptions(const CLI::App& app, Options& o) {
   }
 }
 
-// regrasp-bench --stitch: the stitch benchmark in the suture scene.
-int runStitches(const Options& o) {
-  const BenchSettings& s = o.s;
-  World world(SceneModel::load(sutureScenePath()), GraspSet::paper());
-  const std::string machine = machineDescription();
-  const bool tty = isatty(2);
-  const std::vector<StitchTrialResult> results =
-      runStitchTrials(world, s, StitchDrawParams{}, stopRequested(), [&](int done, int total) {
-        if (tty) drawProgress(done, total, "stitches");
-      });
-  if (tty) std::cerr << "\n";
-  printStitchRun(std::cout, o, sutureScenePath(), machine, results);
-  if (stoppedBeforeWriting()) throw Interrupted();
-  writeStitchRun(o, machine, results);
-  return 0;
-}
-
-// regrasp-bench --suture: the running-suture benchmark in the suture scene (or the given
-// problems' scene).
-int runSutures(const Options& o) {
-  const BenchSettings& s = o.s;
-  const std::string scene = s.problems.empty() ? sutureScenePath() : s.problems.front().scene;
+// The task's benchmark, from its settings to its printed summary and files.
+int runBench(Options& o, const Task& task) {
+  const std::string scene = o.s.problems.empty() ? task.defaultScene() : o.s.problems.front().scene;
   World world(SceneModel::load(scene), GraspSet::paper());
-  const std::string machine = machineDescription();
+  o.scene = scene;
+  o.machine = machineDescription();
+  const std::unique_ptr<Bench> bench = task.bench(o);
+  bench->begin(world);
   const bool tty = isatty(2);
-  SutureDrawParams draw;
-  draw.throws = o.throws;
-  const std::vector<SutureTrialResult> results =
-      runSutureTrials(world, s, draw, stopRequested(), [&](int done, int total) {
-        if (tty) drawProgress(done, total, "sutures");
-      });
+  const TrialRunner runner = [&](const BenchSettings& s, int part, int parts) {
+    const std::vector<size_t> which = allTrials(world, task, s);
+    const int before = part * static_cast<int>(which.size());
+    return runTrials(world, task, s, which, stopRequested(), [&](int done, int total) {
+      if (tty) drawProgress(before + done, total * parts);
+    });
+  };
+  bench->run(runner, stopRequested());
   if (tty) std::cerr << "\n";
-  printSutureRun(std::cout, o, scene, machine, results);
-  if (stoppedBeforeWriting()) throw Interrupted();
-  writeSutureRun(o, machine, results);
+  bench->print(std::cout);
+  // A stopped benchmark prints what it finished but writes none of its files: each of them
+  // holds the previous complete run or this one, never a part.
+  if (stopRequested()) {
+    std::cerr << "interrupted: the finished trials are printed; no output file was written (the "
+                 "previous ones are kept)\n";
+    throw Interrupted();
+  }
+  bench->write();
   return 0;
-}
-
-// regrasp-bench --noise-sweep: every level closed-loop and open-loop on the same problems.
-int runSweep(const Options& o) {
-  const BenchSettings& s = o.s;
-  auto scene = SceneModel::load(s.problems.empty() ? defaultScenePath() : s.problems.front().scene);
-  World world(scene, GraspSet::paper());
-  const bool tty = isatty(2);
-  const std::vector<NoiseSweepEntry> sweep =
-      runNoiseSweep(world, s, o.levels, stopRequested(), [&](int done, int total) {
-        if (tty) drawProgress(done, total, "trials");
-      });
-  if (tty) std::cerr << "\n";
-  std::cout << "machine: " << machineDescription() << "\n";
-  printNoiseSweep(std::cout, sweep);
-  if (stoppedBeforeWriting()) throw Interrupted();
-  BenchRunInfo info;
-  info.configs = o.config;
-  info.seed = s.seed;
-  info.machine = machineDescription();
-  info.problems_dir = o.given_dir;
-  info.planner_threads = o.planner_threads;
-  if (!o.out.empty())
-    writeFileAtomically(o.out,
-                        noiseSweepJson(sweep, s.noise.observe_mm, s.noise.observe_deg, info));
-  if (!o.plot.empty()) writeFileAtomically(o.plot, noiseSweepSvg(sweep));
-  return 0;
-}
-
-// The regrasp cases' trials on this machine's threads.
-RegraspRun runRegrasps(const Options& o) {
-  const BenchSettings& s = o.s;
-  auto scene = SceneModel::load(s.problems.empty() ? defaultScenePath() : s.problems.front().scene);
-  World world(scene, GraspSet::paper());
-  RegraspRun run = beginRegraspRun(world);
-  const bool tty = isatty(2);
-  const auto t0 = std::chrono::steady_clock::now();
-  BenchRunner runner(world, s);
-  std::vector<TrialResult> results = runner.run(stopRequested(), [&](int done, int total) {
-    if (tty) drawProgress(done, total, "trials");
-  });
-  if (tty) std::cerr << "\n";
-  finishRegraspRun(run, std::move(results),
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  return run;
 }
 
 int run(int argc, char** argv) {
@@ -263,15 +192,13 @@ int run(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : kExitBadInput;
   }
-  checkOptions(app, o);
-  if (o.stitch) return runStitches(o);
-  if (o.suture) return runSutures(o);
-  if (o.noise_sweep_given) return runSweep(o);
-  const RegraspRun run = runRegrasps(o);
-  printRegraspRun(std::cout, o, run);
-  if (stoppedBeforeWriting()) throw Interrupted();
-  writeRegraspRun(o, run);
-  return 0;
+  o.noise_sweep_given = app.count("--noise-sweep") > 0;
+  if (o.stitch && o.suture) throw InputError("--stitch", "", "does not apply with --suture");
+  if (app.count("--throws") > 0 && !o.suture)
+    throw InputError("--throws", "", "applies only with --suture");
+  const Task& task = taskNamed(o.stitch ? "stitch" : o.suture ? "suture" : "regrasp");
+  checkOptions(app, o, task);
+  return runBench(o, task);
 }
 
 }  // namespace

@@ -15,7 +15,6 @@
 #include "io/atomic_file.h"
 #include "io/paths.h"
 #include "io/plan_file.h"
-#include "io/problem_file.h"
 #include "io/report_file.h"
 #include "io/run_folder.h"
 #include "noise_options.h"
@@ -25,6 +24,7 @@
 #include "rendering/execution_video.h"
 #include "rendering/offscreen_renderer.h"
 #include "rendering/video_encoder.h"
+#include "tasks/goals.h"
 
 namespace fs = std::filesystem;
 using namespace nr;
@@ -155,7 +155,7 @@ struct Inputs {
 Inputs loadInputs(const Options& o) {
   Inputs in;
   if (o.plan_path.empty() || o.problem_given) {
-    in.problem = loadProblem(o.problem_path, GraspSet::paper().size());
+    in.problem = readProblem(o.problem_path);
     if (o.seed) in.problem->seed = *o.seed;
     if (o.time_limit) in.problem->time_limit_s = *o.time_limit;
   }
@@ -322,34 +322,11 @@ void RunOutputs::finish(Report& report) {
               << kVideoFps << " fps, " << encoder_->frames() / kVideoFps << " s\n";
 }
 
-void printVerdict(const Report& report, const Verdict& v) {
+void printVerdict(const Verdict& v) {
   std::cerr << "simulated " << v.sim_time_s << " s: tracking error " << v.max_tracking_error_mm
             << " mm, needle error " << v.max_needle_error_mm << " mm / " << v.max_needle_error_deg
             << " deg, final grasp error " << v.final_grasp_error_mm << " mm / "
             << v.final_grasp_error_deg << " deg\n";
-  if (report.stitch)
-    std::cerr << "stitch as executed: tip " << v.entry_error_mm << " mm from the entry, "
-              << v.exit_error_mm << " mm from the exit; needle at most " << v.max_off_circle_mm
-              << " mm off its circle in the tissue\n";
-}
-
-// A running suture's throws: who drives and pulls each, as chosen, and how each was executed.
-void printSuture(const Report& report) {
-  for (const ThrowReport& t : report.suture) {
-    std::cerr << "throw " << t.number << ": PSM" << t.driver.arm << " grasp " << t.driver.grasp
-              << " drives (margin " << t.driver.margin << "), PSM" << t.puller.arm << " grasp "
-              << t.puller.grasp << " pulls (margin " << t.puller.margin << "), tip out "
-              << t.psi_out << " rad";
-    if (t.planned) std::cerr << ", " << t.handoffs_before << " handoffs before";
-    std::cerr << "\n";
-  }
-  if (!report.execution) return;
-  for (const Verdict::Throw& w : report.execution->throws)
-    std::cerr << "throw " << w.number << " as executed: tip " << w.entry_error_mm
-              << " mm from the entry, " << w.exit_error_mm << " mm from the exit; needle at most "
-              << w.max_off_circle_mm << " mm off its circle in the drive, "
-              << w.pull_max_off_circle_mm << " mm in the pull; lowest point " << w.pulled_height_mm
-              << " mm above the pad after it" << (w.verified ? "" : " (NOT VERIFIED)") << "\n";
 }
 
 PipelineRun runPipeline(const Options& o, const Inputs& in, RunOutputs& outputs) {
@@ -361,12 +338,8 @@ PipelineRun runPipeline(const Options& o, const Inputs& in, RunOutputs& outputs)
   if (in.plan && in.problem && !noise.seed) noise.seed = in.problem->seed;
   pipeline.setNoise(noise);
   PipelineHooks hooks = outputs.hooks();
-  if (in.plan) {
-    const PlanTarget target =
-        in.problem ? pipeline.targetFor(*in.problem, *in.plan) : Pipeline::ownTarget(*in.plan);
-    hooks.planned(*in.plan);
-    return pipeline.replay(*in.plan, target, hooks, &stopRequested());
-  }
+  if (in.plan)
+    return pipeline.replay(*in.plan, in.problem ? &*in.problem : nullptr, hooks, &stopRequested());
   // Said once the problem is accepted: a refused one never reads "planning".
   hooks.validated = [](const Problem& p) {
     std::cerr << "planning (seed " << p.seed << ", limit " << p.time_limit_s << " s)...\n";
@@ -377,13 +350,7 @@ PipelineRun runPipeline(const Options& o, const Inputs& in, RunOutputs& outputs)
 int runAndReport(const Options& o, const Inputs& in, RunOutputs& outputs) {
   const PipelineRun run = runPipeline(o, in, outputs);
   Report report = run.report();
-  if (report.stitch) {
-    const StitchReport& st = *report.stitch;
-    std::cerr << "stitch: PSM" << st.chosen.arm << " grasp " << st.chosen.grasp
-              << " drives it (drive margin " << st.chosen.margin << "; " << st.candidates_feasible
-              << " of the holders allowed can)\n";
-  }
-  printSuture(report);
+  run.task->describe(run, std::cerr);
   if (!run.plan)
     report.failures.push_back("no plan found within " + std::to_string(in.problem->time_limit_s) +
                               " s");
@@ -392,7 +359,7 @@ int runAndReport(const Options& o, const Inputs& in, RunOutputs& outputs) {
     std::cerr << "no plan found within the time limit\n";
     return kExitNoPlan;
   }
-  printVerdict(report, *run.verdict);
+  printVerdict(*run.verdict);
   if (!report.failures.empty()) {
     std::cerr << "NOT VERIFIED:\n";
     for (const std::string& f : report.failures) std::cerr << "  - " << f << "\n";

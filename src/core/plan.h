@@ -2,6 +2,7 @@
 // holder) and the motions between them, each with a dense, time-stamped trajectory of both arms.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -65,6 +66,9 @@ inline int countHandoffs(const std::vector<HybridState>& path) {
   return n;
 }
 
+// A plan makes at most this many throws of a running suture (their numbers 1 .. kMaxThrows).
+inline constexpr int kMaxThrows = 8;
+
 struct Motion {
   // A running suture's throw adds a tip handoff (the other arm takes the tip that came out, the
   // needle still in the tissue) and a pull (it turns the needle on out of the tissue and lifts
@@ -102,6 +106,19 @@ struct Motion {
   }
   bool isHandoff() const { return type == Type::kHandoff || type == Type::kTipHandoff; }
 };
+
+// The middle of the stretch of a motion where both arms hold the needle: a handoff's key
+// moment (its both-holding frame). None when they never both hold.
+inline std::optional<double> bothHoldingMidpoint(const Motion& m) {
+  double first = -1, last = -1;
+  for (const TrajectorySample& s : m.trajectory)
+    if (s.grasp[0] >= 0 && s.grasp[1] >= 0) {
+      if (first < 0) first = s.t;
+      last = s.t;
+    }
+  if (first < 0) return std::nullopt;
+  return 0.5 * (first + last);
+}
 
 struct Plan {
   std::string scene;

@@ -42,10 +42,15 @@ struct GraspGrid {
 };
 
 // Where an arm whose base (remote centre of motion) is at `base`, at joints `q`, holds the
-// needle with `grasp`: the needle's pose in the world. The one definition every part uses.
+// needle with the needle in its tool tip at `needle_in_tip` (a grasp of the set, or one a
+// gripper really caught): the needle's pose in the world. The one definition every part uses.
+inline Eigen::Isometry3d heldNeedle(const Eigen::Isometry3d& base, const Joints& q,
+                                    const Eigen::Isometry3d& needle_in_tip) {
+  return base * PsmKinematics::forward(q) * needle_in_tip;
+}
 inline Eigen::Isometry3d heldNeedle(const Eigen::Isometry3d& base, const Joints& q,
                                     const Grasp& grasp) {
-  return base * PsmKinematics::forward(q) * grasp.needle_in_tip;
+  return heldNeedle(base, q, grasp.needle_in_tip);
 }
 
 class GraspSet {

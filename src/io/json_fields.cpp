@@ -169,4 +169,14 @@ json toJson(const Joints& q) {
   return a;
 }
 
+Eigen::Vector3d JsonReader::point(const json& j, const std::string& path) const {
+  const json& a = array(j, path, 3);
+  Eigen::Vector3d p;
+  for (int i = 0; i < 3; ++i)
+    p[i] = number(a[static_cast<size_t>(i)], path + "[" + std::to_string(i) + "]");
+  return p;
+}
+
+json toJson(const Eigen::Vector3d& p) { return json{p.x(), p.y(), p.z()}; }
+
 }  // namespace nr

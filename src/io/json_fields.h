@@ -35,6 +35,8 @@ class JsonReader {
                      const std::set<std::string>& known) const;
 
   Joints joints(const nlohmann::json& j, const std::string& path) const;
+  // Three finite numbers.
+  Eigen::Vector3d point(const nlohmann::json& j, const std::string& path) const;
   PoseData pose(const nlohmann::json& j, const std::string& path) const;
   [[noreturn]] void fail(const std::string& path, const std::string& reason) const {
     throw InputError(file_, path, reason);
@@ -49,5 +51,6 @@ nlohmann::json finiteOrNull(double v);
 
 nlohmann::json toJson(const PoseData& p);
 nlohmann::json toJson(const Joints& q);
+nlohmann::json toJson(const Eigen::Vector3d& p);
 
 }  // namespace nr

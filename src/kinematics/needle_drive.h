@@ -26,6 +26,12 @@ struct StitchSpec {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // the tissue surface's, outward
 };
 
+// Two stitches are one when their entries, exits and normals' directions agree within `tol_m`.
+inline bool sameStitch(const StitchSpec& a, const StitchSpec& b, double tol_m) {
+  return (a.entry - b.entry).norm() <= tol_m && (a.exit - b.exit).norm() <= tol_m &&
+         (a.normal.normalized() - b.normal.normalized()).norm() <= tol_m;
+}
+
 class NeedleDrive {
  public:
   static constexpr double kExtraDrive = 0.5;      // rad past the exit: the tip out by ~6 mm

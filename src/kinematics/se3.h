@@ -8,6 +8,10 @@ namespace nr {
 
 using Pose = Eigen::Isometry3d;
 
+// Files and messages speak degrees where people read them; the code computes in radians.
+inline constexpr double kRadToDeg = 57.295779513082320876;
+inline constexpr double kDegToRad = 0.017453292519943295769;
+
 // A pose as it appears in files and in MuJoCo's qpos: position and unit quaternion [w x y z].
 struct PoseData {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();

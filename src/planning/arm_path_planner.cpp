@@ -9,7 +9,7 @@
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 
-#include "world/motion_check.h"
+#include "motion/motion_check.h"
 
 namespace nr {
 namespace ob = ompl::base;

@@ -10,7 +10,7 @@
 #include <optional>
 #include <vector>
 
-#include "world/motion_primitives.h"
+#include "motion/motion_primitives.h"
 
 namespace nr {
 

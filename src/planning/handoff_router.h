@@ -8,9 +8,9 @@
 #include <atomic>
 #include <vector>
 
+#include "motion/motion_check.h"
+#include "motion/motion_primitives.h"
 #include "planning/motion_answers.h"
-#include "world/motion_check.h"
-#include "world/motion_primitives.h"
 
 namespace nr {
 

@@ -8,8 +8,8 @@
 
 #include "grasps/handoff_rules.h"
 #include "kinematics/se3.h"
+#include "motion/motion_primitives.h"
 #include "planning/shared_answers.h"
-#include "world/motion_primitives.h"
 
 namespace nr {
 

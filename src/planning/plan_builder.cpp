@@ -142,13 +142,8 @@ void appendTipHandoff(Plan& plan, const MotionPrimitives& mp, const NeedleDrive&
   m.held = m.receiver = puller;
   m.giver = driver;
   Motion& made = appendOnCircle(plan, mp, std::move(m), samples, HybridState{at, puller}, limits);
-  double first = -1, last = -1;
-  for (const TrajectorySample& s : made.trajectory)
-    if (s.grasp[0] >= 0 && s.grasp[1] >= 0) {
-      if (first < 0) first = s.t;
-      last = s.t;
-    }
-  if (first >= 0) made.events.emplace_back(0.5 * (first + last), "tip_handoff");
+  if (const std::optional<double> both = bothHoldingMidpoint(made))
+    made.events.emplace_back(*both, "tip_handoff");
 }
 
 void appendPull(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& drive,

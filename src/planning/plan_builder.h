@@ -4,8 +4,8 @@
 #pragma once
 
 #include "core/plan.h"
+#include "motion/motion_primitives.h"
 #include "planning/planner_config.h"
-#include "world/motion_primitives.h"
 
 namespace nr {
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/plan.h"
-#include "world/motion_primitives.h"
+#include "motion/motion_primitives.h"
 
 namespace nr {
 

@@ -11,8 +11,8 @@
 
 #include "core/cancel_token.h"
 #include "core/worker_pool.h"
-#include "world/motion_check.h"
-#include "world/motion_primitives.h"
+#include "motion/motion_check.h"
+#include "motion/motion_primitives.h"
 
 namespace nr {
 

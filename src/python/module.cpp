@@ -2,7 +2,7 @@
 #include "core/input_error.h"
 #include "planning/regrasp_planner.h"
 #include "python/py_values.h"
-#include "world/scene_model.h"
+#include "scene/scene_model.h"
 
 PYBIND11_MODULE(_core, m) {
   namespace pyb = pybind11;

@@ -5,16 +5,15 @@
 
 #include <optional>
 
-#include "benchmark/bench_runner.h"
-#include "benchmark/suture_bench.h"
 #include "core/input_error.h"
 #include "io/paths.h"
 #include "pipeline/pipeline.h"
 #include "python/py_values.h"
 #include "rendering/offscreen_renderer.h"
-#include "world/problem_generator.h"
+#include "scene/scene_query.h"
+#include "tasks/task_bench.h"
+#include "tasks/tasks.h"
 #include "world/problem_states.h"
-#include "world/scene_query.h"
 
 namespace nr::py {
 
@@ -111,10 +110,9 @@ std::shared_ptr<RunReport> executePlan(const std::optional<Problem>& problem, co
   const SceneArg scene = sceneOf(given, problem ? problem->scene : plan.scene);
   checkCamera(*scene, rec.camera);
   const Scene::Lease pipeline(*scene, PlannerConfig::defaults(), /*execute=*/true);
-  const PlanTarget target =
-      problem ? pipeline->targetFor(*problem, plan) : Pipeline::ownTarget(plan);
-  return recorded(*scene, rec,
-                  [&](const PipelineHooks& h) { return pipeline->replay(plan, target, h); });
+  return recorded(*scene, rec, [&](const PipelineHooks& h) {
+    return pipeline->replay(plan, problem ? &*problem : nullptr, h);
+  });
 }
 
 std::shared_ptr<RunReport> runProblem(const Problem& problem, std::optional<unsigned> seed,
@@ -140,48 +138,40 @@ Image renderState(const SceneArg& scene, const StateSpec& spec, const std::strin
   checkCamera(*scene, camera);
   pyb::gil_scoped_release release;
   const World& world = *scene->world;
-  const HybridState h = resolveState(world, spec, "State", "state");
+  SceneQuery query(world.scene);
+  const HybridState h = resolveState(world, query, spec, "State", "state");
   WorldSample s;
   s.needle = h.needle;
   s.graspOf(h.held.arm) = h.held.grasp;
   s.joints(h.held.arm) =
       spec.joints ? *spec.joints : world.holdingJoints(h.held.arm, h.needle, h.held.grasp).q;
-  mjData* d = mj_makeData(scene->model->model());
+  const OwnedData d = makeData(scene->model->model());
   writeSample(*scene->model, s, d->qpos);
-  mj_forward(scene->model->model(), d);
-  try {
-    Image image = renderer(*scene, size, "size")->render(d, camera);
-    mj_deleteData(d);
-    return image;
-  } catch (...) {
-    mj_deleteData(d);
-    throw;
-  }
+  mj_forward(scene->model->model(), d.get());
+  return renderer(*scene, size, "size")->render(d.get(), camera);
 }
 
-// Problem i as regrasp-bench draws trial i of the case (and --stitch, --suture theirs).
+// Problem i as regrasp-bench draws trial i of the case (and --stitch, --suture theirs): the
+// task's own trials, as its benchmark has them.
 std::vector<Problem> generateProblems(const SceneArg& scene, int handoffs, int n, unsigned seed,
                                       const std::string& kind, int throws, int first) {
   if (n < 0 || first < 0)
     throw InputError("generate_problems", n < 0 ? "n" : "first", "must not be negative");
-  if (kind == "regrasp" && (handoffs < 1 || handoffs > 3))
+  const Task& task = taskNamed(kind, "generate_problems", "kind");
+  if (handoffs < 1 || handoffs > 3)
     throw InputError("generate_problems", "handoffs", "must be 1, 2 or 3");
-  if (kind != "regrasp" && kind != "stitch" && kind != "suture")
-    throw InputError("generate_problems", "kind", "must be regrasp, stitch or suture");
-  if (kind != "regrasp" && !scene->model->tissuePad())
-    throw InputError(scene->model->path(), "kind", "the scene has no tissue_pad for a " + kind);
-  if (throws < 1 || throws > kMaxThrows)
-    throw InputError("generate_problems", "throws", "must be in [1, 8]");
+  BenchOptions o;
+  o.s.cases = {handoffs};
+  o.s.throws = throws;
+  o.s.trials = first + n;
+  o.s.seed = seed;
+  o.s.configs = {PlannerConfig::defaults()};
+  task.bench(o)->check(o);
   pyb::gil_scoped_release release;
+  const std::unique_ptr<TrialSet> trials = task.trials(*scene->world, o.s);
   std::vector<Problem> out;
   for (int i = first; i < first + n; ++i) {
-    const int c = kind == "regrasp" ? handoffs : kind == "stitch" ? 0 : kSutureCase;
-    ProblemGenerator gen(*scene->world, BenchRunner::problemSeed(seed, c, i));
-    SutureDrawParams draw;
-    draw.throws = throws;
-    out.push_back(kind == "regrasp"  ? gen.generate(handoffs)
-                  : kind == "stitch" ? gen.generateStitch()
-                                     : gen.generateSuture(draw));
+    out.push_back(trials->trial(static_cast<size_t>(i)).problem);
     out.back().scene = scene->model->path();
   }
   return out;

@@ -7,10 +7,10 @@
 #include "core/input_error.h"
 #include "grasps/grasp_set.h"
 #include "io/plan_file.h"
-#include "io/problem_file.h"
 #include "io/report_file.h"
 #include "python/py_values.h"
-#include "world/scene_model.h"
+#include "scene/scene_model.h"
+#include "tasks/goals.h"
 
 namespace nr::py {
 
@@ -21,8 +21,7 @@ const int kGrasps = static_cast<int>(GraspSet::paper().size());
 void bindProblem(pyb::module_& m) {
   pyb::class_<Problem>(m, "Problem", "A problem file: start, goal (a state, a stitch or a suture)")
       .def_static(
-          "load", [](const std::string& path) { return loadProblem(path, kGrasps); },
-          pyb::arg("path"))
+          "load", [](const std::string& path) { return readProblem(path); }, pyb::arg("path"))
       .def_static(
           "from_dict",
           [](const pyb::dict& d, const std::string& base_dir) {
@@ -30,19 +29,16 @@ void bindProblem(pyb::module_& m) {
             const std::string name =
                 base_dir.empty() ? "problem dict"
                                  : (std::filesystem::path(base_dir) / "problem dict").string();
-            return parseProblem(pythonToJson(d), name, kGrasps);
+            return readProblemText(pythonToJson(d), name);
           },
           pyb::arg("d"), pyb::arg("base_dir") = "")
-      .def("to_dict", [](const Problem& p) { return jsonToPython(problemToJson(p)); })
-      .def("save", [](const Problem& p, const std::string& path) { saveProblem(path, p); })
+      .def("to_dict", [](const Problem& p) { return jsonToPython(problemText(p)); })
+      .def("save", [](const Problem& p, const std::string& path) { writeProblem(path, p); })
       .def_readonly("file", &Problem::file)
       .def_readonly("scene", &Problem::scene)
       .def_readwrite("seed", &Problem::seed)
       .def_readwrite("time_limit", &Problem::time_limit_s)
-      .def_property_readonly("kind",
-                             [](const Problem& p) {
-                               return p.suture ? "suture" : p.stitch ? "stitch" : "regrasp";
-                             })
+      .def_property_readonly("kind", [](const Problem& p) { return std::string(p.goal->task()); })
       .def("__repr__", [](const Problem& p) {
         return "<needle_regrasp.Problem " + (p.file.empty() ? std::string("(made)") : p.file) + ">";
       });

@@ -7,7 +7,7 @@
 #include "io/plan_file.h"
 #include "io/problem_file.h"
 #include "io/report_file.h"
-#include "world/scene_model.h"
+#include "scene/scene_model.h"
 
 namespace nr::py {
 
@@ -102,6 +102,47 @@ pyb::dict traceDict(const RunReport& r) {
     d["image"] = images;
   }
   return d;
+}
+
+pyb::object valueObject(const Value& v) {
+  if (const bool* b = v.as<bool>()) return pyb::bool_(*b);
+  if (const long long* i = v.as<long long>()) return pyb::int_(*i);
+  if (const double* d = v.as<double>()) return pyb::float_(*d);
+  if (const std::string* s = v.as<std::string>()) return pyb::str(*s);
+  if (const ValueList* l = v.as<ValueList>()) {
+    pyb::list out;
+    for (const Value& e : *l) out.append(valueObject(e));
+    return std::move(out);
+  }
+  if (const Record* r = v.as<Record>()) return recordDict(*r);
+  return pyb::none();
+}
+
+pyb::dict recordDict(const Record& r) {
+  pyb::dict d;
+  for (const auto& [name, value] : r) d[name.c_str()] = valueObject(value);
+  return d;
+}
+
+Value objectValue(const pyb::handle& h) {
+  // bool before int: Python's bool is an int.
+  if (pyb::isinstance<pyb::bool_>(h)) return h.cast<bool>();
+  if (pyb::isinstance<pyb::int_>(h)) return h.cast<long long>();
+  if (pyb::isinstance<pyb::float_>(h)) return h.cast<double>();
+  if (pyb::isinstance<pyb::str>(h)) return h.cast<std::string>();
+  if (pyb::isinstance<pyb::dict>(h)) return dictRecord(h.cast<pyb::dict>());
+  if (pyb::isinstance<pyb::list>(h) || pyb::isinstance<pyb::tuple>(h)) {
+    ValueList out;
+    for (const pyb::handle& e : h) out.push_back(objectValue(e));
+    return out;
+  }
+  return {};
+}
+
+Record dictRecord(const pyb::dict& d) {
+  Record r;
+  for (const auto& [k, v] : d) r.emplace_back(k.cast<std::string>(), objectValue(v));
+  return r;
 }
 
 pyb::object jsonToPython(const std::string& text) {

@@ -16,6 +16,7 @@
 
 #include "core/plan.h"
 #include "core/problem.h"
+#include "core/record.h"
 #include "core/report.h"
 #include "pipeline/pipeline.h"
 #include "rendering/png_io.h"
@@ -84,6 +85,12 @@ pyb::array_t<uint8_t> imageArray(const Image& image);
 // holder (n,2: the grasp each arm holds, -1 none), q_target (n,2,6), jaw_target (n,2), and
 // with pictures image (n,H,W,3).
 pyb::dict traceDict(const RunReport& r);
+// A record (core/record.h) as plain Python data, and back: a record a dict, a list a list, null
+// None; numbers, flags and texts as they are.
+pyb::object valueObject(const Value& v);
+pyb::dict recordDict(const Record& r);
+Value objectValue(const pyb::handle& h);
+Record dictRecord(const pyb::dict& d);
 // A JSON text as Python objects, through the json module.
 pyb::object jsonToPython(const std::string& text);
 std::string pythonToJson(const pyb::handle& value);

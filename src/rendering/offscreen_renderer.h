@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "rendering/png_io.h"
-#include "world/scene_model.h"
+#include "scene/scene_model.h"
 
 namespace nr {
 

@@ -5,8 +5,8 @@
 // force from it.
 #pragma once
 
+#include "scene/scene_model.h"
 #include "simulation/timeline.h"
-#include "world/scene_model.h"
 
 namespace nr {
 

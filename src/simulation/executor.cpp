@@ -4,29 +4,31 @@
 #include <cstdio>
 
 #include "core/run_errors.h"
-#include "world/scene_query.h"
+#include "scene/scene_query.h"
 
 namespace nr {
 namespace {
 
 // One run as it plays: the timeline in force (the plan's, or the rest a supervisor gave), the
-// controller that tracks it, the welds, and which grasp each weld was told to hold.
-class Playback {
+// controller that tracks it, the welds, and which grasp each weld was told to hold. Under a
+// grasp-error model it also decides each closure's truth (the error model), hands each one to
+// the observer, and tells the supervisor; it is the supervisor's view of the run.
+class Playback : public RunView {
  public:
   Playback(const SceneModel& sc, mjModel* m, mjData* d, const GraspSet& grasps,
-           const std::vector<Monitor*>& monitors, FaultHook* faults, RunSupervisor* sup)
+           const std::vector<Monitor*>& monitors, const ExecutionHooks& hooks)
       : sc_(sc),
         m_(m),
         d_(d),
         grasps_(grasps),
         monitors_(monitors),
-        faults_(faults),
-        sup_(sup),
+        hooks_(hooks),
         welds_(sc, m) {}
   void start(const Plan& plan);
   // Steps to t_end (growing when a supervisor gives a longer rest), showing every step.
-  void play(const FrameHook& frames, const std::atomic<bool>* stop);
-  void finish(const FrameHook& frames);
+  void play();
+  void finish();
+  Observation look(int arm) override;
 
  private:
   StepView view() const {
@@ -35,15 +37,20 @@ class Playback {
   void follow(const Plan& plan, double t0);
   void applyGraspFlags(const TrajectorySample& s);
   void close(int arm, int grasp);
-  void ask(RunMoment moment, int arm);
+  // A closure under the grasp-error model: the grasp really caught (or a miss), observed.
+  void closeUnderNoise(int arm, int grasp);
+  // Whether no handoff of the plan in force follows the motion now playing.
+  bool lastClosure() const;
+  Observation observe(int arm, const Pose& true_grasp, bool at_closure);
+  void endMotions();
   const SceneModel& sc_;
   mjModel* m_;
   mjData* d_;
   const GraspSet& grasps_;
   const std::vector<Monitor*>& monitors_;
-  FaultHook* faults_;
-  RunSupervisor* sup_;
+  const ExecutionHooks& hooks_;
   GraspWelds welds_;
+  const Plan* plan_ = nullptr;  // in force
   Timeline tl_;
   std::unique_ptr<TrajectoryController> controller_;
   ArmCommand cmd_[2];
@@ -54,6 +61,7 @@ class Playback {
 
 void Playback::follow(const Plan& plan, double t0) {
   motions_before_ += tl_.motion_ends.size() > next_end_ ? next_end_ : tl_.motion_ends.size();
+  plan_ = &plan;
   tl_ = Timeline::of(plan, t0, motions_before_);
   controller_ = std::make_unique<TrajectoryController>(sc_, tl_);
   next_frame_ = next_end_ = 0;
@@ -63,19 +71,20 @@ void Playback::follow(const Plan& plan, double t0) {
 }
 
 void Playback::start(const Plan& plan) {
+  plan_ = &plan;
   tl_ = Timeline::of(plan);
   controller_ = std::make_unique<TrajectoryController>(sc_, tl_);
   // Start exactly on the plan: arms at the first sample, the needle where its holder puts it
-  // (the grasp it really holds, under a supervisor).
+  // (the grasp it really holds, under a grasp-error model).
   const TrajectorySample& first = tl_.samples.front();
   WorldSample s;
   static_cast<ArmsState&>(s) = first;
   const int h = first.holder();
   std::optional<Pose> held;
-  if (h != 0 && sup_) held = sup_->close(h, first.graspOf(h), true, d_);
+  if (h != 0 && hooks_.errors) held = hooks_.errors->start(grasps_[first.graspOf(h)]);
   if (h != 0)
-    s.needle = sc_.arm(h).base * PsmKinematics::forward(first.joints(h)) *
-               (held ? *held : grasps_[first.graspOf(h)].needle_in_tip);
+    s.needle = heldNeedle(sc_.arm(h).base, first.joints(h),
+                          held ? *held : grasps_[first.graspOf(h)].needle_in_tip);
   writeSample(sc_, s, d_->qpos);
   mju_zero(d_->qvel, m_->nv);
   welds_.releaseAll();
@@ -87,29 +96,48 @@ void Playback::start(const Plan& plan) {
   }
   applyGraspFlags(first);
   for (Monitor* mon : monitors_) mon->start(view());
-  if (sup_) ask(RunMoment::kStart, 0);
+  if (!held) return;
+  const Observation o = observe(h, *held, true);
+  if (hooks_.supervisor) pending_ = hooks_.supervisor->started(o, controller_->current(), d_->time);
 }
 
-void Playback::ask(RunMoment moment, int arm) {
-  const TrajectorySample* at = &controller_->current();
-  if (moment == RunMoment::kMotionEnd) {
-    // The motion's last sample, which the rest starts from.
-    const double end = tl_.motion_ends[next_end_ - 1].first;
-    const auto it = std::lower_bound(tl_.samples.begin(), tl_.samples.end(), end,
-                                     [](const TrajectorySample& s, double t) { return s.t < t; });
-    if (it != tl_.samples.end()) at = &*it;
+Observation Playback::observe(int arm, const Pose& true_grasp, bool at_closure) {
+  if (!hooks_.observer) return Observation{arm, d_->time, true, true_grasp};
+  return hooks_.observer->observe(LookAt{d_, &sc_, arm, true_grasp, at_closure});
+}
+
+Observation Playback::look(int arm) {
+  const std::optional<Pose>& held = welds_.held(arm);
+  const Pose in_tip = held ? *held
+                           : sitePose(d_, sc_.arm(arm).tip_site).inverse() *
+                                 bodyPose(d_, sc_.needleBody());
+  return observe(arm, in_tip, false);
+}
+
+bool Playback::lastClosure() const {
+  const Motion* now = tl_.motion_of[controller_->index()];
+  for (const Motion* m = now + 1; m < plan_->motions.data() + plan_->motions.size(); ++m)
+    if (m->isHandoff()) return false;
+  return true;
+}
+
+void Playback::closeUnderNoise(int arm, int grasp) {
+  const Pose in_tip =
+      sitePose(d_, sc_.arm(arm).tip_site).inverse() * bodyPose(d_, sc_.needleBody());
+  const std::optional<Pose> got = hooks_.errors->close(grasps_[grasp], in_tip, lastClosure());
+  std::optional<Observation> o;
+  if (got) {
+    welds_.hold(arm, d_, *got);
+    o = observe(arm, *got, true);
   }
-  if (const Plan* rest = sup_->next(moment, arm, *at, d_)) pending_ = rest;
+  if (!hooks_.supervisor) return;
+  pending_ = hooks_.supervisor->closed(arm, got ? Closure::kCaught : Closure::kMissed,
+                                       o ? &*o : nullptr, controller_->current(), d_->time, *this);
 }
 
 void Playback::close(int arm, int grasp) {
-  if (sup_) {
-    const std::optional<Pose> got = sup_->close(arm, grasp, false, d_);
-    if (got) welds_.hold(arm, d_, *got);
-    ask(RunMoment::kClosure, arm);
-    return;
-  }
-  const bool allowed = !faults_ || faults_->weldEngages(arm, d_->time);
+  if (hooks_.errors) return closeUnderNoise(arm, grasp);
+  const bool allowed = !hooks_.faults || hooks_.faults->weldEngages(arm, d_->time);
   if (!allowed || !welds_.engage(arm, d_, grasps_[grasp].needle_in_tip)) {
     welds_.release(arm);
     for (Monitor* mon : monitors_) mon->weldFailed(arm, d_->time);
@@ -127,9 +155,26 @@ void Playback::applyGraspFlags(const TrajectorySample& s) {
   }
 }
 
-void Playback::play(const FrameHook& frames, const std::atomic<bool>* stop) {
+// Under a grasp-error model, each motion's end settles a caught grasp and asks the supervisor.
+void Playback::endMotions() {
+  while (hooks_.errors && !pending_ && next_end_ < tl_.motion_ends.size() &&
+         d_->time >= tl_.motion_ends[next_end_].first) {
+    ++next_end_;
+    welds_.settle(d_);
+    if (!hooks_.supervisor) continue;
+    // The motion's last sample, which the rest starts from.
+    const double end = tl_.motion_ends[next_end_ - 1].first;
+    const auto it = std::lower_bound(tl_.samples.begin(), tl_.samples.end(), end,
+                                     [](const TrajectorySample& s, double t) { return s.t < t; });
+    const TrajectorySample& at = it != tl_.samples.end() ? *it : controller_->current();
+    pending_ = hooks_.supervisor->motionEnded(at, d_->time);
+  }
+}
+
+void Playback::play() {
+  const FrameHook& frames = hooks_.frames;
   while (d_->time < tl_.samples.back().t + Executor::kSettleTime) {
-    if (stop && stop->load(std::memory_order_relaxed)) throw Interrupted();
+    if (hooks_.stop && hooks_.stop->load(std::memory_order_relaxed)) throw Interrupted();
     const double t = d_->time;
     while (!pending_ && controller_->advance(t)) applyGraspFlags(controller_->current());
     if (pending_) {
@@ -137,7 +182,7 @@ void Playback::play(const FrameHook& frames, const std::atomic<bool>* stop) {
       pending_ = nullptr;
     }
     controller_->command(t, cmd_);
-    if (faults_) faults_->command(d_, sc_, controller_->current(), cmd_);
+    if (hooks_.faults) hooks_.faults->command(d_, sc_, controller_->current(), cmd_);
     controller_->apply(cmd_, m_, d_);
     mj_step(m_, d_);
     const StepView v = view();
@@ -147,22 +192,17 @@ void Playback::play(const FrameHook& frames, const std::atomic<bool>* stop) {
       frames(tl_.key_frames[next_frame_].second, d_);
       ++next_frame_;
     }
-    while (sup_ && !pending_ && next_end_ < tl_.motion_ends.size() &&
-           d_->time >= tl_.motion_ends[next_end_].first) {
-      ++next_end_;
-      welds_.settle(d_);
-      ask(RunMoment::kMotionEnd, 0);
-    }
+    endMotions();
   }
 }
 
-void Playback::finish(const FrameHook& frames) {
+void Playback::finish() {
   const StepView end = view();
   for (Monitor* mon : monitors_) mon->finish(end);
-  if (frames) {
+  if (hooks_.frames) {
     char label[32];
     std::snprintf(label, sizeof(label), "%03zu_end", motions_before_ + tl_.motion_ends.size() + 1);
-    frames(label, d_);
+    hooks_.frames(label, d_);
   }
 }
 
@@ -179,21 +219,20 @@ Executor::~Executor() {
 }
 
 double Executor::run(const Plan& plan, const GraspSet& grasps,
-                     const std::vector<Monitor*>& monitors, const FrameHook& frames,
-                     FaultHook* faults, const std::atomic<bool>* stop, RunSupervisor* supervisor) {
+                     const std::vector<Monitor*>& monitors, const ExecutionHooks& hooks) {
   bool any = false;
   for (const Motion& m : plan.motions) any = any || !m.trajectory.empty();
   if (!any) return 0;
   // A run before may have switched welds or let a fault hook change the copy.
   mj_copyModel(model_, scene_->model());
-  if (faults) faults->prepare(model_, *scene_);
+  if (hooks.faults) hooks.faults->prepare(model_, *scene_);
   mj_resetData(model_, data_);
-  Playback p(*scene_, model_, data_, supervisor ? supervisor->grasps() : grasps, monitors, faults,
-             supervisor);
+  Playback p(*scene_, model_, data_, hooks.supervisor ? hooks.supervisor->grasps() : grasps,
+             monitors, hooks);
   p.start(plan);
-  if (frames) frames("000_start", data_);
-  p.play(frames, stop);
-  p.finish(frames);
+  if (hooks.frames) hooks.frames("000_start", data_);
+  p.play();
+  p.finish();
   return data_->time;
 }
 

@@ -1,9 +1,10 @@
 // Owns running a plan in MuJoCo dynamics: the needle a free body under gravity, the arms on PD
 // position servos that track the plan (TrajectoryController), grasps as the psmN_grasp welds
 // switched when the plan says an arm starts or stops holding (GraspWelds). It plays the
-// timeline step by step and shows every step to the monitors; it judges nothing itself. With a
-// RunSupervisor, each closure takes the grasp the supervisor says (or misses), and the rest of
-// the run is what the supervisor gives at the start, after a closure or at a motion's end.
+// timeline step by step and shows every step to the monitors; it judges nothing itself. Under a
+// grasp-error model each closure takes the grasp the model says (or misses), an observer looks
+// at it, and a RunSupervisor told of it may give the rest of the run (at the start, after a
+// closure or at a motion's end).
 #pragma once
 
 #include <atomic>
@@ -14,12 +15,27 @@
 
 #include "core/plan.h"
 #include "simulation/monitor.h"
+#include "simulation/grasp_errors.h"
+#include "simulation/observer.h"
 #include "simulation/run_supervisor.h"
 
 namespace nr {
 
 // Called at the start, at the end of every motion and at the very end, with a label.
 using FrameHook = std::function<void(const std::string& label, const mjData* d)>;
+
+// What a run is executed with besides its plan and monitors, all optional: key frames, a test's
+// fault hook, a stop flag (Ctrl-C); and under a grasp-error model, the model that decides what
+// each closure really takes, the observer that looks after each, and a supervisor (a closed
+// loop) that is told of each and may give the rest of the run.
+struct ExecutionHooks {
+  FrameHook frames;
+  FaultHook* faults = nullptr;
+  const std::atomic<bool>* stop = nullptr;
+  GraspErrorModel* errors = nullptr;
+  Observer* observer = nullptr;
+  RunSupervisor* supervisor = nullptr;
+};
 
 class Executor {
  public:
@@ -29,11 +45,10 @@ class Executor {
   Executor& operator=(const Executor&) = delete;
 
   // Runs the plan and kSettleTime beyond its end (of the last rest a supervisor gave); returns
-  // the simulated time. Throws Interrupted at the first step after `*stop` is set. Under a
+  // the simulated time. Throws Interrupted at the first step after `*hooks.stop` is set. Under a
   // supervisor, its grasps() stand for `grasps`.
   double run(const Plan& plan, const GraspSet& grasps, const std::vector<Monitor*>& monitors,
-             const FrameHook& frames = {}, FaultHook* faults = nullptr,
-             const std::atomic<bool>* stop = nullptr, RunSupervisor* supervisor = nullptr);
+             const ExecutionHooks& hooks = {});
   // Simulated past the plan's end, so that the arms and the needle settle before the verdict.
   static constexpr double kSettleTime = 0.3;
   const SceneModel& scene() const { return *scene_; }

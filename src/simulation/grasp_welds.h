@@ -15,7 +15,7 @@
 #include <optional>
 
 #include "core/plan.h"
-#include "world/scene_query.h"
+#include "scene/scene_query.h"
 
 namespace nr {
 

@@ -4,12 +4,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "world/scene_query.h"
+#include "scene/scene_query.h"
 
 namespace nr {
 namespace {
-
-constexpr double kRadToDeg = 57.295779513082320876;
 
 std::string fmt(double v, int digits = 3) {
   std::ostringstream s;
@@ -25,8 +23,8 @@ void NeedleMonitor::step(const StepView& v) {
   if (h == 0) return;
   const std::optional<Pose>& caught = v.welds.held(h);
   if (caught && v.d->time < v.welds.settledAt() + kSettleS) return;
-  const Pose planned = v.scene.arm(h).base * PsmKinematics::forward(v.commandOf(h).q) *
-                       (caught ? *caught : v.grasps[v.planned.graspOf(h)].needle_in_tip);
+  const Pose planned = heldNeedle(v.scene.arm(h).base, v.commandOf(h).q,
+                                  caught ? *caught : v.grasps[v.planned.graspOf(h)].needle_in_tip);
   const Pose actual = bodyPose(v.d, v.scene.needleBody());
   const double e = translationDistance(planned, actual);
   max_rad_ = std::max(max_rad_, rotationDistance(planned, actual));
@@ -180,144 +178,21 @@ void FinalGraspMonitor::judgeAlongWire(Verdict& v) const {
 
 namespace nr {
 
-StitchMonitor::StitchMonitor(const Plan& plan, double tolerance_m, double pulled_m)
-    : tol_(tolerance_m), pulled_m_(pulled_m) {
-  addThrows(plan, 0);
-}
-
-void StitchMonitor::replanned(const Plan& rest, double t0) {
-  // A rest starts where a motion ended, at the first step past it: a drive it replaces may be
-  // due to begin at that very instant, so every drive not over by t0 gives way.
-  while (!throws_.empty() && throws_.back().drive_to > t0) throws_.pop_back();
-  addThrows(rest, t0);
-}
-
-void StitchMonitor::addThrows(const Plan& plan, double t0) {
-  bool after_bad_drive = false;
-  for (const Motion& m : plan.motions) {
-    if (!m.inTissue() || m.trajectory.empty()) continue;
-    const double from = t0 + m.trajectory.front().t, to = t0 + m.trajectory.back().t;
-    if (m.type == Motion::Type::kDrive) {
-      Throw w;
-      w.number = m.throw_number;
-      try {
-        w.drive = std::make_unique<NeedleDrive>(m.stitch, kNeedleRadius, m.psi_out);
-      } catch (const std::invalid_argument&) {
-        bad_drive_ = true;  // the plan checker says why
-        after_bad_drive = true;
-        continue;
-      }
-      after_bad_drive = false;
-      w.drive_from = from;
-      w.drive_to = to;
-      throws_.push_back(std::move(w));
-    } else if (!throws_.empty() && !after_bad_drive) {  // the throw's tip handoff and pull
-      Throw& w = throws_.back();
-      if (w.pull_to < 0) w.pull_from = from;
-      w.pull_to = to;
-      w.pulled |= m.type == Motion::Type::kPull;
-    }
-  }
-}
-
-void StitchMonitor::measureInTissue(Throw& w, const Pose& needle, const TissuePad& pad, double t) {
-  const bool driving = t <= w.drive_to;
-  if (driving) {
-    const Eigen::Vector3d tip = needle * Eigen::Vector3d(-kNeedleRadius, 0, 0);
-    w.entry = std::min(w.entry, (tip - w.drive->stitch().entry).norm());
-    w.exit = std::min(w.exit, (tip - w.drive->stitch().exit).norm());
-  }
-  // The needle's points below the surface, every 2 deg of arc (0.4 mm apart).
-  constexpr int kPoints = 91;
-  double& worst = driving ? w.off : w.pull_off;
-  double& worst_t = driving ? w.off_t : w.pull_off_t;
-  for (int i = 0; i < kPoints; ++i) {
-    const double a = NeedleDrive::kPi * i / (kPoints - 1);
-    const Eigen::Vector3d p =
-        needle * Eigen::Vector3d(kNeedleRadius * std::cos(a), kNeedleRadius * std::sin(a), 0);
-    if (pad.height(p) >= 0) continue;
-    const double off = w.drive->offCircle(p);
-    if (off > worst) {
-      worst = off;
-      worst_t = t;
-    }
-  }
-}
-
-void StitchMonitor::step(const StepView& v) {
+void TissueMonitor::step(const StepView& v) {
   const std::optional<TissuePad>& pad = v.scene.tissuePad();
-  if (!pad) return;
-  const Pose needle = bodyPose(v.d, v.scene.needleBody());
-  const double t = v.d->time;
-  for (size_t i = 0; i < throws_.size(); ++i) {
-    Throw& w = throws_[i];
-    // A stitch's last drive leaves the needle in the tissue: it may stay there to the end.
-    const bool last_open = !w.pulled && i + 1 == throws_.size();
-    const double until =
-        last_open ? std::numeric_limits<double>::infinity() : std::max(w.drive_to, w.pull_to);
-    if (w.pulled && t >= w.pull_to && std::isnan(w.pulled_height))
-      w.pulled_height = arcLowestHeight(needle, kNeedleRadius, pad->top, pad->normal);
-    if (t < w.drive_from || t > until) continue;
-    measureInTissue(w, needle, *pad, t);
-    return;
-  }
+  if (!pad || stretches_.at(v.d->time)) return;
   // Touching is entering: the wire's surface below the top plane.
-  const double depth = -pad->needleHeight(needle);
+  const double depth = -pad->needleHeight(bodyPose(v.d, v.scene.needleBody()));
   if (depth > deepest_) {
     deepest_ = depth;
-    deepest_t_ = t;
+    deepest_t_ = v.d->time;
   }
 }
 
-void StitchMonitor::judgeThrow(const Throw& w, Verdict& v) const {
-  const std::string who = w.number > 0 ? "throw " + std::to_string(w.number) + ": " : "";
-  const size_t before = v.failures.size();
-  const std::string limit = " (limit " + fmt(tol_ * 1000) + " mm)";
-  if (w.entry > tol_)
-    v.failures.push_back(who + "the needle tip misses the entry point by " + fmt(w.entry * 1000) +
-                         " mm" + limit);
-  if (w.exit > tol_)
-    v.failures.push_back(who + "the needle tip misses the exit point by " + fmt(w.exit * 1000) +
-                         " mm" + limit);
-  if (w.off > tol_)
-    v.failures.push_back(who + "the needle strays " + fmt(w.off * 1000) +
-                         " mm from its drive circle below the surface at t = " + fmt(w.off_t, 4) +
-                         " s" + limit);
-  if (w.pull_off > tol_)
-    v.failures.push_back(who + "the needle strays " + fmt(w.pull_off * 1000) +
-                         " mm from its circle below the surface while it is taken and pulled, at "
-                         "t = " +
-                         fmt(w.pull_off_t, 4) + " s" + limit);
-  const bool pulled_out = w.pulled && w.pulled_height >= pulled_m_;
-  if (w.pulled && !pulled_out)
-    v.failures.push_back(who + "the pull leaves the needle's lowest point " +
-                         fmt(w.pulled_height * 1000) + " mm above the pad (it must be out, " +
-                         fmt(pulled_m_ * 1000) + " mm above)");
-  Verdict::Throw out;
-  out.number = w.number;
-  out.entry_error_mm = w.entry * 1000;
-  out.exit_error_mm = w.exit * 1000;
-  out.max_off_circle_mm = w.off * 1000;
-  if (w.pulled) {
-    out.pull_max_off_circle_mm = w.pull_off * 1000;
-    out.pulled_height_mm = w.pulled_height * 1000;
-  }
-  out.pulled_out = pulled_out;
-  out.verified = v.failures.size() == before;
-  v.throws.push_back(out);
-}
-
-void StitchMonitor::judge(Verdict& v) const {
+void TissueMonitor::judge(Verdict& v) const {
   if (deepest_t_ >= 0)
     v.failures.push_back("the needle enters the tissue pad outside a drive (" +
                          fmt(deepest_ * 1000) + " mm deep at t = " + fmt(deepest_t_, 4) + " s)");
-  if (bad_drive_) v.failures.push_back("the plan's drive is not a stitch the needle can make");
-  for (const Throw& w : throws_) judgeThrow(w, v);
-  if (throws_.empty()) return;
-  // A stitch's errors (the first throw's), as the report's stitch section gives them.
-  v.entry_error_mm = v.throws.front().entry_error_mm;
-  v.exit_error_mm = v.throws.front().exit_error_mm;
-  v.max_off_circle_mm = v.throws.front().max_off_circle_mm;
 }
 
 }  // namespace nr

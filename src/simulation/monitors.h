@@ -13,12 +13,9 @@
 //                      0.5 mm / 1 deg, and the needle is at the goal pose, within as much
 //                      (under a grasp-error model: 1 mm along the wire and 5 deg of roll, in
 //                      the goal's sector, and the needle within 1.5 mm / 7 deg);
-//   StitchMonitor      in a scene with a tissue pad: the needle in the pad only in a drive, a
-//                      tip handoff or a pull (and after a stitch's last drive); in a drive, the
-//                      executed tip passes within 0.5 mm of the entry and the exit; no needle
-//                      point below the surface strays more than 0.5 mm from the circle; a
-//                      throw's pull leaves every point 2 mm above the pad. (Instruments
-//                      touching the pad are contacts, above.)
+//   TissueMonitor      in a scene with a tissue pad: the needle in the pad only in a drive, a
+//                      tip handoff or a pull (and after a stitch's last drive). (Instruments
+//                      touching the pad are contacts, above; what a drive must do is its task's.)
 #pragma once
 
 #include <limits>
@@ -33,6 +30,7 @@
 #include "grasps/grasp_capture.h"
 #include "grasps/handoff_rules.h"
 #include "simulation/monitor.h"
+#include "simulation/tissue_stretches.h"
 
 namespace nr {
 
@@ -148,35 +146,16 @@ class FinalGraspMonitor : public Monitor {
   Pose needle_ = Pose::Identity();
 };
 
-class StitchMonitor : public Monitor {
+class TissueMonitor : public Monitor {
  public:
-  // The plan's drives, tip handoffs and pulls (none: only the needle kept out of the pad is
-  // checked). The pull must leave every needle point `pulled_m` above the pad.
-  explicit StitchMonitor(const Plan& plan, double tolerance_m = 0.0005, double pulled_m = 0.002);
+  explicit TissueMonitor(const Plan& plan) : stretches_(plan) {}
   void step(const StepView& v) override;
-  // The throws whose drive is not over by t0 give way to the rest's.
-  void replanned(const Plan& rest, double t0) override;
+  void replanned(const Plan& rest, double t0) override { stretches_.replanned(rest, t0); }
   void judge(Verdict& v) const override;
 
  private:
-  // One throw (a stitch's drive is throw 0): its circle, when its drive, tip handoff and pull
-  // run, and what was measured.
-  struct Throw {
-    int number = 0;
-    std::unique_ptr<NeedleDrive> drive;
-    double drive_from = 0, drive_to = 0, pull_from = 0, pull_to = -1;
-    bool pulled = false;  // it has a pull (a suture's throw)
-    double entry = std::numeric_limits<double>::infinity(), exit = entry;
-    double off = 0, off_t = 0, pull_off = 0, pull_off_t = 0;
-    double pulled_height = std::numeric_limits<double>::quiet_NaN();
-  };
-  void addThrows(const Plan& plan, double t0);
-  void measureInTissue(Throw& w, const Pose& needle, const TissuePad& pad, double t);
-  void judgeThrow(const Throw& w, Verdict& v) const;
-  std::vector<Throw> throws_;
-  double tol_, pulled_m_;
-  double deepest_ = 0, deepest_t_ = -1;  // the needle in the pad outside the throws
-  bool bad_drive_ = false;
+  TissueStretches stretches_;
+  double deepest_ = 0, deepest_t_ = -1;  // the needle in the pad outside the stretches
 };
 
 }  // namespace nr

@@ -1,37 +1,44 @@
-// Owns the interface of what decides, while a run executes, how each closure of a gripper on
-// the needle comes out and what is played next: a closed loop that observes the grasp it got
-// and replans the rest (uncertainty/belief_loop.h), or an open loop that only draws the error.
-// Without one, every grasp is the planned one and the plan is played as it is.
+// Owns the interface of what decides, while a run executes under a grasp-error model, what is
+// played next: a closed loop that keeps a belief from the observations it is handed and replans
+// the rest (uncertainty/belief_loop.h). It is told of the start, of every closure (caught, with
+// the observation that followed; or missed) and of every motion's end, and never sees the
+// simulation: a RunView is all it may ask of the run (a fresh look at a holder). Without one,
+// the plan is played as it is.
 #pragma once
 
-#include <optional>
-
 #include "core/plan.h"
-#include "simulation/monitors.h"
-#include "world/scene_model.h"
+#include "grasps/grasp_set.h"
+#include "simulation/observation.h"
 
 namespace nr {
 
-// When the executor asks what to play next.
-enum class RunMoment { kStart, kClosure, kMotionEnd };
+// How a closure of a gripper on the needle came out.
+enum class Closure { kCaught, kMissed };
+
+// What a supervisor may ask of the run while it decides.
+class RunView {
+ public:
+  virtual ~RunView() = default;
+  // A fresh look at what `arm` holds (it must hold the needle).
+  virtual Observation look(int arm) = 0;
+};
 
 class RunSupervisor {
  public:
   virtual ~RunSupervisor() = default;
-  // The grasp gripper `arm` really takes as it closes aimed at grasp `aimed` (at the start: the
-  // grasp it holds, `start` true): the needle in its tool tip; none for a miss. `d` is the
-  // instant of closing, the needle where it really is.
-  virtual std::optional<Pose> close(int arm, int aimed, bool start, const mjData* d) = 0;
-  // What to play from now on: a plan whose first sample is the state commanded now (times from
-  // 0), owned by the supervisor until the run ends; null to go on as planned. Asked at the
-  // start, after every closure (`arm` the closing one) and at every motion's end (`arm` 0);
-  // `at` is the planned sample of that instant (the closing one, the motion's last).
-  virtual const Plan* next(RunMoment moment, int arm, const TrajectorySample& at,
-                           const mjData* d) = 0;
+  // Each answer is what to play from now on: a plan whose first sample is the state commanded
+  // now (times from 0), owned by the supervisor until the run ends; null to go on as planned.
+  // `at` is the planned sample of that instant; `t` the run's time.
+  //
+  // At the start, once the start holder's grasp was observed.
+  virtual const Plan* started(const Observation& o, const TrajectorySample& at, double t) = 0;
+  // After gripper `arm` closed: caught (`o` the observation that followed) or missed (`o` null).
+  virtual const Plan* closed(int arm, Closure c, const Observation* o, const TrajectorySample& at,
+                             double t, RunView& view) = 0;
+  // At a motion's end (`at` its last sample).
+  virtual const Plan* motionEnded(const TrajectorySample& at, double t) = 0;
   // The grasps the plans played refer to: the problem's set and any extras added on the way.
   virtual const GraspSet& grasps() const = 0;
-  // How the run it supervised is judged.
-  virtual VerifyTolerances tolerances() const = 0;
 };
 
 }  // namespace nr

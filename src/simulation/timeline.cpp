@@ -26,17 +26,10 @@ Timeline Timeline::of(const Plan& plan, double t0, size_t first_number) {
     }
     // A handoff's key moment: both arms hold the needle. Its frame is at the middle of the
     // both-holding stretch (the plan's samples say who holds; the welds switch on them).
-    if (m.type == Motion::Type::kHandoff) {
-      double first = -1, last = -1;
-      for (const TrajectorySample& s : m.trajectory)
-        if (s.grasp[0] >= 0 && s.grasp[1] >= 0) {
-          if (first < 0) first = s.t;
-          last = s.t;
-        }
-      if (first >= 0) {
-        std::snprintf(label, sizeof(label), "%03zu_both_hold", first_number + i + 1);
-        tl.key_frames.emplace_back(t0 + 0.5 * (first + last), label);
-      }
+    const std::optional<double> both = bothHoldingMidpoint(m);
+    if (m.type == Motion::Type::kHandoff && both) {
+      std::snprintf(label, sizeof(label), "%03zu_both_hold", first_number + i + 1);
+      tl.key_frames.emplace_back(t0 + *both, label);
     }
     std::snprintf(label, sizeof(label), "%03zu_%s", first_number + i + 1, m.typeName());
     tl.motion_ends.emplace_back(t0 + m.trajectory.back().t, label);

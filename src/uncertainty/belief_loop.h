@@ -1,38 +1,30 @@
-// Owns the run under a grasp-error model (docs/DESIGN.md, "Uncertainty"): each closure's true
-// grasp (captured or missed, then offset by a drawn error), the observation after it, and, in
-// closed loop, what the run does next. It replans the rest from the believed grasp when that
-// has moved (the HySS planner, the belief one extra grasp of its holder); backs a receiver that
-// missed off and replans the handoff from a fresh observation of the giver, at most 3 tries; and
-// when the last closure lands outside the final tolerance, regrasps again, at most twice. A
-// stitch's drive is made anew for the believed grasp instead. In open loop it only draws.
+// Owns the decisions of the closed loop under a grasp-error model (docs/DESIGN.md, "Uncertainty"):
+// told of every closure and observation (simulation/run_supervisor.h), it keeps the belief
+// (uncertainty/belief.h) and decides. After a closure whose observed grasp has moved from the one
+// the plan assumed, it replans the rest from the believed state; when the closure is the last
+// before the task uses the grasp (its goal, its drive, its pull), it makes the task's next step
+// with the believed grasp if the task accepts it (a regrasp's goal within tolerance, a feasible
+// drive), else regrasps again, at most twice; after a miss it backs the receiver off and replans
+// from a fresh look at the giver, at most 3 tries. What a rest is, the task says (loop_task.h).
+// Every rest is re-checked by the plan checker before it is followed. It never sees the
+// simulation, nor the truth.
 #pragma once
 
 #include <atomic>
 #include <deque>
 #include <functional>
-#include <memory>
-#include <optional>
 #include <string>
 
-#include "core/report.h"
-#include "planning/regrasp_planner.h"
-#include "simulation/monitors.h"
+#include "simulation/grasp_noise.h"
 #include "simulation/run_supervisor.h"
-#include "uncertainty/grasp_noise.h"
-#include "world/world.h"
+#include "uncertainty/belief.h"
+#include "uncertainty/loop_task.h"
+#include "uncertainty/uncertainty_report.h"
 
 namespace nr {
 
-// What the loop drives toward: a regrasp's goal, or a stitch's pre-drive state (its chosen
-// holder) and the drive that follows.
-struct LoopTask {
-  HybridState goal;
-  std::shared_ptr<const NeedleDrive> drive;
-};
-
 struct LoopSetup {
   NoiseSettings noise;
-  unsigned seed = 1;         // the noise draws' (the problem's, unless --noise-seed)
   unsigned plan_seed = 1;    // the replans' planner seed
   double time_limit_s = 60;  // each replan's
   std::string scene_name;
@@ -40,56 +32,67 @@ struct LoopSetup {
   const std::atomic<bool>* stop = nullptr;  // Ctrl-C: a replan under way ends early
 };
 
+// How a decision came out.
+enum class LoopOutcome {
+  kGoOn,     // the plan in force goes on
+  kFollow,   // a rest was made and is followed
+  kGaveUp,   // the loop stops short (the run goes on with the retreat, if any)
+};
+
 class BeliefLoop : public RunSupervisor {
  public:
   BeliefLoop(const World& world, const PlannerConfig& config, const LoopTask& task,
              LoopSetup setup);
-  std::optional<Pose> close(int arm, int aimed, bool start, const mjData* d) override;
-  const Plan* next(RunMoment moment, int arm, const TrajectorySample& at, const mjData* d) override;
-  const GraspSet& grasps() const override { return grasps_; }
-  // Under noise, judged along the wire; a stitch's final grasp is what its drive was made for.
-  VerifyTolerances tolerances() const override;
-  // The report's section, with the verdict's final errors and whether the needle fell.
-  UncertaintyReport report(const Verdict& v) const;
-  // The plan the run started with (the run's own plan: the loop's rests follow it).
+  // The plan the run starts with (the run's own plan: the loop's rests follow it).
   void follows(const Plan& plan) { current_ = &plan; }
+  const Plan* started(const Observation& o, const TrajectorySample& at, double t) override;
+  const Plan* closed(int arm, Closure c, const Observation* o, const TrajectorySample& at,
+                     double t, RunView& view) override;
+  const Plan* motionEnded(const TrajectorySample& at, double t) override;
+  const GraspSet& grasps() const override { return belief_.grasps(); }
+  // What it did: replans, corrective cycles, what they cost, why it gave up (the report's
+  // section has the rest from the simulation's side).
+  int replans() const { return replans_; }
+  int replansFailed() const { return replans_failed_; }
+  int corrections() const { return corrections_; }
+  double replanTimeS() const { return replan_time_s_; }
+  const std::string& gaveUp() const { return gave_up_; }
 
  private:
-  // The needle's belief state of holder `arm` at planned joints `q`: a new extra grasp.
-  HybridState believed(int arm, const Joints& q);
-  const Plan* afterMiss(int receiver, const TrajectorySample& at, const mjData* d);
-  const Plan* afterMotion(const TrajectorySample& at, const mjData* d, bool start);
-  // Plans from `from` toward the task (to `goal` when given, the task's otherwise), after
-  // `prefix` (a plan ending at `from`, or none), timed into replan_time_s; the rest to follow.
-  // When none can be made: a `required` replan (the run cannot go on as planned) ends the loop
-  // (gave_up) after the prefix; any other leaves the plan in force (null).
-  const Plan* replan(const HybridState& from, const std::optional<HybridState>& goal, Plan prefix,
-                     const mjData* d, bool required);
-  const Plan* plan(const HybridState& from, const HybridState& to, Plan rest, bool required,
-                   const mjData* d);
-  const Plan* failed(const std::string& why, bool required, Plan prefix, const mjData* d);
-  // `rest` is played from now on.
-  const Plan* follow(Plan rest, const mjData* d);
-  bool beliefMoved(int arm, int assumed) const;
-  // Whether the state is one a plan may end at (touching, at most).
-  bool standsAt(const HybridState& s) const;
-  // No handoff of the plan in force follows the motion at time t (`counting_now`: nor is it
-  // one itself).
-  bool lastClosure(double t, bool counting_now) const;
+  bool active() const;
+  const Plan* afterMotion(const TrajectorySample& at, double t, bool start);
+  const Plan* afterMiss(int receiver, const TrajectorySample& at, double t, RunView& view);
+  // Replans from holder `arm`'s believed state at joints `q`, after `prefix` (a plan ending
+  // there, or none); `required`: the run cannot go on as planned (a miss), so a rest that cannot
+  // be made ends the loop.
+  LoopOutcome replan(int arm, const Joints& q, const LoopPoint& p, bool keep, Plan prefix,
+                     bool required, double t);
+  // A rest could not be made: a required one ends the loop, after `prefix` (its grasps the
+  // decision's `grasps`).
+  LoopOutcome fail(const std::string& why, bool required, Plan prefix, const GraspSet& grasps,
+                   double t);
+  void follow(Plan rest, double t);
+  // The rest this decision followed (none when it followed none), handed to the executor once.
+  const Plan* take();
+  bool accepted(int arm, const Joints& q, const LoopPoint& p) const;
   const Motion* motionAt(double t) const;
+  // No handoff follows before the grasp is used (an in-tissue motion, or the plan's end).
+  bool lastClosure(const Motion* now, bool counting_now) const;
+  Plan retreatFrom(const Motion& m, int receiver, const HybridState& giver, double t_close) const;
   const World& world_;
   PlannerConfig config_;
-  LoopTask task_;
+  const LoopTask& task_;
   LoopSetup setup_;
-  GraspSet grasps_;
-  NoiseDraws draws_;
-  PerArm<std::optional<Pose>> truth_, belief_;
+  Belief belief_;
   std::deque<Plan> rests_;
   const Plan* current_ = nullptr;
-  double t0_ = 0;  // when the plan in force began, in run time
-  bool fresh_ = false;
+  const Plan* next_ = nullptr;  // the rest a decision made, for the executor to follow
+  double t0_ = 0;               // when the plan in force began, in run time
+  bool fresh_ = false;          // an observation not yet acted on
   int tries_ = 0;
-  UncertaintyReport r_;
+  int replans_ = 0, replans_failed_ = 0, corrections_ = 0;
+  double replan_time_s_ = 0;
+  std::string gave_up_;
 };
 
 }  // namespace nr

@@ -1,8 +1,7 @@
-// Owns making random regrasp problems like the paper's: the start drawn from the start arm's
-// joint space, the goal from the goal arm's, chosen so that exactly 1, 2 or 3 handoffs are
-// needed (other arm and other sector; same arm and other sector; other arm and same sector),
-// both valid and collision-free, both needle positions in the shared workspace. In a suture
-// scene also stitches: a random start and a random stitch on the tissue pad.
+// Owns the random draws that benchmark problems are made of: valid held states drawn from an
+// arm's joint space (the paper draws its problems so), arms, seeds, points and directions on the
+// tissue pad, all from one seeded generator, so that a problem depends on its seed alone. Each
+// task makes its own problems from them (tasks/*/..._trials).
 #pragma once
 
 #include <functional>
@@ -19,42 +18,32 @@ struct GeneratorParams {
   int max_draws = 200000;  // per state, before giving up (std::runtime_error)
 };
 
-// Where random stitches go: the bite drawn uniformly in [min, max], the direction uniformly over
-// the pad's plane, and the midpoint uniformly over the disc that keeps both points within
-// `within_m` of the pad's centre.
-struct StitchDrawParams {
-  double min_bite_m = 0.008, max_bite_m = 0.016;
-  double within_m = 0.020;
-};
-
-// Where random running sutures go (docs/INTERFACES.md, "regrasp-bench --suture"): the wound's
-// direction uniform over the pad's plane, its midpoint uniform over the disc of `within_m`
-// about the pad's centre, the spacing between throws uniform in [min, max], the bite too.
-struct SutureDrawParams {
-  int throws = 4;
-  double min_spacing_m = 0.004, max_spacing_m = 0.008;
-  double min_bite_m = 0.008, max_bite_m = 0.012;
-  double within_m = 0.015;
-};
-
 class ProblemGenerator {
  public:
   ProblemGenerator(const World& ctx, unsigned seed, GeneratorParams params = {});
-  // A problem whose start and goal need exactly `handoffs` (1, 2 or 3) by Table I.
-  Problem generate(int handoffs);
-  // A start held by either arm (as `generate` draws them) and a stitch goal on the scene's tissue
-  // pad (std::invalid_argument when it has none); arm and grasp left to the choice.
-  Problem generateStitch(const StitchDrawParams& params = {});
-  // A start drawn as for a stitch and a suture goal along a random wound on the pad.
-  Problem generateSuture(const SutureDrawParams& params = {});
-
- private:
+  // The generator seed of trial `trial` of benchmark case `case_number` (a task's own number:
+  // the regrasp cases are 1-3, a stitch's 0, a suture's 4), from the run's `seed`: a fixed
+  // mix (splitmix-style), so that neighbouring trials get unrelated generators.
+  static unsigned trialSeed(unsigned seed, int case_number, int trial);
+  // The draws a task's problem is made of, each from the one generator in the order asked.
+  // An arm, 1 or 2.
+  int drawArm();
+  // A valid state held by `arm` with a grasp `grasp_ok` accepts, the needle in the workspace
+  // (std::runtime_error after params.max_draws draws).
   StateSpec drawState(int arm, const std::function<bool(int)>& grasp_ok);
+  // A problem's seed.
+  unsigned drawSeed();
+  // Uniform in [lo, hi].
+  double drawBetween(double lo, double hi);
   // A point uniform over the disc of radius r about the pad's centre, on its top face.
   Eigen::Vector3d drawOnPad(const TissuePad& pad, double r);
   // A unit direction uniform over the pad's plane.
   Eigen::Vector3d drawDirection(const TissuePad& pad);
+  const World& world() const { return ctx_; }
+
+ private:
   const World& ctx_;
+  SceneQuery query_;  // the generator's own: one generator per thread
   std::mt19937 rng_;
   GeneratorParams params_;
 };

@@ -4,8 +4,8 @@
 
 namespace nr {
 
-HybridState resolveState(const World& world, const StateSpec& spec, const std::string& file,
-                         const std::string& field) {
+HybridState resolveState(const World& world, SceneQuery& query, const StateSpec& spec,
+                         const std::string& file, const std::string& field) {
   HybridState w;
   w.held = HeldBy{spec.arm, spec.grasp};
   SampleCheck c;
@@ -16,10 +16,10 @@ HybridState resolveState(const World& world, const StateSpec& spec, const std::s
       throw InputError(file, field + ".joints[" + std::to_string(j) + "]",
                        std::string(PsmKinematics::jointName(j)) + " is outside its limits");
     w.needle = world.needleFromJoints(spec.arm, *spec.joints, spec.grasp);
-    c = world.check(world.holding(w.held, *spec.joints, w.needle), true, 0.0);
+    c = world.check(query, world.holding(w.held, *spec.joints, w.needle), true, 0.0);
   } else {
     w.needle = toPose(*spec.needle);
-    c = world.checkState(w.needle, w.held, true, nullptr, 0.0);
+    c = world.checkState(query, w.needle, w.held, true, nullptr, 0.0);
     where = field + ".needle";
   }
   switch (c.fault) {

@@ -13,7 +13,7 @@ namespace nr {
 
 // A problem's start or goal as a hybrid state, checked by the one rule except that it may lie
 // inside the planning clearance as long as it touches nothing (world/motion_check.h: ends).
-HybridState resolveState(const World& world, const StateSpec& spec, const std::string& file,
-                         const std::string& field);
+HybridState resolveState(const World& world, SceneQuery& query, const StateSpec& spec,
+                         const std::string& file, const std::string& field);
 
 }  // namespace nr

@@ -6,13 +6,6 @@
 
 namespace nr {
 
-SceneQuery& SceneQueryPool::local() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  auto& q = queries_[std::this_thread::get_id()];
-  if (!q) q = std::make_unique<SceneQuery>(scene_);
-  return *q;
-}
-
 bool World::needleInView(const Pose& needle) const {
   const Pose& cam = scene->endoscopeCamera();
   const Eigen::Vector3d v = cam.linear().transpose() * (needle.translation() - cam.translation());

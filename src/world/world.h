@@ -1,35 +1,21 @@
-// Owns the world that every check is asked against: the compiled scene (shared, read-only),
-// the grasp set, a pool of per-thread scene queries (OMPL may check from several threads, and
-// each mjData must have one user), and the one definition of a valid instant of the world.
-// Every caller that asks "is this valid?" (the planner's checkers, problem validation, the
-// problem generator, the plan checker) calls check() here, so a rule added here holds
-// everywhere at once.
+// Owns the world that every check is asked against: the compiled scene (shared, read-only), the
+// grasp set, and the one definition of a valid instant of the world. Every caller that asks "is
+// this valid?" (the planner's checkers, problem validation, the problem generator, the plan
+// checker) calls check() here, so a rule added here holds everywhere at once. As in MuJoCo's
+// model and data, the world is immutable and shared; the scene query a check runs on (one
+// mjData) is the caller's, passed explicitly: one per thread.
 #pragma once
 
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <thread>
-#include <unordered_map>
 #include <vector>
 
 #include "grasps/grasp_set.h"
 #include "grasps/handoff_rules.h"
-#include "world/scene_query.h"
+#include "scene/scene_query.h"
 
 namespace nr {
-
-class SceneQueryPool {
- public:
-  explicit SceneQueryPool(std::shared_ptr<const SceneModel> scene) : scene_(std::move(scene)) {}
-  SceneQuery& local() const;
-
- private:
-  std::shared_ptr<const SceneModel> scene_;
-  mutable std::mutex mutex_;
-  mutable std::unordered_map<std::thread::id, std::unique_ptr<SceneQuery>> queries_;
-};
 
 // Why an instant of the world is not valid; kNone when it is.
 enum class Fault {
@@ -85,11 +71,9 @@ struct SampleCheck {
 };
 
 struct World {
-  World(std::shared_ptr<const SceneModel> s, const GraspSet& g)
-      : scene(std::move(s)), grasps(g), queries(scene) {}
+  World(std::shared_ptr<const SceneModel> s, const GraspSet& g) : scene(std::move(s)), grasps(g) {}
   std::shared_ptr<const SceneModel> scene;
   const GraspSet& grasps;
-  SceneQueryPool queries;
 
   const Pose& base(int arm) const { return scene->arm(arm).base; }
   // Tool-tip pose (in the arm's base frame) that holds the needle at `needle` with `grasp`.
@@ -131,11 +115,6 @@ struct World {
   SampleCheck check(SceneQuery& query, const WorldSample& s, bool explain = false,
                     double required = SceneModel::kPlanningClearance, bool distances = false,
                     ImpliedNeedles* implied_needles = nullptr) const;
-  // The same on this thread's query from the pool.
-  SampleCheck check(const WorldSample& s, bool explain = false,
-                    double required = SceneModel::kPlanningClearance) const {
-    return check(queries.local(), s, explain, required);
-  }
   // A hybrid state (needle pose, holder): the holder at the joints that hold the needle there
   // (kUnreachable when none within limits), the other arm at home, then check().
   // `required` as for check(): a problem's start or goal needs only 0 (it may lie inside the
@@ -143,11 +122,6 @@ struct World {
   SampleCheck checkState(SceneQuery& query, const Pose& needle, const HeldBy& held,
                          bool explain = false, WorldSample* sample = nullptr,
                          double required = SceneModel::kPlanningClearance) const;
-  SampleCheck checkState(const Pose& needle, const HeldBy& held, bool explain = false,
-                         WorldSample* sample = nullptr,
-                         double required = SceneModel::kPlanningClearance) const {
-    return checkState(queries.local(), needle, held, explain, sample, required);
-  }
   // The instant a hybrid state stands for: holder at `q`, the other arm at home.
   WorldSample holding(const HeldBy& held, const Joints& q, const Pose& needle) const;
 };

@@ -1,0 +1,67 @@
+// Owns the grasp-error model's settings, as the flags give them, and its draws: a grasp error
+// at each closure (a slide along the wire and a roll about it, or the reference's fixed
+// perturbation), and an observation error, from two streams of one seed so that the world's
+// draws do not depend on how often anyone looks.
+#pragma once
+
+#include <optional>
+#include <random>
+#include <string>
+
+namespace nr {
+
+struct NoiseSettings {
+  bool on = false;                           // any noise flag given: nothing of this runs otherwise
+  double grasp_mm = 0, grasp_deg = 0;        // --grasp-noise s,r: standard deviations
+  double observe_mm = 0.3, observe_deg = 2;  // --observe-noise s,r
+  std::optional<double> perturbation_rad;    // --grasp-perturbation RAD
+  std::optional<unsigned> seed;              // --noise-seed (none: the problem's seed)
+  bool closed_loop = true;                   // --open-loop clears it
+  // When the belief differs from the grasp the plan assumed by more than this, replan.
+  static constexpr double kReplanMm = 0.2, kReplanDeg = 1.0;
+  static constexpr int kTriesPerHandoff = 3, kCorrectiveCycles = 2;
+};
+
+// "s,r" with s >= 0 mm and r >= 0 deg, both finite; throws std::invalid_argument saying why.
+std::pair<double, double> parseNoisePair(const std::string& text);
+
+// The noise flags as both tools take them, before they are checked.
+struct NoiseFlags {
+  std::optional<std::string> grasp_noise, observe_noise;
+  std::optional<double> perturbation_rad;
+  std::optional<unsigned> seed;
+  bool open_loop = false;
+};
+// The settings the flags ask for; InputError naming the flag for a bad value, for
+// --grasp-noise with --grasp-perturbation, and for --observe-noise, --noise-seed or
+// --open-loop without a noise flag.
+NoiseSettings noiseSettings(const NoiseFlags& flags);
+
+// The world's stream: what really happens at each closure.
+class ClosureDraws {
+ public:
+  ClosureDraws(const NoiseSettings& settings, unsigned seed);
+  // The error of closure number `index` (0: the start grasp): slide (m) and roll (rad). Under
+  // the perturbation, the first and the last closure are exact and the others roll by +-RAD.
+  std::pair<double, double> closure(int index, bool last);
+
+ private:
+  NoiseSettings settings_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> unit_{0.0, 1.0};
+};
+
+// The observer's stream: the error of each look at a grasp.
+class ObservationDraws {
+ public:
+  ObservationDraws(const NoiseSettings& settings, unsigned seed);
+  // An observation's error: slide (m) and roll (rad).
+  std::pair<double, double> observation();
+
+ private:
+  NoiseSettings settings_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> unit_{0.0, 1.0};
+};
+
+}  // namespace nr

@@ -1,0 +1,53 @@
+// Owns how the simulation hands a look at the needle to whoever decides: an Observer is given the
+// instant as it really is (the simulation's data, the holder, the grasp it really holds) and
+// returns an Observation, the only thing the closed loop receives. Today's is the oracle: the
+// true grasp with a drawn slide and roll (INTERFACES.md, "Observation"); the endoscope's
+// pictures are another. The observer keeps every look with the truth beside it, for the report.
+#pragma once
+
+#include <vector>
+
+#include "scene/scene_model.h"
+#include "simulation/grasp_noise.h"
+#include "simulation/observation.h"
+
+namespace nr {
+
+// The truth a look is taken of.
+struct LookAt {
+  const mjData* d = nullptr;
+  const SceneModel* scene = nullptr;
+  int arm = 0;
+  Pose true_grasp = Pose::Identity();  // the needle in arm's tool tip, as it really is
+  bool at_closure = true;              // right after a closure (or at the start), not a re-look
+};
+
+// One look as it was: the observation and the truth it estimated.
+struct LookRecord {
+  Observation o;
+  Pose truth = Pose::Identity();
+  bool at_closure = true;
+};
+
+class Observer {
+ public:
+  virtual ~Observer() = default;
+  virtual Observation observe(const LookAt& at) = 0;
+  // Every look so far, in order.
+  const std::vector<LookRecord>& looks() const { return looks_; }
+
+ protected:
+  std::vector<LookRecord> looks_;
+};
+
+// The truth composed with a slide and roll drawn from the observer's stream (--observe-noise).
+class OracleObserver : public Observer {
+ public:
+  OracleObserver(const NoiseSettings& settings, unsigned seed) : draws_(settings, seed) {}
+  Observation observe(const LookAt& at) override;
+
+ private:
+  ObservationDraws draws_;
+};
+
+}  // namespace nr

@@ -1,0 +1,151 @@
+#include "tasks/suture/suture_planner.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "core/input_error.h"
+#include "core/seeds.h"
+#include "motion/drive_check.h"
+#include "planning/plan_builder.h"
+
+namespace nr {
+
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string throwField(size_t i) { return "goal.suture throw " + std::to_string(i + 1); }
+
+Eigen::Vector3d centreOf(const ThrowGoal& t) { return 0.5 * (t.spec.entry + t.spec.exit); }
+
+}  // namespace
+
+void validateSuture(const World& world, const SutureGoal& goal, const std::string& file) {
+  const size_t k = goal.throws.size();
+  if (k < 1 || k > static_cast<size_t>(kMaxThrows))
+    throw InputError(
+        file, "goal.suture",
+        "has " + std::to_string(k) + " throws; it must have 1 to " + std::to_string(kMaxThrows));
+  for (size_t i = 0; i < k; ++i) {
+    std::string field;
+    const std::string why = stitchProblem(world, goal.throws[i].spec, &field);
+    // "goal.suture throw 2 exit: the bite ...": the throw, and which of its points.
+    if (!why.empty())
+      throw InputError(file, throwField(i) + (field.empty() ? "" : " " + field), why);
+    if (i == 0) continue;
+    const double spacing = (centreOf(goal.throws[i]) - centreOf(goal.throws[i - 1])).norm();
+    if (spacing < kMinThrowSpacing || spacing > kMaxThrowSpacing) {
+      char s[128];
+      std::snprintf(s, sizeof(s),
+                    "lies %.2f mm from throw %zu (centre to centre); throws must be %g to %g mm "
+                    "apart",
+                    spacing * 1000, i, kMinThrowSpacing * 1000, kMaxThrowSpacing * 1000);
+      throw InputError(file, throwField(i), s);
+    }
+  }
+}
+
+PlanningResult SuturePlanning::regrasps() const {
+  PlanningResult sum;
+  sum.solved = !throws.empty() && throws.size() == choices.size();
+  sum.searches = 0;
+  for (const ThrowPlanning& t : throws) {
+    const PlanningResult& r = t.regrasp;
+    sum.solved = sum.solved && r.solved;
+    sum.time_s += r.time_s;
+    sum.tree_nodes += r.tree_nodes;
+    sum.state_checks += r.state_checks;
+    sum.motion_checks += r.motion_checks;
+    sum.scene_queries += r.scene_queries;
+    sum.distance_queries += r.distance_queries;
+    sum.searches = std::max(sum.searches, r.searches);
+    sum.routes_planned += r.routes_planned;
+  }
+  return sum;
+}
+
+double SuturePlanning::choiceTime() const {
+  double s = 0;
+  for (const ThrowChoice& c : choices) s += c.time_s;
+  return s;
+}
+double SuturePlanning::regraspTime() const { return regrasps().time_s; }
+double SuturePlanning::driveTime() const {
+  double s = 0;
+  for (const ThrowPlanning& t : throws) s += t.drive_time_s;
+  return s;
+}
+double SuturePlanning::pullTime() const {
+  double s = 0;
+  for (const ThrowPlanning& t : throws) s += t.pull_time_s;
+  return s;
+}
+
+std::vector<ThrowChoice> chooseThrows(const World& world, const SutureGoal& goal, unsigned seed,
+                                      const std::string& file, const MotionResolution& res) {
+  validateSuture(world, goal, file);
+  ThrowChooser chooser(world, res);
+  std::vector<ThrowChoice> out;
+  for (size_t i = 0; i < goal.throws.size(); ++i) {
+    const int number = static_cast<int>(i) + 1;
+    out.push_back(chooser.choose(goal.throws[i], number,
+                                 derivedSeed(seed, static_cast<unsigned>(kMaxThrows + number)),
+                                 file));
+  }
+  return out;
+}
+
+HybridState SuturePlanner::pulledState(const ThrowChoice& c) {
+  return HybridState{c.drive->pulledPose(), c.chosen().puller.held};
+}
+
+void SuturePlanner::appendThrow(Plan& plan, const ThrowChoice& c, ThrowPlanning* times) const {
+  const MotionPrimitives& mp = planner_.primitives();
+  const ThrowPair& pair = c.chosen();
+  auto t0 = std::chrono::steady_clock::now();
+  appendDrive(plan, mp, *c.drive, pair.driver.held);
+  times->drive_time_s = secondsSince(t0);
+  t0 = std::chrono::steady_clock::now();
+  appendTipHandoff(plan, mp, *c.drive, pair.driver.held, pair.puller.held, pair.route);
+  appendPull(plan, mp, *c.drive, pair.puller.held);
+  times->pull_time_s = secondsSince(t0);
+}
+
+std::optional<Plan> SuturePlanner::plan(const HybridState& start, double time_limit_s,
+                                        unsigned seed, const std::string& scene,
+                                        SuturePlanning* record, const std::atomic<bool>* stop) {
+  Plan plan;
+  plan.scene = scene;
+  HybridState at = start;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (size_t k = 0; k < record->choices.size(); ++k) {
+    const ThrowChoice& c = record->choices[k];
+    const HybridState pre_drive{c.drive->needleAt(c.drive->psiStart()), c.chosen().driver.held};
+    const double left = time_limit_s - secondsSince(t0);
+    if (!(left > 0) || (stop && stop->load())) return std::nullopt;
+    record->throws.emplace_back();
+    ThrowPlanning& t = record->throws.back();
+    t.regrasp = planner_.solve(at, pre_drive, left, k == 0 ? seed : derivedSeed(seed, k), stop);
+    if (!t.regrasp.solved) return std::nullopt;
+    const size_t first = plan.motions.size();
+    appendRegrasp(plan, planner_.primitives(), t.regrasp);
+    appendThrow(plan, c, &t);
+    // Every motion of the throw carries its number, and its key frames name it:
+    // NNN_throwK_<event>.
+    const int number = static_cast<int>(k) + 1;
+    const std::string prefix = "throw" + std::to_string(number) + "_";
+    for (size_t i = first; i < plan.motions.size(); ++i) {
+      plan.motions[i].throw_number = number;
+      for (auto& event : plan.motions[i].events) event.second = prefix + event.second;
+    }
+    at = pulledState(c);
+  }
+  plan.solved = true;
+  plan.planning_time_s =
+      record->choiceTime() + record->regraspTime() + record->driveTime() + record->pullTime();
+  return plan;
+}
+
+}  // namespace nr

@@ -1,0 +1,69 @@
+// Owns planning a running suture (docs/INTERFACES.md, "Running suture"): checking its throws
+// against the pad and each other before anything is planned, choosing each throw's driver,
+// puller and protrusion (throw_choice.h), and then, throw by throw, the regrasp planner's path
+// from where the needle is into the throw's pre-drive state, followed by the throw's drive, tip
+// handoff and pull. The motion planner knows nothing of throws: a throw's regrasp is an ordinary
+// query from the previous throw's pulled needle.
+#pragma once
+
+#include <atomic>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/plan.h"
+#include "planning/regrasp_planner.h"
+#include "tasks/suture/suture_goal.h"
+#include "tasks/suture/throw_choice.h"
+
+namespace nr {
+
+// Why a suture's throws are not ones the pad can take (every stitch rule, the spacing between
+// neighbouring throws' centres in [3, 15] mm, 1 to 8 throws): an InputError naming `file` and
+// "goal.suture throw N" (or "goal.suture" for the count).
+void validateSuture(const World& world, const SutureGoal& goal, const std::string& file);
+
+struct ThrowPlanning {
+  PlanningResult regrasp;                    // into the throw's pre-drive state
+  double drive_time_s = 0, pull_time_s = 0;  // making the drive; the tip handoff and the pull
+};
+
+// validateSuture, then every throw's choice (throw_choice.h), in order; `seed` seeds the tip
+// handoffs' routes, `res` is the resolution the motions are then made at. Throws InputError
+// for a throw that is not one the pad can take, InfeasibleThrow for one no pair can make.
+std::vector<ThrowChoice> chooseThrows(const World& world, const SutureGoal& goal, unsigned seed,
+                                      const std::string& file, const MotionResolution& res = {});
+
+struct SuturePlanning {
+  std::vector<ThrowChoice> choices;   // every throw's, in order
+  std::vector<ThrowPlanning> throws;  // the throws planned, in order (all of them when solved)
+  // The regrasps' counts, summed (time, tree nodes, checks, queries, routes); solved when all
+  // were.
+  PlanningResult regrasps() const;
+  double choiceTime() const;
+  double regraspTime() const;
+  double driveTime() const;
+  double pullTime() const;
+};
+
+class SuturePlanner {
+ public:
+  explicit SuturePlanner(RegraspPlanner& planner) : planner_(planner) {}
+  // The suture's plan from `start` through the throws `record->choices`, every throw after the
+  // one before, what each cost in `record->throws`: the regrasps share the time limit, throw
+  // k's (from 0) seeded with `seed` for k = 0 and derivedSeed(seed, k) after. None when a
+  // regrasp finds no path in the time left, or once `*stop` is set.
+  std::optional<Plan> plan(const HybridState& start, double time_limit_s, unsigned seed,
+                           const std::string& scene, SuturePlanning* record,
+                           const std::atomic<bool>* stop = nullptr);
+  // Where a throw leaves the needle: pulled out, held by its puller.
+  static HybridState pulledState(const ThrowChoice& c);
+
+ private:
+  // Appends a throw's drive, tip handoff and pull to the plan, which ends at its pre-drive
+  // state; `*times`: what making them took.
+  void appendThrow(Plan& plan, const ThrowChoice& c, ThrowPlanning* times) const;
+  RegraspPlanner& planner_;
+};
+
+}  // namespace nr

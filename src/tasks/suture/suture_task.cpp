@@ -1,0 +1,272 @@
+#include "tasks/suture/suture_task.h"
+
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+#include <stdexcept>
+
+#include "core/run_errors.h"
+#include "tasks/suture/suture_check.h"
+#include "world/problem_states.h"
+
+namespace nr {
+
+namespace {
+
+// The holder a plan's last pull is made by, else whoever holds at its end: where the suture's
+// last pull ends is the goal's pose either way.
+HeldBy lastPuller(const Plan& plan) {
+  if (!plan.motions.empty() && plan.motions.back().type == Motion::Type::kPull)
+    return plan.motions.back().held;
+  return plan.waypoints.empty() ? HeldBy{} : plan.waypoints.back().held;
+}
+
+// A given plan's throws, read from its motions (no choice was made here: no margins, no
+// ranking, no times).
+std::vector<ThrowReport> throwsOfPlan(const Plan& plan) {
+  std::vector<ThrowReport> out;
+  auto of = [&](int number) -> ThrowReport& {
+    for (ThrowReport& t : out)
+      if (t.number == number) return t;
+    out.emplace_back();
+    out.back().number = number;
+    out.back().driver.margin = out.back().puller.margin = std::nan("");
+    out.back().driver.manipulability = out.back().puller.manipulability = std::nan("");
+    return out.back();
+  };
+  for (const Motion& m : plan.motions) {
+    if (m.throw_number <= 0) continue;
+    ThrowReport& t = of(m.throw_number);
+    t.handoffs_before += m.type == Motion::Type::kHandoff;
+    if (m.type == Motion::Type::kDrive) {
+      t.entry = m.stitch.entry;
+      t.exit = m.stitch.exit;
+      t.psi_out = m.psi_out;
+      t.driver.arm = m.held.arm;
+      t.driver.grasp = m.held.grasp;
+    } else if (m.type == Motion::Type::kPull) {
+      t.puller.arm = m.held.arm;
+      t.puller.grasp = m.held.grasp;
+      t.planned = true;
+    }
+  }
+  return out;
+}
+
+std::vector<ThrowReport> throwsChosen(const SuturePlanning& s) {
+  std::vector<ThrowReport> out;
+  for (size_t i = 0; i < s.choices.size(); ++i) {
+    const ThrowChoice& c = s.choices[i];
+    ThrowReport t;
+    t.number = static_cast<int>(i) + 1;
+    t.entry = c.drive->stitch().entry;
+    t.exit = c.drive->stitch().exit;
+    t.driver = HolderRank::of(c.chosen().driver);
+    t.puller = HolderRank::of(c.chosen().puller);
+    t.psi_out = c.drive->psiOut();
+    for (const ThrowPair& p : c.ranking)
+      t.ranking.push_back({HolderRank::of(p.driver), HolderRank::of(p.puller), p.score()});
+    t.choice_time_s = c.time_s;
+    if (i < s.throws.size()) {
+      const ThrowPlanning& p = s.throws[i];
+      t.planned = p.regrasp.solved;
+      t.handoffs_before = p.regrasp.handoffs();
+      t.regrasp_time_s = p.regrasp.time_s;
+      t.drive_time_s = p.drive_time_s;
+      t.pull_time_s = p.pull_time_s;
+    }
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+}  // namespace
+
+SutureRun::SutureRun(const TaskContext& c, const Problem& p) : chosen_(true) {
+  start_ = resolveState(c.world, c.query, p.start, p.file, "start");
+  const SutureGoal& g = p.goalAs<SutureGoal>();
+  throws_ = g.throws;
+  record_.choices = chooseThrows(c.world, g, p.seed, p.file, c.resolution);
+  goal_ = SuturePlanner::pulledState(record_.choices.back());
+}
+
+SutureRun::SutureRun(const TaskContext& c, const Problem& p, const Plan& plan) : given_(plan) {
+  start_ = resolveState(c.world, c.query, p.start, p.file, "start");
+  const SutureGoal& g = p.goalAs<SutureGoal>();
+  validateSuture(c.world, g, p.file);
+  throws_ = g.throws;
+  // Whoever the plan pulls the last throw with (the checks say whether the throw allows it).
+  goal_ =
+      HybridState{NeedleDrive(throws_.back().spec, kNeedleRadius).pulledPose(), lastPuller(plan)};
+}
+
+SutureRun::SutureRun(const Plan& plan) : given_(plan) {
+  start_ = plan.waypoints.front();
+  goal_ = plan.waypoints.back();
+  // Its own throws: each drive of a throw, with any driver and puller.
+  for (const Motion& m : plan.motions)
+    if (m.throw_number > 0 && m.type == Motion::Type::kDrive) {
+      ThrowGoal t;
+      t.spec = m.stitch;
+      throws_.push_back(t);
+    }
+}
+
+int SutureRun::handoffsNeeded(const GraspSet& grasps, const Plan* given) const {
+  if (!given) return handoffs_needed_;
+  // Table I's count of each throw's regrasp (from the holder the throw starts with to its
+  // driver), summed.
+  if (given->waypoints.empty()) return 0;
+  int sum = 0, number = 0;
+  HeldBy from = given->waypoints.front().held;
+  for (const Motion& m : given->motions) {
+    if (m.throw_number != number && m.from >= 0 &&
+        m.from < static_cast<int>(given->waypoints.size()))
+      from = given->waypoints[static_cast<size_t>(m.from)].held;
+    number = m.throw_number;
+    if (number > 0 && m.type == Motion::Type::kDrive) sum += handoffCount(grasps, from, m.held);
+  }
+  return number > 0 ? sum : handoffCount(grasps, given->waypoints.front().held, goal_.held);
+}
+
+TaskPlanning SutureRun::plan(RegraspPlanner& planner, const PlanRequest& q) {
+  TaskPlanning out;
+  out.plan = SuturePlanner(planner).plan(start_, q.time_limit_s, q.seed, q.scene, &record_, q.stop);
+  if (q.stop && q.stop->load()) throw Interrupted();
+  out.planning = record_.regrasps();
+  if (out.plan) handoffs_needed_ = out.plan->handoffs_needed;
+  return out;
+}
+
+void SutureRun::checkPlan(const World& world, const Plan& plan, PlanFaults& fail) const {
+  checkSuture(world, plan, throws_, fail);
+}
+
+std::vector<Monitor*> SutureRun::monitors(const Plan& plan, const VerifyTolerances& tol) {
+  monitor_ = std::make_unique<DriveMonitor>(plan, tol.stitch_m);
+  return {monitor_.get()};
+}
+
+VerifyTolerances SutureRun::tolerances(bool noisy) const {
+  if (!noisy) return {};
+  VerifyTolerances t = VerifyTolerances::underNoise();
+  t.judge_final_grasp = false;  // each drive is made for the grasp its driver got
+  return t;
+}
+
+void SutureRun::checkRunsUnderNoise() const {
+  throw InputError(given_ ? "--plan" : "goal.suture", "",
+                   "the grasp-error model (--grasp-noise, --grasp-perturbation) runs regrasps "
+                   "and stitches; a running suture under noise is not supported");
+}
+
+std::vector<DriveMeasure> SutureRun::measured() const {
+  return monitor_ ? monitor_->measures() : std::vector<DriveMeasure>{};
+}
+
+std::vector<ThrowReport> SutureRun::throwReports(const RunOutcome& outcome) const {
+  std::vector<ThrowReport> out = chosen_  ? throwsChosen(record_)
+                                 : given_ ? throwsOfPlan(*given_)
+                                          : std::vector<ThrowReport>{};
+  if (!outcome.verdict) return out;
+  // A failure of the run as a whole (a drop, a contact, one sector held twice) is no throw's
+  // own, and no throw of such a run counts as verified; nor does any of a plan the re-check
+  // refused, whatever its execution shows.
+  const std::vector<std::string>& f = outcome.verdict->failures;
+  const bool run_wide = std::any_of(f.begin(), f.end(),
+                                    [](const std::string& s) { return s.rfind("throw ", 0) != 0; });
+  const bool refused = outcome.check && !outcome.check->ok;
+  for (const DriveMeasure& m : measured())
+    for (ThrowReport& t : out)
+      if (t.number == m.number) {
+        t.entry_error_mm = m.entry_error_mm;
+        t.exit_error_mm = m.exit_error_mm;
+        t.max_off_circle_mm = m.max_off_circle_mm;
+        t.pull_max_off_circle_mm = m.pull_max_off_circle_mm;
+        t.pulled_height_mm = m.pulled_height_mm;
+        t.pulled_out = m.pulled_out;
+        t.verified = m.verified && !run_wide && !refused;
+      }
+  return out;
+}
+
+void SutureRun::report(const RunOutcome& outcome, Report& r) const {
+  SutureReport s;
+  s.throws = throwReports(outcome);
+  if (s.throws.empty()) return;
+  for (const ThrowReport& t : s.throws) {
+    s.throws_planned += t.planned;
+    s.throws_verified += t.verified;
+  }
+  r.sections.emplace_back("suture", SutureReport::fields().write(s));
+}
+
+void SutureRun::describe(const RunOutcome& outcome, std::ostream& out) const {
+  const std::vector<ThrowReport> throws = throwReports(outcome);
+  for (const ThrowReport& t : throws) {
+    out << "throw " << t.number << ": PSM" << t.driver.arm << " grasp " << t.driver.grasp
+        << " drives (margin " << t.driver.margin << "), PSM" << t.puller.arm << " grasp "
+        << t.puller.grasp << " pulls (margin " << t.puller.margin << "), tip out " << t.psi_out
+        << " rad";
+    if (t.planned) out << ", " << t.handoffs_before << " handoffs before";
+    out << "\n";
+  }
+  if (!outcome.verdict) return;
+  for (const ThrowReport& t : throws)
+    out << "throw " << t.number << " as executed: tip " << t.entry_error_mm
+        << " mm from the entry, " << t.exit_error_mm << " mm from the exit; needle at most "
+        << t.max_off_circle_mm << " mm off its circle in the drive, " << t.pull_max_off_circle_mm
+        << " mm in the pull; lowest point " << t.pulled_height_mm << " mm above the pad after it"
+        << (t.verified ? "" : " (NOT VERIFIED)") << "\n";
+}
+
+std::unique_ptr<TaskRun> SutureTask::prepare(const TaskContext& c, const Problem& p) const {
+  return std::make_unique<SutureRun>(c, p);
+}
+
+std::unique_ptr<TaskRun> SutureTask::forPlan(const TaskContext& c, const Problem& p,
+                                             const Plan& plan) const {
+  return std::make_unique<SutureRun>(c, p, plan);
+}
+
+std::unique_ptr<TaskRun> SutureTask::ownPlan(const TaskContext&, const Plan& plan) const {
+  if (plan.waypoints.empty()) return nullptr;
+  for (const Motion& m : plan.motions)
+    if (m.throw_number > 0 && m.type == Motion::Type::kDrive)
+      return std::make_unique<SutureRun>(plan);
+  return nullptr;
+}
+
+const Task& sutureTask() {
+  static const SutureTask task;
+  return task;
+}
+
+Problem drawSuture(ProblemGenerator& gen, const SutureDrawParams& params) {
+  const std::optional<TissuePad>& pad = gen.world().scene->tissuePad();
+  if (!pad) throw std::invalid_argument("the scene has no tissue_pad to suture");
+  Problem p;
+  p.scene = gen.world().scene->path();
+  const int start_arm = gen.drawArm();
+  p.start = gen.drawState(start_arm, [](int) { return true; });
+  SutureGoal::Wound w;
+  w.throws = params.throws;
+  const Eigen::Vector3d d = gen.drawDirection(*pad);
+  const Eigen::Vector3d mid = gen.drawOnPad(*pad, params.within_m);
+  const double spacing = gen.drawBetween(params.min_spacing_m, params.max_spacing_m);
+  w.bite = gen.drawBetween(params.min_bite_m, params.max_bite_m);
+  // The throws span the wound, centred on its midpoint; one throw sits at `from`, and `to`
+  // only gives the wound its direction.
+  const double half = 0.5 * spacing * (params.throws - 1);
+  w.from = mid - half * d;
+  w.to = params.throws > 1 ? mid + half * d : mid + spacing * d;
+  auto g = std::make_shared<SutureGoal>();
+  g->normal = pad->normal;
+  g->wound = w;
+  g->throws = throwsAlong(w, g->normal);
+  p.goal = g;
+  p.seed = gen.drawSeed();
+  return p;
+}
+
+}  // namespace nr

@@ -1,0 +1,97 @@
+// Owns choosing who makes one throw of a running suture (docs/INTERFACES.md, "Running
+// suture"): the smallest protrusion psi_out of 0.5, 0.6, ..., 1.2 rad for which some (driver,
+// puller) pair on different arms is feasible, and those pairs ranked. A pair is feasible when
+// the driver's whole drive to psi_end = beta + psi_out, the tip handoff to the puller (its free
+// path planned where the straight one is blocked) and the puller's whole pull keep the world's
+// one rule, with no IK branch jump. Its score is the lesser of the drive margin and the pull
+// margin (the least normalised joint-limit margin over each motion, as for a stitch), ties
+// broken by manipulability. The choice is exhaustive: a throw no pair can make is refused.
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/input_error.h"
+#include "motion/drive_check.h"
+#include "motion/motion_primitives.h"
+#include "scene/scene_query.h"
+#include "tasks/suture/suture_goal.h"
+
+namespace nr {
+
+// A throw that no (driver, puller) pair can make: bad input (exit 2) that names the throw.
+class InfeasibleThrow : public InputError {
+ public:
+  InfeasibleThrow(const std::string& file, int number, const std::string& reason)
+      : InputError(file, "goal.suture throw " + std::to_string(number), reason),
+        number_(number),
+        reason_(reason) {}
+  int number() const { return number_; }  // from 1
+  const std::string& reason() const { return reason_; }
+
+ private:
+  int number_;
+  std::string reason_;
+};
+
+struct ThrowPair {
+  DriveCandidate driver, puller;
+  HandoffRoute route;  // the tip handoff's free paths (straight unless planned)
+  double score() const { return std::min(driver.margin, puller.margin); }
+  double manipulability() const { return std::min(driver.manipulability, puller.manipulability); }
+};
+
+struct ThrowChoice {
+  std::shared_ptr<const NeedleDrive> drive;  // with the chosen psi_out
+  std::vector<ThrowPair> ranking;            // feasible pairs, best first (kRankedPairs at most)
+  double time_s = 0;                         // what choosing took
+  const ThrowPair& chosen() const { return ranking.front(); }
+};
+
+class ThrowChooser {
+ public:
+  static constexpr int kRankedPairs = 5;
+  static constexpr int kPsiOutSteps = 8;  // psi_out = 0.5 + 0.1 k, k < kPsiOutSteps
+  static double psiOut(int k) { return 0.5 + 0.1 * k; }
+
+  // `res`: the resolution the throw's motions are then made at (the planner's), so that what
+  // is checked is what is made.
+  explicit ThrowChooser(const World& world, MotionResolution res = {});
+  // The choice for a throw whose stitch the pad can take; `seed` seeds the tip handoffs'
+  // routes. Throws InfeasibleThrow (`file`, throw `number` from 1) when no pair is feasible at
+  // any psi_out, with the first failure of the best candidate at the psi_out whose checks got
+  // furthest.
+  ThrowChoice choose(const ThrowGoal& goal, int number, unsigned seed, const std::string& file);
+  // Whether `puller` can take the tip from `driver` where the drive `d` ends (the needle in
+  // the tissue): `*route` receives the free paths it takes, `*why` else why not.
+  bool tipHandoff(const NeedleDrive& d, const HeldBy& driver, const HeldBy& puller, unsigned seed,
+                  HandoffRoute* route, std::string* why);
+  const DriveChecker& checker() const { return drives_; }
+
+ private:
+  // What one psi_out admits: the feasible pairs, best first, at most kRankedPairs; or how far
+  // the checks got (pullers, then drivers on the other arm, then the tip handoff) and why not.
+  struct Attempt {
+    enum Stage { kNone, kPullers, kDrivers } stage = kNone;
+    std::vector<ThrowPair> pairs;
+    std::string why;  // the best candidate's first failure at the stage that failed
+    std::string describe() const;
+  };
+  Attempt pairs(const ThrowGoal& goal, const NeedleDrive& d, unsigned seed);
+  // Every holder the limits allow, judged by `judge`; the feasible ones, best first, or the
+  // best of the others' failure in `*why`.
+  std::vector<DriveCandidate> feasible(int arm, int grasp,
+                                       const std::function<DriveCandidate(const HeldBy&)>& judge,
+                                       std::string* why) const;
+  const World& world_;
+  MotionPrimitives mp_;
+  DriveChecker drives_;
+  SceneQuery query_;
+  std::atomic<long> no_motion_checks_{0};  // the router routes from its first check on
+};
+
+}  // namespace nr
