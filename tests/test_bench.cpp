@@ -153,7 +153,7 @@ TEST(RegraspBench, BadFlagsAreRefused) {
   EXPECT_EQ(
       sh(bench() + " --trials 1 --execute --noise-sweep 0,1 --grasp-noise 1,2 > /dev/null 2>&1"),
       2);
-  EXPECT_EQ(sh(bench() + " --trials 1 --execute --suture --grasp-noise 1,2 > /dev/null 2>&1"), 2);
+  EXPECT_EQ(sh(bench() + " --trials 1 --execute --suture --noise-sweep 0,1 > /dev/null 2>&1"), 2);
   // Time limits that mean nothing, or past a day (a deadline from 1e308 s overflows), are
   // refused as simulate-and-verify refuses them; so are outputs that cannot be written, before
   // the first trial (a folder named as the results file, a folder for problems under a file).

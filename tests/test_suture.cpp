@@ -12,6 +12,7 @@
 #include "io/paths.h"
 #include "io/plan_file.h"
 #include "io/report_file.h"
+#include "motion/motion_check.h"
 #include "pipeline/pipeline.h"
 #include "plan_check/plan_checker.h"
 #include "rendering/execution_video.h"
@@ -417,6 +418,73 @@ TEST_F(SutureTest, TheLiftMayLeaveTheCircleButNeverEnterThePad) {
   // Not lifting, the same instant is off the drive's circle.
   lifted.lifting = false;
   EXPECT_EQ(world().check(query(), lifted).fault, Fault::kOffDrive);
+}
+
+// A needle the puller holds just above the pad (a believed state under noise, say) may leave it
+// from the end of a motion only by rising; coming closer, or staying, is refused as entering the
+// pad's clearance.
+TEST_F(SutureTest, NearThePadAMotionFromItsEndMayOnlyRise) {
+  const ThrowChoice& c = onePlanning().choices.front();
+  const HeldBy puller = c.chosen().puller.held;
+  std::vector<WorldSample> pulled;
+  ASSERT_EQ(MotionPrimitives(world()).pull(*c.drive, puller, &pulled), MotionFailure::kNone);
+  const Pose above = pulled.back().needle;  // every point 2.5 mm above the pad
+  const std::optional<TissuePad>& pad = world().scene->tissuePad();
+  ASSERT_TRUE(pad.has_value());
+  // The needle at `height` mm above the pad (its lowest point), held by the puller.
+  const auto at = [&](double height_mm) {
+    Pose needle = above;
+    needle.translation() += (height_mm / 1000 - pad->needleHeight(above)) * c.drive->normal();
+    const IkResult ik = world().holdingJoints(puller.arm, needle, puller.grasp);
+    EXPECT_TRUE(ik.ok());
+    WorldSample s = pulled.back();
+    s.drive = nullptr;
+    s.lifting = false;
+    s.joints(puller.arm) = ik.q;
+    s.needle = needle;
+    return s;
+  };
+  std::vector<WorldSample> rising;
+  for (double h = 0.5; h <= 3.0 + 1e-9; h += 0.25) rising.push_back(at(h));
+  const MotionCheck strict = checkMotion(world(), query(), rising);
+  EXPECT_FALSE(strict.ok) << "strictly, the first sample is inside the pad's clearance";
+  EXPECT_EQ(strict.why.fault, Fault::kInTissue);
+  const MotionCheck from_end =
+      checkMotion(world(), query(), rising, false, MotionEnds{true, false});
+  EXPECT_TRUE(from_end.ok) << from_end.why.describe();
+  const std::vector<WorldSample> arriving(rising.rbegin(), rising.rend());
+  EXPECT_TRUE(checkMotion(world(), query(), arriving, false, MotionEnds{false, true}).ok);
+  // Down to 0.25 mm first, then up: refused for coming closer.
+  std::vector<WorldSample> dipping{at(0.5), at(0.25)};
+  dipping.insert(dipping.end(), rising.begin(), rising.end());
+  const MotionCheck dip = checkMotion(world(), query(), dipping, true, MotionEnds{true, false});
+  EXPECT_FALSE(dip.ok);
+  EXPECT_EQ(dip.why.fault, Fault::kInTissue);
+}
+
+// Under noise the loop asks the suture whether a believed driver can drive its throw: the planned
+// driver's grasp can; the driver believed to hold the needle where the puller takes the tip (its
+// jaws would go into the pad with it) cannot, and no rest is made for it.
+TEST_F(SutureTest, UnderNoiseABelievedDriverIsAcceptedOnlyWhereItCanDrive) {
+  const ThrowPlan t = ThrowPlan::of(onePlanning().choices.front());
+  Plan plan;
+  Motion leg;
+  leg.type = Motion::Type::kTransfer;
+  leg.throw_number = 1;
+  plan.motions.push_back(leg);
+  const LoopPoint p{&plan, &plan.motions.front(), false};
+  const SutureRun& run = oneRun();
+  EXPECT_TRUE(run.accepts(world(), t.preDrive(), p));
+  GraspSet grasps = world().grasps;
+  const int extra = grasps.addExtra(grasps[t.puller.grasp].needle_in_tip);
+  const World believed(world().scene, grasps);
+  const HybridState b{t.preDrive().needle, HeldBy{t.driver.arm, extra}};
+  EXPECT_FALSE(run.accepts(believed, b, p));
+  RegraspPlanner planner(believed);
+  Plan rest;
+  const RestRequest q{believed, planner, b, p, true, 5.0, 1, nullptr};
+  EXPECT_EQ(run.rest(q, rest).status, RestStatus::kNotPossible);
+  EXPECT_TRUE(rest.motions.empty());
 }
 
 TEST_F(SutureTest, TwoGrippersOnOneSectorAreCaughtInExecution) {

@@ -282,4 +282,31 @@ TEST(NoiseFlags, APerturbedRunReportsItsUncertaintyAndBadFlagsAreRefused) {
   }
 }
 
+// A suture's plan given with --plan runs under noise as a planned one does: each drive made for
+// its driver's belief, the looks, the throws judged with the noise tolerances.
+TEST(NoiseFlags, ASuturePlanGivenWholeRunsUnderNoise) {
+  const fs::path dir = "noise_suture_" + std::to_string(::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  json problem = readJson(sourceDir() + "/scenes/problems/running_suture_example.json");
+  problem["scene"] = sourceDir() + "/scenes/suture_pad.xml";
+  problem["goal"]["suture"]["throws"] = 1;
+  writeText(dir / "one.json", problem.dump());
+  const ToolRun planned = runTool(
+      "--problem " + (dir / "one.json").string() + " --no-render --out " + (dir / "a").string(),
+      "suture_planned");
+  ASSERT_EQ(planned.code, 0) << planned.err;
+  const ToolRun noisy =
+      runTool("--plan " + (dir / "a" / "plan.json").string() +
+                  " --grasp-noise 0.5,2.5 --noise-seed 1 --no-render --out " + (dir / "b").string(),
+              "suture_noisy");
+  ASSERT_EQ(noisy.code, 0) << noisy.err;
+  const json report = readJson(dir / "b" / "report.json");
+  const json u = report["uncertainty"];
+  EXPECT_GT(u["looks"].get<int>(), u["closures"].get<int>());
+  ASSERT_EQ(report["suture"]["throws"].size(), 1u);
+  EXPECT_LE(report["suture"]["throws"][0]["entry_error_mm"].get<double>(), 1.0);
+  fs::remove_all(dir);
+}
+
 }  // namespace nr

@@ -6,9 +6,13 @@
 #include "io/paths.h"
 #include "pipeline/pipeline.h"
 #include "scene_fixture.h"
+#include "simulation/grasp_noise.h"
+#include "simulation/monitor.h"
 #include "tasks/goals.h"
 #include "tasks/stitch/stitch_task.h"
-#include "simulation/grasp_noise.h"
+#include "tasks/suture/suture_goal.h"
+#include "tasks/suture/suture_task.h"
+#include "uncertainty/belief.h"
 #include "world/problem_generator.h"
 
 namespace nr {
@@ -245,6 +249,139 @@ TEST(UnderNoiseStitch, ADriveMadeForTheBelievedGraspReplacesThePlannedOne) {
   EXPECT_TRUE(r.verified()) << r.firstFailure();
   EXPECT_LE(drives.front().entry_error_mm, 1.0);
   EXPECT_LE(drives.front().exit_error_mm, 1.0);
+}
+
+// Looks at one grasp, weighed by the precision each states: two equally precise looks either side
+// of the truth meet on it, the mean's error shrinks by sqrt(2), and an exact look decides alone.
+TEST(Belief, LooksAtOneGraspAreFusedByTheirPrecision) {
+  const Grasp& g = GraspSet::paper()[10];
+  const auto look = [&](double slide_mm, double roll_deg, double sigma_mm, double sigma_deg) {
+    Observation o;
+    o.arm = 1;
+    o.grasp = offsetGrasp(g.needle_in_tip, slide_mm / 1000, roll_deg * kDeg);
+    o.slide_sigma_m = sigma_mm / 1000;
+    o.roll_sigma_rad = sigma_deg * kDeg;
+    return o;
+  };
+  const FusedGrasp one = fuseLooks({look(0.4, 3, 0.3, 2)});
+  // A slide alone, or a roll alone, either way: turns about one axis, whose mean is the truth to
+  // rounding (1e-12 m; 1e-7 rad, as near as an angle from its cosine is known).
+  for (const auto& [slide, roll] : {std::make_pair(0.4, 0.0), std::make_pair(0.0, 3.0)}) {
+    const FusedGrasp two = fuseLooks({look(slide, roll, 0.3, 2), look(-slide, -roll, 0.3, 2)});
+    const GraspDifference d = graspDifference(g.needle_in_tip, two.grasp);
+    EXPECT_LT(d.slide_m, 1e-12);
+    EXPECT_LT(d.roll_rad, 1e-7);
+    EXPECT_NEAR(two.point_sigma_m, one.point_sigma_m / std::sqrt(2.0), 1e-15);
+  }
+  // Both: the slide turns the roll's axis by 0.4 / 12 rad, so the mean is off by their product,
+  // 0.1 deg at most (a twentieth of the observation error).
+  const FusedGrasp both = fuseLooks({look(0.4, 3, 0.3, 2), look(-0.4, -3, 0.3, 2)});
+  const GraspDifference d = graspDifference(g.needle_in_tip, both.grasp);
+  EXPECT_LT(d.slide_m, 1e-5);
+  EXPECT_LT(d.roll_rad, 0.1 * kDeg);
+  // 0.3 mm along the wire and 2 deg about it, worst at the needle's diameter from the wire.
+  EXPECT_NEAR(one.point_sigma_m, std::hypot(0.0003, 2 * kNeedleRadius * 2 * kDeg), 1e-15);
+  const FusedGrasp exact = fuseLooks({look(0.4, 3, 0.3, 2), look(0.1, 1, 0, 0)});
+  EXPECT_EQ(exact.point_sigma_m, 0);
+  EXPECT_TRUE(exact.grasp.isApprox(look(0.1, 1, 0, 0).grasp));
+  // The belief: a closure's look forgets the looks before it.
+  Belief b(GraspSet::paper());
+  b.observed(look(0.4, 3, 0.3, 2));
+  b.lookedAgain(look(-0.4, -3, 0.3, 2));
+  EXPECT_EQ(b.looks(1), 2);
+  b.observed(look(0.4, 3, 0.3, 2));
+  EXPECT_EQ(b.looks(1), 1);
+  EXPECT_DOUBLE_EQ(b.pointSigma(1), one.point_sigma_m);
+}
+
+// The running-suture example's first two throws under grasp noise.
+class UnderNoiseSuture : public SceneFixtureOf<sutureScenePath> {
+ protected:
+  static Problem twoThrows() {
+    Problem p = readProblem(sourceDir() + "/scenes/problems/running_suture_example.json");
+    auto g = std::make_shared<SutureGoal>(p.goalAs<SutureGoal>());
+    g->throws.resize(2);
+    g->wound.reset();
+    p.goal = g;
+    return p;
+  }
+  PipelineRun run(bool closed_loop, const PipelineHooks& hooks = {}) const {
+    NoiseSettings s;
+    s.on = true;
+    s.grasp_mm = 0.5;
+    s.grasp_deg = 2.5;
+    s.seed = 1;
+    s.closed_loop = closed_loop;
+    Pipeline pipeline(ctx(), PlannerConfig::defaults());
+    pipeline.setNoise(s);
+    return pipeline.run(twoThrows(), "scenes/suture_pad.xml", hooks);
+  }
+  static bool says(const PipelineRun& r, const std::string& what) {
+    for (const std::string& f : r.verdict->failures)
+      if (f.find(what) != std::string::npos) return true;
+    return false;
+  }
+};
+
+// With the default observation error (0.3 mm, 2 deg) and seed 1, the plan run unchanged drives
+// the first throw's tip 1.1 mm beside its entry. Closed loop, each drive made for its driver's
+// belief, looked at again until precise, every throw lands within 1 mm.
+TEST_F(UnderNoiseSuture, TwoThrowsVerifyClosedLoopAndMissTheEntryOpenLoop) {
+  const PipelineRun closed = run(true);
+  ASSERT_TRUE(closed.uncertainty.has_value());
+  EXPECT_TRUE(closed.verified()) << closed.firstFailure();
+  EXPECT_GE(closed.uncertainty->replans, 1);
+  EXPECT_GT(closed.uncertainty->looks, closed.uncertainty->closures);
+  const std::vector<DriveMeasure> drives = dynamic_cast<const SutureRun&>(*closed.task).measured();
+  ASSERT_EQ(drives.size(), 2u);
+  for (const DriveMeasure& d : drives) {
+    EXPECT_LE(d.entry_error_mm, 1.0);
+    EXPECT_LE(d.exit_error_mm, 1.0);
+  }
+  const PipelineRun open = run(false);
+  ASSERT_TRUE(open.verdict.has_value());
+  EXPECT_FALSE(open.verified());
+  EXPECT_TRUE(says(open, "misses the entry point")) << open.firstFailure();
+}
+
+// Refuses the first weld while the plan has the needle in the tissue: the puller's closure on the
+// tip of the first throw.
+class MissTheFirstTip : public FaultHook {
+ public:
+  void command(const mjData*, const SceneModel&, const TrajectorySample& planned,
+               ArmCommand*) override {
+    in_tissue_ = planned.needle_in_tissue;
+  }
+  bool weldEngages(int, double) override {
+    if (!in_tissue_ || missed) return true;
+    missed = true;
+    return false;
+  }
+  bool missed = false;
+
+ private:
+  bool in_tissue_ = false;
+};
+
+// The puller misses the tip: it backs off while the driver holds the needle in the tissue, and
+// takes the tip again where a fresh look at the driver puts it. Open loop the driver lets go of a
+// needle nobody holds.
+TEST_F(UnderNoiseSuture, AMissedTipIsBackedOffInTheTissueAndTakenAgain) {
+  MissTheFirstTip closed_miss;
+  PipelineHooks hooks;
+  hooks.faults = &closed_miss;
+  const PipelineRun closed = run(true, hooks);
+  EXPECT_TRUE(closed_miss.missed);
+  ASSERT_TRUE(closed.uncertainty.has_value());
+  EXPECT_EQ(closed.uncertainty->misses, 1);
+  EXPECT_FALSE(closed.uncertainty->dropped);
+  EXPECT_TRUE(closed.verified()) << closed.firstFailure();
+  MissTheFirstTip open_miss;
+  hooks.faults = &open_miss;
+  const PipelineRun open = run(false, hooks);
+  EXPECT_TRUE(open_miss.missed);
+  ASSERT_TRUE(open.verdict.has_value());
+  EXPECT_FALSE(open.verified());
 }
 
 }  // namespace

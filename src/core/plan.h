@@ -80,6 +80,9 @@ struct Motion {
   HeldBy giver, receiver;  // handoff, tip handoff
   StitchSpec stitch;       // drive, tip handoff, pull: entry, exit, surface normal
   double psi_out = NeedleDrive::kExtraDrive;  // drive, tip handoff, pull: the tip's protrusion
+  // Drive, tip handoff, pull: where the needle is held off the stitch's track (a closed loop's
+  // rest from a belief a little off it; identity: on it).
+  Pose track_offset = Pose::Identity();
   int throw_number = 0;  // a running suture's throw it belongs to, from 1; 0 for none
   std::vector<TrajectorySample> trajectory;
   // Instants inside the motion that deserve a key frame of their own (the tip at the exit),
@@ -118,6 +121,12 @@ inline std::optional<double> bothHoldingMidpoint(const Motion& m) {
     }
   if (first < 0) return std::nullopt;
   return 0.5 * (first + last);
+}
+
+// The track a motion in the tissue follows (std::invalid_argument when its stitch is none the
+// needle can make).
+inline NeedleDrive trackOf(const Motion& m) {
+  return NeedleDrive(m.stitch, kNeedleRadius, m.psi_out, m.track_offset);
 }
 
 struct Plan {

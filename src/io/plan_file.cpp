@@ -44,6 +44,8 @@ json motionJson(const Motion& m) {
     mj["exit"] = vec(m.stitch.exit);
     mj["normal"] = vec(m.stitch.normal);
     mj["psi_out"] = m.psi_out;
+    if (!m.track_offset.isApprox(Pose::Identity(), 0))
+      mj["needle_offset"] = toJson(toPoseData(m.track_offset));
   }
   if (m.throw_number > 0) mj["throw"] = m.throw_number;
   json traj = json::array();
@@ -209,6 +211,8 @@ void PlanReader::stitch(const json& mj, const std::string& at, Motion* m) const 
   m->stitch.entry = point(mj, at, "entry");
   m->stitch.exit = point(mj, at, "exit");
   if (mj.contains("normal")) m->stitch.normal = point(mj, at, "normal");
+  if (mj.contains("needle_offset"))
+    m->track_offset = toPose(r_.pose(mj["needle_offset"], at + ".needle_offset"));
   if (!mj.contains("psi_out")) return;
   m->psi_out = r_.number(mj["psi_out"], at + ".psi_out");
   if (!(m->psi_out > 0 && m->psi_out < NeedleDrive::kPi))

@@ -18,7 +18,8 @@ double arcLowestHeight(const Pose& needle, double r, const Eigen::Vector3d& p0,
   return lowest;
 }
 
-NeedleDrive::NeedleDrive(const StitchSpec& stitch, double radius, double psi_out)
+NeedleDrive::NeedleDrive(const StitchSpec& stitch, double radius, double psi_out,
+                         const Pose& offset)
     : stitch_(stitch), r_(radius), psi_out_(psi_out) {
   if (!(stitch.normal.norm() > 1e-12)) throw std::invalid_argument("the normal has zero length");
   n_ = stitch.normal.normalized();
@@ -54,6 +55,7 @@ NeedleDrive::NeedleDrive(const StitchSpec& stitch, double radius, double psi_out
         (lowestHeight(needleAt(-mid)) >= kPreDriveLift ? hi : lo) = mid;
       }
       psi_start_ = -hi;
+      offset_ = offset;
       return;
     }
     lo = psi0;
@@ -65,7 +67,7 @@ Pose NeedleDrive::needleAt(double psi) const {
   Pose p = Pose::Identity();
   p.linear() = Eigen::AngleAxisd(psi, a_).toRotationMatrix() * r0_;
   p.translation() = c_;
-  return p;
+  return p * offset_;
 }
 
 Eigen::Vector3d NeedleDrive::tipAt(double psi) const {
@@ -113,8 +115,9 @@ double NeedleDrive::offCircle(const Eigen::Vector3d& p) const {
 }
 
 bool NeedleDrive::onCircle(const Pose& needle, double tol_m, double tol_rad) const {
-  const Eigen::Vector3d z = needle.linear().col(2);
-  return (needle.translation() - c_).norm() <= tol_m &&
+  const Pose on_track = needle * offset_.inverse();
+  const Eigen::Vector3d z = on_track.linear().col(2);
+  return (on_track.translation() - c_).norm() <= tol_m &&
          std::atan2(z.cross(a_).norm(), z.dot(a_)) <= tol_rad;
 }
 

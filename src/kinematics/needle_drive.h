@@ -46,8 +46,13 @@ class NeedleDrive {
 
   // The bite must be shorter than the needle's diameter, entry and exit distinct and the normal
   // of non-zero length (callers validate and say why; this throws std::invalid_argument).
-  // `psi_out`: how far past the exit the drive takes the tip (rad).
-  NeedleDrive(const StitchSpec& stitch, double radius, double psi_out = kExtraDrive);
+  // `psi_out`: how far past the exit the drive takes the tip (rad). `offset`: where the needle is
+  // held off the track, in its own frame (identity: on it). A needle believed a little off the
+  // track, as a grasp error leaves it in the tissue, turns with it rigidly: its poses are the
+  // track's times the offset (a closed loop's pulls and retried tip handoffs); the pre-drive
+  // angle is the track's.
+  NeedleDrive(const StitchSpec& stitch, double radius, double psi_out = kExtraDrive,
+              const Pose& offset = Pose::Identity());
 
   const StitchSpec& stitch() const { return stitch_; }
   double radius() const { return r_; }
@@ -62,6 +67,7 @@ class NeedleDrive {
   const Eigen::Vector3d& centre() const { return c_; }
   const Eigen::Vector3d& axis() const { return a_; }
   const Eigen::Vector3d& normal() const { return n_; }
+  const Pose& offset() const { return offset_; }
 
   Pose needleAt(double psi) const;
   Eigen::Vector3d tipAt(double psi) const;
@@ -80,7 +86,8 @@ class NeedleDrive {
   Pose pulledPose() const;
   // How far a point lies from the drive circle (in its plane and out of it).
   double offCircle(const Eigen::Vector3d& p) const;
-  // Whether a needle pose is one of the drive's (on the circle: centre at C, plane normal a).
+  // Whether a needle pose is one of the drive's (on the circle: centre at C, plane normal a; with
+  // an offset, the pose times the offset's inverse is).
   bool onCircle(const Pose& needle, double tol_m = 1e-6, double tol_rad = 1e-5) const;
   // Height of the lowest point of the needle's centre line above the surface plane (through
   // the entry, normal n).
@@ -93,6 +100,7 @@ class NeedleDrive {
   double r_, w_, beta_, psi_start_ = 0, psi_out_;
   Eigen::Vector3d n_, u_, c_, a_;
   Eigen::Matrix3d r0_;  // the needle's orientation at psi = 0
+  Pose offset_ = Pose::Identity();
 };
 
 // The lowest point of a needle arc of radius r (centre line, t in [0, pi]) above the plane

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 namespace nr {
 
@@ -361,12 +363,19 @@ class Walk {
         any = true;
       }
     }
+    // The needle inside the tissue pad's clearance at the end may stay there as the pairs may.
+    double height = padHeight(s[j]);
+    const bool near_pad = height < kClearance;
+    any = any || near_pad;
     for (int k = 0; any && k < kEndStretchSamples; ++k) {
       if (from_last ? j == 0 : j + 1 >= n) break;
       const size_t next = from_last ? j - 1 : j + 1;
       if (!sameRun(s[j], s[next])) return stayed(s[j], j);
       if (!query(s[next], 0.0, &dn)) return fail(next, false);
-      any = false;
+      const double next_height = padHeight(s[next]);
+      any = next_height < kClearance;
+      if (any && (!near_pad || next_height < height)) return stayed(s[next], next);
+      height = next_height;
       for (const auto& [a, b] : pairsFor(s[next])) {
         const size_t ab = static_cast<size_t>(a) * n_ + static_cast<size_t>(b);
         if (dn[ab] >= kClearance) continue;
@@ -385,6 +394,14 @@ class Walk {
   MotionCheck out;
 
  private:
+  // How far the needle is above the tissue pad's plane where that rule applies (World): outside
+  // a drive, in a scene with a pad; elsewhere as far as can be.
+  double padHeight(const WorldSample& x) const {
+    const std::optional<TissuePad>& pad = world_.scene->tissuePad();
+    if (!pad || x.drive) return std::numeric_limits<double>::infinity();
+    return pad->needleHeight(x.needle);
+  }
+
   // A sample of an end's stretch that is inside the clearance where it may not be (a pair
   // that was not inside at the end, one that comes closer, or the stretch is over).
   bool stayed(const WorldSample& x, size_t at) {

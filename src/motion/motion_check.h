@@ -95,8 +95,10 @@ struct MotionCheck {
 // at most kEndStretchSamples samples (10 mm or 10 deg of travel at the 1 mm / 1 deg
 // resolution), only pairs that were already inside at the end, each only moving away (its
 // distance never shrinks from one sample to the next), and nothing ever touches (inside the
-// steps too, by the same bound as below with a clearance of zero for those pairs). Past the
-// first sample that keeps the full clearance the motion is checked as any other.
+// steps too, by the same bound as below with a clearance of zero for those pairs). The needle
+// near the tissue pad likewise: inside the pad's clearance only if it was at the end, its height
+// never shrinking. Past the first sample that keeps the full clearance the motion is checked as
+// any other.
 constexpr int kEndStretchSamples = 10;
 struct MotionEnds {
   bool first = false, last = false;  // samples.front() / samples.back() is a problem's end

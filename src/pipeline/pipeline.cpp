@@ -27,12 +27,18 @@ UncertaintyReport uncertaintyReport(const NoiseSettings& n, const GraspErrorMode
   r.closed_loop = n.closed_loop;
   r.closures = errors.closures();
   r.misses = errors.misses();
+  // The belief after every look: the looks at one grasp since its closure, fused as the loop
+  // fuses them (uncertainty/belief.h).
+  PerArm<std::vector<Observation>> series;
   for (const LookRecord& look : observer.looks()) {
-    if (!look.at_closure) continue;
-    const GraspDifference e = graspDifference(look.truth, look.o.grasp);
+    std::vector<Observation>& s = series(look.o.arm);
+    if (look.at_closure) s.clear();
+    s.push_back(look.o);
+    const GraspDifference e = graspDifference(look.truth, fuseLooks(s).grasp);
     r.max_belief_error_mm = std::max(r.max_belief_error_mm, e.slide_m * 1000);
     r.max_belief_error_deg = std::max(r.max_belief_error_deg, e.roll_rad * kRadToDeg);
   }
+  r.looks = static_cast<int>(observer.looks().size());
   r.replans = loop.replans();
   r.replans_failed = loop.replansFailed();
   r.corrections = loop.corrections();

@@ -150,7 +150,7 @@ void SampleRecheck::gather(const Plan& plan) {
     const NeedleDrive* drive = nullptr;
     if (m.inTissue()) {
       try {
-        drives_.push_back(std::make_unique<NeedleDrive>(m.stitch, kNeedleRadius, m.psi_out));
+        drives_.push_back(std::make_unique<NeedleDrive>(trackOf(m)));
         drive = drives_.back().get();
       } catch (const std::invalid_argument& e) {
         fail_("drive",

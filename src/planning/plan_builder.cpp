@@ -106,6 +106,7 @@ Motion onCircle(Motion::Type type, const NeedleDrive& drive) {
   m.type = type;
   m.stitch = drive.stitch();
   m.psi_out = drive.psiOut();
+  m.track_offset = drive.offset();
   return m;
 }
 

@@ -17,13 +17,7 @@ class Playback : public RunView {
  public:
   Playback(const SceneModel& sc, mjModel* m, mjData* d, const GraspSet& grasps,
            const std::vector<Monitor*>& monitors, const ExecutionHooks& hooks)
-      : sc_(sc),
-        m_(m),
-        d_(d),
-        grasps_(grasps),
-        monitors_(monitors),
-        hooks_(hooks),
-        welds_(sc, m) {}
+      : sc_(sc), m_(m), d_(d), grasps_(grasps), monitors_(monitors), hooks_(hooks), welds_(sc, m) {}
   void start(const Plan& plan);
   // Steps to t_end (growing when a supervisor gives a longer rest), showing every step.
   void play();
@@ -98,7 +92,8 @@ void Playback::start(const Plan& plan) {
   for (Monitor* mon : monitors_) mon->start(view());
   if (!held) return;
   const Observation o = observe(h, *held, true);
-  if (hooks_.supervisor) pending_ = hooks_.supervisor->started(o, controller_->current(), d_->time);
+  if (hooks_.supervisor)
+    pending_ = hooks_.supervisor->started(o, controller_->current(), d_->time, *this);
 }
 
 Observation Playback::observe(int arm, const Pose& true_grasp, bool at_closure) {
@@ -108,9 +103,8 @@ Observation Playback::observe(int arm, const Pose& true_grasp, bool at_closure) 
 
 Observation Playback::look(int arm) {
   const std::optional<Pose>& held = welds_.held(arm);
-  const Pose in_tip = held ? *held
-                           : sitePose(d_, sc_.arm(arm).tip_site).inverse() *
-                                 bodyPose(d_, sc_.needleBody());
+  const Pose in_tip =
+      held ? *held : sitePose(d_, sc_.arm(arm).tip_site).inverse() * bodyPose(d_, sc_.needleBody());
   return observe(arm, in_tip, false);
 }
 
@@ -124,7 +118,12 @@ bool Playback::lastClosure() const {
 void Playback::closeUnderNoise(int arm, int grasp) {
   const Pose in_tip =
       sitePose(d_, sc_.arm(arm).tip_site).inverse() * bodyPose(d_, sc_.needleBody());
-  const std::optional<Pose> got = hooks_.errors->close(grasps_[grasp], in_tip, lastClosure());
+  const bool in_tissue = tl_.motion_of[controller_->index()]->inTissue();
+  // A weld a test's fault hook refuses is a miss, as the model's own are.
+  const bool allowed = !hooks_.faults || hooks_.faults->weldEngages(arm, d_->time);
+  const std::optional<Pose> got =
+      allowed ? hooks_.errors->close(grasps_[grasp], in_tip, lastClosure(), in_tissue)
+              : hooks_.errors->missed();
   std::optional<Observation> o;
   if (got) {
     welds_.hold(arm, d_, *got);
@@ -167,7 +166,7 @@ void Playback::endMotions() {
     const auto it = std::lower_bound(tl_.samples.begin(), tl_.samples.end(), end,
                                      [](const TrajectorySample& s, double t) { return s.t < t; });
     const TrajectorySample& at = it != tl_.samples.end() ? *it : controller_->current();
-    pending_ = hooks_.supervisor->motionEnded(at, d_->time);
+    pending_ = hooks_.supervisor->motionEnded(at, d_->time, *this);
   }
 }
 

@@ -20,6 +20,11 @@ struct NoiseSettings {
   // When the belief differs from the grasp the plan assumed by more than this, replan.
   static constexpr double kReplanMm = 0.2, kReplanDeg = 1.0;
   static constexpr int kTriesPerHandoff = 3, kCorrectiveCycles = 2;
+  // Before a grasp is used in the tissue, the loop looks again until its belief puts every point
+  // of the needle within half the tissue tolerance (1 mm) at one standard deviation, or it has
+  // looked this often.
+  static constexpr double kTissueSigmaMm = 0.5;
+  static constexpr int kMaxLooks = 8;
 };
 
 // "s,r" with s >= 0 mm and r >= 0 deg, both finite; throws std::invalid_argument saying why.

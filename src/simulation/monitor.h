@@ -41,7 +41,7 @@ class FaultHook {
   virtual ~FaultHook() = default;
   // Before the run, on the executor's own copy of the model (restored before every run).
   virtual void prepare(mjModel* /*m*/, const SceneModel& /*scene*/) {}
-  // Whether arm's weld may engage now.
+  // Whether arm's weld may engage now (under a grasp-error model, a refused one is a miss).
   virtual bool weldEngages(int /*arm*/, double /*t*/) { return true; }
   // May change the commands of this step.
   virtual void command(const mjData* /*d*/, const SceneModel& /*scene*/,

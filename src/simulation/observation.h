@@ -8,10 +8,13 @@
 namespace nr {
 
 struct Observation {
-  int arm = 0;    // the holder looked at (1 or 2)
-  double t = 0;   // run time of the look (s)
+  int arm = 0;   // the holder looked at (1 or 2)
+  double t = 0;  // run time of the look (s)
   bool seen = true;
   Pose grasp = Pose::Identity();  // the needle in the tool tip, as estimated (when seen)
+  // The observer's own standard deviations of the estimate: along the wire (m) and about it
+  // (rad). What the loop weighs looks by; zero: exact.
+  double slide_sigma_m = 0, roll_sigma_rad = 0;
 };
 
 }  // namespace nr

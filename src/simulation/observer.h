@@ -43,11 +43,15 @@ class Observer {
 // The truth composed with a slide and roll drawn from the observer's stream (--observe-noise).
 class OracleObserver : public Observer {
  public:
-  OracleObserver(const NoiseSettings& settings, unsigned seed) : draws_(settings, seed) {}
+  OracleObserver(const NoiseSettings& settings, unsigned seed)
+      : draws_(settings, seed),
+        sigma_slide_m_(settings.observe_mm / 1000),
+        sigma_roll_rad_(settings.observe_deg * kDegToRad) {}
   Observation observe(const LookAt& at) override;
 
  private:
   ObservationDraws draws_;
+  double sigma_slide_m_, sigma_roll_rad_;  // each look's error, drawn independently
 };
 
 }  // namespace nr

@@ -31,12 +31,13 @@ class RunSupervisor {
   // `at` is the planned sample of that instant; `t` the run's time.
   //
   // At the start, once the start holder's grasp was observed.
-  virtual const Plan* started(const Observation& o, const TrajectorySample& at, double t) = 0;
+  virtual const Plan* started(const Observation& o, const TrajectorySample& at, double t,
+                              RunView& view) = 0;
   // After gripper `arm` closed: caught (`o` the observation that followed) or missed (`o` null).
   virtual const Plan* closed(int arm, Closure c, const Observation* o, const TrajectorySample& at,
                              double t, RunView& view) = 0;
   // At a motion's end (`at` its last sample).
-  virtual const Plan* motionEnded(const TrajectorySample& at, double t) = 0;
+  virtual const Plan* motionEnded(const TrajectorySample& at, double t, RunView& view) = 0;
   // The grasps the plans played refer to: the problem's set and any extras added on the way.
   virtual const GraspSet& grasps() const = 0;
 };

@@ -24,7 +24,7 @@ void TissueStretches::add(const Plan& plan, double t0) {
       TissueStretch w;
       w.throw_number = m.throw_number;
       try {
-        w.drive.emplace(m.stitch, kNeedleRadius, m.psi_out);
+        w.drive.emplace(trackOf(m));
       } catch (const std::invalid_argument&) {
         bad_drive_ = true;
         after_bad_drive = true;

@@ -1,23 +1,40 @@
-// Owns the closed loop's belief: per arm, the grasp it was last observed to hold (INTERFACES.md:
-// the belief is the latest observation), whether it has moved from the grasp a plan assumes, and
-// the believed state of a holder, whose grasp joins the loop's grasp set as an extra one (in
-// general none of the 148) only when a replan is made from it.
+// Owns the closed loop's belief: per arm, the grasp its looks since its last closure say it holds
+// (their weighted mean: one look is the latest observation), how precise that is, whether it has
+// moved from the grasp a plan assumes, and the believed state of a holder, whose grasp joins the
+// loop's grasp set as an extra one (in general none of the 148) only when a replan is made from
+// it.
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include "core/plan.h"
 #include "simulation/observation.h"
 
 namespace nr {
 
+// What a series of looks at one grasp says: the mean of their estimates, each weighted by the
+// inverse variance of the needle point it puts worst (an exact look decides alone), and how far
+// that mean may put a point of the needle, at one standard deviation.
+struct FusedGrasp {
+  Pose grasp = Pose::Identity();
+  double point_sigma_m = 0;
+};
+FusedGrasp fuseLooks(const std::vector<Observation>& looks);
+
 class Belief {
  public:
   explicit Belief(const GraspSet& grasps) : grasps_(grasps) {}
-  void observed(const Observation& o) { grasp_(o.arm) = o.grasp; }
+  // The first look after a closure (or at the start): what the arm held before is forgotten.
+  void observed(const Observation& o);
+  // One more look at the grasp the arm still holds.
+  void lookedAgain(const Observation& o);
   // An arm that missed holds nothing.
-  void missed(int arm) { grasp_(arm).reset(); }
+  void missed(int arm);
   const std::optional<Pose>& of(int arm) const { return grasp_(arm); }
+  // How many looks the belief of `arm` rests on, and how far it may put a point of the needle.
+  int looks(int arm) const { return static_cast<int>(looks_(arm).size()); }
+  double pointSigma(int arm) const { return sigma_(arm); }
   // More than 0.2 mm or 1 deg from grasp `assumed` of the set.
   bool movedFrom(int arm, int assumed) const;
   // Within `slide_mm` / `roll_deg` of grasp `want` of the set, in its sector.
@@ -34,8 +51,11 @@ class Belief {
   void adopt(const GraspSet& grasps) { grasps_ = grasps; }
 
  private:
+  void fuse(int arm);
   GraspSet grasps_;
+  PerArm<std::vector<Observation>> looks_;
   PerArm<std::optional<Pose>> grasp_;
+  PerArm<double> sigma_;
 };
 
 }  // namespace nr

@@ -33,15 +33,16 @@ bool BeliefLoop::active() const {
   return gave_up_.empty() && (!setup_.may_replan || setup_.may_replan());
 }
 
-const Plan* BeliefLoop::started(const Observation& o, const TrajectorySample& at, double t) {
+const Plan* BeliefLoop::started(const Observation& o, const TrajectorySample& at, double t,
+                                RunView& view) {
   belief_.observed(o);
   fresh_ = true;
   tries_ = 0;
-  return active() ? afterMotion(at, t, true) : nullptr;
+  return active() ? afterMotion(at, t, true, view) : nullptr;
 }
 
-const Plan* BeliefLoop::closed(int arm, Closure c, const Observation* o,
-                               const TrajectorySample& at, double t, RunView& view) {
+const Plan* BeliefLoop::closed(int arm, Closure c, const Observation* o, const TrajectorySample& at,
+                               double t, RunView& view) {
   if (c == Closure::kCaught) {
     belief_.observed(*o);
     fresh_ = true;
@@ -52,8 +53,8 @@ const Plan* BeliefLoop::closed(int arm, Closure c, const Observation* o,
   return active() ? afterMiss(arm, at, t, view) : nullptr;
 }
 
-const Plan* BeliefLoop::motionEnded(const TrajectorySample& at, double t) {
-  return active() ? afterMotion(at, t, false) : nullptr;
+const Plan* BeliefLoop::motionEnded(const TrajectorySample& at, double t, RunView& view) {
+  return active() ? afterMotion(at, t, false, view) : nullptr;
 }
 
 const Motion* BeliefLoop::motionAt(double t) const {
@@ -64,30 +65,39 @@ const Motion* BeliefLoop::motionAt(double t) const {
   return nullptr;
 }
 
-bool BeliefLoop::lastClosure(const Motion* now, bool counting_now) const {
-  if (!current_) return true;
+BeliefLoop::NextUse BeliefLoop::nextUse(const Motion* now, bool counting_now) const {
+  if (!current_) return NextUse::kEnd;
   bool after = false;
   for (const Motion& m : current_->motions) {
     if (counting_now) after = after || &m == now;
-    if (after && m.inTissue()) return true;
-    if (after && m.isHandoff()) return false;
+    if (after && m.inTissue()) return NextUse::kTissue;
+    if (after && m.isHandoff()) return NextUse::kHandoff;
     after = after || &m == now;
   }
-  return true;
+  return NextUse::kEnd;
 }
 
-const Plan* BeliefLoop::afterMotion(const TrajectorySample& at, double t, bool start) {
+void BeliefLoop::lookUntilPrecise(int arm, RunView& view) {
+  while (belief_.looks(arm) < NoiseSettings::kMaxLooks &&
+         belief_.pointSigma(arm) > NoiseSettings::kTissueSigmaMm / 1000)
+    belief_.lookedAgain(view.look(arm));
+}
+
+const Plan* BeliefLoop::afterMotion(const TrajectorySample& at, double t, bool start,
+                                    RunView& view) {
   if (!fresh_) return nullptr;
   fresh_ = false;
   const int h = at.holder();
   if (h == 0 || at.graspOf(otherArm(h)) >= 0 || !belief_.of(h)) return nullptr;
   const Motion* now = motionAt(at.t);
   const LoopPoint p{current_, now, start};
-  const bool moved = belief_.movedFrom(h, at.graspOf(h));
   // Whether the closure observed was the last before the grasp is used: at the start, none of
   // the plan has run.
+  const NextUse use = nextUse(now, start);
+  if (use == NextUse::kTissue) lookUntilPrecise(h, view);
+  const bool moved = belief_.movedFrom(h, at.graspOf(h));
   LoopOutcome out = LoopOutcome::kGoOn;
-  if (!lastClosure(now, start)) {
+  if (use == NextUse::kHandoff) {
     if (moved) out = replan(h, at.joints(h), p, false, {}, false, t);
   } else if (accepted(h, at.joints(h), p) || corrections_ >= NoiseSettings::kCorrectiveCycles) {
     // The believed grasp ends what comes next, where the task can take it so.
@@ -114,6 +124,12 @@ Plan BeliefLoop::retreatFrom(const Motion& m, int receiver, const HybridState& g
   // The giver holds throughout; the receiver comes and goes. A tip handoff's giver holds the
   // needle in the tissue, still: the retreat stays a motion in the tissue.
   back.type = m.inTissue() ? Motion::Type::kTipHandoff : Motion::Type::kTransfer;
+  if (m.inTissue()) {
+    // The needle as the giver's fresh look has it: on the track turned through it.
+    back.track_offset = Pose::Identity();
+    const NeedleDrive track = trackOf(back);
+    back.track_offset = track.needleAt(track.psiEnd()).inverse() * giver.needle;
+  }
   back.from = 0;
   back.to = 1;
   back.held = back.giver = back.receiver = giver.held;
@@ -140,7 +156,7 @@ const Plan* BeliefLoop::afterMiss(int receiver, const TrajectorySample& at, doub
   const int giver = otherArm(receiver);
   if (!m || at.graspOf(giver) < 0 || !belief_.of(giver)) return nullptr;
   // The receiver opens and backs off along its approach; the giver holds on, observed afresh.
-  belief_.observed(view.look(giver));
+  belief_.lookedAgain(view.look(giver));
   const Joints& q = m->trajectory.front().joints(giver);
   const Decision d(belief_, world_, giver, q);
   Plan retreat = retreatFrom(*m, receiver, d.b.state, at.t - t0_);
@@ -153,13 +169,13 @@ const Plan* BeliefLoop::afterMiss(int receiver, const TrajectorySample& at, doub
     return take();
   }
   // Without a rest the giver would let go of a needle nobody holds: this replan is required.
-  const LoopOutcome out = replan(giver, q, LoopPoint{current_, m, false}, false,
-                                 std::move(retreat), true, t);
+  const LoopOutcome out =
+      replan(giver, q, LoopPoint{current_, m, false}, false, std::move(retreat), true, t);
   return out == LoopOutcome::kGoOn ? nullptr : take();
 }
 
-LoopOutcome BeliefLoop::replan(int arm, const Joints& q, const LoopPoint& p, bool keep,
-                               Plan prefix, bool required, double t) {
+LoopOutcome BeliefLoop::replan(int arm, const Joints& q, const LoopPoint& p, bool keep, Plan prefix,
+                               bool required, double t) {
   const auto t0 = std::chrono::steady_clock::now();
   const Decision d(belief_, world_, arm, q);
   RegraspPlanner planner(d.world, config_);
@@ -169,8 +185,14 @@ LoopOutcome BeliefLoop::replan(int arm, const Joints& q, const LoopPoint& p, boo
     rest.scene = setup_.scene_name;
     rest.solved = true;
   }
-  const RestRequest request{d.world, planner, d.b.state, p, keep, setup_.time_limit_s,
-                            setup_.plan_seed + static_cast<unsigned>(replans_ + 1), setup_.stop};
+  const RestRequest request{d.world,
+                            planner,
+                            d.b.state,
+                            p,
+                            keep,
+                            setup_.time_limit_s,
+                            setup_.plan_seed + static_cast<unsigned>(replans_ + 1),
+                            setup_.stop};
   const RestResult made = task_.rest(request, rest);
   replans_ += made.solves;
   LoopOutcome out = LoopOutcome::kGoOn;

@@ -5,7 +5,9 @@
 // before the task uses the grasp (its goal, its drive, its pull), it makes the task's next step
 // with the believed grasp if the task accepts it (a regrasp's goal within tolerance, a feasible
 // drive), else regrasps again, at most twice; after a miss it backs the receiver off and replans
-// from a fresh look at the giver, at most 3 tries. What a rest is, the task says (loop_task.h).
+// from a fresh look at the giver, at most 3 tries. A grasp about to be used in the tissue (a drive,
+// a pull) is looked at again until the belief pins the needle down to half the tissue tolerance.
+// What a rest is, the task says (loop_task.h).
 // Every rest is re-checked by the plan checker before it is followed. It never sees the
 // simulation, nor the truth.
 #pragma once
@@ -34,9 +36,9 @@ struct LoopSetup {
 
 // How a decision came out.
 enum class LoopOutcome {
-  kGoOn,     // the plan in force goes on
-  kFollow,   // a rest was made and is followed
-  kGaveUp,   // the loop stops short (the run goes on with the retreat, if any)
+  kGoOn,    // the plan in force goes on
+  kFollow,  // a rest was made and is followed
+  kGaveUp,  // the loop stops short (the run goes on with the retreat, if any)
 };
 
 class BeliefLoop : public RunSupervisor {
@@ -45,10 +47,11 @@ class BeliefLoop : public RunSupervisor {
              LoopSetup setup);
   // The plan the run starts with (the run's own plan: the loop's rests follow it).
   void follows(const Plan& plan) { current_ = &plan; }
-  const Plan* started(const Observation& o, const TrajectorySample& at, double t) override;
-  const Plan* closed(int arm, Closure c, const Observation* o, const TrajectorySample& at,
-                     double t, RunView& view) override;
-  const Plan* motionEnded(const TrajectorySample& at, double t) override;
+  const Plan* started(const Observation& o, const TrajectorySample& at, double t,
+                      RunView& view) override;
+  const Plan* closed(int arm, Closure c, const Observation* o, const TrajectorySample& at, double t,
+                     RunView& view) override;
+  const Plan* motionEnded(const TrajectorySample& at, double t, RunView& view) override;
   const GraspSet& grasps() const override { return belief_.grasps(); }
   // What it did: replans, corrective cycles, what they cost, why it gave up (the report's
   // section has the rest from the simulation's side).
@@ -60,7 +63,7 @@ class BeliefLoop : public RunSupervisor {
 
  private:
   bool active() const;
-  const Plan* afterMotion(const TrajectorySample& at, double t, bool start);
+  const Plan* afterMotion(const TrajectorySample& at, double t, bool start, RunView& view);
   const Plan* afterMiss(int receiver, const TrajectorySample& at, double t, RunView& view);
   // Replans from holder `arm`'s believed state at joints `q`, after `prefix` (a plan ending
   // there, or none); `required`: the run cannot go on as planned (a miss), so a rest that cannot
@@ -76,8 +79,13 @@ class BeliefLoop : public RunSupervisor {
   const Plan* take();
   bool accepted(int arm, const Joints& q, const LoopPoint& p) const;
   const Motion* motionAt(double t) const;
-  // No handoff follows before the grasp is used (an in-tissue motion, or the plan's end).
-  bool lastClosure(const Motion* now, bool counting_now) const;
+  // What comes first after `now` (with `counting_now`, from it on): a handoff, a motion in the
+  // tissue (the grasp is used there), or the plan's end.
+  enum class NextUse { kHandoff, kTissue, kEnd };
+  NextUse nextUse(const Motion* now, bool counting_now) const;
+  // A grasp about to be used in the tissue is looked at again until the belief puts every point
+  // of the needle within NoiseSettings::kTissueSigmaMm at one standard deviation.
+  void lookUntilPrecise(int arm, RunView& view);
   Plan retreatFrom(const Motion& m, int receiver, const HybridState& giver, double t_close) const;
   const World& world_;
   PlannerConfig config_;

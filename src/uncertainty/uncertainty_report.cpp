@@ -11,6 +11,7 @@ const FieldTable<UncertaintyReport>& UncertaintyReport::fields() {
                                      .add("closed_loop", &U::closed_loop)
                                      .add("closures", &U::closures)
                                      .add("misses", &U::misses)
+                                     .add("looks", &U::looks)
                                      .add("replans", &U::replans)
                                      .add("corrections", &U::corrections)
                                      .add("replans_failed", &U::replans_failed)

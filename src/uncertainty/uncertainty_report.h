@@ -17,6 +17,7 @@ struct UncertaintyReport {
   std::optional<double> perturbation_rad;
   bool closed_loop = true;
   int closures = 0, misses = 0, replans = 0, corrections = 0;
+  int looks = 0;  // observations taken: one after every closure, more before a use in the tissue
   int replans_failed = 0;  // no rest could be made (the plan in force went on, or the loop gave up)
   double replan_time_s = 0;
   double max_belief_error_mm = 0, max_belief_error_deg = 0;

@@ -238,7 +238,6 @@ class SutureBench : public Bench {
                 {"--ompl-log", "--plot", "--config both", "--handoffs", "--noise-sweep"});
     if (o.s.throws < 1 || o.s.throws > kMaxThrows)
       throw InputError("--throws", "", "must be in [1, " + std::to_string(kMaxThrows) + "]");
-    if (o.s.noise.on) throw InputError("--suture", "", "does not run under the grasp-error model");
   }
   void finish(std::vector<Record> records, double) override {
     results_.clear();

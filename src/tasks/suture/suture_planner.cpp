@@ -101,16 +101,53 @@ HybridState SuturePlanner::pulledState(const ThrowChoice& c) {
   return HybridState{c.drive->pulledPose(), c.chosen().puller.held};
 }
 
-void SuturePlanner::appendThrow(Plan& plan, const ThrowChoice& c, ThrowPlanning* times) const {
-  const MotionPrimitives& mp = planner_.primitives();
+ThrowPlan ThrowPlan::of(const ThrowChoice& c) {
   const ThrowPair& pair = c.chosen();
+  return ThrowPlan{c.drive, pair.driver.held, pair.puller.held, pair.route};
+}
+
+void SuturePlanner::appendThrowMotions(Plan& plan, const ThrowPlan& t, ThrowPlanning* times) const {
+  const MotionPrimitives& mp = planner_.primitives();
   auto t0 = std::chrono::steady_clock::now();
-  appendDrive(plan, mp, *c.drive, pair.driver.held);
+  appendDrive(plan, mp, *t.drive, t.driver);
   times->drive_time_s = secondsSince(t0);
   t0 = std::chrono::steady_clock::now();
-  appendTipHandoff(plan, mp, *c.drive, pair.driver.held, pair.puller.held, pair.route);
-  appendPull(plan, mp, *c.drive, pair.puller.held);
+  appendTipHandoff(plan, mp, *t.drive, t.driver, t.puller, t.route);
+  appendPull(plan, mp, *t.drive, t.puller);
   times->pull_time_s = secondsSince(t0);
+}
+
+void SuturePlanner::numberThrow(Plan& plan, size_t first, int number) {
+  const std::string prefix = "throw" + std::to_string(number) + "_";
+  for (size_t i = first; i < plan.motions.size(); ++i) {
+    plan.motions[i].throw_number = number;
+    for (auto& event : plan.motions[i].events) event.second = prefix + event.second;
+  }
+}
+
+bool SuturePlanner::appendThrows(Plan& plan, HybridState at, const std::vector<ThrowPlan>& throws,
+                                 size_t k, double time_limit_s, unsigned seed,
+                                 const std::atomic<bool>* stop, std::vector<ThrowPlanning>* record,
+                                 int* solves) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<ThrowPlanning> local;
+  std::vector<ThrowPlanning>& times = record ? *record : local;
+  for (size_t j = k; j < throws.size(); ++j) {
+    const double left = time_limit_s - secondsSince(t0);
+    if (!(left > 0) || (stop && stop->load())) return false;
+    times.emplace_back();
+    ThrowPlanning& t = times.back();
+    t.regrasp =
+        planner_.solve(at, throws[j].preDrive(), left, j == k ? seed : derivedSeed(seed, j), stop);
+    if (solves) ++*solves;
+    if (!t.regrasp.solved) return false;
+    const size_t first = plan.motions.size();
+    appendRegrasp(plan, planner_.primitives(), t.regrasp);
+    appendThrowMotions(plan, throws[j], &t);
+    numberThrow(plan, first, static_cast<int>(j) + 1);
+    at = throws[j].pulled();
+  }
+  return true;
 }
 
 std::optional<Plan> SuturePlanner::plan(const HybridState& start, double time_limit_s,
@@ -118,30 +155,10 @@ std::optional<Plan> SuturePlanner::plan(const HybridState& start, double time_li
                                         SuturePlanning* record, const std::atomic<bool>* stop) {
   Plan plan;
   plan.scene = scene;
-  HybridState at = start;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (size_t k = 0; k < record->choices.size(); ++k) {
-    const ThrowChoice& c = record->choices[k];
-    const HybridState pre_drive{c.drive->needleAt(c.drive->psiStart()), c.chosen().driver.held};
-    const double left = time_limit_s - secondsSince(t0);
-    if (!(left > 0) || (stop && stop->load())) return std::nullopt;
-    record->throws.emplace_back();
-    ThrowPlanning& t = record->throws.back();
-    t.regrasp = planner_.solve(at, pre_drive, left, k == 0 ? seed : derivedSeed(seed, k), stop);
-    if (!t.regrasp.solved) return std::nullopt;
-    const size_t first = plan.motions.size();
-    appendRegrasp(plan, planner_.primitives(), t.regrasp);
-    appendThrow(plan, c, &t);
-    // Every motion of the throw carries its number, and its key frames name it:
-    // NNN_throwK_<event>.
-    const int number = static_cast<int>(k) + 1;
-    const std::string prefix = "throw" + std::to_string(number) + "_";
-    for (size_t i = first; i < plan.motions.size(); ++i) {
-      plan.motions[i].throw_number = number;
-      for (auto& event : plan.motions[i].events) event.second = prefix + event.second;
-    }
-    at = pulledState(c);
-  }
+  std::vector<ThrowPlan> throws;
+  for (const ThrowChoice& c : record->choices) throws.push_back(ThrowPlan::of(c));
+  if (!appendThrows(plan, start, throws, 0, time_limit_s, seed, stop, &record->throws))
+    return std::nullopt;
   plan.solved = true;
   plan.planning_time_s =
       record->choiceTime() + record->regraspTime() + record->driveTime() + record->pullTime();

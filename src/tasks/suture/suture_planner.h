@@ -46,6 +46,17 @@ struct SuturePlanning {
   double pullTime() const;
 };
 
+// A throw as it is made: its track, who drives and who pulls it, and the tip handoff's route.
+struct ThrowPlan {
+  std::shared_ptr<const NeedleDrive> drive;
+  HeldBy driver, puller;
+  HandoffRoute route;
+  static ThrowPlan of(const ThrowChoice& c);
+  HybridState preDrive() const { return HybridState{drive->needleAt(drive->psiStart()), driver}; }
+  // Where it leaves the needle: pulled out, held by its puller.
+  HybridState pulled() const { return HybridState{drive->pulledPose(), puller}; }
+};
+
 class SuturePlanner {
  public:
   explicit SuturePlanner(RegraspPlanner& planner) : planner_(planner) {}
@@ -58,11 +69,21 @@ class SuturePlanner {
                            const std::atomic<bool>* stop = nullptr);
   // Where a throw leaves the needle: pulled out, held by its puller.
   static HybridState pulledState(const ThrowChoice& c);
+  // Appends throws[k..] to `plan`, which ends at `at`: each one's regrasp from where the one
+  // before left the needle into its pre-drive state, then its drive, tip handoff and pull, each
+  // numbered. The regrasps share `time_limit_s`, throws[k]'s seeded with `seed` and throws[j]'s
+  // with derivedSeed(seed, j). False when a regrasp finds no path in the time left, or once
+  // `*stop` is set. `record`, given, receives what each throw cost; `solves`, the solves run.
+  bool appendThrows(Plan& plan, HybridState at, const std::vector<ThrowPlan>& throws, size_t k,
+                    double time_limit_s, unsigned seed, const std::atomic<bool>* stop,
+                    std::vector<ThrowPlanning>* record, int* solves = nullptr);
+  // Appends a throw's drive, tip handoff and pull to the plan, which ends at its pre-drive
+  // state; `*times`: what making them took. std::runtime_error when one cannot be made.
+  void appendThrowMotions(Plan& plan, const ThrowPlan& t, ThrowPlanning* times) const;
+  // Motions [first, end) are throw `number`'s (from 1), their key frames NNN_throwK_<event>.
+  static void numberThrow(Plan& plan, size_t first, int number);
 
  private:
-  // Appends a throw's drive, tip handoff and pull to the plan, which ends at its pre-drive
-  // state; `*times`: what making them took.
-  void appendThrow(Plan& plan, const ThrowChoice& c, ThrowPlanning* times) const;
   RegraspPlanner& planner_;
 };
 

@@ -53,6 +53,29 @@ std::vector<ThrowReport> throwsOfPlan(const Plan& plan) {
   return out;
 }
 
+// How a given plan makes each throw: its drive's track and driver, its pull's puller (the tip
+// handoff's route is not in a plan file: straight).
+std::vector<ThrowPlan> throwPlansOf(const Plan& plan) {
+  std::vector<ThrowPlan> out;
+  for (const Motion& m : plan.motions) {
+    if (m.throw_number <= 0) continue;
+    if (static_cast<int>(out.size()) < m.throw_number)
+      out.resize(static_cast<size_t>(m.throw_number));
+    ThrowPlan& t = out[static_cast<size_t>(m.throw_number) - 1];
+    if (m.type == Motion::Type::kDrive) {
+      try {
+        t.drive = std::make_shared<const NeedleDrive>(trackOf(m));
+      } catch (const std::invalid_argument&) {
+        // the plan check says why
+      }
+      t.driver = m.held;
+    } else if (m.type == Motion::Type::kPull) {
+      t.puller = m.held;
+    }
+  }
+  return out;
+}
+
 std::vector<ThrowReport> throwsChosen(const SuturePlanning& s) {
   std::vector<ThrowReport> out;
   for (size_t i = 0; i < s.choices.size(); ++i) {
@@ -82,15 +105,18 @@ std::vector<ThrowReport> throwsChosen(const SuturePlanning& s) {
 
 }  // namespace
 
-SutureRun::SutureRun(const TaskContext& c, const Problem& p) : chosen_(true) {
+SutureRun::SutureRun(const TaskContext& c, const Problem& p)
+    : resolution_(c.resolution), chosen_(true) {
   start_ = resolveState(c.world, c.query, p.start, p.file, "start");
   const SutureGoal& g = p.goalAs<SutureGoal>();
   throws_ = g.throws;
   record_.choices = chooseThrows(c.world, g, p.seed, p.file, c.resolution);
+  for (const ThrowChoice& choice : record_.choices) throw_plans_.push_back(ThrowPlan::of(choice));
   goal_ = SuturePlanner::pulledState(record_.choices.back());
 }
 
-SutureRun::SutureRun(const TaskContext& c, const Problem& p, const Plan& plan) : given_(plan) {
+SutureRun::SutureRun(const TaskContext& c, const Problem& p, const Plan& plan)
+    : throw_plans_(throwPlansOf(plan)), resolution_(c.resolution), given_(plan) {
   start_ = resolveState(c.world, c.query, p.start, p.file, "start");
   const SutureGoal& g = p.goalAs<SutureGoal>();
   validateSuture(c.world, g, p.file);
@@ -100,7 +126,8 @@ SutureRun::SutureRun(const TaskContext& c, const Problem& p, const Plan& plan) :
       HybridState{NeedleDrive(throws_.back().spec, kNeedleRadius).pulledPose(), lastPuller(plan)};
 }
 
-SutureRun::SutureRun(const Plan& plan) : given_(plan) {
+SutureRun::SutureRun(const TaskContext& c, const Plan& plan)
+    : throw_plans_(throwPlansOf(plan)), resolution_(c.resolution), given_(plan) {
   start_ = plan.waypoints.front();
   goal_ = plan.waypoints.back();
   // Its own throws: each drive of a throw, with any driver and puller.
@@ -152,12 +179,6 @@ VerifyTolerances SutureRun::tolerances(bool noisy) const {
   VerifyTolerances t = VerifyTolerances::underNoise();
   t.judge_final_grasp = false;  // each drive is made for the grasp its driver got
   return t;
-}
-
-void SutureRun::checkRunsUnderNoise() const {
-  throw InputError(given_ ? "--plan" : "goal.suture", "",
-                   "the grasp-error model (--grasp-noise, --grasp-perturbation) runs regrasps "
-                   "and stitches; a running suture under noise is not supported");
 }
 
 std::vector<DriveMeasure> SutureRun::measured() const {
@@ -229,11 +250,11 @@ std::unique_ptr<TaskRun> SutureTask::forPlan(const TaskContext& c, const Problem
   return std::make_unique<SutureRun>(c, p, plan);
 }
 
-std::unique_ptr<TaskRun> SutureTask::ownPlan(const TaskContext&, const Plan& plan) const {
+std::unique_ptr<TaskRun> SutureTask::ownPlan(const TaskContext& c, const Plan& plan) const {
   if (plan.waypoints.empty()) return nullptr;
   for (const Motion& m : plan.motions)
     if (m.throw_number > 0 && m.type == Motion::Type::kDrive)
-      return std::make_unique<SutureRun>(plan);
+      return std::make_unique<SutureRun>(c, plan);
   return nullptr;
 }
 

@@ -28,16 +28,22 @@ class SutureRun : public TaskRun {
   // and pullers judged.
   SutureRun(const TaskContext& c, const Problem& p, const Plan& plan);
   // A plan given alone: its own throws, from its first waypoint to its last.
-  explicit SutureRun(const Plan& plan);
+  SutureRun(const TaskContext& c, const Plan& plan);
   int handoffsNeeded(const GraspSet& grasps, const Plan* given) const override;
   TaskPlanning plan(RegraspPlanner& planner, const PlanRequest& request) override;
   HybridState end(const Plan&) const override { return goal_; }
   void checkPlan(const World& world, const Plan& plan, PlanFaults& fail) const override;
   std::vector<Monitor*> monitors(const Plan& plan, const VerifyTolerances& tol) override;
   VerifyTolerances tolerances(bool noisy) const override;
-  void checkRunsUnderNoise() const override;
-  bool accepts(const World&, const HybridState&, const LoopPoint&) const override { return true; }
-  RestResult rest(const RestRequest&, Plan&) const override { return RestResult{}; }
+  // Under a grasp-error model: a driver's believed grasp is accepted when it can drive its throw
+  // whole, a puller's when it can pull the needle out from where it is believed to be.
+  bool accepts(const World& world, const HybridState& b, const LoopPoint& p) const override;
+  // The rest of the suture from a believed state: into the throw's pre-drive state (by its
+  // driver, or keeping the believed grasp, the drive then made for it) and its drive, tip
+  // handoff and pull; from the tip taken, the pull from the believed tip grasp; after a puller
+  // missed the tip, the tip handoff again at the driver's needle as it is seen now. Then every
+  // throw left, each from where the one before left the needle.
+  RestResult rest(const RestRequest& q, Plan& rest) const override;
   void report(const RunOutcome& outcome, Report& r) const override;
   void describe(const RunOutcome& outcome, std::ostream& out) const override;
   // Every throw's choice and what each cost (none chosen for a plan given whole), and the
@@ -48,7 +54,18 @@ class SutureRun : public TaskRun {
   std::vector<ThrowReport> throwReports(const RunOutcome& outcome) const;
 
  private:
+  // Where in the suture a loop point is: a throw's regrasp (from 0), the pull after its tip
+  // was taken, or its tip handoff again after the puller missed.
+  struct Stage {
+    enum Kind { kRegrasp, kPull, kTipAgain } kind = kRegrasp;
+    size_t throw_index = 0;
+  };
+  Stage stageOf(const LoopPoint& p, const HybridState& b) const;
+  // The rest's part from the stage: appended to `rest`, then the throws after it.
+  RestResult restOfThrow(const RestRequest& q, const Stage& s, Plan& rest) const;
   std::vector<ThrowGoal> throws_;
+  std::vector<ThrowPlan> throw_plans_;  // how each throw is made, chosen or as the plan makes it
+  MotionResolution resolution_;
   SuturePlanning record_;
   bool chosen_ = false;
   int handoffs_needed_ = 0;  // the planned plan's
