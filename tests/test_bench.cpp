@@ -23,7 +23,9 @@
 #include "tasks/goals.h"
 #include "tasks/regrasp/regrasp_goal.h"
 #include "tasks/regrasp/regrasp_results.h"
+#include "tasks/stitch/stitch_bench.h"
 #include "tasks/stitch/stitch_task.h"
+#include "tasks/suture/suture_bench.h"
 #include "tasks/suture/suture_task.h"
 #include "world/query_cost.h"
 

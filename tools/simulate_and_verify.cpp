@@ -396,9 +396,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  keepOnlyPlannerWarnings();
-  sendMujocoWarningsToStderr();
-  installRunSignals();
-  return runGuarded([&] { return run(argc, argv); }, std::cerr, &stopSignal());
-}
+int main(int argc, char** argv) { return toolMain(argc, argv, run); }

@@ -7,8 +7,10 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <initializer_list>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -79,9 +81,32 @@ class FieldTable {
     Test written;  // empty: always written
   };
 
-  // A member of a value type above.
-  template <class T>
-  FieldTable& add(std::string name, T R::*member) {
+  // A named member of a value type above (of R or of a base of R), for the lists below.
+  struct Member {
+    template <class T, class B, class = std::enable_if_t<std::is_base_of_v<B, R>>>
+    Member(const char* name, T B::*member)
+        : field{name,
+                [member](const R& r, bool) { return toValue(r.*member); },
+                [member](R& r, const Value& v) { fromValue(v, r.*member); },
+                {}} {}
+    Field field;
+  };
+  // Members, always written.
+  FieldTable& add(std::initializer_list<Member> members) {
+    for (const Member& m : members) fields_.push_back(m.field);
+    return *this;
+  }
+  // Members written only when `test` holds (a dict has them always).
+  FieldTable& when(const Test& test, std::initializer_list<Member> members) {
+    for (const Member& m : members) {
+      fields_.push_back(m.field);
+      fields_.back().written = test;
+    }
+    return *this;
+  }
+  // A member of a value type above (of R or of a base of R).
+  template <class T, class B, class = std::enable_if_t<std::is_base_of_v<B, R>>>
+  FieldTable& add(std::string name, T B::*member) {
     fields_.push_back(Field{std::move(name),
                             [member](const R& r, bool) { return toValue(r.*member); },
                             [member](R& r, const Value& v) { fromValue(v, r.*member); },

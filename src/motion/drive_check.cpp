@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <sstream>
 #include <stdexcept>
 
+#include "core/number_text.h"
 #include "motion/motion_check.h"
 
 namespace nr {
@@ -15,19 +15,8 @@ namespace {
 constexpr double kOnSurface = 0.0001;                 // m off the pad's top plane, at most
 constexpr double kMinBite = 0.006, kMaxBite = 0.020;  // m
 
-std::string mm(double m) {
-  std::ostringstream s;
-  s.precision(3);
-  s << m * 1000 << " mm";
-  return s.str();
-}
-
-std::string rad(double r) {
-  std::ostringstream s;
-  s.precision(3);
-  s << r << " rad";
-  return s.str();
-}
+std::string mm(double m) { return significant(m * 1000) + " mm"; }
+std::string rad(double r) { return significant(r) + " rad"; }
 
 }  // namespace
 

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <csignal>
+#include <iostream>
 #include <stdexcept>
 
 #include "core/input_error.h"
 #include "core/run_errors.h"
+#include "pipeline/run_signals.h"
 #include "tasks/tasks.h"
 #include "uncertainty/belief_loop.h"
 
@@ -76,6 +78,13 @@ int runGuarded(const std::function<int()>& body, std::ostream& err,
     err << "internal error: " << e.what() << "\n";
     return kExitInternal;
   }
+}
+
+int toolMain(int argc, char** argv, int (*run)(int, char**)) {
+  keepOnlyPlannerWarnings();
+  sendMujocoWarningsToStderr();
+  installRunSignals();
+  return runGuarded([&] { return run(argc, argv); }, std::cerr, &stopSignal());
 }
 
 int PipelineRun::exitCode() const {

@@ -38,6 +38,9 @@ enum ExitCode : int {
 // on `err`.
 int runGuarded(const std::function<int()>& body, std::ostream& err,
                const std::atomic<int>* signal = nullptr);
+// A tool's main() around `run`: the planner's and MuJoCo's warnings to stderr, SIGINT and
+// SIGTERM asking the run to stop (run_signals.h), and its errors as exit codes (runGuarded).
+int toolMain(int argc, char** argv, int (*run)(int, char**));
 
 struct PipelineHooks {
   std::function<void(const Problem&)> validated;  // the problem is accepted, before planning

@@ -1,22 +1,12 @@
 #include "simulation/monitors.h"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
+#include "core/number_text.h"
 #include "scene/scene_query.h"
 
 namespace nr {
-namespace {
-
-std::string fmt(double v, int digits = 3) {
-  std::ostringstream s;
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
-
-}  // namespace
 
 void NeedleMonitor::step(const StepView& v) {
   const int h = v.planned.holder();
@@ -39,10 +29,11 @@ void NeedleMonitor::judge(Verdict& v) const {
   v.max_needle_error_deg = max_rad_ * kRadToDeg;
   v.needle_dropped = max_m_ > tol_.needle_m || v.max_needle_error_deg > tol_.needle_deg;
   if (v.needle_dropped)
-    v.failures.push_back("needle dropped: it left its planned pose by " +
-                         fmt(v.max_needle_error_mm) + " mm / " + fmt(v.max_needle_error_deg) +
-                         " deg (limit " + fmt(tol_.needle_m * 1000) + " mm / " +
-                         fmt(tol_.needle_deg) + " deg), worst at t = " + fmt(worst_t_, 4) + " s");
+    v.failures.push_back(
+        "needle dropped: it left its planned pose by " + significant(v.max_needle_error_mm) +
+        " mm / " + significant(v.max_needle_error_deg) + " deg (limit " +
+        significant(tol_.needle_m * 1000) + " mm / " + significant(tol_.needle_deg) +
+        " deg), worst at t = " + significant(worst_t_, 4) + " s");
 }
 
 void HoldMonitor::step(const StepView& v) {
@@ -55,16 +46,16 @@ void HoldMonitor::step(const StepView& v) {
 }
 
 void HoldMonitor::weldFailed(int arm, double t) {
-  failed_.push_back("PSM" + std::to_string(arm) + " at t = " + fmt(t, 4) + " s");
+  failed_.push_back("PSM" + std::to_string(arm) + " at t = " + significant(t, 4) + " s");
 }
 
 void HoldMonitor::judge(Verdict& v) const {
   if (shared_sector_t_ >= 0)
     v.failures.push_back("two grippers hold one arc sector at once, first at t = " +
-                         fmt(shared_sector_t_, 4) + " s");
+                         significant(shared_sector_t_, 4) + " s");
   if (first_without_ >= 0)
-    v.failures.push_back("no gripper held the needle for " + fmt(without_s_, 3) +
-                         " s, first at t = " + fmt(first_without_, 4) + " s");
+    v.failures.push_back("no gripper held the needle for " + significant(without_s_, 3) +
+                         " s, first at t = " + significant(first_without_, 4) + " s");
   for (const std::string& g : failed_)
     v.failures.push_back("grasp weld failed to engage: " + g +
                          " (the needle was not where the grasp puts it)");
@@ -89,7 +80,7 @@ void ContactMonitor::judge(Verdict& v) const {
   v.unexpected_contacts = static_cast<int>(events_.size());
   for (const Event& e : events_)
     v.failures.push_back("unexpected contact between " + e.body1 + " and " + e.body2 +
-                         " at t = " + fmt(e.t, 4) + " s");
+                         " at t = " + significant(e.t, 4) + " s");
 }
 
 void SaturationMonitor::step(const StepView& v) {
@@ -137,9 +128,10 @@ void FinalGraspMonitor::judge(Verdict& v) const {
     v.final_needle_error_mm = translationDistance(*goal_.needle, needle_) * 1000;
     v.final_needle_error_deg = rotationDistance(*goal_.needle, needle_) * kRadToDeg;
     if (v.final_needle_error_mm > tol_.final_m * 1000 || v.final_needle_error_deg > tol_.final_deg)
-      v.failures.push_back("the needle ends " + fmt(v.final_needle_error_mm) + " mm / " +
-                           fmt(v.final_needle_error_deg) + " deg from the goal pose (limit " +
-                           fmt(tol_.final_m * 1000) + " mm / " + fmt(tol_.final_deg) + " deg)");
+      v.failures.push_back("the needle ends " + significant(v.final_needle_error_mm) + " mm / " +
+                           significant(v.final_needle_error_deg) +
+                           " deg from the goal pose (limit " + significant(tol_.final_m * 1000) +
+                           " mm / " + significant(tol_.final_deg) + " deg)");
   }
   const int g = goal_.held.arm;
   if (!holding_(g)) {
@@ -153,9 +145,10 @@ void FinalGraspMonitor::judge(Verdict& v) const {
   v.final_grasp_error_deg = rotationDistance(want_, got_(g)) * kRadToDeg;
   if (v.final_grasp_error_mm > tol_.final_m * 1000 || v.final_grasp_error_deg > tol_.final_deg)
     v.failures.push_back("final grasp is off the goal grasp " + std::to_string(goal_.held.grasp) +
-                         " by " + fmt(v.final_grasp_error_mm) + " mm / " +
-                         fmt(v.final_grasp_error_deg) + " deg (limit " + fmt(tol_.final_m * 1000) +
-                         " mm / " + fmt(tol_.final_deg) + " deg)");
+                         " by " + significant(v.final_grasp_error_mm) + " mm / " +
+                         significant(v.final_grasp_error_deg) + " deg (limit " +
+                         significant(tol_.final_m * 1000) + " mm / " + significant(tol_.final_deg) +
+                         " deg)");
 }
 
 void FinalGraspMonitor::judgeAlongWire(Verdict& v) const {
@@ -166,12 +159,12 @@ void FinalGraspMonitor::judgeAlongWire(Verdict& v) const {
   if (!tol_.judge_final_grasp) return;
   if (v.final_grasp_error_mm > tol_.final_slide_m * 1000 ||
       v.final_grasp_error_deg > tol_.final_roll_deg || d.sector != sector)
-    v.failures.push_back("final grasp is off the goal grasp " + std::to_string(goal_.held.grasp) +
-                         " by " + fmt(v.final_grasp_error_mm) + " mm along the wire / " +
-                         fmt(v.final_grasp_error_deg) + " deg of roll, in sector " +
-                         std::to_string(d.sector) + " (limit " + fmt(tol_.final_slide_m * 1000) +
-                         " mm / " + fmt(tol_.final_roll_deg) + " deg, sector " +
-                         std::to_string(sector) + ")");
+    v.failures.push_back(
+        "final grasp is off the goal grasp " + std::to_string(goal_.held.grasp) + " by " +
+        significant(v.final_grasp_error_mm) + " mm along the wire / " +
+        significant(v.final_grasp_error_deg) + " deg of roll, in sector " +
+        std::to_string(d.sector) + " (limit " + significant(tol_.final_slide_m * 1000) + " mm / " +
+        significant(tol_.final_roll_deg) + " deg, sector " + std::to_string(sector) + ")");
 }
 
 }  // namespace nr
@@ -192,7 +185,8 @@ void TissueMonitor::step(const StepView& v) {
 void TissueMonitor::judge(Verdict& v) const {
   if (deepest_t_ >= 0)
     v.failures.push_back("the needle enters the tissue pad outside a drive (" +
-                         fmt(deepest_ * 1000) + " mm deep at t = " + fmt(deepest_t_, 4) + " s)");
+                         significant(deepest_ * 1000) +
+                         " mm deep at t = " + significant(deepest_t_, 4) + " s)");
 }
 
 }  // namespace nr

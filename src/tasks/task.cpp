@@ -1,5 +1,7 @@
 #include "tasks/task.h"
 
+#include "tasks/task_bench.h"
+
 namespace nr {
 
 std::string RunOutcome::firstFailure() const {
@@ -24,5 +26,11 @@ VerifyTolerances TaskRun::tolerances(bool noisy) const {
 void TaskRun::report(const RunOutcome&, Report&) const {}
 
 void TaskRun::describe(const RunOutcome&, std::ostream&) const {}
+
+std::unique_ptr<TrialSet> Task::trials(const World& world, const BenchSettings& s) const {
+  return trials_(world, s);
+}
+
+std::unique_ptr<Bench> Task::bench(const BenchOptions& o) const { return bench_(o); }
 
 }  // namespace nr

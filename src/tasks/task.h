@@ -106,9 +106,9 @@ class Task {
  public:
   virtual ~Task() = default;
   // "regrasp", "stitch", "suture": its goals' and its benchmark's name.
-  virtual const char* name() const = 0;
+  const char* name() const { return name_; }
   // The scene its benchmark draws its problems in.
-  virtual std::string defaultScene() const = 0;
+  std::string defaultScene() const { return default_scene_(); }
   // A problem of this task, validated and its holders chosen: InputError naming the problem's
   // file and field when the goal is not one the world can take.
   virtual std::unique_ptr<TaskRun> prepare(const TaskContext& c, const Problem& p) const = 0;
@@ -120,8 +120,21 @@ class Task {
   virtual std::unique_ptr<TaskRun> ownPlan(const TaskContext& c, const Plan& plan) const = 0;
   // Its benchmark (tasks/task_bench.h): the trials of `s`, in a fixed order; and what a run of
   // them prints and writes.
-  virtual std::unique_ptr<TrialSet> trials(const World& world, const BenchSettings& s) const = 0;
-  virtual std::unique_ptr<Bench> bench(const BenchOptions& o) const = 0;
+  std::unique_ptr<TrialSet> trials(const World& world, const BenchSettings& s) const;
+  std::unique_ptr<Bench> bench(const BenchOptions& o) const;
+
+  using TrialsMaker = std::unique_ptr<TrialSet> (*)(const World&, const BenchSettings&);
+  using BenchMaker = std::unique_ptr<Bench> (*)(const BenchOptions&);
+
+ protected:
+  Task(const char* name, std::string (*default_scene)(), TrialsMaker trials, BenchMaker bench)
+      : name_(name), default_scene_(default_scene), trials_(trials), bench_(bench) {}
+
+ private:
+  const char* name_;
+  std::string (*default_scene_)();
+  TrialsMaker trials_;
+  BenchMaker bench_;
 };
 
 }  // namespace nr

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <ostream>
 
 namespace nr {
@@ -24,6 +25,21 @@ void Bench::run(const TrialRunner& runner, const std::atomic<bool>&) {
   std::vector<Record> results = runner(o_.s, 0, 1);
   finish(std::move(results),
          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+}
+
+Trial Trial::drawn(Problem p, const std::string& task, size_t i) {
+  Trial t;
+  t.problem = std::move(p);
+  t.problem.file = task + " trial " + std::to_string(i);
+  char number[16];
+  std::snprintf(number, sizeof(number), "%03zu", i);
+  t.save_as = task + "_trial" + number + ".json";
+  return t;
+}
+
+void requireTissuePad(const World& world, const std::string& flag, const std::string& verb) {
+  if (!world.scene->tissuePad())
+    throw InputError(world.scene->path(), flag, "the scene has no tissue_pad to " + verb);
 }
 
 }  // namespace nr

@@ -14,6 +14,8 @@
 
 #include "core/input_error.h"
 #include "core/record.h"
+#include "io/atomic_file.h"
+#include "io/record_json.h"
 #include "simulation/grasp_noise.h"
 #include "tasks/task.h"
 
@@ -58,7 +60,13 @@ struct Trial {
   Problem problem;
   size_t config = 0;
   std::string save_as;
+  // Drawn problem number `i` of a task's benchmark: named "TASK trial I" in messages and saved
+  // as TASK_trialIII.json.
+  static Trial drawn(Problem p, const std::string& task, size_t i);
 };
+
+// InputError naming the scene and `flag` when the world has no tissue pad to `verb`.
+void requireTissuePad(const World& world, const std::string& flag, const std::string& verb);
 
 // How a trial's run came out, as the bench saw it: the run (with its task's run), or the refusal
 // of its problem's goal, or neither when it was interrupted (not a result).
@@ -108,6 +116,42 @@ class Bench {
  protected:
   explicit Bench(BenchOptions o) : o_(std::move(o)) {}
   BenchOptions o_;
+};
+
+// A benchmark whose trials' results are records of one struct R's field table, with `finished`,
+// `infeasible` and `verified` among its fields (the stitch's and the suture's). Its results file:
+// {"format", "seed", "machine", "trials_run", "infeasible", "verified", "trials"}, the trials
+// those that finished.
+template <typename R>
+class ResultsBench : public Bench {
+ public:
+  void finish(std::vector<Record> records, double) override {
+    results_.clear();
+    for (const Record& r : records) results_.push_back(R::fields().read(r));
+  }
+  void write() const override {
+    if (o_.out.empty()) return;
+    ValueList trials;
+    int verified = 0, infeasible = 0, n = 0;
+    for (const R& r : results_) {
+      if (!r.finished) continue;
+      ++n;
+      verified += r.verified;
+      infeasible += r.infeasible;
+      trials.push_back(R::fields().write(r));
+    }
+    const Record j{{"format", format_}, {"seed", o_.s.seed},        {"machine", o_.machine},
+                   {"trials_run", n},   {"infeasible", infeasible}, {"verified", verified},
+                   {"trials", trials}};
+    writeFileAtomically(o_.out, recordText(j));
+  }
+
+ protected:
+  ResultsBench(BenchOptions o, const char* format) : Bench(std::move(o)), format_(format) {}
+  std::vector<R> results_;
+
+ private:
+  const char* format_;
 };
 
 }  // namespace nr

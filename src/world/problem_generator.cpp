@@ -1,7 +1,9 @@
 #include "world/problem_generator.h"
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
+#include <string>
 
 namespace nr {
 
@@ -56,6 +58,17 @@ Eigen::Vector3d ProblemGenerator::drawOnPad(const TissuePad& pad, double r) {
 Eigen::Vector3d ProblemGenerator::drawDirection(const TissuePad& pad) {
   const double dir = 2 * M_PI * std::uniform_real_distribution<double>(0, 1)(rng_);
   return std::cos(dir) * pad.axes.col(0) + std::sin(dir) * pad.axes.col(1);
+}
+
+Problem ProblemGenerator::drawPadStart(const char* verb, const TissuePad** pad) {
+  const std::optional<TissuePad>& scene_pad = ctx_.scene->tissuePad();
+  if (!scene_pad)
+    throw std::invalid_argument(std::string("the scene has no tissue_pad to ") + verb);
+  *pad = &*scene_pad;
+  Problem p;
+  p.scene = ctx_.scene->path();
+  p.start = drawState(drawArm(), [](int) { return true; });
+  return p;
 }
 
 }  // namespace nr

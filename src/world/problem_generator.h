@@ -39,6 +39,10 @@ class ProblemGenerator {
   Eigen::Vector3d drawOnPad(const TissuePad& pad, double r);
   // A unit direction uniform over the pad's plane.
   Eigen::Vector3d drawDirection(const TissuePad& pad);
+  // A problem of a task on the scene's tissue pad (std::invalid_argument, "the scene has no
+  // tissue_pad to `verb`", when it has none): its scene and a start held by a random arm with
+  // any grasp, as the regrasp's starts are drawn; the pad in `*pad`.
+  Problem drawPadStart(const char* verb, const TissuePad** pad);
   const World& world() const { return ctx_; }
 
  private:

@@ -321,10 +321,4 @@ std::unique_ptr<Bench> regraspBench(const BenchOptions& o) {
   return std::make_unique<RegraspBench>(o);
 }
 
-std::unique_ptr<TrialSet> RegraspTask::trials(const World& world, const BenchSettings& s) const {
-  return regraspTrials(world, s);
-}
-
-std::unique_ptr<Bench> RegraspTask::bench(const BenchOptions& o) const { return regraspBench(o); }
-
 }  // namespace nr

@@ -3,7 +3,9 @@
 #include <stdexcept>
 
 #include "core/run_errors.h"
+#include "io/paths.h"
 #include "planning/plan_builder.h"
+#include "tasks/regrasp/regrasp_bench.h"
 #include "tasks/regrasp/regrasp_goal.h"
 #include "world/problem_states.h"
 
@@ -56,23 +58,26 @@ class RegraspRun : public TaskRun {
   }
 };
 
+class RegraspTask : public Task {
+ public:
+  RegraspTask() : Task("regrasp", defaultScenePath, regraspTrials, regraspBench) {}
+  std::unique_ptr<TaskRun> prepare(const TaskContext& c, const Problem& p) const override {
+    return std::make_unique<RegraspRun>(
+        resolveState(c.world, c.query, p.start, p.file, "start"),
+        resolveState(c.world, c.query, regraspGoalOf(p), p.file, "goal"));
+  }
+  // A plan given whole is held to the problem's start and goal, as a planned one.
+  std::unique_ptr<TaskRun> forPlan(const TaskContext& c, const Problem& p,
+                                   const Plan&) const override {
+    return prepare(c, p);
+  }
+  std::unique_ptr<TaskRun> ownPlan(const TaskContext&, const Plan& plan) const override {
+    if (plan.waypoints.empty()) return nullptr;
+    return std::make_unique<RegraspRun>(plan.waypoints.front(), plan.waypoints.back());
+  }
+};
+
 }  // namespace
-
-std::unique_ptr<TaskRun> RegraspTask::prepare(const TaskContext& c, const Problem& p) const {
-  return std::make_unique<RegraspRun>(
-      resolveState(c.world, c.query, p.start, p.file, "start"),
-      resolveState(c.world, c.query, regraspGoalOf(p), p.file, "goal"));
-}
-
-std::unique_ptr<TaskRun> RegraspTask::forPlan(const TaskContext& c, const Problem& p,
-                                              const Plan&) const {
-  return prepare(c, p);
-}
-
-std::unique_ptr<TaskRun> RegraspTask::ownPlan(const TaskContext&, const Plan& plan) const {
-  if (plan.waypoints.empty()) return nullptr;
-  return std::make_unique<RegraspRun>(plan.waypoints.front(), plan.waypoints.back());
-}
 
 const Task& regraspTask() {
   static const RegraspTask task;

@@ -6,23 +6,10 @@
 
 #include <memory>
 
-#include "io/paths.h"
 #include "tasks/task.h"
 #include "world/problem_generator.h"
 
 namespace nr {
-
-class RegraspTask : public Task {
- public:
-  std::string defaultScene() const override { return defaultScenePath(); }
-  const char* name() const override { return "regrasp"; }
-  std::unique_ptr<TaskRun> prepare(const TaskContext& c, const Problem& p) const override;
-  std::unique_ptr<TaskRun> forPlan(const TaskContext& c, const Problem& p,
-                                   const Plan& plan) const override;
-  std::unique_ptr<TaskRun> ownPlan(const TaskContext& c, const Plan& plan) const override;
-  std::unique_ptr<TrialSet> trials(const World& world, const BenchSettings& s) const override;
-  std::unique_ptr<Bench> bench(const BenchOptions& o) const override;
-};
 
 const Task& regraspTask();
 

@@ -1,24 +1,13 @@
 #include "tasks/stitch/drive_monitor.h"
 
 #include <cmath>
-#include <sstream>
 
+#include "core/number_text.h"
 #include "core/report.h"
 #include "grasps/grasp_set.h"
 #include "scene/scene_model.h"
 
 namespace nr {
-
-namespace {
-
-std::string fmt(double v, int digits = 3) {
-  std::ostringstream s;
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
-
-}  // namespace
 
 void DriveMonitor::replanned(const Plan& rest, double t0) {
   measured_.resize(stretches_.replanned(rest, t0));
@@ -72,27 +61,27 @@ DriveMeasure DriveMonitor::judged(size_t i, std::vector<std::string>* failures) 
   const std::string who =
       w.throw_number > 0 ? "throw " + std::to_string(w.throw_number) + ": " : "";
   const size_t before = failures->size();
-  const std::string limit = " (limit " + fmt(tol_ * 1000) + " mm)";
+  const std::string limit = " (limit " + significant(tol_ * 1000) + " mm)";
   if (m.entry > tol_)
-    failures->push_back(who + "the needle tip misses the entry point by " + fmt(m.entry * 1000) +
-                        " mm" + limit);
+    failures->push_back(who + "the needle tip misses the entry point by " +
+                        significant(m.entry * 1000) + " mm" + limit);
   if (m.exit > tol_)
-    failures->push_back(who + "the needle tip misses the exit point by " + fmt(m.exit * 1000) +
-                        " mm" + limit);
+    failures->push_back(who + "the needle tip misses the exit point by " +
+                        significant(m.exit * 1000) + " mm" + limit);
   if (m.off > tol_)
-    failures->push_back(who + "the needle strays " + fmt(m.off * 1000) +
-                        " mm from its drive circle below the surface at t = " + fmt(m.off_t, 4) +
-                        " s" + limit);
+    failures->push_back(who + "the needle strays " + significant(m.off * 1000) +
+                        " mm from its drive circle below the surface at t = " +
+                        significant(m.off_t, 4) + " s" + limit);
   if (m.pull_off > tol_)
-    failures->push_back(who + "the needle strays " + fmt(m.pull_off * 1000) +
+    failures->push_back(who + "the needle strays " + significant(m.pull_off * 1000) +
                         " mm from its circle below the surface while it is taken and pulled, at "
                         "t = " +
-                        fmt(m.pull_off_t, 4) + " s" + limit);
+                        significant(m.pull_off_t, 4) + " s" + limit);
   const bool pulled_out = w.pulled && m.pulled_height >= pulled_m_;
   if (w.pulled && !pulled_out)
-    failures->push_back(who + "the pull leaves the needle's lowest point " +
-                        fmt(m.pulled_height * 1000) + " mm above the pad (it must be out, " +
-                        fmt(pulled_m_ * 1000) + " mm above)");
+    failures->push_back(
+        who + "the pull leaves the needle's lowest point " + significant(m.pulled_height * 1000) +
+        " mm above the pad (it must be out, " + significant(pulled_m_ * 1000) + " mm above)");
   DriveMeasure out;
   out.number = w.throw_number;
   out.entry_error_mm = m.entry * 1000;

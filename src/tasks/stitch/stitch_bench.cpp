@@ -1,15 +1,29 @@
 #include "tasks/stitch/stitch_bench.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <iomanip>
 
 #include "core/stats.h"
-#include "io/atomic_file.h"
-#include "io/record_json.h"
 #include "tasks/stitch/stitch_task.h"
+#include "world/problem_generator.h"
 
 namespace nr {
+
+Problem drawStitch(const World& world, unsigned seed, const StitchDrawParams& params) {
+  ProblemGenerator gen(world, seed);
+  const TissuePad* pad = nullptr;
+  Problem p = gen.drawPadStart("stitch", &pad);
+  const double bite = gen.drawBetween(params.min_bite_m, params.max_bite_m);
+  const Eigen::Vector3d u = gen.drawDirection(*pad);
+  const Eigen::Vector3d mid = gen.drawOnPad(*pad, params.within_m - bite / 2);
+  auto g = std::make_shared<StitchGoal>();
+  g->spec.entry = mid - bite / 2 * u;
+  g->spec.exit = mid + bite / 2 * u;
+  g->spec.normal = pad->normal;
+  p.goal = g;
+  p.seed = gen.drawSeed();
+  return p;
+}
 
 namespace {
 
@@ -21,18 +35,13 @@ constexpr int kStitchCase = 0;
 class StitchTrials : public TrialSet {
  public:
   StitchTrials(const World& world, const BenchSettings& s) : world_(world), s_(s) {
-    if (!world.scene->tissuePad())
-      throw InputError(world.scene->path(), "--stitch", "the scene has no tissue_pad to stitch");
+    requireTissuePad(world, "--stitch", "stitch");
   }
   size_t count() const override { return static_cast<size_t>(s_.trials); }
   Trial trial(size_t i) const override {
-    Trial t;
-    t.problem = drawStitch(world_, ProblemGenerator::trialSeed(s_.seed, kStitchCase, int(i)));
-    t.problem.file = "stitch trial " + std::to_string(i);
+    const unsigned seed = ProblemGenerator::trialSeed(s_.seed, kStitchCase, int(i));
+    Trial t = Trial::drawn(drawStitch(world_, seed), "stitch", i);
     t.problem.time_limit_s = s_.time_limit_s;
-    char name[64];
-    std::snprintf(name, sizeof(name), "stitch_trial%03zu.json", i);
-    t.save_as = name;
     return t;
   }
   // The generator's start is valid by construction: what is refused is the stitch itself.
@@ -86,17 +95,13 @@ Record StitchTrials::result(size_t i, const Trial& t, const TrialOutcome& o) con
   return StitchTrialResult::fields().every(r);
 }
 
-class StitchBench : public Bench {
+class StitchBench : public ResultsBench<StitchTrialResult> {
  public:
-  explicit StitchBench(const BenchOptions& o) : Bench(o) {}
+  explicit StitchBench(const BenchOptions& o) : ResultsBench(o, "needle-regrasp-stitch-bench/1") {}
   void check(const BenchOptions& o) const override {
     refuseFlags(o, "--stitch",
                 {"--problems", "--ompl-log", "--plot", "--config both", "--handoffs",
                  "--noise-sweep", "--throws"});
-  }
-  void finish(std::vector<Record> records, double) override {
-    results_.clear();
-    for (const Record& r : records) results_.push_back(StitchTrialResult::fields().read(r));
   }
   void print(std::ostream& out) const override {
     out << "machine: " << o_.machine << "\n"
@@ -104,32 +109,7 @@ class StitchBench : public Bench {
     printSettings(out, o_);
     printStitchSummary(out, results_, o_.s.execute);
   }
-  void write() const override;
-
- private:
-  std::vector<StitchTrialResult> results_;
 };
-
-void StitchBench::write() const {
-  if (o_.out.empty()) return;
-  ValueList trials;
-  int verified = 0, infeasible = 0, n = 0;
-  for (const StitchTrialResult& r : results_) {
-    if (!r.finished) continue;
-    ++n;
-    verified += r.verified;
-    infeasible += r.infeasible;
-    trials.push_back(StitchTrialResult::fields().write(r));
-  }
-  const Record j{{"format", "needle-regrasp-stitch-bench/1"},
-                 {"seed", o_.s.seed},
-                 {"machine", o_.machine},
-                 {"trials_run", n},
-                 {"infeasible", infeasible},
-                 {"verified", verified},
-                 {"trials", trials}};
-  writeFileAtomically(o_.out, recordText(j));
-}
 
 }  // namespace
 
@@ -137,46 +117,26 @@ const FieldTable<StitchTrialResult>& StitchTrialResult::fields() {
   using S = StitchTrialResult;
   auto feasible = [](const S& r) { return !r.infeasible; };
   auto executed = [](const S& r) { return r.executed; };
-  static const FieldTable<S> t = FieldTable<S>()
-                                     .add("trial", &S::trial)
-                                     .add("problem_seed", &S::problem_seed)
-                                     .add("bite_mm", &S::bite_mm)
-                                     .add("finished", &S::finished)
-                                     .when(never)
-                                     .add("infeasible", &S::infeasible)
-                                     .add("holders_feasible", &S::holders_feasible)
-                                     .add("arm", &S::arm)
-                                     .when(feasible)
-                                     .add("grasp", &S::grasp)
-                                     .when(feasible)
-                                     .add("drive_margin", &S::drive_margin)
-                                     .when(feasible)
-                                     .add("solved", &S::solved)
-                                     .when(feasible)
-                                     .add("handoffs", &S::handoffs)
-                                     .when(feasible)
-                                     .add("handoffs_needed", &S::handoffs_needed)
-                                     .when(feasible)
-                                     .add("choice_s", &S::choice_s)
-                                     .when(feasible)
-                                     .add("regrasp_s", &S::regrasp_s)
-                                     .when(feasible)
-                                     .add("drive_s", &S::drive_s)
-                                     .when(feasible)
-                                     .add("time_s", &S::time_s)
-                                     .when(feasible)
-                                     .add("executed", &S::executed)
-                                     .when(never)
-                                     .add("verified", &S::verified)
-                                     .when(executed)
-                                     .add("entry_error_mm", &S::entry_error_mm)
-                                     .when(executed)
-                                     .add("exit_error_mm", &S::exit_error_mm)
-                                     .when(executed)
-                                     .add("max_off_circle_mm", &S::max_off_circle_mm)
-                                     .when(executed)
-                                     .add("failure", &S::failure)
-                                     .when([](const S& r) { return !r.failure.empty(); });
+  static const FieldTable<S> t =
+      FieldTable<S>()
+          .add({{"trial", &S::trial}, {"problem_seed", &S::problem_seed}, {"bite_mm", &S::bite_mm}})
+          .add("finished", &S::finished)
+          .when(never)
+          .add({{"infeasible", &S::infeasible}, {"holders_feasible", &S::holders_feasible}})
+          .when(feasible, {{"arm", &S::arm}, {"grasp", &S::grasp}})
+          .when(feasible, {{"drive_margin", &S::drive_margin}, {"solved", &S::solved}})
+          .when(feasible, {{"handoffs", &S::handoffs}, {"handoffs_needed", &S::handoffs_needed}})
+          .when(feasible, {{"choice_s", &S::choice_s}, {"regrasp_s", &S::regrasp_s}})
+          .when(feasible, {{"drive_s", &S::drive_s}, {"time_s", &S::time_s}})
+          .add("executed", &S::executed)
+          .when(never)
+          .when(executed, {{"verified", &S::verified}, {"entry_error_mm", &S::entry_error_mm}})
+          .add("exit_error_mm", &S::exit_error_mm)
+          .when(executed)
+          .add("max_off_circle_mm", &S::max_off_circle_mm)
+          .when(executed)
+          .add("failure", &S::failure)
+          .when([](const S& r) { return !r.failure.empty(); });
   return t;
 }
 
@@ -250,11 +210,5 @@ void printStitchSummary(std::ostream& out, const std::vector<StitchTrialResult>&
         << r.failure << "\n";
   }
 }
-
-std::unique_ptr<TrialSet> StitchTask::trials(const World& world, const BenchSettings& s) const {
-  return stitchTrials(world, s);
-}
-
-std::unique_ptr<Bench> StitchTask::bench(const BenchOptions& o) const { return stitchBench(o); }
 
 }  // namespace nr

@@ -38,6 +38,19 @@ struct StitchTrialResult {
   static const FieldTable<StitchTrialResult>& fields();
 };
 
+// Where random stitches go: the bite drawn uniformly in [min, max], the direction uniformly over
+// the pad's plane, and the midpoint uniformly over the disc that keeps both points within
+// `within_m` of the pad's centre.
+struct StitchDrawParams {
+  double min_bite_m = 0.008, max_bite_m = 0.016;
+  double within_m = 0.020;
+};
+
+// From generator seed `seed`: a start held by either arm (as the regrasp's are drawn) and a
+// stitch goal on the scene's tissue pad (std::invalid_argument when it has none); arm and grasp
+// left to the choice.
+Problem drawStitch(const World& world, unsigned seed, const StitchDrawParams& params = {});
+
 std::unique_ptr<TrialSet> stitchTrials(const World& world, const BenchSettings& s);
 std::unique_ptr<Bench> stitchBench(const BenchOptions& o);
 

@@ -4,8 +4,7 @@ namespace nr {
 
 FieldTable<HolderRank> HolderRank::fields(const char* margin_name) {
   return FieldTable<HolderRank>()
-      .add("arm", &HolderRank::arm)
-      .add("grasp", &HolderRank::grasp)
+      .add({{"arm", &HolderRank::arm}, {"grasp", &HolderRank::grasp}})
       .add(margin_name, &HolderRank::margin)
       .add("manipulability", &HolderRank::manipulability);
 }
@@ -19,10 +18,8 @@ const FieldTable<StitchReport>& StitchReport::fields() {
           .computed("drive_margin", [](const S& s) { return Value(s.chosen.margin); })
           .computed("manipulability", [](const S& s) { return Value(s.chosen.manipulability); })
           .add("candidates_feasible", &S::candidates_feasible)
-          .add("entry_error_mm", &S::entry_error_mm)
-          .add("exit_error_mm", &S::exit_error_mm)
-          .add("max_off_circle_mm", &S::max_off_circle_mm)
-          .add("choice_time_s", &S::choice_time_s)
+          .add({{"entry_error_mm", &S::entry_error_mm}, {"exit_error_mm", &S::exit_error_mm}})
+          .add({{"max_off_circle_mm", &S::max_off_circle_mm}, {"choice_time_s", &S::choice_time_s}})
           .add("drive_time_s", &S::drive_time_s)
           .add("ranking", &S::ranking, HolderRank::fields("drive_margin"));
   return t;

@@ -6,7 +6,9 @@
 #include <stdexcept>
 
 #include "core/run_errors.h"
+#include "io/paths.h"
 #include "planning/plan_builder.h"
+#include "tasks/stitch/stitch_bench.h"
 #include "tasks/stitch/stitch_report.h"
 #include "world/problem_states.h"
 
@@ -159,23 +161,6 @@ void StitchRun::checkPlan(const World& world, const Plan& plan, PlanFaults& fail
     fail("stitch", "the drive does not reach its end (the tip 0.5 rad past the exit): " + to);
 }
 
-std::vector<Monitor*> StitchRun::monitors(const Plan& plan, const VerifyTolerances& tol) {
-  monitor_ = std::make_unique<DriveMonitor>(plan, tol.stitch_m);
-  return {monitor_.get()};
-}
-
-VerifyTolerances StitchRun::tolerances(bool noisy) const {
-  if (!noisy) return {};
-  VerifyTolerances t = VerifyTolerances::underNoise();
-  // The drive is made for the grasp its driver got: that grasp is measured, not judged.
-  t.judge_final_grasp = false;
-  return t;
-}
-
-std::vector<DriveMeasure> StitchRun::measured() const {
-  return monitor_ ? monitor_->measures() : std::vector<DriveMeasure>{};
-}
-
 void StitchRun::report(const RunOutcome& outcome, Report& r) const {
   if (!choice_) return;
   StitchReport s;
@@ -206,47 +191,35 @@ void StitchRun::describe(const RunOutcome& outcome, std::ostream& out) const {
       << m.front().max_off_circle_mm << " mm off its circle in the tissue\n";
 }
 
-std::unique_ptr<TaskRun> StitchTask::prepare(const TaskContext& c, const Problem& p) const {
-  return std::make_unique<StitchRun>(c, p, true);
-}
+namespace {
 
-std::unique_ptr<TaskRun> StitchTask::forPlan(const TaskContext& c, const Problem& p,
-                                             const Plan& plan) const {
-  auto run = std::make_unique<StitchRun>(c, p, false);
-  run->ownDriver(plan);
-  return run;
-}
+class StitchTask : public Task {
+ public:
+  StitchTask() : Task("stitch", sutureScenePath, stitchTrials, stitchBench) {}
+  std::unique_ptr<TaskRun> prepare(const TaskContext& c, const Problem& p) const override {
+    return std::make_unique<StitchRun>(c, p, true);
+  }
+  std::unique_ptr<TaskRun> forPlan(const TaskContext& c, const Problem& p,
+                                   const Plan& plan) const override {
+    auto run = std::make_unique<StitchRun>(c, p, false);
+    run->ownDriver(plan);
+    return run;
+  }
+  // A plan of one drive at its end and no throws.
+  std::unique_ptr<TaskRun> ownPlan(const TaskContext&, const Plan& plan) const override {
+    if (plan.waypoints.empty() || plan.motions.empty()) return nullptr;
+    for (const Motion& m : plan.motions)
+      if (m.throw_number > 0) return nullptr;
+    if (plan.motions.back().type != Motion::Type::kDrive) return nullptr;
+    return std::make_unique<StitchRun>(plan);
+  }
+};
 
-std::unique_ptr<TaskRun> StitchTask::ownPlan(const TaskContext&, const Plan& plan) const {
-  if (plan.waypoints.empty() || plan.motions.empty()) return nullptr;
-  for (const Motion& m : plan.motions)
-    if (m.throw_number > 0) return nullptr;
-  if (plan.motions.back().type != Motion::Type::kDrive) return nullptr;
-  return std::make_unique<StitchRun>(plan);
-}
+}  // namespace
 
 const Task& stitchTask() {
   static const StitchTask task;
   return task;
-}
-
-Problem drawStitch(ProblemGenerator& gen, const StitchDrawParams& params) {
-  const std::optional<TissuePad>& pad = gen.world().scene->tissuePad();
-  if (!pad) throw std::invalid_argument("the scene has no tissue_pad to stitch");
-  Problem p;
-  p.scene = gen.world().scene->path();
-  const int start_arm = gen.drawArm();
-  p.start = gen.drawState(start_arm, [](int) { return true; });
-  const double bite = gen.drawBetween(params.min_bite_m, params.max_bite_m);
-  const Eigen::Vector3d u = gen.drawDirection(*pad);
-  const Eigen::Vector3d mid = gen.drawOnPad(*pad, params.within_m - bite / 2);
-  auto g = std::make_shared<StitchGoal>();
-  g->spec.entry = mid - bite / 2 * u;
-  g->spec.exit = mid + bite / 2 * u;
-  g->spec.normal = pad->normal;
-  p.goal = g;
-  p.seed = gen.drawSeed();
-  return p;
 }
 
 }  // namespace nr

@@ -10,12 +10,10 @@
 #include <optional>
 #include <vector>
 
-#include "io/paths.h"
 #include "motion/drive_check.h"
-#include "tasks/stitch/drive_monitor.h"
+#include "tasks/stitch/drive_run.h"
 #include "tasks/stitch/stitch_goal.h"
 #include "tasks/task.h"
-#include "world/problem_generator.h"
 
 namespace nr {
 
@@ -32,7 +30,7 @@ struct StitchChoice {
 // The stitch's drive, or an InputError naming `file` and the field (drive_check.h's rules).
 NeedleDrive stitchDrive(const World& world, const StitchGoal& goal, const std::string& file);
 
-class StitchRun : public TaskRun {
+class StitchRun : public DriveRun {
  public:
   // A problem's: with `choose`, its holder chosen (InputError when none can drive it); else the
   // plan's own driver is judged (a plan given whole).
@@ -44,8 +42,6 @@ class StitchRun : public TaskRun {
   TaskPlanning plan(RegraspPlanner& planner, const PlanRequest& request) override;
   HybridState end(const Plan& plan) const override;
   void checkPlan(const World& world, const Plan& plan, PlanFaults& fail) const override;
-  std::vector<Monitor*> monitors(const Plan& plan, const VerifyTolerances& tol) override;
-  VerifyTolerances tolerances(bool noisy) const override;
   // The believed grasp can drive the stitch: its whole drive feasible.
   bool accepts(const World& world, const HybridState& b, const LoopPoint& p) const override;
   // The regrasp into the pre-drive pose (by the chosen holder, or keeping the believed grasp),
@@ -53,9 +49,8 @@ class StitchRun : public TaskRun {
   RestResult rest(const RestRequest& q, Plan& rest) const override;
   void report(const RunOutcome& outcome, Report& r) const override;
   void describe(const RunOutcome& outcome, std::ostream& out) const override;
-  // The choice (none for a plan given whole) and the drives as executed (none before).
+  // The choice (none for a plan given whole).
   const std::optional<StitchChoice>& choice() const { return choice_; }
-  std::vector<DriveMeasure> measured() const;
 
  private:
   StitchSpec spec_;
@@ -63,38 +58,9 @@ class StitchRun : public TaskRun {
   int arm_limit_ = 0, grasp_limit_ = -1;      // the problem's limits on the driver
   std::optional<StitchChoice> choice_;
   std::optional<HybridState> own_end_;  // a plan given alone ends at its last waypoint
-  MotionResolution resolution_;          // what its drives are made and checked at
-  std::unique_ptr<DriveMonitor> monitor_;
-};
-
-class StitchTask : public Task {
- public:
-  std::string defaultScene() const override { return sutureScenePath(); }
-  const char* name() const override { return "stitch"; }
-  std::unique_ptr<TaskRun> prepare(const TaskContext& c, const Problem& p) const override;
-  std::unique_ptr<TaskRun> forPlan(const TaskContext& c, const Problem& p,
-                                   const Plan& plan) const override;
-  std::unique_ptr<TaskRun> ownPlan(const TaskContext& c, const Plan& plan) const override;
-  std::unique_ptr<TrialSet> trials(const World& world, const BenchSettings& s) const override;
-  std::unique_ptr<Bench> bench(const BenchOptions& o) const override;
+  MotionResolution resolution_;         // what its drives are made and checked at
 };
 
 const Task& stitchTask();
-
-// Where random stitches go: the bite drawn uniformly in [min, max], the direction uniformly over
-// the pad's plane, and the midpoint uniformly over the disc that keeps both points within
-// `within_m` of the pad's centre.
-struct StitchDrawParams {
-  double min_bite_m = 0.008, max_bite_m = 0.016;
-  double within_m = 0.020;
-};
-
-// A start held by either arm (as the regrasp's are drawn) and a stitch goal on the scene's tissue
-// pad (std::invalid_argument when it has none); arm and grasp left to the choice.
-Problem drawStitch(ProblemGenerator& gen, const StitchDrawParams& params = {});
-inline Problem drawStitch(const World& world, unsigned seed, const StitchDrawParams& params = {}) {
-  ProblemGenerator gen(world, seed);
-  return drawStitch(gen, params);
-}
 
 }  // namespace nr

@@ -2,16 +2,38 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <iomanip>
 #include <limits>
 
 #include "core/stats.h"
-#include "io/atomic_file.h"
-#include "io/record_json.h"
 #include "tasks/suture/suture_task.h"
+#include "world/problem_generator.h"
 
 namespace nr {
+
+Problem drawSuture(const World& world, unsigned seed, const SutureDrawParams& params) {
+  ProblemGenerator gen(world, seed);
+  const TissuePad* pad = nullptr;
+  Problem p = gen.drawPadStart("suture", &pad);
+  SutureGoal::Wound w;
+  w.throws = params.throws;
+  const Eigen::Vector3d d = gen.drawDirection(*pad);
+  const Eigen::Vector3d mid = gen.drawOnPad(*pad, params.within_m);
+  const double spacing = gen.drawBetween(params.min_spacing_m, params.max_spacing_m);
+  w.bite = gen.drawBetween(params.min_bite_m, params.max_bite_m);
+  // The throws span the wound, centred on its midpoint; one throw sits at `from`, and `to`
+  // only gives the wound its direction.
+  const double half = 0.5 * spacing * (params.throws - 1);
+  w.from = mid - half * d;
+  w.to = params.throws > 1 ? mid + half * d : mid + spacing * d;
+  auto g = std::make_shared<SutureGoal>();
+  g->normal = pad->normal;
+  g->wound = w;
+  g->throws = throwsAlong(w, g->normal);
+  p.goal = g;
+  p.seed = gen.drawSeed();
+  return p;
+}
 
 namespace {
 
@@ -24,8 +46,7 @@ constexpr int kSutureCase = 4;
 class SutureTrials : public TrialSet {
  public:
   SutureTrials(const World& world, const BenchSettings& s) : world_(world), s_(s) {
-    if (!world.scene->tissuePad())
-      throw InputError(world.scene->path(), "--suture", "the scene has no tissue_pad to suture");
+    requireTissuePad(world, "--suture", "suture");
     // Given problems are refused before the first trial when they are not sutures the pad can
     // take; a throw no pair can make is a result (an infeasible wound), not bad input.
     for (const Problem& p : s_.problems) {
@@ -55,11 +76,8 @@ Trial SutureTrials::trial(size_t i) const {
   } else {
     SutureDrawParams draw;
     draw.throws = s_.throws;
-    t.problem = drawSuture(world_, ProblemGenerator::trialSeed(s_.seed, kSutureCase, int(i)), draw);
-    t.problem.file = "suture trial " + std::to_string(i);
-    char name[64];
-    std::snprintf(name, sizeof(name), "suture_trial%03zu.json", i);
-    t.save_as = name;
+    const unsigned seed = ProblemGenerator::trialSeed(s_.seed, kSutureCase, int(i));
+    t = Trial::drawn(drawSuture(world_, seed, draw), "suture", i);
   }
   t.problem.time_limit_s = s_.time_limit_s;
   return t;
@@ -230,18 +248,14 @@ void printSutureSummary(std::ostream& out, const std::vector<SutureTrialResult>&
 
 namespace {
 
-class SutureBench : public Bench {
+class SutureBench : public ResultsBench<SutureTrialResult> {
  public:
-  explicit SutureBench(const BenchOptions& o) : Bench(o) {}
+  explicit SutureBench(const BenchOptions& o) : ResultsBench(o, "needle-regrasp-suture-bench/1") {}
   void check(const BenchOptions& o) const override {
     refuseFlags(o, "--suture",
                 {"--ompl-log", "--plot", "--config both", "--handoffs", "--noise-sweep"});
     if (o.s.throws < 1 || o.s.throws > kMaxThrows)
       throw InputError("--throws", "", "must be in [1, " + std::to_string(kMaxThrows) + "]");
-  }
-  void finish(std::vector<Record> records, double) override {
-    results_.clear();
-    for (const Record& r : records) results_.push_back(SutureTrialResult::fields().read(r));
   }
   void print(std::ostream& out) const override {
     out << "machine: " << o_.machine << "\n";
@@ -252,32 +266,7 @@ class SutureBench : public Bench {
     printSettings(out, o_);
     printSutureSummary(out, results_, o_.s.execute);
   }
-  void write() const override;
-
- private:
-  std::vector<SutureTrialResult> results_;
 };
-
-void SutureBench::write() const {
-  if (o_.out.empty()) return;
-  ValueList trials;
-  int verified = 0, infeasible = 0, n = 0;
-  for (const SutureTrialResult& r : results_) {
-    if (!r.finished) continue;
-    ++n;
-    verified += r.verified;
-    infeasible += r.infeasible;
-    trials.push_back(SutureTrialResult::fields().write(r));
-  }
-  const Record j{{"format", "needle-regrasp-suture-bench/1"},
-                 {"seed", o_.s.seed},
-                 {"machine", o_.machine},
-                 {"trials_run", n},
-                 {"infeasible", infeasible},
-                 {"verified", verified},
-                 {"trials", trials}};
-  writeFileAtomically(o_.out, recordText(j));
-}
 
 }  // namespace
 
@@ -285,56 +274,40 @@ const FieldTable<SutureTrialResult>& SutureTrialResult::fields() {
   using S = SutureTrialResult;
   auto feasible = [](const S& r) { return !r.infeasible; };
   auto executed = [](const S& r) { return r.executed; };
-  static const FieldTable<S> t = FieldTable<S>()
-                                     .add("trial", &S::trial)
-                                     .add("problem_seed", &S::problem_seed)
-                                     .when([](const S& r) { return r.problem.empty(); })
-                                     .add("problem", &S::problem)
-                                     .when([](const S& r) { return !r.problem.empty(); })
-                                     .add("throws", &S::throws)
-                                     .add("bite_mm", &S::bite_mm)
-                                     .add("spacing_mm", &S::spacing_mm)
-                                     .add("finished", &S::finished)
-                                     .when(never)
-                                     .add("infeasible", &S::infeasible)
-                                     .add("infeasible_throw", &S::infeasible_throw)
-                                     .when([](const S& r) { return r.infeasible; })
-                                     .add("solved", &S::solved)
-                                     .when(feasible)
-                                     .add("psi_out", &S::psi_out)
-                                     .when(feasible)
-                                     .add("handoffs", &S::handoffs)
-                                     .when(feasible)
-                                     .add("throw_time_s", &S::throw_time_s)
-                                     .when(feasible)
-                                     .add("choice_s", &S::choice_s)
-                                     .when(feasible)
-                                     .add("regrasp_s", &S::regrasp_s)
-                                     .when(feasible)
-                                     .add("drive_s", &S::drive_s)
-                                     .when(feasible)
-                                     .add("pull_s", &S::pull_s)
-                                     .when(feasible)
-                                     .add("time_s", &S::time_s)
-                                     .when(feasible)
-                                     .add("executed", &S::executed)
-                                     .when(never)
-                                     .add("verified", &S::verified)
-                                     .when(executed)
-                                     .add("throws_verified", &S::throws_verified)
-                                     .when(executed)
-                                     .add("entry_error_mm", &S::entry_error_mm)
-                                     .when(executed)
-                                     .add("exit_error_mm", &S::exit_error_mm)
-                                     .when(executed)
-                                     .add("max_off_circle_mm", &S::max_off_circle_mm)
-                                     .when(executed)
-                                     .add("pull_max_off_circle_mm", &S::pull_off_circle_mm)
-                                     .when(executed)
-                                     .add("pulled_height_mm", &S::pulled_height_mm)
-                                     .when(executed)
-                                     .add("failure", &S::failure)
-                                     .when([](const S& r) { return !r.failure.empty(); });
+  static const FieldTable<S> t =
+      FieldTable<S>()
+          .add("trial", &S::trial)
+          .add("problem_seed", &S::problem_seed)
+          .when([](const S& r) { return r.problem.empty(); })
+          .add("problem", &S::problem)
+          .when([](const S& r) { return !r.problem.empty(); })
+          .add({{"throws", &S::throws}, {"bite_mm", &S::bite_mm}, {"spacing_mm", &S::spacing_mm}})
+          .add("finished", &S::finished)
+          .when(never)
+          .add("infeasible", &S::infeasible)
+          .add("infeasible_throw", &S::infeasible_throw)
+          .when([](const S& r) { return r.infeasible; })
+          .when(feasible, {{"solved", &S::solved}, {"psi_out", &S::psi_out}})
+          .when(feasible, {{"handoffs", &S::handoffs}, {"throw_time_s", &S::throw_time_s}})
+          .when(feasible, {{"choice_s", &S::choice_s}, {"regrasp_s", &S::regrasp_s}})
+          .when(feasible, {{"drive_s", &S::drive_s}, {"pull_s", &S::pull_s}})
+          .add("time_s", &S::time_s)
+          .when(feasible)
+          .add("executed", &S::executed)
+          .when(never)
+          .when(executed, {{"verified", &S::verified}, {"throws_verified", &S::throws_verified}})
+          .add("entry_error_mm", &S::entry_error_mm)
+          .when(executed)
+          .add("exit_error_mm", &S::exit_error_mm)
+          .when(executed)
+          .add("max_off_circle_mm", &S::max_off_circle_mm)
+          .when(executed)
+          .add("pull_max_off_circle_mm", &S::pull_off_circle_mm)
+          .when(executed)
+          .add("pulled_height_mm", &S::pulled_height_mm)
+          .when(executed)
+          .add("failure", &S::failure)
+          .when([](const S& r) { return !r.failure.empty(); });
   return t;
 }
 
@@ -345,11 +318,5 @@ std::unique_ptr<TrialSet> sutureTrials(const World& world, const BenchSettings& 
 std::unique_ptr<Bench> sutureBench(const BenchOptions& o) {
   return std::make_unique<SutureBench>(o);
 }
-
-std::unique_ptr<TrialSet> SutureTask::trials(const World& world, const BenchSettings& s) const {
-  return sutureTrials(world, s);
-}
-
-std::unique_ptr<Bench> SutureTask::bench(const BenchOptions& o) const { return sutureBench(o); }
 
 }  // namespace nr

@@ -44,6 +44,20 @@ struct SutureTrialResult {
   static const FieldTable<SutureTrialResult>& fields();
 };
 
+// Where random running sutures go (docs/INTERFACES.md, "regrasp-bench --suture"): the wound's
+// direction uniform over the pad's plane, its midpoint uniform over the disc of `within_m`
+// about the pad's centre, the spacing between throws uniform in [min, max], the bite too.
+struct SutureDrawParams {
+  int throws = 4;
+  double min_spacing_m = 0.004, max_spacing_m = 0.008;
+  double min_bite_m = 0.008, max_bite_m = 0.012;
+  double within_m = 0.015;
+};
+
+// From generator seed `seed`: a start drawn as for a stitch and a suture goal along a random
+// wound on the pad (std::invalid_argument when the scene has none).
+Problem drawSuture(const World& world, unsigned seed, const SutureDrawParams& params = {});
+
 std::unique_ptr<TrialSet> sutureTrials(const World& world, const BenchSettings& s);
 std::unique_ptr<Bench> sutureBench(const BenchOptions& o);
 

@@ -5,16 +5,17 @@
 // field table.
 #pragma once
 
-#include <limits>
 #include <vector>
 
 #include "core/field_table.h"
+#include "tasks/stitch/drive_monitor.h"
 #include "tasks/stitch/stitch_report.h"
 
 namespace nr {
 
-struct ThrowReport {
-  int number = 0;  // from 1
+// Its number (from 1) and, as executed, its errors (NaN, false when it was not), as the drive
+// monitor measured them.
+struct ThrowReport : DriveMeasure {
   Eigen::Vector3d entry = Eigen::Vector3d::Zero(), exit = Eigen::Vector3d::Zero();
   HolderRank driver, puller;
   double psi_out = 0;
@@ -27,13 +28,6 @@ struct ThrowReport {
   };
   std::vector<Pair> ranking;  // the best five feasible pairs, best first
   double choice_time_s = 0, regrasp_time_s = 0, drive_time_s = 0, pull_time_s = 0;
-  // As executed (NaN, false when it was not).
-  double entry_error_mm = std::numeric_limits<double>::quiet_NaN();
-  double exit_error_mm = std::numeric_limits<double>::quiet_NaN();
-  double max_off_circle_mm = std::numeric_limits<double>::quiet_NaN();
-  double pull_max_off_circle_mm = std::numeric_limits<double>::quiet_NaN();
-  double pulled_height_mm = std::numeric_limits<double>::quiet_NaN();
-  bool pulled_out = false, verified = false;
   static const FieldTable<ThrowReport>& fields();
 };
 

@@ -6,6 +6,8 @@
 #include <stdexcept>
 
 #include "core/run_errors.h"
+#include "io/paths.h"
+#include "tasks/suture/suture_bench.h"
 #include "tasks/suture/suture_check.h"
 #include "world/problem_states.h"
 
@@ -169,22 +171,6 @@ void SutureRun::checkPlan(const World& world, const Plan& plan, PlanFaults& fail
   checkSuture(world, plan, throws_, fail);
 }
 
-std::vector<Monitor*> SutureRun::monitors(const Plan& plan, const VerifyTolerances& tol) {
-  monitor_ = std::make_unique<DriveMonitor>(plan, tol.stitch_m);
-  return {monitor_.get()};
-}
-
-VerifyTolerances SutureRun::tolerances(bool noisy) const {
-  if (!noisy) return {};
-  VerifyTolerances t = VerifyTolerances::underNoise();
-  t.judge_final_grasp = false;  // each drive is made for the grasp its driver got
-  return t;
-}
-
-std::vector<DriveMeasure> SutureRun::measured() const {
-  return monitor_ ? monitor_->measures() : std::vector<DriveMeasure>{};
-}
-
 std::vector<ThrowReport> SutureRun::throwReports(const RunOutcome& outcome) const {
   std::vector<ThrowReport> out = chosen_  ? throwsChosen(record_)
                                  : given_ ? throwsOfPlan(*given_)
@@ -200,12 +186,7 @@ std::vector<ThrowReport> SutureRun::throwReports(const RunOutcome& outcome) cons
   for (const DriveMeasure& m : measured())
     for (ThrowReport& t : out)
       if (t.number == m.number) {
-        t.entry_error_mm = m.entry_error_mm;
-        t.exit_error_mm = m.exit_error_mm;
-        t.max_off_circle_mm = m.max_off_circle_mm;
-        t.pull_max_off_circle_mm = m.pull_max_off_circle_mm;
-        t.pulled_height_mm = m.pulled_height_mm;
-        t.pulled_out = m.pulled_out;
+        static_cast<DriveMeasure&>(t) = m;
         t.verified = m.verified && !run_wide && !refused;
       }
   return out;
@@ -241,53 +222,33 @@ void SutureRun::describe(const RunOutcome& outcome, std::ostream& out) const {
         << (t.verified ? "" : " (NOT VERIFIED)") << "\n";
 }
 
-std::unique_ptr<TaskRun> SutureTask::prepare(const TaskContext& c, const Problem& p) const {
-  return std::make_unique<SutureRun>(c, p);
-}
+namespace {
 
-std::unique_ptr<TaskRun> SutureTask::forPlan(const TaskContext& c, const Problem& p,
-                                             const Plan& plan) const {
-  return std::make_unique<SutureRun>(c, p, plan);
-}
+class SutureTask : public Task {
+ public:
+  SutureTask() : Task("suture", sutureScenePath, sutureTrials, sutureBench) {}
+  std::unique_ptr<TaskRun> prepare(const TaskContext& c, const Problem& p) const override {
+    return std::make_unique<SutureRun>(c, p);
+  }
+  std::unique_ptr<TaskRun> forPlan(const TaskContext& c, const Problem& p,
+                                   const Plan& plan) const override {
+    return std::make_unique<SutureRun>(c, p, plan);
+  }
+  // A plan with a drive in a numbered throw.
+  std::unique_ptr<TaskRun> ownPlan(const TaskContext& c, const Plan& plan) const override {
+    if (plan.waypoints.empty()) return nullptr;
+    for (const Motion& m : plan.motions)
+      if (m.throw_number > 0 && m.type == Motion::Type::kDrive)
+        return std::make_unique<SutureRun>(c, plan);
+    return nullptr;
+  }
+};
 
-std::unique_ptr<TaskRun> SutureTask::ownPlan(const TaskContext& c, const Plan& plan) const {
-  if (plan.waypoints.empty()) return nullptr;
-  for (const Motion& m : plan.motions)
-    if (m.throw_number > 0 && m.type == Motion::Type::kDrive)
-      return std::make_unique<SutureRun>(c, plan);
-  return nullptr;
-}
+}  // namespace
 
 const Task& sutureTask() {
   static const SutureTask task;
   return task;
-}
-
-Problem drawSuture(ProblemGenerator& gen, const SutureDrawParams& params) {
-  const std::optional<TissuePad>& pad = gen.world().scene->tissuePad();
-  if (!pad) throw std::invalid_argument("the scene has no tissue_pad to suture");
-  Problem p;
-  p.scene = gen.world().scene->path();
-  const int start_arm = gen.drawArm();
-  p.start = gen.drawState(start_arm, [](int) { return true; });
-  SutureGoal::Wound w;
-  w.throws = params.throws;
-  const Eigen::Vector3d d = gen.drawDirection(*pad);
-  const Eigen::Vector3d mid = gen.drawOnPad(*pad, params.within_m);
-  const double spacing = gen.drawBetween(params.min_spacing_m, params.max_spacing_m);
-  w.bite = gen.drawBetween(params.min_bite_m, params.max_bite_m);
-  // The throws span the wound, centred on its midpoint; one throw sits at `from`, and `to`
-  // only gives the wound its direction.
-  const double half = 0.5 * spacing * (params.throws - 1);
-  w.from = mid - half * d;
-  w.to = params.throws > 1 ? mid + half * d : mid + spacing * d;
-  auto g = std::make_shared<SutureGoal>();
-  g->normal = pad->normal;
-  g->wound = w;
-  g->throws = throwsAlong(w, g->normal);
-  p.goal = g;
-  p.seed = gen.drawSeed();
-  return p;
 }
 
 }  // namespace nr

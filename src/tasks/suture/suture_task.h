@@ -10,16 +10,14 @@
 #include <optional>
 #include <vector>
 
-#include "io/paths.h"
-#include "tasks/stitch/drive_monitor.h"
+#include "tasks/stitch/drive_run.h"
 #include "tasks/suture/suture_planner.h"
 #include "tasks/suture/suture_report.h"
 #include "tasks/task.h"
-#include "world/problem_generator.h"
 
 namespace nr {
 
-class SutureRun : public TaskRun {
+class SutureRun : public DriveRun {
  public:
   // A problem's: every throw chosen (InputError for a throw the pad cannot take,
   // InfeasibleThrow for one no pair can make).
@@ -33,8 +31,6 @@ class SutureRun : public TaskRun {
   TaskPlanning plan(RegraspPlanner& planner, const PlanRequest& request) override;
   HybridState end(const Plan&) const override { return goal_; }
   void checkPlan(const World& world, const Plan& plan, PlanFaults& fail) const override;
-  std::vector<Monitor*> monitors(const Plan& plan, const VerifyTolerances& tol) override;
-  VerifyTolerances tolerances(bool noisy) const override;
   // Under a grasp-error model: a driver's believed grasp is accepted when it can drive its throw
   // whole, a puller's when it can pull the needle out from where it is believed to be.
   bool accepts(const World& world, const HybridState& b, const LoopPoint& p) const override;
@@ -46,10 +42,8 @@ class SutureRun : public TaskRun {
   RestResult rest(const RestRequest& q, Plan& rest) const override;
   void report(const RunOutcome& outcome, Report& r) const override;
   void describe(const RunOutcome& outcome, std::ostream& out) const override;
-  // Every throw's choice and what each cost (none chosen for a plan given whole), and the
-  // drives as executed (none before).
+  // Every throw's choice and what each cost (none chosen for a plan given whole).
   const SuturePlanning& planning() const { return record_; }
-  std::vector<DriveMeasure> measured() const;
   // Throws as reported: as planned, or as the given plan has them, with the executed errors.
   std::vector<ThrowReport> throwReports(const RunOutcome& outcome) const;
 
@@ -70,39 +64,8 @@ class SutureRun : public TaskRun {
   bool chosen_ = false;
   int handoffs_needed_ = 0;  // the planned plan's
   std::optional<Plan> given_;
-  std::unique_ptr<DriveMonitor> monitor_;
-};
-
-class SutureTask : public Task {
- public:
-  std::string defaultScene() const override { return sutureScenePath(); }
-  const char* name() const override { return "suture"; }
-  std::unique_ptr<TaskRun> prepare(const TaskContext& c, const Problem& p) const override;
-  std::unique_ptr<TaskRun> forPlan(const TaskContext& c, const Problem& p,
-                                   const Plan& plan) const override;
-  std::unique_ptr<TaskRun> ownPlan(const TaskContext& c, const Plan& plan) const override;
-  std::unique_ptr<TrialSet> trials(const World& world, const BenchSettings& s) const override;
-  std::unique_ptr<Bench> bench(const BenchOptions& o) const override;
 };
 
 const Task& sutureTask();
-
-// Where random running sutures go (docs/INTERFACES.md, "regrasp-bench --suture"): the wound's
-// direction uniform over the pad's plane, its midpoint uniform over the disc of `within_m`
-// about the pad's centre, the spacing between throws uniform in [min, max], the bite too.
-struct SutureDrawParams {
-  int throws = 4;
-  double min_spacing_m = 0.004, max_spacing_m = 0.008;
-  double min_bite_m = 0.008, max_bite_m = 0.012;
-  double within_m = 0.015;
-};
-
-// A start drawn as for a stitch and a suture goal along a random wound on the pad
-// (std::invalid_argument when the scene has none).
-Problem drawSuture(ProblemGenerator& gen, const SutureDrawParams& params = {});
-inline Problem drawSuture(const World& world, unsigned seed, const SutureDrawParams& params = {}) {
-  ProblemGenerator gen(world, seed);
-  return drawSuture(gen, params);
-}
 
 }  // namespace nr
