@@ -34,7 +34,7 @@ UncertaintyReport uncertaintyReport(const NoiseSettings& n, const GraspErrorMode
   PerArm<std::vector<Observation>> series;
   for (const LookRecord& look : observer.looks()) {
     std::vector<Observation>& s = series(look.o.arm);
-    if (look.at_closure) s.clear();
+    if (look.afresh) s.clear();
     s.push_back(look.o);
     const GraspDifference e = graspDifference(look.truth, fuseLooks(s).grasp);
     r.max_belief_error_mm = std::max(r.max_belief_error_mm, e.slide_m * 1000);
@@ -136,7 +136,6 @@ PipelineRun Pipeline::run(const Problem& problem, const std::string& scene_name,
   time_limit_s_ = problem.time_limit_s;
   PipelineRun r;
   r.task = taskOf(problem).prepare(context(), problem);
-  if (noise_.on) r.task->checkRunsUnderNoise();  // before any planning
   r.start = r.task->start();
   r.goal = r.task->goal();
   if (hooks.validated) hooks.validated(problem);
@@ -163,7 +162,6 @@ PipelineRun Pipeline::replay(const Plan& plan, const Problem* problem, const Pip
       if ((r.task = t->ownPlan(context(), plan))) break;
     if (!r.task) throw InputError("--plan", "waypoints", "the plan has no waypoints");
   }
-  if (noise_.on) r.task->checkRunsUnderNoise();
   r.start = r.task->start();
   r.goal = r.task->goal();
   r.plan = plan;

@@ -22,7 +22,7 @@ class Playback : public RunView {
   // Steps to t_end (growing when a supervisor gives a longer rest), showing every step.
   void play();
   void finish();
-  Observation look(int arm) override;
+  Observation look(int arm, bool afresh) override;
 
  private:
   StepView view() const {
@@ -35,7 +35,7 @@ class Playback : public RunView {
   void closeUnderNoise(int arm, int grasp);
   // Whether no handoff of the plan in force follows the motion now playing.
   bool lastClosure() const;
-  Observation observe(int arm, const Pose& true_grasp, bool at_closure);
+  Observation observe(int arm, const Pose& true_grasp, bool afresh);
   void endMotions();
   const SceneModel& sc_;
   mjModel* m_;
@@ -96,16 +96,16 @@ void Playback::start(const Plan& plan) {
     pending_ = hooks_.supervisor->started(o, controller_->current(), d_->time, *this);
 }
 
-Observation Playback::observe(int arm, const Pose& true_grasp, bool at_closure) {
+Observation Playback::observe(int arm, const Pose& true_grasp, bool afresh) {
   if (!hooks_.observer) return Observation{arm, d_->time, true, true_grasp};
-  return hooks_.observer->observe(LookAt{d_, &sc_, arm, true_grasp, at_closure});
+  return hooks_.observer->observe(LookAt{d_, &sc_, arm, true_grasp, afresh});
 }
 
-Observation Playback::look(int arm) {
+Observation Playback::look(int arm, bool afresh) {
   const std::optional<Pose>& held = welds_.held(arm);
   const Pose in_tip =
       held ? *held : sitePose(d_, sc_.arm(arm).tip_site).inverse() * bodyPose(d_, sc_.needleBody());
-  return observe(arm, in_tip, false);
+  return observe(arm, in_tip, afresh);
 }
 
 bool Playback::lastClosure() const {

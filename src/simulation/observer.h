@@ -19,14 +19,15 @@ struct LookAt {
   const SceneModel* scene = nullptr;
   int arm = 0;
   Pose true_grasp = Pose::Identity();  // the needle in arm's tool tip, as it really is
-  bool at_closure = true;              // right after a closure (or at the start), not a re-look
+  // The first look of a belief: after a closure, at the start, or a look that starts over.
+  bool afresh = true;
 };
 
 // One look as it was: the observation and the truth it estimated.
 struct LookRecord {
   Observation o;
   Pose truth = Pose::Identity();
-  bool at_closure = true;
+  bool afresh = true;
 };
 
 class Observer {

@@ -19,8 +19,9 @@ enum class Closure { kCaught, kMissed };
 class RunView {
  public:
   virtual ~RunView() = default;
-  // A fresh look at what `arm` holds (it must hold the needle).
-  virtual Observation look(int arm) = 0;
+  // A fresh look at what `arm` holds (it must hold the needle); `afresh`: the looks before it no
+  // longer count (the report fuses the looks from the last afresh one on, as the loop does).
+  virtual Observation look(int arm, bool afresh) = 0;
 };
 
 class RunSupervisor {

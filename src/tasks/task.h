@@ -86,8 +86,6 @@ class TaskRun : public LoopTask {
   virtual std::vector<Monitor*> monitors(const Plan& plan, const VerifyTolerances& tol);
   // How its run is judged, under a grasp-error model (`noisy`) or without.
   virtual VerifyTolerances tolerances(bool noisy) const;
-  // Refuses (InputError) a run under a grasp-error model when the task cannot make one.
-  virtual void checkRunsUnderNoise() const {}
   // Its sections of the report.
   virtual void report(const RunOutcome& outcome, Report& r) const;
   // Lines simulate-and-verify prints of its choice and of how it was executed.

@@ -80,7 +80,7 @@ BeliefLoop::NextUse BeliefLoop::nextUse(const Motion* now, bool counting_now) co
 void BeliefLoop::lookUntilPrecise(int arm, RunView& view) {
   while (belief_.looks(arm) < NoiseSettings::kMaxLooks &&
          belief_.pointSigma(arm) > NoiseSettings::kTissueSigmaMm / 1000)
-    belief_.lookedAgain(view.look(arm));
+    belief_.lookedAgain(view.look(arm, false));
 }
 
 const Plan* BeliefLoop::afterMotion(const TrajectorySample& at, double t, bool start,
@@ -155,8 +155,9 @@ const Plan* BeliefLoop::afterMiss(int receiver, const TrajectorySample& at, doub
   const Motion* m = motionAt(at.t);
   const int giver = otherArm(receiver);
   if (!m || at.graspOf(giver) < 0 || !belief_.of(giver)) return nullptr;
-  // The receiver opens and backs off along its approach; the giver holds on, observed afresh.
-  belief_.lookedAgain(view.look(giver));
+  // The receiver opens and backs off along its approach; the giver holds on, observed afresh (the
+  // receiver's jaws may have moved the wire in the giver's: the looks before do not count).
+  belief_.observed(view.look(giver, true));
   const Joints& q = m->trajectory.front().joints(giver);
   const Decision d(belief_, world_, giver, q);
   Plan retreat = retreatFrom(*m, receiver, d.b.state, at.t - t0_);
