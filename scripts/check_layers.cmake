@@ -1,7 +1,9 @@
 # Holds the includes of src/ to the layers of docs/DESIGN.md: a file in a folder may include
 # only project headers from the folders its layer stands on, and only the outside libraries
 # its layer owns. The CMake targets enforce the same at link time; this catches a header-only
-# arrow the linker cannot see. Fails (non-zero exit) naming every offending include.
+# arrow the linker cannot see. A task's folder (src/tasks/<name>/) is named by nothing outside
+# the task folders but the two lists of tasks (tasks/tasks.cpp, tasks/goals.cpp): adding a task
+# is one folder and a line in each. Fails (non-zero exit) naming every offending include.
 #   cmake -DSRC=path/to/src -P scripts/check_layers.cmake
 cmake_minimum_required(VERSION 3.22)
 if(NOT DEFINED SRC)
@@ -47,6 +49,9 @@ set(policed mujoco/ ompl/ nlohmann/ GL/ png.h CLI/ pybind11/)
 set(folders kinematics grasps core io scene world motion plan_check planning simulation
     uncertainty tasks rendering pipeline benchmark python)
 
+# The files outside the task folders that may name one: the lists of tasks and of their goals.
+set(task_lists tasks/tasks.cpp tasks/goals.cpp)
+
 set(bad "")
 file(GLOB_RECURSE files RELATIVE "${SRC}" "${SRC}/*.h" "${SRC}/*.cpp")
 foreach(f IN LISTS files)
@@ -63,6 +68,9 @@ foreach(f IN LISTS files)
       if(NOT inc MATCHES "/" OR NOT target IN_LIST allow_${folder})
         string(REPLACE ";" " " may "${allow_${folder}}")
         list(APPEND bad "${f}: includes \"${inc}\" (layer ${folder} may use: ${may})")
+      elseif(inc MATCHES "^tasks/[^/]+/" AND NOT f MATCHES "^tasks/[^/]+/"
+             AND NOT f IN_LIST task_lists)
+        list(APPEND bad "${f}: includes \"${inc}\", a task's own folder (only the task folders, tasks/tasks.cpp and tasks/goals.cpp name one)")
       endif()
     elseif(line MATCHES "#[ \t]*include[ \t]*<([^>]+)>")
       set(inc "${CMAKE_MATCH_1}")

@@ -38,6 +38,13 @@ add_test(NAME layers_check_refuses_an_upward_include
   COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}/tests/layers_fixture/src
           -P ${CMAKE_SOURCE_DIR}/scripts/check_layers.cmake)
 set_tests_properties(layers_check_refuses_an_upward_include PROPERTIES WILL_FAIL TRUE)
+# A task's folder is named only by the lists of tasks (adding a task is one folder): the check
+# refuses a pipeline file that names one, though the layers let the pipeline use tasks/.
+add_test(NAME layers_check_refuses_a_task_folder_named_outside_it
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}/tests/task_folder_fixture/src
+          -P ${CMAKE_SOURCE_DIR}/scripts/check_layers.cmake)
+set_tests_properties(layers_check_refuses_a_task_folder_named_outside_it PROPERTIES
+  PASS_REGULAR_EXPRESSION "names_the_stitch.cpp: includes \"tasks/stitch/stitch_goal.h\", a task's own folder")
 
 # No function is longer than 80 lines (scripts/test.sh runs the check on src/ and tools/); and the
 # check does refuse one that is.
