@@ -212,6 +212,12 @@
             group="3" rgba="1 1 0 0.3" fromto="0 -0.07447818472546173 0.043 0 -0.17320508075688773 0.1"/>
       <camera name="endoscope" pos="0 -0.06884901214085283 0.03975" fovy="60"
               xyaxes="1 0 0 0 0.5 0.8660254037844386"/>
+      <!-- the stereo pair the tracker sees with (docs/INTERFACES.md, "Seeing the needle"):
+           parallel, 5 mm apart along the view's x axis, "endoscope" midway -->
+      <camera name="endoscope_left" pos="-0.0025 -0.06884901214085283 0.03975" fovy="60"
+              xyaxes="1 0 0 0 0.5 0.8660254037844386"/>
+      <camera name="endoscope_right" pos="0.0025 -0.06884901214085283 0.03975" fovy="60"
+              xyaxes="1 0 0 0 0.5 0.8660254037844386"/>
       <!-- the light at the lens, along the view: what lights an endoscope's picture. No
            shadows: from the lens they fall behind what casts them, and they would cost 2.5x
            the rendering time (tests/bench_render). -->

@@ -11,6 +11,8 @@ pkgs=(build-essential cmake pkg-config
       libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libqhull-dev
       # ompl_benchmark_statistics: the tests read the benchmark log back with OMPL's own reader
       ompl-demos
+      # the needle tracker's image work (--observer camera)
+      libopencv-dev
       # simulate-and-verify --video: H.264 MP4 through the ffmpeg program (docs/DESIGN.md)
       ffmpeg
       # the fuzz build (libFuzzer)

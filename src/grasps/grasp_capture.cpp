@@ -68,6 +68,11 @@ Eigen::Isometry3d offsetGrasp(const Eigen::Isometry3d& grasp, double slide_m, do
   return roll * slid;
 }
 
+NeedlePointErrors needlePointErrors(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  auto at = [&](double arc) { return (a * wirePoint(arc) - b * wirePoint(arc)).norm(); };
+  return {at(0), at(0.5 * kPi), at(kPi)};
+}
+
 GraspDifference graspDifference(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   GraspDifference d;
   const double arc_a = arcAtJaws(a), arc_b = arcAtJaws(b);

@@ -36,6 +36,13 @@ std::optional<Eigen::Isometry3d> capturedGrasp(const Grasp& aimed,
 // jaws by `roll_rad`. The jaw point stays on the needle: the slide stops at the arc's ends.
 Eigen::Isometry3d offsetGrasp(const Eigen::Isometry3d& grasp, double slide_m, double roll_rad);
 
+// How far two poses of the needle (in any one frame) put its tip (arc angle 0), its middle
+// (pi / 2) and its base (pi): the points a needle tracker is scored at (AMBF's SRC).
+struct NeedlePointErrors {
+  double tip_m = 0, middle_m = 0, base_m = 0;
+};
+NeedlePointErrors needlePointErrors(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b);
+
 // How far grasp `b` is from grasp `a`: the arc between the wire points at the jaws (metres), the
 // angle between the needle planes (rad), and the sector `b`'s arc lies in.
 struct GraspDifference {

@@ -92,7 +92,7 @@ void OffscreenRenderer::draw(const mjData* d, const std::string& camera, bool se
   cam_.fixedcamid = cam;
   scn_.flags[mjRND_SEGMENT] = segment ? 1 : 0;
   scn_.flags[mjRND_IDCOLOR] = segment ? 1 : 0;
-  scn_.flags[mjRND_SHADOW] = segment ? 0 : 1;
+  scn_.flags[mjRND_SHADOW] = !segment && shadows_ ? 1 : 0;
   // Camera and light frames come from mj_camlight, which a kinematics-only query never runs:
   // pose a private copy of the configuration fully instead of trusting the caller's mjData.
   mju_copy(frame_->qpos, d->qpos, model_->nq);

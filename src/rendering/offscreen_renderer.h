@@ -35,6 +35,9 @@ class OffscreenRenderer {
   // Model geom id under every pixel, -1 where nothing is; row-major, top row first.
   std::vector<int> renderGeomIds(const mjData* d, const std::string& camera);
 
+  // Whether RGB frames draw shadows (the default: the key frames and videos do). Shadows cost
+  // about 2.5x a frame's time.
+  void setShadows(bool on) { shadows_ = on; }
   int width() const { return width_; }
   int height() const { return height_; }
 
@@ -45,6 +48,7 @@ class OffscreenRenderer {
   mjModel* model_ = nullptr;  // a copy whose off-screen buffer fits the asked size
   mjData* frame_ = nullptr;   // the configuration being drawn
   int width_, height_;
+  bool shadows_ = true;
   OSMesaContext gl_ = nullptr;
   std::vector<unsigned char> gl_buffer_;
   mjvScene scn_;

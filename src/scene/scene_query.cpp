@@ -18,6 +18,16 @@ void writeSample(const SceneModel& scene, const WorldSample& c, double* qpos) {
   for (int i = 0; i < 4; ++i) q[3 + i] = n.orientation_wxyz[i];
 }
 
+ArmsState readArms(const SceneModel& scene, const double* qpos) {
+  ArmsState s;
+  for (int a = 1; a <= 2; ++a) {
+    const ArmIndex& arm = scene.arm(a);
+    for (int j = 0; j < 6; ++j) s.joints(a)[j] = qpos[arm.qpos[static_cast<size_t>(j)]];
+    s.jawOf(a) = qpos[arm.jaw_qpos[0]] - qpos[arm.jaw_qpos[1]];
+  }
+  return s;
+}
+
 SceneQuery::SceneQuery(std::shared_ptr<const SceneModel> scene)
     : scene_(std::move(scene)),
       data_(mj_makeData(scene_->planningModel())),

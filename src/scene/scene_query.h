@@ -92,5 +92,7 @@ class SceneQuery {
 
 // Writes an instant of the world into any qpos (the executor uses it to start the simulation).
 void writeSample(const SceneModel& scene, const WorldSample& s, double* qpos);
+// The arms' joints and jaws as a qpos has them (what the robot's encoders tell); no grasps.
+ArmsState readArms(const SceneModel& scene, const double* qpos);
 
 }  // namespace nr
