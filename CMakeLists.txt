@@ -68,7 +68,8 @@ add_compile_definitions(NR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 #   motion      motion samples (transfer, handoff, drive, pull) and the motion checks
 #   plan_check  the independent re-check of a finished plan
 #   planning    the hybrid state space on OMPL        simulation  executor, monitors, verifier
-#   rendering   OSMesa frames and PNG files
+#   rendering   OSMesa frames and PNG files, the endoscope's stereo pictures
+#   perception  the needle tracker (OpenCV) and the observer that looks with the endoscope
 #   uncertainty the grasp-error model and the closed loop that observes and replans
 #   tasks       regrasp, stitch, suture: one folder each (goal, plan, checks, report, trials)
 #   pipeline    validate -> plan -> re-check -> execute -> verify, shared by both tools
@@ -180,9 +181,18 @@ add_library(nr_rendering STATIC
   src/rendering/png_io.cpp
   src/rendering/contact_sheet.cpp
   src/rendering/execution_video.cpp
-  src/rendering/video_encoder.cpp)
+  src/rendering/video_encoder.cpp
+  src/rendering/stereo_camera.cpp)
 target_include_directories(nr_rendering PUBLIC ${OSMESA_INCLUDE_DIR})
 target_link_libraries(nr_rendering PUBLIC nr_scene nr_io PNG::PNG ${OSMESA_LIBRARY})
+
+# Seeing the needle in the endoscope's stereo pictures (OpenCV's image work, inside the layer).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
+add_library(nr_perception STATIC
+  src/perception/needle_tracker.cpp
+  src/perception/camera_observer.cpp)
+target_include_directories(nr_perception PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(nr_perception PUBLIC nr_rendering nr_simulation PRIVATE opencv_core opencv_imgproc)
 
 add_library(nr_uncertainty STATIC
   src/uncertainty/belief.cpp
@@ -201,11 +211,12 @@ target_include_directories(nr_tasks PUBLIC ${OMPL_INCLUDE_DIRS})
 target_link_libraries(nr_tasks PUBLIC nr_task_goals nr_uncertainty)
 
 add_library(nr_pipeline STATIC src/pipeline/pipeline.cpp src/pipeline/run_signals.cpp)
-target_link_libraries(nr_pipeline PUBLIC nr_tasks)
+target_link_libraries(nr_pipeline PUBLIC nr_tasks nr_perception)
 
 add_library(nr_benchmark STATIC
   src/benchmark/trial_runner.cpp
-  src/benchmark/bench_options.cpp)
+  src/benchmark/bench_options.cpp
+  src/benchmark/tracking_bench.cpp)
 target_link_libraries(nr_benchmark PUBLIC nr_pipeline nr_io)
 
 add_executable(simulate-and-verify tools/simulate_and_verify.cpp)

@@ -648,3 +648,35 @@ TEST(RunJobs, EveryJobRunsOnceAndAnErrorOnAWorkerIsRethrown) {
 }
 
 }  // namespace nr
+
+namespace nr {
+
+// regrasp-bench --tracking: the tracker's results file in its fixed format, the table, the
+// figure; the flags it does not take refused before any state is drawn.
+TEST(TrackingBench, SmallRunWritesItsResultsAndRefusesWhatDoesNotApply) {
+  const fs::path dir = "tracking_small";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  ASSERT_EQ(sh(bench() + " --tracking 6 --seed 2 --out " + (dir / "t.json").string() + " --plot " +
+               (dir / "t.svg").string() + " > " + (dir / "stdout.txt").string() + " 2>&1"),
+            0)
+      << test::readFile(dir / "stdout.txt");
+  const json t = readJson((dir / "t.json").string());
+  EXPECT_EQ(t["format"], "needle-regrasp-tracking/1");
+  EXPECT_EQ(t["states"], 6);
+  EXPECT_EQ(t["occluded"]["states"].get<int>() <= 2, true);
+  for (const char* k : {"seen_fraction", "tip_error_mm", "middle_error_mm", "base_error_mm",
+                        "slide_error_mm", "roll_error_deg", "time_s", "occluded"})
+    EXPECT_TRUE(t.contains(k)) << k;
+  for (const char* k : {"median", "p95", "max"}) EXPECT_TRUE(t["tip_error_mm"].contains(k)) << k;
+  EXPECT_GT(t["seen_fraction"].get<double>(), 0.5);
+  EXPECT_NE(test::readFile(dir / "t.svg").find("</svg>"), std::string::npos);
+  EXPECT_NE(test::readFile(dir / "stdout.txt").find("time per observation"), std::string::npos);
+  for (const std::string bad :
+       {"--tracking 3 --execute", "--tracking 3 --stitch", "--tracking 3 --observer oracle",
+        "--tracking 0", "--tracking 3 --camera-size 9"})
+    EXPECT_EQ(sh(bench() + " " + bad + " > /dev/null 2>&1"), 2) << bad;
+  fs::remove_all(dir);
+}
+
+}  // namespace nr

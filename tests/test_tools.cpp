@@ -274,7 +274,15 @@ TEST(NoiseFlags, APerturbedRunReportsItsUncertaintyAndBadFlagsAreRefused) {
            {"--grasp-perturbation 4", "--grasp-perturbation"},
            {"--open-loop", "--open-loop"},
            {"--observe-noise 0.3,2", "--observe-noise"},
-           {"--noise-seed 3", "--noise-seed"}}) {
+           {"--noise-seed 3", "--noise-seed"},
+           {"--observer camera", "--observer"},
+           {"--grasp-noise 0.5,2 --observer sonar", "--observer"},
+           {"--grasp-noise 0.5,2 --camera-noise -1", "--camera-noise"},
+           {"--grasp-noise 0.5,2 --camera-noise 1e9", "--camera-noise"},
+           {"--grasp-noise 0.5,2 --camera-size 640", "--camera-size"},
+           {"--grasp-noise 0.5,2 --camera-size 8x8", "--camera-size"},
+           {"--grasp-noise 0.5,2 --observer oracle --camera-size 320x240", "--camera-size"},
+           {"--grasp-noise 0.5,2 --observer camera --observe-noise 0.3,2", "--observe-noise"}}) {
     const ToolRun bad = runTool(args + " --out " + out, "noise_bad");
     EXPECT_EQ(bad.code, 2) << args << ": " << bad.err;
     EXPECT_NE(bad.err.find(says), std::string::npos) << args << ": " << bad.err;
@@ -283,7 +291,8 @@ TEST(NoiseFlags, APerturbedRunReportsItsUncertaintyAndBadFlagsAreRefused) {
 }
 
 // A suture's plan given with --plan runs under noise as a planned one does: each drive made for
-// its driver's belief, the looks, the throws judged with the noise tolerances.
+// its driver's belief, the looks, the throws judged with the noise tolerances (with the oracle,
+// whose looks fused reach the tissue's tolerance; the camera's accuracy is regrasp-bench's).
 TEST(NoiseFlags, ASuturePlanGivenWholeRunsUnderNoise) {
   const fs::path dir = "noise_suture_" + std::to_string(::getpid());
   fs::remove_all(dir);
@@ -298,7 +307,8 @@ TEST(NoiseFlags, ASuturePlanGivenWholeRunsUnderNoise) {
   ASSERT_EQ(planned.code, 0) << planned.err;
   const ToolRun noisy =
       runTool("--plan " + (dir / "a" / "plan.json").string() +
-                  " --grasp-noise 0.5,2.5 --noise-seed 1 --no-render --out " + (dir / "b").string(),
+                  " --grasp-noise 0.5,2.5 --noise-seed 1 --observer oracle --no-render --out " +
+                  (dir / "b").string(),
               "suture_noisy");
   ASSERT_EQ(noisy.code, 0) << noisy.err;
   const json report = readJson(dir / "b" / "report.json");

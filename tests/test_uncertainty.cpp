@@ -296,6 +296,36 @@ TEST(Belief, LooksAtOneGraspAreFusedByTheirPrecision) {
   EXPECT_DOUBLE_EQ(b.pointSigma(1), one.point_sigma_m);
 }
 
+// A look that did not see the grasp: after a closure it leaves the grasp meant with the closure's
+// spread; looked again it adds nothing; the first look that sees replaces it.
+TEST(Belief, ALookThatSeesNothingLeavesTheGraspMeant) {
+  const Grasp& g = GraspSet::paper()[10];
+  Observation unseen;
+  unseen.arm = 2;
+  unseen.seen = false;
+  unseen.grasp = g.needle_in_tip;
+  unseen.slide_sigma_m = 0.0005;
+  unseen.roll_sigma_rad = 2.5 * kDeg;
+  Belief b(GraspSet::paper());
+  b.observed(unseen);
+  EXPECT_FALSE(b.seen(2));
+  EXPECT_TRUE(b.of(2)->isApprox(g.needle_in_tip));
+  const double prior = b.pointSigma(2);
+  b.lookedAgain(unseen);
+  EXPECT_EQ(b.looks(2), 1);
+  EXPECT_EQ(b.pointSigma(2), prior);
+  Observation seen = unseen;
+  seen.seen = true;
+  seen.grasp = offsetGrasp(g.needle_in_tip, 0.0004, 2 * kDeg);
+  seen.slide_sigma_m = 0.00025;
+  seen.roll_sigma_rad = 1.3 * kDeg;
+  b.lookedAgain(seen);
+  EXPECT_TRUE(b.seen(2));
+  EXPECT_EQ(b.looks(2), 1);
+  EXPECT_TRUE(b.of(2)->isApprox(seen.grasp));
+  EXPECT_LT(b.pointSigma(2), prior);
+}
+
 // The running-suture example's first two throws under grasp noise.
 class UnderNoiseSuture : public SceneFixtureOf<sutureScenePath> {
  protected:

@@ -2,12 +2,14 @@
 // the project's default side by side, with an OMPL benchmark log, a results JSON and a figure;
 // and the stitch and running-suture benchmarks. Which task's benchmark runs is the flags'
 // choice; the task says what applies, runs its trials through the pipeline and writes its files.
+// --tracking N benchmarks the needle tracker alone on random held states.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "benchmark/bench_options.h"
+#include "benchmark/tracking_bench.h"
 #include "benchmark/trial_runner.h"
 #include "core/input_error.h"
 #include "core/run_errors.h"
@@ -37,6 +39,7 @@ struct Options : BenchOptions {
   NoiseFlags noise;
   std::string noise_sweep;
   bool noise_sweep_given = false;
+  int tracking = 0;  // --tracking N: the needle tracker's benchmark instead of a task's
 };
 
 void addOptions(CLI::App& app, Options& o) {
@@ -79,6 +82,11 @@ void addOptions(CLI::App& app, Options& o) {
                "random running sutures on the tissue pad from random starts: per throw choose "
                "driver and puller, regrasp, drive, tip handoff, pull (wound midpoint within 15 mm "
                "of the pad centre, throws 4-8 mm apart, bites 8-12 mm)");
+  app.add_option("--tracking", o.tracking,
+                 "N random held states seen by the stereo endoscope: the needle tracker's "
+                 "errors and time (takes --seed, --grasp-noise, --camera-size, --camera-noise, "
+                 "--out, --plot)")
+      ->check(CLI::Range(1, 1000000));
   app.add_option("--throws", o.s.throws, "throws per suture, with --suture")
       ->capture_default_str()
       ->check(CLI::Range(1, kMaxThrows));
@@ -183,6 +191,41 @@ int runBench(Options& o, const Task& task) {
   return 0;
 }
 
+// regrasp-bench --tracking N: every other flag but those it takes is refused, and the grasp noise
+// defaults to 0.5,2.5.
+int runTrackingBench(const CLI::App& app, Options& o) {
+  for (const char* flag :
+       {"--stitch", "--suture", "--execute", "--trials", "--handoffs", "--problems", "--ompl-log",
+        "--noise-sweep", "--config", "--threads", "--write-problems", "--observer",
+        "--observe-noise", "--grasp-perturbation", "--open-loop", "--noise-seed", "--throws"})
+    if (app.count(flag) > 0) throw InputError(flag, "", "does not apply with --tracking");
+  NoiseFlags flags = o.noise;
+  if (!flags.grasp_noise) flags.grasp_noise = "0.5,2.5";
+  const NoiseSettings noise = noiseSettings(flags);
+  for (const auto& [flag, f] : {std::make_pair("--out", o.out), std::make_pair("--plot", o.plot)}) {
+    if (f.empty()) continue;
+    const std::string why = unwritableFileProblem(f);
+    if (!why.empty()) throw InputError(f, flag, why);
+  }
+  TrackingSettings t;
+  t.states = o.tracking;
+  t.seed = o.s.seed;
+  t.grasp_mm = noise.grasp_mm;
+  t.grasp_deg = noise.grasp_deg;
+  t.camera = CameraSettings{noise.camera_width, noise.camera_height, noise.camera_noise};
+  World world(SceneModel::load(defaultScenePath()), GraspSet::paper());
+  const bool tty = isatty(2);
+  const std::vector<TrackedState> states = runTracking(world, t, [&](int done) {
+    if (tty) drawProgress(done, t.states);
+    if (stopRequested()) throw Interrupted();
+  });
+  if (tty) std::cerr << "\n";
+  printTracking(std::cout, states);
+  if (!o.out.empty()) writeFileAtomically(o.out, trackingResultsJson(states));
+  if (!o.plot.empty()) writeFileAtomically(o.plot, trackingSvg(states));
+  return 0;
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"Benchmark the regrasp planner on random problems (the paper's Table IV)."};
   Options o;
@@ -193,6 +236,7 @@ int run(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : kExitBadInput;
   }
   o.noise_sweep_given = app.count("--noise-sweep") > 0;
+  if (app.count("--tracking") > 0) return runTrackingBench(app, o);
   if (o.stitch && o.suture) throw InputError("--stitch", "", "does not apply with --suture");
   if (app.count("--throws") > 0 && !o.suture)
     throw InputError("--throws", "", "applies only with --suture");

@@ -7,6 +7,7 @@
 
 #include "core/input_error.h"
 #include "core/run_errors.h"
+#include "perception/camera_observer.h"
 #include "pipeline/run_signals.h"
 #include "tasks/tasks.h"
 #include "uncertainty/belief_loop.h"
@@ -19,8 +20,9 @@ namespace {
 // each look was from the truth) and what the loop did.
 UncertaintyReport uncertaintyReport(const NoiseSettings& n, const GraspErrorModel& errors,
                                     const Observer& observer, const BeliefLoop& loop,
-                                    const Verdict& v) {
+                                    const GraspSet& grasps, const Verdict& v) {
   UncertaintyReport r;
+  r.observer = n.observer == ObserverKind::kCamera ? "camera" : "oracle";
   r.grasp_noise[0] = n.grasp_mm;
   r.grasp_noise[1] = n.grasp_deg;
   r.observe_noise[0] = n.observe_mm;
@@ -29,18 +31,20 @@ UncertaintyReport uncertaintyReport(const NoiseSettings& n, const GraspErrorMode
   r.closed_loop = n.closed_loop;
   r.closures = errors.closures();
   r.misses = errors.misses();
-  // The belief after every look: the looks at one grasp since its closure, fused as the loop
-  // fuses them (uncertainty/belief.h).
-  PerArm<std::vector<Observation>> series;
+  // The belief after every look, as the loop's own belief makes it of the same looks.
+  Belief belief(grasps);
   for (const LookRecord& look : observer.looks()) {
-    std::vector<Observation>& s = series(look.o.arm);
-    if (look.afresh) s.clear();
-    s.push_back(look.o);
-    const GraspDifference e = graspDifference(look.truth, fuseLooks(s).grasp);
+    r.observations.push_back(observationReport(look));
+    if (look.afresh)
+      belief.observed(look.o);
+    else
+      belief.lookedAgain(look.o);
+    const GraspDifference e = graspDifference(look.truth, *belief.of(look.o.arm));
     r.max_belief_error_mm = std::max(r.max_belief_error_mm, e.slide_m * 1000);
     r.max_belief_error_deg = std::max(r.max_belief_error_deg, e.roll_rad * kRadToDeg);
   }
   r.looks = static_cast<int>(observer.looks().size());
+  summariseObservations(r);
   r.replans = loop.replans();
   r.replans_failed = loop.replansFailed();
   r.corrections = loop.corrections();
@@ -207,13 +211,20 @@ void Pipeline::checkAndExecute(PipelineRun& r, const PipelineHooks& hooks,
   executeUnderNoise(r, hooks, std::move(o));
 }
 
+std::unique_ptr<Observer> Pipeline::makeObserver(unsigned seed) const {
+  if (noise_.observer == ObserverKind::kOracle)
+    return std::make_unique<OracleObserver>(noise_, seed);
+  const CameraSettings camera{noise_.camera_width, noise_.camera_height, noise_.camera_noise};
+  return std::make_unique<CameraObserver>(world_.scene, camera, noise_, seed);
+}
+
 void Pipeline::executeUnderNoise(PipelineRun& r, const PipelineHooks& hooks,
                                  ExecutionOptions options) {
   // The truth at each closure and the looks at it are the simulation's; the loop is handed the
   // looks.
   const unsigned seed = noise_.seed.value_or(seed_);
   GraspErrorModel errors(noise_, seed);
-  OracleObserver observer(noise_, seed);
+  const std::unique_ptr<Observer> observer = makeObserver(seed);
   LoopSetup setup;
   setup.noise = noise_;
   setup.plan_seed = seed_;
@@ -224,10 +235,10 @@ void Pipeline::executeUnderNoise(PipelineRun& r, const PipelineHooks& hooks,
   BeliefLoop loop(world_, planner_.config(), *r.task, setup);
   loop.follows(*r.plan);
   options.errors = &errors;
-  options.observer = &observer;
+  options.observer = observer.get();
   if (noise_.closed_loop) options.supervisor = &loop;
   r.verdict = executeAndVerify(*executor_, *r.plan, r.task->end(*r.plan), world_.grasps, options);
-  r.uncertainty = uncertaintyReport(noise_, errors, observer, loop, *r.verdict);
+  r.uncertainty = uncertaintyReport(noise_, errors, *observer, loop, world_.grasps, *r.verdict);
   if (!r.uncertainty->gave_up.empty()) {
     r.verdict->failures.push_back("the closed loop gave up: " + r.uncertainty->gave_up);
     r.verdict->verified = false;

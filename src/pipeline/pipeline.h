@@ -22,6 +22,8 @@
 
 namespace nr {
 
+class Observer;
+
 enum ExitCode : int {
   kExitVerified = 0,       // planned (or loaded), executed and verified
   kExitNotVerified = 1,    // executed, but a check failed
@@ -87,6 +89,8 @@ class Pipeline {
   void checkAndExecute(PipelineRun& r, const PipelineHooks& hooks, const std::atomic<bool>* stop);
   // Under noise: the closed (or open) loop's verdict and report for the run's plan.
   void executeUnderNoise(PipelineRun& r, const PipelineHooks& hooks, ExecutionOptions options);
+  // The observer the noise settings name, with the run's noise seed.
+  std::unique_ptr<Observer> makeObserver(unsigned seed) const;
   const World& world_;
   std::unique_ptr<SceneQuery> query_;  // validation's and the plan check's
   RegraspPlanner planner_;

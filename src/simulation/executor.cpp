@@ -36,6 +36,8 @@ class Playback : public RunView {
   // Whether no handoff of the plan in force follows the motion now playing.
   bool lastClosure() const;
   Observation observe(int arm, const Pose& true_grasp, bool afresh);
+  // The grasp arm's last closure was meant to make: what an observer looks for.
+  Pose& meant(int arm) { return meant_[arm - 1]; }
   void endMotions();
   const SceneModel& sc_;
   mjModel* m_;
@@ -49,6 +51,7 @@ class Playback : public RunView {
   std::unique_ptr<TrajectoryController> controller_;
   ArmCommand cmd_[2];
   ArmsState welded_;  // the grasp each arm's weld was told to hold (-1: none)
+  Pose meant_[2] = {Pose::Identity(), Pose::Identity()};
   size_t next_frame_ = 0, next_end_ = 0, motions_before_ = 0;
   const Plan* pending_ = nullptr;  // a rest to follow, given mid-step
 };
@@ -91,6 +94,7 @@ void Playback::start(const Plan& plan) {
   applyGraspFlags(first);
   for (Monitor* mon : monitors_) mon->start(view());
   if (!held) return;
+  meant(h) = grasps_[first.graspOf(h)].needle_in_tip;
   const Observation o = observe(h, *held, true);
   if (hooks_.supervisor)
     pending_ = hooks_.supervisor->started(o, controller_->current(), d_->time, *this);
@@ -98,7 +102,7 @@ void Playback::start(const Plan& plan) {
 
 Observation Playback::observe(int arm, const Pose& true_grasp, bool afresh) {
   if (!hooks_.observer) return Observation{arm, d_->time, true, true_grasp};
-  return hooks_.observer->observe(LookAt{d_, &sc_, arm, true_grasp, afresh});
+  return hooks_.observer->observe(LookAt{d_, &sc_, arm, true_grasp, meant(arm), afresh});
 }
 
 Observation Playback::look(int arm, bool afresh) {
@@ -127,6 +131,7 @@ void Playback::closeUnderNoise(int arm, int grasp) {
   std::optional<Observation> o;
   if (got) {
     welds_.hold(arm, d_, *got);
+    meant(arm) = grasps_[grasp].needle_in_tip;
     o = observe(arm, *got, true);
   }
   if (!hooks_.supervisor) return;

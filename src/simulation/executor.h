@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "core/plan.h"
-#include "simulation/monitor.h"
 #include "simulation/grasp_errors.h"
+#include "simulation/monitor.h"
 #include "simulation/observer.h"
 #include "simulation/run_supervisor.h"
 

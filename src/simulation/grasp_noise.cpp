@@ -1,6 +1,7 @@
 #include "simulation/grasp_noise.h"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -30,6 +31,41 @@ std::pair<double, double> parseNoisePair(const std::string& text) {
   return {s, r};
 }
 
+namespace {
+
+// "WxH", each side a whole number in [16, 4096].
+std::pair<int, int> parseCameraSize(const std::string& text) {
+  int w = 0, h = 0;
+  char x = 0, rest = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x' || w < 16 ||
+      h < 16 || w > 4096 || h > 4096)
+    throw InputError(
+        "--camera-size", "",
+        "must be WxH, each a whole number of pixels in [16, 4096], not \"" + text + "\"");
+  return {w, h};
+}
+
+// The observer the flags choose under noise, and the camera's settings.
+void cameraSettings(const NoiseFlags& f, NoiseSettings& s) {
+  if (f.observer && *f.observer != "oracle" && *f.observer != "camera")
+    throw InputError("--observer", "", "must be oracle or camera, not \"" + *f.observer + "\"");
+  const bool camera = f.observer ? *f.observer == "camera" : !f.observe_noise;
+  s.observer = camera ? ObserverKind::kCamera : ObserverKind::kOracle;
+  if (camera && f.observe_noise)
+    throw InputError("--observe-noise", "", "applies only with --observer oracle");
+  if (!camera && (f.camera_size || f.camera_noise))
+    throw InputError(f.camera_size ? "--camera-size" : "--camera-noise", "",
+                     "applies only with --observer camera");
+  if (f.camera_size) std::tie(s.camera_width, s.camera_height) = parseCameraSize(*f.camera_size);
+  if (f.camera_noise) {
+    if (!std::isfinite(*f.camera_noise) || *f.camera_noise < 0 || *f.camera_noise > 64)
+      throw InputError("--camera-noise", "", "must be a sigma in [0, 64] on the 0-255 scale");
+    s.camera_noise = *f.camera_noise;
+  }
+}
+
+}  // namespace
+
 NoiseSettings noiseSettings(const NoiseFlags& f) {
   NoiseSettings s;
   s.on = f.grasp_noise || f.perturbation_rad;
@@ -51,13 +87,17 @@ NoiseSettings noiseSettings(const NoiseFlags& f) {
   }
   for (const auto& [flag, given] : {std::make_pair("--observe-noise", f.observe_noise.has_value()),
                                     std::make_pair("--noise-seed", f.seed.has_value()),
-                                    std::make_pair("--open-loop", f.open_loop)})
+                                    std::make_pair("--open-loop", f.open_loop),
+                                    std::make_pair("--observer", f.observer.has_value()),
+                                    std::make_pair("--camera-size", f.camera_size.has_value()),
+                                    std::make_pair("--camera-noise", f.camera_noise.has_value())})
     if (given && !s.on)
       throw InputError(flag, "", "applies only with --grasp-noise or --grasp-perturbation");
   if (f.observe_noise)
     std::tie(s.observe_mm, s.observe_deg) = pair("--observe-noise", *f.observe_noise);
   s.seed = f.seed;
   s.closed_loop = !f.open_loop;
+  if (s.on) cameraSettings(f, s);
   return s;
 }
 

@@ -10,6 +10,10 @@
 
 namespace nr {
 
+// Who looks at a grasp after a closure (--observer): the oracle (the truth with a drawn error) or
+// the endoscope (its stereo pictures and the needle tracker).
+enum class ObserverKind { kOracle, kCamera };
+
 struct NoiseSettings {
   bool on = false;                           // any noise flag given: nothing of this runs otherwise
   double grasp_mm = 0, grasp_deg = 0;        // --grasp-noise s,r: standard deviations
@@ -17,6 +21,9 @@ struct NoiseSettings {
   std::optional<double> perturbation_rad;    // --grasp-perturbation RAD
   std::optional<unsigned> seed;              // --noise-seed (none: the problem's seed)
   bool closed_loop = true;                   // --open-loop clears it
+  ObserverKind observer = ObserverKind::kOracle;  // the flags' default under noise: the camera
+  int camera_width = 640, camera_height = 480;    // --camera-size WxH
+  double camera_noise = 2;                        // --camera-noise, 0-255 scale per channel
   // When the belief differs from the grasp the plan assumed by more than this, replan.
   static constexpr double kReplanMm = 0.2, kReplanDeg = 1.0;
   static constexpr int kTriesPerHandoff = 3, kCorrectiveCycles = 2;
@@ -32,14 +39,17 @@ std::pair<double, double> parseNoisePair(const std::string& text);
 
 // The noise flags as both tools take them, before they are checked.
 struct NoiseFlags {
-  std::optional<std::string> grasp_noise, observe_noise;
+  std::optional<std::string> grasp_noise, observe_noise, observer, camera_size;
+  std::optional<double> camera_noise;
   std::optional<double> perturbation_rad;
   std::optional<unsigned> seed;
   bool open_loop = false;
 };
 // The settings the flags ask for; InputError naming the flag for a bad value, for
-// --grasp-noise with --grasp-perturbation, and for --observe-noise, --noise-seed or
-// --open-loop without a noise flag.
+// --grasp-noise with --grasp-perturbation, for --observe-noise, --noise-seed, --open-loop or
+// --observer without a noise flag, for --observe-noise with the camera and for --camera-size or
+// --camera-noise with the oracle. Under noise the observer is the camera unless --observer or
+// --observe-noise (the oracle's own error) says the oracle.
 NoiseSettings noiseSettings(const NoiseFlags& flags);
 
 // The world's stream: what really happens at each closure.

@@ -12,7 +12,7 @@ Observation OracleObserver::observe(const LookAt& at) {
   o.grasp = offsetGrasp(at.true_grasp, slide, roll);
   o.slide_sigma_m = sigma_slide_m_;
   o.roll_sigma_rad = sigma_roll_rad_;
-  looks_.push_back(LookRecord{o, at.true_grasp, at.afresh});
+  looks_.push_back(LookRecord(o, at));
   return o;
 }
 

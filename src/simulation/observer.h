@@ -5,6 +5,7 @@
 // pictures are another. The observer keeps every look with the truth beside it, for the report.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "scene/scene_model.h"
@@ -19,15 +20,23 @@ struct LookAt {
   const SceneModel* scene = nullptr;
   int arm = 0;
   Pose true_grasp = Pose::Identity();  // the needle in arm's tool tip, as it really is
+  Pose expected = Pose::Identity();    // the grasp the closure was meant to make
   // The first look of a belief: after a closure, at the start, or a look that starts over.
   bool afresh = true;
 };
 
 // One look as it was: the observation and the truth it estimated.
 struct LookRecord {
+  LookRecord(const Observation& look, const LookAt& at)
+      : o(look), truth(at.true_grasp), expected(at.expected), afresh(at.afresh) {}
   Observation o;
   Pose truth = Pose::Identity();
+  Pose expected = Pose::Identity();  // the grasp the closure meant
   bool afresh = true;
+  // What the observer itself says of the look: its fit's residual (pixels; 0 for the oracle) and
+  // its time (s), and why it was not seen.
+  double residual_px = 0, time_s = 0;
+  std::string why_not;
 };
 
 class Observer {

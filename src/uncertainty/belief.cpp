@@ -54,6 +54,10 @@ void Belief::observed(const Observation& o) {
 }
 
 void Belief::lookedAgain(const Observation& o) {
+  // A look that saw nothing adds nothing to the looks before it; the first that sees replaces
+  // the grasp meant.
+  if (!o.seen) return;
+  if (!seen(o.arm)) looks_(o.arm).clear();
   looks_(o.arm).push_back(o);
   fuse(o.arm);
 }

@@ -26,14 +26,21 @@ class Belief {
  public:
   explicit Belief(const GraspSet& grasps) : grasps_(grasps) {}
   // The first look after a closure (or at the start): what the arm held before is forgotten.
+  // A look that did not see the grasp gives the grasp meant, with the closure's spread.
   void observed(const Observation& o);
-  // One more look at the grasp the arm still holds.
+  // One more look at the grasp the arm still holds; one that did not see it changes nothing.
   void lookedAgain(const Observation& o);
   // An arm that missed holds nothing.
   void missed(int arm);
   const std::optional<Pose>& of(int arm) const { return grasp_(arm); }
   // How many looks the belief of `arm` rests on, and how far it may put a point of the needle.
   int looks(int arm) const { return static_cast<int>(looks_(arm).size()); }
+  // Whether a look since arm's closure saw its grasp (otherwise the belief is the grasp meant).
+  bool seen(int arm) const {
+    for (const Observation& o : looks_(arm))
+      if (o.seen) return true;
+    return false;
+  }
   double pointSigma(int arm) const { return sigma_(arm); }
   // More than 0.2 mm or 1 deg from grasp `assumed` of the set.
   bool movedFrom(int arm, int assumed) const;

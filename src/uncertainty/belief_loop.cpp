@@ -78,8 +78,11 @@ BeliefLoop::NextUse BeliefLoop::nextUse(const Motion* now, bool counting_now) co
 }
 
 void BeliefLoop::lookUntilPrecise(int arm, RunView& view) {
-  while (belief_.looks(arm) < NoiseSettings::kMaxLooks &&
-         belief_.pointSigma(arm) > NoiseSettings::kTissueSigmaMm / 1000)
+  // Counted by looks taken, not kept: a look that sees nothing is not kept.
+  for (int looked = belief_.looks(arm);
+       looked < NoiseSettings::kMaxLooks &&
+       belief_.pointSigma(arm) > NoiseSettings::kTissueSigmaMm / 1000;
+       ++looked)
     belief_.lookedAgain(view.look(arm, false));
 }
 
@@ -94,6 +97,9 @@ const Plan* BeliefLoop::afterMotion(const TrajectorySample& at, double t, bool s
   // Whether the closure observed was the last before the grasp is used: at the start, none of
   // the plan has run.
   const NextUse use = nextUse(now, start);
+  // A grasp not seen at its closure (the other instrument was still at the needle, or the
+  // jaws hid it) is looked at again now that the motion is over.
+  if (!belief_.seen(h)) belief_.lookedAgain(view.look(h, false));
   if (use == NextUse::kTissue) lookUntilPrecise(h, view);
   const bool moved = belief_.movedFrom(h, at.graspOf(h));
   LoopOutcome out = LoopOutcome::kGoOn;
