@@ -50,10 +50,9 @@ double bilinear(const cv::Mat& field, double x, double y) {
 }  // namespace
 
 bool PinholeView::project(const Eigen::Vector3d& world, Eigen::Vector2d& pixel) const {
-  const Eigen::Vector3d c = world_from_camera.transpose() * (world - position);
+  const Eigen::Vector3d c = inCamera(world);
   if (c.z() >= -1e-6) return false;
-  pixel.x() = 0.5 * width + focal_px * c.x() / -c.z();
-  pixel.y() = 0.5 * height - focal_px * c.y() / -c.z();
+  pixel = imageOf(c);
   return true;
 }
 
@@ -166,8 +165,8 @@ namespace {
 bool toPixel(const PinholeView& cam, const Eigen::Vector3d& c, double near, cv::Point& px) {
   if (c.z() > -near) return false;
   auto at = [](double v) { return static_cast<int>(std::lround(std::clamp(v, -1e5, 1e5))); };
-  px = cv::Point(at(0.5 * cam.width + cam.focal_px * c.x() / -c.z()),
-                 at(0.5 * cam.height - cam.focal_px * c.y() / -c.z()));
+  const Eigen::Vector2d p = cam.imageOf(c);
+  px = cv::Point(at(p.x()), at(p.y()));
   return true;
 }
 
@@ -241,7 +240,7 @@ void NeedleTracker::instrumentMasks(const ArmsState& arms, View& left, View& rig
     const Eigen::Matrix3d to_cam = cam.world_from_camera.transpose();
     for (int g : instrument_geoms_) {
       const Eigen::Vector3d centre =
-          to_cam * (Eigen::Map<const Eigen::Vector3d>(scratch_->geom_xpos + 3 * g) - cam.position);
+          cam.inCamera(Eigen::Map<const Eigen::Vector3d>(scratch_->geom_xpos + 3 * g));
       const Eigen::Matrix3d axes =
           to_cam * Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
                        scratch_->geom_xmat + 9 * g);
@@ -334,8 +333,7 @@ struct ArcFit {
   double pastEndResidual(int v, const Eigen::Vector3d& end, const Eigen::Vector2d& px) const {
     Eigen::Vector2d end_px;
     if (!camera[v]->project(end, end_px)) return 0;
-    const double depth =
-        -(camera[v]->world_from_camera.transpose() * (end - camera[v]->position)).z();
+    const double depth = -camera[v]->inCamera(end).z();
     const double clear_px = (px - end_px).norm() - camera[v]->focal_px * kNeedleWireRadius / depth;
     if (clear_px < kMinClearPx) return 0;
     const double to_edge = bilinear(*outside[v], px.x() - 0.5, px.y() - 0.5) - 0.5;

@@ -27,6 +27,14 @@ struct PinholeView {
   int width = 0, height = 0;
   // False for a point behind the camera.
   bool project(const Eigen::Vector3d& world, Eigen::Vector2d& pixel) const;
+  // A point of the world in the camera's frame.
+  Eigen::Vector3d inCamera(const Eigen::Vector3d& world) const {
+    return world_from_camera.transpose() * (world - position);
+  }
+  // The pixel of a point in the camera's frame, ahead of the lens (c.z() < 0).
+  Eigen::Vector2d imageOf(const Eigen::Vector3d& c) const {
+    return {0.5 * width + focal_px * c.x() / -c.z(), 0.5 * height - focal_px * c.y() / -c.z()};
+  }
 };
 // Throws std::invalid_argument for an unknown camera.
 PinholeView pinholeOf(const SceneModel& scene, const char* camera, int width, int height);
