@@ -198,7 +198,8 @@ add_library(nr_uncertainty STATIC
   src/uncertainty/belief.cpp
   src/uncertainty/belief_loop.cpp
   src/uncertainty/loop_task.cpp
-  src/uncertainty/uncertainty_report.cpp)
+  src/uncertainty/uncertainty_report.cpp
+  src/uncertainty/view_detour.cpp)
 target_link_libraries(nr_uncertainty PUBLIC nr_planning nr_plan_check nr_simulation)
 
 # The tasks (regrasp, stitch, suture), each a folder of src/tasks: everything that differs

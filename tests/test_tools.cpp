@@ -249,11 +249,13 @@ TEST(RunGuarded, BadInputExitsTwoAndAnyOtherErrorIsAnInternalErrorExitingFour) {
 namespace nr {
 
 // The grasp-error model as a user runs it: the report's section, and the flags refused before
-// any planning.
+// any planning. The oracle observes: what is tested is the tool's section and flags, not the
+// tracker, whose rolls of 0.5 rad are not all found (the camera's figures are regrasp-bench's).
 TEST(NoiseFlags, APerturbedRunReportsItsUncertaintyAndBadFlagsAreRefused) {
   const std::string out = "noise_out_" + std::to_string(::getpid());
   fs::remove_all(out);
-  const ToolRun run = runTool("--no-render --grasp-perturbation 0.5 --out " + out, "noise");
+  const ToolRun run =
+      runTool("--no-render --grasp-perturbation 0.5 --observer oracle --out " + out, "noise");
   ASSERT_EQ(run.code, 0) << run.err;
   const json u = readJson(fs::path(out) / "report.json")["uncertainty"];
   EXPECT_TRUE(u["closed_loop"].get<bool>());

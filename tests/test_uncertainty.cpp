@@ -5,6 +5,8 @@
 #include "grasps/grasp_capture.h"
 #include "io/paths.h"
 #include "pipeline/pipeline.h"
+#include "rendering/offscreen_renderer.h"
+#include "scene/scene_query.h"
 #include "scene_fixture.h"
 #include "simulation/grasp_noise.h"
 #include "simulation/monitor.h"
@@ -227,6 +229,48 @@ TEST_F(UnderNoise, GraspNoiseClosedLoopEndsInTheGoalGraspAndReportsWhatItDid) {
   const PipelineRun off = runPaperExample(NoiseSettings{});
   EXPECT_FALSE(off.uncertainty.has_value());
   EXPECT_FALSE(off.report().section("uncertainty"));
+}
+
+// Whatever hides the needle where it starts (smoke, a fold of tissue; the tracker's instrument
+// masks know nothing of it): the start's look is refused, and the loop takes the holder to where
+// the camera expects to see the needle and back, sees the grasp there, and ends in the goal grasp.
+// Without the detour the start's grasp would stay the one meant, unseen.
+TEST_F(UnderNoise, ANeedleHiddenWhereItStartsIsLookedAtFromElsewhere) {
+  NoiseSettings s;
+  s.on = true;
+  s.grasp_mm = 0.5;
+  s.grasp_deg = 2.5;
+  s.observer = ObserverKind::kCamera;
+  OffscreenRenderer r(scene_, s.camera_width, s.camera_height);
+  std::optional<Eigen::Vector3d> hidden_at;
+  PipelineHooks hooks;
+  hooks.pictures = [&](StereoPair& p, const mjData* d) {
+    const Eigen::Vector3d at = bodyPose(d, scene_->needleBody()).translation();
+    if (!hidden_at) hidden_at = at;
+    if ((at - *hidden_at).norm() > 0.003) return;
+    for (auto [img, cam] : {std::pair{&p.left, kLeftCamera}, std::pair{&p.right, kRightCamera}}) {
+      const std::vector<int> ids = r.renderGeomIds(d, cam);
+      for (size_t i = 0; i < ids.size(); ++i) {
+        if (ids[i] < 0 || scene_->model()->geom_bodyid[ids[i]] != scene_->needleBody()) continue;
+        img->rgb[3 * i] = 190, img->rgb[3 * i + 1] = 110, img->rgb[3 * i + 2] = 100;
+      }
+    }
+  };
+  const PipelineRun run = runPaperExample(s, hooks);
+  ASSERT_TRUE(run.uncertainty.has_value());
+  const UncertaintyReport& u = *run.uncertainty;
+  EXPECT_GE(u.detours, 1);
+  // The looks at the start holder are refused until a detour's far end shows its grasp: without
+  // one, it is never seen (the next looks are at the other arm, after the first handoff).
+  ASSERT_FALSE(u.observations.empty());
+  EXPECT_FALSE(u.observations[0].seen);
+  size_t seen = 0;
+  while (seen < u.observations.size() && !u.observations[seen].seen) ++seen;
+  ASSERT_LT(seen, u.observations.size());
+  EXPECT_EQ(u.observations[seen].arm, u.observations[0].arm);
+  EXPECT_GT(u.observations[seen].t, 0);
+  EXPECT_LT(u.observations[seen].tip_error_mm, 0.5);
+  EXPECT_TRUE(run.verified()) << run.firstFailure();
 }
 
 // regrasp-bench --stitch's trial 15 (seed 1): the last handoff ends at the pre-drive pose, so

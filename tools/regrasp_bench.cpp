@@ -212,7 +212,7 @@ int runTrackingBench(const CLI::App& app, Options& o) {
   t.seed = o.s.seed;
   t.grasp_mm = noise.grasp_mm;
   t.grasp_deg = noise.grasp_deg;
-  t.camera = CameraSettings{noise.camera_width, noise.camera_height, noise.camera_noise};
+  t.camera = cameraSettingsOf(noise);
   World world(SceneModel::load(defaultScenePath()), GraspSet::paper());
   const bool tty = isatty(2);
   const std::vector<TrackedState> states = runTracking(world, t, [&](int done) {

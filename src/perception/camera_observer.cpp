@@ -30,11 +30,13 @@ CameraObserver::CameraObserver(std::shared_ptr<const SceneModel> scene,
       // A grasp not seen is the grasp meant, as uncertain as a closure makes it (never exact:
       // the loop must not take it for a measurement).
       prior_slide_m_(std::max(noise.grasp_mm / 1000, kSlideSigmaM)),
-      prior_roll_rad_(std::max(noise.grasp_deg * kDegToRad, kRollSigmaRad)) {}
+      prior_roll_rad_(std::max(noise.grasp_deg * kDegToRad, kRollSigmaRad)),
+      pictures_(camera.pictures) {}
 
 Observation CameraObserver::observe(const LookAt& at) {
   const auto t0 = std::chrono::steady_clock::now();
-  const StereoPair pictures = camera_.take(at.d);
+  StereoPair pictures = camera_.take(at.d);
+  if (pictures_) pictures_(pictures, at.d);
   const GraspEstimate e =
       tracker_.estimate(pictures, readArms(*at.scene, at.d->qpos), at.arm, at.expected);
   Observation o;

@@ -267,6 +267,34 @@ std::vector<bool> NeedleTracker::instrumentPixels(const ArmsState& arms, bool le
 
 namespace {
 
+// Whether a pixel is inside the picture by a pixel, as the fit counts it.
+bool inPicture(const PinholeView& cam, const Eigen::Vector2d& px) {
+  return px.x() >= 1 && px.y() >= 1 && px.x() < cam.width - 1 && px.y() < cam.height - 1;
+}
+
+}  // namespace
+
+double NeedleTracker::visibleFraction(const ArmsState& arms, int arm, const Pose& grasp) {
+  View views[2]{{left_, {}, {}, {}}, {right_, {}, {}, {}}};
+  instrumentMasks(arms, views[0], views[1]);
+  const Pose needle = scene_->arm(arm).base * PsmKinematics::forward(arms.joints(arm)) * grasp;
+  double least = 1;
+  for (const View& v : views) {
+    int points = 0, visible = 0;
+    for (const ArcPoint& a : arcPoints()) {
+      if (a.past) continue;
+      ++points;
+      Eigen::Vector2d px;
+      visible += v.camera.project(needle * a.p, px) && inPicture(v.camera, px) &&
+                 !v.hidden.at<uint8_t>(static_cast<int>(px.y()), static_cast<int>(px.x()));
+    }
+    least = std::min(least, static_cast<double>(visible) / points);
+  }
+  return least;
+}
+
+namespace {
+
 // One hypothesis's fit in both views: x = (slide mm, roll deg) about the expected grasp.
 struct ArcFit {
   const std::vector<NeedleTracker::ArcPoint>& arc;
@@ -300,8 +328,7 @@ struct ArcFit {
         const bool past = a.past;
         const Eigen::Vector3d w = needle * a.p;
         Eigen::Vector2d px;
-        const bool in = camera[v]->project(w, px) && px.x() >= 1 && px.y() >= 1 &&
-                        px.x() < camera[v]->width - 1 && px.y() < camera[v]->height - 1;
+        const bool in = camera[v]->project(w, px) && inPicture(*camera[v], px);
         if (tally && !past) ++tally->points;
         if (!in || hidden[v]->at<uint8_t>(static_cast<int>(px.y()), static_cast<int>(px.x()))) {
           r[i++] = past ? 0 : kHiddenPx;

@@ -83,6 +83,11 @@ class NeedleTracker {
   };
   static std::vector<ArcPoint> arcPoints();
 
+  // The least, over both views, of the share of the needle's points of the fit that fall in the
+  // picture and outside the instruments' silhouettes, held by `arm` with `grasp` (the needle in
+  // its tool tip) at the joints `arms`: what the tracker expects to see before it looks.
+  double visibleFraction(const ArmsState& arms, int arm, const Pose& grasp);
+
   // Pixels (row-major, top row first) a picture's segmentation calls wire, before masking.
   static std::vector<bool> wirePixels(const Image& picture);
   // Pixels the instruments hide in the left or right view (their silhouettes from the joints,

@@ -48,6 +48,7 @@ UncertaintyReport uncertaintyReport(const NoiseSettings& n, const GraspErrorMode
   r.replans = loop.replans();
   r.replans_failed = loop.replansFailed();
   r.corrections = loop.corrections();
+  r.detours = loop.detours();
   r.replan_time_s = loop.replanTimeS();
   r.gave_up = loop.gaveUp();
   r.final_grasp_error_mm = v.final_grasp_error_mm;
@@ -211,10 +212,11 @@ void Pipeline::checkAndExecute(PipelineRun& r, const PipelineHooks& hooks,
   executeUnderNoise(r, hooks, std::move(o));
 }
 
-std::unique_ptr<Observer> Pipeline::makeObserver(unsigned seed) const {
+std::unique_ptr<Observer> Pipeline::makeObserver(unsigned seed, const PipelineHooks& hooks) const {
   if (noise_.observer == ObserverKind::kOracle)
     return std::make_unique<OracleObserver>(noise_, seed);
-  const CameraSettings camera{noise_.camera_width, noise_.camera_height, noise_.camera_noise};
+  CameraSettings camera = cameraSettingsOf(noise_);
+  camera.pictures = hooks.pictures;
   return std::make_unique<CameraObserver>(world_.scene, camera, noise_, seed);
 }
 
@@ -224,7 +226,7 @@ void Pipeline::executeUnderNoise(PipelineRun& r, const PipelineHooks& hooks,
   // looks.
   const unsigned seed = noise_.seed.value_or(seed_);
   GraspErrorModel errors(noise_, seed);
-  const std::unique_ptr<Observer> observer = makeObserver(seed);
+  const std::unique_ptr<Observer> observer = makeObserver(seed, hooks);
   LoopSetup setup;
   setup.noise = noise_;
   setup.plan_seed = seed_;
@@ -232,6 +234,8 @@ void Pipeline::executeUnderNoise(PipelineRun& r, const PipelineHooks& hooks,
   setup.scene_name = r.plan->scene;
   setup.may_replan = hooks.may_replan;
   setup.stop = options.stop;
+  // The camera says beforehand where it would see a needle; the oracle always sees it.
+  setup.views = dynamic_cast<ViewPredictor*>(observer.get());
   BeliefLoop loop(world_, planner_.config(), *r.task, setup);
   loop.follows(*r.plan);
   options.errors = &errors;

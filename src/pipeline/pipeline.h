@@ -17,6 +17,7 @@
 
 #include "core/problem.h"
 #include "core/report.h"
+#include "rendering/stereo_camera.h"
 #include "simulation/verifier.h"
 #include "tasks/task.h"
 
@@ -55,6 +56,8 @@ struct PipelineHooks {
   FaultHook* faults = nullptr;  // tests only
   // Tests only: under noise, false keeps the closed loop from replanning.
   std::function<bool()> may_replan;
+  // Tests only: what the endoscope's pictures go through before the tracker (an occluder).
+  std::function<void(StereoPair&, const mjData*)> pictures;
 };
 
 // A run, as far as it went, and the task's run that made it.
@@ -90,7 +93,7 @@ class Pipeline {
   // Under noise: the closed (or open) loop's verdict and report for the run's plan.
   void executeUnderNoise(PipelineRun& r, const PipelineHooks& hooks, ExecutionOptions options);
   // The observer the noise settings name, with the run's noise seed.
-  std::unique_ptr<Observer> makeObserver(unsigned seed) const;
+  std::unique_ptr<Observer> makeObserver(unsigned seed, const PipelineHooks& hooks) const;
   const World& world_;
   std::unique_ptr<SceneQuery> query_;  // validation's and the plan check's
   RegraspPlanner planner_;

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "plan_check/plan_checker.h"
+#include "uncertainty/view_detour.h"
 
 namespace nr {
 
@@ -38,6 +39,7 @@ const Plan* BeliefLoop::started(const Observation& o, const TrajectorySample& at
   belief_.observed(o);
   fresh_ = true;
   tries_ = 0;
+  detoured_ = 0;
   return active() ? afterMotion(at, t, true, view) : nullptr;
 }
 
@@ -47,6 +49,7 @@ const Plan* BeliefLoop::closed(int arm, Closure c, const Observation* o, const T
     belief_.observed(*o);
     fresh_ = true;
     tries_ = 0;
+    detoured_ = 0;
     return nullptr;
   }
   belief_.missed(arm);
@@ -54,7 +57,34 @@ const Plan* BeliefLoop::closed(int arm, Closure c, const Observation* o, const T
 }
 
 const Plan* BeliefLoop::motionEnded(const TrajectorySample& at, double t, RunView& view) {
-  return active() ? afterMotion(at, t, false, view) : nullptr;
+  if (!active()) return nullptr;
+  if (look_after_ && motionAt(at.t) == look_after_) {
+    // At a detour's far end: look, and decide when it is back.
+    look_after_ = nullptr;
+    belief_.lookedAgain(view.look(at.holder(), false));
+    fresh_ = true;
+    return nullptr;
+  }
+  return afterMotion(at, t, false, view);
+}
+
+bool BeliefLoop::lookFromElsewhere(int arm, const TrajectorySample& at, const LoopPoint& p,
+                                   double t) {
+  if (!setup_.views || detoured_ >= kDetoursPerClosure || at.needle_in_tissue) return false;
+  const Decision d(belief_, world_, arm, at.joints(arm));
+  const MotionPrimitives mp(d.world, config_.resolution);
+  std::optional<ViewDetour> detour =
+      viewDetour(mp, d.b.state, *setup_.views, setup_.scene_name, detoured_ > 0);
+  ++detoured_;
+  if (!detour) return false;
+  for (Motion& m : detour->plan.motions) m.throw_number = p.motion ? p.motion->throw_number : 0;
+  // Not required: without a rest from its end, the plan in force goes on unseen.
+  if (replan(arm, at.joints(arm), p, false, std::move(detour->plan), false, t) !=
+      LoopOutcome::kFollow)
+    return false;
+  ++detours_;
+  look_after_ = &current_->motions.front();
+  return true;
 }
 
 const Motion* BeliefLoop::motionAt(double t) const {
@@ -100,6 +130,7 @@ const Plan* BeliefLoop::afterMotion(const TrajectorySample& at, double t, bool s
   // A grasp not seen at its closure (the other instrument was still at the needle, or the
   // jaws hid it) is looked at again now that the motion is over.
   if (!belief_.seen(h)) belief_.lookedAgain(view.look(h, false));
+  if (!belief_.seen(h) && lookFromElsewhere(h, at, p, t)) return take();
   if (use == NextUse::kTissue) lookUntilPrecise(h, view);
   const bool moved = belief_.movedFrom(h, at.graspOf(h));
   LoopOutcome out = LoopOutcome::kGoOn;

@@ -7,6 +7,9 @@
 // drive), else regrasps again, at most twice; after a miss it backs the receiver off and replans
 // from a fresh look at the giver, at most 3 tries. A grasp about to be used in the tissue (a drive,
 // a pull) is looked at again until the belief pins the needle down to half the tissue tolerance.
+// A grasp not seen at a motion's end (the needle off the picture, or hidden) is looked at again; if
+// it is still not seen, the holder is taken to where the observer expects to see the needle and
+// back (view_detour.h), with a look at the far end; at most twice per closure.
 // What a rest is, the task says (loop_task.h).
 // Every rest is re-checked by the plan checker before it is followed. It never sees the
 // simulation, nor the truth.
@@ -32,6 +35,8 @@ struct LoopSetup {
   std::string scene_name;
   std::function<bool()> may_replan;         // tests only: false keeps the plan as it is
   const std::atomic<bool>* stop = nullptr;  // Ctrl-C: a replan under way ends early
+  // What the observer expects to see where; none: a grasp not seen is never looked for elsewhere.
+  ViewPredictor* views = nullptr;
 };
 
 // How a decision came out.
@@ -59,6 +64,8 @@ class BeliefLoop : public RunSupervisor {
   int replansFailed() const { return replans_failed_; }
   int corrections() const { return corrections_; }
   double replanTimeS() const { return replan_time_s_; }
+  // Detours taken to see a grasp not seen (view_detour.h).
+  int detours() const { return detours_; }
   const std::string& gaveUp() const { return gave_up_; }
 
  private:
@@ -86,6 +93,9 @@ class BeliefLoop : public RunSupervisor {
   // A grasp about to be used in the tissue is looked at again until the belief puts every point
   // of the needle within NoiseSettings::kTissueSigmaMm at one standard deviation.
   void lookUntilPrecise(int arm, RunView& view);
+  // A grasp still not seen: a detour to a view and back, followed by the task's rest from where it
+  // ends (the grasp meant, as the belief has it); false when none is made.
+  bool lookFromElsewhere(int arm, const TrajectorySample& at, const LoopPoint& p, double t);
   Plan retreatFrom(const Motion& m, int receiver, const HybridState& giver, double t_close) const;
   const World& world_;
   PlannerConfig config_;
@@ -98,6 +108,10 @@ class BeliefLoop : public RunSupervisor {
   double t0_ = 0;               // when the plan in force began, in run time
   bool fresh_ = false;          // an observation not yet acted on
   int tries_ = 0;
+  static constexpr int kDetoursPerClosure = 2;
+  int detoured_ = 0;                    // detours since the last closure
+  const Motion* look_after_ = nullptr;  // a detour's way out, at whose end the loop looks
+  int detours_ = 0;
   int replans_ = 0, replans_failed_ = 0, corrections_ = 0;
   double replan_time_s_ = 0;
   std::string gave_up_;

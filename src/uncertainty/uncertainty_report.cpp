@@ -86,7 +86,7 @@ const FieldTable<UncertaintyReport>& UncertaintyReport::fields() {
           .add("observation_tip_error_mm_median", &U::observation_tip_error_mm_median)
           .add("observation_tip_error_mm_p95", &U::observation_tip_error_mm_p95)
           .add("observation_time_s_median", &U::observation_time_s_median)
-          .add("observations_refused", &U::observations_refused);
+          .add({{"observations_refused", &U::observations_refused}, {"detours", &U::detours}});
   return t;
 }
 

@@ -50,6 +50,7 @@ struct UncertaintyReport {
   double observation_tip_error_mm_p95 = std::numeric_limits<double>::quiet_NaN();
   double observation_time_s_median = std::numeric_limits<double>::quiet_NaN();
   int observations_refused = 0;
+  int detours = 0;  // the holder taken to a view and back to see a grasp not seen
   static const FieldTable<UncertaintyReport>& fields();
 };
 
