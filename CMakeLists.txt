@@ -231,7 +231,7 @@ if(NR_PYTHON)
   set(NR_PY_DIR ${CMAKE_BINARY_DIR}/python/needle_regrasp)
   pybind11_add_module(_core MODULE NO_EXTRAS
     src/python/module.cpp src/python/py_values.cpp src/python/py_types.cpp src/python/py_plan.cpp
-    src/python/py_runs.cpp src/python/py_sweep.cpp)
+    src/python/py_runs.cpp src/python/py_sweep.cpp src/python/py_seeing.cpp)
   target_link_libraries(_core PRIVATE nr_benchmark nr_rendering nr_io)
   set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${NR_PY_DIR})
   file(GLOB NR_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/python/needle_regrasp/*.py)

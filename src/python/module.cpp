@@ -16,4 +16,5 @@ PYBIND11_MODULE(_core, m) {
   nr::py::bindValues(m);
   nr::py::bindRuns(m);
   nr::py::bindSweep(m);
+  nr::py::bindSeeing(m);
 }

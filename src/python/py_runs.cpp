@@ -3,6 +3,7 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <optional>
 
 #include "core/input_error.h"
@@ -11,6 +12,7 @@
 #include "python/py_values.h"
 #include "rendering/offscreen_renderer.h"
 #include "scene/scene_query.h"
+#include "simulation/grasp_noise.h"
 #include "tasks/task_bench.h"
 #include "tasks/tasks.h"
 #include "world/problem_states.h"
@@ -85,6 +87,47 @@ std::shared_ptr<RunReport> recorded(const Scene& scene, const Recording& rec, co
   return out;
 }
 
+// The noise arguments as the tools' flags take them; InputError naming the argument.
+NoiseSettings noiseOf(std::optional<std::pair<double, double>> grasp_noise,
+                      std::optional<std::string> observer, std::optional<Size> camera_size,
+                      std::optional<double> camera_noise, std::optional<unsigned> noise_seed,
+                      bool open_loop) {
+  NoiseFlags f;
+  if (grasp_noise)
+    f.grasp_noise = std::to_string(grasp_noise->first) + "," + std::to_string(grasp_noise->second);
+  f.observer = std::move(observer);
+  if (camera_size)
+    f.camera_size = std::to_string(camera_size->first) + "x" + std::to_string(camera_size->second);
+  f.camera_noise = camera_noise;
+  f.seed = noise_seed;
+  f.open_loop = open_loop;
+  try {
+    return noiseSettings(f);
+  } catch (const InputError& e) {
+    // The flags' names as the arguments': --grasp-noise is grasp_noise.
+    std::string why = e.what();
+    const size_t colon = why.find(':');
+    std::string name = why.substr(0, colon);
+    if (name.rfind("--", 0) == 0) name = name.substr(2);
+    std::replace(name.begin(), name.end(), '-', '_');
+    throw InputError("execute", name, why.substr(colon == std::string::npos ? 0 : colon + 2));
+  }
+}
+
+// A leased pipeline executes under `noise` for one call, and as before after it.
+class NoiseFor {
+ public:
+  NoiseFor(Pipeline& p, const std::optional<NoiseSettings>& noise) : p_(p) {
+    if (noise) p_.setNoise(*noise);
+  }
+  ~NoiseFor() { p_.setNoise(NoiseSettings{}); }
+  NoiseFor(const NoiseFor&) = delete;
+  NoiseFor& operator=(const NoiseFor&) = delete;
+
+ private:
+  Pipeline& p_;
+};
+
 void checkCamera(const Scene& scene, const std::string& camera) {
   if (mj_name2id(scene.model->model(), mjOBJ_CAMERA, camera.c_str()) < 0)
     throw InputError("execute", "camera",
@@ -105,11 +148,13 @@ Plan planProblem(const Problem& problem, std::optional<unsigned> seed,
 }
 
 std::shared_ptr<RunReport> executePlan(const std::optional<Problem>& problem, const Plan& plan,
-                                       const Recording& rec, const SceneArg& given) {
+                                       const Recording& rec, const SceneArg& given,
+                                       const std::optional<NoiseSettings>& noise) {
   pyb::gil_scoped_release release;
   const SceneArg scene = sceneOf(given, problem ? problem->scene : plan.scene);
   checkCamera(*scene, rec.camera);
   const Scene::Lease pipeline(*scene, PlannerConfig::defaults(), /*execute=*/true);
+  const NoiseFor under(*pipeline, noise);
   return recorded(*scene, rec, [&](const PipelineHooks& h) {
     return pipeline->replay(plan, problem ? &*problem : nullptr, h);
   });
@@ -117,7 +162,8 @@ std::shared_ptr<RunReport> executePlan(const std::optional<Problem>& problem, co
 
 std::shared_ptr<RunReport> runProblem(const Problem& problem, std::optional<unsigned> seed,
                                       std::optional<double> time_limit, int threads,
-                                      const Recording& rec, const SceneArg& given) {
+                                      const Recording& rec, const SceneArg& given,
+                                      const std::optional<NoiseSettings>& noise) {
   const Problem p = withOverrides(problem, seed, time_limit);
   const PlannerConfig config = configWith(threads);
   std::shared_ptr<RunReport> out;
@@ -126,6 +172,7 @@ std::shared_ptr<RunReport> runProblem(const Problem& problem, std::optional<unsi
     const SceneArg scene = sceneOf(given, p.scene);
     checkCamera(*scene, rec.camera);
     const Scene::Lease pipeline(*scene, config, /*execute=*/true);
+    const NoiseFor under(*pipeline, noise);
     out =
         recorded(*scene, rec, [&](const PipelineHooks& h) { return pipeline->run(p, p.scene, h); });
   }
@@ -133,20 +180,13 @@ std::shared_ptr<RunReport> runProblem(const Problem& problem, std::optional<unsi
   return out;
 }
 
-Image renderState(const SceneArg& scene, const StateSpec& spec, const std::string& camera,
+Image renderState(const SceneArg& scene, const PyState& state, const std::string& camera,
                   Size size) {
   checkCamera(*scene, camera);
   pyb::gil_scoped_release release;
-  const World& world = *scene->world;
-  SceneQuery query(world.scene);
-  const HybridState h = resolveState(world, query, spec, "State", "state");
-  WorldSample s;
-  s.needle = h.needle;
-  s.graspOf(h.held.arm) = h.held.grasp;
-  s.joints(h.held.arm) =
-      spec.joints ? *spec.joints : world.holdingJoints(h.held.arm, h.needle, h.held.grasp).q;
+  const HeldTruth h = resolveHeld(*scene->world, state);
   const OwnedData d = makeData(scene->model->model());
-  writeSample(*scene->model, s, d->qpos);
+  writeSample(*scene->model, h.sample, d->qpos);
   mj_forward(scene->model->model(), d.get());
   return renderer(*scene, size, "size")->render(d.get(), camera);
 }
@@ -192,12 +232,16 @@ void bindRuns(pyb::module_& m) {
            arg("camera") = "endoscope", arg("frames") = false, arg("size") = Size{640, 480});
   m.def("_plan", &planProblem, arg("problem"), arg("seed"), arg("time_limit"), arg("threads"),
         arg("scene"));
-  m.def("_execute", &executePlan, arg("problem"), arg("plan"), arg("recording"), arg("scene"));
+  pyb::class_<NoiseSettings>(m, "_Noise", "Grasp noise and who observes it, as the flags say");
+  m.def("_noise", &noiseOf, arg("grasp_noise"), arg("observer"), arg("camera_size"),
+        arg("camera_noise"), arg("noise_seed"), arg("open_loop"));
+  m.def("_execute", &executePlan, arg("problem"), arg("plan"), arg("recording"), arg("scene"),
+        arg("noise"));
   m.def("_run", &runProblem, arg("problem"), arg("seed"), arg("time_limit"), arg("threads"),
-        arg("recording"), arg("scene"));
+        arg("recording"), arg("scene"), arg("noise"));
   m.def(
       "_render",
-      [](const SceneArg& scene, const StateSpec& state, const std::string& camera, Size size) {
+      [](const SceneArg& scene, const PyState& state, const std::string& camera, Size size) {
         return imageArray(renderState(scene, state, camera, size));
       },
       arg("scene").none(false), arg("state"), arg("camera"), arg("size"));

@@ -2,6 +2,7 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "core/input_error.h"
@@ -45,27 +46,38 @@ void bindProblem(pyb::module_& m) {
 }
 
 void bindState(pyb::module_& m) {
-  pyb::class_<StateSpec>(m, "State", "Who holds the needle how: its pose, or the holder's joints")
+  pyb::class_<PyState>(m, "State", "Who holds the needle how: its pose, or the holder's joints")
       .def(pyb::init([](int arm, int grasp,
                         std::optional<std::pair<Eigen::Vector3d, Eigen::Vector4d>> needle,
-                        std::optional<Joints> joints) {
+                        std::optional<Joints> joints,
+                        std::optional<std::pair<double, double>> grasp_offset) {
              if (arm != 1 && arm != 2) throw InputError("State", "arm", "must be 1 or 2");
              if (grasp < 0 || grasp >= kGrasps)
                throw InputError("State", "grasp",
                                 "must be a grasp index in [0, " + std::to_string(kGrasps) + ")");
              if (needle.has_value() == joints.has_value())
                throw InputError("State", "needle", "give exactly one of needle and joints");
-             StateSpec s;
-             s.arm = arm;
-             s.grasp = grasp;
-             if (needle) s.needle = PoseData{needle->first, needle->second};
-             s.joints = joints;
+             PyState s;
+             s.spec.arm = arm;
+             s.spec.grasp = grasp;
+             if (needle) s.spec.needle = PoseData{needle->first, needle->second};
+             s.spec.joints = joints;
+             if (grasp_offset) {
+               // As far as a closure can put a grasp: within the tracker's widest search.
+               if (!(std::abs(grasp_offset->first) <= 5 && std::abs(grasp_offset->second) <= 90))
+                 throw InputError("State", "grasp_offset",
+                                  "must be (slide_mm, roll_deg) within 5 mm and 90 deg");
+               s.slide_mm = grasp_offset->first;
+               s.roll_deg = grasp_offset->second;
+             }
              return s;
            }),
            pyb::kw_only(), pyb::arg("arm"), pyb::arg("grasp"), pyb::arg("needle") = pyb::none(),
-           pyb::arg("joints") = pyb::none())
-      .def_readonly("arm", &StateSpec::arm)
-      .def_readonly("grasp", &StateSpec::grasp);
+           pyb::arg("joints") = pyb::none(), pyb::arg("grasp_offset") = pyb::none())
+      .def_property_readonly("arm", [](const PyState& s) { return s.spec.arm; })
+      .def_property_readonly("grasp", [](const PyState& s) { return s.spec.grasp; })
+      .def_property_readonly(
+          "grasp_offset", [](const PyState& s) { return std::make_pair(s.slide_mm, s.roll_deg); });
 }
 
 }  // namespace

@@ -27,6 +27,21 @@ namespace nr::py {
 
 namespace pyb = pybind11;
 
+// A State as Python gives it: the file's state, with the grasp really held moved from the one it
+// names by `slide_mm` along the wire and `roll_deg` about it (grasp_offset).
+struct PyState {
+  StateSpec spec;
+  double slide_mm = 0, roll_deg = 0;
+};
+// A State as the world has it: both arms (the other at home), the needle, and the grasp held.
+struct HeldTruth {
+  WorldSample sample;
+  HeldBy held;
+  Pose grasp = Pose::Identity();  // the needle in the holder's tool tip, as really held
+};
+// InputError naming the State's field when it is not a valid state of `world`.
+HeldTruth resolveHeld(const World& world, const PyState& state);
+
 // A scene file loaded once: its model, the world the planner and the checks ask, and the
 // pipelines its calls have finished with. Making a pipeline (its planner's spaces and caches,
 // its executor's copy of the model) costs about as much as a solve, so a call borrows an idle
@@ -98,5 +113,6 @@ std::string pythonToJson(const pyb::handle& value);
 void bindValues(pyb::module_& m);
 void bindRuns(pyb::module_& m);
 void bindSweep(pyb::module_& m);
+void bindSeeing(pyb::module_& m);
 
 }  // namespace nr::py
