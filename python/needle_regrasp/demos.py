@@ -34,6 +34,11 @@ def _source_dir():
     return nr._core._source_dir()
 
 
+def cameras_of(camera):
+    """The cameras --camera names: "stereo" is the endoscope's pair."""
+    return ["endoscope_left", "endoscope_right"] if camera == "stereo" else [camera]
+
+
 def demo_arrays(trace, camera="endoscope"):
     """The robomimic arrays of one executed run's trace."""
     q, jaw, needle = trace["q"], trace["jaw"], trace["needle"]
@@ -45,8 +50,10 @@ def demo_arrays(trace, camera="endoscope"):
     actions = np.concatenate([targets[1:], targets[-1:]], axis=0)
     obs = {"psm1_joints": q[:, 0], "psm2_joints": q[:, 1], "psm1_jaw": jaw[:, :1],
            "psm2_jaw": jaw[:, 1:], "needle_pose": needle, "holder": trace["holder"]}
-    if "image" in trace:
-        obs[camera + "_image"] = trace["image"]
+    for name in cameras_of(camera):
+        key = "image_" + name if camera == "stereo" else "image"
+        if key in trace:
+            obs[name + "_image"] = trace[key]
     ends = np.zeros(n)
     ends[-1] = 1
     return dict(t=trace["t"], states=states, actions=actions.astype(np.float32), rewards=ends,
@@ -95,7 +102,7 @@ class DemoFile:
         self.data.attrs["env_args"] = json.dumps({
             "env_name": "needle_regrasp", "type": "needle_regrasp",
             "scene": s["scene"], "rate": s["rate"],
-            "cameras": [s["camera"]] if s["images"] else [], "version": VERSION,
+            "cameras": cameras_of(s["camera"]) if s["images"] else [], "version": VERSION,
             "env_kwargs": {"scene": s["scene"], "rate": s["rate"]}}, sort_keys=True)
         names = ["demo_%d" % k for k in range(self.demos)]
         mask = self.file.create_group("mask")
@@ -151,7 +158,8 @@ def parser():
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--rate", type=float, default=10.0, help="samples per second (Hz)")
     p.add_argument("--images", default="", help="WIDTHxHEIGHT: a picture per sample")
-    p.add_argument("--camera", default="endoscope", help="camera of the pictures")
+    p.add_argument("--camera", default="endoscope",
+                   help="camera of the pictures, or stereo: endoscope_left and endoscope_right")
     p.add_argument("--batch", type=int, default=1, help="attempts per Dask task")
     _cluster.add_cluster_args(p)
     return p
@@ -173,8 +181,8 @@ def main(argv=None):
     first, scene = problem_for(args.case, args.seed, 0)
     settings["scene"] = first.scene
     # Refused here, before any work: not on the workers, try by try.
-    if args.camera not in scene.cameras:
-        bad_input("--camera: the scene has no camera named %r (%s)"
+    if any(c not in scene.cameras for c in cameras_of(args.camera)):
+        bad_input("--camera: the scene has no camera named %r (%s, or stereo)"
                  % (args.camera, ", ".join(scene.cameras)))
     side = nr._core._max_image_side
     if settings["images"] and max(settings["images"]) > side:

@@ -60,6 +60,22 @@ def test_a_demonstration_file_has_robomimic_s_layout(demo_file):
     assert not [p for p in os.listdir(demo_file.parent) if ".tmp." in p]
 
 
+def test_stereo_demonstrations_record_both_endoscope_pictures(tmp_path):
+    out = tmp_path / "stereo.hdf5"
+    r = module("needle_regrasp.demos", "--n", 1, "--case", "1", "--seed", 2, "--rate", 5,
+               "--images", "32x24", "--camera", "stereo", "--out", out, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out, "r") as f:
+        env = json.loads(f["data"].attrs["env_args"])
+        assert env["cameras"] == ["endoscope_left", "endoscope_right"]
+        d = f["data/demo_0"]
+        n = d.attrs["num_samples"]
+        left, right = d["obs/endoscope_left_image"][()], d["obs/endoscope_right_image"][()]
+        assert left.shape == right.shape == (n, 24, 32, 3)
+        assert not np.array_equal(left, right)  # two cameras 5 mm apart
+        assert "obs/endoscope_image" not in d
+
+
 def test_a_demonstration_s_actions_replay_to_its_states(demo_file, scene):
     with h5py.File(demo_file, "r") as f:
         d = f["data/demo_0"]

@@ -11,6 +11,7 @@
 #include "pipeline/pipeline.h"
 #include "python/py_values.h"
 #include "rendering/offscreen_renderer.h"
+#include "rendering/stereo_camera.h"
 #include "scene/scene_query.h"
 #include "simulation/grasp_noise.h"
 #include "tasks/task_bench.h"
@@ -63,6 +64,12 @@ std::unique_ptr<OffscreenRenderer> renderer(const Scene& scene, Size size, const
   }
 }
 
+// The cameras a recording's `camera` names: "stereo" is the endoscope's pair.
+std::vector<const char*> camerasOf(const std::string& camera) {
+  if (camera == "stereo") return {kLeftCamera, kRightCamera};
+  return {camera.c_str()};
+}
+
 // Executes through `body` (a pipeline run or replay) with the recording's watchers and hooks.
 template <class Body>
 std::shared_ptr<RunReport> recorded(const Scene& scene, const Recording& rec, const Body& body) {
@@ -70,8 +77,11 @@ std::shared_ptr<RunReport> recorded(const Scene& scene, const Recording& rec, co
   std::unique_ptr<OffscreenRenderer> sampler, framer;
   if (rec.images) sampler = renderer(scene, *rec.images, "images");
   if (rec.frames) framer = renderer(scene, rec.size, "size");
+  for (const char* cam : camerasOf(rec.camera))
+    out->trace_images.emplace_back(cam, std::vector<Image>{});
   TraceRecorder trace(rec.rate, [&](const mjData* d) {
-    if (sampler) out->trace_images.push_back(sampler->render(d, rec.camera));
+    if (!sampler) return;
+    for (auto& [cam, pictures] : out->trace_images) pictures.push_back(sampler->render(d, cam));
   });
   PipelineHooks hooks;
   hooks.watchers.push_back(&trace);
@@ -129,9 +139,11 @@ class NoiseFor {
 };
 
 void checkCamera(const Scene& scene, const std::string& camera) {
-  if (mj_name2id(scene.model->model(), mjOBJ_CAMERA, camera.c_str()) < 0)
-    throw InputError("execute", "camera",
-                     "the scene has no camera named \"" + camera + "\" (endoscope, overview)");
+  for (const char* cam : camerasOf(camera))
+    if (mj_name2id(scene.model->model(), mjOBJ_CAMERA, cam) < 0)
+      throw InputError("execute", "camera",
+                       "the scene has no camera named \"" + std::string(cam) +
+                           "\" (endoscope, overview, stereo)");
 }
 
 Plan planProblem(const Problem& problem, std::optional<unsigned> seed,
@@ -182,6 +194,8 @@ std::shared_ptr<RunReport> runProblem(const Problem& problem, std::optional<unsi
 
 Image renderState(const SceneArg& scene, const PyState& state, const std::string& camera,
                   Size size) {
+  if (camera == "stereo")
+    throw InputError("render", "camera", "one camera: render_stereo draws the stereo pair");
   checkCamera(*scene, camera);
   pyb::gil_scoped_release release;
   const HeldTruth h = resolveHeld(*scene->world, state);

@@ -93,13 +93,15 @@ pyb::dict traceDict(const RunReport& r) {
     o[0] = s.target_jaw[0];
     o[1] = s.target_jaw[1];
   });
-  if (!r.trace_images.empty()) {
-    const Image& first = r.trace_images.front();
-    pyb::array_t<uint8_t> images({static_cast<ssize_t>(r.trace_images.size()),
-                                  ssize_t{first.height}, ssize_t{first.width}, ssize_t{3}});
+  for (const auto& [camera, pictures] : r.trace_images) {
+    if (pictures.empty()) continue;
+    const Image& first = pictures.front();
+    pyb::array_t<uint8_t> images({static_cast<ssize_t>(pictures.size()), ssize_t{first.height},
+                                  ssize_t{first.width}, ssize_t{3}});
     uint8_t* out = images.mutable_data();
-    for (const Image& im : r.trace_images) out = std::copy(im.rgb.begin(), im.rgb.end(), out);
-    d["image"] = images;
+    for (const Image& im : pictures) out = std::copy(im.rgb.begin(), im.rgb.end(), out);
+    if (!d.contains("image")) d["image"] = images;
+    if (r.trace_images.size() > 1) d[("image_" + camera).c_str()] = images;
   }
   return d;
 }

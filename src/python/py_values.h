@@ -76,12 +76,12 @@ class Scene {
 };
 
 // An executed run: what report.json holds, the run recorded at its rate, and the pictures
-// asked for (key frames by name; one picture per trace sample).
+// asked for (key frames by name; one picture per trace sample, of each camera asked for).
 struct RunReport {
   Report report;
   bool verified = false;
   std::vector<TraceSample> trace;
-  std::vector<Image> trace_images;
+  std::vector<std::pair<std::string, std::vector<Image>>> trace_images;  // by camera
   std::map<std::string, Image> frames;
 };
 
@@ -98,7 +98,8 @@ struct VerificationFailed : std::runtime_error {
 pyb::array_t<uint8_t> imageArray(const Image& image);
 // The trace as a dict of arrays: t (n,), q (n,2,6), jaw (n,2), needle (n,7: position, wxyz),
 // holder (n,2: the grasp each arm holds, -1 none), q_target (n,2,6), jaw_target (n,2), and
-// with pictures image (n,H,W,3).
+// with pictures image (n,H,W,3) (of the first camera) and, for a stereo pair, image_CAMERA of
+// each.
 pyb::dict traceDict(const RunReport& r);
 // A record (core/record.h) as plain Python data, and back: a record a dict, a list a list, null
 // None; numbers, flags and texts as they are.
