@@ -665,9 +665,14 @@ TEST(TrackingBench, SmallRunWritesItsResultsAndRefusesWhatDoesNotApply) {
   EXPECT_EQ(t["format"], "needle-regrasp-tracking/1");
   EXPECT_EQ(t["states"], 6);
   EXPECT_EQ(t["occluded"]["states"].get<int>() <= 2, true);
-  for (const char* k : {"seen_fraction", "tip_error_mm", "middle_error_mm", "base_error_mm",
-                        "slide_error_mm", "roll_error_deg", "time_s", "occluded"})
+  for (const char* k :
+       {"seen_fraction", "tip_error_mm", "middle_error_mm", "base_error_mm", "slide_error_mm",
+        "roll_error_deg", "time_s", "occluded", "decided_fraction", "decided"})
     EXPECT_TRUE(t.contains(k)) << k;
+  // The decided states are some of those seen.
+  EXPECT_LE(t["decided"]["states"].get<int>(), 6);
+  EXPECT_GE(t["decided_fraction"].get<double>(), 0.0);
+  EXPECT_LE(t["decided_fraction"].get<double>(), 1.0);
   for (const char* k : {"median", "p95", "max"}) EXPECT_TRUE(t["tip_error_mm"].contains(k)) << k;
   EXPECT_GT(t["seen_fraction"].get<double>(), 0.5);
   EXPECT_NE(test::readFile(dir / "t.svg").find("</svg>"), std::string::npos);

@@ -115,6 +115,25 @@ TEST_F(PerceptionTest, TheTrackerFindsTheGraspHeld) {
   }
 }
 
+// Seed 11's needle has an end off the picture: its slide is the prior's, and the tracker says so;
+// the needles of seeds 12, 14 and 15 are whole in both views, and their slides are decided. (Seed
+// 13's, seen more nearly along its ends, rises 13 px^2: a call on the safe side.)
+TEST_F(PerceptionTest, TheTrackerSaysWhatThePicturesDoNotDecide) {
+  StereoCamera camera(scene_, 640, 480, kSensorSigma, kCameraSeed);
+  NeedleTracker tracker(scene_, 640, 480);
+  const HeldNeedle cut = heldNeedleOf(ctx(), 11, 0.0007, 0);
+  const GraspEstimate e =
+      tracker.estimate(camera.take(cut.d.get()), cut.sample, cut.arm, cut.expected);
+  ASSERT_TRUE(e.seen) << e.why_not;
+  EXPECT_FALSE(e.slide_decided) << "rise " << e.slide_rise_px2 << " px^2";
+  for (unsigned seed : {12u, 14u, 15u}) {
+    const HeldNeedle h = heldNeedleOf(ctx(), seed, 0.0007, 0);
+    const GraspEstimate w = tracker.estimate(camera.take(h.d.get()), h.sample, h.arm, h.expected);
+    ASSERT_TRUE(w.seen) << w.why_not;
+    EXPECT_TRUE(w.slide_decided) << "seed " << seed << ": rise " << w.slide_rise_px2 << " px^2";
+  }
+}
+
 TEST_F(PerceptionTest, ANeedleMovedOneMillimetreIsSeenOneMillimetreAway) {
   StereoCamera camera(scene_, 640, 480, kSensorSigma, kCameraSeed);
   NeedleTracker tracker(scene_, 640, 480);

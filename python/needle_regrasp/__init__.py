@@ -108,7 +108,8 @@ def render_stereo(scene, state, size=(640, 480), noise=2.0, seed=0):
 def estimate_grasp(scene, left, right, arm, joints, grasp):
     """The needle tracker's estimate from a stereo pair, with the holder `arm` at `joints` (the
     other arm at home) expected to hold grasp index `grasp`: a dict of seen (and why_not),
-    slide_mm and roll_deg relative to that grasp, needle (pos3, quat_wxyz4), residual_px,
+    slide_mm and roll_deg relative to that grasp, slide_decided and roll_decided (whether the
+    pictures decide them), needle (pos3, quat_wxyz4), residual_px,
     seen_fraction and time_s."""
     return _core._estimate_grasp(scene, left, right, arm, joints, grasp)
 

@@ -25,6 +25,7 @@ def test_a_grasp_offset_in_the_pictures_is_what_the_tracker_estimates(scene):
     assert e["slide_mm"] == pytest.approx(0.7, abs=0.3)
     assert e["roll_deg"] == pytest.approx(3.0, abs=1.5)
     assert e["residual_px"] < 1.5 and e["time_s"] > 0
+    assert isinstance(e["slide_decided"], bool) and isinstance(e["roll_decided"], bool)
     pos, quat = e["needle"]
     assert np.asarray(pos).shape == (3,) and np.linalg.norm(quat) == pytest.approx(1.0)
 

@@ -72,6 +72,7 @@ TrackedState judged(const DrawnState& d, const GraspEstimate& e) {
   t.arm = d.arm;
   t.occluded = d.occluded;
   t.seen = e.seen;
+  t.decided = e.seen && e.slide_decided && e.roll_decided;
   t.why_not = e.why_not;
   if (!e.seen) {
     t.tip_error_mm = t.middle_error_mm = t.base_error_mm = std::nan("");
@@ -115,11 +116,17 @@ std::vector<TrackedState> runTracking(const World& world, const TrackingSettings
 
 namespace {
 
+// Which states a row or a block of the results covers.
+using Subset = bool (*)(const TrackedState&);
+bool all(const TrackedState&) { return true; }
+bool occluded(const TrackedState& t) { return t.occluded; }
+bool decided(const TrackedState& t) { return t.decided; }
+
 std::vector<double> column(const std::vector<TrackedState>& states, double TrackedState::*field,
-                           bool occluded_only) {
+                           Subset in) {
   std::vector<double> v;
   for (const TrackedState& t : states)
-    if (t.seen && (!occluded_only || t.occluded)) v.push_back(t.*field);
+    if (t.seen && in(t)) v.push_back(t.*field);
   return v;
 }
 
@@ -130,14 +137,14 @@ nlohmann::json spread(const std::vector<double>& v, bool with_max) {
   return j;
 }
 
-nlohmann::json errorFields(const std::vector<TrackedState>& states, bool occluded_only) {
+nlohmann::json errorFields(const std::vector<TrackedState>& states, Subset in) {
   int n = 0, seen = 0;
   for (const TrackedState& t : states) {
-    if (occluded_only && !t.occluded) continue;
+    if (!in(t)) continue;
     ++n;
     seen += t.seen ? 1 : 0;
   }
-  auto col = [&](double TrackedState::*f) { return column(states, f, occluded_only); };
+  auto col = [&](double TrackedState::*f) { return column(states, f, in); };
   return {{"states", n},
           {"seen_fraction", finiteOrNull(n ? double(seen) / n : std::nan(""))},
           {"tip_error_mm", spread(col(&TrackedState::tip_error_mm), true)},
@@ -151,28 +158,35 @@ nlohmann::json errorFields(const std::vector<TrackedState>& states, bool occlude
 
 std::string trackingResultsJson(const std::vector<TrackedState>& states) {
   nlohmann::json j{{"format", "needle-regrasp-tracking/1"}};
-  j.update(errorFields(states, false));
+  j.update(errorFields(states, all));
   std::vector<double> times;
-  for (const TrackedState& t : states) times.push_back(t.time_s);
+  int seen = 0, both = 0;
+  for (const TrackedState& t : states) {
+    times.push_back(t.time_s);
+    seen += t.seen;
+    both += t.decided;
+  }
   j["time_s"] = spread(times, false);
-  j["occluded"] = errorFields(states, true);
+  j["occluded"] = errorFields(states, occluded);
+  j["decided_fraction"] = finiteOrNull(seen ? double(both) / seen : std::nan(""));
+  j["decided"] = errorFields(states, decided);
   return j.dump(2) + "\n";
 }
 
 void printTracking(std::ostream& out, const std::vector<TrackedState>& states) {
-  auto row = [&](const char* name, bool occluded_only) {
+  auto row = [&](const char* name, Subset in) {
     int n = 0, seen = 0;
     for (const TrackedState& t : states)
-      if (!occluded_only || t.occluded) ++n, seen += t.seen ? 1 : 0;
+      if (in(t)) ++n, seen += t.seen ? 1 : 0;
     out << std::left << std::setw(22) << name << std::right << std::setw(6) << n << std::setw(8)
         << std::fixed << std::setprecision(1) << (n ? 100.0 * seen / n : 0) << "%";
     for (double TrackedState::*f : {&TrackedState::tip_error_mm, &TrackedState::middle_error_mm,
                                     &TrackedState::base_error_mm}) {
-      const std::vector<double> v = column(states, f, occluded_only);
+      const std::vector<double> v = column(states, f, in);
       out << std::setw(8) << std::setprecision(3) << quantile(v, 0.5) << std::setw(7)
           << quantile(v, 0.95);
     }
-    const std::vector<double> roll = column(states, &TrackedState::roll_error_deg, occluded_only);
+    const std::vector<double> roll = column(states, &TrackedState::roll_error_deg, in);
     out << std::setw(8) << std::setprecision(2) << quantile(roll, 0.5) << std::setw(7)
         << quantile(roll, 0.95) << "\n";
   };
@@ -181,8 +195,9 @@ void printTracking(std::ostream& out, const std::vector<TrackedState>& states) {
       << "seen" << std::setw(15) << "tip mm" << std::setw(15) << "middle mm" << std::setw(15)
       << "base mm" << std::setw(15) << "roll deg"
       << "\n";
-  row("all", false);
-  row("other arm at needle", true);
+  row("all", all);
+  row("other arm at needle", occluded);
+  row("slide and roll decided", decided);
   std::vector<double> times;
   for (const TrackedState& t : states) times.push_back(t.time_s * 1000);
   std::map<std::string, int> refused;
@@ -218,7 +233,7 @@ std::string trackingSvg(const std::vector<TrackedState>& states) {
       {&TrackedState::base_error_mm, "#2471a3"}};
   const char* names[] = {"tip", "middle", "base"};
   for (int s = 0; s < 3; ++s) {
-    std::vector<double> v = column(states, series[s].first, false);
+    std::vector<double> v = column(states, series[s].first, all);
     std::sort(v.begin(), v.end());
     o << "<polyline fill=\"none\" stroke-width=\"2\" stroke=\"" << series[s].second
       << "\" points=\"";

@@ -27,6 +27,7 @@ struct TrackedState {
   int index = 0, arm = 1;
   bool occluded = false;  // the other instrument at the needle
   bool seen = false;
+  bool decided = false;  // seen, and the pictures decide both the slide and the roll
   std::string why_not;
   double tip_error_mm = 0, middle_error_mm = 0, base_error_mm = 0;
   double slide_error_mm = 0, roll_error_deg = 0;

@@ -35,6 +35,11 @@ constexpr double kEndStepM = 0.0001;
 constexpr double kPastEndM[] = {0.0009, 0.0013, 0.0017};
 constexpr double kMinClearPx = 1.0;
 constexpr int kGaussNewtonSteps = 12;
+// A decided axis: the cost over the pictures rises on average by this much (px^2; slide, roll) a
+// closure's spread away on either side. Below it, regrasp-bench --tracking's slide errors reach
+// 1.1 mm and its roll errors 5 deg; above it, 0.92 mm and 2.9 deg, their p95 half as large.
+constexpr double kDecideStepMm = 0.5, kDecideStepDeg = 2.5;
+constexpr double kDecidedRisePx2[2] = {20, 20};
 
 double bilinear(const cv::Mat& field, double x, double y) {
   x = std::clamp(x, 0.0, field.cols - 1.001);
@@ -422,6 +427,27 @@ Eigen::Vector2d gaussNewton(const ArcFit& fit, Eigen::Vector2d x) {
   return x;
 }
 
+// Whether the pictures decide the slide and the roll: the fit's cost over the pictures alone (the
+// prior left out) rises on average by at least kDecidedRisePx2 when the estimate is moved by a
+// closure's spread either way, along each (the mean of both sides: where the prior has pulled
+// the estimate off the pictures' own best, one side falls). Where it does not (an end hidden or
+// seen along the line of sight, a needle seen edge-on), the fit's answer on that axis is the
+// prior's, however small the residual.
+void decide(const ArcFit& fit, const Eigen::Vector2d& x, GraspEstimate& e) {
+  auto seen_cost = [&](const Eigen::Vector2d& y) {
+    const Eigen::VectorXd r = fit.residuals(y);
+    return r.head(r.size() - 2).squaredNorm();  // the prior's are the last two
+  };
+  const double at = seen_cost(x);
+  auto rise = [&](const Eigen::Vector2d& step) {
+    return 0.5 * (seen_cost(x + step) + seen_cost(x - step)) - at;
+  };
+  e.slide_rise_px2 = rise({std::max(kDecideStepMm, fit.prior_mm_deg[0]), 0});
+  e.roll_rise_px2 = rise({0, std::max(kDecideStepDeg, fit.prior_mm_deg[1])});
+  e.slide_decided = e.slide_rise_px2 >= kDecidedRisePx2[0];
+  e.roll_decided = e.roll_rise_px2 >= kDecidedRisePx2[1];
+}
+
 // The fit as an answer: seen only when enough of the arc lies on the wire, the fit is close, and
 // it is inside the search (at its edge, the grasp may lie beyond).
 GraspEstimate judge(const ArcFit& fit, const Eigen::Vector2d& x, const TrackerLimits& limits) {
@@ -440,6 +466,7 @@ GraspEstimate judge(const ArcFit& fit, const Eigen::Vector2d& x, const TrackerLi
       std::pow(std::max(e.residual_px, kMinResidualPx), 2) * (J.transpose() * J).inverse();
   e.slide_sigma_m = std::sqrt(std::max(cov(0, 0), 0.0)) / 1000;
   e.roll_sigma_rad = std::sqrt(std::max(cov(1, 1), 0.0)) * kDegToRad;
+  decide(fit, x, e);
   e.seen_fraction = n.points > 0 ? static_cast<double>(n.on_wire) / n.points : 0.0;
   if (e.seen_fraction < limits.min_seen_fraction)
     e.why_not = "too little of the wire is seen (" + std::to_string(n.on_wire) + " of " +

@@ -4,7 +4,8 @@
 // instruments masked by their silhouettes projected from the joints), fits the projected arc to it
 // in both views (a distance transform; a coarse grid over slide and roll, then Gauss-Newton) and
 // judges the fit by its residual. It refuses to answer when it cannot see: too little of the
-// wire where the arc falls, or a residual over its limit. No learned model.
+// wire where the arc falls, or a residual over its limit; and it says which of slide and roll the
+// pictures decide. No learned model.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -46,6 +47,10 @@ struct GraspEstimate {
   std::string why_not;  // when not seen
   double slide_m = 0, roll_rad = 0;
   double slide_sigma_m = 0, roll_sigma_rad = 0;  // the fit's standard deviations
+  // Whether the pictures alone decide each (otherwise the answer there is the prior's), by how
+  // much the fit's cost over them rises a closure's spread away (px^2).
+  bool slide_decided = false, roll_decided = false;
+  double slide_rise_px2 = 0, roll_rise_px2 = 0;
   Pose grasp = Pose::Identity(), needle = Pose::Identity();
   double residual_px = 0;    // RMS distance of the arc's visible points to the wire's centre
   double seen_fraction = 0;  // of the arc's points in both views, those that fall on the wire

@@ -103,6 +103,8 @@ pyb::dict estimateGrasp(const SceneArg& scene, const Picture& left, const Pictur
   out["roll_deg"] = e.roll_rad * kRadToDeg;
   out["needle"] = pyb::make_tuple(Eigen::Vector3d(e.needle.translation()),
                                   Eigen::Vector4d(q.w(), q.x(), q.y(), q.z()));
+  out["slide_decided"] = e.slide_decided;
+  out["roll_decided"] = e.roll_decided;
   out["residual_px"] = e.residual_px;
   out["seen_fraction"] = e.seen_fraction;
   out["time_s"] = e.time_s;
