@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "grasps/grasp_capture.h"
+#include "hidden_needle.h"
 #include "perception/needle_tracker.h"
 #include "rendering/stereo_camera.h"
 #include "scene/scene_query.h"
@@ -155,15 +156,7 @@ TEST_F(PerceptionTest, ANeedleHiddenFromTheEndoscopeIsRefused) {
   OffscreenRenderer r(scene_, 640, 480);
   const HeldNeedle h = heldNeedleOf(ctx(), 11, 0, 0);
   StereoPair p = camera.take(h.d.get());
-  // Whatever covers it (tissue, blood, smoke): every pixel of the needle the colour of the tissue
-  // beside it, which the tracker's instrument masks know nothing of.
-  for (auto [img, cam] : {std::pair{&p.left, kLeftCamera}, std::pair{&p.right, kRightCamera}}) {
-    const std::vector<int> ids = r.renderGeomIds(h.d.get(), cam);
-    for (size_t i = 0; i < ids.size(); ++i) {
-      if (ids[i] < 0 || scene_->model()->geom_bodyid[ids[i]] != scene_->needleBody()) continue;
-      img->rgb[3 * i] = 190, img->rgb[3 * i + 1] = 110, img->rgb[3 * i + 2] = 100;
-    }
-  }
+  test::hideNeedle(r, *scene_, h.d.get(), p);
   const GraspEstimate e = tracker.estimate(p, h.sample, h.arm, h.expected);
   EXPECT_FALSE(e.seen);
   EXPECT_NE(e.why_not.find("too little of the wire"), std::string::npos) << e.why_not;

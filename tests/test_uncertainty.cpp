@@ -3,9 +3,9 @@
 #include <cmath>
 
 #include "grasps/grasp_capture.h"
+#include "hidden_needle.h"
 #include "io/paths.h"
 #include "pipeline/pipeline.h"
-#include "rendering/offscreen_renderer.h"
 #include "scene/scene_query.h"
 #include "scene_fixture.h"
 #include "simulation/grasp_noise.h"
@@ -247,14 +247,7 @@ TEST_F(UnderNoise, ANeedleHiddenWhereItStartsIsLookedAtFromElsewhere) {
   hooks.pictures = [&](StereoPair& p, const mjData* d) {
     const Eigen::Vector3d at = bodyPose(d, scene_->needleBody()).translation();
     if (!hidden_at) hidden_at = at;
-    if ((at - *hidden_at).norm() > 0.003) return;
-    for (auto [img, cam] : {std::pair{&p.left, kLeftCamera}, std::pair{&p.right, kRightCamera}}) {
-      const std::vector<int> ids = r.renderGeomIds(d, cam);
-      for (size_t i = 0; i < ids.size(); ++i) {
-        if (ids[i] < 0 || scene_->model()->geom_bodyid[ids[i]] != scene_->needleBody()) continue;
-        img->rgb[3 * i] = 190, img->rgb[3 * i + 1] = 110, img->rgb[3 * i + 2] = 100;
-      }
-    }
+    if ((at - *hidden_at).norm() <= 0.003) test::hideNeedle(r, *scene_, d, p);
   };
   const PipelineRun run = runPaperExample(s, hooks);
   ASSERT_TRUE(run.uncertainty.has_value());

@@ -283,10 +283,11 @@ double NeedleTracker::visibleFraction(const ArmsState& arms, int arm, const Pose
   View views[2]{{left_, {}, {}, {}}, {right_, {}, {}, {}}};
   instrumentMasks(arms, views[0], views[1]);
   const Pose needle = scene_->arm(arm).base * PsmKinematics::forward(arms.joints(arm)) * grasp;
+  const std::vector<ArcPoint> arc = arcPoints();
   double least = 1;
   for (const View& v : views) {
     int points = 0, visible = 0;
-    for (const ArcPoint& a : arcPoints()) {
+    for (const ArcPoint& a : arc) {
       if (a.past) continue;
       ++points;
       Eigen::Vector2d px;

@@ -198,10 +198,7 @@ Image renderState(const SceneArg& scene, const PyState& state, const std::string
     throw InputError("render", "camera", "one camera: render_stereo draws the stereo pair");
   checkCamera(*scene, camera);
   pyb::gil_scoped_release release;
-  const HeldTruth h = resolveHeld(*scene->world, state);
-  const OwnedData d = makeData(scene->model->model());
-  writeSample(*scene->model, h.sample, d->qpos);
-  mj_forward(scene->model->model(), d.get());
+  const OwnedData d = posedData(*scene, state);
   return renderer(*scene, size, "size")->render(d.get(), camera);
 }
 

@@ -36,13 +36,21 @@ HeldTruth resolveHeld(const World& world, const PyState& state) {
   return h;
 }
 
+OwnedData posedData(const Scene& scene, const PyState& state) {
+  const HeldTruth h = resolveHeld(*scene.world, state);
+  OwnedData d = makeData(scene.model->model());
+  writeSample(*scene.model, h.sample, d->qpos);
+  mj_forward(scene.model->model(), d.get());
+  return d;
+}
+
 namespace {
 
 using SceneArg = std::shared_ptr<Scene>;
 using Size = std::pair<int, int>;
 using Picture = pyb::array_t<uint8_t, pyb::array::c_style | pyb::array::forcecast>;
 
-Image imageOf(const Picture& a, const char* field) {
+Image pictureOf(const Picture& a, const char* field) {
   if (a.ndim() != 3 || a.shape(2) != 3)
     throw InputError("estimate_grasp", field, "must be an (H, W, 3) uint8 picture");
   Image img;
@@ -59,10 +67,7 @@ pyb::tuple renderStereo(const SceneArg& scene, const PyState& state, Size size, 
   StereoPair p;
   {
     pyb::gil_scoped_release release;
-    const HeldTruth h = resolveHeld(*scene->world, state);
-    const OwnedData d = makeData(scene->model->model());
-    writeSample(*scene->model, h.sample, d->qpos);
-    mj_forward(scene->model->model(), d.get());
+    const OwnedData d = posedData(*scene, state);
     try {
       StereoCamera camera(scene->model, size.first, size.second, noise, seed);
       p = camera.take(d.get());
@@ -79,7 +84,7 @@ pyb::dict estimateGrasp(const SceneArg& scene, const Picture& left, const Pictur
   if (arm != 1 && arm != 2) throw InputError("estimate_grasp", "arm", "must be 1 or 2");
   if (grasp < 0 || grasp >= static_cast<int>(world.grasps.size()))
     throw InputError("estimate_grasp", "grasp", "must be a grasp index of the set");
-  const StereoPair pair{imageOf(left, "left"), imageOf(right, "right")};
+  const StereoPair pair{pictureOf(left, "left"), pictureOf(right, "right")};
   if (pair.left.width != pair.right.width || pair.left.height != pair.right.height)
     throw InputError("estimate_grasp", "right", "must be the size of left");
   GraspEstimate e;

@@ -94,6 +94,8 @@ struct VerificationFailed : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The scene's data at `state` (kinematics and positions computed), as pictures are drawn of it.
+OwnedData posedData(const Scene& scene, const PyState& state);
 // An (H, W, 3) uint8 array.
 pyb::array_t<uint8_t> imageArray(const Image& image);
 // The trace as a dict of arrays: t (n,), q (n,2,6), jaw (n,2), needle (n,7: position, wxyz),

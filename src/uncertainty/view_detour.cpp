@@ -51,14 +51,16 @@ struct Candidate {
 // best first.
 std::vector<Candidate> rankedCandidates(const MotionPrimitives& mp, const HybridState& from,
                                         ViewPredictor& views, bool hidden_before) {
-  const Pose& grasp = mp.world().grasps[from.held.grasp].needle_in_tip;
-  std::vector<WorldSample> samples;
-  if (mp.transfer(from.needle, from.needle, from.held, &samples) != MotionFailure::kNone) return {};
+  const World& world = mp.world();
+  const Pose& grasp = world.grasps[from.held.grasp].needle_in_tip;
+  const IkResult here = world.holdingJoints(from.held.arm, from.needle, from.held.grasp);
+  if (!here.ok()) return {};
   // Expected in view where it is, yet not seen: what hides it is not known (smoke, blood, tissue),
   // and only moving the needle away from it helps; a turn in place would not.
   const bool hidden_unknown =
-      hidden_before ||
-      views.visibleFraction(samples.back(), from.held.arm, grasp) >= ViewDetour::kMinVisible;
+      hidden_before || views.visibleFraction(world.holding(from.held, here.q, from.needle),
+                                             from.held.arm, grasp) >= ViewDetour::kMinVisible;
+  std::vector<WorldSample> samples;
   std::vector<Candidate> ranked;
   for (const Pose& p : candidatePoses(from.needle, hidden_unknown)) {
     samples.clear();
