@@ -86,6 +86,7 @@ add_library(nr_core STATIC
   src/grasps/grasp_set.cpp
   src/grasps/handoff_rules.cpp
   src/grasps/grasp_capture.cpp
+  src/core/exit_cleanup.cpp
   src/core/input_file.cpp
   src/core/record.cpp
   src/core/report.cpp

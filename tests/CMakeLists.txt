@@ -110,3 +110,8 @@ add_dependencies(test_outputs simulate-and-verify)
 nr_test(test_bad_inputs)
 target_compile_definitions(test_bad_inputs PRIVATE NR_TOOL_DIR="$<TARGET_FILE_DIR:simulate-and-verify>")
 add_dependencies(test_bad_inputs simulate-and-verify)
+
+nr_test(test_hostile)
+target_compile_definitions(test_hostile PRIVATE NR_TOOL_DIR="$<TARGET_FILE_DIR:simulate-and-verify>")
+add_dependencies(test_hostile simulate-and-verify regrasp-bench)
+

@@ -461,7 +461,7 @@ TEST(BadInputTable, HostileFilesAndScenesAreRefusedWithoutHanging) {
       {"--plan /dev/zero", "/dev/zero", "is not a regular file"},
       {"--plan bad_scenes/fifo.json", "fifo.json", "is not a regular file"},
       {"--problem " + withScene("p_no_step.json", no_step), "no_step.xml",
-       "option.timestep: is 0 s; it must be in (0, 0.01] s"},
+       "option.timestep: is 0 s; it must be in [1e-05, 0.01] s"},
       {"--problem " + withScene("p_huge_mesh.json", huge_mesh), "huge_mesh.xml",
        "mesh huge.stl: the scene's meshes have 60000 faces"},
       {"--problem " + withScene("p_zero.json", fs::absolute("bad_scenes/zero.xml")), "zero.xml",

@@ -2,12 +2,14 @@
 // nesting) and files written whole or not at all.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "core/exit_cleanup.h"
 #include "core/input_error.h"
 #include "core/input_file.h"
 #include "core/run_errors.h"
@@ -288,6 +290,109 @@ TEST(RunFolder, ABusyOrForeignFolderIsRefusedAndLeftAsItIs) {
   std::ofstream("runs2/a_file") << "x";
   EXPECT_THROW(RunFolder("runs2/a_file", "--out"), InputError);
   EXPECT_THROW(RunFolder("runs2/a_file/under", "--out"), InputError);
+}
+
+// An output is renamed into place, which replaces whatever has its name: a device, a FIFO or a
+// link there is refused (bad input) and left as it is, when the run begins and again at commit.
+TEST(AtomicFile, ADeviceAFifoOrALinkIsNeverReplaced) {
+  fs::remove_all("special");
+  fs::create_directories("special");
+  ASSERT_EQ(::mkfifo("special/fifo", 0644), 0);
+  fs::create_symlink("/proc/self/fd/1", "special/stdout_link");
+  fs::create_symlink("fifo", "special/fifo_link");
+  std::vector<std::string> names = {"special/fifo", "special/stdout_link", "special/fifo_link"};
+  // Root may make a device node of its own (/dev/null's numbers); others skip that part.
+  if (::mknod("special/null", S_IFCHR | 0666, ::makedev(1, 3)) == 0)
+    names.push_back("special/null");
+  for (const std::string& n : names) {
+    EXPECT_NE(unwritableFileProblem(n).find("renamed into place"), std::string::npos) << n;
+    EXPECT_THROW(writeFileAtomically(n, "x"), InputError) << n;
+  }
+  struct stat st {};
+  ASSERT_EQ(::lstat("special/fifo", &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
+  EXPECT_TRUE(fs::is_symlink("special/stdout_link"));
+  EXPECT_EQ(fs::read_symlink("special/stdout_link"), "/proc/self/fd/1");
+  if (names.size() == 4) {
+    ASSERT_EQ(::lstat("special/null", &st), 0);
+    EXPECT_TRUE(S_ISCHR(st.st_mode));
+  }
+  EXPECT_NE(unwritableFileProblem("/dev/null"), "");
+  size_t entries = 0;
+  for (auto it = fs::directory_iterator("special"); it != fs::directory_iterator(); ++it) ++entries;
+  EXPECT_EQ(entries, names.size()) << "no temporary left beside them";
+}
+
+// A run inside a folder that another run writes now would be deleted by that run's commit.
+TEST(RunFolder, AFolderInsideOneInUseIsRefused) {
+  fs::remove_all("nest");
+  RunFolder outer("nest/A", "--out");
+  try {
+    RunFolder inner("nest/A/sub", "--out");
+    ADD_FAILURE() << "a run was let in under a folder in use";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("lies inside " + fs::absolute("nest/A").string()),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(RunFolder("nest/A/deeper/sub", "--out"), InputError);
+  EXPECT_FALSE(fs::exists("nest/A"));
+  std::ofstream(outer.staging() / "report.json") << "{}";
+  outer.commit();
+  // Once the run there has ended, a folder inside is an ordinary (new) one.
+}
+
+// Beside the folder, a run removes only what it wrote, or what a dead run's lock says was that
+// run's: a user's files of similar names are never touched.
+TEST(RunFolder, OnlyARunsOwnLockAndStagedFoldersAreRemoved) {
+  fs::remove_all("beside");
+  fs::create_directories("beside/.oK.new.123");
+  fs::create_directories("beside/.oK.new.77.old");
+  std::ofstream("beside/.oK.new.123/notes") << "mine";
+  std::ofstream("beside/.oK.lock") << "my lock file";
+  try {
+    RunFolder refused("beside/oK", "--out");
+    ADD_FAILURE() << "a user's .oK.lock was taken as a lock";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(".oK.lock exists and is no run's lock"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(readFile("beside/.oK.lock"), "my lock file");
+  fs::remove("beside/.oK.lock");
+  // A run killed (SIGKILL) with PID 4242 left its lock and its staged folder.
+  std::ofstream("beside/.oK.lock") << "needle-regrasp run lock\n4242\n";
+  fs::create_directories("beside/.oK.new.4242/frames");
+  {
+    RunFolder run("beside/oK", "--out");
+    EXPECT_FALSE(fs::exists("beside/.oK.new.4242"));
+    EXPECT_NE(readFile("beside/.oK.lock").find(std::to_string(::getpid())), std::string::npos);
+    std::ofstream(run.staging() / "report.json") << "{}";
+    run.commit();
+  }
+  EXPECT_EQ(readFile("beside/.oK.new.123/notes"), "mine");
+  EXPECT_TRUE(fs::is_directory("beside/.oK.new.77.old"));
+  EXPECT_FALSE(fs::exists("beside/.oK.lock"));
+  EXPECT_TRUE(fs::exists("beside/oK/report.json"));
+}
+
+// A second signal ends the process at once: what it removes is every temporary in use.
+TEST(ExitCleanup, RemovesTheRegisteredTemporariesAndOnlyThose) {
+  fs::remove_all("cleanup");
+  fs::create_directories("cleanup/staged/frames");
+  std::ofstream("cleanup/staged/frames/a.png") << "x";
+  std::ofstream("cleanup/staged/plan.json") << "x";
+  std::ofstream("cleanup/temp") << "x";
+  std::ofstream("cleanup/kept") << "x";
+  {
+    ExitCleanup folder("cleanup/staged", ExitCleanup::Kind::kFolder);
+    ExitCleanup file("cleanup/temp", ExitCleanup::Kind::kFile);
+    ExitCleanup released("cleanup/kept", ExitCleanup::Kind::kFile);
+    released.release();
+    ExitCleanup::removeAll();
+  }
+  EXPECT_FALSE(fs::exists("cleanup/staged"));
+  EXPECT_FALSE(fs::exists("cleanup/temp"));
+  EXPECT_TRUE(fs::exists("cleanup/kept"));
 }
 
 }  // namespace

@@ -6,7 +6,11 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "benchmark/bench_options.h"
 #include "benchmark/tracking_bench.h"
@@ -16,6 +20,7 @@
 #include "io/atomic_file.h"
 #include "io/paths.h"
 #include "noise_options.h"
+#include "path_check.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/run_signals.h"
 #include "tasks/suture/suture_goal.h"
@@ -24,6 +29,7 @@
 using namespace nr;
 
 namespace {
+namespace fs = std::filesystem;
 
 void drawProgress(int done, int total) {
   const int w = 40, filled = w * done / total;
@@ -61,15 +67,19 @@ void addOptions(CLI::App& app, Options& o) {
   addNoiseOptions(app, o.noise, "with --execute: ");
   app.add_option("--noise-sweep", o.noise_sweep,
                  "with --execute: LEVELS like 0,0.5,1,2,3 (x mm, 5x deg), closed and open loop");
-  app.add_option("--out", o.out, "results JSON");
+  app.add_option("--out", o.out, "results JSON")->check(namesAPath());
   app.add_option("--ompl-log", o.ompl_log,
-                 "OMPL benchmark log (ompl_benchmark_statistics reads it)");
-  app.add_option("--plot", o.plot, "SVG figure of the planning-time distributions");
+                 "OMPL benchmark log (ompl_benchmark_statistics reads it)")
+      ->check(namesAPath());
+  app.add_option("--plot", o.plot, "SVG figure of the planning-time distributions")
+      ->check(namesAPath());
   app.add_option("--write-problems", o.write_dir,
-                 "save every generated problem file in this folder");
+                 "save every generated problem file in this folder")
+      ->check(namesAPath());
   app.add_option("--problems", o.given_dir,
                  "run on the problem files in this folder instead of drawing problems (the case "
-                 "of each is its Table I count; --trials and --seed do not apply)");
+                 "of each is its Table I count; --trials and --seed do not apply)")
+      ->check(namesAPath());
   app.add_option("--planner-threads", o.planner_threads,
                  "threads on one solve, each drawing its own samples into one pair of RRT-Connect "
                  "trees; the first to connect them wins")
@@ -130,6 +140,22 @@ std::vector<std::string> givenFlags(const CLI::App& app, const Options& o) {
   return given;
 }
 
+// Output files (flag, path; "" when not asked for) that cannot be written, or two flags naming
+// one file (the second would overwrite the first): InputError naming the file and flag.
+void checkOutputFiles(const std::vector<std::pair<std::string, std::string>>& outputs) {
+  std::vector<std::pair<std::string, fs::path>> seen;
+  for (const auto& [flag, f] : outputs) {
+    if (f.empty()) continue;
+    const std::string why = unwritableFileProblem(f);
+    if (!why.empty()) throw InputError(f, flag, why);
+    std::error_code ec;
+    const fs::path p = fs::weakly_canonical(fs::absolute(f), ec);
+    for (const auto& [other, q] : seen)
+      if (p == q) throw InputError(f, flag, "is the file " + other + " names too");
+    seen.emplace_back(flag, p);
+  }
+}
+
 // Everything that can be refused is refused here, before the first trial: outputs that cannot
 // be written among it.
 void checkOptions(const CLI::App& app, Options& o, const Task& task) {
@@ -148,13 +174,7 @@ void checkOptions(const CLI::App& app, Options& o, const Task& task) {
       throw InputError("--write-problems", "", "cannot be used with --problems");
     s.problems = loadProblemFolder(o.given_dir, task);
   }
-  for (const auto& [flag, f] :
-       {std::make_pair("--out", o.out), std::make_pair("--ompl-log", o.ompl_log),
-        std::make_pair("--plot", o.plot)}) {
-    if (f.empty()) continue;
-    const std::string why = unwritableFileProblem(f);
-    if (!why.empty()) throw InputError(f, flag, why);
-  }
+  checkOutputFiles({{"--out", o.out}, {"--ompl-log", o.ompl_log}, {"--plot", o.plot}});
   if (!o.write_dir.empty()) {
     const std::string why = unwritableFolderProblem(o.write_dir);
     if (!why.empty()) throw InputError(o.write_dir, "--write-problems", why);
@@ -202,11 +222,7 @@ int runTrackingBench(const CLI::App& app, Options& o) {
   NoiseFlags flags = o.noise;
   if (!flags.grasp_noise) flags.grasp_noise = "0.5,2.5";
   const NoiseSettings noise = noiseSettings(flags);
-  for (const auto& [flag, f] : {std::make_pair("--out", o.out), std::make_pair("--plot", o.plot)}) {
-    if (f.empty()) continue;
-    const std::string why = unwritableFileProblem(f);
-    if (!why.empty()) throw InputError(f, flag, why);
-  }
+  checkOutputFiles({{"--out", o.out}, {"--plot", o.plot}});
   TrackingSettings t;
   t.states = o.tracking;
   t.seed = o.s.seed;

@@ -18,6 +18,7 @@
 #include "io/report_file.h"
 #include "io/run_folder.h"
 #include "noise_options.h"
+#include "path_check.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/run_signals.h"
 #include "rendering/contact_sheet.h"
@@ -72,13 +73,17 @@ std::pair<int, int> parseSize(const std::string& text) {
 }
 
 void addOptions(CLI::App& app, Options& o) {
-  app.add_option("--problem", o.problem_path, "problem file (JSON)")->capture_default_str();
+  app.add_option("--problem", o.problem_path, "problem file (JSON)")
+      ->capture_default_str()
+      ->check(namesAPath());
   app.add_option("--plan", o.plan_path,
                  "skip planning: check this plan file (against --problem when given), execute "
-                 "and verify it");
+                 "and verify it")
+      ->check(namesAPath());
   app.add_option("--out", o.out,
                  "folder for plan.json, report.json and frames/, replaced whole when the run ends")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(namesAPath());
   app.add_option("--seed", o.seed, "override the problem's seed");
   app.add_option("--time-limit", o.time_limit,
                  "override the problem's time limit (s, in (0, 86400])");
@@ -177,8 +182,9 @@ Inputs loadInputs(const Options& o) {
 // Where the video goes: inside the run's folder it is one of the run's files, written into the
 // staged folder and committed with it; elsewhere it is renamed into place after the folder.
 struct VideoTarget {
-  std::string path;      // where the encoder writes it
-  std::string run_file;  // its name in the run's folder; "" when it lies outside
+  std::string path;                   // where the encoder writes it
+  std::string run_file;               // its name in the run's folder; "" when it lies outside
+  std::shared_ptr<MadeFolders> made;  // outside: the folders made for it, kept once it is there
 };
 
 VideoTarget placeVideo(const Options& o, const RunFolder& run) {
@@ -187,18 +193,22 @@ VideoTarget placeVideo(const Options& o, const RunFolder& run) {
   if (ec) abs = fs::absolute(o.video_path).lexically_normal();
   const fs::path rel = abs.lexically_relative(run.target());
   if (!rel.empty() && *rel.begin() != ".." && rel != ".") {
+    const std::string first = rel.begin()->string();
+    if (first == "plan.json" || first == "report.json" || first == "frames")
+      throw InputError(o.video_path, "--video", "is one of the run's own files in --out");
     const fs::path staged = run.staging() / rel;
     fs::create_directories(staged.parent_path(), ec);
-    return VideoTarget{staged.string(), rel.string()};
+    return VideoTarget{staged.string(), rel.string(), nullptr};
   }
   // A fresh clone has no out/ yet: the folder is made, and proved writable without a file of
   // the user's being touched.
   const std::string folder = abs.parent_path().string();
+  auto made = std::make_shared<MadeFolders>(folder);
   std::string why = unwritableFolderProblem(folder);
   if (!why.empty()) throw InputError(o.video_path, "--video", "the folder " + folder + " " + why);
-  if (fs::exists(abs, ec) && !fs::is_regular_file(abs, ec))
-    throw InputError(o.video_path, "--video", "names something that is not a file");
-  return VideoTarget{abs.string(), ""};
+  why = replaceableProblem(fs::absolute(o.video_path).lexically_normal().string());
+  if (!why.empty()) throw InputError(o.video_path, "--video", why);
+  return VideoTarget{abs.string(), "", std::move(made)};
 }
 
 // "002_handoff" -> "002 handoff"
@@ -316,7 +326,10 @@ void RunOutputs::finish(Report& report) {
   // A stop that came while the outputs were written keeps the previous ones, as any stop does.
   if (stopRequested()) throw Interrupted();
   folder_.commit();
-  if (encoder_ && video_target_.run_file.empty()) encoder_->commit();
+  if (encoder_ && video_target_.run_file.empty()) {
+    encoder_->commit();
+    video_target_.made->keep();
+  }
   if (encoder_)
     std::cerr << "wrote " << o_.video_path << ": " << encoder_->frames() << " frames at "
               << kVideoFps << " fps, " << encoder_->frames() / kVideoFps << " s\n";

@@ -35,6 +35,8 @@ std::vector<int> parseHandoffCases(const std::string& text) {
   while (std::getline(ss, item, ',')) {
     if (item != "1" && item != "2" && item != "3")
       throw InputError("--handoffs", "", "each case must be 1, 2 or 3, got \"" + item + "\"");
+    if (std::find(cases.begin(), cases.end(), std::stoi(item)) != cases.end())
+      throw InputError("--handoffs", "", "case " + item + " is given twice");
     cases.push_back(std::stoi(item));
   }
   if (cases.empty()) throw InputError("--handoffs", "", "no cases given");

@@ -14,7 +14,7 @@ namespace nr {
 // "host, CPU model, N threads"
 std::string machineDescription();
 
-// "1,2,3" -> {1, 2, 3}; InputError naming --handoffs otherwise.
+// "1,2,3" -> {1, 2, 3}, each case at most once; InputError naming --handoffs otherwise.
 std::vector<int> parseHandoffCases(const std::string& text);
 
 // The planner configurations `config` names ("paper", "default", "both"), each with

@@ -10,8 +10,8 @@ namespace nr {
 
 inline constexpr size_t kMaxInputBytes = size_t{64} << 20;  // 64 MiB
 
-// Why `path` cannot be read as an input file ("" when it can): missing, unreadable, not a
-// regular file (a symbolic link is followed), or larger than `max_bytes`.
+// Why `path` cannot be read as an input file ("" when it can): empty or holding a NUL, missing,
+// unreadable, not a regular file (a symbolic link is followed), or larger than `max_bytes`.
 std::string inputFileProblem(const std::string& path, size_t max_bytes = kMaxInputBytes);
 // The whole file; throws InputError(path, "", reason) for the reasons above.
 std::string readInputFile(const std::string& path, size_t max_bytes = kMaxInputBytes);

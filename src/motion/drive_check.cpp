@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <stdexcept>
 
@@ -37,8 +38,16 @@ std::string stitchProblem(const World& world, const StitchSpec& s, std::string* 
   *field = "exit";
   const double bite = (s.exit - s.entry).norm();
   if (bite < 1e-9) return "is the same point as the entry";
-  if (bite < kMinBite || bite > kMaxBite)
-    return "the bite (entry to exit) is " + mm(bite) + "; it must be in [6, 20] mm";
+  if (bite < kMinBite || bite > kMaxBite) {
+    // Digits enough that a bite just outside does not read as the bound itself.
+    std::string text = mm(bite);
+    if (text == mm(kMinBite) || text == mm(kMaxBite)) {
+      char exact[48];
+      std::snprintf(exact, sizeof(exact), "%.12g mm", bite * 1000);
+      text = exact;
+    }
+    return "the bite (entry to exit) is " + text + "; it must be in [6, 20] mm";
+  }
   *field = "";
   try {
     NeedleDrive(s, kNeedleRadius);

@@ -1,10 +1,15 @@
 #include "pipeline/pipeline.h"
 
+#include <mujoco/mujoco.h>
+
 #include <algorithm>
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <stdexcept>
 
+#include "core/exit_cleanup.h"
 #include "core/input_error.h"
 #include "core/run_errors.h"
 #include "perception/camera_observer.h"
@@ -76,6 +81,7 @@ int runGuarded(const std::function<int()>& body, std::ostream& err,
     err << "interrupted ("
         << (sig == SIGTERM  ? "SIGTERM"
             : sig == SIGINT ? "SIGINT"
+            : sig == SIGHUP ? "SIGHUP"
                             : "a signal")
         << "): the previous outputs are kept, nothing of this run is\n";
     return 128 + sig;
@@ -85,9 +91,28 @@ int runGuarded(const std::function<int()>& body, std::ostream& err,
   }
 }
 
+namespace {
+
+// MuJoCo's errors do not return (its own handler waits for Enter and writes MUJOCO_LOG.TXT into
+// the working folder): the tool says what it was, removes its temporaries and ends, exit 5 when
+// memory ran out, 4 otherwise.
+extern "C" void onMujocoError(const char* msg) {
+  const std::string text(msg);
+  const bool memory =
+      text.find("memory") != std::string::npos || text.find("allocat") != std::string::npos;
+  std::fprintf(stderr, "error: MuJoCo: %s\n", msg);
+  ExitCleanup::removeAll();
+  std::_Exit(memory ? kExitEnvironment : kExitInternal);
+}
+
+}  // namespace
+
+void sendMujocoErrorsToStderr() { mju_user_error = onMujocoError; }
+
 int toolMain(int argc, char** argv, int (*run)(int, char**)) {
   keepOnlyPlannerWarnings();
   sendMujocoWarningsToStderr();
+  sendMujocoErrorsToStderr();
   installRunSignals();
   return runGuarded([&] { return run(argc, argv); }, std::cerr, &stopSignal());
 }

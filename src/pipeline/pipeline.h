@@ -41,8 +41,13 @@ enum ExitCode : int {
 // on `err`.
 int runGuarded(const std::function<int()>& body, std::ostream& err,
                const std::atomic<int>* signal = nullptr);
-// A tool's main() around `run`: the planner's and MuJoCo's warnings to stderr, SIGINT and
-// SIGTERM asking the run to stop (run_signals.h), and its errors as exit codes (runGuarded).
+// MuJoCo's errors (which do not return) to stderr as "error: MuJoCo: ...", the temporaries in
+// use removed (core/exit_cleanup.h), and the process ended: kExitEnvironment when memory ran out,
+// kExitInternal otherwise. Never MuJoCo's own handler, which waits for Enter.
+void sendMujocoErrorsToStderr();
+// A tool's main() around `run`: the planner's and MuJoCo's warnings to stderr, its errors as
+// above, SIGINT and SIGTERM asking the run to stop (run_signals.h), and its errors as exit codes
+// (runGuarded).
 int toolMain(int argc, char** argv, int (*run)(int, char**));
 
 struct PipelineHooks {

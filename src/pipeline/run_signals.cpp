@@ -2,6 +2,8 @@
 
 #include <csignal>
 
+#include "core/exit_cleanup.h"
+
 namespace nr {
 namespace {
 
@@ -11,7 +13,15 @@ static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_alw
               "a signal handler may only touch lock-free atomics");
 
 extern "C" void onStopSignal(int sig) {
-  g_signal.store(sig);
+  if (g_stop.load()) {
+    // The second: the process ends at once, as the signal's default does, with its temporaries
+    // removed first.
+    ExitCleanup::removeAll();
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    return;
+  }
+  g_signal.store(sig);  // before the stop: whoever sees the stop reads which signal it was
   g_stop.store(true);
 }
 
@@ -21,10 +31,9 @@ void installRunSignals() {
   struct sigaction stop {};
   stop.sa_handler = onStopSignal;
   sigemptyset(&stop.sa_mask);
-  // One-shot: the handler is reset to the default as it runs, so a second signal ends at once.
-  stop.sa_flags = SA_RESETHAND | SA_RESTART;
-  sigaction(SIGINT, &stop, nullptr);
-  sigaction(SIGTERM, &stop, nullptr);
+  stop.sa_flags = SA_RESTART;
+  // A closed terminal (SIGHUP) stops a run as SIGTERM does.
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &stop, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
   std::signal(SIGXFSZ, SIG_IGN);
 }

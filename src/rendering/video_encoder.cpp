@@ -15,7 +15,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/input_error.h"
 #include "core/run_errors.h"
+#include "io/atomic_file.h"
 
 extern char** environ;
 
@@ -105,6 +107,8 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, doubl
     throw std::invalid_argument("an H.264 video needs an even width and height");
   temp_ = path_ + ".partial." + std::to_string(getpid());
   log_ = temp_ + ".log";
+  temp_cleanup_ = std::make_unique<ExitCleanup>(temp_, ExitCleanup::Kind::kFile);
+  log_cleanup_ = std::make_unique<ExitCleanup>(log_, ExitCleanup::Kind::kFile);
   // Close-on-exec: no other child may hold the write end, or ffmpeg would never see the end.
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) throw EnvironmentError::writing(path_, errno);
@@ -182,7 +186,10 @@ void VideoEncoder::close() {
 
 void VideoEncoder::commit() {
   if (!closed_) throw std::logic_error("the video is not closed");
+  const std::string why = replaceableProblem(path_);
+  if (!why.empty()) throw InputError(path_, "--video", why);
   if (std::rename(temp_.c_str(), path_.c_str()) != 0) throw EnvironmentError::writing(path_, errno);
+  temp_cleanup_->release();
   done_ = true;
 }
 

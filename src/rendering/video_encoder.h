@@ -8,8 +8,10 @@
 
 #include <sys/types.h>
 
+#include <memory>
 #include <string>
 
+#include "core/exit_cleanup.h"
 #include "rendering/png_io.h"
 
 namespace nr {
@@ -44,6 +46,7 @@ class VideoEncoder {
   std::string ffmpegLog() const;
   void stop();
   std::string path_, temp_, log_;
+  std::unique_ptr<ExitCleanup> temp_cleanup_, log_cleanup_;  // removed if a signal ends us
   int width_, height_;
   int pipe_ = -1;
   pid_t pid_ = -1;

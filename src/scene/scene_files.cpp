@@ -55,13 +55,19 @@ MeshCount stlCount(const std::string& bytes) {
   return c;
 }
 
+// As MuJoCo's OBJ reader (tinyobjloader) reads them: leading blanks skipped, a keyword ended by a
+// space or a tab.
 MeshCount objCount(const std::string& bytes) {
   MeshCount c;
   std::istringstream in(bytes);
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind("v ", 0) == 0) ++c.vertices;
+    const size_t at = line.find_first_not_of(" \t");
+    if (at == std::string::npos || at + 1 >= line.size()) continue;
+    const char key = line[at], after = line[at + 1];
+    if (after != ' ' && after != '\t') continue;
+    if (key == 'v') ++c.vertices;
     // A polygon of k corners is k - 2 triangles.
-    if (line.rfind("f ", 0) == 0) c.faces += std::max(1L, countNumbers(line.substr(2)) - 2);
+    if (key == 'f') c.faces += std::max(1L, countNumbers(line.substr(at + 2)) - 2);
   }
   return c;
 }
@@ -111,11 +117,18 @@ std::vector<std::pair<std::string, std::string>> elements(const std::string& tex
   return out;
 }
 
+// An element of the scene, in document order across its includes, with the file it is in.
+struct SceneElement {
+  std::string file, tag, attrs;
+};
+
 class SceneFileScan {
  public:
-  explicit SceneFileScan(const std::string& main)
-      : main_(main), dir_(fs::path(main).parent_path()) {}
-  void scan(const std::string& file, int depth);
+  explicit SceneFileScan(const std::string& main) : dir_(fs::path(main).parent_path()) {}
+  // Every element of interest of `file` and what it includes, in document order.
+  void collect(const std::string& file, int depth);
+  // The files they name, as MuJoCo resolves them once the whole scene is read.
+  void check();
 
  private:
   std::string resolve(const std::string& dir_attr, const std::string& file) const {
@@ -124,11 +137,16 @@ class SceneFileScan {
     const fs::path d(dir_attr);
     return ((d.is_absolute() ? d : dir_ / d) / p).lexically_normal().string();
   }
+  // MuJoCo 2.2.2 puts the main file's folder before an include's name even when it is absolute
+  // ("<dir>//abs/x.xml", which is "<dir>/abs/x.xml").
+  std::string resolveInclude(const std::string& file) const {
+    return fs::path(dir_.string() + "/" + file).lexically_normal().string();
+  }
   void requireFile(const std::string& in, const std::string& element, const std::string& path);
   void addMesh(const std::string& in, const std::string& attrs);
   void checkTotals(const std::string& in, const std::string& element) const;
-  std::string main_;
   fs::path dir_;
+  std::vector<SceneElement> elements_;
   std::string meshdir_, texturedir_;
   MeshCount total_;
 };
@@ -171,7 +189,7 @@ void SceneFileScan::addMesh(const std::string& in, const std::string& attrs) {
   checkTotals(in, element);
 }
 
-void SceneFileScan::scan(const std::string& file, int depth) {
+void SceneFileScan::collect(const std::string& file, int depth) {
   if (depth > kMaxIncludeDepth)
     throw InputError(file, "include",
                      "includes nest deeper than " + std::to_string(kMaxIncludeDepth));
@@ -181,27 +199,40 @@ void SceneFileScan::scan(const std::string& file, int depth) {
     const size_t b = text.find("-->", a);
     text.erase(a, b == std::string::npos ? std::string::npos : b + 3 - a);
   }
-  for (const auto& [tag, attrs] :
+  for (auto& [tag, attrs] :
        elements(text, {"include", "compiler", "mesh", "hfield", "texture", "skin"})) {
-    if (tag == "compiler") {
-      const std::string assets = attribute(attrs, "assetdir");
-      const std::string mesh = attribute(attrs, "meshdir"), tex = attribute(attrs, "texturedir");
-      meshdir_ = !mesh.empty() ? mesh : !assets.empty() ? assets : meshdir_;
-      texturedir_ = !tex.empty() ? tex : !assets.empty() ? assets : texturedir_;
-    } else if (tag == "include") {
-      const std::string path = resolve("", attribute(attrs, "file"));
-      requireFile(file, "include", path);
-      scan(path, depth + 1);
-    } else if (tag == "mesh") {
-      addMesh(file, attrs);
-    } else {
-      for (const char* key :
-           {"file", "fileright", "fileleft", "fileup", "filedown", "filefront", "fileback"}) {
-        const std::string name = attribute(attrs, key);
-        if (!name.empty())
-          requireFile(file, tag + " " + name,
-                      resolve(tag == "texture" ? texturedir_ : meshdir_, name));
-      }
+    if (tag != "include") {
+      elements_.push_back(SceneElement{file, tag, attrs});
+      continue;
+    }
+    const std::string path = resolveInclude(attribute(attrs, "file"));
+    requireFile(file, "include", path);
+    collect(path, depth + 1);
+  }
+}
+
+void SceneFileScan::check() {
+  // A compiler's folders apply to every asset of the scene, wherever it stands: MuJoCo loads
+  // the assets after the whole file is read.
+  for (const SceneElement& e : elements_) {
+    if (e.tag != "compiler") continue;
+    const std::string assets = attribute(e.attrs, "assetdir");
+    const std::string mesh = attribute(e.attrs, "meshdir"), tex = attribute(e.attrs, "texturedir");
+    meshdir_ = !mesh.empty() ? mesh : !assets.empty() ? assets : meshdir_;
+    texturedir_ = !tex.empty() ? tex : !assets.empty() ? assets : texturedir_;
+  }
+  for (const SceneElement& e : elements_) {
+    if (e.tag == "compiler") continue;
+    if (e.tag == "mesh") {
+      addMesh(e.file, e.attrs);
+      continue;
+    }
+    for (const char* key :
+         {"file", "fileright", "fileleft", "fileup", "filedown", "filefront", "fileback"}) {
+      const std::string name = attribute(e.attrs, key);
+      if (!name.empty())
+        requireFile(e.file, e.tag + " " + name,
+                    resolve(e.tag == "texture" ? texturedir_ : meshdir_, name));
     }
   }
 }
@@ -211,15 +242,17 @@ void SceneFileScan::scan(const std::string& file, int depth) {
 void checkSceneFiles(const std::string& path) {
   const std::string why = inputFileProblem(path);
   if (!why.empty()) throw InputError(path, "", "scene file " + why);
-  SceneFileScan(path).scan(path, 0);
+  SceneFileScan scan(path);
+  scan.collect(path, 0);
+  scan.check();
 }
 
 void checkCompiledScene(const mjModel* m, const std::string& path) {
   const double step = m->opt.timestep;
-  if (!(step > 0 && step <= kMaxTimestep)) {
+  if (!(step >= kMinTimestep && step <= kMaxTimestep)) {
     std::ostringstream s;
-    s << "is " << step << " s; it must be in (0, " << kMaxTimestep
-      << "] s (at 0 simulated time never advances; longer steps make the servos and grasps "
+    s << "is " << step << " s; it must be in [" << kMinTimestep << ", " << kMaxTimestep
+      << "] s (finer steps make a run take hours; longer ones make the servos and grasps "
          "unstable)";
     throw InputError(path, "option.timestep", s.str());
   }

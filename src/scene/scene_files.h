@@ -15,9 +15,10 @@ namespace nr {
 
 inline constexpr long kMaxSceneMeshFaces = 50000;
 inline constexpr long kMaxSceneMeshVertices = 150000;
-// The physics step: at 0 MuJoCo's time never advances (the executor would step forever); past
-// 10 ms the position servos and grasp welds of these instruments are no longer stable.
-inline constexpr double kMaxTimestep = 0.01;
+// The physics step: past 10 ms the position servos and grasp welds of these instruments are no
+// longer stable; below 10 us (50 times finer than the shipped 0.5 ms) a run takes millions of
+// steps and hours, and at 0 MuJoCo's time never advances.
+inline constexpr double kMinTimestep = 1e-5, kMaxTimestep = 0.01;
 
 // Throws InputError naming the scene file (or the included file) and the element at fault.
 void checkSceneFiles(const std::string& path);

@@ -39,6 +39,8 @@ class Playback : public RunView {
   // The grasp arm's last closure was meant to make: what an observer looks for.
   Pose& meant(int arm) { return meant_[arm - 1]; }
   void endMotions();
+  // After the step from `t`: SimulationDiverged when MuJoCo found the state bad (and reset it).
+  void checkDivergence(double t) const;
   const SceneModel& sc_;
   mjModel* m_;
   mjData* d_;
@@ -175,6 +177,19 @@ void Playback::endMotions() {
   }
 }
 
+void Playback::checkDivergence(double t) const {
+  for (const auto& [warning, what] :
+       {std::make_pair(mjWARN_BADQPOS, "position"), std::make_pair(mjWARN_BADQVEL, "velocity"),
+        std::make_pair(mjWARN_BADQACC, "acceleration")}) {
+    const mjWarningStat& w = d_->warning[warning];
+    if (w.number == 0) continue;
+    char text[160];
+    std::snprintf(text, sizeof(text), "a NaN, infinite or huge %s at degree of freedom %d", what,
+                  w.lastinfo);
+    throw SimulationDiverged(t, text);
+  }
+}
+
 void Playback::play() {
   const FrameHook& frames = hooks_.frames;
   while (d_->time < tl_.samples.back().t + Executor::kSettleTime) {
@@ -189,6 +204,7 @@ void Playback::play() {
     if (hooks_.faults) hooks_.faults->command(d_, sc_, controller_->current(), cmd_);
     controller_->apply(cmd_, m_, d_);
     mj_step(m_, d_);
+    checkDivergence(t);
     const StepView v = view();
     for (Monitor* mon : monitors_) mon->step(v);
     while (frames && next_frame_ < tl_.key_frames.size() &&
@@ -211,6 +227,17 @@ void Playback::finish() {
 }
 
 }  // namespace
+
+SimulationDiverged::SimulationDiverged(double t, const std::string& what)
+    : std::runtime_error([&] {
+        char text[96];
+        std::snprintf(text, sizeof(text), "the simulation diverged at t = %.4f s: MuJoCo found ",
+                      t);
+        return std::string(text) + what +
+               " and reset its state; the run ends there (a grasp error or force the physics "
+               "cannot hold)";
+      }()),
+      t_(t) {}
 
 Executor::Executor(std::shared_ptr<const SceneModel> scene) : scene_(std::move(scene)) {
   model_ = mj_copyModel(nullptr, scene_->model());

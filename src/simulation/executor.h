@@ -10,6 +10,7 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,18 @@ struct ExecutionHooks {
   RunSupervisor* supervisor = nullptr;
 };
 
+// MuJoCo found a NaN, an infinity or a huge value in the state (its warnings BADQPOS, BADQVEL,
+// BADQACC) and reset it: the physics blew up (a grasp far outside the jaws, a huge force). The
+// run ends there; its verdict names it.
+class SimulationDiverged : public std::runtime_error {
+ public:
+  SimulationDiverged(double t, const std::string& what);
+  double time() const { return t_; }
+
+ private:
+  double t_;
+};
+
 class Executor {
  public:
   explicit Executor(std::shared_ptr<const SceneModel> scene);
@@ -45,8 +58,9 @@ class Executor {
   Executor& operator=(const Executor&) = delete;
 
   // Runs the plan and kSettleTime beyond its end (of the last rest a supervisor gave); returns
-  // the simulated time. Throws Interrupted at the first step after `*hooks.stop` is set. Under a
-  // supervisor, its grasps() stand for `grasps`.
+  // the simulated time. Throws Interrupted at the first step after `*hooks.stop` is set, and
+  // SimulationDiverged at the first step MuJoCo finds the state bad. Under a supervisor, its
+  // grasps() stand for `grasps`.
   double run(const Plan& plan, const GraspSet& grasps, const std::vector<Monitor*>& monitors,
              const ExecutionHooks& hooks = {});
   // Simulated past the plan's end, so that the arms and the needle settle before the verdict.

@@ -22,8 +22,17 @@ Verdict Verifier::verdict(const VerifyGoal& goal, const GraspSet& grasps, double
 Verdict executeAndVerify(Executor& executor, const Plan& plan, const VerifyGoal& goal,
                          const GraspSet& grasps, const ExecutionOptions& o) {
   Verifier verifier(plan, o.tolerances);
-  const double t = executor.run(plan, grasps, verifier.monitors(executor.scene(), o.monitors), o);
-  return verifier.verdict(goal, o.supervisor ? o.supervisor->grasps() : grasps, t);
+  try {
+    const double t = executor.run(plan, grasps, verifier.monitors(executor.scene(), o.monitors), o);
+    return verifier.verdict(goal, o.supervisor ? o.supervisor->grasps() : grasps, t);
+  } catch (const SimulationDiverged& e) {
+    // What the monitors saw before is of a state that then blew up: the divergence is the
+    // verdict.
+    Verdict v;
+    v.sim_time_s = e.time();
+    v.failures.push_back(e.what());
+    return v;
+  }
 }
 
 }  // namespace nr
