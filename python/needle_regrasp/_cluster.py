@@ -3,13 +3,27 @@ cluster; results come back in job order, each batch's once. A worker that dies l
 batches it was running: Dask runs them again elsewhere, and a batch's result is taken once."""
 
 import contextlib
+import signal
 import sys
+
+# A scheduler that does not answer within this is taken as not there (Dask waits 30 s).
+SCHEDULER_TIMEOUT_S = 5
 
 
 def bad_input(message):
     """Exit 2 with the message, as the tools do for bad input."""
     print("error: " + message, file=sys.stderr)
     raise SystemExit(2)
+
+
+def stop_on_hangup_and_term():
+    """SIGTERM and SIGHUP stop the run as Ctrl-C does (KeyboardInterrupt), so that what it was
+    writing is removed on the way out; a second one ends it at once."""
+    def stop(sig, frame):
+        signal.signal(sig, signal.SIG_DFL)
+        raise KeyboardInterrupt("stopped by signal %d" % sig)
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, stop)
 
 
 def add_cluster_args(parser):
@@ -30,7 +44,12 @@ def client_for(args):
         return
     from distributed import Client, LocalCluster
     if args.scheduler:
-        with Client(args.scheduler) as client:
+        try:
+            client = Client(args.scheduler, timeout=SCHEDULER_TIMEOUT_S)
+        except (OSError, TimeoutError, ValueError) as e:
+            bad_input("--scheduler: no Dask scheduler answers at %s within %d s (%s)"
+                      % (args.scheduler, SCHEDULER_TIMEOUT_S, e))
+        with client:
             yield client
         return
     # One thread per worker: a worker's jobs hold one core; the processes hold the GIL apart.

@@ -8,6 +8,7 @@ seed whatever the number of workers (but for the measured times inside each repo
 import argparse
 import json
 import os
+import stat
 import sys
 
 import numpy as np
@@ -18,6 +19,9 @@ from ._cluster import bad_input
 
 CASES = ("1", "2", "3", "mixed", "stitch", "suture")
 VERSION = "needle-regrasp-demos/1"
+MAX_ATTEMPTS = 1000000
+ENV_NAME = "NeedleRegrasp"
+ROBOMIMIC_GYM_TYPE = 2  # robomimic.envs.env_base.EnvType.GYM_TYPE
 
 
 def problem_for(case, seed, i):
@@ -91,16 +95,20 @@ class DemoFile:
         self.demos = self.samples = 0
 
     def add(self, demo):
-        self.samples += _write_demo(self.data.create_group("demo_%d" % self.demos), demo)
+        try:
+            self.samples += _write_demo(self.data.create_group("demo_%d" % self.demos), demo)
+        except OSError as e:
+            raise WriteRefused(self.path, e)
         self.demos += 1
 
     def commit(self):
         s = self.settings
+        refuse_output(self.path)  # what was a new name at the start may not be one now
         self.data.attrs["total"] = self.samples
-        # robomimic's env_meta keys; its dataset readers need only the arrays. It has no
-        # environment wrapper for this simulator: "type" names none of its own.
+        # robomimic's env_meta, as its code reads it (utils/env_utils.py): "type" is its
+        # integer EnvType, GYM (2), the kind whose env_name and env_kwargs make the environment.
         self.data.attrs["env_args"] = json.dumps({
-            "env_name": "needle_regrasp", "type": "needle_regrasp",
+            "env_name": ENV_NAME, "type": ROBOMIMIC_GYM_TYPE,
             "scene": s["scene"], "rate": s["rate"],
             "cameras": cameras_of(s["camera"]) if s["images"] else [], "version": VERSION,
             "env_kwargs": {"scene": s["scene"], "rate": s["rate"]}}, sort_keys=True)
@@ -109,6 +117,7 @@ class DemoFile:
         mask["train"] = np.array([n for k, n in enumerate(names) if k % 10 != 9], dtype="S")
         mask["valid"] = np.array([n for k, n in enumerate(names) if k % 10 == 9], dtype="S")
         self.file.close()
+        self.file = None
         os.replace(self.tmp, self.path)
 
     def abandon(self):
@@ -116,6 +125,38 @@ class DemoFile:
             self.file.close()
         if os.path.exists(self.tmp):
             os.unlink(self.tmp)
+
+    def refused(self, e):
+        """The system refused a write (a full disk): HDF5 cannot close a file after that (it
+        crashes), so the temporary goes without being closed and the process ends at once,
+        exit 5 as the tools do."""
+        if os.path.exists(self.tmp):
+            os.unlink(self.tmp)
+        print("error: %s" % e, file=sys.stderr)
+        sys.stderr.flush()
+        os._exit(5)
+
+
+class WriteRefused(Exception):
+    def __init__(self, path, e):
+        reason = os.strerror(e.errno) if getattr(e, "errno", None) else str(e)
+        super().__init__("could not write %s: %s" % (path, reason))
+
+
+def refuse_output(path):
+    """Exit 2 unless `path` is a regular file or a new name: the file is renamed into place,
+    which would replace a device, a FIFO, a folder or a link."""
+    try:
+        st = os.lstat(path)
+    except FileNotFoundError:
+        return
+    except OSError as e:
+        bad_input("--out: %s: %s" % (path, e.strerror))
+    if stat.S_ISDIR(st.st_mode):
+        bad_input("--out: %s: is a folder, not a file" % path)
+    if not stat.S_ISREG(st.st_mode):
+        bad_input("--out: %s: is not a regular file (a device, a FIFO or a link), which the "
+                  "written file would replace; name a regular file or a new one" % path)
 
 
 def _write_demo(g, d):
@@ -167,8 +208,10 @@ def parser():
 
 def main(argv=None):
     args = parser().parse_args(argv)
-    if args.n < 1:
-        bad_input("--n: must be at least 1")
+    if not 1 <= args.n <= MAX_ATTEMPTS:
+        bad_input("--n: must be in [1, %d]" % MAX_ATTEMPTS)
+    if not 0 <= args.seed < 2 ** 32:
+        bad_input("--seed: must be in [0, 2^32)")
     if not 0 < args.rate <= 1000:
         bad_input("--rate: must be in (0, 1000] Hz")
     if args.batch < 1:
@@ -176,6 +219,8 @@ def main(argv=None):
     folder = os.path.dirname(os.path.abspath(args.out))
     if not os.path.isdir(folder) or not os.access(folder, os.W_OK):
         bad_input("--out: %s: the folder %s is not a writable folder" % (args.out, folder))
+    refuse_output(args.out)
+    _cluster.stop_on_hangup_and_term()
     settings = dict(case=args.case, seed=args.seed, rate=args.rate, camera=args.camera,
                     images=parse_size(args.images) if args.images else None)
     first, scene = problem_for(args.case, args.seed, 0)
@@ -205,7 +250,12 @@ def main(argv=None):
         with _cluster.client_for(args) as client:
             _cluster.map_batches(client, this.run_batch, settings,
                                  _cluster.batches(args.n, args.batch), consume=consume)
-        out.commit()
+        try:
+            out.commit()
+        except OSError as e:
+            raise WriteRefused(args.out, e)
+    except WriteRefused as e:
+        out.refused(e)
     except BaseException:
         out.abandon()
         raise

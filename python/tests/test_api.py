@@ -183,3 +183,32 @@ def test_cmake_install_puts_an_importable_package(tmp_path):
                        env=dict(os.environ, PYTHONPATH=site), capture_output=True, text=True,
                        cwd=tmp_path)
     assert r.returncode == 0 and r.stdout.startswith(site), r.stderr
+
+
+def test_ctrl_c_stops_a_long_call_at_once(tmp_path):
+    # Python handles Ctrl-C between bytecodes only: without the module's own handler, the
+    # signal would wait until execute returned. The same execution, whole and then interrupted
+    # after 0.3 s; interrupted, it ends well before the whole one's time (the whole takes
+    # seconds; the stop is checked at every physics step).
+    import subprocess
+    import sys
+    script = """
+import os, signal, threading, time
+import needle_regrasp as nr
+p = nr.Problem.load(%r)
+plan = nr.plan(p, seed=1)
+t0 = time.monotonic(); nr.execute(p, plan, images=(64, 48), rate=30); whole = time.monotonic() - t0
+threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+t0 = time.monotonic()
+try:
+    nr.execute(p, plan, images=(64, 48), rate=30)
+    print("returned")
+except KeyboardInterrupt:
+    print("interrupted %%.3f %%.3f" %% (time.monotonic() - t0, whole))
+""" % source("scenes", "problems", "paper_example.json")
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                       env=dict(os.environ), cwd=tmp_path, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("interrupted"), r.stdout + r.stderr
+    took, whole = map(float, r.stdout.split()[1:])
+    assert took < 0.5 * whole, (took, whole)

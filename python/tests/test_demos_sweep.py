@@ -1,9 +1,11 @@
 """Demonstrations (robomimic HDF5, replayable) and sweeps on Dask distributed."""
 import json
 import os
+import signal
 import subprocess
 import sys
 import threading
+import time
 
 import h5py
 import numpy as np
@@ -58,6 +60,36 @@ def test_a_demonstration_file_has_robomimic_s_layout(demo_file):
         assert sorted(f["mask/train"][()].tolist() + f["mask/valid"][()].tolist()) == [
             n.encode() for n in names]
     assert not [p for p in os.listdir(demo_file.parent) if ".tmp." in p]
+
+
+def test_robomimic_s_readers_take_the_file(demo_file):
+    # What robomimic's code reads, as it reads it (robomimic is not a Debian package):
+    # utils/file_utils.py get_env_metadata_from_dataset and get_shape_metadata_from_dataset,
+    # utils/env_utils.py get_env_type / get_env_class, utils/dataset.py
+    # SequenceDataset.load_demo_info.
+    gym_type = 2  # robomimic.envs.env_base.EnvType.GYM_TYPE
+    with h5py.File(demo_file, "r") as f:
+        env_meta = json.loads(f["data"].attrs["env_args"])
+        assert type(env_meta["type"]) is int and env_meta["type"] == gym_type
+        assert env_meta["env_name"] == "NeedleRegrasp"
+        assert isinstance(env_meta["env_kwargs"], dict)
+        for filter_key in ("train", "valid"):
+            demos = [e.decode("utf-8") for e in np.array(f["mask/%s" % filter_key][:])]
+            for ep in demos:
+                assert ep in f["data"]
+        demos = list(f["data"].keys())
+        inds = np.argsort([int(e[5:]) for e in demos])  # "demo_<int>"
+        demos = [demos[i] for i in inds]
+        for ep in demos:
+            g = f["data/%s" % ep]
+            n = g.attrs["num_samples"]
+            assert n == len(g["actions"])
+            assert len(g["actions"].shape) == 2
+            assert sorted(g["obs"].keys()) == sorted(g["next_obs"].keys())
+            for k in g["obs"]:
+                assert g["obs/%s" % k].shape[0] == n
+        action_dim = f["data/%s/actions" % demos[0]].shape[1]
+        assert action_dim == 14
 
 
 def test_stereo_demonstrations_record_both_endoscope_pictures(tmp_path):
@@ -230,6 +262,10 @@ def test_the_sweep_refuses_what_regrasp_bench_refuses(tmp_path, args, says):
     (["--camera", "nowhere"], "--camera"),
     (["--case", "4"], "--case"),
     (["--out", "/nonexistent/d.hdf5"], "--out"),
+    (["--seed", "-1"], "--seed: must be in [0, 2^32)"),
+    (["--n", str(10 ** 20)], "--n: must be in [1, 1000000]"),
+    (["--out", "."], "--out: .: is a folder"),
+    (["--scheduler", "tcp://127.0.0.1:1"], "--scheduler: no Dask scheduler answers"),
 ])
 def test_demos_refuse_bad_flags_before_any_work(tmp_path, args, says):
     full = ["--n", "1", "--out", tmp_path / "d.hdf5"]
@@ -241,3 +277,40 @@ def test_demos_refuse_bad_flags_before_any_work(tmp_path, args, says):
     r = module("needle_regrasp.demos", *full, cwd=tmp_path)
     assert r.returncode == 2 and says in r.stderr, r.stderr
     assert not list(tmp_path.iterdir())
+
+
+def test_demos_never_replace_a_device_or_a_link(tmp_path):
+    os.symlink("/dev/null", tmp_path / "null_link")
+    os.symlink("/proc/self/fd/1", tmp_path / "stdout_link")
+    for name in ("null_link", "stdout_link"):
+        r = module("needle_regrasp.demos", "--n", "1", "--out", tmp_path / name, cwd=tmp_path)
+        assert r.returncode == 2 and "is not a regular file" in r.stderr, r.stderr
+        assert os.path.islink(tmp_path / name)
+    assert sorted(os.listdir(tmp_path)) == ["null_link", "stdout_link"]
+
+
+def test_demos_stopped_by_sigterm_leave_no_temporary(tmp_path):
+    p = subprocess.Popen([sys.executable, "-m", "needle_regrasp.demos", "--n", "50", "--case",
+                          "1", "--out", str(tmp_path / "d.hdf5")], cwd=tmp_path,
+                         env=ENV, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and not [n for n in os.listdir(tmp_path) if ".tmp." in n]:
+        time.sleep(0.05)
+    assert [n for n in os.listdir(tmp_path) if ".tmp." in n], "the demos never began writing"
+    p.send_signal(signal.SIGTERM)
+    _, err = p.communicate(timeout=120)
+    assert p.returncode != 0, err
+    assert os.listdir(tmp_path) == [], err
+
+
+def test_demos_on_a_full_disk_exit_five_and_leave_nothing(tmp_path):
+    # A file-size limit stands in for a full disk: HDF5's write fails as it would with ENOSPC.
+    import resource
+    def limit():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (50 * 1024, 50 * 1024))
+    r = subprocess.run([sys.executable, "-m", "needle_regrasp.demos", "--n", "2", "--case", "1",
+                        "--images", "64x64", "--out", str(tmp_path / "d.hdf5")], cwd=tmp_path,
+                       env=ENV, capture_output=True, text=True, timeout=600, preexec_fn=limit)
+    assert r.returncode == 5, r.stderr[-2000:]
+    assert "could not write %s: File too large" % (tmp_path / "d.hdf5") in r.stderr, r.stderr
+    assert os.listdir(tmp_path) == []

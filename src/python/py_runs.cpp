@@ -7,8 +7,10 @@
 #include <optional>
 
 #include "core/input_error.h"
+#include "core/run_errors.h"
 #include "io/paths.h"
 #include "pipeline/pipeline.h"
+#include "python/py_interrupt.h"
 #include "python/py_values.h"
 #include "rendering/offscreen_renderer.h"
 #include "rendering/stereo_camera.h"
@@ -56,11 +58,13 @@ struct Recording {
   Size size{640, 480};
 };
 
-std::unique_ptr<OffscreenRenderer> renderer(const Scene& scene, Size size, const char* field) {
+// `call`: the Python function whose argument `field` gave the size, named in the error.
+std::unique_ptr<OffscreenRenderer> renderer(const Scene& scene, Size size, const char* call,
+                                            const char* field) {
   try {
     return std::make_unique<OffscreenRenderer>(scene.model, size.first, size.second);
   } catch (const std::invalid_argument& e) {
-    throw InputError("execute", field, e.what());
+    throw InputError(call, field, e.what());
   }
 }
 
@@ -75,8 +79,8 @@ template <class Body>
 std::shared_ptr<RunReport> recorded(const Scene& scene, const Recording& rec, const Body& body) {
   auto out = std::make_shared<RunReport>();
   std::unique_ptr<OffscreenRenderer> sampler, framer;
-  if (rec.images) sampler = renderer(scene, *rec.images, "images");
-  if (rec.frames) framer = renderer(scene, rec.size, "size");
+  if (rec.images) sampler = renderer(scene, *rec.images, "execute", "images");
+  if (rec.frames) framer = renderer(scene, rec.size, "execute", "size");
   for (const char* cam : camerasOf(rec.camera))
     out->trace_images.emplace_back(cam, std::vector<Image>{});
   TraceRecorder trace(rec.rate, [&](const mjData* d) {
@@ -150,10 +154,12 @@ Plan planProblem(const Problem& problem, std::optional<unsigned> seed,
                  std::optional<double> time_limit, int threads, const SceneArg& given) {
   const Problem p = withOverrides(problem, seed, time_limit);
   const PlannerConfig config = configWith(threads);
+  const SigintStop ctrl_c;
   pyb::gil_scoped_release release;
   const SceneArg scene = sceneOf(given, p.scene);
   const Scene::Lease pipeline(*scene, config, /*execute=*/false);
-  PipelineRun r = pipeline->run(p, p.scene);
+  PipelineRun r = pipeline->run(p, p.scene, {}, ctrl_c.stop());
+  if (ctrl_c.stop() && ctrl_c.stop()->load()) throw Interrupted();
   if (!r.plan)
     throw NoPlan("no plan within the time limit (" + std::to_string(p.time_limit_s) + " s)");
   return *r.plan;
@@ -162,13 +168,14 @@ Plan planProblem(const Problem& problem, std::optional<unsigned> seed,
 std::shared_ptr<RunReport> executePlan(const std::optional<Problem>& problem, const Plan& plan,
                                        const Recording& rec, const SceneArg& given,
                                        const std::optional<NoiseSettings>& noise) {
+  const SigintStop ctrl_c;
   pyb::gil_scoped_release release;
   const SceneArg scene = sceneOf(given, problem ? problem->scene : plan.scene);
   checkCamera(*scene, rec.camera);
   const Scene::Lease pipeline(*scene, PlannerConfig::defaults(), /*execute=*/true);
   const NoiseFor under(*pipeline, noise);
   return recorded(*scene, rec, [&](const PipelineHooks& h) {
-    return pipeline->replay(plan, problem ? &*problem : nullptr, h);
+    return pipeline->replay(plan, problem ? &*problem : nullptr, h, ctrl_c.stop());
   });
 }
 
@@ -179,14 +186,16 @@ std::shared_ptr<RunReport> runProblem(const Problem& problem, std::optional<unsi
   const Problem p = withOverrides(problem, seed, time_limit);
   const PlannerConfig config = configWith(threads);
   std::shared_ptr<RunReport> out;
+  const SigintStop ctrl_c;
   {
     pyb::gil_scoped_release release;
     const SceneArg scene = sceneOf(given, p.scene);
     checkCamera(*scene, rec.camera);
     const Scene::Lease pipeline(*scene, config, /*execute=*/true);
     const NoiseFor under(*pipeline, noise);
-    out =
-        recorded(*scene, rec, [&](const PipelineHooks& h) { return pipeline->run(p, p.scene, h); });
+    out = recorded(*scene, rec, [&](const PipelineHooks& h) {
+      return pipeline->run(p, p.scene, h, ctrl_c.stop());
+    });
   }
   if (!out->report.solved) throw NoPlan("no plan within the time limit");
   return out;
@@ -199,7 +208,7 @@ Image renderState(const SceneArg& scene, const PyState& state, const std::string
   checkCamera(*scene, camera);
   pyb::gil_scoped_release release;
   const OwnedData d = posedData(*scene, state);
-  return renderer(*scene, size, "size")->render(d.get(), camera);
+  return renderer(*scene, size, "render", "size")->render(d.get(), camera);
 }
 
 // Problem i as regrasp-bench draws trial i of the case (and --stitch, --suture theirs): the
