@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(needle_regrasp LANGUAGES CXX)
+project(needle_regrasp VERSION 0.9.0 LANGUAGES CXX)
 
 # Everything comes from Debian 12 packages (scripts/setup.sh); nothing is downloaded here.
 set(CMAKE_CXX_STANDARD 17)
@@ -240,11 +240,31 @@ if(NR_PYTHON)
     COMMAND ${CMAKE_COMMAND} -E make_directory ${NR_PY_DIR}
     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${NR_PY_SOURCES} ${NR_PY_DIR}
     DEPENDS ${NR_PY_SOURCES})
-  set(NR_PYTHON_INSTALL_DIR ${Python_SITEARCH} CACHE PATH
-      "Where cmake --install puts the needle_regrasp package")
+  # Relative: under the install prefix (/usr gives Debian's /usr/lib/python3/dist-packages).
+  set(NR_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+      "Where cmake --install puts the needle_regrasp package (relative: under the prefix)")
   install(TARGETS _core LIBRARY DESTINATION ${NR_PYTHON_INSTALL_DIR}/needle_regrasp)
   install(FILES ${NR_PY_SOURCES} DESTINATION ${NR_PYTHON_INSTALL_DIR}/needle_regrasp)
 endif()
+
+# Installed: the tools, their data where they look for it (src/io/paths.h) and the Python
+# package, all under one prefix; a Debian package of the same, through CPack.
+include(GNUInstallDirs)
+install(TARGETS simulate-and-verify regrasp-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY models scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/needle-regrasp
+        PATTERN "*.in" EXCLUDE)
+set(CPACK_PACKAGE_NAME needle-regrasp)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "Dual-arm needle regrasp on the da Vinci robot: planner, MuJoCo simulator and verifier")
+set(CPACK_PACKAGE_CONTACT "needle-regrasp maintainers <needle-regrasp@localhost>")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+# The shared libraries the binaries link (dpkg-shlibdeps), and what they run or import.
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "ffmpeg, python3, python3-numpy, python3-h5py, python3-distributed")
+include(CPack)
 
 if(NR_BUILD_TESTS)
   enable_testing()

@@ -115,3 +115,9 @@ nr_test(test_hostile)
 target_compile_definitions(test_hostile PRIVATE NR_TOOL_DIR="$<TARGET_FILE_DIR:simulate-and-verify>")
 add_dependencies(test_hostile simulate-and-verify regrasp-bench)
 
+# The install, moved, and the Debian package, unpacked: each runs with the source tree hidden.
+# Not under the sanitizers: Python cannot import a module built with them.
+if(NOT NR_SANITIZE AND NOT NR_SANITIZE_THREAD AND NR_PYTHON)
+  add_test(NAME InstallMovedAndPackaged
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+endif()

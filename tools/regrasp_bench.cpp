@@ -244,6 +244,7 @@ int runTrackingBench(const CLI::App& app, Options& o) {
 
 int run(int argc, char** argv) {
   CLI::App app{"Benchmark the regrasp planner on random problems (the paper's Table IV)."};
+  app.footer("Shipped scenes and problems: " + dataDir());
   Options o;
   addOptions(app, o);
   try {

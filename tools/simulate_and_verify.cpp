@@ -106,8 +106,10 @@ void addOptions(CLI::App& app, Options& o) {
   addNoiseOptions(app, o.noise);
   app.footer(
       "Exit status: 0 verified, 1 executed but not verified, 2 bad input, 3 no plan within the "
-      "time limit, 4 internal error, 5 the system refused a write (a full disk, a folder), 130 "
-      "or 143 stopped by SIGINT or SIGTERM (the previous outputs are kept).");
+      "time limit, 4 internal error, 5 the system refused a write (a full disk, a read-only "
+      "folder), 129, 130 or 143 stopped by SIGHUP, SIGINT or SIGTERM (the previous outputs are "
+      "kept).\nShipped scenes and problems: " +
+      dataDir());
 }
 
 // Everything about the flags alone that can be refused is refused here, before any file is read.
@@ -136,7 +138,7 @@ void checkOptions(const CLI::App& app, Options& o) {
 // shipped one, else by absolute path; a relative name is also tried against the plan's folder.
 std::string sceneNameForPlan(const std::string& scene) {
   const fs::path abs = fs::absolute(scene).lexically_normal();
-  const fs::path rel = abs.lexically_relative(fs::path(sourceDir()).lexically_normal());
+  const fs::path rel = abs.lexically_relative(fs::path(dataDir()).lexically_normal());
   if (!rel.empty() && *rel.begin() != "..") return rel.string();
   return abs.string();
 }
@@ -146,7 +148,7 @@ std::string sceneOfPlan(const std::string& plan_file, const std::string& scene) 
   if (p.is_absolute()) return p.string();
   const fs::path beside = (fs::path(plan_file).parent_path() / p).lexically_normal();
   if (fs::exists(beside)) return beside.string();
-  return (fs::path(sourceDir()) / p).lexically_normal().string();
+  return (fs::path(dataDir()) / p).lexically_normal().string();
 }
 
 // The files a run reads: its problem (unless a plan is replayed alone), its plan, its scene.

@@ -29,13 +29,13 @@ def problem_for(case, seed, i):
     kind = case if case in ("stitch", "suture") else "regrasp"
     handoffs = 1 + i % 3 if case == "mixed" else (int(case) if kind == "regrasp" else 1)
     path = "scenes/suture_pad.xml" if kind != "regrasp" else "scenes/dual_psm_needle.xml"
-    scene = nr.scene_of(os.path.join(_source_dir(), path))
+    scene = nr.scene_of(os.path.join(_data_dir(), path))
     return nr.generate_problems(scene, handoffs=handoffs, n=1, seed=seed, kind=kind,
                                 first=i)[0], scene
 
 
-def _source_dir():
-    return nr._core._source_dir()
+def _data_dir():
+    return nr._core._data_dir()
 
 
 def cameras_of(camera):

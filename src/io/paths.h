@@ -1,16 +1,53 @@
-// Owns where the shipped scene and problem files are: under the source tree this build came
-// from (NR_SOURCE_DIR), so the tools work from any working directory.
+// Owns where the shipped scenes, models and problem files are, so that the tools and the Python
+// module work from any working folder and from an installed prefix: first
+// <prefix>/share/needle-regrasp, found from the binary's own path (a tool in <prefix>/bin, the
+// module in <prefix>/lib/python3/dist-packages/needle_regrasp); then the folder NR_DATA_DIR
+// names; then the source tree this build came from (NR_SOURCE_DIR). A folder counts when it
+// holds scenes/dual_psm_needle.xml.
 #pragma once
 
+#include <dlfcn.h>
+
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 
 namespace nr {
 
+// The source tree this build came from (the tests' fixtures live there).
 inline std::string sourceDir() { return NR_SOURCE_DIR; }
-inline std::string defaultScenePath() { return sourceDir() + "/scenes/dual_psm_needle.xml"; }
-inline std::string sutureScenePath() { return sourceDir() + "/scenes/suture_pad.xml"; }
+
+namespace paths_detail {
+inline bool holdsData(const std::filesystem::path& dir) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(dir / "scenes" / "dual_psm_needle.xml", ec);
+}
+inline std::string findDataDir() {
+  namespace fs = std::filesystem;
+  Dl_info info{};
+  // The binary this code is linked into: the tool, or the Python module's shared object.
+  if (dladdr(reinterpret_cast<void*>(&findDataDir), &info) != 0 && info.dli_fname) {
+    std::error_code ec;
+    const fs::path here = fs::weakly_canonical(fs::absolute(info.dli_fname), ec).parent_path();
+    for (const char* up : {"..", "../../../.."}) {
+      const fs::path dir = (here / up / "share" / "needle-regrasp").lexically_normal();
+      if (holdsData(dir)) return dir.string();
+    }
+  }
+  if (const char* env = std::getenv("NR_DATA_DIR"); env && *env && holdsData(env)) return env;
+  return sourceDir();
+}
+}  // namespace paths_detail
+
+// Where the shipped data are (found once, as above).
+inline const std::string& dataDir() {
+  static const std::string dir = paths_detail::findDataDir();
+  return dir;
+}
+inline std::string defaultScenePath() { return dataDir() + "/scenes/dual_psm_needle.xml"; }
+inline std::string sutureScenePath() { return dataDir() + "/scenes/suture_pad.xml"; }
 inline std::string defaultProblemPath() {
-  return sourceDir() + "/scenes/problems/paper_example.json";
+  return dataDir() + "/scenes/problems/paper_example.json";
 }
 
 }  // namespace nr

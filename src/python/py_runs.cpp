@@ -267,7 +267,7 @@ void bindRuns(pyb::module_& m) {
       arg("scene").none(false), arg("state"), arg("camera"), arg("size"));
   m.def("_generate_problems", &generateProblems, arg("scene").none(false), arg("handoffs"),
         arg("n"), arg("seed"), arg("kind"), arg("throws"), arg("first"));
-  m.def("_source_dir", &sourceDir);
+  m.def("_data_dir", &dataDir);
   m.attr("_max_image_side") = OffscreenRenderer::kMaxSide;
 }
 
