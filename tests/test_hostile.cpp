@@ -142,7 +142,7 @@ TEST(HostileOutputs, ABiteJustOutsideItsRangeIsReportedWithItsDigits) {
   EXPECT_TRUE(says(o, "the bite (entry to exit) is 5.999999999 mm")) << o.err;
 }
 
-TEST(HostilePhysics, AHugeGravityEndsTheRunWithANamedFailure) {
+TEST(HostilePhysics, AHugeGravityOrAGraspTurnedOverEndsTheRunWithANamedFailure) {
   std::string xml = defaultScene();
   xml.replace(xml.find("gravity=\"0 0 -9.81\""), 19, "gravity=\"0 0 -1e30\"");
   const Outcome o =
@@ -152,6 +152,11 @@ TEST(HostilePhysics, AHugeGravityEndsTheRunWithANamedFailure) {
   EXPECT_TRUE(says(o, "the simulation diverged at t = ")) << o.err;
   const json report = json::parse(test::readFile("grav_out/report.json"));
   EXPECT_NE(report["failures"].dump().find("diverged"), std::string::npos);
+  // A grasp turned half a circle in the jaws: the weld tears the needle through the gripper.
+  const Outcome roll =
+      run("simulate-and-verify", "--no-render --out roll_out --grasp-perturbation 3.14159", "roll");
+  EXPECT_EQ(roll.code, 1) << roll.err;
+  EXPECT_TRUE(says(roll, "the simulation diverged at t = ")) << roll.err;
 }
 
 TEST(HostilePhysics, ATimestepThatWouldTakeHoursIsRefused) {

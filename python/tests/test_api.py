@@ -212,3 +212,21 @@ except KeyboardInterrupt:
     assert r.stdout.startswith("interrupted"), r.stdout + r.stderr
     took, whole = map(float, r.stdout.split()[1:])
     assert took < 0.5 * whole, (took, whole)
+
+
+def test_files_are_named_as_given_and_never_replaced_when_special(paper_plan, scene, tmp_path):
+    # A NUL would cut the name short where the system reads it: another file than the one named.
+    with pytest.raises(nr.InputError, match="NUL"):
+        nr.Problem.load(source("scenes", "problems", "paper_example.json") + "\0junk")
+    with pytest.raises(nr.InputError, match="NUL"):
+        paper_plan.save(str(tmp_path / "plan.json") + "\0x")
+    # A plan is renamed into place: a link there (to /dev/null, to stdout) would be replaced.
+    for name, target in (("null_link", "/dev/null"), ("stdout_link", "/proc/self/fd/1")):
+        os.symlink(target, tmp_path / name)
+        with pytest.raises(nr.InputError, match="renamed into place"):
+            paper_plan.save(str(tmp_path / name))
+        assert os.readlink(tmp_path / name) == target
+    assert sorted(os.listdir(tmp_path)) == ["null_link", "stdout_link"]
+    state = nr.State(arm=2, grasp=0, needle=([0.0, 0.0, 0.02], [0.7245, -0.5455, 0.4068, -0.1094]))
+    with pytest.raises(nr.InputError, match="^render: size"):
+        nr.render(scene, state, size=(100000, 10))
