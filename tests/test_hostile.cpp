@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "io/paths.h"
+#include "leftovers.h"
 #include "pipeline/pipeline.h"
 #include "read_file.h"
 
@@ -51,16 +52,7 @@ bool says(const Outcome& o, const std::string& text) {
   return o.err.find(text) != std::string::npos;
 }
 
-// What a run may leave behind only while it runs.
-std::vector<std::string> leftovers(const fs::path& dir) {
-  std::vector<std::string> out;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    const std::string n = e.path().filename().string();
-    for (const char* mark : {".new.", ".tmp.", ".partial", ".lock", ".probe."})
-      if (n.find(mark) != std::string::npos) out.push_back(e.path().string());
-  }
-  return out;
-}
+using test::leftovers;
 
 // The paper example's problem with its scene replaced by `scene_xml`, written as `name`.
 std::string problemWithScene(const std::string& name, const std::string& scene_xml) {

@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "io/paths.h"
+#include "leftovers.h"
 #include "read_file.h"
 #include "rendering/video_encoder.h"
 
@@ -62,16 +63,7 @@ std::set<std::string> listedFiles(const fs::path& dir) {
   return out;
 }
 
-// What a run may leave behind only while it runs: staged folders, temporary files, locks.
-std::vector<std::string> leftovers(const fs::path& dir) {
-  std::vector<std::string> out;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    const std::string n = e.path().filename().string();
-    for (const char* mark : {".new.", ".tmp.", ".partial", ".lock", ".probe."})
-      if (n.find(mark) != std::string::npos) out.push_back(e.path().string());
-  }
-  return out;
-}
+using test::leftovers;
 
 std::string failures(const fs::path& out) {
   return readJson(out / "report.json")["failures"].dump();

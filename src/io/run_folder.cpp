@@ -36,7 +36,8 @@ long lockOwner(int fd) {
   const std::string mark(kLockMark);
   if (t.rfind(mark, 0) != 0) return -1;
   const std::string pid = t.substr(mark.size());
-  if (pid.empty() || pid.find_first_not_of("0123456789\n") != std::string::npos) return -1;
+  if (pid.empty() || pid.size() > 12 || pid.find_first_not_of("0123456789\n") != std::string::npos)
+    return -1;
   return std::stol(pid);
 }
 
