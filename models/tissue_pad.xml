@@ -11,9 +11,9 @@
 <mujoco model="tissue_pad">
   <asset>
     <!-- BEGIN ASSETS -->
-    <texture name="tissue_pad" type="2d" builtin="flat" width="256" height="256"
-             rgb1="0.78 0.47 0.45" rgb2="0.62 0.30 0.30" mark="random" random="0.25"
-             markrgb="0.88 0.62 0.58"/>
+    <texture name="tissue_pad" type="2d" builtin="gradient" width="256" height="256"
+             rgb1="0.9 0.64 0.5" rgb2="0.78 0.48 0.38" mark="random" random="0.12"
+             markrgb="0.6 0.22 0.2"/>
     <material name="tissue_pad" texture="tissue_pad" texrepeat="4 4" specular="0.25"
               shininess="0.4" reflectance="0"/>
     <!-- END ASSETS -->

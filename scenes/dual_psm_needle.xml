@@ -14,7 +14,7 @@
   <visual>
     <global offwidth="1280" offheight="960"/>
     <map znear="0.002" zfar="50"/>
-    <quality shadowsize="2048"/>
+    <quality shadowsize="4096" offsamples="8"/>
   </visual>
     <default>
     <default class="dvrk">
@@ -55,6 +55,10 @@
     <material name="tissue" texture="tissue" texrepeat="6 6" specular="0.3" shininess="0.3"/>
     <material name="cavity_wall" texture="tissue" texrepeat="8 3" specular="0.15" shininess="0.2"
               rgba="0.8 0.7 0.7 1"/>
+    <!-- Polished steel: a bright highlight where the light meets the wire, grey elsewhere (the
+         needle tracker looks for grey, whatever its brightness). -->
+    <material name="needle_steel" rgba="0.86 0.87 0.9 1" specular="1" shininess="0.9"
+              reflectance="0"/>
   </asset>
   <worldbody>
     <!-- Light as an endoscope gives it: mostly from the lens (models/endoscope.xml), a little
@@ -70,7 +74,8 @@
           contype="0" conaffinity="0" group="1"/>
     <geom name="cavity_wall" type="box" pos="0 0.17 0.04" size="0.3 0.002 0.1"
           material="cavity_wall" contype="0" conaffinity="0" group="1"/>
-    <camera name="overview" pos="0 -0.3 0.22" xyaxes="1 0 0 0 0.514 0.857" fovy="50"/>
+    <camera name="overview" pos="0.1 -0.28 0.2" xyaxes="0.9417 0.3363 0 -0.2030 0.5683 0.7974"
+            fovy="50"/>
     <body name="psm1_base" pos="0.075 0 0.12990381056766580" euler="0 0.52359877559829887 0" childclass="dvrk">
       <site name="psm1_rcm" size="0.002" rgba="1 0 0 1"/>
       <!-- the parallelogram and carriage stay outside the patient: visual only -->
@@ -221,22 +226,22 @@
     <body name="needle" pos="0 0 0.02">
       <freejoint name="needle_free"/>
       <inertial pos="0 0.0076394372684109768 0" mass="0.001" diaginertia="1.4e-8 7.2e-8 8.5e-8"/>
-      <geom name="needle_0" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="0.012 0 0 0.011769423364838766 0.0023410838641935391 0"/>
-      <geom name="needle_1" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="0.011769423364838766 0.0023410838641935391 0 0.011086554390135442 0.0045922011883810778 0"/>
-      <geom name="needle_2" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="0.011086554390135442 0.0045922011883810778 0 0.0099776353476305427 0.0066668427962352263 0"/>
-      <geom name="needle_3" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="0.0099776353476305427 0.0066668427962352263 0 0.0084852813742385715 0.0084852813742385697 0"/>
-      <geom name="needle_4" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="0.0084852813742385715 0.0084852813742385697 0 0.006666842796235228 0.0099776353476305427 0"/>
-      <geom name="needle_5" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="0.006666842796235228 0.0099776353476305427 0 0.0045922011883810778 0.011086554390135442 0"/>
-      <geom name="needle_6" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="0.0045922011883810778 0.011086554390135442 0 0.00234108386419354 0.011769423364838766 0"/>
-      <geom name="needle_7" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="0.00234108386419354 0.011769423364838766 0 0 0.012 0"/>
-      <geom name="needle_8" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="0 0.012 0 -0.0023410838641935382 0.011769423364838766 0"/>
-      <geom name="needle_9" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="-0.0023410838641935382 0.011769423364838766 0 -0.004592201188381077 0.011086554390135442 0"/>
-      <geom name="needle_10" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="-0.004592201188381077 0.011086554390135442 0 -0.0066668427962352237 0.0099776353476305462 0"/>
-      <geom name="needle_11" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="-0.0066668427962352237 0.0099776353476305462 0 -0.0084852813742385697 0.0084852813742385715 0"/>
-      <geom name="needle_12" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="-0.0084852813742385697 0.0084852813742385715 0 -0.0099776353476305445 0.0066668427962352263 0"/>
-      <geom name="needle_13" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="-0.0099776353476305445 0.0066668427962352263 0 -0.011086554390135442 0.0045922011883810787 0"/>
-      <geom name="needle_14" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="-0.011086554390135442 0.0045922011883810787 0 -0.011769423364838766 0.0023410838641935434 0"/>
-      <geom name="needle_15" type="capsule" size="0.0005" rgba="0.85 0.85 0.9 1" contype="1" conaffinity="1" fromto="-0.011769423364838766 0.0023410838641935434 0 -0.012 0 0"/>
+      <geom name="needle_0" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="0.012 0 0 0.011769423364838766 0.0023410838641935391 0"/>
+      <geom name="needle_1" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="0.011769423364838766 0.0023410838641935391 0 0.011086554390135442 0.0045922011883810778 0"/>
+      <geom name="needle_2" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="0.011086554390135442 0.0045922011883810778 0 0.0099776353476305427 0.0066668427962352263 0"/>
+      <geom name="needle_3" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="0.0099776353476305427 0.0066668427962352263 0 0.0084852813742385715 0.0084852813742385697 0"/>
+      <geom name="needle_4" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="0.0084852813742385715 0.0084852813742385697 0 0.006666842796235228 0.0099776353476305427 0"/>
+      <geom name="needle_5" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="0.006666842796235228 0.0099776353476305427 0 0.0045922011883810778 0.011086554390135442 0"/>
+      <geom name="needle_6" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="0.0045922011883810778 0.011086554390135442 0 0.00234108386419354 0.011769423364838766 0"/>
+      <geom name="needle_7" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="0.00234108386419354 0.011769423364838766 0 0 0.012 0"/>
+      <geom name="needle_8" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="0 0.012 0 -0.0023410838641935382 0.011769423364838766 0"/>
+      <geom name="needle_9" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="-0.0023410838641935382 0.011769423364838766 0 -0.004592201188381077 0.011086554390135442 0"/>
+      <geom name="needle_10" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="-0.004592201188381077 0.011086554390135442 0 -0.0066668427962352237 0.0099776353476305462 0"/>
+      <geom name="needle_11" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="-0.0066668427962352237 0.0099776353476305462 0 -0.0084852813742385697 0.0084852813742385715 0"/>
+      <geom name="needle_12" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="-0.0084852813742385697 0.0084852813742385715 0 -0.0099776353476305445 0.0066668427962352263 0"/>
+      <geom name="needle_13" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="-0.0099776353476305445 0.0066668427962352263 0 -0.011086554390135442 0.0045922011883810787 0"/>
+      <geom name="needle_14" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="-0.011086554390135442 0.0045922011883810787 0 -0.011769423364838766 0.0023410838641935434 0"/>
+      <geom name="needle_15" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="-0.011769423364838766 0.0023410838641935434 0 -0.012 0 0"/>
       <!-- Bounds, for planning only (see models/psm.xml): four capsules each enclosing a
            quarter of the arc (chord sag 0.913 mm + wire 0.5 mm < 1.42 mm). -->
       <geom name="needle_bound_0" type="capsule" size="0.00142" contype="0" conaffinity="0" group="3" rgba="1 1 0 0.3" fromto="0.012 0 0 0.0084852813742385715 0.0084852813742385697 0"/>

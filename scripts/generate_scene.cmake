@@ -40,6 +40,7 @@ section(psm.xml CONTACT contact)
 section(psm.xml ACTUATOR actuator)
 section(endoscope.xml BODY ENDOSCOPE)
 section(needle.xml BODY NEEDLE)
+section(needle.xml ASSETS NEEDLE_ASSETS)
 
 # RCM 0.15 m from the origin at 30 deg from vertical: (+-0.15 sin 30, 0, 0.15 cos 30).
 set(base "<body name=\"psm_base\" pos=\"0 0 0\" euler=\"0 0 0\"")

@@ -107,6 +107,34 @@ TEST(OffscreenRenderer, ACaptionChangesOnlyTheBandAtTheBottom) {
   EXPECT_GT(band, 2000);  // a darkened band with text on it
 }
 
+// A stitch's entry and exit are blue dots on the pad in the RGB frames, and nothing in the
+// segmentation, which says what the world holds.
+TEST(OffscreenRenderer, MarksAreDotsInTheFramesAndNotInTheSegmentation) {
+  auto scene = SceneModel::load(sutureScenePath());
+  SceneQuery query(scene);
+  OffscreenRenderer renderer(scene, 320, 240);
+  WorldSample c;
+  c.needle.translation() << 0, 0, 0.02;
+  query.set(c);
+  auto bluePixels = [](const Image& img) {
+    int n = 0;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) {
+        const uint8_t* p = img.pixel(x, y);
+        n += p[2] > 150 && p[2] > p[0] + 80 && p[2] > p[1] + 40;
+      }
+    return n;
+  };
+  const std::vector<int> ids_before = renderer.renderGeomIds(query.data(), "endoscope");
+  EXPECT_EQ(bluePixels(renderer.render(query.data(), "endoscope")), 0);
+  // Two points on the pad's top face (z = -0.03), 10 mm apart, in the endoscope's view.
+  renderer.setMarks({Eigen::Vector3d(-0.005, 0.0, -0.03), Eigen::Vector3d(0.005, 0.0, -0.03)});
+  const int marked = bluePixels(renderer.render(query.data(), "endoscope"));
+  EXPECT_GE(marked, 4);    // each dot 1.2 mm across: a few pixels at this size
+  EXPECT_LE(marked, 100);  // dots, not patches
+  EXPECT_EQ(renderer.renderGeomIds(query.data(), "endoscope"), ids_before);
+}
+
 TEST(OffscreenRenderer, SizesTheBufferCannotHoldAreRefused) {
   auto scene = SceneModel::load(defaultScenePath());
   EXPECT_THROW(OffscreenRenderer(scene, 0, 480), std::invalid_argument);

@@ -4,6 +4,7 @@
 // 4 internal error, 5 the system refused a write, 128 + the signal when stopped by one.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -294,8 +295,23 @@ PipelineHooks RunOutputs::hooks() {
   return h;
 }
 
+// Where the plan's needle enters and leaves the tissue: each drive's entry and exit, once.
+std::vector<Eigen::Vector3d> stitchMarks(const Plan& plan) {
+  std::vector<Eigen::Vector3d> marks;
+  for (const Motion& m : plan.motions) {
+    if (m.type != Motion::Type::kDrive) continue;
+    for (const Eigen::Vector3d& p : {m.stitch.entry, m.stitch.exit})
+      if (std::none_of(marks.begin(), marks.end(),
+                       [&](const Eigen::Vector3d& q) { return (q - p).norm() < 1e-6; }))
+        marks.push_back(p);
+  }
+  return marks;
+}
+
 void RunOutputs::writePlan(const Plan& plan) {
   savePlan(staged("plan.json"), plan);
+  for (OffscreenRenderer* r : {renderer_.get(), cell_renderer_.get()})
+    if (r) r->setMarks(stitchMarks(plan));
   files_.push_back("plan.json");
   std::cerr << "plan: " << plan.handoffs << " handoffs (Table I needs " << plan.handoffs_needed
             << "), " << plan.motions.size() << " motions, planned in " << plan.planning_time_s

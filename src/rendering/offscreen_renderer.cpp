@@ -82,6 +82,19 @@ OffscreenRenderer::~OffscreenRenderer() {
   mj_deleteModel(model_);
 }
 
+void OffscreenRenderer::addMarks() {
+  // Saturated blue: no colour of the scene's, and not the grey the needle tracker looks for.
+  const float rgba[4] = {0.1f, 0.35f, 0.95f, 1.f};
+  const mjtNum size[3] = {kMarkRadius, kMarkRadius, kMarkRadius};
+  for (const Eigen::Vector3d& p : marks_) {
+    if (scn_.ngeom >= scn_.maxgeom) return;
+    const mjtNum pos[3] = {p.x(), p.y(), p.z()};
+    mjvGeom* g = scn_.geoms + scn_.ngeom++;
+    mjv_initGeom(g, mjGEOM_SPHERE, size, pos, nullptr, rgba);
+    g->category = mjCAT_DECOR;
+  }
+}
+
 void OffscreenRenderer::draw(const mjData* d, const std::string& camera, bool segment,
                              const std::string& caption) {
   const int cam = mj_name2id(model_, mjOBJ_CAMERA, camera.c_str());
@@ -100,6 +113,7 @@ void OffscreenRenderer::draw(const mjData* d, const std::string& camera, bool se
   mj_comPos(model_, frame_);
   mj_camlight(model_, frame_);
   mjv_updateScene(model_, frame_, &opt_, nullptr, &cam_, mjCAT_ALL, &scn_);
+  if (!segment) addMarks();
   const mjrRect viewport{0, 0, width_, height_};
   mjr_render(viewport, &scn_, &con_);
   if (!caption.empty() && !segment) {

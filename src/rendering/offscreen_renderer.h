@@ -7,6 +7,7 @@
 #include <GL/osmesa.h>
 #include <mujoco/mujoco.h>
 
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,6 +39,10 @@ class OffscreenRenderer {
   // Whether RGB frames draw shadows (the default: the key frames and videos do). Shadows cost
   // about 2.5x a frame's time.
   void setShadows(bool on) { shadows_ = on; }
+  // Points drawn on every RGB frame as small dots (a stitch's entry and exit on the pad), not in
+  // segmentation: they are marks for the eye, not part of the world.
+  void setMarks(std::vector<Eigen::Vector3d> points) { marks_ = std::move(points); }
+  static constexpr double kMarkRadius = 0.0006;  // m
   int width() const { return width_; }
   int height() const { return height_; }
 
@@ -49,6 +54,8 @@ class OffscreenRenderer {
   mjData* frame_ = nullptr;   // the configuration being drawn
   int width_, height_;
   bool shadows_ = true;
+  std::vector<Eigen::Vector3d> marks_;
+  void addMarks();
   OSMesaContext gl_ = nullptr;
   std::vector<unsigned char> gl_buffer_;
   mjvScene scn_;
