@@ -30,11 +30,12 @@ dpkg-deb -x "$deb" "$work/root"
 hide=""
 if unshare -rm true 2> /dev/null; then hide="mount -t tmpfs tmpfs '$src' &&"; fi
 for prefix in "$work/p2" "$work/root/usr"; do
-  help=$("$prefix/bin/simulate-and-verify" --help)
+  help=$(PATH="$prefix/bin:$PATH" simulate-and-verify --help)
   case "$help" in *"Shipped scenes and problems: $prefix/share/needle-regrasp"*) ;;
     *) echo "$prefix/bin/simulate-and-verify does not find its own data:"; echo "$help" | tail -2; exit 1 ;;
   esac
-  run="cd '$work/elsewhere' && '$prefix/bin/simulate-and-verify' --no-render --out out"
+  # By its name on PATH, as users start an installed tool.
+  run="cd '$work/elsewhere' && PATH='$prefix/bin':\$PATH simulate-and-verify --no-render --out out"
   py="PYTHONPATH='$prefix/lib/python3/dist-packages' /usr/bin/python3 -c 'import needle_regrasp as nr; \
 d = nr._core._data_dir(); assert d == \"$prefix/share/needle-regrasp\", d; \
 p = nr.Problem.load(d + \"/scenes/problems/paper_example.json\"); print(\"python:\", p.kind)'"

@@ -20,10 +20,12 @@
 #include <thread>
 #include <vector>
 
+#include "core/input_error.h"
 #include "io/paths.h"
 #include "leftovers.h"
 #include "pipeline/pipeline.h"
 #include "read_file.h"
+#include "scene/scene_files.h"
 
 namespace nr {
 namespace {
@@ -194,6 +196,15 @@ TEST(HostileScenes, FilesAreCheckedWhereMujocoOpensThem) {
   EXPECT_TRUE(says(o, "late/box.stl is not a regular file")) << o.err;
 }
 
+// A scene named without a folder (nr.scene_of("s.xml")) has its includes in the working folder.
+TEST(HostileScenes, AnIncludeOfASceneNamedWithoutAFolderIsLookedForBesideIt) {
+  std::ofstream("bare_inner.xml") << "<mujoco><worldbody/></mujoco>";
+  std::ofstream("bare.xml") << "<mujoco><include file=\"bare_inner.xml\"/></mujoco>";
+  EXPECT_NO_THROW(checkSceneFiles("bare.xml"));
+  std::ofstream("bare_missing.xml") << "<mujoco><include file=\"no_such.xml\"/></mujoco>";
+  EXPECT_THROW(checkSceneFiles("bare_missing.xml"), InputError);
+}
+
 TEST(HostileScenes, ObjFacesAreCountedAsMujocoReadsThem) {
   fs::create_directories("scenes_here");
   {
@@ -228,9 +239,10 @@ TEST(HostileMujoco, ItsErrorsEndTheProcessWithAMessageAndExitFive) {
   EXPECT_FALSE(fs::exists("MUJOCO_LOG.TXT"));
 }
 
-// Starts simulate-and-verify, sends `signals` (each after its delay, in s), and returns its
-// status as statusCode gives it.
-int signalled(const std::string& args, const std::vector<std::pair<int, double>>& signals) {
+// Starts simulate-and-verify, waits until its lock `lock` is there (the run has begun writing),
+// sends `signals` (each after its delay, in s), and returns its status as statusCode gives it.
+int signalled(const std::string& args, const std::string& lock,
+              const std::vector<std::pair<int, double>>& signals) {
   const pid_t pid = fork();
   if (pid == 0) {
     execl("/bin/sh", "sh", "-c",
@@ -240,6 +252,9 @@ int signalled(const std::string& args, const std::vector<std::pair<int, double>>
           static_cast<char*>(nullptr));
     _exit(127);
   }
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(lock) && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   for (const auto& [sig, after] : signals) {
     std::this_thread::sleep_for(std::chrono::duration<double>(after));
     kill(pid, sig);
@@ -252,14 +267,21 @@ int signalled(const std::string& args, const std::vector<std::pair<int, double>>
 TEST(HostileSignals, AHangupOrASecondSignalLeavesNoTemporary) {
   fs::create_directories("sig");
   // Rendering the frames takes seconds: the signals come while the staged folder is full.
-  EXPECT_EQ(signalled("--out sig/hup", {{SIGHUP, 2.0}}), 129) << test::readFile("sig.stderr");
-  EXPECT_EQ(signalled("--out sig/twice", {{SIGTERM, 2.0}, {SIGTERM, 0.001}}), -1000 - SIGTERM)
+  EXPECT_EQ(signalled("--out sig/hup", "sig/.hup.lock", {{SIGHUP, 1.0}}), 129)
       << test::readFile("sig.stderr");
+  // Two signals of different kinds at once (two of one kind still pending would be one): the
+  // second handler finds the stop asked and ends the process by its own signal.
+  const int twice =
+      signalled("--out sig/twice", "sig/.twice.lock", {{SIGTERM, 1.0}, {SIGINT, 0.0}});
+  EXPECT_TRUE(twice == -1000 - SIGINT || twice == -1000 - SIGTERM)
+      << twice << ": " << test::readFile("sig.stderr");
   EXPECT_FALSE(fs::exists("sig/hup"));
   EXPECT_FALSE(fs::exists("sig/twice"));
   EXPECT_TRUE(leftovers("sig").empty()) << leftovers("sig").front();
   // A video whose folder the run made: the folder goes with the stopped run.
-  EXPECT_EQ(signalled("--no-render --out sig/v --video sig/new/deeper/x.mp4", {{SIGINT, 3.0}}), 130)
+  EXPECT_EQ(signalled("--no-render --out sig/v --video sig/new/deeper/x.mp4", "sig/.v.lock",
+                      {{SIGINT, 1.5}}),
+            130)
       << test::readFile("sig.stderr");
   EXPECT_FALSE(fs::exists("sig/new"));
   EXPECT_TRUE(leftovers("sig").empty()) << leftovers("sig").front();

@@ -343,6 +343,11 @@ void RunOutputs::finish(Report& report) {
   saveReport(staged("report.json"), report);
   // A stop that came while the outputs were written keeps the previous ones, as any stop does.
   if (stopRequested()) throw Interrupted();
+  // Asked before the folder is put in place: what the video would replace is refused whole.
+  if (encoder_ && video_target_.run_file.empty()) {
+    const std::string why = replaceableProblem(video_target_.path);
+    if (!why.empty()) throw InputError(o_.video_path, "--video", why);
+  }
   folder_.commit();
   if (encoder_ && video_target_.run_file.empty()) {
     encoder_->commit();

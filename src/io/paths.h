@@ -22,17 +22,27 @@ inline bool holdsData(const std::filesystem::path& dir) {
   std::error_code ec;
   return std::filesystem::is_regular_file(dir / "scenes" / "dual_psm_needle.xml", ec);
 }
+// The file of the binary this code is linked into: the Python module's shared object as dladdr
+// names it, else the executable (dladdr names a program only by its argv[0], which a tool run
+// from PATH gives without a folder).
+inline std::filesystem::path thisBinary() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&thisBinary), &info) != 0 && info.dli_fname &&
+      std::string(info.dli_fname).find('/') != std::string::npos) {
+    const fs::path named = fs::weakly_canonical(fs::absolute(info.dli_fname), ec);
+    if (!ec && named != exe) return named;
+  }
+  return exe;
+}
 inline std::string findDataDir() {
   namespace fs = std::filesystem;
-  Dl_info info{};
-  // The binary this code is linked into: the tool, or the Python module's shared object.
-  if (dladdr(reinterpret_cast<void*>(&findDataDir), &info) != 0 && info.dli_fname) {
-    std::error_code ec;
-    const fs::path here = fs::weakly_canonical(fs::absolute(info.dli_fname), ec).parent_path();
-    for (const char* up : {"..", "../../../.."}) {
-      const fs::path dir = (here / up / "share" / "needle-regrasp").lexically_normal();
-      if (holdsData(dir)) return dir.string();
-    }
+  const fs::path here = thisBinary().parent_path();
+  for (const char* up : {"..", "../../../.."}) {
+    const fs::path dir = (here / up / "share" / "needle-regrasp").lexically_normal();
+    if (!here.empty() && holdsData(dir)) return dir.string();
   }
   if (const char* env = std::getenv("NR_DATA_DIR"); env && *env && holdsData(env)) return env;
   return sourceDir();

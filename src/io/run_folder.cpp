@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -36,7 +37,8 @@ long lockOwner(int fd) {
   const std::string mark(kLockMark);
   if (t.rfind(mark, 0) != 0) return -1;
   const std::string pid = t.substr(mark.size());
-  if (pid.empty() || pid.size() > 12 || pid.find_first_not_of("0123456789\n") != std::string::npos)
+  if (pid.empty() || pid.size() > 12 || !std::isdigit(static_cast<unsigned char>(pid[0])) ||
+      pid.find_first_not_of("0123456789\n") != std::string::npos)
     return -1;
   return std::stol(pid);
 }
@@ -70,6 +72,14 @@ int takeLock(const fs::path& path, const std::string& flag, const fs::path& fold
       continue;
     }
     *stale = made ? -1 : lockOwner(fd);
+    struct stat st {};
+    if (!made && *stale < 0 && ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size == 0 &&
+        attempt + 1 < 8) {
+      // Empty: most likely a run that made it a moment ago and has not written it yet.
+      ::close(fd);
+      ::usleep(20000);
+      continue;
+    }
     if (!made && *stale < 0) {
       ::close(fd);
       throw InputError(flag, "",
@@ -104,9 +114,12 @@ void removeStaleStaging(const fs::path& parent, const std::string& prefix, long 
 std::optional<fs::path> ancestorInUse(const fs::path& p) {
   for (fs::path a = p.parent_path(); a != a.root_path() && !a.empty(); a = a.parent_path()) {
     const fs::path lock = a.parent_path() / ("." + a.filename().string() + ".lock");
-    const int fd = ::open(lock.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    // Without blocking: a FIFO of that name would otherwise wait forever.
+    const int fd = ::open(lock.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
     if (fd < 0) continue;
-    const bool busy = ::flock(fd, LOCK_SH | LOCK_NB) != 0;
+    struct stat st {};
+    const bool busy =
+        ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && ::flock(fd, LOCK_SH | LOCK_NB) != 0;
     ::close(fd);
     if (busy) return a;
   }

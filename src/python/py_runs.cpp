@@ -197,6 +197,8 @@ std::shared_ptr<RunReport> runProblem(const Problem& problem, std::optional<unsi
       return pipeline->run(p, p.scene, h, ctrl_c.stop());
     });
   }
+  // A stop while planning ends the solve without a plan: it is Ctrl-C, not "no plan".
+  if (ctrl_c.stop() && ctrl_c.stop()->load()) throw Interrupted();
   if (!out->report.solved) throw NoPlan("no plan within the time limit");
   return out;
 }

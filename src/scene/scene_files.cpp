@@ -140,6 +140,7 @@ class SceneFileScan {
   // MuJoCo 2.2.2 puts the main file's folder before an include's name even when it is absolute
   // ("<dir>//abs/x.xml", which is "<dir>/abs/x.xml").
   std::string resolveInclude(const std::string& file) const {
+    if (dir_.empty()) return fs::path(file).lexically_normal().string();
     return fs::path(dir_.string() + "/" + file).lexically_normal().string();
   }
   void requireFile(const std::string& in, const std::string& element, const std::string& path);
