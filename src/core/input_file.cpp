@@ -22,15 +22,8 @@ std::string mib(double bytes) {
 // An open descriptor of a regular file within the size bound, or -1 and the reason. Opened
 // non-blocking: opening a FIFO that has no writer would otherwise wait forever.
 int openInput(const std::string& path, size_t max_bytes, std::string* why) {
-  if (path.empty()) {
-    *why = "names no file (an empty path)";
-    return -1;
-  }
-  // The system would read the path only up to the NUL: another file than the one named.
-  if (path.find('\0') != std::string::npos) {
-    *why = "holds a NUL character, which no file name can";
-    return -1;
-  }
+  *why = pathNameProblem(path);
+  if (!why->empty()) return -1;
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
   if (fd < 0) {
     *why =
@@ -55,6 +48,12 @@ int openInput(const std::string& path, size_t max_bytes, std::string* why) {
 }
 
 }  // namespace
+
+std::string pathNameProblem(const std::string& path) {
+  if (path.empty()) return "names no file (an empty path)";
+  if (path.find('\0') != std::string::npos) return "holds a NUL character, which no file name can";
+  return "";
+}
 
 std::string inputFileProblem(const std::string& path, size_t max_bytes) {
   std::string why;

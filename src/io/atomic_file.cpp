@@ -11,6 +11,7 @@
 #include <filesystem>
 
 #include "core/input_error.h"
+#include "core/input_file.h"
 #include "core/run_errors.h"
 
 namespace nr {
@@ -38,8 +39,7 @@ bool systemRefused(int error_number) {
 }
 
 std::string replaceableProblem(const std::string& path) {
-  if (path.empty()) return "names no file (an empty path)";
-  if (path.find('\0') != std::string::npos) return "holds a NUL character, which no file name can";
+  if (std::string why = pathNameProblem(path); !why.empty()) return why;
   struct stat st {};
   if (::lstat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode)) return "";
   if (S_ISDIR(st.st_mode)) return "is a folder, not a file";
@@ -53,8 +53,8 @@ AtomicFile::AtomicFile(std::string path)
       temp_(uniqueTempPath(path_, "tmp")),
       cleanup_(temp_, ExitCleanup::Kind::kFile) {
   // Before a temp file is made: the system would make it under the name cut at the NUL.
-  if (path_.empty() || path_.find('\0') != std::string::npos)
-    throw InputError(path_, "", replaceableProblem(path_));
+  const std::string why = pathNameProblem(path_);
+  if (!why.empty()) throw InputError(path_, "", why);
 }
 
 AtomicFile::~AtomicFile() {
