@@ -56,8 +56,9 @@ bool says(const Outcome& o, const std::string& text) {
 
 using test::leftovers;
 
-// The paper example's problem with its scene replaced by `scene_xml`, written as `name`.
-std::string problemWithScene(const std::string& name, const std::string& scene_xml) {
+// simulate-and-verify on the paper example with its scene replaced by `scene_xml`, both written
+// under scenes_here/ as `name`, its outputs in `name`_out.
+Outcome runOnScene(const std::string& name, const std::string& scene_xml) {
   fs::create_directories("scenes_here");
   const fs::path scene = fs::absolute("scenes_here/" + name + ".xml");
   std::ofstream(scene) << scene_xml;
@@ -65,10 +66,15 @@ std::string problemWithScene(const std::string& name, const std::string& scene_x
   p["scene"] = scene.string();
   const std::string file = "scenes_here/" + name + ".json";
   std::ofstream(file) << p.dump();
-  return file;
+  return run("simulate-and-verify", "--no-render --out " + name + "_out --problem " + file, name);
 }
 
-std::string defaultScene() { return test::readFile(defaultScenePath()); }
+// The default scene's text with the first `from` replaced by `to`.
+std::string defaultSceneWith(const std::string& from, const std::string& to) {
+  std::string xml = test::readFile(defaultScenePath());
+  xml.replace(xml.find(from), from.size(), to);
+  return xml;
+}
 
 TEST(HostileOutputs, ADeviceOrALinkNamedAsAnOutputIsRefusedAndLeftAsItIs) {
   fs::create_directories("outs");
@@ -137,11 +143,8 @@ TEST(HostileOutputs, ABiteJustOutsideItsRangeIsReportedWithItsDigits) {
 }
 
 TEST(HostilePhysics, AHugeGravityOrAGraspTurnedOverEndsTheRunWithANamedFailure) {
-  std::string xml = defaultScene();
-  xml.replace(xml.find("gravity=\"0 0 -9.81\""), 19, "gravity=\"0 0 -1e30\"");
   const Outcome o =
-      run("simulate-and-verify",
-          "--no-render --out grav_out --problem " + problemWithScene("grav", xml), "grav");
+      runOnScene("grav", defaultSceneWith("gravity=\"0 0 -9.81\"", "gravity=\"0 0 -1e30\""));
   EXPECT_EQ(o.code, 1) << o.err;
   EXPECT_TRUE(says(o, "the simulation diverged at t = ")) << o.err;
   const json report = json::parse(test::readFile("grav_out/report.json"));
@@ -154,11 +157,8 @@ TEST(HostilePhysics, AHugeGravityOrAGraspTurnedOverEndsTheRunWithANamedFailure) 
 }
 
 TEST(HostilePhysics, ATimestepThatWouldTakeHoursIsRefused) {
-  std::string xml = defaultScene();
-  xml.replace(xml.find("timestep=\"0.0005\""), 17, "timestep=\"1e-7\"");
   const Outcome o =
-      run("simulate-and-verify",
-          "--no-render --out step_out --problem " + problemWithScene("step", xml), "step");
+      runOnScene("step", defaultSceneWith("timestep=\"0.0005\"", "timestep=\"1e-7\""));
   EXPECT_EQ(o.code, 2) << o.err;
   EXPECT_TRUE(says(o, "option.timestep: is 1e-07 s; it must be in [1e-05, 0.01] s")) << o.err;
 }
@@ -175,23 +175,19 @@ TEST(HostileScenes, FilesAreCheckedWhereMujocoOpensThem) {
   const fs::path shadow = here / here.relative_path() / "inner.xml";
   fs::create_directories(shadow.parent_path());
   ASSERT_EQ(::mkfifo(shadow.c_str(), 0644), 0);
-  std::string xml = defaultScene();
-  xml.replace(xml.find("<worldbody>"), 11,
-              "<include file=\"" + (here / "inner.xml").string() + "\"/><worldbody>");
-  Outcome o = run("simulate-and-verify",
-                  "--no-render --out inc_out --problem " + problemWithScene("abs_include", xml),
-                  "abs_include");
+  Outcome o = runOnScene(
+      "abs_include",
+      defaultSceneWith("<worldbody>",
+                       "<include file=\"" + (here / "inner.xml").string() + "\"/><worldbody>"));
   EXPECT_EQ(o.code, 2) << o.err;
   EXPECT_TRUE(says(o, shadow.string() + " is not a regular file")) << o.err;
   // A meshdir given after the mesh still moves it.
   ASSERT_EQ(::mkfifo("scenes_here/late/box.stl", 0644), 0);
-  xml = defaultScene();
-  xml.replace(xml.find("<worldbody>"), 11,
-              "<asset><mesh name=\"box\" file=\"box.stl\"/></asset><compiler meshdir=\"" +
-                  (here / "late").string() + "\"/><worldbody>");
-  o = run("simulate-and-verify",
-          "--no-render --out late_out --problem " + problemWithScene("late_meshdir", xml),
-          "late_meshdir");
+  o = runOnScene("late_meshdir",
+                 defaultSceneWith("<worldbody>",
+                                  "<asset><mesh name=\"box\" file=\"box.stl\"/></asset><compiler "
+                                  "meshdir=\"" +
+                                      (here / "late").string() + "\"/><worldbody>"));
   EXPECT_EQ(o.code, 2) << o.err;
   EXPECT_TRUE(says(o, "late/box.stl is not a regular file")) << o.err;
 }
@@ -212,12 +208,10 @@ TEST(HostileScenes, ObjFacesAreCountedAsMujocoReadsThem) {
     obj << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
     for (int i = 0; i < 60000; ++i) obj << (i % 2 ? "f\t1 2 3\n" : "  f 1 2 3\n");
   }
-  std::string xml = defaultScene();
-  xml.replace(xml.find("<worldbody>"), 11,
-              "<asset><mesh name=\"tabs\" file=\"tabs.obj\"/></asset><worldbody>");
-  const Outcome o =
-      run("simulate-and-verify",
-          "--no-render --out obj_out --problem " + problemWithScene("tabs", xml), "tabs");
+  const Outcome o = runOnScene(
+      "tabs",
+      defaultSceneWith("<worldbody>",
+                       "<asset><mesh name=\"tabs\" file=\"tabs.obj\"/></asset><worldbody>"));
   EXPECT_EQ(o.code, 2) << o.err;
   EXPECT_TRUE(says(o, "the scene's meshes have 60000 faces")) << o.err;
 }

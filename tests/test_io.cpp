@@ -327,14 +327,9 @@ TEST(AtomicFile, ADeviceAFifoOrALinkIsNeverReplaced) {
 TEST(RunFolder, AFolderInsideOneInUseIsRefused) {
   fs::remove_all("nest");
   RunFolder outer("nest/A", "--out");
-  try {
-    RunFolder inner("nest/A/sub", "--out");
-    ADD_FAILURE() << "a run was let in under a folder in use";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("lies inside " + fs::absolute("nest/A").string()),
-              std::string::npos)
-        << e.what();
-  }
+  const std::string inner = messageOf([] { RunFolder("nest/A/sub", "--out"); });
+  EXPECT_NE(inner.find("lies inside " + fs::absolute("nest/A").string()), std::string::npos)
+      << "a run under a folder in use: " << inner;
   EXPECT_THROW(RunFolder("nest/A/deeper/sub", "--out"), InputError);
   EXPECT_FALSE(fs::exists("nest/A"));
   std::ofstream(outer.staging() / "report.json") << "{}";
@@ -350,13 +345,9 @@ TEST(RunFolder, OnlyARunsOwnLockAndStagedFoldersAreRemoved) {
   fs::create_directories("beside/.oK.new.77.old");
   std::ofstream("beside/.oK.new.123/notes") << "mine";
   std::ofstream("beside/.oK.lock") << "my lock file";
-  try {
-    RunFolder refused("beside/oK", "--out");
-    ADD_FAILURE() << "a user's .oK.lock was taken as a lock";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(".oK.lock exists and is no run's lock"), std::string::npos)
-        << e.what();
-  }
+  const std::string refused = messageOf([] { RunFolder("beside/oK", "--out"); });
+  EXPECT_NE(refused.find(".oK.lock exists and is no run's lock"), std::string::npos)
+      << "a user's .oK.lock: " << refused;
   EXPECT_EQ(readFile("beside/.oK.lock"), "my lock file");
   fs::remove("beside/.oK.lock");
   // A run killed (SIGKILL) with PID 4242 left its lock and its staged folder.
