@@ -13,7 +13,7 @@
   <option timestep="0.0005" integrator="implicit" gravity="0 0 -9.81"/>
   <visual>
     <global offwidth="1280" offheight="960"/>
-    <map znear="0.002" zfar="50"/>
+    <map znear="0.002" zfar="50" shadowclip="0.35"/>
     <quality shadowsize="4096" offsamples="8"/>
   </visual>
     <default>
@@ -76,6 +76,10 @@
           material="cavity_wall" contype="0" conaffinity="0" group="1"/>
     <camera name="overview" pos="0.1 -0.28 0.2" xyaxes="0.9417 0.3363 0 -0.2030 0.5683 0.7974"
             fovy="50"/>
+    <!-- the endoscope's lens zoomed in on the needle, wherever it is: the key frames' and
+         videos' close-up (docs/INTERFACES.md, "Cameras"), never what the tracker sees. -->
+    <camera name="closeup" mode="targetbodycom" target="needle"
+            pos="0 -0.06884901214085283 0.03975" fovy="28"/>
     <body name="psm1_base" pos="0.075 0 0.12990381056766580" euler="0 0.52359877559829887 0" childclass="dvrk">
       <site name="psm1_rcm" size="0.002" rgba="1 0 0 1"/>
       <!-- the parallelogram and carriage stay outside the patient: visual only -->

@@ -23,14 +23,22 @@ void BM_RenderFrame(benchmark::State& state) {
   auto scene = SceneModel::load(defaultScenePath());
   SceneQuery query(scene);
   query.set(holding(scene));
+  const Edges edges = state.range(2) ? Edges::kSmoothed : Edges::kExact;
   OffscreenRenderer renderer(scene, static_cast<int>(state.range(0)),
-                             static_cast<int>(state.range(1)));
+                             static_cast<int>(state.range(1)), edges);
   for (auto _ : state)
     benchmark::DoNotOptimize(
         renderer.render(query.data(), "endoscope", "t 4.52 s   motion 2/5 handoff   PSM1 holds"));
-  state.SetLabel(std::to_string(state.range(0)) + "x" + std::to_string(state.range(1)));
+  state.SetLabel(std::to_string(state.range(0)) + "x" + std::to_string(state.range(1)) +
+                 (state.range(2) ? " smoothed" : " exact"));
 }
-BENCHMARK(BM_RenderFrame)->Args({640, 480})->Args({1280, 720})->Unit(benchmark::kMillisecond);
+// Exact is what the tracker's pictures cost; smoothed (MSAA) what key frames and videos cost.
+BENCHMARK(BM_RenderFrame)
+    ->Args({640, 480, 0})
+    ->Args({640, 480, 1})
+    ->Args({1280, 720, 0})
+    ->Args({1280, 720, 1})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_RenderAndEncodeFrame(benchmark::State& state) {
   if (!VideoEncoder::unavailable().empty()) {
@@ -41,7 +49,7 @@ void BM_RenderAndEncodeFrame(benchmark::State& state) {
   SceneQuery query(scene);
   query.set(holding(scene));
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
-  OffscreenRenderer renderer(scene, w, h);
+  OffscreenRenderer renderer(scene, w, h, Edges::kSmoothed);
   VideoEncoder encoder("/tmp/bench_render_" + std::to_string(w) + ".mp4", w, h, 30);
   for (auto _ : state) encoder.add(renderer.render(query.data(), "endoscope", "caption"));
   encoder.finish();

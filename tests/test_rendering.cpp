@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -36,7 +37,7 @@ TEST(OffscreenRenderer, WritesBothCamerasAsDecodablePngsOfTheAskedSize) {
   Stage stage;
   SceneQuery& query = stage.query;
   OffscreenRenderer& renderer = stage.renderer;
-  for (const char* camera : {"endoscope", "overview"}) {
+  for (const char* camera : kFrameCameras) {
     const std::string path = std::string("render_test_") + camera + ".png";
     writePng(path, renderer.render(query.data(), camera));
     const Image back = readPng(path);
@@ -64,6 +65,80 @@ TEST(OffscreenRenderer, NeedleIsVisibleInTheEndoscopeAndGoneWhenMovedAway) {
   };
   EXPECT_GT(needlePixels(Eigen::Vector3d(0, 0, 0.02)), 50);
   EXPECT_EQ(needlePixels(Eigen::Vector3d(0, 0.5, 0.5)), 0);  // behind the camera
+}
+
+// Needle pixels in a camera's segmentation, and their centroid in pixels.
+struct NeedleSeen {
+  int pixels = 0;
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+};
+NeedleSeen needleSeen(OffscreenRenderer& renderer, const SceneModel& scene, const mjData* d,
+                      const char* camera) {
+  NeedleSeen seen;
+  const std::vector<int> ids = renderer.renderGeomIds(d, camera);
+  for (int i = 0; i < static_cast<int>(ids.size()); ++i) {
+    if (ids[i] < 0 || !scene.isNeedleGeom(ids[i])) continue;
+    ++seen.pixels;
+    seen.centroid += Eigen::Vector2d(i % renderer.width(), i / renderer.width());
+  }
+  if (seen.pixels > 0) seen.centroid /= seen.pixels;
+  return seen;
+}
+
+// The close-up is the endoscope's lens zoomed in on the needle, wherever the needle is: fovy 28
+// against 60 draws it (tan 30 / tan 14)^2 = 5.4 times the area; 4 leaves room for the wire's
+// ends, which the close-up may cut at the workspace's edge. It looks at the needle's centre of
+// mass, which the arc's pixels surround: their centroid is near the middle of the picture.
+TEST(OffscreenRenderer, TheCloseUpFollowsTheNeedleAndDrawsItLarger) {
+  auto scene = SceneModel::load(defaultScenePath());
+  SceneQuery query(scene);
+  OffscreenRenderer renderer(scene, 320, 240);
+  for (const Eigen::Vector3d& where :
+       {Eigen::Vector3d(0, 0, 0.02), Eigen::Vector3d(0.015, 0.01, 0.0),
+        Eigen::Vector3d(-0.02, -0.01, 0.01)}) {
+    WorldSample c;
+    c.needle.translation() = where;
+    c.needle.linear() = Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, 0, 0)).toRotationMatrix();
+    query.set(c);
+    const NeedleSeen wide = needleSeen(renderer, *scene, query.data(), "endoscope");
+    const NeedleSeen close = needleSeen(renderer, *scene, query.data(), "closeup");
+    ASSERT_GT(wide.pixels, 0) << where.transpose();
+    EXPECT_GT(close.pixels, 4 * wide.pixels) << where.transpose();
+    EXPECT_LT((close.centroid - Eigen::Vector2d(160, 120)).norm(), 40.0) << where.transpose();
+  }
+}
+
+// Key frames are smoothed (MSAA): edges blend, the rest is as the exact picture draws it.
+// Smoothing that never happened changes no pixel; smoothing that blurred the picture would
+// change pixels away from the geoms' edges.
+TEST(OffscreenRenderer, SmoothedFramesDifferFromExactOnesOnlyAtEdges) {
+  Stage stage;
+  OffscreenRenderer smoothed(stage.scene, 320, 240, Edges::kSmoothed);
+  stage.renderer.setShadows(false);  // MSAA leaves shadow-map edges as they are
+  smoothed.setShadows(false);
+  const Image exact = stage.renderer.render(stage.query.data(), "endoscope");
+  const Image smooth = smoothed.render(stage.query.data(), "endoscope");
+  const std::vector<int> ids = stage.renderer.renderGeomIds(stage.query.data(), "endoscope");
+  auto onEdge = [&](int x, int y) {
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int u = std::clamp(x + dx, 0, 319), v = std::clamp(y + dy, 0, 239);
+        if (ids[v * 320 + u] != ids[y * 320 + x]) return true;
+      }
+    return false;
+  };
+  int blended = 0, inside = 0;
+  for (int y = 0; y < 240; ++y)
+    for (int x = 0; x < 320; ++x) {
+      int diff = 0;
+      for (int k = 0; k < 3; ++k)
+        diff = std::max(diff, std::abs(exact.pixel(x, y)[k] - smooth.pixel(x, y)[k]));
+      if (diff <= 8) continue;  // 8 of 255: below it, rounding and texture filtering
+      ++(onEdge(x, y) ? blended : inside);
+    }
+  EXPECT_GT(blended, 100) << inside;  // the outlines: about 150 pixels at this size
+  EXPECT_LT(inside, blended / 10) << blended;
+  EXPECT_THROW(smoothed.renderGeomIds(stage.query.data(), "endoscope"), std::logic_error);
 }
 
 }  // namespace

@@ -97,7 +97,9 @@ void addOptions(CLI::App& app, Options& o) {
       ->check(CLI::Range(1, 64));
   app.add_option("--video", o.video_path,
                  "also film the whole execution as an H.264 MP4 (30 fps, captioned; needs ffmpeg)");
-  app.add_option("--video-camera", o.video_camera, "camera of the video: endoscope or overview")
+  app.add_option("--video-camera", o.video_camera,
+                 "camera of the video: endoscope, closeup (the endoscope zoomed in on the needle) "
+                 "or overview")
       ->capture_default_str();
   app.add_option("--video-speed", o.video_speed, "playback speed of the video (2: twice real time)")
       ->capture_default_str()
@@ -229,9 +231,9 @@ class RunOutputs {
   RunOutputs(const Options& o, const Inputs& in)
       : o_(o), folder_(o.out, "--out"), world_(in.scene, GraspSet::paper()) {
     if (o.video && mj_name2id(in.scene->model(), mjOBJ_CAMERA, o.video_camera.c_str()) < 0)
-      throw InputError(
-          "--video-camera", "",
-          "the scene has no camera named \"" + o.video_camera + "\" (endoscope, overview)");
+      throw InputError("--video-camera", "",
+                       "the scene has no camera named \"" + o.video_camera +
+                           "\" (endoscope, closeup, overview)");
     if (o.video) video_target_ = placeVideo(o, folder_);
     if (!o.no_render) fs::create_directories(folder_.staging() / "frames");
     makeRenderers(in.scene);
@@ -263,17 +265,18 @@ void RunOutputs::makeRenderers(const std::shared_ptr<const SceneModel>& scene) {
   // any work.
   try {
     if (!o_.no_render || o_.video)
-      renderer_ = std::make_unique<OffscreenRenderer>(scene, o_.width, o_.height);
+      renderer_ = std::make_unique<OffscreenRenderer>(scene, o_.width, o_.height, Edges::kSmoothed);
     // The contact sheet's cells: half size, captioned at a size that reads there.
     if (!o_.no_render)
-      cell_renderer_ = std::make_unique<OffscreenRenderer>(scene, o_.width / 2, o_.height / 2);
+      cell_renderer_ =
+          std::make_unique<OffscreenRenderer>(scene, o_.width / 2, o_.height / 2, Edges::kSmoothed);
   } catch (const std::invalid_argument& e) {
     throw InputError("--size", "", e.what());
   }
 }
 
 void RunOutputs::frame(const std::string& label, const mjData* d) {
-  for (const char* cam : {"endoscope", "overview"}) {
+  for (const char* cam : kFrameCameras) {
     const std::string rel = "frames/" + label + "_" + cam + ".png";
     writePng(staged(rel), renderer_->render(d, cam));
     frames_.push_back(rel);
@@ -295,23 +298,10 @@ PipelineHooks RunOutputs::hooks() {
   return h;
 }
 
-// Where the plan's needle enters and leaves the tissue: each drive's entry and exit, once.
-std::vector<Eigen::Vector3d> stitchMarks(const Plan& plan) {
-  std::vector<Eigen::Vector3d> marks;
-  for (const Motion& m : plan.motions) {
-    if (m.type != Motion::Type::kDrive) continue;
-    for (const Eigen::Vector3d& p : {m.stitch.entry, m.stitch.exit})
-      if (std::none_of(marks.begin(), marks.end(),
-                       [&](const Eigen::Vector3d& q) { return (q - p).norm() < 1e-6; }))
-        marks.push_back(p);
-  }
-  return marks;
-}
-
 void RunOutputs::writePlan(const Plan& plan) {
   savePlan(staged("plan.json"), plan);
   for (OffscreenRenderer* r : {renderer_.get(), cell_renderer_.get()})
-    if (r) r->setMarks(stitchMarks(plan));
+    if (r) r->setMarks(tissueHoles(plan));
   files_.push_back("plan.json");
   std::cerr << "plan: " << plan.handoffs << " handoffs (Table I needs " << plan.handoffs_needed
             << "), " << plan.motions.size() << " motions, planned in " << plan.planning_time_s

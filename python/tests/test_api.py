@@ -230,3 +230,19 @@ def test_files_are_named_as_given_and_never_replaced_when_special(paper_plan, sc
     state = nr.State(arm=2, grasp=0, needle=([0.0, 0.0, 0.02], [0.7245, -0.5455, 0.4068, -0.1094]))
     with pytest.raises(nr.InputError, match="^render: size"):
         nr.render(scene, state, size=(100000, 10))
+
+
+def test_key_frames_are_the_tool_s_with_the_holes_marked(tmp_path):
+    """The key frames of all three cameras, named as the tool's files, the close-up among them;
+    a stitch's entry and exit are blue dots on the pad, as in the tool's frames."""
+    prob = nr.Problem.load(source("scenes", "problems", "stitch_example.json"))
+    rep = nr.run(prob, frames=True, size=(320, 240))
+    assert rep.verified, rep.failures
+    names = set(rep.frames)
+    assert {"000_start_endoscope", "000_start_overview", "000_start_closeup"} <= names
+    pre_drive = [n for n in names if n.endswith("_pre_drive_endoscope")]
+    assert len(pre_drive) == 1
+    im = rep.frames[pre_drive[0]].astype(int)
+    assert im.shape == (240, 320, 3)
+    blue = (im[..., 2] > 150) & (im[..., 2] > im[..., 0] + 80) & (im[..., 2] > im[..., 1] + 40)
+    assert blue.sum() >= 4  # two dots, each 1.2 mm across: a few pixels at this size

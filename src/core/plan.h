@@ -2,6 +2,7 @@
 // holder) and the motions between them, each with a dense, time-stamped trajectory of both arms.
 #pragma once
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <utility>
@@ -139,5 +140,19 @@ struct Plan {
   std::vector<HybridState> waypoints;
   std::vector<Motion> motions;
 };
+
+// Where the plan's needle enters and leaves the tissue: each drive's entry and exit, once, in
+// the order the plan makes them (the key frames' and videos' marks on the pad).
+inline std::vector<Eigen::Vector3d> tissueHoles(const Plan& plan) {
+  std::vector<Eigen::Vector3d> holes;
+  for (const Motion& m : plan.motions) {
+    if (m.type != Motion::Type::kDrive) continue;
+    for (const Eigen::Vector3d& p : {m.stitch.entry, m.stitch.exit})
+      if (std::none_of(holes.begin(), holes.end(),
+                       [&](const Eigen::Vector3d& q) { return (q - p).norm() < 1e-6; }))
+        holes.push_back(p);
+  }
+  return holes;
+}
 
 }  // namespace nr

@@ -49,7 +49,7 @@ PlannerConfig configWith(int threads) {
 }
 
 // What execution records and draws: the trace at `rate`, optionally a picture per trace
-// sample, and optionally the key frames of both cameras (named as the tool's files).
+// sample, and optionally the key frames of the frame cameras (named as the tool's files).
 struct Recording {
   double rate = 10;
   std::optional<Size> images;
@@ -60,9 +60,9 @@ struct Recording {
 
 // `call`: the Python function whose argument `field` gave the size, named in the error.
 std::unique_ptr<OffscreenRenderer> renderer(const Scene& scene, Size size, const char* call,
-                                            const char* field) {
+                                            const char* field, Edges edges) {
   try {
-    return std::make_unique<OffscreenRenderer>(scene.model, size.first, size.second);
+    return std::make_unique<OffscreenRenderer>(scene.model, size.first, size.second, edges);
   } catch (const std::invalid_argument& e) {
     throw InputError(call, field, e.what());
   }
@@ -79,8 +79,9 @@ template <class Body>
 std::shared_ptr<RunReport> recorded(const Scene& scene, const Recording& rec, const Body& body) {
   auto out = std::make_shared<RunReport>();
   std::unique_ptr<OffscreenRenderer> sampler, framer;
-  if (rec.images) sampler = renderer(scene, *rec.images, "execute", "images");
-  if (rec.frames) framer = renderer(scene, rec.size, "execute", "size");
+  // A learner's observations are what a camera measures; key frames are for people.
+  if (rec.images) sampler = renderer(scene, *rec.images, "execute", "images", Edges::kExact);
+  if (rec.frames) framer = renderer(scene, rec.size, "execute", "size", Edges::kSmoothed);
   for (const char* cam : camerasOf(rec.camera))
     out->trace_images.emplace_back(cam, std::vector<Image>{});
   TraceRecorder trace(rec.rate, [&](const mjData* d) {
@@ -89,11 +90,12 @@ std::shared_ptr<RunReport> recorded(const Scene& scene, const Recording& rec, co
   });
   PipelineHooks hooks;
   hooks.watchers.push_back(&trace);
-  if (framer)
+  if (framer) {
+    hooks.planned = [&](const Plan& plan) { framer->setMarks(tissueHoles(plan)); };
     hooks.frames = [&](const std::string& label, const mjData* d) {
-      for (const char* cam : {"endoscope", "overview"})
-        out->frames[label + "_" + cam] = framer->render(d, cam);
+      for (const char* cam : kFrameCameras) out->frames[label + "_" + cam] = framer->render(d, cam);
     };
+  }
   const PipelineRun run = body(hooks);
   out->report = run.report();
   out->verified = run.verified();
@@ -147,7 +149,7 @@ void checkCamera(const Scene& scene, const std::string& camera) {
     if (mj_name2id(scene.model->model(), mjOBJ_CAMERA, cam) < 0)
       throw InputError("execute", "camera",
                        "the scene has no camera named \"" + std::string(cam) +
-                           "\" (endoscope, overview, stereo)");
+                           "\" (endoscope, closeup, overview, stereo)");
 }
 
 Plan planProblem(const Problem& problem, std::optional<unsigned> seed,
@@ -210,7 +212,7 @@ Image renderState(const SceneArg& scene, const PyState& state, const std::string
   checkCamera(*scene, camera);
   pyb::gil_scoped_release release;
   const OwnedData d = posedData(*scene, state);
-  return renderer(*scene, size, "render", "size")->render(d.get(), camera);
+  return renderer(*scene, size, "render", "size", Edges::kExact)->render(d.get(), camera);
 }
 
 // Problem i as regrasp-bench draws trial i of the case (and --stitch, --suture theirs): the

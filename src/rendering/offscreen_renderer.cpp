@@ -8,8 +8,9 @@
 
 namespace nr {
 
-OffscreenRenderer::OffscreenRenderer(std::shared_ptr<const SceneModel> scene, int width, int height)
-    : scene_(std::move(scene)), width_(width), height_(height) {
+OffscreenRenderer::OffscreenRenderer(std::shared_ptr<const SceneModel> scene, int width, int height,
+                                     Edges edges)
+    : scene_(std::move(scene)), width_(width), height_(height), edges_(edges) {
   if (width <= 0 || height <= 0 || width > kMaxSide || height > kMaxSide)
     throw std::invalid_argument("the off-screen buffer holds 1x1 to " + std::to_string(kMaxSide) +
                                 "x" + std::to_string(kMaxSide) + " pixels, not " +
@@ -17,7 +18,7 @@ OffscreenRenderer::OffscreenRenderer(std::shared_ptr<const SceneModel> scene, in
   model_ = mj_copyModel(nullptr, scene_->model());
   model_->vis.global.offwidth = width;
   model_->vis.global.offheight = height;
-  model_->vis.quality.offsamples = 0;
+  if (edges == Edges::kExact) model_->vis.quality.offsamples = 0;
 
   gl_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 8, nullptr);
   if (!gl_) {
@@ -141,6 +142,8 @@ Image OffscreenRenderer::render(const mjData* d, const std::string& camera,
 }
 
 std::vector<int> OffscreenRenderer::renderGeomIds(const mjData* d, const std::string& camera) {
+  if (edges_ == Edges::kSmoothed)
+    throw std::logic_error("segmentation needs an exact renderer: smoothed edges blend geom ids");
   draw(d, camera, true);
   std::vector<int> ids(static_cast<size_t>(width_) * static_cast<size_t>(height_), -1);
   for (int y = 0; y < height_; ++y) {

@@ -1,7 +1,9 @@
 // Owns off-screen pictures of the world: an OSMesa GL context, MuJoCo's renderer on it, and
 // frames from a named camera as RGB images (with an optional caption line burnt in by
 // mjr_overlay), or as per-pixel geom ids (segmentation) for tests and checks that ask what is
-// visible. One renderer per thread: the GL context is current on its thread.
+// visible. Pictures for people are smoothed (the scene's multisampling); pictures a tracker
+// measures, and segmentation, are not: a smoothed edge pixel is a blend of two geoms' colours.
+// One renderer per thread: the GL context is current on its thread.
 #pragma once
 
 #include <GL/osmesa.h>
@@ -17,6 +19,14 @@
 
 namespace nr {
 
+// kExact: one sample a pixel, what measurements and segmentation need. kSmoothed: the scene's
+// `offsamples` (MSAA), for key frames and videos.
+enum class Edges { kExact, kSmoothed };
+
+// The cameras of every key frame (docs/INTERFACES.md): the endoscope, the room, and the
+// endoscope's lens zoomed in on the needle.
+inline constexpr const char* kFrameCameras[] = {"endoscope", "overview", "closeup"};
+
 class OffscreenRenderer {
  public:
   // Throws std::invalid_argument for a size the off-screen buffer cannot hold (zero, or past
@@ -24,7 +34,8 @@ class OffscreenRenderer {
   // MuJoCo, whose own failure would end the process), std::runtime_error when no GL context
   // can be made. kMaxSide keeps the buffers of a frame (GL's, MuJoCo's, the copies) to about
   // 200 MB.
-  OffscreenRenderer(std::shared_ptr<const SceneModel> scene, int width = 640, int height = 480);
+  OffscreenRenderer(std::shared_ptr<const SceneModel> scene, int width = 640, int height = 480,
+                    Edges edges = Edges::kExact);
   static constexpr int kMaxSide = 4096;
   ~OffscreenRenderer();
   OffscreenRenderer(const OffscreenRenderer&) = delete;
@@ -33,7 +44,8 @@ class OffscreenRenderer {
   // Throws std::invalid_argument for an unknown camera. A caption, when given, is one line of
   // text at the bottom left, on a dark band.
   Image render(const mjData* d, const std::string& camera, const std::string& caption = "");
-  // Model geom id under every pixel, -1 where nothing is; row-major, top row first.
+  // Model geom id under every pixel, -1 where nothing is; row-major, top row first. Throws
+  // std::logic_error on a smoothed renderer, whose edge pixels would name a blend.
   std::vector<int> renderGeomIds(const mjData* d, const std::string& camera);
 
   // Whether RGB frames draw shadows (the default: the key frames and videos do). Shadows cost
@@ -53,6 +65,7 @@ class OffscreenRenderer {
   mjModel* model_ = nullptr;  // a copy whose off-screen buffer fits the asked size
   mjData* frame_ = nullptr;   // the configuration being drawn
   int width_, height_;
+  Edges edges_;
   bool shadows_ = true;
   std::vector<Eigen::Vector3d> marks_;
   void addMarks();

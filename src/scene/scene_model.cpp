@@ -109,6 +109,7 @@ int SceneModel::indexNeedleAndCameras() {
     throw InputError(path_, "needle_free", "is not a free joint");
   needle_qpos_ = m->jnt_qposadr[free_joint];
   require(m, path_, mjOBJ_CAMERA, "overview", "camera");
+  require(m, path_, mjOBJ_CAMERA, "closeup", "camera");
   return require(m, path_, mjOBJ_CAMERA, "endoscope", "camera");
 }
 
