@@ -19,7 +19,10 @@
     <light directional="true" pos="0 0 1" dir="0 0 -1"/>
     <!-- BEGIN BODY -->
     <body name="needle" pos="0 0 0.02">
-      <freejoint name="needle_free"/>
+      <!-- a free joint with a little damping, which Euler steps implicitly: without it a
+           needle tumbling free gains energy every explicit step until it blows up
+           (docs/DESIGN.md, "The step") -->
+      <joint name="needle_free" type="free" damping="1e-7"/>
       <inertial pos="0 0.0076394372684109768 0" mass="0.001" diaginertia="1.4e-8 7.2e-8 8.5e-8"/>
       <geom name="needle_0" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="0.012 0 0 0.011769423364838766 0.0023410838641935391 0"/>
       <geom name="needle_1" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="0.011769423364838766 0.0023410838641935391 0 0.011086554390135442 0.0045922011883810778 0"/>

@@ -10,7 +10,8 @@
 -->
 <mujoco model="suture_pad">
   <compiler angle="radian" eulerseq="xyz" autolimits="true"/>
-  <option timestep="0.0005" integrator="implicit" gravity="0 0 -9.81"/>
+  <!-- 1 ms Euler steps (docs/DESIGN.md, "Execution"): what the servos and welds need -->
+  <option timestep="0.001" integrator="Euler" gravity="0 0 -9.81"/>
   <visual>
     <global offwidth="1280" offheight="960"/>
     <map znear="0.002" zfar="50" shadowclip="0.35"/>
@@ -235,7 +236,10 @@
              attenuation="1 0 0" castshadow="false"/>
     </body>
     <body name="needle" pos="0 0 0.02">
-      <freejoint name="needle_free"/>
+      <!-- a free joint with a little damping, which Euler steps implicitly: without it a
+           needle tumbling free gains energy every explicit step until it blows up
+           (docs/DESIGN.md, "The step") -->
+      <joint name="needle_free" type="free" damping="1e-7"/>
       <inertial pos="0 0.0076394372684109768 0" mass="0.001" diaginertia="1.4e-8 7.2e-8 8.5e-8"/>
       <geom name="needle_0" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="0.012 0 0 0.011769423364838766 0.0023410838641935391 0"/>
       <geom name="needle_1" type="capsule" size="0.0005" material="needle_steel" contype="1" conaffinity="1" fromto="0.011769423364838766 0.0023410838641935391 0 0.011086554390135442 0.0045922011883810778 0"/>
@@ -288,9 +292,9 @@
          executor writes the jaw-to-needle pose of the moment into relpose before switching
          one on, so it holds the grasp it has instead of snapping. -->
     <weld name="psm1_grasp" body1="psm1_wrist_yaw_link" body2="needle" active="false"
-          solref="0.001 1" solimp="0.99 0.999 0.0001"/>
+          solref="0.002 1" solimp="0.99 0.999 0.0001"/>
     <weld name="psm2_grasp" body1="psm2_wrist_yaw_link" body2="needle" active="false"
-          solref="0.001 1" solimp="0.99 0.999 0.0001"/>
+          solref="0.002 1" solimp="0.99 0.999 0.0001"/>
   </equality>
   <actuator>
     <!-- a PD servo per joint: position term plus a velocity term fed the planned velocity -->

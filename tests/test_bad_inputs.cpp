@@ -434,7 +434,7 @@ TEST(BadInputTable, HostileFilesAndScenesAreRefusedWithoutHanging) {
   }
   writeStl("bad_scenes/huge.stl", 60000);
   const fs::path no_step = sceneWith("no_step.xml", [](std::string& x) {
-    x.replace(x.find("timestep=\"0.0005\""), 17, "timestep=\"0\"");
+    x.replace(x.find("timestep=\"0.001\""), 16, "timestep=\"0\"");
   });
   const fs::path huge_mesh = sceneWith("huge_mesh.xml", [](std::string& x) {
     x.replace(x.find("<worldbody>"), 11,

@@ -149,16 +149,17 @@ TEST(HostilePhysics, AHugeGravityOrAGraspTurnedOverEndsTheRunWithANamedFailure) 
   EXPECT_TRUE(says(o, "the simulation diverged at t = ")) << o.err;
   const json report = json::parse(test::readFile("grav_out/report.json"));
   EXPECT_NE(report["failures"].dump().find("diverged"), std::string::npos);
-  // A grasp turned half a circle in the jaws: the weld tears the needle through the gripper.
+  // A grasp turned half a circle in the jaws: the weld drags the needle through the gripper.
+  // The physics holds, the run ends, and the verdict names what went wrong.
   const Outcome roll =
       run("simulate-and-verify", "--no-render --out roll_out --grasp-perturbation 3.14159", "roll");
   EXPECT_EQ(roll.code, 1) << roll.err;
-  EXPECT_TRUE(says(roll, "the simulation diverged at t = ")) << roll.err;
+  EXPECT_TRUE(says(roll, "NOT VERIFIED")) << roll.err;
+  EXPECT_TRUE(says(roll, "unexpected contact between needle and")) << roll.err;
 }
 
 TEST(HostilePhysics, ATimestepThatWouldTakeHoursIsRefused) {
-  const Outcome o =
-      runOnScene("step", defaultSceneWith("timestep=\"0.0005\"", "timestep=\"1e-7\""));
+  const Outcome o = runOnScene("step", defaultSceneWith("timestep=\"0.001\"", "timestep=\"1e-7\""));
   EXPECT_EQ(o.code, 2) << o.err;
   EXPECT_TRUE(says(o, "option.timestep: is 1e-07 s; it must be in [1e-05, 0.01] s")) << o.err;
 }

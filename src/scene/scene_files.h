@@ -16,7 +16,7 @@ namespace nr {
 inline constexpr long kMaxSceneMeshFaces = 50000;
 inline constexpr long kMaxSceneMeshVertices = 150000;
 // The physics step: past 10 ms the position servos and grasp welds of these instruments are no
-// longer stable; below 10 us (50 times finer than the shipped 0.5 ms) a run takes millions of
+// longer stable; below 10 us (100 times finer than the shipped 1 ms) a run takes millions of
 // steps and hours, and at 0 MuJoCo's time never advances.
 inline constexpr double kMinTimestep = 1e-5, kMaxTimestep = 0.01;
 

@@ -63,9 +63,11 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& path) {
   s->indexCarriedGeoms();
   s->makeCollisionParts();
   s->readFixedFrames(endoscope_camera);
-  s->makePlanningModels();
+  // The home check asks variant 0 alone; every variant depends on its answer. Copying a model
+  // is most of a scene's load time.
+  s->makePlanningModels(1);
   s->home_clear_ = s->homeIsClearOfStaticGeoms();
-  if (s->home_clear_) s->makePlanningModels();
+  s->makePlanningModels();
   return s;
 }
 
@@ -343,7 +345,7 @@ int armOfGroup(int group) {
 
 }  // namespace
 
-void SceneModel::makePlanningModels() {
+void SceneModel::makePlanningModels(unsigned variants) {
   far_geoms_.clear();
   for (int a = 1; a <= 2; ++a) {
     const int g =
@@ -353,7 +355,7 @@ void SceneModel::makePlanningModels() {
   for (auto* models : {&planning_models_, &clearance_models_})
     for (mjModel*& old : *models)
       if (old) mj_deleteModel(old), old = nullptr;
-  for (unsigned v = 0; v < kVariants; ++v) {
+  for (unsigned v = 0; v < variants; ++v) {
     makeVariant(v);
     indexAskedPairs(v);
   }

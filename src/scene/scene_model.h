@@ -197,7 +197,8 @@ class SceneModel {
   void indexCarriedGeoms();
   void makeCollisionParts();
   void readFixedFrames(int endoscope_camera);
-  void makePlanningModels();
+  // The first `variants` planning and clearance models (each two copies of the scene's model).
+  void makePlanningModels(unsigned variants = kVariants);
   void makeVariant(unsigned variant);
   void indexAskedPairs(unsigned variant);
   // The planning models' collision filter group of a geom, and whether a variant lets two
