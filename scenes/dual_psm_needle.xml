@@ -10,7 +10,7 @@
 -->
 <mujoco model="dual_psm_needle">
   <compiler angle="radian" eulerseq="xyz" autolimits="true"/>
-  <!-- 1 ms Euler steps (docs/DESIGN.md, "Execution"): what the servos and welds need -->
+  <!-- 1 ms Euler steps (docs/DESIGN.md, "The step"): what the servos and welds need -->
   <option timestep="0.001" integrator="Euler" gravity="0 0 -9.81"/>
   <visual>
     <global offwidth="1280" offheight="960"/>
