@@ -21,6 +21,7 @@
 #include "simulation/verifier.h"
 #include "tasks/goals.h"
 #include "tasks/stitch/drive_monitor.h"
+#include "tasks/suture/suture_bench.h"
 #include "tasks/suture/suture_check.h"
 #include "tasks/suture/suture_planner.h"
 #include "tasks/suture/suture_task.h"
@@ -199,6 +200,98 @@ TEST_F(SutureTest, ADriverAndAPullerOnTheSameArmAreRefused) {
         << m;
     EXPECT_NE(m.find("one arm cannot both drive and pull"), std::string::npos) << m;
   }
+}
+
+constexpr unsigned kDrawnWounds = 8;
+
+// The pairs of every holder checked whole, ranked, and every tip handoff between them tried in
+// rank order: what ThrowChooser must give, however it gets there.
+std::vector<ThrowPair> bestOfEveryHolder(const World& world, ThrowChooser& chooser,
+                                         const NeedleDrive& d, unsigned seed) {
+  const DriveChecker checker(world);
+  std::vector<DriveCandidate> drivers, pullers;
+  for (int a : kArmNumbers)
+    for (int g = 0; g < world.grasps.plannable(); ++g) {
+      if (DriveCandidate x = checker.check(d, HeldBy{a, g}); x.feasible) drivers.push_back(x);
+      if (DriveCandidate x = checker.checkPull(d, HeldBy{a, g}); x.feasible) pullers.push_back(x);
+    }
+  for (std::vector<DriveCandidate>* v : {&drivers, &pullers})
+    std::stable_sort(v->begin(), v->end(), [](const DriveCandidate& x, const DriveCandidate& y) {
+      if (x.margin != y.margin) return x.margin > y.margin;
+      return x.manipulability > y.manipulability;
+    });
+  std::vector<ThrowPair> all;
+  for (const DriveCandidate& dr : drivers)
+    for (const DriveCandidate& pu : pullers)
+      if (dr.held.arm != pu.held.arm) all.push_back(ThrowPair{dr, pu, {}});
+  std::stable_sort(all.begin(), all.end(), [](const ThrowPair& x, const ThrowPair& y) {
+    if (x.score() != y.score()) return x.score() > y.score();
+    return x.manipulability() > y.manipulability();
+  });
+  std::vector<ThrowPair> best;
+  for (ThrowPair& p : all) {
+    std::string why;
+    if (chooser.tipHandoff(d, p.driver.held, p.puller.held, seed, &p.route, &why))
+      best.push_back(p);
+    if (static_cast<int>(best.size()) == ThrowChooser::kRankedPairs) break;
+  }
+  return best;
+}
+
+TEST_F(SutureTest, TheChoiceIsTheBestOfEveryHolderCheckedWhole) {
+  // The chooser ranks by IK alone and asks the world only of the pairs its ranking reaches: on
+  // the example's throws and on the first throws of drawn wounds (some refused), the pairs it
+  // gives are those of every holder checked whole.
+  const unsigned seed = 7;  // of the tip handoffs' routes, the same for both
+  std::vector<ThrowGoal> throws = sutureOf(example()).throws;
+  for (unsigned w = 1; w <= kDrawnWounds; ++w)
+    throws.push_back(sutureOf(drawSuture(world(), w)).throws.front());
+  ThrowChooser chooser(world());
+  int number = 0, chosen = 0;
+  for (const ThrowGoal& t : throws) {
+    ++number;
+    ThrowChoice c;
+    try {
+      c = chooser.choose(t, number, seed, "suture.json");
+    } catch (const InfeasibleThrow&) {
+      continue;
+    }
+    ++chosen;
+    const std::vector<ThrowPair> want = bestOfEveryHolder(world(), chooser, *c.drive, seed);
+    ASSERT_EQ(c.ranking.size(), want.size()) << "throw " << number;
+    for (size_t i = 0; i < want.size(); ++i) {
+      EXPECT_EQ(c.ranking[i].driver.held, want[i].driver.held) << "throw " << number << ", " << i;
+      EXPECT_EQ(c.ranking[i].puller.held, want[i].puller.held) << "throw " << number << ", " << i;
+      EXPECT_EQ(c.ranking[i].score(), want[i].score()) << "throw " << number << ", " << i;
+    }
+  }
+  EXPECT_GE(chosen, 6);
+}
+
+TEST_F(SutureTest, AHolderTheProbeRulesOutCannotMakeItsMotion) {
+  const NeedleDrive& d = *onePlanning().choices.front().drive;
+  const DriveChecker checker(world());
+  int probed_out = 0, passed = 0;
+  for (const DriveChecker::Motion m : {DriveChecker::Motion::kDrive, DriveChecker::Motion::kPull}) {
+    const std::vector<Pose> poses = DriveChecker::poses(d, m);
+    for (int a : kArmNumbers)
+      for (int g = 0; g < world().grasps.plannable(); ++g) {
+        const HeldBy h{a, g};
+        const size_t at = checker.probe(d, h, m, poses);
+        std::vector<WorldSample> samples;
+        const DriveCandidate made = checker.made(d, h, m, poses, &samples);
+        if (at == DriveChecker::kProbePassed) {
+          ++passed;
+          continue;
+        }
+        ++probed_out;
+        EXPECT_FALSE(made.feasible) << holderName(h);
+        EXPECT_LE(made.reached, at) << holderName(h);
+      }
+  }
+  // Both answers occur (the premise).
+  EXPECT_GT(probed_out, 0);
+  EXPECT_GT(passed, 0);
 }
 
 // Moves the holder's tool tip `offset_m` along the circle's axis during [from, to]: the needle

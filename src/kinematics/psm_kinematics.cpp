@@ -1,5 +1,6 @@
 #include "kinematics/psm_kinematics.h"
 
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -33,11 +34,26 @@ Eigen::Matrix3d toolOffsetRotation() {
   return r;
 }
 
-// T = Rx(alpha) Tx(a) Rz(theta) Tz(d)
-Eigen::Isometry3d dhTransform(const DhRow& row, double q) {
+// cos and sin of each row's alpha, taken once: every transform of every IK, FK and Jacobian
+// needs them.
+struct AlphaTrig {
+  double c, s;
+};
+const AlphaTrig& alphaTrig(int j) {
+  static const auto table = [] {
+    std::array<AlphaTrig, 6> t;
+    for (int i = 0; i < 6; ++i) t[i] = {std::cos(kDh[i].alpha), std::sin(kDh[i].alpha)};
+    return t;
+  }();
+  return table[j];
+}
+
+// Row j's T = Rx(alpha) Tx(a) Rz(theta) Tz(d)
+Eigen::Isometry3d dhTransform(int j, double q) {
+  const DhRow& row = kDh[j];
   const double theta = row.prismatic ? row.offset : q + row.offset;
   const double d = row.prismatic ? q + row.d : row.d;
-  const double ca = std::cos(row.alpha), sa = std::sin(row.alpha);
+  const double ca = alphaTrig(j).c, sa = alphaTrig(j).s;
   const double ct = std::cos(theta), st = std::sin(theta);
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.linear() << ct, -st, 0, st * ca, ct * ca, -sa, st * sa, ct * sa, ca;
@@ -97,14 +113,14 @@ const Eigen::Isometry3d& tipInWrist() {
 // The tip from T_03 and the last three joints.
 Eigen::Isometry3d tipFrom(const Eigen::Isometry3d& t03, const Joints& q) {
   Eigen::Isometry3d t = t03;
-  for (int j = 3; j < 6; ++j) t = t * dhTransform(kDh[j], q[j]);
+  for (int j = 3; j < 6; ++j) t = t * dhTransform(j, q[j]);
   return t * tipInWrist();
 }
 }  // namespace
 
 Eigen::Isometry3d PsmKinematics::forward(const Joints& q) {
   Eigen::Isometry3d t03 = Eigen::Isometry3d::Identity();
-  for (int j = 0; j < 3; ++j) t03 = t03 * dhTransform(kDh[j], q[j]);
+  for (int j = 0; j < 3; ++j) t03 = t03 * dhTransform(j, q[j]);
   return tipFrom(t03, q);
 }
 
@@ -113,10 +129,11 @@ Jacobian PsmKinematics::jacobian(const Joints& q) {
   Eigen::Isometry3d frames[kDof];
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   for (int j = 0; j < kDof; ++j) {
-    t = t * dhTransform(kDh[j], q[j]);
+    t = t * dhTransform(j, q[j]);
     frames[j] = t;
   }
-  const Eigen::Vector3d tip = forward(q).translation();
+  // forward(q), from the frames already made (the same products in the same order).
+  const Eigen::Vector3d tip = (frames[kDof - 1] * tipInWrist()).translation();
   Jacobian jac = Jacobian::Zero();
   for (int j = 0; j < kDof; ++j) {
     const Eigen::Vector3d z = frames[j].linear().col(2);
@@ -148,7 +165,7 @@ IkResult PsmKinematics::inverse(const Eigen::Isometry3d& tip, const Joints& near
   q[2] = pw.norm() - kInsertionOffset - kToolLength;
 
   Eigen::Isometry3d t03 = Eigen::Isometry3d::Identity();
-  for (int j = 0; j < 3; ++j) t03 = t03 * dhTransform(kDh[j], q[j]);
+  for (int j = 0; j < 3; ++j) t03 = t03 * dhTransform(j, q[j]);
   const Eigen::Matrix3d m =
       t03.linear().transpose() * tip.linear() * toolOffsetRotation().transpose();
   const double s = std::hypot(m(0, 2), m(1, 2));

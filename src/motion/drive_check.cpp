@@ -69,91 +69,112 @@ double jointLimitMargin(const Joints& q) {
 double manipulability(const Joints& q, double length_unit) {
   Jacobian jac = PsmKinematics::jacobian(q);
   jac.topRows<3>() /= length_unit;
-  return std::sqrt(std::max(0.0, (jac * jac.transpose()).determinant()));
+  // The Jacobian is square (six joints): sqrt(det(J J^T)) = |det J|, one factorisation.
+  return std::abs(jac.determinant());
 }
 
 namespace {
 
-// A holder's motion along the drive's circle, judged: made (`f`, failing at sample
-// `failed_at`), then the world's one rule over its samples `s`, then its margins. `where(i)`
-// names sample i in a failure.
-DriveCandidate judgeHeld(const World& world, SceneQuery& query, DriveCandidate c, MotionFailure f,
-                         size_t failed_at, std::vector<WorldSample>& s,
-                         const std::function<std::string(size_t)>& where, double radius) {
-  const std::string who = holderName(c.held);
-  if (f != MotionFailure::kNone) {
-    c.reached = failed_at;
-    c.failure = who + " " + where(failed_at) + ": " +
-                (f == MotionFailure::kJointJump ? "its joints jump (an IK branch change)"
-                                                : "it cannot hold the needle there within its "
-                                                  "joint limits");
-    s.clear();
-    return c;
+// Names sample i of a holder's drive or pull in a failure.
+std::string sampleName(const NeedleDrive& d, DriveChecker::Motion m, size_t i) {
+  if (m == DriveChecker::Motion::kDrive) return "at drive angle " + rad(d.samplePsis()[i]);
+  size_t turns = 0;
+  const size_t n = d.pullPoses(&turns).size();
+  return (i < turns ? "turning the needle out, pull sample " : "lifting it, pull sample ") +
+         std::to_string(i + 1) + " of " + std::to_string(n);
+}
+
+// Why `held` may not make the motion at all: its jaws would reach the tissue ("" when they
+// would not).
+std::string graspRuleBroken(const World& world, const NeedleDrive& d, DriveChecker::Motion m,
+                            const HeldBy& held) {
+  const double arc = world.grasps[held.grasp].params.arc;
+  if (m == DriveChecker::Motion::kDrive) {
+    if (d.usable(arc)) return "";
+    return holderName(held) + ": its jaws would reach the tissue (grasp arc " + rad(arc) +
+           " + drive " + rad(d.psiEnd()) + " is not below pi - 0.15)";
   }
-  const MotionCheck m = checkMotion(world, query, s, true);
-  if (!m.ok) {
-    c.reached = m.step;
-    c.failure = who + " " + where(std::min(m.step, s.size() - 1)) + ": " + m.why.describe();
-    s.clear();
-    return c;
-  }
-  c.feasible = true;
-  c.reached = s.size();
-  c.margin = c.manipulability = std::numeric_limits<double>::infinity();
-  for (const WorldSample& x : s) {
-    c.margin = std::min(c.margin, jointLimitMargin(x.joints(c.held.arm)));
-    c.manipulability = std::min(c.manipulability, manipulability(x.joints(c.held.arm), radius));
-  }
-  return c;
+  if (d.usableTip(arc)) return "";
+  return holderName(held) + ": not a tip grasp, its jaws would reach the tissue (grasp arc " +
+         rad(arc) + " is not above pi - psi_out + 0.15 = " +
+         rad(NeedleDrive::kPi - d.psiOut() + NeedleDrive::kJawKeepOut) + ")";
 }
 
 }  // namespace
 
-DriveCandidate DriveChecker::check(const NeedleDrive& d, const HeldBy& held,
-                                   std::vector<WorldSample>* samples) const {
+std::vector<Pose> DriveChecker::poses(const NeedleDrive& d, Motion m) {
+  return m == Motion::kDrive ? MotionPrimitives::drivePoses(d) : d.pullPoses();
+}
+
+size_t DriveChecker::probe(const NeedleDrive& d, const HeldBy& held, Motion m,
+                           const std::vector<Pose>& poses) const {
+  if (!graspRuleBroken(world_, d, m, held).empty()) return 0;
+  for (size_t i = kProbeStride;; i += kProbeStride) {
+    i = std::min(i, poses.size() - 1);
+    if (!world_.holdingJoints(held.arm, poses[i], held.grasp).ok()) return i;
+    if (i == poses.size() - 1) return kProbePassed;
+  }
+}
+
+DriveCandidate DriveChecker::made(const NeedleDrive& d, const HeldBy& held, Motion m,
+                                  const std::vector<Pose>& poses,
+                                  std::vector<WorldSample>* samples) const {
   DriveCandidate c;
   c.held = held;
-  const double arc = world_.grasps[held.grasp].params.arc;
-  if (!d.usable(arc)) {
-    c.failure = holderName(held) + ": its jaws would reach the tissue (grasp arc " + rad(arc) +
-                " + drive " + rad(d.psiEnd()) + " is not below pi - 0.15)";
+  samples->clear();
+  c.failure = graspRuleBroken(world_, d, m, held);
+  if (!c.failure.empty()) return c;
+  size_t failed_at = 0;
+  const MotionFailure f = mp_.holdAlong(poses, held, &d, m == Motion::kPull, samples, &failed_at);
+  if (f != MotionFailure::kNone) {
+    c.reached = failed_at;
+    c.failure = holderName(held) + " " + sampleName(d, m, failed_at) + ": " +
+                (f == MotionFailure::kJointJump ? "its joints jump (an IK branch change)"
+                                                : "it cannot hold the needle there within its "
+                                                  "joint limits");
+    samples->clear();
     return c;
   }
-  const std::vector<double> psis = d.samplePsis();
+  c.feasible = true;
+  c.reached = samples->size();
+  c.margin = c.manipulability = std::numeric_limits<double>::infinity();
+  for (const WorldSample& x : *samples) {
+    c.margin = std::min(c.margin, jointLimitMargin(x.joints(held.arm)));
+    c.manipulability = std::min(c.manipulability, manipulability(x.joints(held.arm), d.radius()));
+  }
+  return c;
+}
+
+void DriveChecker::inWorld(const NeedleDrive& d, Motion m, DriveCandidate* c,
+                           std::vector<WorldSample>* samples) const {
+  if (!c->feasible) return;
+  const MotionCheck check = checkMotion(world_, *query_, *samples, true);
+  if (check.ok) return;
+  const size_t at = std::min(check.step, samples->size() - 1);
+  c->feasible = false;
+  c->margin = -std::numeric_limits<double>::infinity();
+  c->manipulability = 0;
+  c->reached = check.step;
+  c->failure = holderName(c->held) + " " + sampleName(d, m, at) + ": " + check.why.describe();
+  samples->clear();
+}
+
+DriveCandidate DriveChecker::check(const NeedleDrive& d, const HeldBy& held,
+                                   std::vector<WorldSample>* samples) const {
   std::vector<WorldSample> local;
   std::vector<WorldSample>& s = samples ? *samples : local;
-  s.clear();
-  size_t failed_at = 0;
-  const MotionFailure f = mp_.drive(d, held, &s, &failed_at);
-  return judgeHeld(
-      world_, *query_, c, f, failed_at, s,
-      [&](size_t i) { return "at drive angle " + rad(psis[i]); }, d.radius());
+  DriveCandidate c = made(d, held, Motion::kDrive, poses(d, Motion::kDrive), &s);
+  inWorld(d, Motion::kDrive, &c, &s);
+  return c;
 }
 
 DriveCandidate DriveChecker::checkPull(const NeedleDrive& d, const HeldBy& held,
                                        std::vector<WorldSample>* samples) const {
-  DriveCandidate c;
-  c.held = held;
-  const double arc = world_.grasps[held.grasp].params.arc;
-  if (!d.usableTip(arc)) {
-    c.failure = holderName(held) +
-                ": not a tip grasp, its jaws would reach the tissue (grasp arc " + rad(arc) +
-                " is not above pi - psi_out + 0.15 = " +
-                rad(NeedleDrive::kPi - d.psiOut() + NeedleDrive::kJawKeepOut) + ")";
-    return c;
-  }
-  size_t turns = 0;
-  const size_t n = d.pullPoses(&turns).size();
   std::vector<WorldSample> local;
   std::vector<WorldSample>& s = samples ? *samples : local;
-  s.clear();
-  size_t failed_at = 0;
-  const MotionFailure f = mp_.pull(d, held, &s, &failed_at);
-  auto where = [&](size_t i) {
-    return (i < turns ? "turning the needle out, pull sample " : "lifting it, pull sample ") +
-           std::to_string(i + 1) + " of " + std::to_string(n);
-  };
-  return judgeHeld(world_, *query_, c, f, failed_at, s, where, d.radius());
+  DriveCandidate c = made(d, held, Motion::kPull, poses(d, Motion::kPull), &s);
+  inWorld(d, Motion::kPull, &c, &s);
+  return c;
 }
 
 std::vector<DriveCandidate> DriveChecker::rank(const NeedleDrive& d, int arm, int grasp) const {

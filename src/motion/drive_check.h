@@ -47,6 +47,25 @@ class DriveChecker {
   // refused.
   DriveCandidate checkPull(const NeedleDrive& d, const HeldBy& held,
                            std::vector<WorldSample>* samples = nullptr) const;
+  // The two stages of check() and checkPull(), for choosing among many holders by the cheap one
+  // first, given the motion's needle poses made once (poses()). made(): the motion made (the
+  // grasp rule, closed-form IK at every sample, no branch jump) and its margins, `feasible`
+  // meaning only that; `*samples` receives its samples. inWorld(): then the world's one rule
+  // over those samples, which leaves `*c` feasible or not as check() would (the samples cleared
+  // when not).
+  enum class Motion { kDrive, kPull };
+  static std::vector<Pose> poses(const NeedleDrive& d, Motion m);
+  DriveCandidate made(const NeedleDrive& d, const HeldBy& held, Motion m,
+                      const std::vector<Pose>& poses, std::vector<WorldSample>* samples) const;
+  void inWorld(const NeedleDrive& d, Motion m, DriveCandidate* c,
+               std::vector<WorldSample>* samples) const;
+  // A probe before made(): the grasp rule, then IK at every kProbeStride-th pose and the last,
+  // for a fraction of made()'s cost. Where it fails, made() fails there or before (its
+  // `reached` is at most the index returned); kProbePassed says nothing.
+  static constexpr size_t kProbeStride = 8;
+  static constexpr size_t kProbePassed = static_cast<size_t>(-1);
+  size_t probe(const NeedleDrive& d, const HeldBy& held, Motion m,
+               const std::vector<Pose>& poses) const;
   // Every holder `arm` (0: both) and `grasp` (-1: any) allow: the feasible ones first, by
   // margin, then manipulability; then the others, furthest first.
   std::vector<DriveCandidate> rank(const NeedleDrive& d, int arm = 0, int grasp = -1) const;

@@ -82,11 +82,15 @@ MotionFailure MotionPrimitives::holdAlong(const std::vector<Pose>& poses, const 
   return MotionFailure::kNone;
 }
 
-MotionFailure MotionPrimitives::drive(const NeedleDrive& d, const HeldBy& holder,
-                                      std::vector<WorldSample>* out, size_t* failed_at) const {
+std::vector<Pose> MotionPrimitives::drivePoses(const NeedleDrive& d) {
   std::vector<Pose> poses;
   for (double psi : d.samplePsis()) poses.push_back(d.needleAt(psi));
-  return holdAlong(poses, holder, &d, false, out, failed_at);
+  return poses;
+}
+
+MotionFailure MotionPrimitives::drive(const NeedleDrive& d, const HeldBy& holder,
+                                      std::vector<WorldSample>* out, size_t* failed_at) const {
+  return holdAlong(drivePoses(d), holder, &d, false, out, failed_at);
 }
 
 MotionFailure MotionPrimitives::pull(const NeedleDrive& d, const HeldBy& holder,

@@ -77,6 +77,13 @@ class MotionPrimitives {
   // home; every sample is the drive's, lifting (world_sample.h). `*failed_at` as for drive().
   MotionFailure pull(const NeedleDrive& d, const HeldBy& holder, std::vector<WorldSample>* out,
                      size_t* failed_at = nullptr) const;
+  // drive() and pull() from their poses (drivePoses(d), d.pullPoses(); `lifting` for a pull),
+  // made once for many holders: the holder at the joints that hold the needle at each pose,
+  // continuing from the last.
+  static std::vector<Pose> drivePoses(const NeedleDrive& d);
+  MotionFailure holdAlong(const std::vector<Pose>& poses, const HeldBy& holder,
+                          const NeedleDrive* drive, bool lifting, std::vector<WorldSample>* out,
+                          size_t* failed_at) const;
   // The joints of `who` at its pre-grasp for holding the needle at `needle`.
   IkResult preGrasp(const HeldBy& who, const Pose& needle) const;
   // The straight joint-space line from a to b at the resolution (1 deg / 1 mm), both ends
@@ -105,10 +112,6 @@ class MotionPrimitives {
   MotionFailure handoffFrom(const Pose& needle, const HeldBy& giver, const HeldBy& receiver,
                             std::vector<WorldSample>* out, const HandoffRoute& route,
                             HandoffLayout* layout, const NeedleDrive* in_tissue) const;
-  // The holder at the joints that hold the needle at each pose, continuing from the last.
-  MotionFailure holdAlong(const std::vector<Pose>& poses, const HeldBy& holder,
-                          const NeedleDrive* drive, bool lifting, std::vector<WorldSample>* out,
-                          size_t* failed_at) const;
   bool cartesianPath(int arm, const Pose& a, const Pose& b, std::vector<Joints>* out) const;
   // One arm's way from home to its grasp (home, through the route's waypoints, to the
   // pre-grasp in joint space, then along the tool axis to the grasp), appended to `path`;

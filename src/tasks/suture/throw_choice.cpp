@@ -18,42 +18,90 @@ std::string radText(double r) {
   return s;
 }
 
-bool better(const ThrowPair& a, const ThrowPair& b) {
-  if (a.score() != b.score()) return a.score() > b.score();
-  return a.manipulability() > b.manipulability();
-}
-
 }  // namespace
 
 ThrowChooser::ThrowChooser(const World& world, MotionResolution res)
     : world_(world), mp_(world, res), drives_(world, res), query_(world.scene) {}
 
-std::vector<DriveCandidate> ThrowChooser::feasible(
-    int arm, int grasp, const std::function<DriveCandidate(const HeldBy&)>& judge,
-    std::string* why) const {
-  std::vector<DriveCandidate> ok;
-  DriveCandidate furthest;
-  bool any = false;
+ThrowChooser::Holders::Holders(const DriveChecker& checker, const NeedleDrive& d,
+                               DriveChecker::Motion m, int arm, int grasp)
+    : checker_(checker), d_(d), motion_(m), poses_(DriveChecker::poses(d, m)) {
+  const GraspSet& grasps = checker.primitives().world().grasps;
   for (int a : kArmNumbers) {
     if (arm != 0 && a != arm) continue;
     // Extra grasps only when asked for by index: a choice is among the grid's.
-    const int n = grasp >= 0 ? world_.grasps.size() : world_.grasps.plannable();
+    const int n = grasp >= 0 ? grasps.size() : grasps.plannable();
     for (int g = 0; g < n; ++g) {
       if (grasp >= 0 && g != grasp) continue;
-      DriveCandidate c = judge(HeldBy{a, g});
-      if (c.feasible) {
-        ok.push_back(std::move(c));
-      } else if (!any || c.reached > furthest.reached) {
-        furthest = std::move(c);
-        any = true;
-      }
+      const HeldBy h{a, g};
+      samples_.emplace_back();
+      // A holder the probe rules out is made (for its failure) only if a refusal asks why.
+      const size_t probed = checker.probe(d, h, m, poses_);
+      const bool probed_out = probed != DriveChecker::kProbePassed;
+      probed_out_.push_back(probed_out ? probed : kMade);
+      DriveCandidate c;
+      c.held = h;
+      judged_.push_back(probed_out ? c : checker.made(d, h, m, poses_, &samples_.back()));
     }
   }
+  in_world_.assign(judged_.size(), 0);
+}
+
+std::vector<int> ThrowChooser::Holders::rankedMade() const {
+  std::vector<int> out;
+  for (int i = 0; i < static_cast<int>(judged_.size()); ++i)
+    if (judged_[i].feasible && !in_world_[i]) out.push_back(i);
+  std::stable_sort(out.begin(), out.end(), [&](int x, int y) {
+    if (judged_[x].margin != judged_[y].margin) return judged_[x].margin > judged_[y].margin;
+    return judged_[x].manipulability > judged_[y].manipulability;
+  });
+  return out;
+}
+
+bool ThrowChooser::Holders::feasible(int i) {
+  if (!in_world_[i]) {
+    checker_.inWorld(d_, motion_, &judged_[i], &samples_[i]);
+    in_world_[i] = 1;
+    samples_[i] = {};  // judged: its samples are not needed again
+  }
+  return judged_[i].feasible;
+}
+
+std::vector<DriveCandidate> ThrowChooser::Holders::allFeasible(int arm, std::string* why) {
+  std::vector<DriveCandidate> ok;
+  const int n = static_cast<int>(judged_.size());
+  auto on = [&](int i) { return arm == 0 || judged_[i].held.arm == arm; };
+  for (int i = 0; i < n; ++i)
+    if (on(i) && feasible(i)) ok.push_back(judged_[i]);
   std::stable_sort(ok.begin(), ok.end(), [](const DriveCandidate& x, const DriveCandidate& y) {
     if (x.margin != y.margin) return x.margin > y.margin;
     return x.manipulability > y.manipulability;
   });
-  if (ok.empty()) *why = any ? furthest.failure : "no holder is allowed";
+  if (!ok.empty()) return ok;
+  // The one that got furthest (the first of them, in holder order): a holder the probe ruled
+  // out got no further than where it failed, so it is made only if that could beat the best.
+  std::vector<int> bounded;
+  size_t best = 0;
+  for (int i = 0; i < n; ++i) {
+    if (!on(i)) continue;
+    if (probed_out_[i] != kMade)
+      bounded.push_back(i);
+    else
+      best = std::max(best, judged_[i].reached);
+  }
+  std::stable_sort(bounded.begin(), bounded.end(),
+                   [&](int x, int y) { return probed_out_[x] > probed_out_[y]; });
+  for (int i : bounded) {
+    if (probed_out_[i] < best) break;
+    judged_[i] = checker_.made(d_, judged_[i].held, motion_, poses_, &samples_[i]);
+    probed_out_[i] = kMade;
+    best = std::max(best, judged_[i].reached);
+  }
+  const DriveCandidate* furthest = nullptr;
+  for (int i = 0; i < n; ++i)
+    if (on(i) && probed_out_[i] == kMade && (!furthest || judged_[i].reached > furthest->reached))
+      furthest = &judged_[i];
+  *why = furthest ? furthest->failure : "no holder is allowed";
   return ok;
 }
 
@@ -72,6 +120,7 @@ bool ThrowChooser::tipHandoff(const NeedleDrive& d, const HeldBy& driver, const 
     *route = answer.route;
     return true;
   }
+  if (!why) return false;
   // Why, from the straight handoff (the router says only that it found no way).
   const std::string who =
       "the tip handoff from " + holderName(driver) + " to " + holderName(puller);
@@ -108,49 +157,78 @@ bool ThrowChooser::tipHandoff(const NeedleDrive& d, const HeldBy& driver, const 
 
 ThrowChooser::Attempt ThrowChooser::pairs(const ThrowGoal& goal, const NeedleDrive& d,
                                           unsigned seed) {
-  // Pullers first: the pull fails most often, and a driver is wanted only on an arm that
-  // leaves the other one a puller.
+  // Every pair ranked by what IK alone gives (its margins), and the world asked only of the
+  // pairs the ranking reaches, the pull first (it fails most often), then the drive, then the
+  // tip handoff: the first kRankedPairs that pass are the best feasible pairs, as if every
+  // holder had been checked whole first.
+  Holders pullers(drives_, d, DriveChecker::Motion::kPull, goal.puller_arm, goal.puller_grasp);
+  const std::vector<int> pu = pullers.rankedMade();
+  // No driver is made before some puller keeps the rule: at a short psi_out none does.
+  if (std::none_of(pu.begin(), pu.end(), [&](int j) { return pullers.feasible(j); }))
+    return refusal(goal, pullers, nullptr, "");
+  // Drivers only where a puller could pair with them.
+  int driver_arm = goal.driver_arm;
+  const int puller_arm = pullers.candidate(pu.front()).held.arm;
+  if (driver_arm == 0 && std::all_of(pu.begin(), pu.end(), [&](int j) {
+        return pullers.candidate(j).held.arm == puller_arm;
+      }))
+    driver_arm = otherArm(puller_arm);
+  Holders drivers(drives_, d, DriveChecker::Motion::kDrive, driver_arm, goal.driver_grasp);
+  std::vector<std::pair<int, int>> order;  // (driver, puller)
+  for (int i : drivers.rankedMade())
+    for (int j : pu)
+      if (drivers.candidate(i).held.arm != pullers.candidate(j).held.arm) order.emplace_back(i, j);
+  auto pairOf = [&](const std::pair<int, int>& x) {
+    return ThrowPair{drivers.candidate(x.first), pullers.candidate(x.second), {}};
+  };
+  // ThrowPair's score, then manipulability, without copying the candidates.
+  auto rank = [&](const std::pair<int, int>& x) {
+    const DriveCandidate &dr = drivers.candidate(x.first), &pl = pullers.candidate(x.second);
+    return std::make_pair(std::min(dr.margin, pl.margin),
+                          std::min(dr.manipulability, pl.manipulability));
+  };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](const auto& x, const auto& y) { return rank(x) > rank(y); });
   Attempt a;
-  const std::vector<DriveCandidate> pullers = feasible(
-      goal.puller_arm, goal.puller_grasp, [&](const HeldBy& h) { return drives_.checkPull(d, h); },
-      &a.why);
-  if (pullers.empty()) return a;
+  std::string first_why;
+  for (const auto& x : order) {
+    if (!pullers.feasible(x.second) || !drivers.feasible(x.first)) continue;
+    ThrowPair p = pairOf(x);
+    std::string w;
+    if (tipHandoff(d, p.driver.held, p.puller.held, seed, &p.route,
+                   first_why.empty() ? &w : nullptr)) {
+      a.pairs.push_back(std::move(p));
+      if (static_cast<int>(a.pairs.size()) == kRankedPairs) return a;
+    } else if (first_why.empty()) {
+      first_why = w;
+    }
+  }
+  if (!a.pairs.empty()) return a;
+  return refusal(goal, pullers, &drivers, first_why);
+}
+
+ThrowChooser::Attempt ThrowChooser::refusal(const ThrowGoal& goal, Holders& pullers,
+                                            Holders* drivers,
+                                            const std::string& first_handoff_why) {
+  Attempt a;
+  const std::vector<DriveCandidate> feasible_pullers = pullers.allFeasible(0, &a.why);
+  if (feasible_pullers.empty()) return a;
   a.stage = Attempt::kPullers;
   int driver_arm = goal.driver_arm;
-  const bool one_arm = std::all_of(pullers.begin(), pullers.end(), [&](const DriveCandidate& c) {
-    return c.held.arm == pullers.front().held.arm;
-  });
-  if (one_arm) {
-    const int other = otherArm(pullers.front().held.arm);
+  const int puller_arm = feasible_pullers.front().held.arm;
+  if (std::all_of(feasible_pullers.begin(), feasible_pullers.end(),
+                  [&](const DriveCandidate& c) { return c.held.arm == puller_arm; })) {
+    const int other = otherArm(puller_arm);
     if (driver_arm != 0 && driver_arm != other) {
-      a.why = "every feasible puller is on PSM" + std::to_string(pullers.front().held.arm) +
+      a.why = "every feasible puller is on PSM" + std::to_string(puller_arm) +
               ", the driver's arm, and one arm cannot both drive and pull";
       return a;
     }
     driver_arm = other;
   }
-  const std::vector<DriveCandidate> drivers = feasible(
-      driver_arm, goal.driver_grasp, [&](const HeldBy& h) { return drives_.check(d, h); }, &a.why);
-  if (drivers.empty()) return a;
+  if (drivers->allFeasible(driver_arm, &a.why).empty()) return a;
   a.stage = Attempt::kDrivers;
-  std::vector<ThrowPair> candidates;
-  for (const DriveCandidate& dr : drivers)
-    for (const DriveCandidate& pu : pullers)
-      if (dr.held.arm != pu.held.arm) candidates.push_back(ThrowPair{dr, pu, {}});
-  std::stable_sort(candidates.begin(), candidates.end(), better);
-  // The tip handoff decides the rest, in rank order: the first kRankedPairs that pass are the
-  // best feasible pairs.
-  std::string first_why;
-  for (ThrowPair& p : candidates) {
-    std::string w;
-    if (tipHandoff(d, p.driver.held, p.puller.held, seed, &p.route, &w)) {
-      a.pairs.push_back(std::move(p));
-      if (static_cast<int>(a.pairs.size()) == kRankedPairs) break;
-    } else if (first_why.empty()) {
-      first_why = w;
-    }
-  }
-  if (a.pairs.empty()) a.why = first_why;
+  a.why = first_handoff_why;
   return a;
 }
 

@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -68,11 +67,41 @@ class ThrowChooser {
   ThrowChoice choose(const ThrowGoal& goal, int number, unsigned seed, const std::string& file);
   // Whether `puller` can take the tip from `driver` where the drive `d` ends (the needle in
   // the tissue): `*route` receives the free paths it takes, `*why` else why not.
+  // `why` may be null: saying why costs a second check.
   bool tipHandoff(const NeedleDrive& d, const HeldBy& driver, const HeldBy& puller, unsigned seed,
                   HandoffRoute* route, std::string* why);
   const DriveChecker& checker() const { return drives_; }
 
  private:
+  // One motion's holders at one psi_out (the pull's, or the drive's), every one the limits allow
+  // made first (closed-form IK at every sample, and the margins), each put to the world's one
+  // rule only when a ranking reaches it: most are never needed.
+  class Holders {
+   public:
+    Holders(const DriveChecker& checker, const NeedleDrive& d, DriveChecker::Motion m, int arm,
+            int grasp);
+    // The made ones, best first (margin, then manipulability; holder order on ties): the order
+    // of the feasible ones among them is theirs.
+    std::vector<int> rankedMade() const;
+    const DriveCandidate& candidate(int i) const { return judged_[i]; }
+    // Whether holder i keeps the one rule over its motion (asked once, then remembered).
+    bool feasible(int i);
+    // Every holder on `arm` (0: any) judged whole: the feasible ones, best first, or the best
+    // of the others' failure in `*why` (the one that got furthest).
+    std::vector<DriveCandidate> allFeasible(int arm, std::string* why);
+
+   private:
+    const DriveChecker& checker_;
+    const NeedleDrive& d_;
+    DriveChecker::Motion motion_;
+    std::vector<Pose> poses_;             // the motion's needle poses, one per sample
+    std::vector<DriveCandidate> judged_;  // in holder order
+    std::vector<std::vector<WorldSample>> samples_;
+    // Where DriveChecker::probe ruled judged_[i] out (it is not made), or kMade.
+    static constexpr size_t kMade = DriveChecker::kProbePassed;
+    std::vector<size_t> probed_out_;
+    std::vector<char> in_world_;  // judged_[i] has been put to the rule
+  };
   // What one psi_out admits: the feasible pairs, best first, at most kRankedPairs; or how far
   // the checks got (pullers, then drivers on the other arm, then the tip handoff) and why not.
   struct Attempt {
@@ -82,11 +111,10 @@ class ThrowChooser {
     std::string describe() const;
   };
   Attempt pairs(const ThrowGoal& goal, const NeedleDrive& d, unsigned seed);
-  // Every holder the limits allow, judged by `judge`; the feasible ones, best first, or the
-  // best of the others' failure in `*why`.
-  std::vector<DriveCandidate> feasible(int arm, int grasp,
-                                       const std::function<DriveCandidate(const HeldBy&)>& judge,
-                                       std::string* why) const;
+  // Why no pair was found (`first_handoff_why`: the first failed tip handoff's, if any;
+  // `drivers` null only when no puller keeps the rule).
+  static Attempt refusal(const ThrowGoal& goal, Holders& pullers, Holders* drivers,
+                         const std::string& first_handoff_why);
   const World& world_;
   MotionPrimitives mp_;
   DriveChecker drives_;
