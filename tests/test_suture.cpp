@@ -6,6 +6,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <set>
 
 #include "core/input_error.h"
 #include "execution_options.h"
@@ -266,6 +267,53 @@ TEST_F(SutureTest, TheChoiceIsTheBestOfEveryHolderCheckedWhole) {
     }
   }
   EXPECT_GE(chosen, 6);
+}
+
+TEST_F(SutureTest, AHolderBlamedForATipHandoffMakesNoTipHandoffThere) {
+  // The chooser skips every pair of a holder that a failed tip handoff blamed alone: sound only
+  // if no tip handoff of that holder at that psi_out can be made. Every pair of feasible
+  // drivers and pullers, at psi_outs where some tip handoffs pass and others fail, some of
+  // them with a holder that passes with another partner.
+  const DriveChecker checker(world());
+  ThrowChooser chooser(world());
+  int blamed = 0, made = 0, both = 0;
+  // Drawn wounds' first throws: blamed drivers (15), blamed pullers (3, 7), pre-grasps out of
+  // reach (3, 7), faults on a free path that a route may avoid (19, 29).
+  const std::pair<unsigned, double> cases[] = {{3, 1.0}, {7, 1.2}, {15, 1.0}, {19, 1.2}, {29, 1.1}};
+  for (const auto& [wound, psi_out] : cases) {
+    const NeedleDrive d(sutureOf(drawSuture(world(), wound)).throws.front().spec, kNeedleRadius,
+                        psi_out);
+    std::vector<HeldBy> drivers, pullers;
+    for (int a : kArmNumbers)
+      for (int g = 0; g < world().grasps.plannable(); ++g) {
+        if (checker.check(d, HeldBy{a, g}).feasible) drivers.push_back(HeldBy{a, g});
+        if (checker.checkPull(d, HeldBy{a, g}).feasible) pullers.push_back(HeldBy{a, g});
+      }
+    // (arm, grasp) of a driver or a puller
+    std::set<std::pair<int, int>> made_by, failed_by, blamed_ones;
+    for (const HeldBy& dr : drivers)
+      for (const HeldBy& pu : pullers) {
+        if (dr.arm == pu.arm) continue;
+        HandoffRoute route;
+        std::string why;
+        unsigned alone = 0;
+        const bool ok = chooser.tipHandoff(d, dr, pu, 1, &route, &why, &alone);
+        made += ok;
+        for (const HeldBy& h : {dr, pu}) (ok ? made_by : failed_by).insert({h.arm, h.grasp});
+        if (alone & ThrowChooser::kDriverAlone) blamed_ones.insert({dr.arm, dr.grasp});
+        if (alone & ThrowChooser::kPullerAlone) blamed_ones.insert({pu.arm, pu.grasp});
+      }
+    blamed += static_cast<int>(blamed_ones.size());
+    for (const auto& h : failed_by) both += static_cast<int>(made_by.count(h));
+    for (const auto& h : blamed_ones)
+      EXPECT_EQ(made_by.count(h), 0u) << "wound " << wound << ": PSM" << h.first << " grasp "
+                                      << h.second << " at " << psi_out << " rad";
+  }
+  // The premise: blames, tip handoffs made, and holders that fail with one partner and pass
+  // with another (blaming those would be wrong).
+  EXPECT_GT(blamed, 0);
+  EXPECT_GT(made, 0);
+  EXPECT_GT(both, 0);
 }
 
 TEST_F(SutureTest, AHolderTheProbeRulesOutCannotMakeItsMotion) {

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <stdexcept>
+#include <tuple>
 
 #include "core/input_error.h"
 #include "motion/motion_check.h"
@@ -21,7 +22,10 @@ std::string radText(double r) {
 }  // namespace
 
 ThrowChooser::ThrowChooser(const World& world, MotionResolution res)
-    : world_(world), mp_(world, res), drives_(world, res), query_(world.scene) {}
+    : world_(world), mp_(world, res), drives_(world, res), query_(world.scene) {
+  for (const CollisionPart& p : world.scene->collisionParts())
+    part_arm_[world.scene->bodyName(p.body)] = p.arm;
+}
 
 ThrowChooser::Holders::Holders(const DriveChecker& checker, const NeedleDrive& d,
                                DriveChecker::Motion m, int arm, int grasp)
@@ -67,6 +71,16 @@ bool ThrowChooser::Holders::feasible(int i) {
   return judged_[i].feasible;
 }
 
+bool ThrowChooser::Holders::anyFeasible(int arm, std::string* why) {
+  for (int i : rankedMade())
+    if ((arm == 0 || judged_[i].held.arm == arm) && feasible(i)) return true;
+  for (int i = 0; i < size(); ++i)  // those the walk already judged
+    if ((arm == 0 || judged_[i].held.arm == arm) && in_world_[i] && judged_[i].feasible)
+      return true;
+  allFeasible(arm, why);
+  return false;
+}
+
 std::vector<DriveCandidate> ThrowChooser::Holders::allFeasible(int arm, std::string* why) {
   std::vector<DriveCandidate> ok;
   const int n = static_cast<int>(judged_.size());
@@ -106,7 +120,8 @@ std::vector<DriveCandidate> ThrowChooser::Holders::allFeasible(int arm, std::str
 }
 
 bool ThrowChooser::tipHandoff(const NeedleDrive& d, const HeldBy& driver, const HeldBy& puller,
-                              unsigned seed, HandoffRoute* route, std::string* why) {
+                              unsigned seed, HandoffRoute* route, std::string* why,
+                              unsigned* alone) {
   const Pose at = d.needleAt(d.psiEnd());
   // The router checks a handoff in its canonical direction (the lower-numbered arm giving); the
   // samples and the routes are the same either way.
@@ -120,39 +135,70 @@ bool ThrowChooser::tipHandoff(const NeedleDrive& d, const HeldBy& driver, const 
     *route = answer.route;
     return true;
   }
-  if (!why) return false;
+  if (why || alone) explain(d, driver, puller, why ? why : &scratch_why_, alone);
+  return false;
+}
+
+void ThrowChooser::explain(const NeedleDrive& d, const HeldBy& driver, const HeldBy& puller,
+                           std::string* why, unsigned* alone) {
   // Why, from the straight handoff (the router says only that it found no way).
+  const Pose at = d.needleAt(d.psiEnd());
+  if (alone) *alone = 0;
   const std::string who =
       "the tip handoff from " + holderName(driver) + " to " + holderName(puller);
   std::vector<WorldSample> samples;
-  const MotionFailure f = mp_.handoff(at, driver, puller, &samples, {}, nullptr, &d);
+  HandoffLayout layout;
+  const MotionFailure f = mp_.handoff(at, driver, puller, &samples, {}, &layout, &d);
   if (f == MotionFailure::kIllegalHandoff) {
     *why = who + " is no handoff: the two hold on one arm or in one arc sector";
-    return false;
+    return;
   }
   if (f != MotionFailure::kNone) {
     // Both hold the needle there (each passed its own motion's check): what fails is a way in
-    // or out, 12 mm back along a tool's axis.
-    for (const auto& [h, role] :
-         {std::make_pair(puller, "the puller"), std::make_pair(driver, "the driver")}) {
+    // or out, 12 mm back along a tool's axis. A pre-grasp out of reach is its holder's alone.
+    for (const auto& [h, role, bit] : {std::make_tuple(puller, "the puller", kPullerAlone),
+                                       std::make_tuple(driver, "the driver", kDriverAlone)}) {
       const IkResult pre = mp_.preGrasp(h, at);
       if (!pre.ok()) {
         *why = who + " cannot be made: " + role + "'s pre-grasp, " +
                std::to_string(static_cast<int>(mp_.resolution().pregrasp_back_m * 1000)) +
                " mm back along its tool axis, is not reachable (" + describe(pre) + ")";
-        return false;
+        if (alone) *alone = bit;
+        return;
       }
     }
     *why = who +
            " cannot be made: a tool's straight way between the needle and its pre-grasp "
            "leaves its joint limits or jumps";
-    return false;
+    return;
   }
   const MotionCheck m = checkMotion(world_, query_, samples, true);
   *why = who + ": " +
          (m.ok ? std::string("its free path is blocked and no route around was found")
                : m.why.describe());
-  return false;
+  if (alone) *alone = aloneAtFault(m, layout, driver, puller);
+}
+
+unsigned ThrowChooser::aloneAtFault(const MotionCheck& m, const HandoffLayout& layout,
+                                    const HeldBy& driver, const HeldBy& puller) const {
+  // At a sample at the needle (no route changes those, and each instrument passes through the
+  // same joints there whoever the other is), a collision of one instrument with the static scene
+  // condemns every tip handoff it makes here. Inside a step the bound that failed counts the
+  // other instrument too: that proves nothing.
+  if (m.ok || m.inside || m.why.fault != Fault::kCollision || layout.freeArmAt(m.step) != 0)
+    return 0;
+  auto armOf = [&](const std::string& body) {
+    const auto it = part_arm_.find(body);
+    return it == part_arm_.end() ? -1 : it->second;
+  };
+  unsigned out = 0;
+  for (const ContactPair& c : m.why.contacts) {
+    const int a = armOf(c.body1), b = armOf(c.body2);
+    const int arm = a == 0 ? b : (b == 0 ? a : -1);
+    if (arm == driver.arm) out |= kDriverAlone;
+    if (arm == puller.arm) out |= kPullerAlone;
+  }
+  return out;
 }
 
 ThrowChooser::Attempt ThrowChooser::pairs(const ThrowGoal& goal, const NeedleDrive& d,
@@ -191,17 +237,23 @@ ThrowChooser::Attempt ThrowChooser::pairs(const ThrowGoal& goal, const NeedleDri
                    [&](const auto& x, const auto& y) { return rank(x) > rank(y); });
   Attempt a;
   std::string first_why;
-  for (const auto& x : order) {
-    if (!pullers.feasible(x.second) || !drivers.feasible(x.first)) continue;
-    ThrowPair p = pairOf(x);
+  // Holders whose tip handoffs here all fail, whoever the other is (aloneAtFault).
+  std::vector<char> driver_out(static_cast<size_t>(drivers.size()), 0),
+      puller_out(static_cast<size_t>(pullers.size()), 0);
+  for (const auto& [i, j] : order) {
+    if (driver_out[i] || puller_out[j]) continue;
+    if (!pullers.feasible(j) || !drivers.feasible(i)) continue;
+    ThrowPair p = pairOf({i, j});
     std::string w;
-    if (tipHandoff(d, p.driver.held, p.puller.held, seed, &p.route,
-                   first_why.empty() ? &w : nullptr)) {
+    unsigned alone = 0;
+    if (tipHandoff(d, p.driver.held, p.puller.held, seed, &p.route, &w, &alone)) {
       a.pairs.push_back(std::move(p));
       if (static_cast<int>(a.pairs.size()) == kRankedPairs) return a;
-    } else if (first_why.empty()) {
-      first_why = w;
+      continue;
     }
+    if (first_why.empty()) first_why = w;
+    driver_out[i] = (alone & kDriverAlone) != 0;
+    puller_out[j] = (alone & kPullerAlone) != 0;
   }
   if (!a.pairs.empty()) return a;
   return refusal(goal, pullers, &drivers, first_why);
@@ -226,7 +278,7 @@ ThrowChooser::Attempt ThrowChooser::refusal(const ThrowGoal& goal, Holders& pull
     }
     driver_arm = other;
   }
-  if (drivers->allFeasible(driver_arm, &a.why).empty()) return a;
+  if (!drivers->anyFeasible(driver_arm, &a.why)) return a;
   a.stage = Attempt::kDrivers;
   a.why = first_handoff_why;
   return a;

@@ -12,10 +12,12 @@
 #include <atomic>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "core/input_error.h"
 #include "motion/drive_check.h"
+#include "motion/motion_check.h"
 #include "motion/motion_primitives.h"
 #include "scene/scene_query.h"
 #include "tasks/suture/suture_goal.h"
@@ -67,9 +69,12 @@ class ThrowChooser {
   ThrowChoice choose(const ThrowGoal& goal, int number, unsigned seed, const std::string& file);
   // Whether `puller` can take the tip from `driver` where the drive `d` ends (the needle in
   // the tissue): `*route` receives the free paths it takes, `*why` else why not.
-  // `why` may be null: saying why costs a second check.
+  // `why` may be null: saying why costs a second check. `*alone` (when given) receives which of
+  // the two fail it whatever the other is (kDriverAlone, kPullerAlone bits; 0 when not known):
+  // a pre-grasp out of reach, or one instrument against the static scene at the needle.
+  static constexpr unsigned kDriverAlone = 1, kPullerAlone = 2;
   bool tipHandoff(const NeedleDrive& d, const HeldBy& driver, const HeldBy& puller, unsigned seed,
-                  HandoffRoute* route, std::string* why);
+                  HandoffRoute* route, std::string* why, unsigned* alone = nullptr);
   const DriveChecker& checker() const { return drives_; }
 
  private:
@@ -84,8 +89,12 @@ class ThrowChooser {
     // of the feasible ones among them is theirs.
     std::vector<int> rankedMade() const;
     const DriveCandidate& candidate(int i) const { return judged_[i]; }
+    int size() const { return static_cast<int>(judged_.size()); }
     // Whether holder i keeps the one rule over its motion (asked once, then remembered).
     bool feasible(int i);
+    // Whether some holder on `arm` (0: any) keeps the rule, judged in rank order until one does;
+    // when none does, allFeasible()'s `*why`.
+    bool anyFeasible(int arm, std::string* why);
     // Every holder on `arm` (0: any) judged whole: the feasible ones, best first, or the best
     // of the others' failure in `*why` (the one that got furthest).
     std::vector<DriveCandidate> allFeasible(int arm, std::string* why);
@@ -115,7 +124,14 @@ class ThrowChooser {
   // `drivers` null only when no puller keeps the rule).
   static Attempt refusal(const ThrowGoal& goal, Holders& pullers, Holders* drivers,
                          const std::string& first_handoff_why);
+  // A failed tip handoff explained from its straight samples (tipHandoff's `why`, `alone`).
+  void explain(const NeedleDrive& d, const HeldBy& driver, const HeldBy& puller, std::string* why,
+               unsigned* alone);
+  unsigned aloneAtFault(const MotionCheck& m, const HandoffLayout& layout, const HeldBy& driver,
+                        const HeldBy& puller) const;
   const World& world_;
+  std::unordered_map<std::string, int> part_arm_;  // collision body name -> CollisionPart::arm
+  std::string scratch_why_;
   MotionPrimitives mp_;
   DriveChecker drives_;
   SceneQuery query_;
