@@ -65,7 +65,13 @@ TEST(RegraspBench, SmallRunWritesWellFormedResultsLogFigureAndProblems) {
                           "max_s", "mean_tree_nodes", "mean_validity_checks", "executed_ok"})
       EXPECT_TRUE(c.contains(k)) << k;
     EXPECT_LE(c["successes"].get<int>(), 2);
+    // The cost model's overhead: the share of the mean beyond the queries' floor.
+    const double mean = c["mean_s"], floor = c["cost_floor_s"], share = c["overhead_share"];
+    EXPECT_GT(floor, 0);
+    EXPECT_NEAR(share, 1 - floor / mean, 1e-12);
   }
+  EXPECT_NE(test::readFile("bench_small/stdout.txt").find("% of it beyond the queries"),
+            std::string::npos);
   EXPECT_EQ(r["trials"].size(), 8u);
   const std::string svg = test::readFile("bench_small/r.svg");
   EXPECT_NE(svg.find("<svg"), std::string::npos);

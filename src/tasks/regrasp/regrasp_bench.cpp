@@ -187,10 +187,12 @@ void RegraspBench::finish(std::vector<Record> records, double total_s) {
       with_distances += static_cast<double>(r.distance_queries);
     }
   distance_share_ = all > 0 ? with_distances / all : 0;
-  for (CaseStats& c : stats_)
+  for (CaseStats& c : stats_) {
     c.cost_floor_s = ((c.mean_scene_queries - c.mean_distance_queries) * cost_.clearance_query_us +
                       c.mean_distance_queries * cost_.distance_query_us) *
                      1e-6;
+    c.overhead_share = c.mean_s > 0 ? 1 - c.cost_floor_s / c.mean_s : 0;
+  }
 }
 
 void RegraspBench::printCostModel(std::ostream& out) const {
@@ -203,7 +205,8 @@ void RegraspBench::printCostModel(std::ostream& out) const {
     out << "  " << c.config << ", " << c.handoffs << " handoffs: " << c.mean_scene_queries
         << " queries/solve (" << c.mean_distance_queries
         << " with distances) = " << c.cost_floor_s * 1e3 << " ms floor; measured mean "
-        << c.mean_s * 1e3 << " ms\n";
+        << c.mean_s * 1e3 << " ms, " << std::setprecision(0) << 100 * c.overhead_share
+        << std::setprecision(2) << "% of it beyond the queries\n";
 }
 
 void RegraspBench::printRun(std::ostream& out) const {

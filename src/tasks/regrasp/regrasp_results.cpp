@@ -61,7 +61,7 @@ const FieldTable<CaseStats>& CaseStats::fields() {
           .add("mean_validity_checks", &C::mean_validity_checks)
           .add("mean_scene_queries", &C::mean_scene_queries)
           .add("mean_distance_queries", &C::mean_distance_queries)
-          .add("cost_floor_s", &C::cost_floor_s)
+          .add({{"cost_floor_s", &C::cost_floor_s}, {"overhead_share", &C::overhead_share}})
           .add("extra_handoff_plans", &C::extra_handoff_plans)
           .add("extra_infeasible", &C::extra_infeasible)
           .add("extra_no_direct_motion", &C::extra_no_motion)

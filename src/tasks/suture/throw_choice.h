@@ -5,7 +5,9 @@
 // path planned where the straight one is blocked) and the puller's whole pull keep the world's
 // one rule, with no IK branch jump. Its score is the lesser of the drive margin and the pull
 // margin (the least normalised joint-limit margin over each motion, as for a stitch), ties
-// broken by manipulability. The choice is exhaustive: a throw no pair can make is refused.
+// broken by manipulability. The choice is exhaustive: a throw no pair can make is refused. It
+// is also lazy: holders are ranked on what IK alone gives, and the scene is asked only of the
+// pairs that ranking reaches (docs/DESIGN.md, "The choice, and what it leaves unasked").
 #pragma once
 
 #include <algorithm>
