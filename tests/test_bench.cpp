@@ -65,10 +65,15 @@ TEST(RegraspBench, SmallRunWritesWellFormedResultsLogFigureAndProblems) {
                           "max_s", "mean_tree_nodes", "mean_validity_checks", "executed_ok"})
       EXPECT_TRUE(c.contains(k)) << k;
     EXPECT_LE(c["successes"].get<int>(), 2);
-    // The cost model's overhead: the share of the mean beyond the queries' floor.
-    const double mean = c["mean_s"], floor = c["cost_floor_s"], share = c["overhead_share"];
-    EXPECT_GT(floor, 0);
-    EXPECT_NEAR(share, 1 - floor / mean, 1e-12);
+    // The cost model's overhead: the share of the mean beyond the queries' floor, given only
+    // when every trial was solved.
+    EXPECT_GT(c["cost_floor_s"].get<double>(), 0);
+    if (c["successes"] == c["trials"]) {
+      const double mean = c["mean_s"], floor = c["cost_floor_s"];
+      EXPECT_NEAR(c["overhead_share"].get<double>(), 1 - floor / mean, 1e-12);
+    } else {
+      EXPECT_TRUE(c["overhead_share"].is_null());
+    }
   }
   EXPECT_NE(test::readFile("bench_small/stdout.txt").find("% of it beyond the queries"),
             std::string::npos);

@@ -276,7 +276,7 @@ TEST_F(SutureTest, AHolderBlamedForATipHandoffMakesNoTipHandoffThere) {
   // them with a holder that passes with another partner.
   const DriveChecker checker(world());
   ThrowChooser chooser(world());
-  int blamed = 0, made = 0, both = 0;
+  int blamed = 0, made = 0, both = 0, collision_blames = 0;
   // Drawn wounds' first throws: blamed drivers (15), blamed pullers (3, 7), pre-grasps out of
   // reach (3, 7), faults on a free path that a route may avoid (19, 29).
   const std::pair<unsigned, double> cases[] = {{3, 1.0}, {7, 1.2}, {15, 1.0}, {19, 1.2}, {29, 1.1}};
@@ -302,6 +302,9 @@ TEST_F(SutureTest, AHolderBlamedForATipHandoffMakesNoTipHandoffThere) {
         for (const HeldBy& h : {dr, pu}) (ok ? made_by : failed_by).insert({h.arm, h.grasp});
         if (alone & ThrowChooser::kDriverAlone) blamed_ones.insert({dr.arm, dr.grasp});
         if (alone & ThrowChooser::kPullerAlone) blamed_ones.insert({pu.arm, pu.grasp});
+        // A blame from a collision with the pad, not from a pre-grasp out of reach.
+        collision_blames += alone != 0 && why.find("tissue_pad") != std::string::npos &&
+                            why.find("pre-grasp") == std::string::npos;
       }
     blamed += static_cast<int>(blamed_ones.size());
     for (const auto& h : failed_by) both += static_cast<int>(made_by.count(h));
@@ -312,6 +315,7 @@ TEST_F(SutureTest, AHolderBlamedForATipHandoffMakesNoTipHandoffThere) {
   // The premise: blames, tip handoffs made, and holders that fail with one partner and pass
   // with another (blaming those would be wrong).
   EXPECT_GT(blamed, 0);
+  EXPECT_GT(collision_blames, 0);
   EXPECT_GT(made, 0);
   EXPECT_GT(both, 0);
 }

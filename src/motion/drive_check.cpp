@@ -109,6 +109,7 @@ std::vector<Pose> DriveChecker::poses(const NeedleDrive& d, Motion m) {
 size_t DriveChecker::probe(const NeedleDrive& d, const HeldBy& held, Motion m,
                            const std::vector<Pose>& poses) const {
   if (!graspRuleBroken(world_, d, m, held).empty()) return 0;
+  if (poses.empty()) return kProbePassed;  // nothing to probe: made() says
   for (size_t i = kProbeStride;; i += kProbeStride) {
     i = std::min(i, poses.size() - 1);
     if (!world_.holdingJoints(held.arm, poses[i], held.grasp).ok()) return i;

@@ -1,5 +1,6 @@
 #include "tasks/regrasp/regrasp_bench.h"
 
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <iomanip>
@@ -191,7 +192,10 @@ void RegraspBench::finish(std::vector<Record> records, double total_s) {
     c.cost_floor_s = ((c.mean_scene_queries - c.mean_distance_queries) * cost_.clearance_query_us +
                       c.mean_distance_queries * cost_.distance_query_us) *
                      1e-6;
-    c.overhead_share = c.mean_s > 0 ? 1 - c.cost_floor_s / c.mean_s : 0;
+    // The floor counts every trial's queries and the mean times only the solved ones: the
+    // share is theirs only when every trial was solved.
+    c.overhead_share =
+        c.successes == c.trials && c.mean_s > 0 ? 1 - c.cost_floor_s / c.mean_s : std::nan("");
   }
 }
 
@@ -201,12 +205,16 @@ void RegraspBench::printCostModel(std::ostream& out) const {
       << " us, with distances " << cost_.distance_query_us << " us, " << std::setprecision(0)
       << 100 * distance_share_ << std::setprecision(2) << "% of them); a full-model query "
       << cost_.full_query_us << " us\n";
-  for (const CaseStats& c : stats_)
+  for (const CaseStats& c : stats_) {
     out << "  " << c.config << ", " << c.handoffs << " handoffs: " << c.mean_scene_queries
         << " queries/solve (" << c.mean_distance_queries
         << " with distances) = " << c.cost_floor_s * 1e3 << " ms floor; measured mean "
-        << c.mean_s * 1e3 << " ms, " << std::setprecision(0) << 100 * c.overhead_share
-        << std::setprecision(2) << "% of it beyond the queries\n";
+        << c.mean_s * 1e3 << " ms";
+    if (std::isfinite(c.overhead_share))
+      out << ", " << std::setprecision(0) << 100 * c.overhead_share << std::setprecision(2)
+          << "% of it beyond the queries";
+    out << "\n";
+  }
 }
 
 void RegraspBench::printRun(std::ostream& out) const {

@@ -45,7 +45,8 @@ struct CaseStats {
   double mean_distance_queries = 0;  // of the scene queries, those with distances
   double cost_floor_s = 0;           // the scene queries' cost at the run's measured cost model
   // The share of the mean solve beyond that floor (1 - cost_floor_s / mean_s): what the planner
-  // spends outside the scene's queries (making and bounding motions, trees, routing).
+  // spends outside the scene's queries (making and bounding motions, trees, routing). NaN
+  // unless every trial was solved (the floor counts them all, the mean only the solved).
   double overhead_share = 0;
   int executed_ok = 0, executed = 0;
   // Under a grasp-error model: misses, replans and drops summed over the trials, and the

@@ -80,9 +80,9 @@ class ThrowChooser {
   const DriveChecker& checker() const { return drives_; }
 
  private:
-  // One motion's holders at one psi_out (the pull's, or the drive's), every one the limits allow
-  // made first (closed-form IK at every sample, and the margins), each put to the world's one
-  // rule only when a ranking reaches it: most are never needed.
+  // One motion's holders at one psi_out (the pull's, or the drive's): every one the limits allow
+  // probed, the survivors made (closed-form IK at every sample, and the margins), each put to
+  // the world's one rule only when asked: most never are.
   class Holders {
    public:
     Holders(const DriveChecker& checker, const NeedleDrive& d, DriveChecker::Motion m, int arm,
