@@ -191,10 +191,7 @@ std::vector<DriveCandidate> DriveChecker::rank(const NeedleDrive& d, int arm, in
   }
   std::stable_sort(out.begin(), out.end(), [](const DriveCandidate& x, const DriveCandidate& y) {
     if (x.feasible != y.feasible) return x.feasible;
-    if (x.feasible) {
-      if (x.margin != y.margin) return x.margin > y.margin;
-      return x.manipulability > y.manipulability;
-    }
+    if (x.feasible) return ranksAbove(x, y);
     return x.reached > y.reached;
   });
   return out;

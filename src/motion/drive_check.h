@@ -33,6 +33,12 @@ struct DriveCandidate {
   std::string failure;  // the first failure, in words; "" when feasible
 };
 
+// The ranking of feasible holders: the larger margin first, ties by the larger manipulability.
+inline bool ranksAbove(const DriveCandidate& x, const DriveCandidate& y) {
+  if (x.margin != y.margin) return x.margin > y.margin;
+  return x.manipulability > y.manipulability;
+}
+
 class DriveChecker {
  public:
   // `res`: the resolution the drive is then made at (the planner's), so that what is checked

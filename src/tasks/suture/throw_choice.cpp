@@ -55,10 +55,8 @@ std::vector<int> ThrowChooser::Holders::rankedMade() const {
   std::vector<int> out;
   for (int i = 0; i < static_cast<int>(judged_.size()); ++i)
     if (judged_[i].feasible && !in_world_[i]) out.push_back(i);
-  std::stable_sort(out.begin(), out.end(), [&](int x, int y) {
-    if (judged_[x].margin != judged_[y].margin) return judged_[x].margin > judged_[y].margin;
-    return judged_[x].manipulability > judged_[y].manipulability;
-  });
+  std::stable_sort(out.begin(), out.end(),
+                   [&](int x, int y) { return ranksAbove(judged_[x], judged_[y]); });
   return out;
 }
 
@@ -87,10 +85,7 @@ std::vector<DriveCandidate> ThrowChooser::Holders::allFeasible(int arm, std::str
   auto on = [&](int i) { return arm == 0 || judged_[i].held.arm == arm; };
   for (int i = 0; i < n; ++i)
     if (on(i) && feasible(i)) ok.push_back(judged_[i]);
-  std::stable_sort(ok.begin(), ok.end(), [](const DriveCandidate& x, const DriveCandidate& y) {
-    if (x.margin != y.margin) return x.margin > y.margin;
-    return x.manipulability > y.manipulability;
-  });
+  std::stable_sort(ok.begin(), ok.end(), ranksAbove);
   if (!ok.empty()) return ok;
   // The one that got furthest (the first of them, in holder order): a holder the probe ruled
   // out got no further than where it failed, so it is made only if that could beat the best.
@@ -135,7 +130,8 @@ bool ThrowChooser::tipHandoff(const NeedleDrive& d, const HeldBy& driver, const 
     *route = answer.route;
     return true;
   }
-  if (why || alone) explain(d, driver, puller, why ? why : &scratch_why_, alone);
+  std::string unasked;
+  if (why || alone) explain(d, driver, puller, why ? why : &unasked, alone);
   return false;
 }
 

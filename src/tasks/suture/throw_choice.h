@@ -133,7 +133,6 @@ class ThrowChooser {
                         const HeldBy& puller) const;
   const World& world_;
   std::unordered_map<std::string, int> part_arm_;  // collision body name -> CollisionPart::arm
-  std::string scratch_why_;
   MotionPrimitives mp_;
   DriveChecker drives_;
   SceneQuery query_;
