@@ -295,6 +295,10 @@
           solref="0.002 1" solimp="0.99 0.999 0.0001"/>
     <weld name="psm2_grasp" body1="psm2_wrist_yaw_link" body2="needle" active="false"
           solref="0.002 1" solimp="0.99 0.999 0.0001"/>
+    <!-- The tissue holds a needle in it that no arm holds (a re-grip): switched on where the
+         needle is when the last jaws let go, off when jaws take it again. -->
+    <weld name="tissue_hold" body1="tissue_pad" body2="needle" active="false"
+          solref="0.002 1" solimp="0.99 0.999 0.0001"/>
   </equality>
   <actuator>
     <!-- a PD servo per joint: position term plus a velocity term fed the planned velocity -->

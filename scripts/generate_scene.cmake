@@ -81,11 +81,19 @@ foreach(i RANGE 0 ${last} 2)
       DEFAULTS "${plain_defaults}")
     set(PAD_ASSETS "\n  <asset>\n${pad_assets}\n  </asset>")
     set(TISSUE_PAD "\n${pad_body}")
+    # A needle in the tissue that no arm holds (a re-grip) is held by the pad (docs/DESIGN.md,
+    # "Regrasps in the tissue"): a weld switched like the grasps.
+    set(TISSUE_HOLD "
+    <!-- The tissue holds a needle in it that no arm holds (a re-grip): switched on where the
+         needle is when the last jaws let go, off when jaws take it again. -->
+    <weld name=\"tissue_hold\" body1=\"tissue_pad\" body2=\"needle\" active=\"false\"
+          solref=\"0.002 1\" solimp=\"0.99 0.999 0.0001\"/>")
   elseif(variant STREQUAL "default")
     set(MODEL "dual_psm_needle")
     set(DEFAULTS "${plain_defaults}")
     set(PAD_ASSETS "")
     set(TISSUE_PAD "")
+    set(TISSUE_HOLD "")
   else()
     message(FATAL_ERROR "VARIANT must be default or pad, not ${variant}")
   endif()

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -52,6 +54,8 @@ struct ArmsState {
 struct TrajectorySample : ArmsState {
   double t = 0;                   // seconds from the start of the plan
   bool needle_in_tissue = false;  // a drive sample with part of the needle below the surface
+  // Where the needle is while no arm holds it: a re-grip's, the tissue holding it (holder 0).
+  std::optional<Pose> needle;
 };
 
 // A hybrid state of the paper's state space: where the needle is and who holds it how.
@@ -73,17 +77,24 @@ inline constexpr int kMaxThrows = 8;
 struct Motion {
   // A running suture's throw adds a tip handoff (the other arm takes the tip that came out, the
   // needle still in the tissue) and a pull (it turns the needle on out of the tissue and lifts
-  // it) after the drive.
-  enum class Type { kTransfer, kHandoff, kDrive, kTipHandoff, kPull };
+  // it) after the drive. A throw's pull may come in parts with a re-grip between them: one arm
+  // lets go of the needle, which the tissue holds, and takes it again at another grasp.
+  enum class Type { kTransfer, kHandoff, kDrive, kTipHandoff, kPull, kRegrip };
   Type type = Type::kTransfer;
-  int from = 0, to = 1;    // waypoint indices
-  HeldBy held;             // transfer, drive, pull: the holder; tip handoff: the receiver
-  HeldBy giver, receiver;  // handoff, tip handoff
+  int from = 0, to = 1;  // waypoint indices
+  HeldBy held;           // transfer, drive, pull: the holder; (tip) handoff, re-grip: the receiver
+  HeldBy giver, receiver;  // handoff, tip handoff, re-grip (the same arm, two grasps)
   StitchSpec stitch;       // drive, tip handoff, pull: entry, exit, surface normal
   double psi_out = NeedleDrive::kExtraDrive;  // drive, tip handoff, pull: the tip's protrusion
   // Drive, tip handoff, pull: where the needle is held off the stitch's track (a closed loop's
   // rest from a belief a little off it; identity: on it).
   Pose track_offset = Pose::Identity();
+  // A re-grip: who holds the needle while its arm lets go (0: the tissue; or the other arm).
+  int holder_during = 0;
+  // A pull's part of the needle's turn (rad, psi_end <= psi_from < psi_to <= psi_pull; the
+  // part that ends at psi_pull lifts the needle out too). NaN: the whole pull.
+  double psi_from = std::numeric_limits<double>::quiet_NaN();
+  double psi_to = std::numeric_limits<double>::quiet_NaN();
   int throw_number = 0;  // a running suture's throw it belongs to, from 1; 0 for none
   std::vector<TrajectorySample> trajectory;
   // Instants inside the motion that deserve a key frame of their own (the tip at the exit),
@@ -101,14 +112,21 @@ struct Motion {
         return "tip_handoff";
       case Type::kPull:
         return "pull";
+      case Type::kRegrip:
+        return "regrip";
     }
     return "";
   }
   // The needle may be in the tissue, on the motion's circle.
   bool inTissue() const {
-    return type == Type::kDrive || type == Type::kTipHandoff || type == Type::kPull;
+    return type == Type::kDrive || type == Type::kTipHandoff || type == Type::kPull ||
+           type == Type::kRegrip;
   }
   bool isHandoff() const { return type == Type::kHandoff || type == Type::kTipHandoff; }
+  // Jaws close on the needle in it: a handoff's receiver, a re-grip's arm.
+  bool closesJaws() const { return isHandoff() || type == Type::kRegrip; }
+  // A pull's part: whether it is the whole pull, or starts at its start (psi_end).
+  bool wholePull() const { return std::isnan(psi_from) && std::isnan(psi_to); }
 };
 
 // The middle of the stretch of a motion where both arms hold the needle: a handoff's key

@@ -1,6 +1,9 @@
 #include "io/plan_file.h"
 
+#include <cmath>
 #include <map>
+#include <optional>
+#include <stdexcept>
 
 #include "core/problem.h"
 #include "io/atomic_file.h"
@@ -23,7 +26,26 @@ json sampleJson(const TrajectorySample& s) {
     if (s.atNeedle(a)) j[arm + "_at_needle"] = true;
   }
   if (s.needle_in_tissue) j["needle_in_tissue"] = true;
+  if (s.needle) j["needle"] = toJson(toPoseData(*s.needle));
   return j;
+}
+
+// A drive's and a pull's turn of the needle (a pull's part, or the whole).
+void psiRange(const Motion& m, json* mj) {
+  if (m.type != Motion::Type::kDrive && m.type != Motion::Type::kPull) return;
+  if (m.type == Motion::Type::kPull && !m.wholePull()) {
+    (*mj)["psi_from"] = m.psi_from;
+    (*mj)["psi_to"] = m.psi_to;
+    return;
+  }
+  try {
+    const NeedleDrive d = trackOf(m);
+    const bool drive = m.type == Motion::Type::kDrive;
+    (*mj)["psi_from"] = drive ? d.psiStart() : d.psiEnd();
+    (*mj)["psi_to"] = drive ? d.psiEnd() : d.psiPull();
+  } catch (const std::invalid_argument&) {
+    // no track: nothing to say (the plan check says why)
+  }
 }
 
 json motionJson(const Motion& m) {
@@ -35,7 +57,12 @@ json motionJson(const Motion& m) {
     mj["giver_grasp"] = m.giver.grasp;
     mj["receiver_grasp"] = m.receiver.grasp;
   }
-  if (m.type != Motion::Type::kHandoff) {
+  if (m.type == Motion::Type::kRegrip) {
+    mj["arm"] = m.held.arm;
+    mj["from_grasp"] = m.giver.grasp;
+    mj["to_grasp"] = m.receiver.grasp;
+    mj["holder_during"] = m.holder_during;
+  } else if (m.type != Motion::Type::kHandoff) {
     mj["arm"] = m.held.arm;
     mj["grasp"] = m.held.grasp;
   }
@@ -46,6 +73,7 @@ json motionJson(const Motion& m) {
     mj["psi_out"] = m.psi_out;
     if (!m.track_offset.isApprox(Pose::Identity(), 0))
       mj["needle_offset"] = toJson(toPoseData(m.track_offset));
+    psiRange(m, &mj);
   }
   if (m.throw_number > 0) mj["throw"] = m.throw_number;
   json traj = json::array();
@@ -98,6 +126,7 @@ class PlanReader {
   Motion motion(const json& mj, const std::string& at, long waypoints);
   void holders(const json& mj, const std::string& at, Motion* m) const;
   void stitch(const json& mj, const std::string& at, Motion* m) const;
+  void psiRange(const json& mj, const std::string& at, Motion* m) const;
   TrajectorySample sample(const json& sj, const std::string& at);
   void readArm(const json& sj, const std::string& at, int arm, TrajectorySample* s) const;
   void events(const json& mj, const std::string& at, Motion* m) const;
@@ -172,18 +201,19 @@ Motion PlanReader::motion(const json& mj, const std::string& at, long waypoints)
   const std::string type = r_.string(r_.field(mj, at, "type"), at + ".type");
   m.from = static_cast<int>(r_.integer(r_.field(mj, at, "from"), at + ".from", 0, waypoints));
   m.to = static_cast<int>(r_.integer(r_.field(mj, at, "to"), at + ".to", 0, waypoints));
-  const std::map<std::string, Motion::Type> types{{"transfer", Motion::Type::kTransfer},
-                                                  {"handoff", Motion::Type::kHandoff},
-                                                  {"drive", Motion::Type::kDrive},
-                                                  {"tip_handoff", Motion::Type::kTipHandoff},
-                                                  {"pull", Motion::Type::kPull}};
+  const std::map<std::string, Motion::Type> types{
+      {"transfer", Motion::Type::kTransfer}, {"handoff", Motion::Type::kHandoff},
+      {"drive", Motion::Type::kDrive},       {"tip_handoff", Motion::Type::kTipHandoff},
+      {"pull", Motion::Type::kPull},         {"regrip", Motion::Type::kRegrip}};
   const auto it = types.find(type);
   if (it == types.end())
     r_.fail(at + ".type",
-            "must be \"transfer\", \"handoff\", \"drive\", \"tip_handoff\" or \"pull\"");
+            "must be \"transfer\", \"handoff\", \"drive\", \"tip_handoff\", \"pull\" or "
+            "\"regrip\"");
   m.type = it->second;
   holders(mj, at, &m);
   if (m.inTissue()) stitch(mj, at, &m);
+  if (m.inTissue()) psiRange(mj, at, &m);
   if (mj.contains("throw"))
     m.throw_number = static_cast<int>(r_.integer(mj["throw"], at + ".throw", 1, kMaxThrows));
   const json& traj = r_.array(r_.field(mj, at, "trajectory"), at + ".trajectory", 0);
@@ -201,10 +231,51 @@ void PlanReader::holders(const json& mj, const std::string& at, Motion* m) const
     if (m->giver.arm == m->receiver.arm)
       r_.fail(at + ".receiver", "must be the other arm than the giver");
   }
-  if (m->type == Motion::Type::kTipHandoff)
+  if (m->type == Motion::Type::kRegrip) {
+    const int a = arm(mj, at, "arm");
+    m->giver = HeldBy{a, grasp(mj, at, "from_grasp")};
+    m->held = m->receiver = HeldBy{a, grasp(mj, at, "to_grasp")};
+    m->holder_during = static_cast<int>(
+        r_.integer(r_.field(mj, at, "holder_during"), at + ".holder_during", 0, 2));
+    if (m->holder_during == a)
+      r_.fail(at + ".holder_during",
+              "must be 0 (the tissue) or the other arm, not the re-gripping one");
+  } else if (m->type == Motion::Type::kTipHandoff)
     m->held = m->receiver;
   else if (m->type != Motion::Type::kHandoff)
     m->held = HeldBy{arm(mj, at, "arm"), grasp(mj, at, "grasp")};
+}
+
+void PlanReader::psiRange(const json& mj, const std::string& at, Motion* m) const {
+  const bool has = mj.contains("psi_from") || mj.contains("psi_to");
+  if (!has) return;  // a plan from before parts: every drive and pull whole
+  if (m->type != Motion::Type::kDrive && m->type != Motion::Type::kPull)
+    r_.fail(at + ".psi_from", "only a drive or a pull turns the needle");
+  const double from = r_.number(r_.field(mj, at, "psi_from"), at + ".psi_from");
+  const double to = r_.number(r_.field(mj, at, "psi_to"), at + ".psi_to");
+  std::optional<NeedleDrive> track;
+  try {
+    track.emplace(trackOf(*m));
+  } catch (const std::invalid_argument&) {
+    return;  // no track to hold them to: the plan check says why
+  }
+  const NeedleDrive& d = *track;
+  constexpr double kRounding = 1e-9;  // rad, as the file writes them
+  const bool drive = m->type == Motion::Type::kDrive;
+  const double lo = drive ? d.psiStart() : d.psiEnd(), hi = drive ? d.psiEnd() : d.psiPull();
+  if (drive && (std::abs(from - lo) > kRounding || std::abs(to - hi) > kRounding))
+    r_.fail(at + ".psi_from", "a drive turns the needle from its pre-drive angle " +
+                                  std::to_string(lo) + " to psi_end " + std::to_string(hi) +
+                                  " rad");
+  if (drive) return;
+  if (!(from >= lo - kRounding && from < to && to <= hi + kRounding))
+    r_.fail(at + ".psi_from", "a pull's part must lie in [psi_end, psi_pull] = [" +
+                                  std::to_string(lo) + ", " + std::to_string(hi) +
+                                  "] rad, psi_from before psi_to");
+  if (std::abs(from - lo) > kRounding || std::abs(to - hi) > kRounding) {
+    m->psi_from = from;
+    m->psi_to = to;
+  }
 }
 
 void PlanReader::stitch(const json& mj, const std::string& at, Motion* m) const {
@@ -229,6 +300,7 @@ TrajectorySample PlanReader::sample(const json& sj, const std::string& at) {
   for (int a = 1; a <= 2; ++a) readArm(sj, at, a, &s);
   if (sj.contains("needle_in_tissue"))
     s.needle_in_tissue = r_.boolean(sj["needle_in_tissue"], at + ".needle_in_tissue");
+  if (sj.contains("needle")) s.needle = toPose(r_.pose(sj["needle"], at + ".needle"));
   return s;
 }
 

@@ -90,13 +90,36 @@ Pose NeedleDrive::pulledPose() const {
   return p;
 }
 
+int NeedleDrive::pullSteps() const {
+  return std::max(1, static_cast<int>(std::ceil((psiPull() - psiEnd()) / kMaxStep - 1e-9)));
+}
+
+double NeedleDrive::pullPsi(size_t i) const {
+  const int n = pullSteps();
+  return static_cast<int>(i) >= n ? psiPull() : psiEnd() + (psiPull() - psiEnd()) * i / n;
+}
+
+size_t NeedleDrive::pullIndex(double psi) const {
+  const int n = pullSteps();
+  const double f = (psi - psiEnd()) / (psiPull() - psiEnd());
+  return static_cast<size_t>(std::clamp(static_cast<int>(std::lround(f * n)), 0, n));
+}
+
+std::vector<Pose> NeedleDrive::pullPoses(double psi_from, double psi_to) const {
+  std::vector<Pose> all = pullPoses();
+  const size_t a = pullIndex(psi_from), b = pullIndex(psi_to);
+  const size_t end = b == static_cast<size_t>(pullSteps()) ? all.size() : b + 1;
+  if (a >= end) return {};
+  return std::vector<Pose>(all.begin() + static_cast<long>(a),
+                           all.begin() + static_cast<long>(end));
+}
+
 std::vector<Pose> NeedleDrive::pullPoses(size_t* turns) const {
   std::vector<Pose> out;
-  const double from = psiEnd(), to = psiPull();
-  const int n = std::max(1, static_cast<int>(std::ceil((to - from) / kMaxStep - 1e-9)));
-  for (int i = 0; i <= n; ++i) out.push_back(needleAt(i == n ? to : from + (to - from) * i / n));
+  const int n = pullSteps();
+  for (int i = 0; i <= n; ++i) out.push_back(needleAt(pullPsi(static_cast<size_t>(i))));
   if (turns) *turns = out.size();
-  const Pose top = needleAt(to), lifted = pulledPose();
+  const Pose top = needleAt(psiPull()), lifted = pulledPose();
   const double lift = (lifted.translation() - top.translation()).norm();
   if (lift == 0) return out;
   const int m = std::max(1, static_cast<int>(std::ceil(lift / kMaxLiftStep - 1e-9)));

@@ -82,6 +82,13 @@ class NeedleDrive {
   // apart, then up along the normal, at most kMaxLiftStep apart, to pulledPose(). `*turns`: how
   // many of them (from the first) are on the circle.
   std::vector<Pose> pullPoses(size_t* turns = nullptr) const;
+  // A part of the pull, as a throw with re-grips makes it: pullPoses()'s from the one at
+  // psi_from to the one at psi_to (both within [psiEnd(), psiPull()]), with the lift when psi_to
+  // is psiPull(). pullPsi(i): the angle of pull pose i on the circle; pullIndex(psi): the pose
+  // nearest that angle.
+  std::vector<Pose> pullPoses(double psi_from, double psi_to) const;
+  double pullPsi(size_t i) const;
+  size_t pullIndex(double psi) const;
   // Where the pull ends: psiPull()'s pose lifted until every point is kPullLift above.
   Pose pulledPose() const;
   // How far a point lies from the drive circle (in its plane and out of it).
@@ -96,6 +103,7 @@ class NeedleDrive {
   static constexpr double kPi = 3.14159265358979323846;
 
  private:
+  int pullSteps() const;  // the pull's steps on the circle
   StitchSpec stitch_;
   double r_, w_, beta_, psi_start_ = 0, psi_out_;
   Eigen::Vector3d n_, u_, c_, a_;

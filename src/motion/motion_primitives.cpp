@@ -98,6 +98,12 @@ MotionFailure MotionPrimitives::pull(const NeedleDrive& d, const HeldBy& holder,
   return holdAlong(d.pullPoses(), holder, &d, true, out, failed_at);
 }
 
+MotionFailure MotionPrimitives::pullPart(const NeedleDrive& d, const HeldBy& holder,
+                                         double psi_from, double psi_to,
+                                         std::vector<WorldSample>* out, size_t* failed_at) const {
+  return holdAlong(d.pullPoses(psi_from, psi_to), holder, &d, true, out, failed_at);
+}
+
 IkResult MotionPrimitives::preGrasp(const HeldBy& who, const Pose& needle) const {
   const IkResult at = ctx_.holdingJoints(who.arm, needle, who.grasp);
   if (!at.ok()) return at;
@@ -273,6 +279,81 @@ void MotionPrimitives::handoffSamples(const WorldSample& start, const HeldBy& gi
     layout->beginOf(r) = 0;
     layout->endOf(g) = out->size() - first;
   }
+}
+
+bool MotionPrimitives::retreatPath(int arm, const Joints& at_grasp, std::vector<Joints>* path,
+                                   double fraction) const {
+  const Pose tip = ctx_.base(arm) * PsmKinematics::forward(at_grasp);
+  const Pose pre = tip * Eigen::Translation3d(0, 0, -fraction * res_.pregrasp_back_m);
+  return cartesianPath(arm, tip, pre, path) && continuous(at_grasp, path->front());
+}
+
+MotionFailure MotionPrimitives::regrip(const NeedleDrive& d, const Pose& needle, int arm, int from,
+                                       int to, std::vector<WorldSample>* out,
+                                       const std::vector<Joints>& route,
+                                       RegripLayout* layout) const {
+  const IkResult gq = ctx_.holdingJoints(arm, needle, from);
+  const IkResult rq = ctx_.holdingJoints(arm, needle, to);
+  if (!gq.ok() || !rq.ok()) return MotionFailure::kUnreachable;
+  // Each end's straight line along the tool axis: the full pre-grasp distance, else half of it
+  // (where backing out the whole way takes the wrist past its limits or into the pad).
+  std::vector<Joints> back, in;
+  auto line = [&](const Joints& q, std::vector<Joints>* path) {
+    for (double fraction : {1.0, 0.5}) {
+      path->clear();
+      if (retreatPath(arm, q, path, fraction)) return true;
+    }
+    return false;
+  };
+  if (!line(gq.q, &back) || !line(rq.q, &in)) return MotionFailure::kUnreachable;
+  std::reverse(in.begin(), in.end());
+  // Pre-grasp to pre-grasp, closed, through the route's waypoints.
+  std::vector<Joints> across;
+  Joints at = back.back();
+  for (const Joints& via : route) {
+    if (!PsmKinematics::withinLimits(via)) return MotionFailure::kUnreachable;
+    jointPath(at, via, &across);
+    across.pop_back();
+    at = via;
+  }
+  jointPath(at, in.front(), &across);
+  const double open = PsmKinematics::kJawApproach;
+  const int jaw_steps = std::max(1, static_cast<int>(std::ceil(open / res_.max_jaw_step)));
+  WorldSample s;
+  s.needle = needle;
+  s.drive = &d;
+  s.joints(arm) = gq.q;
+  s.graspOf(arm) = from;
+  const size_t first = out->size();
+  out->push_back(s);
+  auto jaws = [&](double from_jaw, double to_jaw) {
+    for (int k = 1; k <= jaw_steps; ++k) {
+      s.jawOf(arm) = from_jaw + (to_jaw - from_jaw) * k / jaw_steps;
+      out->push_back(s);
+    }
+  };
+  auto along = [&](const std::vector<Joints>& path, bool at_needle) {
+    for (size_t i = 1; i < path.size(); ++i) {
+      s.joints(arm) = path[i];
+      s.atNeedle(arm) = at_needle;
+      out->push_back(s);
+    }
+  };
+  s.graspOf(arm) = -1;  // the tissue holds from here
+  s.atNeedle(arm) = true;
+  jaws(0, open);
+  along(back, true);
+  jaws(open, 0);
+  if (layout) layout->across_begin = out->size() - first;
+  along(across, false);
+  if (layout) layout->across_end = out->size() - first;
+  s.atNeedle(arm) = true;
+  jaws(0, open);
+  along(in, true);
+  jaws(open, 0);
+  out->back().graspOf(arm) = to;
+  out->back().atNeedle(arm) = false;
+  return MotionFailure::kNone;
 }
 
 }  // namespace nr

@@ -51,6 +51,12 @@ struct HandoffLayout {
   }
 };
 
+// Where a re-grip's free path (closed jaws, between the pre-grasps) lies in its samples:
+// [across_begin, across_end).
+struct RegripLayout {
+  size_t across_begin = 0, across_end = 0;
+};
+
 class MotionPrimitives {
  public:
   MotionPrimitives(const World& world, MotionResolution res = {}) : ctx_(world), res_(res) {}
@@ -77,6 +83,17 @@ class MotionPrimitives {
   // home; every sample is the drive's, lifting (world_sample.h). `*failed_at` as for drive().
   MotionFailure pull(const NeedleDrive& d, const HeldBy& holder, std::vector<WorldSample>* out,
                      size_t* failed_at = nullptr) const;
+  // A part of a throw's pull (NeedleDrive::pullPoses(psi_from, psi_to)), made as pull() is.
+  MotionFailure pullPart(const NeedleDrive& d, const HeldBy& holder, double psi_from, double psi_to,
+                         std::vector<WorldSample>* out, size_t* failed_at = nullptr) const;
+  // A re-grip at `needle` on d's circle, in the tissue: `arm` opens its jaws on grasp `from`
+  // (the tissue holds the needle from here), backs out open along its tool axis to the
+  // pre-grasp, closes, goes in joint space to the pre-grasp of grasp `to` (through `route`'s
+  // waypoints), opens, approaches along the tool axis and closes on it. The other arm stays at
+  // home. `layout`: where the free path between the pre-grasps lies in the samples.
+  MotionFailure regrip(const NeedleDrive& d, const Pose& needle, int arm, int from, int to,
+                       std::vector<WorldSample>* out, const std::vector<Joints>& route = {},
+                       RegripLayout* layout = nullptr) const;
   // drive() and pull() from their poses (drivePoses(d), d.pullPoses(); `lifting` for a pull),
   // made once for many holders: the holder at the joints that hold the needle at each pose,
   // continuing from the last.
@@ -125,6 +142,10 @@ class MotionPrimitives {
                       size_t out_zone, std::vector<WorldSample>* samples,
                       HandoffLayout* layout) const;
   bool continuous(const Joints& a, const Joints& b) const;
+  // The straight line along the tool axis from the tip at `at_grasp` to its pre-grasp (`fraction`
+  // of the way back), appended.
+  bool retreatPath(int arm, const Joints& at_grasp, std::vector<Joints>* path,
+                   double fraction = 1) const;
   const World& ctx_;
   MotionResolution res_;
 };

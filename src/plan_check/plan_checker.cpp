@@ -45,6 +45,8 @@ std::string sampleDifference(const TrajectorySample& a, const TrajectorySample& 
 
 bool joinsItsHolders(const Motion& m, const HeldBy& a, const HeldBy& b) {
   if (m.isHandoff()) return m.giver == a && m.receiver == b;
+  if (m.type == Motion::Type::kRegrip)
+    return m.giver == a && m.receiver == b && a.arm == b.arm && m.held == b;
   return m.held == a && m.held == b;
 }
 
@@ -110,6 +112,8 @@ WorldSample worldSampleOf(const World& world, const TrajectorySample& s) {
   const int h = s.holder();
   if (h != 0 && world.grasps.contains(s.graspOf(h)))
     w.needle = world.needleFromJoints(h, s.joints(h), s.graspOf(h));
+  else if (h == 0 && s.needle)
+    w.needle = *s.needle;
   return w;
 }
 
@@ -138,6 +142,10 @@ class SampleRecheck {
   const PlanCheckTolerances& tol_;
   const Fail& fail_;
   std::vector<WorldSample> all_;
+  // Whether the tissue held the needle at the sample before, and the check of a sample in or
+  // just after such a stretch (the needle does not move).
+  bool tissue_held_ = false;
+  void checkTissueHold(size_t mi, size_t si, const TrajectorySample& s);
   std::vector<std::unique_ptr<NeedleDrive>> drives_;
   size_t lo_ = 0, hi_ = 0;
   bool prev_ok_ = false;  // the sample before was checked (not in a stretch) and valid
@@ -157,12 +165,31 @@ void SampleRecheck::gather(const Plan& plan) {
               "motion " + std::to_string(mi) + " is not a drive the needle can make: " + e.what());
       }
     }
-    for (const TrajectorySample& s : m.trajectory) {
+    for (size_t si = 0; si < m.trajectory.size(); ++si) {
+      const TrajectorySample& s = m.trajectory[si];
       all_.push_back(worldSampleOf(world_, s));
       all_.back().drive = drive;
       all_.back().lifting = drive && m.type == Motion::Type::kPull;
+      if (s.holder() == 0 || (all_.size() > 1 && tissue_held_)) checkTissueHold(mi, si, s);
+      tissue_held_ = s.holder() == 0;
     }
   }
+}
+
+void SampleRecheck::checkTissueHold(size_t mi, size_t si, const TrajectorySample& s) {
+  const std::string at = "motion " + std::to_string(mi) + " sample " + std::to_string(si);
+  if (s.holder() == 0 && !s.needle) {
+    fail_("tissue", at + ": no arm holds the needle and the sample does not say where it is");
+    return;
+  }
+  if (all_.size() < 2) return;
+  // The tissue holds the needle still: where its holder left it, where the next takes it.
+  const Pose& before = all_[all_.size() - 2].needle;
+  const Pose& now = all_.back().needle;
+  if (translationDistance(before, now) > World::kAgreeM ||
+      rotationDistance(before, now) > World::kAgreeRad)
+    fail_("tissue",
+          at + ": the needle moves " + distance(before, now) + " while the tissue holds it");
 }
 
 void SampleRecheck::endStretches() {

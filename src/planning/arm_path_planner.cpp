@@ -109,6 +109,12 @@ class ArmMotionChecker : public ob::MotionValidator {
 std::optional<std::vector<Joints>> ArmPathPlanner::plan(int arm, const Joints& to,
                                                         const WorldSample& others,
                                                         unsigned seed) const {
+  return plan(arm, PsmKinematics::home(), to, others, seed);
+}
+
+std::optional<std::vector<Joints>> ArmPathPlanner::plan(int arm, const Joints& from,
+                                                        const Joints& to, const WorldSample& others,
+                                                        unsigned seed) const {
   auto space = std::make_shared<ob::RealVectorStateSpace>(6);
   ob::RealVectorBounds bounds(6);
   for (int j = 0; j < 6; ++j) {
@@ -125,7 +131,7 @@ std::optional<std::vector<Joints>> ArmPathPlanner::plan(int arm, const Joints& t
   si->setup();
 
   ob::ScopedState<> start(space), goal(space);
-  setJoints(start.get(), PsmKinematics::home());
+  setJoints(start.get(), from);
   setJoints(goal.get(), to);
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   constexpr double kGoalThreshold = 1e-9;  // the goal is the pre-grasp itself, up to rounding

@@ -1,4 +1,5 @@
-// Owns planning one arm's free path in a handoff (between home and its pre-grasp, jaws closed)
+// Owns planning one arm's free path in a handoff (between home and its pre-grasp, jaws closed;
+// or, in a re-grip, between two pre-grasps)
 // when the straight joint-space line is blocked: OMPL's RRT-Connect on the six joints within
 // their limits, the other arm holding the needle where it is as an obstacle, then OMPL's
 // PathSimplifier. Both are seeded and bounded by iterations, not time, so the same question on
@@ -29,6 +30,9 @@ class ArmPathPlanner {
   // found within the budget.
   std::optional<std::vector<Joints>> plan(int arm, const Joints& to, const WorldSample& others,
                                           unsigned seed) const;
+  // The same between `from` and `to` (a re-grip's, from one pre-grasp to the other).
+  std::optional<std::vector<Joints>> plan(int arm, const Joints& from, const Joints& to,
+                                          const WorldSample& others, unsigned seed) const;
 
  private:
   const MotionPrimitives& mp_;

@@ -95,8 +95,10 @@ Motion& appendOnCircle(Plan& plan, const MotionPrimitives& mp, Motion m,
   plan.waypoints.push_back(end);
   m.trajectory = timeSamples(samples, endTime(plan), limits);
   const std::optional<TissuePad>& pad = mp.world().scene->tissuePad();
-  for (size_t i = 0; i < m.trajectory.size(); ++i)
+  for (size_t i = 0; i < m.trajectory.size(); ++i) {
     if (pad) m.trajectory[i].needle_in_tissue = pad->needleHeight(samples[i].needle) < 0;
+    if (samples[i].holder() == 0) m.trajectory[i].needle = samples[i].needle;
+  }
   plan.motions.push_back(std::move(m));
   return plan.motions.back();
 }
@@ -135,7 +137,13 @@ void appendDrive(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& driv
 void appendTipHandoff(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& drive,
                       const HeldBy& driver, const HeldBy& puller, const HandoffRoute& route,
                       const VelocityLimits& limits) {
-  const Pose at = drive.needleAt(drive.psiEnd());
+  appendTipHandoffAt(plan, mp, drive, drive.needleAt(drive.psiEnd()), driver, puller, route,
+                     limits);
+}
+
+void appendTipHandoffAt(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& drive,
+                        const Pose& at, const HeldBy& driver, const HeldBy& puller,
+                        const HandoffRoute& route, const VelocityLimits& limits) {
   std::vector<WorldSample> samples;
   if (mp.handoff(at, driver, puller, &samples, route, nullptr, &drive) != MotionFailure::kNone)
     throw std::runtime_error("the throw's tip handoff cannot be made for these holders");
@@ -157,6 +165,43 @@ void appendPull(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& drive
   Motion& made = appendOnCircle(plan, mp, std::move(m), samples,
                                 HybridState{samples.back().needle, puller}, limits);
   made.events.emplace_back(made.trajectory.back().t, "pulled");
+}
+
+void appendPullPart(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& drive,
+                    const HeldBy& holder, double psi_from, double psi_to,
+                    const VelocityLimits& limits) {
+  if (psi_from == drive.psiEnd() && psi_to == drive.psiPull())
+    return appendPull(plan, mp, drive, holder, limits);
+  std::vector<WorldSample> samples;
+  if (mp.pullPart(drive, holder, psi_from, psi_to, &samples) != MotionFailure::kNone ||
+      samples.empty())
+    throw std::runtime_error("the throw's pull part cannot be made for this holder");
+  Motion m = onCircle(Motion::Type::kPull, drive);
+  m.held = holder;
+  m.psi_from = psi_from;
+  m.psi_to = psi_to;
+  Motion& made = appendOnCircle(plan, mp, std::move(m), samples,
+                                HybridState{samples.back().needle, holder}, limits);
+  if (psi_to == drive.psiPull()) made.events.emplace_back(made.trajectory.back().t, "pulled");
+}
+
+void appendRegrip(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& drive,
+                  const Pose& needle, const HeldBy& from, const HeldBy& to,
+                  const std::vector<Joints>& route, const VelocityLimits& limits) {
+  std::vector<WorldSample> samples;
+  if (from.arm != to.arm || mp.regrip(drive, needle, from.arm, from.grasp, to.grasp, &samples,
+                                      route) != MotionFailure::kNone)
+    throw std::runtime_error("the throw's re-grip cannot be made for these grasps");
+  Motion m = onCircle(Motion::Type::kRegrip, drive);
+  m.giver = from;
+  m.held = m.receiver = to;
+  m.holder_during = 0;
+  Motion& made = appendOnCircle(plan, mp, std::move(m), samples, HybridState{needle, to}, limits);
+  for (const TrajectorySample& s : made.trajectory)
+    if (s.holder() == 0 && s.jawOf(to.arm) == 0) {  // closed, between the grasps
+      made.events.emplace_back(s.t, "regrip");
+      break;
+    }
 }
 
 }  // namespace nr

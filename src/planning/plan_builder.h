@@ -39,9 +39,26 @@ void appendDrive(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& driv
 void appendTipHandoff(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& drive,
                       const HeldBy& driver, const HeldBy& puller, const HandoffRoute& route,
                       const VelocityLimits& limits = {});
+// A handoff in the tissue at `needle` on the drive's circle, elsewhere in the pull (a re-grip by
+// the other arm); the same motion type and event.
+void appendTipHandoffAt(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& drive,
+                        const Pose& needle, const HeldBy& giver, const HeldBy& receiver,
+                        const HandoffRoute& route, const VelocityLimits& limits = {});
 // A throw's pull by `puller` (MotionPrimitives::pull), with an event at its end ("pulled").
 void appendPull(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& drive,
                 const HeldBy& puller, const VelocityLimits& limits = {});
+
+// A part of a throw's pull by `holder`, from psi_from to psi_to (MotionPrimitives::pullPart),
+// with an event at its end when it ends the pull ("pulled").
+void appendPullPart(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& drive,
+                    const HeldBy& holder, double psi_from, double psi_to,
+                    const VelocityLimits& limits = {});
+// A re-grip in the tissue at `needle` on the drive's circle (MotionPrimitives::regrip): `from`'s
+// arm lets go, the tissue holds, the arm takes it as `to`; an event where the tissue alone holds
+// ("regrip").
+void appendRegrip(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& drive,
+                  const Pose& needle, const HeldBy& from, const HeldBy& to,
+                  const std::vector<Joints>& route = {}, const VelocityLimits& limits = {});
 
 // When the plan's last motion ends (0 for none).
 double endTime(const Plan& plan);

@@ -289,6 +289,13 @@ void SceneModel::readFixedFrames(int endoscope_camera) {
       throw InputError(path_, "tissue_pad", "must be a box on a static body");
     TissuePad t;
     t.geom = pad;
+    t.body = m->geom_bodyid[pad];
+    t.hold_weld = mj_name2id(m, mjOBJ_EQUALITY, "tissue_hold");
+    if (t.hold_weld >= 0 &&
+        (m->eq_type[t.hold_weld] != mjEQ_WELD || m->eq_obj1id[t.hold_weld] != t.body ||
+         m->eq_obj2id[t.hold_weld] != needle_body_))
+      throw InputError(path_, "tissue_hold",
+                       "must be a weld from the tissue pad's body to the needle");
     t.axes = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * pad);
     t.half_x = m->geom_size[3 * pad];
     t.half_y = m->geom_size[3 * pad + 1];

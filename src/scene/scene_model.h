@@ -62,6 +62,10 @@ struct PartPairGeoms {
 // needle is kept off it geometrically (World), instruments by collision.
 struct TissuePad {
   int geom = -1;
+  // The tissue_hold weld (the pad's body to the needle), which holds a needle in the tissue that
+  // no arm holds; -1 when the scene has none.
+  int hold_weld = -1;
+  int body = -1;
   Eigen::Vector3d top = Eigen::Vector3d::Zero();       // the centre of its top face, in the world
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   // the top face's outward normal
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  // its frame in the world

@@ -159,6 +159,11 @@ void Playback::applyGraspFlags(const TrajectorySample& s) {
     else
       close(arm, s.graspOf(arm));
   }
+  // A needle no arm holds in a re-grip is the tissue's: held where the jaws left it.
+  if (s.holder() == 0 && s.needle)
+    welds_.holdInTissue(d_);
+  else
+    welds_.releaseTissue();
 }
 
 // Under a grasp-error model, each motion's end settles a caught grasp and asks the supervisor.

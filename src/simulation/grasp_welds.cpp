@@ -4,6 +4,7 @@ namespace nr {
 
 void GraspWelds::releaseAll() {
   for (int a = 1; a <= 2; ++a) release(a);
+  releaseTissue();
 }
 
 void GraspWelds::release(int arm) {
@@ -27,20 +28,41 @@ bool GraspWelds::engage(int arm, const mjData* d, const Pose& needle_in_tip) {
   if (translationDistance(got, needle_in_tip) > kEngageM ||
       rotationDistance(got, needle_in_tip) > kEngageRad)
     return false;
-  // relpose = the needle (body2) in the wrist's (body1) frame; anchor at the needle origin.
-  const int wrist = index.wrist_yaw_body, needle = scene_.needleBody();
+  weldHere(index.grasp_weld, index.wrist_yaw_body, d);
+  held_(arm).reset();
+  return on(arm);
+}
+
+void GraspWelds::weldHere(int eq, int body1, const mjData* d) {
+  // relpose = the needle (body2) in body1's frame; anchor at the needle origin.
+  const int needle = scene_.needleBody();
   mjtNum dif[3], pos[3], negq[4], quat[4];
-  mju_sub3(dif, d->xpos + 3 * needle, d->xpos + 3 * wrist);
-  mju_rotVecMatT(pos, dif, d->xmat + 9 * wrist);
-  mju_negQuat(negq, d->xquat + 4 * wrist);
+  mju_sub3(dif, d->xpos + 3 * needle, d->xpos + 3 * body1);
+  mju_rotVecMatT(pos, dif, d->xmat + 9 * body1);
+  mju_negQuat(negq, d->xquat + 4 * body1);
   mju_mulQuat(quat, negq, d->xquat + 4 * needle);
-  mjtNum* data = m_->eq_data + mjNEQDATA * index.grasp_weld;
+  mjtNum* data = m_->eq_data + mjNEQDATA * eq;
   mju_zero3(data);
   mju_copy3(data + 3, pos);
   mju_copy4(data + 6, quat);
-  m_->eq_active[index.grasp_weld] = 1;
-  held_(arm).reset();
-  return on(arm);
+  m_->eq_active[eq] = 1;
+}
+
+bool GraspWelds::holdInTissue(const mjData* d) {
+  const std::optional<TissuePad>& pad = scene_.tissuePad();
+  if (!pad || pad->hold_weld < 0) return false;
+  if (!m_->eq_active[pad->hold_weld]) weldHere(pad->hold_weld, pad->body, d);
+  return true;
+}
+
+void GraspWelds::releaseTissue() {
+  const std::optional<TissuePad>& pad = scene_.tissuePad();
+  if (pad && pad->hold_weld >= 0) m_->eq_active[pad->hold_weld] = 0;
+}
+
+bool GraspWelds::tissueHolds() const {
+  const std::optional<TissuePad>& pad = scene_.tissuePad();
+  return pad && pad->hold_weld >= 0 && m_->eq_active[pad->hold_weld] != 0;
 }
 
 void GraspWelds::hold(int arm, const mjData* d, const Pose& needle_in_tip) {

@@ -31,6 +31,11 @@ class GraspWelds {
   // really caught) once no other weld is on: at once when none is, else at settle().
   void hold(int arm, const mjData* d, const Pose& needle_in_tip);
   void release(int arm);
+  // The tissue's hold (scenes with a tissue_hold weld): the needle held where it is now, in the
+  // pad, while no arm holds it; and let go when one takes it. False in a scene without one.
+  bool holdInTissue(const mjData* d);
+  void releaseTissue();
+  bool tissueHolds() const;
   // Each weld that holds the needle alone and waits for its caught grasp moves it there.
   void settle(const mjData* d);
   bool on(int arm) const { return m_->eq_active[scene_.arm(arm).grasp_weld] != 0; }
@@ -41,6 +46,8 @@ class GraspWelds {
   double settledAt() const { return settled_at_; }
 
  private:
+  // Writes weld `eq` (body1 to the needle) to hold the needle where it is now, and switches it on.
+  void weldHere(int eq, int body1, const mjData* d);
   // Writes arm's weld to hold the needle at `needle_in_tip` and switches it on.
   void weld(int arm, const mjData* d, const Pose& needle_in_tip);
   const SceneModel& scene_;

@@ -40,7 +40,8 @@ void HoldMonitor::step(const StepView& v) {
   const int g1 = v.planned.graspOf(1), g2 = v.planned.graspOf(2);
   if (g1 >= 0 && g2 >= 0 && v.grasps.sector(g1) == v.grasps.sector(g2) && shared_sector_t_ < 0)
     shared_sector_t_ = v.d->time;
-  if (v.welds.on(1) || v.welds.on(2)) return;
+  // A re-grip's needle is the tissue's to hold while neither gripper does.
+  if (v.welds.on(1) || v.welds.on(2) || v.welds.tissueHolds()) return;
   if (first_without_ < 0) first_without_ = v.d->time;
   without_s_ += v.m->opt.timestep;
 }

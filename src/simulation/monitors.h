@@ -3,8 +3,9 @@
 //                      commanded holder joints times its grasp: the grasp really caught, under
 //                      a grasp-error model, out of the moments it settles there), else it was
 //                      dropped;
-//   HoldMonitor        a weld holds the needle at every instant, every planned grasp takes, and
-//                      never two grippers in one arc sector;
+//   HoldMonitor        a weld holds the needle at every instant (a grasp's, or in a re-grip
+//                      the tissue's), every planned grasp takes, and never two grippers in
+//                      one arc sector;
 //   ContactMonitor     no contact but the needle with the jaws of an arm that holds it or is in
 //                      its grasp zone;
 //   SaturationMonitor  no servo at its force limit;

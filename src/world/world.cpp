@@ -80,7 +80,10 @@ SampleCheck World::checkRules(const WorldSample& s, double required,
   };
   for (int a = 0; a < 2; ++a)
     if (s.grasp[a] >= 0 && !grasps.contains(s.grasp[a])) return fail(Fault::kBadHolder);
-  if (s.holder() == 0) return fail(Fault::kNoHolder);
+  // Nobody holds the needle: only the tissue can, on a drive's circle with part of it in the pad.
+  if (s.holder() == 0 && !(s.drive && !s.lifting && scene->tissuePad() &&
+                           scene->tissuePad()->needleHeight(s.needle) < 0))
+    return fail(Fault::kNoHolder);
   for (int arm : kArmNumbers) {
     if (!PsmKinematics::withinLimits(s.joints(arm), &r.joint)) {
       r.arm = arm;
