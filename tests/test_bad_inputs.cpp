@@ -263,15 +263,16 @@ TEST(BadInputTable, ProblemFilesAreRefusedWithExitTwoNamingFileAndField) {
        "goal.suture.throwz"},
       {"suture_without_pad",
        [] { return suture([](json& p) { p["scene"] = defaultScenePath(); }); }, "no tissue_pad"},
-      // A wound whose first three throws the arms can make and whose fourth, up by the pad's
-      // far side, no tip handoff reaches: that throw is named, with why.
+      // A wound whose first three throws the arms can make and whose fourth no holder can pull
+      // out within its joint limits, with re-grips in the tissue or without: that throw is
+      // named, with why.
       {"suture_wound_infeasible_throw",
        [] {
          return suture([](json& p) {
            p["goal"]["suture"] = {
-               {"wound", {{"from", {-0.0187, 0.0081, -0.03}}, {"to", {-0.0086, 0.0218, -0.03}}}},
+               {"wound", {{"from", {-0.0164, 0.0051, -0.03}}, {"to", {-0.0089, 0.0191, -0.03}}}},
                {"throws", 4},
-               {"bite", 0.011}};
+               {"bite", 0.0104}};
          });
        },
        "goal.suture throw 4: no (driver, puller) pair on different arms can make this throw"},

@@ -488,16 +488,17 @@ TEST(SutureBench, RandomWoundsAreOnThePadWithinTheirBoundsAndRepeatPerSeed) {
 TEST(SutureBench, SmallRunPlansExecutesVerifiesAndWritesItsResults) {
   fs::remove_all("bench_suture");
   fs::create_directories("bench_suture");
-  ASSERT_EQ(sh(bench() + " --suture --throws 2 --trials 3 --seed 1 --execute --out "
+  ASSERT_EQ(sh(bench() + " --suture --throws 2 --trials 3 --seed 3 --execute --out "
                          "bench_suture/r.json --write-problems bench_suture/problems > "
                          "bench_suture/stdout.txt 2>&1"),
             0);
   const json r = readJson("bench_suture/r.json");
   EXPECT_EQ(r["format"], "needle-regrasp-suture-bench/1");
   ASSERT_EQ(r["trials"].size(), 3u);
-  int verified = 0, infeasible = 0;
+  int verified = 0, infeasible = 0, regrips = 0;
   for (const auto& t : r["trials"]) {
     EXPECT_EQ(t["throws"], 2);
+    regrips += t.value("regrips", 0);
     if (t["infeasible"].get<bool>()) {
       ++infeasible;
       EXPECT_GE(t["infeasible_throw"].get<int>(), 1);
@@ -521,15 +522,18 @@ TEST(SutureBench, SmallRunPlansExecutesVerifiesAndWritesItsResults) {
     }
     EXPECT_GE(t["pulled_height_mm"].get<double>(), 2.0);
   }
-  // Seed 1's three wounds: two the arms can make, one with a throw they cannot.
+  // Seed 3's three wounds: two the arms can make (one of them only with re-grips in the tissue),
+  // one with a throw they cannot.
   EXPECT_EQ(verified, 2);
   EXPECT_EQ(infeasible, 1);
+  EXPECT_GE(regrips, 1);
   EXPECT_EQ(r["verified"], verified);
   EXPECT_EQ(r["infeasible"], infeasible);
   const std::string out = test::readFile("bench_suture/stdout.txt");
   for (const char* says : {"sutures: 2 feasible (1 infeasible wounds)", "throws completed 4 of 4",
                            "handoffs per throw", "planning time per suture, ms",
-                           "infeasible wounds", "lowest needle point after a pull"})
+                           "infeasible wounds", "lowest needle point after a pull",
+                           "re-grips per throw", "needle moved, the tissue holding"})
     EXPECT_NE(out.find(says), std::string::npos) << says;
   // The problems written run again, given, to the same choices.
   ASSERT_EQ(sh(bench() + " --suture --problems bench_suture/problems --out bench_suture/again.json"

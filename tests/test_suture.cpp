@@ -27,6 +27,7 @@
 #include "tasks/suture/suture_planner.h"
 #include "tasks/suture/suture_task.h"
 #include "tasks/suture/throw_choice.h"
+#include "world/problem_generator.h"
 
 namespace nr {
 namespace {
@@ -176,7 +177,7 @@ TEST_F(SutureTest, ATipGraspWhoseJawsWouldReachTheTissueIsRefused) {
   EXPECT_GT(allowed, 0);
 }
 
-TEST_F(SutureTest, ADriverAndAPullerOnTheSameArmAreRefused) {
+TEST_F(SutureTest, OneArmAloneTakesTheTipByARegripNotAHandoff) {
   const ThrowChoice& c = onePlanning().choices.front();
   const ThrowPair& chosen = c.chosen();
   ASSERT_NE(chosen.driver.held.arm, chosen.puller.held.arm);
@@ -188,19 +189,15 @@ TEST_F(SutureTest, ADriverAndAPullerOnTheSameArmAreRefused) {
   std::string why;
   EXPECT_FALSE(chooser.tipHandoff(*c.drive, chosen.driver.held, same_arm, 1, &route, &why));
   EXPECT_NE(why.find("is no handoff: the two hold on one arm"), std::string::npos) << why;
-  // And a throw limited to one arm for both is refused, saying why.
+  // A throw limited to one arm for both is made by that arm alone: it lets go of the needle in
+  // the tissue and takes the tip itself (a re-grip, not a handoff).
   ThrowGoal goal = sutureOf(example()).throws.front();
   goal.driver_arm = goal.puller_arm = chosen.driver.held.arm;
-  try {
-    chooser.choose(goal, 2, 1, "suture.json");
-    FAIL() << "a throw with driver and puller on one arm was accepted";
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("suture.json: goal.suture throw 2: no (driver, puller) pair"),
-              std::string::npos)
-        << m;
-    EXPECT_NE(m.find("one arm cannot both drive and pull"), std::string::npos) << m;
-  }
+  const ThrowChoice alone = chooser.choose(goal, 2, 1, "suture.json");
+  EXPECT_EQ(alone.chosen().driver.held.arm, goal.driver_arm);
+  EXPECT_EQ(alone.chosen().puller.held.arm, goal.driver_arm);
+  EXPECT_TRUE(alone.chosen().tipByRegrip());
+  EXPECT_GE(alone.chosen().regripCount(), 1);
 }
 
 constexpr unsigned kDrawnWounds = 8;
@@ -224,7 +221,7 @@ std::vector<ThrowPair> bestOfEveryHolder(const World& world, ThrowChooser& choos
   std::vector<ThrowPair> all;
   for (const DriveCandidate& dr : drivers)
     for (const DriveCandidate& pu : pullers)
-      if (dr.held.arm != pu.held.arm) all.push_back(ThrowPair{dr, pu, {}});
+      if (dr.held.arm != pu.held.arm) all.push_back(ThrowPair::of(dr, pu));
   std::stable_sort(all.begin(), all.end(), [](const ThrowPair& x, const ThrowPair& y) {
     if (x.score() != y.score()) return x.score() > y.score();
     return x.manipulability() > y.manipulability();
@@ -524,9 +521,9 @@ TEST_F(SutureTest, ThePlanCheckerHoldsEveryThrowToItsGoal) {
        }},
       {"the plan's throws are out of order",
        [](Plan& p, std::vector<ThrowGoal>&) { p.motions.front().throw_number = 2; }},
-      {"not one drive, tip handoff and pull for each of the suture's 2 throws",
+      {"not one drive, tip handoff (or re-grip) and pull for each of the suture's 2 throws",
        [](Plan&, std::vector<ThrowGoal>& t) { t.push_back(t.front()); }},
-      {"is not a drive, a tip handoff and a pull, in that order",
+      {"after its drive it is not a tip handoff or a re-grip",
        [](Plan& p, std::vector<ThrowGoal>&) {
          Motion& tip = motionOf(p, Motion::Type::kTipHandoff);
          motionOf(p, Motion::Type::kPull).type = Motion::Type::kTipHandoff;
@@ -678,6 +675,165 @@ TEST_F(SutureTest, APlanFileKeepsItsThrowsAndRefusesBadOnes) {
       EXPECT_NE(std::string(e.what()).find(at + "." + key), std::string::npos) << e.what();
     }
   }
+}
+
+// The first throw of seed 1's wound `trial` (regrasp-bench --suture): one no single driver and
+// puller can make, made with re-grips in the tissue.
+Problem regripWound(int trial) {
+  const std::shared_ptr<const SceneModel> scene = SceneModel::load(sutureScenePath());
+  const World world(scene, GraspSet::paper());
+  Problem p = drawSuture(world, ProblemGenerator::trialSeed(1, 4, trial));
+  auto g = std::make_shared<SutureGoal>(sutureOf(p));
+  g->throws.resize(1);
+  g->wound.reset();
+  p.goal = g;
+  return p;
+}
+
+class RegripTest : public SceneFixtureOf<sutureScenePath> {
+ protected:
+  static constexpr int kTrial = 46;
+  static void SetUpTestSuite() {
+    SceneFixtureOf<sutureScenePath>::SetUpTestSuite();
+    pipeline_ = std::make_unique<Pipeline>(*ctx_, PlannerConfig::defaults(), false);
+    run_ = std::make_unique<PipelineRun>(pipeline_->run(regripWound(kTrial), "suture_pad.xml"));
+  }
+  static void TearDownTestSuite() {
+    run_.reset();
+    pipeline_.reset();
+    SceneFixtureOf<sutureScenePath>::TearDownTestSuite();
+  }
+  const World& world() const { return ctx(); }
+  static const SutureRun& sutureRun() { return dynamic_cast<const SutureRun&>(*run_->task); }
+  static Motion& first(Plan& plan, Motion::Type type, size_t skip = 0) {
+    for (Motion& m : plan.motions)
+      if (m.type == type && skip-- == 0) return m;
+    throw std::logic_error("no such motion");
+  }
+  Executed execute(const Plan& plan, FaultHook* faults = nullptr) const {
+    Executor executor(scene_);
+    DriveMonitor drives(plan);
+    ExecutionOptions o = withFaults(faults);
+    o.monitors = {&drives};
+    Executed e{executeAndVerify(executor, plan, run_->goal, world().grasps, o), {}};
+    e.throws = drives.measures();
+    return e;
+  }
+  PlanCheck checkAgainst(const Plan& plan) const {
+    const std::vector<ThrowGoal> want = sutureOf(regripWound(kTrial)).throws;
+    return checkPlanTarget(world(), plan, PlanTarget{sutureRun().start(), sutureRun().end(plan)},
+                           {}, [&](PlanFaults& f) { checkSuture(world(), plan, want, f); });
+  }
+  static bool says(const std::vector<std::string>& failures, const std::string& what) {
+    for (const std::string& f : failures)
+      if (f.find(what) != std::string::npos) return true;
+    return false;
+  }
+  static std::string firstOf(const std::vector<std::string>& v) { return v.empty() ? "" : v[0]; }
+  static inline std::unique_ptr<Pipeline> pipeline_;
+  static inline std::unique_ptr<PipelineRun> run_;
+};
+
+TEST_F(RegripTest, AThrowNoPairCanMakeIsMadeWithARegripTheTissueHolding) {
+  ASSERT_TRUE(run_->plan);
+  const ThrowPair& chosen = sutureRun().planning().choices[0].chosen();
+  EXPECT_GE(chosen.regripCount(), 1);
+  Plan plan = *run_->plan;
+  const Motion& regrip = first(plan, Motion::Type::kRegrip);
+  EXPECT_EQ(regrip.holder_during, 0);
+  EXPECT_EQ(regrip.giver.arm, regrip.receiver.arm);
+  int tissue = 0;
+  for (const TrajectorySample& s : regrip.trajectory)
+    if (s.holder() == 0) {
+      ASSERT_TRUE(s.needle);
+      ++tissue;
+    }
+  EXPECT_GT(tissue, 0);
+  const PlanCheck check = checkAgainst(plan);
+  EXPECT_TRUE(check.ok) << firstOf(check.failures);
+  const PlanCheck whole = checkPlan(world(), query(), plan);
+  EXPECT_TRUE(whole.ok) << firstOf(whole.failures);
+  const Executed e = execute(plan);
+  EXPECT_TRUE(e.v.verified) << firstOf(e.v.failures);
+  ASSERT_EQ(e.throws.size(), 1u);
+  // The weld to the pad is stiff: the jaws opening and closing on the wire move it a little.
+  EXPECT_GT(e.throws[0].tissue_hold_motion_mm, 0);
+  EXPECT_LE(e.throws[0].tissue_hold_motion_mm, 1000 * DriveMonitor::kTissueHoldM);
+  // Through the plan file and back: the same motions, parts and needles where the tissue holds.
+  const Plan back = parsePlan(planToJson(plan), "regrip_plan.json", 148);
+  ASSERT_EQ(back.motions.size(), plan.motions.size());
+  for (size_t i = 0; i < plan.motions.size(); ++i) {
+    const Motion &a = plan.motions[i], &b = back.motions[i];
+    EXPECT_EQ(a.type, b.type) << i;
+    EXPECT_EQ(a.held, b.held) << i;
+    EXPECT_EQ(a.giver, b.giver) << i;
+    EXPECT_EQ(a.wholePull(), b.wholePull()) << i;
+    if (!a.wholePull()) {
+      EXPECT_NEAR(a.psi_to, b.psi_to, 1e-12) << i;
+    }
+    for (size_t k = 0; k < a.trajectory.size(); ++k)
+      ASSERT_EQ(a.trajectory[k].needle.has_value(), b.trajectory[k].needle.has_value()) << i;
+  }
+  EXPECT_TRUE(checkAgainst(back).ok);
+}
+
+TEST_F(RegripTest, ANeedleThatMovesWhileTheTissueHoldsItIsCaught) {
+  ASSERT_TRUE(run_->plan);
+  Plan plan = *run_->plan;
+  Motion& regrip = first(plan, Motion::Type::kRegrip);
+  int moved = 0;
+  for (TrajectorySample& s : regrip.trajectory)
+    if (s.holder() == 0 && moved++ == 3) s.needle->translation().z() += 0.0005;
+  const PlanCheck check = checkPlan(world(), query(), plan);
+  EXPECT_FALSE(check.ok);
+  EXPECT_TRUE(says(check.failures, "while the tissue holds it")) << firstOf(check.failures);
+  // Executed with a tissue too soft to hold the needle against the jaws and gravity.
+  struct SoftTissue : FaultHook {
+    void prepare(mjModel* m, const SceneModel& scene) override {
+      const int weld = scene.tissuePad()->hold_weld;
+      m->eq_solref[mjNREF * weld] = 0.5;  // s: a tissue that gives way
+    }
+  } soft;
+  const Executed e = execute(*run_->plan, &soft);
+  EXPECT_FALSE(e.v.verified);
+  ASSERT_EQ(e.throws.size(), 1u);
+  EXPECT_GT(e.throws[0].tissue_hold_motion_mm, 1000 * DriveMonitor::kTissueHoldM);
+  EXPECT_TRUE(says(e.v.failures, "while the tissue alone holds it")) << firstOf(e.v.failures);
+}
+
+TEST_F(RegripTest, ARegripThatMissesIsCaught) {
+  ASSERT_TRUE(run_->plan);
+  const Motion& regrip = first(*const_cast<Plan*>(&*run_->plan), Motion::Type::kRegrip);
+  // The jaws close where the needle is not: the weld at the re-grip's end does not engage.
+  struct Miss : FaultHook {
+    int arm;
+    double from, to;
+    bool weldEngages(int a, double t) override { return !(a == arm && t >= from && t <= to); }
+  } miss;
+  miss.arm = regrip.receiver.arm;
+  miss.from = regrip.trajectory.front().t;
+  miss.to = regrip.trajectory.back().t + 0.1;
+  const Executed e = execute(*run_->plan, &miss);
+  EXPECT_FALSE(e.v.verified);
+  EXPECT_TRUE(says(e.v.failures, "grasp weld failed to engage: PSM" + std::to_string(miss.arm)))
+      << firstOf(e.v.failures);
+}
+
+TEST_F(RegripTest, APullWithASkippedPartIsCaught) {
+  ASSERT_TRUE(run_->plan);
+  Plan plan = *run_->plan;
+  // The last pull's part starts later than the one before ended: a stretch of the turn no one
+  // makes.
+  size_t pulls = 0;
+  for (const Motion& m : plan.motions) pulls += m.type == Motion::Type::kPull;
+  ASSERT_GE(pulls, 2u) << "the premise: a pull in parts";
+  Motion& last = first(plan, Motion::Type::kPull, pulls - 1);
+  const NeedleDrive d = trackOf(last);
+  last.psi_from = first(plan, Motion::Type::kPull, pulls - 2).psi_to + 0.2;
+  last.psi_to = d.psiPull();
+  const PlanCheck check = checkAgainst(plan);
+  EXPECT_FALSE(check.ok);
+  EXPECT_TRUE(says(check.failures, "its pull skips the needle's turn")) << firstOf(check.failures);
 }
 
 }  // namespace

@@ -51,8 +51,25 @@ void DriveMonitor::step(const StepView& v) {
     if (w.pulled && t >= w.pull_to && std::isnan(m.pulled_height))
       m.pulled_height = arcLowestHeight(needle, kNeedleRadius, pad->top, pad->normal);
   }
-  if (const TissueStretch* w = stretches_.at(t))
-    measureInTissue(*w, measured_[static_cast<size_t>(w - list.data())], needle, *pad, t);
+  const TissueStretch* w = stretches_.at(t);
+  if (!w) return;
+  Measured& m = measured_[static_cast<size_t>(w - list.data())];
+  measureInTissue(*w, m, needle, *pad, t);
+  measureTissueHold(v, m, needle, t);
+}
+
+void DriveMonitor::measureTissueHold(const StepView& v, Measured& m, const Pose& needle, double t) {
+  // From where the tissue took the needle: how far it then moves while no jaws hold it.
+  if (!(v.planned.holder() == 0 && v.planned.needle)) {
+    held_from_.reset();
+    return;
+  }
+  if (!held_from_) held_from_ = needle;
+  const double moved = translationDistance(*held_from_, needle);
+  if (moved > m.tissue_hold) {
+    m.tissue_hold = moved;
+    m.tissue_hold_t = t;
+  }
 }
 
 DriveMeasure DriveMonitor::judged(size_t i, std::vector<std::string>* failures) const {
@@ -77,6 +94,11 @@ DriveMeasure DriveMonitor::judged(size_t i, std::vector<std::string>* failures) 
                         " mm from its circle below the surface while it is taken and pulled, at "
                         "t = " +
                         significant(m.pull_off_t, 4) + " s" + limit);
+  if (m.tissue_hold > kTissueHoldM)
+    failures->push_back(
+        who + "the needle moves " + significant(m.tissue_hold * 1000) +
+        " mm while the tissue alone holds it, at t = " + significant(m.tissue_hold_t, 4) +
+        " s (limit " + significant(kTissueHoldM * 1000) + " mm)");
   const bool pulled_out = w.pulled && m.pulled_height >= pulled_m_;
   if (w.pulled && !pulled_out)
     failures->push_back(
@@ -91,6 +113,7 @@ DriveMeasure DriveMonitor::judged(size_t i, std::vector<std::string>* failures) 
     out.pull_max_off_circle_mm = m.pull_off * 1000;
     out.pulled_height_mm = m.pulled_height * 1000;
   }
+  out.tissue_hold_motion_mm = m.tissue_hold * 1000;
   out.pulled_out = pulled_out;
   out.verified = failures->size() == before;
   return out;

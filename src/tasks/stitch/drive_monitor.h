@@ -7,6 +7,7 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,12 +25,17 @@ struct DriveMeasure {
   double max_off_circle_mm = std::numeric_limits<double>::quiet_NaN();
   double pull_max_off_circle_mm = std::numeric_limits<double>::quiet_NaN();
   double pulled_height_mm = std::numeric_limits<double>::quiet_NaN();
+  // The most the needle moved while the tissue alone held it (a re-grip's), from where the
+  // tissue took it: 0 with none.
+  double tissue_hold_motion_mm = 0;
   bool pulled_out = false;
   bool verified = false;  // none of its own checks failed
 };
 
 class DriveMonitor : public Monitor {
  public:
+  // A needle the tissue alone holds moves at most this much (m) from where it was left.
+  static constexpr double kTissueHoldM = 0.0002;
   explicit DriveMonitor(const Plan& plan, double tolerance_m = 0.0005, double pulled_m = 0.002)
       : stretches_(plan),
         measured_(stretches_.list().size()),
@@ -47,10 +53,13 @@ class DriveMonitor : public Monitor {
     double entry = std::numeric_limits<double>::infinity(), exit = entry;
     double off = 0, off_t = 0, pull_off = 0, pull_off_t = 0;
     double pulled_height = std::numeric_limits<double>::quiet_NaN();
+    double tissue_hold = 0, tissue_hold_t = 0;
   };
   void measureInTissue(const TissueStretch& w, Measured& m, const Pose& needle,
                        const TissuePad& pad, double t) const;
   DriveMeasure judged(size_t i, std::vector<std::string>* failures) const;
+  void measureTissueHold(const StepView& v, Measured& m, const Pose& needle, double t);
+  std::optional<Pose> held_from_;  // where the needle was when the tissue last took it
   TissueStretches stretches_;
   std::vector<Measured> measured_;  // per stretch
   double tol_, pulled_m_;

@@ -90,6 +90,8 @@ void recordPlanning(const SuturePlanning& sp, SutureTrialResult* r) {
     if (!t.regrasp.solved) break;
     r->psi_out.push_back(sp.choices[i].drive->psiOut());
     r->handoffs.push_back(t.regrasp.handoffs());
+    r->throw_regrips.push_back(sp.choices[i].chosen().regripCount());
+    r->regrips += r->throw_regrips.back();
     r->throw_time_s.push_back(sp.choices[i].time_s + t.regrasp.time_s + t.drive_time_s +
                               t.pull_time_s);
   }
@@ -111,6 +113,7 @@ void recordExecution(const RunOutcome& run, const SutureRun& sr, SutureTrialResu
     r->max_off_circle_mm = std::max(r->max_off_circle_mm, w.max_off_circle_mm);
     r->pull_off_circle_mm = std::max(r->pull_off_circle_mm, w.pull_max_off_circle_mm);
     r->pulled_height_mm = std::min(r->pulled_height_mm, w.pulled_height_mm);
+    r->tissue_hold_motion_mm = std::max(r->tissue_hold_motion_mm, w.tissue_hold_motion_mm);
   }
   for (const ThrowReport& t : sr.throwReports(run)) r->throws_verified += t.verified;
   if (!r->verified) r->failure = run.firstFailure();
@@ -154,8 +157,10 @@ Record SutureTrials::result(size_t i, const Trial& t, const TrialOutcome& o) con
 // The finished trials' numbers, gathered for the summary.
 struct SutureSums {
   int n = 0, infeasible = 0, solved = 0, verified = 0, throws_feasible = 0, throws_done = 0;
-  std::vector<double> psi_out, handoffs, per_throw, per_suture, choice, regrasp, drive, pull;
-  std::vector<double> entry, exit, off, pull_off, height;
+  std::vector<double> psi_out, handoffs, regrips, per_throw, per_suture, choice, regrasp, drive,
+      pull;
+  std::vector<double> entry, exit, off, pull_off, height, tissue_hold;
+  int with_regrips = 0;  // feasible sutures with a re-grip in some throw
   explicit SutureSums(const std::vector<SutureTrialResult>& results) {
     for (const SutureTrialResult& r : results) {
       if (!r.finished) continue;
@@ -168,6 +173,8 @@ struct SutureSums {
       throws_done += r.throws_verified;
       for (double x : r.psi_out) psi_out.push_back(x);
       for (int h : r.handoffs) handoffs.push_back(h);
+      for (int g : r.throw_regrips) regrips.push_back(g);
+      with_regrips += r.regrips > 0;
       for (double t : r.throw_time_s) per_throw.push_back(1e3 * t);
       if (!r.solved) continue;
       ++solved;
@@ -184,6 +191,7 @@ struct SutureSums {
             std::make_pair(&pull_off, r.pull_off_circle_mm),
             std::make_pair(&height, r.pulled_height_mm)})
         to->push_back(x);
+      if (r.regrips > 0) tissue_hold.push_back(r.tissue_hold_motion_mm);
     }
   }
 };
@@ -192,7 +200,8 @@ void printMisses(std::ostream& out, const std::vector<SutureTrialResult>& result
   bool header = false;
   for (const SutureTrialResult& r : results) {
     if (!r.finished || !r.infeasible) continue;
-    if (!header) out << "infeasible wounds (no driver and puller for one throw):\n";
+    if (!header)
+      out << "infeasible wounds (no driver and puller for one throw, with re-grips or without):\n";
     header = true;
     out << "  trial " << r.trial << ", throw " << r.infeasible_throw << ": " << r.failure << "\n";
   }
@@ -229,6 +238,8 @@ void printSutureSummary(std::ostream& out, const std::vector<SutureTrialResult>&
   out << "\n";
   row("psi_out per throw, rad", t.psi_out, 2);
   row("handoffs per throw (its regrasp)", t.handoffs, 2);
+  row("re-grips per throw (in the tissue)", t.regrips, 2);
+  out << "  sutures with re-grips               " << t.with_regrips << "\n";
   row("planning time per throw, ms", t.per_throw, 2);
   row("planning time per suture, ms", t.per_suture, 2);
   row("  choosing drivers and pullers, ms", t.choice, 2);
@@ -242,6 +253,7 @@ void printSutureSummary(std::ostream& out, const std::vector<SutureTrialResult>&
     row("needle off its circle, drive", t.off, 3);
     row("needle off its circle, pull", t.pull_off, 3);
     row("lowest needle point after a pull", t.height, 2, true);
+    if (!t.tissue_hold.empty()) row("needle moved, the tissue holding", t.tissue_hold, 3);
   }
   printMisses(out, results, executed);
 }
@@ -289,6 +301,7 @@ const FieldTable<SutureTrialResult>& SutureTrialResult::fields() {
           .when([](const S& r) { return r.infeasible; })
           .when(feasible, {{"solved", &S::solved}, {"psi_out", &S::psi_out}})
           .when(feasible, {{"handoffs", &S::handoffs}, {"throw_time_s", &S::throw_time_s}})
+          .when(feasible, {{"throw_regrips", &S::throw_regrips}, {"regrips", &S::regrips}})
           .when(feasible, {{"choice_s", &S::choice_s}, {"regrasp_s", &S::regrasp_s}})
           .when(feasible, {{"drive_s", &S::drive_s}, {"pull_s", &S::pull_s}})
           .add("time_s", &S::time_s)
@@ -305,6 +318,8 @@ const FieldTable<SutureTrialResult>& SutureTrialResult::fields() {
           .add("pull_max_off_circle_mm", &S::pull_off_circle_mm)
           .when(executed)
           .add("pulled_height_mm", &S::pulled_height_mm)
+          .when(executed)
+          .add("tissue_hold_motion_mm", &S::tissue_hold_motion_mm)
           .when(executed)
           .add("failure", &S::failure)
           .when([](const S& r) { return !r.failure.empty(); });

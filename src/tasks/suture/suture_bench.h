@@ -33,6 +33,8 @@ struct SutureTrialResult {
   // regrasp, drive, tip handoff and pull).
   std::vector<double> psi_out, throw_time_s;
   std::vector<int> handoffs;
+  std::vector<int> throw_regrips;  // per throw planned: its re-grips in the tissue
+  int regrips = 0;                 // the whole suture's
   // The suture's planning time, by part; `time_s` is their sum.
   double choice_s = 0, regrasp_s = 0, drive_s = 0, pull_s = 0, time_s = 0;
   bool executed = false, verified = false;
@@ -40,6 +42,7 @@ struct SutureTrialResult {
   // Over its throws, as executed: the largest errors, and the lowest pulled height.
   double entry_error_mm = 0, exit_error_mm = 0, max_off_circle_mm = 0, pull_off_circle_mm = 0;
   double pulled_height_mm = 0;
+  double tissue_hold_motion_mm = 0;  // the most the needle moved while the tissue alone held it
   std::string failure;
   static const FieldTable<SutureTrialResult>& fields();
 };

@@ -57,8 +57,15 @@ SutureRun::Stage SutureRun::stageOf(const LoopPoint& p, const HybridState& b) co
   Stage s;
   if (!p.motion) return s;
   s.throw_index = static_cast<size_t>(std::max(1, p.motion->throw_number) - 1);
-  if (p.motion->type != Motion::Type::kTipHandoff || s.throw_index >= throw_plans_.size()) return s;
-  s.kind = b.held.arm == throw_plans_[s.throw_index].puller.arm ? Stage::kPull : Stage::kTipAgain;
+  const bool hands =
+      p.motion->type == Motion::Type::kTipHandoff || p.motion->type == Motion::Type::kRegrip;
+  if (!hands || s.throw_index >= throw_plans_.size()) return s;
+  const ThrowPlan& t = throw_plans_[s.throw_index];
+  if (!t.regrips.empty() || t.driver.arm == t.puller.arm) {
+    s.kind = Stage::kInTissue;
+    return s;
+  }
+  s.kind = b.held.arm == t.puller.arm ? Stage::kPull : Stage::kTipAgain;
   return s;
 }
 
@@ -74,6 +81,7 @@ bool SutureRun::accepts(const World& world, const HybridState& b, const LoopPoin
     case Stage::kPull:
       return checker.checkPull(throughNeedle(track, b.needle), b.held).feasible;
     case Stage::kTipAgain:
+    case Stage::kInTissue:
       return false;
   }
   return false;
@@ -84,7 +92,7 @@ RestResult SutureRun::rest(const RestRequest& q, Plan& rest) const {
   if (s.throw_index >= throw_plans_.size() || !throw_plans_[s.throw_index].drive)
     return RestResult{};
   // In the tissue nothing is corrected: the needle cannot be regrasped there.
-  if (s.kind == Stage::kPull && !q.keep) return RestResult{};
+  if ((s.kind == Stage::kPull && !q.keep) || s.kind == Stage::kInTissue) return RestResult{};
   if (q.keep && !accepts(q.world, q.from, q.point)) return RestResult{};
   try {
     return restOfThrow(q, s, rest);

@@ -97,13 +97,12 @@ std::vector<ThrowChoice> chooseThrows(const World& world, const SutureGoal& goal
   return out;
 }
 
-HybridState SuturePlanner::pulledState(const ThrowChoice& c) {
-  return HybridState{c.drive->pulledPose(), c.chosen().puller.held};
-}
+HybridState SuturePlanner::pulledState(const ThrowChoice& c) { return ThrowPlan::of(c).pulled(); }
 
 ThrowPlan ThrowPlan::of(const ThrowChoice& c) {
   const ThrowPair& pair = c.chosen();
-  return ThrowPlan{c.drive, pair.driver.held, pair.puller.held, pair.route};
+  return ThrowPlan{c.drive,    pair.driver.held, pair.puller.held,
+                   pair.route, pair.regrips,     pair.tip_route};
 }
 
 void SuturePlanner::appendThrowMotions(Plan& plan, const ThrowPlan& t, ThrowPlanning* times) const {
@@ -112,8 +111,24 @@ void SuturePlanner::appendThrowMotions(Plan& plan, const ThrowPlan& t, ThrowPlan
   appendDrive(plan, mp, *t.drive, t.driver);
   times->drive_time_s = secondsSince(t0);
   t0 = std::chrono::steady_clock::now();
-  appendTipHandoff(plan, mp, *t.drive, t.driver, t.puller, t.route);
-  appendPull(plan, mp, *t.drive, t.puller);
+  const NeedleDrive& d = *t.drive;
+  if (t.driver.arm == t.puller.arm)
+    appendRegrip(plan, mp, d, d.needleAt(d.psiEnd()), t.driver, t.puller, t.tip_route);
+  else
+    appendTipHandoff(plan, mp, d, t.driver, t.puller, t.route);
+  double psi = d.psiEnd();
+  HeldBy holder = t.puller;
+  for (const PullRegrip& r : t.regrips) {
+    appendPullPart(plan, mp, d, holder, psi, r.psi);
+    const Pose at = plan.waypoints.back().needle;
+    if (r.to.arm == holder.arm)
+      appendRegrip(plan, mp, d, at, holder, r.to, r.route);
+    else
+      appendTipHandoffAt(plan, mp, d, at, holder, r.to, r.handoff);
+    psi = r.psi;
+    holder = r.to;
+  }
+  appendPullPart(plan, mp, d, holder, psi, d.psiPull());
   times->pull_time_s = secondsSince(t0);
 }
 

@@ -46,15 +46,19 @@ struct SuturePlanning {
   double pullTime() const;
 };
 
-// A throw as it is made: its track, who drives and who pulls it, and the tip handoff's route.
+// A throw as it is made: its track, who drives and who pulls it, the tip handoff's route, and the
+// pull's re-grips (the tip taken by a re-grip when the puller is on the driver's arm).
 struct ThrowPlan {
   std::shared_ptr<const NeedleDrive> drive;
   HeldBy driver, puller;
   HandoffRoute route;
+  std::vector<PullRegrip> regrips;
+  std::vector<Joints> tip_route;  // the tip's re-grip's free path, when it is taken by one
   static ThrowPlan of(const ThrowChoice& c);
   HybridState preDrive() const { return HybridState{drive->needleAt(drive->psiStart()), driver}; }
-  // Where it leaves the needle: pulled out, held by its puller.
-  HybridState pulled() const { return HybridState{drive->pulledPose(), puller}; }
+  // Who pulls last, and where it leaves the needle: pulled out, held by them.
+  HeldBy lastPuller() const { return regrips.empty() ? puller : regrips.back().to; }
+  HybridState pulled() const { return HybridState{drive->pulledPose(), lastPuller()}; }
 };
 
 class SuturePlanner {
@@ -77,8 +81,9 @@ class SuturePlanner {
   bool appendThrows(Plan& plan, HybridState at, const std::vector<ThrowPlan>& throws, size_t k,
                     double time_limit_s, unsigned seed, const std::atomic<bool>* stop,
                     std::vector<ThrowPlanning>* record, int* solves = nullptr);
-  // Appends a throw's drive, tip handoff and pull to the plan, which ends at its pre-drive
-  // state; `*times`: what making them took. std::runtime_error when one cannot be made.
+  // Appends a throw's drive, tip handoff (or re-grip) and pull, in parts with re-grips between
+  // them when it has any, to the plan, which ends at its pre-drive state; `*times`: what making
+  // them took. std::runtime_error when one cannot be made.
   void appendThrowMotions(Plan& plan, const ThrowPlan& t, ThrowPlanning* times) const;
   // Motions [first, end) are throw `number`'s (from 1), their key frames NNN_throwK_<event>.
   static void numberThrow(Plan& plan, size_t first, int number);

@@ -23,6 +23,7 @@ const FieldTable<ThrowReport>& ThrowReport::fields() {
           .add({{"exit_error_mm", &T::exit_error_mm}, {"max_off_circle_mm", &T::max_off_circle_mm}})
           .add("pull_max_off_circle_mm", &T::pull_max_off_circle_mm)
           .add({{"pulled_height_mm", &T::pulled_height_mm}, {"pulled_out", &T::pulled_out}})
+          .add({{"regrips", &T::regrips}, {"tissue_hold_motion_mm", &T::tissue_hold_motion_mm}})
           .add({{"verified", &T::verified}, {"choice_time_s", &T::choice_time_s}})
           .add({{"regrasp_time_s", &T::regrasp_time_s}, {"drive_time_s", &T::drive_time_s}})
           .add("pull_time_s", &T::pull_time_s)

@@ -20,6 +20,7 @@ struct ThrowReport : DriveMeasure {
   HolderRank driver, puller;
   double psi_out = 0;
   int handoffs_before = 0;
+  int regrips = 0;  // its re-grips in the tissue (docs/INTERFACES.md, "Regrasps in the tissue")
   bool planned = false;  // its regrasp was found and its motions made
   struct Pair {
     HolderRank driver, puller;

@@ -40,13 +40,17 @@ std::vector<ThrowReport> throwsOfPlan(const Plan& plan) {
     if (m.throw_number <= 0) continue;
     ThrowReport& t = of(m.throw_number);
     t.handoffs_before += m.type == Motion::Type::kHandoff;
+    // Re-grips: each regrip, and each handoff in the tissue after the pull began (the tip's is
+    // not one).
+    t.regrips +=
+        m.type == Motion::Type::kRegrip || (m.type == Motion::Type::kTipHandoff && t.planned);
     if (m.type == Motion::Type::kDrive) {
       t.entry = m.stitch.entry;
       t.exit = m.stitch.exit;
       t.psi_out = m.psi_out;
       t.driver.arm = m.held.arm;
       t.driver.grasp = m.held.grasp;
-    } else if (m.type == Motion::Type::kPull) {
+    } else if (m.type == Motion::Type::kPull && !t.planned) {  // the first puller
       t.puller.arm = m.held.arm;
       t.puller.grasp = m.held.grasp;
       t.planned = true;
@@ -59,10 +63,12 @@ std::vector<ThrowReport> throwsOfPlan(const Plan& plan) {
 // handoff's route is not in a plan file: straight).
 std::vector<ThrowPlan> throwPlansOf(const Plan& plan) {
   std::vector<ThrowPlan> out;
+  std::vector<const Motion*> pulls;  // per throw, its last pull so far
   for (const Motion& m : plan.motions) {
     if (m.throw_number <= 0) continue;
     if (static_cast<int>(out.size()) < m.throw_number)
       out.resize(static_cast<size_t>(m.throw_number));
+    pulls.resize(out.size(), nullptr);
     ThrowPlan& t = out[static_cast<size_t>(m.throw_number) - 1];
     if (m.type == Motion::Type::kDrive) {
       try {
@@ -72,7 +78,10 @@ std::vector<ThrowPlan> throwPlansOf(const Plan& plan) {
       }
       t.driver = m.held;
     } else if (m.type == Motion::Type::kPull) {
-      t.puller = m.held;
+      if (!pulls[size_t(m.throw_number) - 1]) t.puller = m.held;
+      pulls[size_t(m.throw_number) - 1] = &m;
+    } else if (m.type == Motion::Type::kRegrip && pulls[size_t(m.throw_number) - 1]) {
+      t.regrips.push_back({pulls[size_t(m.throw_number) - 1]->psi_to, m.receiver, {}, {}});
     }
   }
   return out;
@@ -88,6 +97,7 @@ std::vector<ThrowReport> throwsChosen(const SuturePlanning& s) {
     t.exit = c.drive->stitch().exit;
     t.driver = HolderRank::of(c.chosen().driver);
     t.puller = HolderRank::of(c.chosen().puller);
+    t.regrips = c.chosen().regripCount();
     t.psi_out = c.drive->psiOut();
     for (const ThrowPair& p : c.ranking)
       t.ranking.push_back({HolderRank::of(p.driver), HolderRank::of(p.puller), p.score()});

@@ -49,9 +49,10 @@ class SutureRun : public DriveRun {
 
  private:
   // Where in the suture a loop point is: a throw's regrasp (from 0), the pull after its tip
-  // was taken, or its tip handoff again after the puller missed.
+  // was taken, its tip handoff again after the puller missed, or a change of hands in the tissue
+  // of a throw made with re-grips (the plan goes on: nothing is corrected there).
   struct Stage {
-    enum Kind { kRegrasp, kPull, kTipAgain } kind = kRegrasp;
+    enum Kind { kRegrasp, kPull, kTipAgain, kInTissue } kind = kRegrasp;
     size_t throw_index = 0;
   };
   Stage stageOf(const LoopPoint& p, const HybridState& b) const;

@@ -117,22 +117,24 @@ std::vector<DriveCandidate> ThrowChooser::Holders::allFeasible(int arm, std::str
 bool ThrowChooser::tipHandoff(const NeedleDrive& d, const HeldBy& driver, const HeldBy& puller,
                               unsigned seed, HandoffRoute* route, std::string* why,
                               unsigned* alone) {
-  const Pose at = d.needleAt(d.psiEnd());
+  if (handoffInTissue(d, d.needleAt(d.psiEnd()), driver, puller, seed, route)) return true;
+  std::string unasked;
+  if (why || alone) explain(d, driver, puller, why ? why : &unasked, alone);
+  return false;
+}
+
+bool ThrowChooser::handoffInTissue(const NeedleDrive& d, const Pose& at, const HeldBy& giver,
+                                   const HeldBy& receiver, unsigned seed, HandoffRoute* route) {
   // The router checks a handoff in its canonical direction (the lower-numbered arm giving); the
   // samples and the routes are the same either way.
-  const HeldBy& lower = driver.arm < puller.arm ? driver : puller;
-  const HeldBy& higher = driver.arm < puller.arm ? puller : driver;
+  const HeldBy& lower = giver.arm < receiver.arm ? giver : receiver;
+  const HeldBy& higher = giver.arm < receiver.arm ? receiver : giver;
   HandoffRouter router(mp_, query_, no_motion_checks_, true, 0);
   router.startSolve(seed);
   const MotionAnswer answer =
       router.check(at, lower, higher, MotionEnds{}, motionKey(at, lower, at, higher), &d);
-  if (answer.ok) {
-    *route = answer.route;
-    return true;
-  }
-  std::string unasked;
-  if (why || alone) explain(d, driver, puller, why ? why : &unasked, alone);
-  return false;
+  if (answer.ok) *route = answer.route;
+  return answer.ok;
 }
 
 void ThrowChooser::explain(const NeedleDrive& d, const HeldBy& driver, const HeldBy& puller,
@@ -221,7 +223,7 @@ ThrowChooser::Attempt ThrowChooser::pairs(const ThrowGoal& goal, const NeedleDri
     for (int j : pu)
       if (drivers.candidate(i).held.arm != pullers.candidate(j).held.arm) order.emplace_back(i, j);
   auto pairOf = [&](const std::pair<int, int>& x) {
-    return ThrowPair{drivers.candidate(x.first), pullers.candidate(x.second), {}};
+    return ThrowPair::of(drivers.candidate(x.first), pullers.candidate(x.second));
   };
   // ThrowPair's score, then manipulability, without copying the candidates.
   auto rank = [&](const std::pair<int, int>& x) {
@@ -303,10 +305,27 @@ ThrowChoice ThrowChooser::choose(const ThrowGoal& goal, int number, unsigned see
       closest_psi_out = psiOut(k);
     }
   }
+  // No single driver and puller: the fewest re-grips, at the smallest psi_out that has them.
+  std::optional<ThrowPair> best;
+  std::shared_ptr<const NeedleDrive> best_drive;
+  for (int k = 0; k < kPsiOutSteps; ++k) {
+    auto drive = std::make_shared<const NeedleDrive>(goal.spec, kNeedleRadius, psiOut(k));
+    std::optional<ThrowPair> p = withRegrips(goal, *drive, seed);
+    if (!p || (best && p->regripCount() >= best->regripCount())) continue;
+    best = std::move(p);
+    best_drive = drive;
+    if (best->regripCount() == 1) break;  // none has fewer: the plain choice refused
+  }
+  if (best) {
+    c.drive = best_drive;
+    c.ranking = {*best};
+    c.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return c;
+  }
   throw InfeasibleThrow(
       file, number,
       "no (driver, puller) pair on different arms can make this throw at any psi_out "
-      "in [0.5, 1.2] rad; closest at psi_out " +
+      "in [0.5, 1.2] rad, with re-grips in the tissue or without; closest at psi_out " +
           radText(closest_psi_out) + ", " + closest.describe());
 }
 

@@ -12,7 +12,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -41,10 +43,35 @@ class InfeasibleThrow : public InputError {
   std::string reason_;
 };
 
+// A re-grip in a throw's pull (docs/DESIGN.md, "Regrasps in the tissue"): at pull angle `psi`
+// the needle changes hands to `to`, which pulls on from there. On the same arm, the arm lets go,
+// the tissue holds the needle and the arm takes it again (a regrip motion); on the other arm, it
+// is a handoff in the tissue (a tip_handoff motion).
+struct PullRegrip {
+  double psi = 0;
+  HeldBy to;
+  std::vector<Joints> route;  // same arm: the free path's waypoints between the pre-grasps
+  HandoffRoute handoff;       // the other arm: the handoff's free paths
+};
+
 struct ThrowPair {
-  DriveCandidate driver, puller;
-  HandoffRoute route;  // the tip handoff's free paths (straight unless planned)
-  double score() const { return std::min(driver.margin, puller.margin); }
+  DriveCandidate driver, puller;  // the puller: the first to pull (over its part, when regrips)
+  HandoffRoute route;             // the tip handoff's free paths (straight unless planned)
+  // Re-grips: the pull's own, in order, and (when the puller is on the driver's arm) the one
+  // that takes the tip, where a tip handoff would be. None where one driver and one puller
+  // suffice. `regrip_margin`: the least margin of the holders after a re-grip.
+  std::vector<PullRegrip> regrips;
+  std::vector<Joints> tip_route;  // the tip's re-grip's free path (tipByRegrip)
+  double regrip_margin = std::numeric_limits<double>::infinity();
+  static ThrowPair of(const DriveCandidate& driver, const DriveCandidate& puller) {
+    ThrowPair p;
+    p.driver = driver;
+    p.puller = puller;
+    return p;
+  }
+  bool tipByRegrip() const { return driver.held.arm == puller.held.arm; }
+  int regripCount() const { return static_cast<int>(regrips.size()) + (tipByRegrip() ? 1 : 0); }
+  double score() const { return std::min({driver.margin, puller.margin, regrip_margin}); }
   double manipulability() const { return std::min(driver.manipulability, puller.manipulability); }
 };
 
@@ -77,6 +104,17 @@ class ThrowChooser {
   static constexpr unsigned kDriverAlone = 1, kPullerAlone = 2;
   bool tipHandoff(const NeedleDrive& d, const HeldBy& driver, const HeldBy& puller, unsigned seed,
                   HandoffRoute* route, std::string* why, unsigned* alone = nullptr);
+  // Whether `receiver` can take the needle from `giver` at pose `at` on d's circle, in the tissue
+  // (the router's check, the free paths planned where the straight ones are blocked).
+  bool handoffInTissue(const NeedleDrive& d, const Pose& at, const HeldBy& giver,
+                       const HeldBy& receiver, unsigned seed, HandoffRoute* route);
+  // Whether `arm` can re-grip from grasp `from` to `to` at needle pose `at` (d's), in the world,
+  // its free path planned where the straight one is blocked (`*route`).
+  bool regripClear(const NeedleDrive& d, const Pose& at, int arm, int from, int to, unsigned seed,
+                   std::vector<Joints>* route);
+  // How far from pull pose a holder's samples over poses [a, b] keep the world's rule: the last
+  // pose that does (b: all), a - 1 when not even a's.
+  size_t pullPartReach(const NeedleDrive& d, const HeldBy& h, size_t a, size_t b);
   const DriveChecker& checker() const { return drives_; }
 
  private:
@@ -122,6 +160,10 @@ class ThrowChooser {
     std::string describe() const;
   };
   Attempt pairs(const ThrowGoal& goal, const NeedleDrive& d, unsigned seed);
+  // A throw no single driver and puller can make, made with re-grips (throw_regrips.cpp): the
+  // fewest, then the largest margin, at one psi_out; none when even these cannot.
+  std::optional<ThrowPair> withRegrips(const ThrowGoal& goal, const NeedleDrive& d, unsigned seed);
+
   // Why no pair was found (`first_handoff_why`: the first failed tip handoff's, if any;
   // `drivers` null only when no puller keeps the rule).
   static Attempt refusal(const ThrowGoal& goal, Holders& pullers, Holders* drivers,
