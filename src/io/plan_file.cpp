@@ -237,9 +237,9 @@ void PlanReader::holders(const json& mj, const std::string& at, Motion* m) const
     m->held = m->receiver = HeldBy{a, grasp(mj, at, "to_grasp")};
     m->holder_during = static_cast<int>(
         r_.integer(r_.field(mj, at, "holder_during"), at + ".holder_during", 0, 2));
-    if (m->holder_during == a)
+    if (m->holder_during != 0)
       r_.fail(at + ".holder_during",
-              "must be 0 (the tissue) or the other arm, not the re-gripping one");
+              "must be 0: the tissue holds the needle while its arm re-grips");
   } else if (m->type == Motion::Type::kTipHandoff)
     m->held = m->receiver;
   else if (m->type != Motion::Type::kHandoff)
@@ -263,15 +263,15 @@ void PlanReader::psiRange(const json& mj, const std::string& at, Motion* m) cons
   constexpr double kRounding = 1e-9;  // rad, as the file writes them
   const bool drive = m->type == Motion::Type::kDrive;
   const double lo = drive ? d.psiStart() : d.psiEnd(), hi = drive ? d.psiEnd() : d.psiPull();
-  if (drive && (std::abs(from - lo) > kRounding || std::abs(to - hi) > kRounding))
-    r_.fail(at + ".psi_from", "a drive turns the needle from its pre-drive angle " +
-                                  std::to_string(lo) + " to psi_end " + std::to_string(hi) +
-                                  " rad");
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "] rad";
+  const bool from_bad = drive ? std::abs(from - lo) > kRounding : !(from >= lo - kRounding);
+  const bool to_bad = drive ? std::abs(to - hi) > kRounding : !(to <= hi + kRounding && to > from);
+  if (from_bad || to_bad)
+    r_.fail(at + (from_bad ? ".psi_from" : ".psi_to"),
+            drive ? "a drive turns the needle over " + range + ", its pre-drive angle to psi_end"
+                  : "a pull's part lies in [psi_end, psi_pull] = " + range +
+                        ", psi_from before psi_to");
   if (drive) return;
-  if (!(from >= lo - kRounding && from < to && to <= hi + kRounding))
-    r_.fail(at + ".psi_from", "a pull's part must lie in [psi_end, psi_pull] = [" +
-                                  std::to_string(lo) + ", " + std::to_string(hi) +
-                                  "] rad, psi_from before psi_to");
   if (std::abs(from - lo) > kRounding || std::abs(to - hi) > kRounding) {
     m->psi_from = from;
     m->psi_to = to;

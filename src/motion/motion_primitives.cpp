@@ -296,7 +296,7 @@ MotionFailure MotionPrimitives::regrip(const NeedleDrive& d, const Pose& needle,
   const IkResult rq = ctx_.holdingJoints(arm, needle, to);
   if (!gq.ok() || !rq.ok()) return MotionFailure::kUnreachable;
   // Each end's straight line along the tool axis: the full pre-grasp distance, else half of it
-  // (where backing out the whole way takes the wrist past its limits or into the pad).
+  // (where backing out the whole way takes the wrist past its joint limits).
   std::vector<Joints> back, in;
   auto line = [&](const Joints& q, std::vector<Joints>* path) {
     for (double fraction : {1.0, 0.5}) {

@@ -145,6 +145,7 @@ class SampleRecheck {
   // Whether the tissue held the needle at the sample before, and the check of a sample in or
   // just after such a stretch (the needle does not move).
   bool tissue_held_ = false;
+  Pose tissue_from_ = Pose::Identity();  // where the stretch's holder left the needle
   void checkTissueHold(size_t mi, size_t si, const TrajectorySample& s);
   std::vector<std::unique_ptr<NeedleDrive>> drives_;
   size_t lo_ = 0, hi_ = 0;
@@ -184,7 +185,8 @@ void SampleRecheck::checkTissueHold(size_t mi, size_t si, const TrajectorySample
   }
   if (all_.size() < 2) return;
   // The tissue holds the needle still: where its holder left it, where the next takes it.
-  const Pose& before = all_[all_.size() - 2].needle;
+  if (!tissue_held_) tissue_from_ = all_[all_.size() - 2].needle;
+  const Pose& before = tissue_from_;
   const Pose& now = all_.back().needle;
   if (translationDistance(before, now) > World::kAgreeM ||
       rotationDistance(before, now) > World::kAgreeRad)

@@ -117,7 +117,7 @@ Observation Playback::look(int arm, bool afresh) {
 bool Playback::lastClosure() const {
   const Motion* now = tl_.motion_of[controller_->index()];
   for (const Motion* m = now + 1; m < plan_->motions.data() + plan_->motions.size(); ++m)
-    if (m->isHandoff()) return false;
+    if (m->closesJaws()) return false;
   return true;
 }
 
@@ -159,10 +159,11 @@ void Playback::applyGraspFlags(const TrajectorySample& s) {
     else
       close(arm, s.graspOf(arm));
   }
-  // A needle no arm holds in a re-grip is the tissue's: held where the jaws left it.
+  // A needle no arm holds in a re-grip is the tissue's: held where the jaws left it, until jaws
+  // really take it (a re-grip that misses leaves it in the tissue).
   if (s.holder() == 0 && s.needle)
     welds_.holdInTissue(d_);
-  else
+  else if (welds_.on(1) || welds_.on(2))
     welds_.releaseTissue();
 }
 

@@ -20,7 +20,8 @@ std::string SampleCheck::describe() const {
     case Fault::kNone:
       return "valid";
     case Fault::kNoHolder:
-      return "no arm holds the needle";
+      return "no arm holds the needle, and the tissue does not (it holds one only on a drive's "
+             "circle, its wire 0.2 mm deep)";
     case Fault::kBadHolder:
       return "the holder is not arm 1 or 2 with a grasp of the set";
     case Fault::kUnreachable:
@@ -80,9 +81,10 @@ SampleCheck World::checkRules(const WorldSample& s, double required,
   };
   for (int a = 0; a < 2; ++a)
     if (s.grasp[a] >= 0 && !grasps.contains(s.grasp[a])) return fail(Fault::kBadHolder);
-  // Nobody holds the needle: only the tissue can, on a drive's circle with part of it in the pad.
+  // Nobody holds the needle: only the tissue can, on a drive's circle with its wire at least
+  // kTissueHoldDepthM deep in the pad.
   if (s.holder() == 0 && !(s.drive && !s.lifting && scene->tissuePad() &&
-                           scene->tissuePad()->needleHeight(s.needle) < 0))
+                           scene->tissuePad()->needleHeight(s.needle) < -kTissueHoldDepthM))
     return fail(Fault::kNoHolder);
   for (int arm : kArmNumbers) {
     if (!PsmKinematics::withinLimits(s.joints(arm), &r.joint)) {

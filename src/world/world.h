@@ -94,6 +94,9 @@ struct World {
   bool needleInView(const Pose& needle) const;
   // Two holders' implied needle poses are the same pose up to IK rounding.
   static constexpr double kAgreeM = 1e-6, kAgreeRad = 1e-5;
+  // The tissue holds a needle no arm holds only this deep (m): a re-grip's 3.6 mm of wire left
+  // in the tissue lies at least 0.36 mm deep for the shortest bite, 6 mm.
+  static constexpr double kTissueHoldDepthM = 0.0002;
 
   // The one rule. An instant of the world is valid when: someone holds the needle with a grasp
   // of the set; every joint is within its limits; all holders put the needle where the sample

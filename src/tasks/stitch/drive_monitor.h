@@ -27,7 +27,7 @@ struct DriveMeasure {
   double pulled_height_mm = std::numeric_limits<double>::quiet_NaN();
   // The most the needle moved while the tissue alone held it (a re-grip's), from where the
   // tissue took it: 0 with none.
-  double tissue_hold_motion_mm = 0;
+  double tissue_hold_motion_mm = std::numeric_limits<double>::quiet_NaN();
   bool pulled_out = false;
   bool verified = false;  // none of its own checks failed
 };

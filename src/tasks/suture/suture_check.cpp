@@ -85,8 +85,12 @@ std::string posesFault(const World& world, const std::vector<const Motion*>& ms,
       {&drive.trajectory.back(), {d.needleAt(d.psiEnd()), drive.held}}};
   for (size_t i = 1; i < ms.size(); ++i) {
     const bool pull = i % 2 == 0;
-    const double to = pull ? turnOf(*ms[i], d).second : i == 1 ? d.psiEnd() : ms[i - 1]->psi_to;
-    const Pose at = pull && to == d.psiPull() ? d.pulledPose() : d.needleAt(to);
+    const double to = pull     ? turnOf(*ms[i], d).second
+                      : i == 1 ? d.psiEnd()
+                               : turnOf(*ms[i - 1], d).second;
+    constexpr double kRounding = 1e-9;  // rad, as the plan file writes angles
+    const bool out = pull && std::abs(to - d.psiPull()) <= kRounding;
+    const Pose at = out ? d.pulledPose() : d.needleAt(to);
     ends.push_back({&ms[i]->trajectory.back(), {at, ms[i]->held}});
   }
   for (size_t i = 0; i < ends.size(); ++i) {

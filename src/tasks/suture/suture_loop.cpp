@@ -43,6 +43,21 @@ std::optional<HandoffRoute> tipRoute(const World& world, const MotionResolution&
   return std::nullopt;
 }
 
+// Whether `driver` (a believed grasp) can hand the tip on as throw `t` does: a tip handoff to its
+// puller, or a re-grip of its own arm where the throw takes the tip so; `t`'s route for it is
+// set when it can.
+bool tipTaken(const World& world, const MotionResolution& res, const NeedleDrive& track,
+              ThrowPlan* t, const HeldBy& driver) {
+  if (driver.arm != t->puller.arm) {
+    const std::optional<HandoffRoute> route = tipRoute(world, res, track, *t, driver);
+    if (route) t->route = *route;
+    return route.has_value();
+  }
+  ThrowChooser chooser(world, res);
+  return chooser.regripClear(track, track.needleAt(track.psiEnd()), driver.arm, driver.grasp,
+                             t->puller.grasp, 1, &t->tip_route);
+}
+
 RestResult failed(const std::string& why, int solves) {
   RestResult r;
   r.status = RestStatus::kFailed;
@@ -75,13 +90,16 @@ bool SutureRun::accepts(const World& world, const HybridState& b, const LoopPoin
   const NeedleDrive& track = *throw_plans_[s.throw_index].drive;
   const DriveChecker checker(world, resolution_);
   switch (s.kind) {
-    case Stage::kRegrasp:
+    case Stage::kRegrasp: {
+      ThrowPlan t = throw_plans_[s.throw_index];
       return checker.check(track, b.held).feasible &&
-             tipRoute(world, resolution_, track, throw_plans_[s.throw_index], b.held);
+             tipTaken(world, resolution_, track, &t, b.held);
+    }
     case Stage::kPull:
       return checker.checkPull(throughNeedle(track, b.needle), b.held).feasible;
-    case Stage::kTipAgain:
     case Stage::kInTissue:
+      return true;  // nothing is corrected there: the plan goes on, no correction spent
+    case Stage::kTipAgain:
       return false;
   }
   return false;
@@ -112,12 +130,9 @@ RestResult SutureRun::restOfThrow(const RestRequest& q, const Stage& s, Plan& re
     // Into the pre-drive state, by the throw's driver or with the believed grasp, whose drive is
     // then made for it.
     if (q.keep) {
-      const std::optional<HandoffRoute> route =
-          tipRoute(q.world, resolution_, *t.drive, t, q.from.held);
-      if (!route)
+      if (!tipTaken(q.world, resolution_, *t.drive, &t, q.from.held))
         return failed("no tip handoff from the believed driver " + holderName(q.from.held), 0);
       t.driver = q.from.held;
-      t.route = *route;
     }
     r = appendRegraspLeg(q, q.from, t.preDrive(), rest);
     if (r.status != RestStatus::kMade) return r;

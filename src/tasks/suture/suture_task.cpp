@@ -80,7 +80,9 @@ std::vector<ThrowPlan> throwPlansOf(const Plan& plan) {
     } else if (m.type == Motion::Type::kPull) {
       if (!pulls[size_t(m.throw_number) - 1]) t.puller = m.held;
       pulls[size_t(m.throw_number) - 1] = &m;
-    } else if (m.type == Motion::Type::kRegrip && pulls[size_t(m.throw_number) - 1]) {
+    } else if ((m.type == Motion::Type::kRegrip || m.type == Motion::Type::kTipHandoff) &&
+               pulls[size_t(m.throw_number) - 1]) {
+      // A change of hands after the pull began: a re-grip in the pull (routes straight).
       t.regrips.push_back({pulls[size_t(m.throw_number) - 1]->psi_to, m.receiver, {}, {}});
     }
   }

@@ -271,7 +271,7 @@ ThrowChooser::Attempt ThrowChooser::refusal(const ThrowGoal& goal, Holders& pull
     const int other = otherArm(puller_arm);
     if (driver_arm != 0 && driver_arm != other) {
       a.why = "every feasible puller is on PSM" + std::to_string(puller_arm) +
-              ", the driver's arm, and one arm cannot both drive and pull";
+              ", the driver's arm, which takes the tip from itself only by a re-grip";
       return a;
     }
     driver_arm = other;

@@ -5,9 +5,10 @@
 // path planned where the straight one is blocked) and the puller's whole pull keep the world's
 // one rule, with no IK branch jump. Its score is the lesser of the drive margin and the pull
 // margin (the least normalised joint-limit margin over each motion, as for a stitch), ties
-// broken by manipulability. The choice is exhaustive: a throw no pair can make is refused. It
-// is also lazy: holders are ranked on what IK alone gives, and the scene is asked only of the
-// pairs that ranking reaches (docs/DESIGN.md, "The choice, and what it leaves unasked").
+// broken by manipulability. The choice is exhaustive over pairs, and lazy: holders are ranked on
+// what IK alone gives, and the scene is asked only of the pairs that ranking reaches
+// (docs/DESIGN.md, "The choice, and what it leaves unasked"). A throw no pair can make is made
+// with re-grips in the tissue where it can be (throw_regrips.cpp), and refused where not.
 #pragma once
 
 #include <algorithm>
@@ -28,7 +29,8 @@
 
 namespace nr {
 
-// A throw that no (driver, puller) pair can make: bad input (exit 2) that names the throw.
+// A throw that no (driver, puller) pair can make, with re-grips in the tissue or without: bad
+// input (exit 2) that names the throw.
 class InfeasibleThrow : public InputError {
  public:
   InfeasibleThrow(const std::string& file, int number, const std::string& reason)
@@ -113,7 +115,8 @@ class ThrowChooser {
   bool regripClear(const NeedleDrive& d, const Pose& at, int arm, int from, int to, unsigned seed,
                    std::vector<Joints>* route);
   // How far from pull pose a holder's samples over poses [a, b] keep the world's rule: the last
-  // pose that does (b: all), a - 1 when not even a's.
+  // pose that does (b: all), a - 1 when not even a's. b < the pull's turns (NeedleDrive::
+  // pullPsi names no lift pose), or the pull's last pose (the whole lift with it).
   size_t pullPartReach(const NeedleDrive& d, const HeldBy& h, size_t a, size_t b);
   const DriveChecker& checker() const { return drives_; }
 

@@ -94,10 +94,13 @@ bool ThrowChooser::regripClear(const NeedleDrive& d, const Pose& at, int arm, in
   RegripLayout layout;
   route->clear();
   if (mp_.regrip(d, at, arm, from, to, &s, {}, &layout) != MotionFailure::kNone) return false;
-  const MotionCheck straight = checkMotion(world_, query_, s, false);
+  // From the first sample on: where the first fault lies says whether a route can help.
+  const MotionCheck straight = checkMotion(world_, query_, s, false, MotionEnds{}, false);
   if (straight.ok) return true;
-  // Blocked between the pre-grasps only: the arm path planner's way round.
-  if (straight.step < layout.across_begin || straight.step + 1 >= layout.across_end) return false;
+  // Blocked between the pre-grasps only (the step from the first one on): the arm path
+  // planner's way round.
+  if (straight.step + 1 < layout.across_begin || straight.step + 1 >= layout.across_end)
+    return false;
   const Joints& from_pre = s[layout.across_begin - 1].joints(arm);
   const Joints& to_pre = s[layout.across_end - 1].joints(arm);
   // The planner's ends must keep its rule (jaws closed, away from the needle): OMPL waits for a
@@ -273,7 +276,9 @@ std::optional<ThrowPair> ThrowChooser::withRegrips(const ThrowGoal& goal, const 
     const TipReach& t = tips[i];
     if (t.first_usable == 0 && t.run_end[0] != TipReach::kNone &&
         (goal.puller_grasp < 0 || t.held.grasp == goal.puller_grasp))
-      clear[i] = pullPartReach(d, t.held, 0, t.run_end[0]);
+      // A run that ends in the lift is asked only as far as a re-grip can take over.
+      clear[i] = pullPartReach(d, t.held, 0,
+                               t.run_end[0] == last ? last : std::min(t.run_end[0], hold_until));
   }
   const std::vector<Chain> splits = splitsOf(tips, clear, last, hold_until, world_.grasps);
   Holders drivers(drives_, d, DriveChecker::Motion::kDrive, goal.driver_arm, goal.driver_grasp);
@@ -296,7 +301,7 @@ std::optional<ThrowPair> ThrowChooser::withRegrips(const ThrowGoal& goal, const 
   });
   ChainAnswers world(*this, d, poses, tips, seed);
   for (const Chain& c : chains) {
-    if (world.asked() > kWorldTries) break;
+    if (world.asked() >= kWorldTries) break;
     if (!drivers.feasible(c.driver)) continue;
     std::optional<ThrowPair> p = madeChain(c, drivers.candidate(c.driver), tips, d, last, world);
     if (p) return p;
