@@ -56,6 +56,46 @@ struct Executed {
   std::vector<DriveMeasure> throws;
 };
 
+// A plan executed and verified against `goal` in `scene`, with a drive monitor over its throws.
+Executed executeWithDrives(std::shared_ptr<const SceneModel> scene, const World& world,
+                           const Plan& plan, const HybridState& goal, FaultHook* faults) {
+  Executor executor(std::move(scene));
+  DriveMonitor drives(plan);
+  ExecutionOptions o = withFaults(faults);
+  o.monitors = {&drives};
+  Executed e{executeAndVerify(executor, plan, goal, world.grasps, o), {}};
+  e.throws = drives.measures();
+  return e;
+}
+
+bool says(const std::vector<std::string>& failures, const std::string& what) {
+  for (const std::string& f : failures)
+    if (f.find(what) != std::string::npos) return true;
+  return false;
+}
+
+// A plan read back from its file holds the same motions: kinds, throws, holders, stitches,
+// pull parts, and where the tissue holds the needle.
+void expectSameMotions(const Plan& plan, const Plan& back) {
+  ASSERT_EQ(back.motions.size(), plan.motions.size());
+  for (size_t i = 0; i < plan.motions.size(); ++i) {
+    const Motion &a = plan.motions[i], &b = back.motions[i];
+    EXPECT_EQ(a.type, b.type) << i;
+    EXPECT_EQ(a.throw_number, b.throw_number) << i;
+    EXPECT_EQ(a.held, b.held) << i;
+    EXPECT_EQ(a.giver, b.giver) << i;
+    if (!a.inTissue()) continue;
+    EXPECT_EQ(a.psi_out, b.psi_out) << i;
+    EXPECT_EQ(a.stitch.entry, b.stitch.entry) << i;
+    EXPECT_EQ(a.wholePull(), b.wholePull()) << i;
+    if (!a.wholePull()) {
+      EXPECT_NEAR(a.psi_to, b.psi_to, 1e-12) << i;
+    }
+    for (size_t k = 0; k < a.trajectory.size(); ++k)
+      ASSERT_EQ(a.trajectory[k].needle.has_value(), b.trajectory[k].needle.has_value()) << i;
+  }
+}
+
 Eigen::Vector3d pointAt(const Pose& needle, double t) {
   return needle * Eigen::Vector3d(kNeedleRadius * std::cos(t), kNeedleRadius * std::sin(t), 0);
 }
@@ -83,13 +123,7 @@ class SutureTest : public SceneFixtureOf<sutureScenePath> {
     return const_cast<Motion&>(motionOf(static_cast<const Plan&>(plan), type));
   }
   Executed execute(const Plan& plan, const HybridState& goal, FaultHook* faults = nullptr) const {
-    Executor executor(scene_);
-    DriveMonitor drives(plan);
-    ExecutionOptions o = withFaults(faults);
-    o.monitors = {&drives};
-    Executed e{executeAndVerify(executor, plan, goal, world().grasps, o), {}};
-    e.throws = drives.measures();
-    return e;
+    return executeWithDrives(scene_, world(), plan, goal, faults);
   }
   // The one-throw run's task: its choices, its start and its end.
   static const SutureRun& oneRun() { return dynamic_cast<const SutureRun&>(*one_->task); }
@@ -99,11 +133,6 @@ class SutureTest : public SceneFixtureOf<sutureScenePath> {
     const std::vector<ThrowGoal> want = throws ? *throws : sutureOf(oneThrow()).throws;
     return checkPlanTarget(world(), plan, PlanTarget{oneRun().start(), oneRun().end(plan)}, {},
                            [&](PlanFaults& f) { checkSuture(world(), plan, want, f); });
-  }
-  static bool says(const std::vector<std::string>& failures, const std::string& what) {
-    for (const std::string& f : failures)
-      if (f.find(what) != std::string::npos) return true;
-    return false;
   }
 
   static inline std::unique_ptr<Pipeline> pipeline_;
@@ -648,17 +677,7 @@ TEST_F(SutureTest, APlanFileKeepsItsThrowsAndRefusesBadOnes) {
   const Plan& plan = *one_->plan;
   const std::string text = planToJson(plan);
   const Plan back = parsePlan(text, "suture_plan.json", 148);
-  ASSERT_EQ(back.motions.size(), plan.motions.size());
-  for (size_t i = 0; i < plan.motions.size(); ++i) {
-    const Motion &a = plan.motions[i], &b = back.motions[i];
-    EXPECT_EQ(a.type, b.type) << i;
-    EXPECT_EQ(a.throw_number, b.throw_number) << i;
-    EXPECT_EQ(a.held, b.held) << i;
-    if (!a.inTissue()) continue;
-    EXPECT_EQ(a.psi_out, b.psi_out) << i;
-    EXPECT_EQ(a.stitch.entry, b.stitch.entry) << i;
-    EXPECT_EQ(a.giver, b.giver) << i;
-  }
+  expectSameMotions(plan, back);
   EXPECT_TRUE(checkAgainst(back).ok);
   // A motion's psi_out and throw are checked where they are read.
   size_t pull = 0;
@@ -711,23 +730,12 @@ class RegripTest : public SceneFixtureOf<sutureScenePath> {
     throw std::logic_error("no such motion");
   }
   Executed execute(const Plan& plan, FaultHook* faults = nullptr) const {
-    Executor executor(scene_);
-    DriveMonitor drives(plan);
-    ExecutionOptions o = withFaults(faults);
-    o.monitors = {&drives};
-    Executed e{executeAndVerify(executor, plan, run_->goal, world().grasps, o), {}};
-    e.throws = drives.measures();
-    return e;
+    return executeWithDrives(scene_, world(), plan, run_->goal, faults);
   }
   PlanCheck checkAgainst(const Plan& plan) const {
     const std::vector<ThrowGoal> want = sutureOf(regripWound(kTrial)).throws;
     return checkPlanTarget(world(), plan, PlanTarget{sutureRun().start(), sutureRun().end(plan)},
                            {}, [&](PlanFaults& f) { checkSuture(world(), plan, want, f); });
-  }
-  static bool says(const std::vector<std::string>& failures, const std::string& what) {
-    for (const std::string& f : failures)
-      if (f.find(what) != std::string::npos) return true;
-    return false;
   }
   static std::string firstOf(const std::vector<std::string>& v) { return v.empty() ? "" : v[0]; }
   static inline std::unique_ptr<Pipeline> pipeline_;
@@ -761,19 +769,7 @@ TEST_F(RegripTest, AThrowNoPairCanMakeIsMadeWithARegripTheTissueHolding) {
   EXPECT_LE(e.throws[0].tissue_hold_motion_mm, 1000 * DriveMonitor::kTissueHoldM);
   // Through the plan file and back: the same motions, parts and needles where the tissue holds.
   const Plan back = parsePlan(planToJson(plan), "regrip_plan.json", 148);
-  ASSERT_EQ(back.motions.size(), plan.motions.size());
-  for (size_t i = 0; i < plan.motions.size(); ++i) {
-    const Motion &a = plan.motions[i], &b = back.motions[i];
-    EXPECT_EQ(a.type, b.type) << i;
-    EXPECT_EQ(a.held, b.held) << i;
-    EXPECT_EQ(a.giver, b.giver) << i;
-    EXPECT_EQ(a.wholePull(), b.wholePull()) << i;
-    if (!a.wholePull()) {
-      EXPECT_NEAR(a.psi_to, b.psi_to, 1e-12) << i;
-    }
-    for (size_t k = 0; k < a.trajectory.size(); ++k)
-      ASSERT_EQ(a.trajectory[k].needle.has_value(), b.trajectory[k].needle.has_value()) << i;
-  }
+  expectSameMotions(plan, back);
   EXPECT_TRUE(checkAgainst(back).ok);
 }
 

@@ -107,6 +107,8 @@ class MotionPrimitives {
   // included, appended.
   void jointPath(const Joints& a, const Joints& b, std::vector<Joints>* out) const;
 
+  // Whether the arm goes from a to b in one sample's step (no IK branch change).
+  bool continuous(const Joints& a, const Joints& b) const;
   const MotionResolution& resolution() const { return res_; }
   const World& world() const { return ctx_; }
 
@@ -141,7 +143,6 @@ class MotionPrimitives {
                       const std::vector<Joints>& in, size_t in_zone, const std::vector<Joints>& out,
                       size_t out_zone, std::vector<WorldSample>* samples,
                       HandoffLayout* layout) const;
-  bool continuous(const Joints& a, const Joints& b) const;
   // The straight line along the tool axis from the tip at `at_grasp` to its pre-grasp (`fraction`
   // of the way back), appended.
   bool retreatPath(int arm, const Joints& at_grasp, std::vector<Joints>* path,

@@ -9,6 +9,8 @@ namespace nr {
 
 namespace {
 
+constexpr double kRounding = 1e-9;  // rad: a pull's angles as the plan file writes them
+
 bool allows(int arm, int grasp, const HeldBy& h) {
   return (arm == 0 || h.arm == arm) && (grasp < 0 || h.grasp == grasp);
 }
@@ -58,7 +60,6 @@ std::string handsFault(const std::vector<const Motion*>& ms) {
 std::string turnFault(const World& world, const std::vector<const Motion*>& ms,
                       const NeedleDrive& d) {
   double psi = d.psiEnd();
-  constexpr double kRounding = 1e-9;  // rad, as the plan file writes angles
   for (size_t i = 2; i < ms.size(); i += 2) {
     const auto [from, to] = turnOf(*ms[i], d);
     if (std::abs(from - psi) > kRounding)
@@ -88,7 +89,6 @@ std::string posesFault(const World& world, const std::vector<const Motion*>& ms,
     const double to = pull     ? turnOf(*ms[i], d).second
                       : i == 1 ? d.psiEnd()
                                : turnOf(*ms[i - 1], d).second;
-    constexpr double kRounding = 1e-9;  // rad, as the plan file writes angles
     const bool out = pull && std::abs(to - d.psiPull()) <= kRounding;
     const Pose at = out ? d.pulledPose() : d.needleAt(to);
     ends.push_back({&ms[i]->trajectory.back(), {at, ms[i]->held}});

@@ -39,8 +39,9 @@ struct TipReach {
   }
 };
 
-TipReach reachOf(const World& world, const MotionResolution& res, const NeedleDrive& d,
-                 const std::vector<Pose>& poses, const HeldBy& h) {
+TipReach reachOf(const MotionPrimitives& mp, const NeedleDrive& d, const std::vector<Pose>& poses,
+                 const HeldBy& h) {
+  const World& world = mp.world();
   TipReach r;
   r.held = h;
   const size_t n = poses.size();
@@ -63,16 +64,9 @@ TipReach reachOf(const World& world, const MotionResolution& res, const NeedleDr
     q[i] = ik.q;
     r.margin[i] = jointLimitMargin(ik.q);
   }
-  auto joined = [&](size_t i) {
-    for (int j = 0; j < 6; ++j)
-      if (std::abs(q[i][j] - q[i - 1][j]) >
-          (j == 2 ? res.max_insertion_jump_m : res.max_joint_jump_rad))
-        return false;
-    return true;
-  };
   for (size_t i = n; i-- > r.first_usable;) {
     if (!ok[i]) continue;
-    r.run_end[i] = i + 1 < n && ok[i + 1] && joined(i + 1) ? r.run_end[i + 1] : i;
+    r.run_end[i] = i + 1 < n && ok[i + 1] && mp.continuous(q[i], q[i + 1]) ? r.run_end[i + 1] : i;
   }
   return r;
 }
@@ -134,13 +128,13 @@ size_t ThrowChooser::pullPartReach(const NeedleDrive& d, const HeldBy& h, size_t
 namespace {
 
 // Every tip grasp of the arms the goal allows, reached over the pull's poses.
-std::vector<TipReach> tipReaches(const World& world, const MotionResolution& res,
-                                 const NeedleDrive& d, const std::vector<Pose>& poses, int arm) {
+std::vector<TipReach> tipReaches(const MotionPrimitives& mp, const NeedleDrive& d,
+                                 const std::vector<Pose>& poses, int arm) {
   std::vector<TipReach> tips;
   for (int a : kArmNumbers) {
     if (arm != 0 && a != arm) continue;
-    for (int g = 0; g < world.grasps.plannable(); ++g)
-      tips.push_back(reachOf(world, res, d, poses, HeldBy{a, g}));
+    for (int g = 0; g < mp.world().grasps.plannable(); ++g)
+      tips.push_back(reachOf(mp, d, poses, HeldBy{a, g}));
   }
   return tips;
 }
@@ -267,8 +261,7 @@ std::optional<ThrowPair> ThrowChooser::withRegrips(const ThrowGoal& goal, const 
   const std::vector<Pose> poses = d.pullPoses();
   const size_t last = poses.size() - 1;
   const size_t hold_until = d.pullIndex(NeedleDrive::kPi + d.beta() - kTissueHoldsRad);
-  const std::vector<TipReach> tips =
-      tipReaches(world_, mp_.resolution(), d, poses, goal.puller_arm);
+  const std::vector<TipReach> tips = tipReaches(mp_, d, poses, goal.puller_arm);
   // Where the world lets each first puller pull from the start: most fail within a few
   // samples, at the pad.
   std::vector<size_t> clear(tips.size(), TipReach::kNone);
