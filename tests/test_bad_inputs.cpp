@@ -263,24 +263,26 @@ TEST(BadInputTable, ProblemFilesAreRefusedWithExitTwoNamingFileAndField) {
        "goal.suture.throwz"},
       {"suture_without_pad",
        [] { return suture([](json& p) { p["scene"] = defaultScenePath(); }); }, "no tissue_pad"},
-      // A wound whose first three throws the arms can make and whose fourth no holder can pull
-      // out within its joint limits, with re-grips in the tissue or without: that throw is
-      // named, with why.
+      // A wound along x whose first throw no chain of holders can make, with re-grips in the
+      // tissue or without (no driver can give the tip to a grasp that holds it there): that
+      // throw is named, with why.
       {"suture_wound_infeasible_throw",
        [] {
          return suture([](json& p) {
            p["goal"]["suture"] = {
-               {"wound", {{"from", {-0.0164, 0.0051, -0.03}}, {"to", {-0.0089, 0.0191, -0.03}}}},
+               {"wound", {{"from", {-0.0148, -0.0025, -0.03}}, {"to", {0.0006, -0.0027, -0.03}}}},
                {"throws", 4},
-               {"bite", 0.0104}};
+               {"bite", 0.0103}};
          });
        },
-       "goal.suture throw 4: no (driver, puller) pair on different arms can make this throw"},
-      // Its bite runs along x, where no tip grasp of either arm can take the whole pull: the
-      // throw is named, with why.
+       "goal.suture throw 1: no (driver, puller) pair on different arms can make this throw"},
+      // Its driver limited to a grasp that runs out of joint range within the drive at every
+      // psi_out: no chain of re-grips helps, and the throw is named, with where and why.
       {"suture_infeasible_throw",
        [] {
-         return stitches({{"entry", {-0.0075, 0.01, -0.03}}, {"exit", {0.0025, 0.01, -0.03}}});
+         json t{{"entry", {-0.0025, 0.005, -0.03}}, {"exit", {-0.0025, 0.015, -0.03}}};
+         t["driver"] = {{"arm", 2}, {"grasp", 15}};
+         return stitches(t);
        },
        "goal.suture throw 3: no (driver, puller) pair on different arms can make this throw"},
   };

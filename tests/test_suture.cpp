@@ -9,6 +9,7 @@
 #include <set>
 
 #include "core/input_error.h"
+#include "core/number_text.h"
 #include "execution_options.h"
 #include "io/paths.h"
 #include "io/plan_file.h"
@@ -283,8 +284,13 @@ TEST_F(SutureTest, TheChoiceIsTheBestOfEveryHolderCheckedWhole) {
     } catch (const InfeasibleThrow&) {
       continue;
     }
-    ++chosen;
     const std::vector<ThrowPair> want = bestOfEveryHolder(world(), chooser, *c.drive, seed);
+    if (c.chosen().regripCount() > 0) {
+      // Made with re-grips: only where no pair of every holder checked whole can make it.
+      EXPECT_TRUE(want.empty()) << "throw " << number;
+      continue;
+    }
+    ++chosen;
     ASSERT_EQ(c.ranking.size(), want.size()) << "throw " << number;
     for (size_t i = 0; i < want.size(); ++i) {
       EXPECT_EQ(c.ranking[i].driver.held, want[i].driver.held) << "throw " << number << ", " << i;
@@ -830,6 +836,80 @@ TEST_F(RegripTest, APullWithASkippedPartIsCaught) {
   const PlanCheck check = checkAgainst(plan);
   EXPECT_FALSE(check.ok);
   EXPECT_TRUE(says(check.failures, "its pull skips the needle's turn")) << firstOf(check.failures);
+}
+
+TEST_F(RegripTest, AThrowOneRegripCannotMakeIsMadeWithSeveralAlongThePull) {
+  // Seed 1's wound 3 runs along the line between the arms' bases: its first throw needs the
+  // needle taken again twice or more on its way out, each while the tissue holds it.
+  const Problem p = regripWound(3);
+  const PipelineRun r = pipeline_->run(p, "suture_pad.xml");
+  ASSERT_TRUE(r.plan);
+  const ThrowChoice& c = dynamic_cast<const SutureRun&>(*r.task).planning().choices[0];
+  const ThrowPair& chosen = c.chosen();
+  EXPECT_GE(chosen.regripCount(), 2);
+  ASSERT_GE(chosen.regrips.size(), 1u);
+  double psi = c.drive->psiEnd();
+  for (const PullRegrip& g : chosen.regrips) {
+    EXPECT_GT(g.psi, psi) << "the re-grips along the pull, in order";
+    psi = g.psi;
+  }
+  EXPECT_LT(psi, c.drive->psiPull()) << "the last re-grip with the tail still in the tissue";
+  size_t pulls = 0, regrips = 0;
+  for (const Motion& m : r.plan->motions) {
+    pulls += m.type == Motion::Type::kPull;
+    regrips += m.type == Motion::Type::kRegrip;
+  }
+  EXPECT_EQ(pulls, chosen.regrips.size() + 1);
+  EXPECT_GE(regrips, 1u);
+  const PlanCheck check = checkPlanTarget(
+      world(), *r.plan,
+      PlanTarget{dynamic_cast<const SutureRun&>(*r.task).start(),
+                 dynamic_cast<const SutureRun&>(*r.task).end(*r.plan)},
+      {}, [&](PlanFaults& f) { checkSuture(world(), *r.plan, sutureOf(p).throws, f); });
+  EXPECT_TRUE(check.ok) << firstOf(check.failures);
+  const Executed e = executeWithDrives(scene_, world(), *r.plan, r.goal, nullptr);
+  EXPECT_TRUE(e.v.verified) << firstOf(e.v.failures);
+}
+
+TEST_F(RegripTest, ARefusedThrowSaysWhereAlongItsTurnNoHolderHoldsTheNeedle) {
+  ThrowChooser chooser(world());
+  auto refusal = [&](const ThrowGoal& goal) {
+    try {
+      chooser.choose(goal, 1, 1, "suture.json");
+    } catch (const InfeasibleThrow& e) {
+      return e.reason();
+    }
+    return std::string("chosen");
+  };
+  // The example's first stitch driven only by PSM2 grasp 15: from some drive angle on, that
+  // grasp cannot hold the needle within its joint limits at any psi_out, so no chain of
+  // re-grips can make the throw. The refusal names where, as the IK says.
+  ThrowGoal limited = sutureOf(example()).throws.front();
+  limited.driver_arm = 2;
+  limited.driver_grasp = 15;
+  const std::string why = refusal(limited);
+  const NeedleDrive d(limited.spec, kNeedleRadius, ThrowChooser::psiOut(0));
+  double lost = std::numeric_limits<double>::quiet_NaN();
+  for (double psi : d.samplePsis())
+    if (!world().holdingJoints(2, d.needleAt(psi), 15).ok()) {
+      lost = psi;
+      break;
+    }
+  ASSERT_FALSE(std::isnan(lost)) << "the premise: the grasp runs out within the drive";
+  EXPECT_TRUE(says(
+      {why}, "at psi_out 0.5 rad no holder keeps the world's rule from psi " + significant(lost)))
+      << why;
+  EXPECT_TRUE(says({why}, "(the drive); at " + significant(lost) +
+                              " rad no driver the goal "
+                              "allows holds the needle there within its joint limits"))
+      << why;
+  // A wound along x (seed 1's wound 25): every instant of its first throw has a holder at some
+  // psi_out, and the refusal says how far its chains got.
+  const ThrowGoal along_x =
+      sutureOf(drawSuture(world(), ProblemGenerator::trialSeed(1, 4, 25))).throws.front();
+  const std::string x = refusal(along_x);
+  EXPECT_TRUE(says({x}, "with re-grips, at psi_out ")) << x;
+  EXPECT_TRUE(says({x}, "some holder keeps the world's rule at every psi")) << x;
 }
 
 }  // namespace

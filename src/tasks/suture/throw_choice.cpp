@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "core/input_error.h"
+#include "core/number_text.h"
 #include "motion/motion_check.h"
 #include "planning/handoff_router.h"
 
@@ -305,20 +306,8 @@ ThrowChoice ThrowChooser::choose(const ThrowGoal& goal, int number, unsigned see
       closest_psi_out = psiOut(k);
     }
   }
-  // No single driver and puller: the fewest re-grips, at the smallest psi_out that has them.
-  std::optional<ThrowPair> best;
-  std::shared_ptr<const NeedleDrive> best_drive;
-  for (int k = 0; k < kPsiOutSteps; ++k) {
-    auto drive = std::make_shared<const NeedleDrive>(goal.spec, kNeedleRadius, psiOut(k));
-    std::optional<ThrowPair> p = withRegrips(goal, *drive, seed);
-    if (!p || (best && p->regripCount() >= best->regripCount())) continue;
-    best = std::move(p);
-    best_drive = drive;
-    if (best->regripCount() == 1) break;  // none has fewer: the plain choice refused
-  }
-  if (best) {
-    c.drive = best_drive;
-    c.ranking = {*best};
+  RegripRefusal furthest;
+  if (regripChoice(goal, seed, &c, &furthest)) {
     c.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return c;
   }
@@ -326,7 +315,42 @@ ThrowChoice ThrowChooser::choose(const ThrowGoal& goal, int number, unsigned see
       file, number,
       "no (driver, puller) pair on different arms can make this throw at any psi_out "
       "in [0.5, 1.2] rad, with re-grips in the tissue or without; closest at psi_out " +
-          radText(closest_psi_out) + ", " + closest.describe());
+          radText(closest_psi_out) + ", " + closest.describe() + "; " + refusalText(furthest) +
+          "; " + uncovered(goal));
+}
+
+bool ThrowChooser::regripChoice(const ThrowGoal& goal, unsigned seed, ThrowChoice* c,
+                                RegripRefusal* furthest) {
+  // No single driver and puller: the fewest re-grips, at the smallest psi_out that has them.
+  // When none, the psi_out whose chains got furthest along the pull says why.
+  std::optional<ThrowPair> best;
+  for (int k = 0; k < kPsiOutSteps; ++k) {
+    auto drive = std::make_shared<const NeedleDrive>(goal.spec, kNeedleRadius, psiOut(k));
+    // Past the first psi_out that has them, only chains with fewer re-grips are looked for.
+    RegripRefusal why;
+    std::optional<ThrowPair> p =
+        withRegrips(goal, *drive, seed, best ? best->regripCount() - 1 : kMaxRegrips, &why);
+    if (!p) {
+      // Ties to the larger psi_out: the shorter pull, the more tip grasps clear of the exit.
+      if (k == 0 || why.reached >= furthest->reached) *furthest = why;
+      continue;
+    }
+    best = std::move(p);
+    c->drive = drive;
+    c->ranking = {*best};
+    if (best->regripCount() == 1) break;  // none has fewer: the plain choice refused
+  }
+  return best.has_value();
+}
+
+std::string ThrowChooser::refusalText(const RegripRefusal& r) {
+  const std::string at = "with re-grips, at psi_out " + radText(r.psi_out) + ", ";
+  if (r.reached < 0) return at + r.why;
+  if (r.out_of_questions)
+    return at + "the world refused every chain of holders it was asked of, up to the search's " +
+           r.why + " (the last reached psi " + significant(r.from_psi) + " rad of the pull)";
+  return at + "no chain of holders covers the pull past psi " + significant(r.from_psi) + " rad (" +
+         significant(100 * r.reached) + "% of it): " + r.why;
 }
 
 std::string ThrowChooser::Attempt::describe() const {

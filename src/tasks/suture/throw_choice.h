@@ -77,6 +77,19 @@ struct ThrowPair {
   double manipulability() const { return std::min(driver.manipulability, puller.manipulability); }
 };
 
+// Where a psi_out's search for re-grips stopped, when it found none.
+struct RegripRefusal {
+  double psi_out = 0;
+  // The fraction of the pull's poses the furthest chain reaches; when none takes the tip, how
+  // far the search got: no tip grasp within its limits there, no driver, the tip's change of
+  // hands refused.
+  static constexpr double kNoTipTaker = -3, kNoDriver = -2, kTipRefused = -1;
+  double reached = kNoTipTaker;
+  double from_psi = 0;            // the pull angle it reaches
+  bool out_of_questions = false;  // the world was asked all the search may ask
+  std::string why;
+};
+
 struct ThrowChoice {
   std::shared_ptr<const NeedleDrive> drive;  // with the chosen psi_out
   std::vector<ThrowPair> ranking;            // feasible pairs, best first (kRankedPairs at most)
@@ -164,8 +177,31 @@ class ThrowChooser {
   };
   Attempt pairs(const ThrowGoal& goal, const NeedleDrive& d, unsigned seed);
   // A throw no single driver and puller can make, made with re-grips (throw_regrips.cpp): the
-  // fewest, then the largest margin, at one psi_out; none when even these cannot.
-  std::optional<ThrowPair> withRegrips(const ThrowGoal& goal, const NeedleDrive& d, unsigned seed);
+  // fewest, at most `max_regrips`, then the largest margin, at one psi_out; none when even these
+  // cannot.
+  // `*why`, when none: how far along the pull its chains got, and why they stop there.
+  static constexpr int kMaxRegrips = 4;
+  std::optional<ThrowPair> withRegrips(const ThrowGoal& goal, const NeedleDrive& d, unsigned seed,
+                                       int max_regrips = kMaxRegrips, RegripRefusal* why = nullptr);
+  // The choice with re-grips over every psi_out (into `*c`), or false and how far it got.
+  bool regripChoice(const ThrowGoal& goal, unsigned seed, ThrowChoice* c, RegripRefusal* furthest);
+  static std::string refusalText(const RegripRefusal& r);
+  // Where along a refused throw no holder the goal allows keeps the world's rule at all: the
+  // first stretch of psi (drive, pull, lift) at the psi_out where it is shortest, with the first
+  // failure there; or that at some psi_out there is none, so what fails is the joins
+  // (throw_coverage.cpp).
+  std::string uncovered(const ThrowGoal& goal);
+  struct Gap {
+    size_t instants;  // how many of the throw's samples it spans (0: none)
+    std::string text;
+  };
+  Gap firstGap(const ThrowGoal& goal, const NeedleDrive& d);
+  struct Cover {
+    bool covered;
+    std::string why;  // when not: the best holder's failure, or that none is within its limits
+  };
+  Cover coverAt(const ThrowGoal& goal, const NeedleDrive& d, const Pose& pose, double psi,
+                bool in_pull);
 
   // Why no pair was found (`first_handoff_why`: the first failed tip handoff's, if any;
   // `drivers` null only when no puller keeps the rule).

@@ -3,7 +3,9 @@
 // a path along the needle's turn psi; the tip holders' reach over it comes from IK alone, and
 // the world is asked only of the chains that reach lets through, best first.
 #include <algorithm>
+#include <limits>
 #include <map>
+#include <set>
 #include <tuple>
 
 #include "motion/motion_check.h"
@@ -20,9 +22,9 @@ constexpr double kTissueHoldsRad = 0.3;
 // A re-grip takes a grasp this far past the exit (6 mm of wire): jaws that open nearer than that
 // come within the clearance of the pad.
 constexpr double kRegripKeepOutRad = 0.5;
-// Drivers per arm, and chains, that the world is asked of before the psi_out is given up.
-constexpr int kDriversPerArm = 4;
-constexpr size_t kSplitsKept = 200;
+// Drivers per arm the search takes, and the questions the world is asked (parts, changes of
+// hands) before the psi_out is given up.
+constexpr int kDriversPerArm = 4, kDriverTries = 24;
 constexpr int kWorldTries = 200;
 
 // One tip holder's IK over every pull pose.
@@ -39,8 +41,11 @@ struct TipReach {
   }
 };
 
+// Its IK only where it can serve: from the pull's start where it can take the tip there, else
+// from where its open jaws can first come in, none when that is after the last re-grip
+// (`hold_until`).
 TipReach reachOf(const MotionPrimitives& mp, const NeedleDrive& d, const std::vector<Pose>& poses,
-                 const HeldBy& h) {
+                 const HeldBy& h, size_t hold_until) {
   const World& world = mp.world();
   TipReach r;
   r.held = h;
@@ -55,30 +60,22 @@ TipReach reachOf(const MotionPrimitives& mp, const NeedleDrive& d, const std::ve
   r.first_regrip = firstPast(kRegripKeepOutRad);
   r.run_end.assign(n, TipReach::kNone);
   r.margin.assign(n, -1);
+  const size_t from = r.first_usable == 0 ? 0 : (r.first_regrip <= hold_until ? r.first_regrip : n);
   std::vector<Joints> q(n);
   std::vector<char> ok(n, 0);
-  for (size_t i = r.first_usable; i < n; ++i) {
+  for (size_t i = from; i < n; ++i) {
     const IkResult ik = world.holdingJoints(h.arm, poses[i], h.grasp);
     ok[i] = ik.ok();
     if (!ok[i]) continue;
     q[i] = ik.q;
     r.margin[i] = jointLimitMargin(ik.q);
   }
-  for (size_t i = n; i-- > r.first_usable;) {
+  for (size_t i = n; i-- > from;) {
     if (!ok[i]) continue;
     r.run_end[i] = i + 1 < n && ok[i + 1] && mp.continuous(q[i], q[i + 1]) ? r.run_end[i + 1] : i;
   }
   return r;
 }
-
-// A chain the reach lets through: a driver, the first puller (its part from pose 0 to m), and
-// the one it re-grips to at m (t2 < 0: none, the first pulls the whole).
-struct Chain {
-  int driver, t1, t2;
-  size_t m;
-  int regrips;
-  double score;
-};
 
 }  // namespace
 
@@ -129,48 +126,27 @@ namespace {
 
 // Every tip grasp of the arms the goal allows, reached over the pull's poses.
 std::vector<TipReach> tipReaches(const MotionPrimitives& mp, const NeedleDrive& d,
-                                 const std::vector<Pose>& poses, int arm) {
+                                 const std::vector<Pose>& poses, int arm, size_t hold_until) {
   std::vector<TipReach> tips;
   for (int a : kArmNumbers) {
     if (arm != 0 && a != arm) continue;
     for (int g = 0; g < mp.world().grasps.plannable(); ++g)
-      tips.push_back(reachOf(mp, d, poses, HeldBy{a, g}));
+      tips.push_back(reachOf(mp, d, poses, HeldBy{a, g}, hold_until));
   }
   return tips;
 }
 
-// The pull's splits, by IK alone: a first puller t1 from the start (as far as `clear[t1]`, where
-// the world lets it) taking the whole pull (t2 < 0), or to pose m where t2 (on either arm, the
-// handoff rules allowing) takes over to the end; m for the best least margin of the two. Best
-// first, kSplitsKept at most.
-std::vector<Chain> splitsOf(const std::vector<TipReach>& tips, const std::vector<size_t>& clear,
-                            size_t last, size_t hold_until, const GraspSet& grasps) {
-  std::vector<Chain> splits;
-  for (size_t i = 0; i < tips.size(); ++i) {
-    const TipReach& t1 = tips[i];
-    if (clear[i] == TipReach::kNone) continue;
-    if (clear[i] == last) splits.push_back({-1, int(i), -1, last, 0, t1.least(0, last)});
-    const size_t e1 = std::min(clear[i], hold_until);
-    for (size_t j = 0; j < tips.size(); ++j) {
-      const TipReach& t2 = tips[j];
-      if (j == i || (t2.held.arm != t1.held.arm && !isLegalHandoff(grasps, t1.held, t2.held)))
-        continue;
-      double best = -1;
-      size_t best_m = 0;
-      double prefix = t1.margin[0];
-      for (size_t m = 1; m <= e1; ++m) {
-        prefix = std::min(prefix, t1.margin[m]);
-        if (m < t2.first_regrip || t2.run_end[m] != last) continue;
-        const double s = std::min(prefix, t2.least(m, last));
-        if (s > best) best = s, best_m = m;
-      }
-      if (best >= 0) splits.push_back({-1, int(i), int(j), best_m, 1, best});
-    }
+// Whether some tip grasp the goal allows holds the needle at the pull's start (`at`) within its
+// joint limits, its jaws clear of the exit: IK alone.
+bool anyTipTaker(const World& world, const NeedleDrive& d, const Pose& at, const ThrowGoal& goal) {
+  for (int a : kArmNumbers) {
+    if (goal.puller_arm != 0 && a != goal.puller_arm) continue;
+    for (int g = 0; g < world.grasps.plannable(); ++g)
+      if ((goal.puller_grasp < 0 || g == goal.puller_grasp) &&
+          d.usableTip(world.grasps[g].params.arc) && world.holdingJoints(a, at, g).ok())
+        return true;
   }
-  std::stable_sort(splits.begin(), splits.end(),
-                   [](const Chain& x, const Chain& y) { return x.score > y.score; });
-  if (splits.size() > kSplitsKept) splits.resize(kSplitsKept);
-  return splits;
+  return false;
 }
 
 // The world's answers for one psi_out's chains, each asked once: `asked` counts the questions.
@@ -179,9 +155,13 @@ class ChainAnswers {
   ChainAnswers(ThrowChooser& chooser, const NeedleDrive& d, const std::vector<Pose>& poses,
                const std::vector<TipReach>& tips, unsigned seed)
       : chooser_(chooser), d_(d), poses_(poses), tips_(tips), seed_(seed) {}
-  bool part(int t, size_t a, size_t b) {
-    return ask(parts_, std::make_tuple(t, a, b),
-               [&] { return chooser_.pullPartReach(d_, tips_[size_t(t)].held, a, b) == b; });
+  // How far tip holder t's part from pose a towards b keeps the world's rule (pullPartReach).
+  size_t reach(int t, size_t a, size_t b) {
+    const auto key = std::make_tuple(t, a, b);
+    const auto it = parts_.find(key);
+    if (it != parts_.end()) return it->second;
+    ++asked_;
+    return parts_[key] = chooser_.pullPartReach(d_, tips_[size_t(t)].held, a, b);
   }
   // A handoff in the tissue at pose m (`route` its free paths).
   bool handoff(size_t m, const HeldBy& from, const HeldBy& to, HandoffRoute* route) {
@@ -195,13 +175,6 @@ class ChainAnswers {
   int asked() const { return asked_; }
 
  private:
-  template <typename Key, typename F>
-  bool ask(std::map<Key, bool>& cache, const Key& key, F question) {
-    const auto it = cache.find(key);
-    if (it != cache.end()) return it->second;
-    ++asked_;
-    return cache[key] = question();
-  }
   template <typename Key, typename Route, typename F>
   bool ask(std::map<Key, std::optional<Route>>& cache, const Key& key, Route* route, F question) {
     auto it = cache.find(key);
@@ -219,86 +192,429 @@ class ChainAnswers {
   const std::vector<TipReach>& tips_;
   unsigned seed_;
   int asked_ = 0;
-  std::map<std::tuple<int, size_t, size_t>, bool> parts_;
+  std::map<std::tuple<int, size_t, size_t>, size_t> parts_;
   std::map<std::tuple<int, int, int, size_t>, std::optional<HandoffRoute>> handoffs_;
   std::map<std::tuple<int, int, int, size_t>, std::optional<std::vector<Joints>>> regrips_;
 };
 
-// Whether chain c's changes of hands and parts keep the world's rule (its driver's drive asked
-// before), and its pair when they do.
-std::optional<ThrowPair> madeChain(const Chain& c, const DriveCandidate& driver,
+// One holder's part of a pull: tip holder `tip` from pull pose `from` to `to`.
+struct Part {
+  int tip;
+  size_t from, to;
+};
+
+// A chain along the pull: a driver, then tip holders in turn (each part begins where the
+// needle changes hands), the re-grips it takes, and its least margin.
+struct PullChain {
+  int driver = -1;  // among the drivers given
+  std::vector<Part> parts;
+  int regrips = 0;
+  double score = 0;
+};
+
+// The search over states (pull pose, tip holder, re-grips so far) for the chain with the fewest
+// re-grips, then the largest least margin, through what IK allows and what the world has refused
+// so far: a lazy search, the world asked of the best chain only and what it refuses taken out
+// before the next. A holder goes on from pose m - 1 to m where its joints run on. At m it takes
+// the needle from another (a re-grip of the same arm, or a handoff between arms the rules
+// allow) while the tissue holds it and its open jaws clear the exit. The tip is taken from the
+// driver at pose 0: a re-grip when on the driver's arm, a handoff otherwise.
+class PullSearch {
+ public:
+  static constexpr int kFromDriver = 1 << 20;  // + a driver: who gives the tip at pose 0
+  // `drivers`: drives that keep the world's rule. `first[k]`: whether tip holder k may take the
+  // tip (the goal's puller grasp, jaws clear).
+  // Chains of at most `max_regrips` re-grips.
+  PullSearch(const std::vector<TipReach>& tips, const std::vector<DriveCandidate>& drivers,
+             const std::vector<char>& first, size_t last, size_t hold_until, const GraspSet& grasps,
+             int max_regrips)
+      : tips_(tips),
+        drivers_(drivers),
+        first_(first),
+        last_(last),
+        hold_until_(hold_until),
+        grasps_(grasps),
+        layers_count_(size_t(max_regrips) + 1),
+        bad_(tips.size(), std::vector<char>(last + 1, 0)) {
+    for (size_t k = 0; k < tips.size(); ++k)
+      if (std::any_of(tips[k].run_end.begin(), tips[k].run_end.end(),
+                      [](size_t e) { return e != TipReach::kNone; }))
+        active_.push_back(k);
+  }
+  // What the world refuses: tip holder k holding at pose m (going on into it or taking it
+  // there); a change of hands (`from` a tip holder, or kFromDriver + a driver) at pose m, taken
+  // as refused within kNear poses of it: what blocks it (a pre-grasp past the wrist's limits,
+  // an instrument at the pad) changes little from one degree of the turn to the next, and
+  // asking pose after pose would spend the world's questions on one pair.
+  static constexpr size_t kNear = 3;
+  void refusePose(int k, size_t m) {
+    bad_[size_t(k)][m] = 1;
+    dirty_from_ = std::min(dirty_from_, m);
+  }
+  void refuseChange(int from, int to, size_t m) {
+    refused_[{from, to}].push_back(m);
+    dirty_from_ = std::min(dirty_from_, m > kNear ? m - kNear : 0);
+  }
+  // The best chain not yet refused, if any.
+  std::optional<PullChain> best();
+  // After best(): the furthest pose a chain reaches and its best holder there; npos when no
+  // chain takes the tip.
+  std::pair<size_t, size_t> furthest() const;
+  bool refusedAt(size_t k, size_t m) const { return bad_[k][m] != 0; }
+  bool mayTakeTip(size_t k) const { return first_[k] != 0; }
+  bool anyDriver() const { return !drivers_.empty(); }
+
+ private:
+  static constexpr double kNone = -std::numeric_limits<double>::infinity();
+  static constexpr int kWentOn = -1;
+  // At one pose, after c re-grips: holder k's best least margin having gone on to here (or taken
+  // the tip, at pose 0) and having taken the needle here, and from whom.
+  struct Layer {
+    std::vector<double> on, taken;
+    std::vector<int> on_from, taken_from;
+    explicit Layer(size_t n) : on(n, kNone), taken(n, kNone), on_from(n, 0), taken_from(n, 0) {}
+    void clear() {
+      std::fill(on.begin(), on.end(), kNone);
+      std::fill(taken.begin(), taken.end(), kNone);
+    }
+    double best(size_t k) const { return std::max(on[k], taken[k]); }
+  };
+  double margin(size_t k, size_t m) const {
+    const TipReach& t = tips_[k];
+    return bad_[k][m] || t.run_end[m] == TipReach::kNone ? kNone : t.margin[m];
+  }
+  bool refused(int from, size_t to, size_t m) const {
+    const auto it = refused_.find({from, int(to)});
+    if (it == refused_.end()) return false;
+    return std::any_of(it->second.begin(), it->second.end(),
+                       [&](size_t at) { return (at > m ? at - m : m - at) <= kNear; });
+  }
+  bool mayChange(int from, size_t to, size_t m) const {
+    const HeldBy &a = tips_[size_t(from)].held, &b = tips_[to].held;
+    return size_t(from) != to && (a.arm == b.arm || isLegalHandoff(grasps_, a, b)) &&
+           !refused(from, to, m);
+  }
+  void takeTip(std::vector<Layer>& at) const;
+  void goOn(const std::vector<Layer>& before, std::vector<Layer>& at, size_t m) const;
+  void changeHands(std::vector<Layer>& at, size_t m) const;
+  PullChain chainFrom(int c, size_t k) const;
+  const std::vector<TipReach>& tips_;
+  const std::vector<DriveCandidate>& drivers_;
+  const std::vector<char>& first_;
+  size_t last_, hold_until_;
+  const GraspSet& grasps_;
+  size_t layers_count_;
+  std::vector<std::vector<char>> bad_;
+  std::map<std::pair<int, int>, std::vector<size_t>> refused_;  // where
+  std::vector<size_t> active_;  // the holders with some pose in reach: the only ones looked at
+  // [pose][re-grips], valid before dirty_from_: a refusal at pose m changes only what follows it.
+  std::vector<std::vector<Layer>> layers_;
+  size_t dirty_from_ = 0;
+};
+
+void PullSearch::takeTip(std::vector<Layer>& at) const {
+  for (size_t d = 0; d < drivers_.size(); ++d) {
+    const HeldBy& dh = drivers_[d].held;
+    for (size_t k : active_) {
+      const HeldBy& h = tips_[k].held;
+      const int c = dh.arm == h.arm ? 1 : 0;
+      if (!first_[k] || (c == 0 && !isLegalHandoff(grasps_, dh, h)) ||
+          refused(kFromDriver + int(d), k, 0))
+        continue;
+      const double v = std::min(drivers_[d].margin, margin(k, 0));
+      if (v > at[size_t(c)].on[k])
+        at[size_t(c)].on[k] = v, at[size_t(c)].on_from[k] = kFromDriver + int(d);
+    }
+  }
+}
+
+void PullSearch::goOn(const std::vector<Layer>& before, std::vector<Layer>& at, size_t m) const {
+  for (size_t k : active_) {
+    const size_t run = tips_[k].run_end[m - 1];
+    if (run == TipReach::kNone || run < m) continue;
+    const double here = margin(k, m);
+    for (size_t c = 0; c < at.size(); ++c) {
+      const double v = std::min(before[c].best(k), here);
+      if (v > at[c].on[k]) at[c].on[k] = v, at[c].on_from[k] = kWentOn;
+    }
+  }
+}
+
+void PullSearch::changeHands(std::vector<Layer>& at, size_t m) const {
+  std::vector<size_t> givers;
+  for (size_t c = 1; c < at.size(); ++c) {
+    // The holders here after c - 1 re-grips, best first: each taker's best giver is then
+    // almost always the first it may take from.
+    const Layer& from = at[c - 1];
+    givers.clear();
+    for (size_t j : active_)
+      if (from.on[j] != kNone) givers.push_back(j);
+    std::stable_sort(givers.begin(), givers.end(),
+                     [&](size_t x, size_t y) { return from.on[x] > from.on[y]; });
+    for (size_t k : active_) {
+      if (givers.empty()) break;
+      const double here = margin(k, m);
+      if (here == kNone || m < tips_[k].first_regrip) continue;
+      for (size_t j : givers) {
+        if (!mayChange(int(j), k, m)) continue;
+        const double v = std::min(from.on[j], here);
+        if (v > at[c].taken[k]) at[c].taken[k] = v, at[c].taken_from[k] = int(j);
+        break;
+      }
+    }
+  }
+}
+
+std::optional<PullChain> PullSearch::best() {
+  const size_t n = tips_.size(), layers = layers_count_;
+  if (layers_.empty()) layers_.assign(last_ + 1, std::vector<Layer>(layers, Layer(n)));
+  for (size_t m = dirty_from_; m <= last_; ++m) {
+    for (Layer& l : layers_[m]) l.clear();
+    if (m == 0) {
+      takeTip(layers_[0]);
+      continue;
+    }
+    goOn(layers_[m - 1], layers_[m], m);
+    if (m <= hold_until_) changeHands(layers_[m], m);
+  }
+  dirty_from_ = last_ + 1;
+  // The plain choice's chains (no re-grip) were refused before: the fewest re-grips from one.
+  for (int c = 1; c < int(layers); ++c) {
+    const Layer& end = layers_[last_][size_t(c)];
+    size_t best = n;
+    for (size_t k = 0; k < n; ++k)
+      if (end.on[k] != kNone && (best == n || end.on[k] > end.on[best])) best = k;
+    if (best < n) return chainFrom(c, best);
+  }
+  return std::nullopt;
+}
+
+std::pair<size_t, size_t> PullSearch::furthest() const {
+  for (size_t m = layers_.size(); m-- > 0;) {
+    size_t best = tips_.size();
+    double v = kNone;
+    for (const Layer& l : layers_[m])
+      for (size_t k = 0; k < tips_.size(); ++k)
+        if (l.best(k) > v) v = l.best(k), best = k;
+    if (best < tips_.size()) return {m, best};
+  }
+  return {TipReach::kNone, TipReach::kNone};
+}
+
+PullChain PullSearch::chainFrom(int c, size_t k) const {
+  PullChain chain;
+  chain.regrips = c;
+  chain.score = layers_[last_][size_t(c)].on[k];
+  size_t m = last_, end = last_;
+  bool taken = false;  // how holder k came to hold at pose m
+  for (;;) {
+    const Layer& l = layers_[m][size_t(c)];
+    if (taken) {
+      chain.parts.push_back({int(k), m, end});
+      end = m;
+      k = size_t(l.taken_from[k]);
+      c -= 1;
+      taken = false;
+      continue;
+    }
+    if (l.on_from[k] != kWentOn) {
+      chain.parts.push_back({int(k), 0, end});
+      chain.driver = l.on_from[k] - kFromDriver;
+      break;
+    }
+    --m;
+    const Layer& b = layers_[m][size_t(c)];
+    taken = b.taken[k] > b.on[k];
+  }
+  std::reverse(chain.parts.begin(), chain.parts.end());
+  return chain;
+}
+
+// Whether a chain's parts and changes of hands keep the world's rule (its driver's drive asked
+// before), and its pair when they do; what the world refuses is taken out of the search.
+std::optional<ThrowPair> madeChain(const PullChain& c, const DriveCandidate& driver,
                                    const std::vector<TipReach>& tips, const NeedleDrive& d,
-                                   size_t last, ChainAnswers& world) {
-  const TipReach& t1 = tips[size_t(c.t1)];
+                                   ChainAnswers& world, PullSearch& search) {
+  for (const Part& part : c.parts) {
+    const size_t r = world.reach(part.tip, part.from, part.to);
+    if (r == part.to) continue;
+    search.refusePose(part.tip, r + 1);  // r + 1 == from: its first pose
+    return std::nullopt;
+  }
   ThrowPair p;
   p.driver = driver;
-  p.puller.held = t1.held;
+  const TipReach& first = tips[size_t(c.parts.front().tip)];
+  p.puller.held = first.held;
   p.puller.feasible = true;
-  p.puller.margin = t1.least(0, c.m);
-  if (c.t2 >= 0) {
-    const TipReach& t2 = tips[size_t(c.t2)];
-    PullRegrip mid{d.pullPsi(c.m), t2.held, {}, {}};
-    const bool changed =
-        t2.held.arm == t1.held.arm
-            ? world.regrip(c.m, t2.held.arm, t1.held.grasp, t2.held.grasp, &mid.route)
-            : world.handoff(c.m, t1.held, t2.held, &mid.handoff);
-    if (!changed || !world.part(c.t2, c.m, last)) return std::nullopt;
-    p.regrips.push_back(std::move(mid));
-    p.regrip_margin = t2.least(c.m, last);
-  }
+  p.puller.margin = first.least(0, c.parts.front().to);
   const bool tip =
-      driver.held.arm == t1.held.arm
-          ? world.regrip(0, t1.held.arm, driver.held.grasp, t1.held.grasp, &p.tip_route)
-          : world.handoff(0, driver.held, t1.held, &p.route);
-  if (!tip) return std::nullopt;
+      driver.held.arm == first.held.arm
+          ? world.regrip(0, first.held.arm, driver.held.grasp, first.held.grasp, &p.tip_route)
+          : world.handoff(0, driver.held, first.held, &p.route);
+  if (!tip) {
+    search.refuseChange(PullSearch::kFromDriver + c.driver, c.parts.front().tip, 0);
+    return std::nullopt;
+  }
+  for (size_t i = 1; i < c.parts.size(); ++i) {
+    const Part &before = c.parts[i - 1], &part = c.parts[i];
+    const HeldBy &from = tips[size_t(before.tip)].held, &to = tips[size_t(part.tip)].held;
+    PullRegrip mid{d.pullPsi(part.from), to, {}, {}};
+    const bool changed = from.arm == to.arm
+                             ? world.regrip(part.from, to.arm, from.grasp, to.grasp, &mid.route)
+                             : world.handoff(part.from, from, to, &mid.handoff);
+    if (!changed) {
+      search.refuseChange(before.tip, part.tip, part.from);
+      return std::nullopt;
+    }
+    p.regrips.push_back(std::move(mid));
+    p.regrip_margin = std::min(p.regrip_margin, tips[size_t(part.tip)].least(part.from, part.to));
+  }
   return p;
+}
+
+// Why no chain takes the tip: the tip grasps that hold the needle at the pull's start within
+// their limits, and whether the world refuses them there (the best one's fault) or only their
+// tip handoffs and re-grips from the drivers.
+std::string noTipTaker(const World& world, SceneQuery& query, const NeedleDrive& d, double* stage,
+                       const std::vector<TipReach>& tips, const PullSearch& search) {
+  *stage = RegripRefusal::kNoDriver;
+  if (!search.anyDriver())
+    return "no driver the goal allows makes the whole drive within its joint limits and the "
+           "world's rule (the " +
+           std::to_string(kDriverTries) + " best of each arm by margin asked)";
+  const Pose start = d.needleAt(d.psiEnd());
+  size_t within = 0, refused = 0, best = tips.size();
+  for (size_t k = 0; k < tips.size(); ++k) {
+    if (!search.mayTakeTip(k)) continue;
+    ++within;
+    if (!search.refusedAt(k, 0)) continue;
+    ++refused;
+    if (best == tips.size() || tips[k].margin[0] > tips[best].margin[0]) best = k;
+  }
+  *stage = within == 0 ? RegripRefusal::kNoTipTaker : RegripRefusal::kTipRefused;
+  if (within == 0)
+    return "no tip grasp clear of the exit holds the needle at the pull's start within its "
+           "joint limits";
+  std::string why = std::to_string(within) +
+                    " tip grasps hold the needle at the pull's start within their limits";
+  if (refused == within) {
+    const HeldBy& h = tips[best].held;
+    WorldSample s = world.holding(h, world.holdingJoints(h.arm, start, h.grasp).q, start);
+    s.drive = &d;
+    s.lifting = true;
+    return why + ", and the world refuses them all there; the best, " + holderName(h) + ", " +
+           world.check(query, s, true).describe();
+  }
+  return why + "; none of the " + std::to_string(kDriversPerArm) +
+         " best drivers of each arm that keep the world's rule can hand the tip to the " +
+         std::to_string(within - refused) + " of them the world allows there, or re-grip to them";
+}
+
+// Where a psi_out's search stopped: the furthest pose its chains reach, and why the best holder
+// there goes no further.
+RegripRefusal stopped(const World& world, SceneQuery& query, const NeedleDrive& d,
+                      const std::vector<TipReach>& tips, const PullSearch& search,
+                      bool out_of_questions) {
+  RegripRefusal r;
+  r.psi_out = d.psiOut();
+  const auto [m, k] = search.furthest();
+  if (m == TipReach::kNone) {
+    r.why = noTipTaker(world, query, d, &r.reached, tips, search);
+    return r;
+  }
+  const std::vector<Pose> poses = d.pullPoses();
+  r.reached = double(m) / double(poses.size() - 1);
+  r.from_psi = d.pullPsi(m);
+  if (out_of_questions) {
+    r.out_of_questions = true;
+    r.why = std::to_string(kWorldTries) + " questions";
+    return r;
+  }
+  const HeldBy& h = tips[k].held;
+  std::string stop;
+  if (m + 1 >= poses.size()) {
+    stop = "only chains without a re-grip get there, and those were refused";
+  } else if (search.refusedAt(k, m + 1)) {
+    WorldSample s =
+        world.holding(h, world.holdingJoints(h.arm, poses[m + 1], h.grasp).q, poses[m + 1]);
+    s.drive = &d;
+    s.lifting = true;
+    stop = world.check(query, s, true).describe();
+  } else {
+    const IkResult ik = world.holdingJoints(h.arm, poses[m + 1], h.grasp);
+    stop = ik.ok()
+               ? "its joints jump (an IK branch change)"
+               : "it cannot hold the needle there within its joint limits (" + describe(ik) + ")";
+  }
+  r.why = "the best there, " + holderName(h) + ", going on: " + stop +
+          "; and no other grasp can take the needle over from it there";
+  return r;
 }
 
 }  // namespace
 
 std::optional<ThrowPair> ThrowChooser::withRegrips(const ThrowGoal& goal, const NeedleDrive& d,
-                                                   unsigned seed) {
+                                                   unsigned seed, int max_regrips,
+                                                   RegripRefusal* why) {
   const std::vector<Pose> poses = d.pullPoses();
   const size_t last = poses.size() - 1;
   const size_t hold_until = d.pullIndex(NeedleDrive::kPi + d.beta() - kTissueHoldsRad);
-  const std::vector<TipReach> tips = tipReaches(mp_, d, poses, goal.puller_arm);
-  // Where the world lets each first puller pull from the start: most fail within a few
-  // samples, at the pad.
-  std::vector<size_t> clear(tips.size(), TipReach::kNone);
-  for (size_t i = 0; i < tips.size(); ++i) {
-    const TipReach& t = tips[i];
-    if (t.first_usable == 0 && t.run_end[0] != TipReach::kNone &&
-        (goal.puller_grasp < 0 || t.held.grasp == goal.puller_grasp))
-      // A run that ends in the lift is asked only as far as a re-grip can take over.
-      clear[i] = pullPartReach(d, t.held, 0,
-                               t.run_end[0] == last ? last : std::min(t.run_end[0], hold_until));
+  if (!anyTipTaker(world_, d, poses.front(), goal)) {
+    // Cheaply first: no chain without someone to take the tip.
+    if (why) {
+      why->psi_out = d.psiOut();
+      why->reached = RegripRefusal::kNoTipTaker;
+      why->why =
+          "no tip grasp clear of the exit holds the needle at the pull's start within "
+          "its joint limits";
+    }
+    return std::nullopt;
   }
-  const std::vector<Chain> splits = splitsOf(tips, clear, last, hold_until, world_.grasps);
+  const std::vector<TipReach> tips = tipReaches(mp_, d, poses, goal.puller_arm, hold_until);
   Holders drivers(drives_, d, DriveChecker::Motion::kDrive, goal.driver_arm, goal.driver_grasp);
-  std::vector<Chain> chains;
-  int per_arm[3] = {0, 0, 0};
+  // The search's drivers: the best few per arm that keep the world's rule, asked in rank order
+  // (kDriverTries per arm at most).
+  std::vector<int> driver_of;
+  std::vector<DriveCandidate> candidates;
+  int kept[3] = {0, 0, 0}, asked[3] = {0, 0, 0};
   for (int di : drivers.rankedMade()) {
     const int a = drivers.candidate(di).held.arm;
-    if (per_arm[a]++ >= kDriversPerArm) continue;
-    for (Chain c : splits) {
-      c.driver = di;
-      c.regrips += a == tips[size_t(c.t1)].held.arm ? 1 : 0;
-      if (c.regrips == 0) continue;  // the plain choice's: it refused it
-      c.score = std::min(c.score, drivers.candidate(di).margin);
-      chains.push_back(c);
-    }
+    if (kept[a] >= kDriversPerArm || asked[a]++ >= kDriverTries || !drivers.feasible(di)) continue;
+    ++kept[a];
+    driver_of.push_back(di);
+    candidates.push_back(drivers.candidate(di));
   }
-  std::stable_sort(chains.begin(), chains.end(), [](const Chain& x, const Chain& y) {
-    if (x.regrips != y.regrips) return x.regrips < y.regrips;
-    return x.score > y.score;
-  });
+  std::vector<char> first(tips.size(), 0);
+  for (size_t i = 0; i < tips.size(); ++i)
+    first[i] = tips[i].first_usable == 0 && tips[i].run_end[0] != TipReach::kNone &&
+               (goal.puller_grasp < 0 || tips[i].held.grasp == goal.puller_grasp);
+  PullSearch search(tips, candidates, first, last, hold_until, world_.grasps, max_regrips);
   ChainAnswers world(*this, d, poses, tips, seed);
-  for (const Chain& c : chains) {
-    if (world.asked() >= kWorldTries) break;
-    if (!drivers.feasible(c.driver)) continue;
-    std::optional<ThrowPair> p = madeChain(c, drivers.candidate(c.driver), tips, d, last, world);
+  // No chain by IK alone: none the world could let through.
+  if (!search.best()) {
+    if (why) *why = stopped(world_, query_, d, tips, search, false);
+    return std::nullopt;
+  }
+  // Where the world lets each first puller pull from the start, asked first: most fail within
+  // a few samples, at the pad. A run that ends in the lift is asked only as far as a re-grip
+  // can take over.
+  for (size_t i = 0; i < tips.size(); ++i) {
+    if (!first[i]) continue;
+    const size_t run = tips[i].run_end[0], b = run == last ? last : std::min(run, hold_until);
+    const size_t r = world.reach(int(i), 0, b);
+    if (r != b) search.refusePose(int(i), r + 1);
+  }
+  while (world.asked() < kWorldTries) {
+    const std::optional<PullChain> c = search.best();
+    if (!c) {
+      if (why) *why = stopped(world_, query_, d, tips, search, false);
+      return std::nullopt;
+    }
+    std::optional<ThrowPair> p =
+        madeChain(*c, drivers.candidate(driver_of[size_t(c->driver)]), tips, d, world, search);
     if (p) return p;
   }
+  if (why) *why = stopped(world_, query_, d, tips, search, true);
   return std::nullopt;
 }
 
