@@ -375,6 +375,26 @@ TEST(StitchBench, RandomStitchesAreOnThePadWithinTheirBoundsAndRepeatPerSeed) {
   EXPECT_THROW(drawStitch(plain, 1), std::invalid_argument);
 }
 
+TEST(StitchBench, BitesAreDrawnInTheRangeGivenAndARangeOutsideAStitchsIsRefused) {
+  fs::remove_all("bench_bites");
+  fs::create_directories("bench_bites");
+  ASSERT_EQ(sh(bench() + " --stitch --bites 18,20 --trials 4 --seed 1 --out bench_bites/r.json "
+                         "> bench_bites/stdout.txt 2>&1"),
+            0);
+  const json r = readJson("bench_bites/r.json");
+  ASSERT_EQ(r["trials"].size(), 4u);
+  for (const auto& t : r["trials"]) {
+    EXPECT_GE(t["bite_mm"].get<double>(), 18 - 1e-9);
+    EXPECT_LE(t["bite_mm"].get<double>(), 20 + 1e-9);
+  }
+  EXPECT_NE(test::readFile("bench_bites/stdout.txt").find("bites 18-20 mm"), std::string::npos);
+  for (const char* f : {" --stitch --bites 5,20", " --stitch --bites 12,10", " --stitch --bites 6",
+                        " --stitch --bites 6,21", " --suture --bites 6,20", " --bites 6,20"}) {
+    EXPECT_EQ(sh(bench() + " --trials 1" + f + " > /dev/null 2> bench_bites/flag.err"), 2) << f;
+    EXPECT_NE(test::readFile("bench_bites/flag.err").find("--bites"), std::string::npos) << f;
+  }
+}
+
 TEST(StitchBench, SmallRunPlansExecutesVerifiesAndWritesItsResults) {
   fs::remove_all("bench_stitch");
   fs::create_directories("bench_stitch");

@@ -45,7 +45,8 @@ struct Options : BenchOptions {
   NoiseFlags noise;
   std::string noise_sweep;
   bool noise_sweep_given = false;
-  int tracking = 0;  // --tracking N: the needle tracker's benchmark instead of a task's
+  int tracking = 0;              // --tracking N: the needle tracker's benchmark instead of a task's
+  std::vector<double> bites_mm;  // --bites MIN,MAX
 };
 
 void addOptions(CLI::App& app, Options& o) {
@@ -85,9 +86,11 @@ void addOptions(CLI::App& app, Options& o) {
                  "trees; the first to connect them wins")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
-  app.add_flag("--stitch", o.stitch,
-               "random stitches on the tissue pad (scenes/suture_pad.xml) from random starts: "
-               "choose the holder, regrasp, drive (bite 8-16 mm, within 20 mm of the pad centre)");
+  app.add_flag(
+      "--stitch", o.stitch,
+      "random stitches on the tissue pad (scenes/suture_pad.xml) from random starts: "
+      "choose the holder, regrasp, drive (bites 8-16 mm unless --bites, within 20 mm of the "
+      "pad centre)");
   app.add_flag("--suture", o.suture,
                "random running sutures on the tissue pad from random starts: per throw choose "
                "driver and puller, regrasp, drive, tip handoff, pull (wound midpoint within 15 mm "
@@ -97,9 +100,23 @@ void addOptions(CLI::App& app, Options& o) {
                  "errors and time (takes --seed, --grasp-noise, --camera-size, --camera-noise, "
                  "--out, --plot)")
       ->check(CLI::Range(1, 1000000));
+  app.add_option("--bites", o.bites_mm,
+                 "MIN,MAX: the drawn bites in mm, with --stitch (default 8,16; within 6-20)")
+      ->delimiter(',')
+      ->expected(2);
   app.add_option("--throws", o.s.throws, "throws per suture, with --suture")
       ->capture_default_str()
       ->check(CLI::Range(1, kMaxThrows));
+}
+
+// --bites MIN,MAX (mm): the stitch benchmark's drawn bites, within what a stitch may have.
+void setBites(Options& o) {
+  if (!o.stitch) throw InputError("--bites", "", "applies only with --stitch");
+  const double lo = o.bites_mm[0], hi = o.bites_mm[1];
+  if (!(lo >= 6 && lo <= hi && hi <= 20))
+    throw InputError("--bites", "", "must be MIN,MAX in mm with 6 <= MIN <= MAX <= 20");
+  o.s.bite_min_m = lo / 1000;
+  o.s.bite_max_m = hi / 1000;
 }
 
 // The noise flags: the grasp-error model of every trial, or the levels of a sweep.
@@ -257,6 +274,7 @@ int run(int argc, char** argv) {
   if (o.stitch && o.suture) throw InputError("--stitch", "", "does not apply with --suture");
   if (app.count("--throws") > 0 && !o.suture)
     throw InputError("--throws", "", "applies only with --suture");
+  if (app.count("--bites") > 0) setBites(o);
   const Task& task = taskNamed(o.stitch ? "stitch" : o.suture ? "suture" : "regrasp");
   checkOptions(app, o, task);
   return runBench(o, task);

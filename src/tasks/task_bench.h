@@ -23,8 +23,9 @@ namespace nr {
 
 struct BenchSettings {
   std::vector<PlannerConfig> configs;
-  std::vector<int> cases{1, 2, 3};  // a regrasp benchmark's Table I cases
-  int throws = 4;                   // a suture benchmark's throws per suture
+  std::vector<int> cases{1, 2, 3};                // a regrasp benchmark's Table I cases
+  int throws = 4;                                 // a suture benchmark's throws per suture
+  double bite_min_m = 0.008, bite_max_m = 0.016;  // a stitch benchmark's drawn bites
   int trials = 100;
   unsigned seed = 1;
   double time_limit_s = 60;

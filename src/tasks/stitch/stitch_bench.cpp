@@ -40,7 +40,10 @@ class StitchTrials : public TrialSet {
   size_t count() const override { return static_cast<size_t>(s_.trials); }
   Trial trial(size_t i) const override {
     const unsigned seed = ProblemGenerator::trialSeed(s_.seed, kStitchCase, int(i));
-    Trial t = Trial::drawn(drawStitch(world_, seed), "stitch", i);
+    StitchDrawParams draw;
+    draw.min_bite_m = s_.bite_min_m;
+    draw.max_bite_m = s_.bite_max_m;
+    Trial t = Trial::drawn(drawStitch(world_, seed, draw), "stitch", i);
     t.problem.time_limit_s = s_.time_limit_s;
     return t;
   }
@@ -105,7 +108,8 @@ class StitchBench : public ResultsBench<StitchTrialResult> {
   }
   void print(std::ostream& out) const override {
     out << "machine: " << o_.machine << "\n"
-        << "stitches in " << o_.scene << ", seed " << o_.s.seed;
+        << "stitches in " << o_.scene << ", seed " << o_.s.seed << ", bites "
+        << 1e3 * o_.s.bite_min_m << "-" << 1e3 * o_.s.bite_max_m << " mm";
     printSettings(out, o_);
     printStitchSummary(out, results_, o_.s.execute);
   }
