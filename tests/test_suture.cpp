@@ -846,14 +846,15 @@ TEST_F(RegripTest, AThrowOneRegripCannotMakeIsMadeWithSeveralAlongThePull) {
   ASSERT_TRUE(r.plan);
   const ThrowChoice& c = dynamic_cast<const SutureRun&>(*r.task).planning().choices[0];
   const ThrowPair& chosen = c.chosen();
-  EXPECT_GE(chosen.regripCount(), 2);
-  ASSERT_GE(chosen.regrips.size(), 1u);
+  EXPECT_GE(chosen.regripCount(), 3);
+  ASSERT_GE(chosen.regrips.size(), 2u) << "the premise: more than one change of hands mid-pull";
   double psi = c.drive->psiEnd();
   for (const PullRegrip& g : chosen.regrips) {
     EXPECT_GT(g.psi, psi) << "the re-grips along the pull, in order";
     psi = g.psi;
   }
-  EXPECT_LT(psi, c.drive->psiPull()) << "the last re-grip with the tail still in the tissue";
+  // The last with 0.3 rad of the turn left in the tissue (within a pull step of 1 deg).
+  EXPECT_LE(psi, NeedleDrive::kPi + c.drive->beta() - 0.3 + NeedleDrive::kMaxStep);
   size_t pulls = 0, regrips = 0;
   for (const Motion& m : r.plan->motions) {
     pulls += m.type == Motion::Type::kPull;
@@ -904,11 +905,12 @@ TEST_F(RegripTest, ARefusedThrowSaysWhereAlongItsTurnNoHolderHoldsTheNeedle) {
                               "allows holds the needle there within its joint limits"))
       << why;
   // A wound along x (seed 1's wound 25): every instant of its first throw has a holder at some
-  // psi_out, and the refusal says how far its chains got.
+  // psi_out, but no chain gets past the tip: the refusal says so.
   const ThrowGoal along_x =
       sutureOf(drawSuture(world(), ProblemGenerator::trialSeed(1, 4, 25))).throws.front();
   const std::string x = refusal(along_x);
-  EXPECT_TRUE(says({x}, "with re-grips, at psi_out ")) << x;
+  EXPECT_TRUE(says({x}, "tip grasps hold the needle at the pull's start within their limits")) << x;
+  EXPECT_FALSE(says({x}, "no chain of holders covers the pull past")) << x;
   EXPECT_TRUE(says({x}, "some holder keeps the world's rule at every psi")) << x;
 }
 

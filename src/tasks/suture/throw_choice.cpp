@@ -346,9 +346,6 @@ bool ThrowChooser::regripChoice(const ThrowGoal& goal, unsigned seed, ThrowChoic
 std::string ThrowChooser::refusalText(const RegripRefusal& r) {
   const std::string at = "with re-grips, at psi_out " + radText(r.psi_out) + ", ";
   if (r.reached < 0) return at + r.why;
-  if (r.out_of_questions)
-    return at + "the world refused every chain of holders it was asked of, up to the search's " +
-           r.why + " (the last reached psi " + significant(r.from_psi) + " rad of the pull)";
   return at + "no chain of holders covers the pull past psi " + significant(r.from_psi) + " rad (" +
          significant(100 * r.reached) + "% of it): " + r.why;
 }

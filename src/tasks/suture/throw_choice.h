@@ -83,10 +83,11 @@ struct RegripRefusal {
   // The fraction of the pull's poses the furthest chain reaches; when none takes the tip, how
   // far the search got: no tip grasp within its limits there, no driver, the tip's change of
   // hands refused.
-  static constexpr double kNoTipTaker = -3, kNoDriver = -2, kTipRefused = -1;
+  // And the world's questions running out before any chain was let through.
+  static constexpr double kNoTipTaker = -3, kNoDriver = -2, kTipRefused = -1,
+                          kOutOfQuestions = -0.5;
   double reached = kNoTipTaker;
-  double from_psi = 0;            // the pull angle it reaches
-  bool out_of_questions = false;  // the world was asked all the search may ask
+  double from_psi = 0;  // the pull angle it reaches
   std::string why;
 };
 
@@ -108,8 +109,9 @@ class ThrowChooser {
   explicit ThrowChooser(const World& world, MotionResolution res = {});
   // The choice for a throw whose stitch the pad can take; `seed` seeds the tip handoffs'
   // routes. Throws InfeasibleThrow (`file`, throw `number` from 1) when no pair is feasible at
-  // any psi_out, with the first failure of the best candidate at the psi_out whose checks got
-  // furthest.
+  // any psi_out, with re-grips or without: with the first failure of the best candidate at the
+  // psi_out whose checks got furthest, how far the search with re-grips got, and where along
+  // the throw no holder keeps the world's rule at all (uncovered).
   ThrowChoice choose(const ThrowGoal& goal, int number, unsigned seed, const std::string& file);
   // Whether `puller` can take the tip from `driver` where the drive `d` ends (the needle in
   // the tissue): `*route` receives the free paths it takes, `*why` else why not.
@@ -130,7 +132,10 @@ class ThrowChooser {
   // How far from pull pose a holder's samples over poses [a, b] keep the world's rule: the last
   // pose that does (b: all), a - 1 when not even a's. b < the pull's turns (NeedleDrive::
   // pullPsi names no lift pose), or the pull's last pose (the whole lift with it).
-  size_t pullPartReach(const NeedleDrive& d, const HeldBy& h, size_t a, size_t b);
+  // `*inside` (when given): the fault lies in the step from the pose returned to the next, not
+  // at the next pose itself.
+  size_t pullPartReach(const NeedleDrive& d, const HeldBy& h, size_t a, size_t b,
+                       bool* inside = nullptr);
   const DriveChecker& checker() const { return drives_; }
 
  private:
@@ -181,6 +186,8 @@ class ThrowChooser {
   // cannot.
   // `*why`, when none: how far along the pull its chains got, and why they stop there.
   static constexpr int kMaxRegrips = 4;
+  // The search's drivers (`*index`: theirs in `drivers`).
+  static std::vector<DriveCandidate> bestDrivers(Holders& drivers, std::vector<int>* index);
   std::optional<ThrowPair> withRegrips(const ThrowGoal& goal, const NeedleDrive& d, unsigned seed,
                                        int max_regrips = kMaxRegrips, RegripRefusal* why = nullptr);
   // The choice with re-grips over every psi_out (into `*c`), or false and how far it got.

@@ -8,6 +8,7 @@
 #include <set>
 #include <tuple>
 
+#include "core/number_text.h"
 #include "motion/motion_check.h"
 #include "planning/arm_path_planner.h"
 #include "tasks/suture/throw_choice.h"
@@ -113,13 +114,17 @@ bool ThrowChooser::regripClear(const NeedleDrive& d, const Pose& at, int arm, in
   return true;
 }
 
-size_t ThrowChooser::pullPartReach(const NeedleDrive& d, const HeldBy& h, size_t a, size_t b) {
+size_t ThrowChooser::pullPartReach(const NeedleDrive& d, const HeldBy& h, size_t a, size_t b,
+                                   bool* inside) {
   std::vector<WorldSample> s;
+  if (inside) *inside = false;
   if (mp_.pullPart(d, h, d.pullPsi(a), d.pullPsi(b), &s) != MotionFailure::kNone || s.empty())
     return a - 1;
   // From the first sample on: a probe of the middle would report a later fault than the first.
   const MotionCheck c = checkMotion(world_, query_, s, false, MotionEnds{}, false);
-  return c.ok ? b : a + c.step - 1;
+  if (c.ok) return b;
+  if (inside) *inside = c.inside;
+  return c.inside ? a + c.step : a + c.step - 1;
 }
 
 namespace {
@@ -155,13 +160,26 @@ class ChainAnswers {
   ChainAnswers(ThrowChooser& chooser, const NeedleDrive& d, const std::vector<Pose>& poses,
                const std::vector<TipReach>& tips, unsigned seed)
       : chooser_(chooser), d_(d), poses_(poses), tips_(tips), seed_(seed) {}
-  // How far tip holder t's part from pose a towards b keeps the world's rule (pullPartReach).
-  size_t reach(int t, size_t a, size_t b) {
-    const auto key = std::make_tuple(t, a, b);
-    const auto it = parts_.find(key);
-    if (it != parts_.end()) return it->second;
-    ++asked_;
-    return parts_[key] = chooser_.pullPartReach(d_, tips_[size_t(t)].held, a, b);
+  // How far tip holder t's part from pose a towards b keeps the world's rule (pullPartReach,
+  // `*inside` as there). A part asked before from the same pose to as far or further answers it:
+  // its samples are the first of those.
+  struct Reach {
+    size_t to, reached;
+    bool inside;
+  };
+  size_t reach(int t, size_t a, size_t b, bool* inside) {
+    const auto key = std::make_pair(t, a);
+    auto it = parts_.find(key);
+    if (it == parts_.end() || it->second.to < b) {
+      ++asked_;
+      Reach r{b, 0, false};
+      r.reached = chooser_.pullPartReach(d_, tips_[size_t(t)].held, a, b, &r.inside);
+      it = parts_.insert_or_assign(key, r).first;
+    }
+    const Reach& r = it->second;
+    const bool short_of_b = r.reached + 1 < b + 1;  // reached may be a - 1 (wrapped)
+    *inside = short_of_b && r.inside;
+    return short_of_b ? r.reached : b;
   }
   // A handoff in the tissue at pose m (`route` its free paths).
   bool handoff(size_t m, const HeldBy& from, const HeldBy& to, HandoffRoute* route) {
@@ -192,7 +210,7 @@ class ChainAnswers {
   const std::vector<TipReach>& tips_;
   unsigned seed_;
   int asked_ = 0;
-  std::map<std::tuple<int, size_t, size_t>, size_t> parts_;
+  std::map<std::pair<int, size_t>, Reach> parts_;
   std::map<std::tuple<int, int, int, size_t>, std::optional<HandoffRoute>> handoffs_;
   std::map<std::tuple<int, int, int, size_t>, std::optional<std::vector<Joints>>> regrips_;
 };
@@ -235,7 +253,8 @@ class PullSearch {
         hold_until_(hold_until),
         grasps_(grasps),
         layers_count_(size_t(max_regrips) + 1),
-        bad_(tips.size(), std::vector<char>(last + 1, 0)) {
+        bad_(tips.size(), std::vector<char>(last + 1, 0)),
+        bad_step_(bad_) {
     for (size_t k = 0; k < tips.size(); ++k)
       if (std::any_of(tips[k].run_end.begin(), tips[k].run_end.end(),
                       [](size_t e) { return e != TipReach::kNone; }))
@@ -251,6 +270,11 @@ class PullSearch {
     bad_[size_t(k)][m] = 1;
     dirty_from_ = std::min(dirty_from_, m);
   }
+  // Holder k going on from pose m - 1 into m (a fault inside the step, not at either pose).
+  void refuseStep(int k, size_t m) {
+    bad_step_[size_t(k)][m] = 1;
+    dirty_from_ = std::min(dirty_from_, m);
+  }
   void refuseChange(int from, int to, size_t m) {
     refused_[{from, to}].push_back(m);
     dirty_from_ = std::min(dirty_from_, m > kNear ? m - kNear : 0);
@@ -261,6 +285,7 @@ class PullSearch {
   // chain takes the tip.
   std::pair<size_t, size_t> furthest() const;
   bool refusedAt(size_t k, size_t m) const { return bad_[k][m] != 0; }
+  bool stepRefusedAt(size_t k, size_t m) const { return bad_step_[k][m] != 0; }
   bool mayTakeTip(size_t k) const { return first_[k] != 0; }
   bool anyDriver() const { return !drivers_.empty(); }
 
@@ -304,7 +329,7 @@ class PullSearch {
   size_t last_, hold_until_;
   const GraspSet& grasps_;
   size_t layers_count_;
-  std::vector<std::vector<char>> bad_;
+  std::vector<std::vector<char>> bad_, bad_step_;
   std::map<std::pair<int, int>, std::vector<size_t>> refused_;  // where
   std::vector<size_t> active_;  // the holders with some pose in reach: the only ones looked at
   // [pose][re-grips], valid before dirty_from_: a refusal at pose m changes only what follows it.
@@ -331,7 +356,7 @@ void PullSearch::takeTip(std::vector<Layer>& at) const {
 void PullSearch::goOn(const std::vector<Layer>& before, std::vector<Layer>& at, size_t m) const {
   for (size_t k : active_) {
     const size_t run = tips_[k].run_end[m - 1];
-    if (run == TipReach::kNone || run < m) continue;
+    if (run == TipReach::kNone || run < m || bad_step_[k][m]) continue;
     const double here = margin(k, m);
     for (size_t c = 0; c < at.size(); ++c) {
       const double v = std::min(before[c].best(k), here);
@@ -393,9 +418,10 @@ std::pair<size_t, size_t> PullSearch::furthest() const {
   for (size_t m = layers_.size(); m-- > 0;) {
     size_t best = tips_.size();
     double v = kNone;
-    for (const Layer& l : layers_[m])
-      for (size_t k = 0; k < tips_.size(); ++k)
-        if (l.best(k) > v) v = l.best(k), best = k;
+    // Past the last re-grip, a chain that has had none can no longer become one with re-grips.
+    for (size_t c = m > hold_until_ ? 1 : 0; c < layers_[m].size(); ++c)
+      for (size_t k : active_)
+        if (layers_[m][c].best(k) > v) v = layers_[m][c].best(k), best = k;
     if (best < tips_.size()) return {m, best};
   }
   return {TipReach::kNone, TipReach::kNone};
@@ -430,15 +456,25 @@ PullChain PullSearch::chainFrom(int c, size_t k) const {
   return chain;
 }
 
+// What the world said of holder k's part: it keeps the rule up to pose r, and then fails at the
+// next pose (r + 1 wraps to the part's first pose when that one fails) or in the step to it.
+void refuseFrom(PullSearch& search, int k, size_t r, bool inside) {
+  if (inside)
+    search.refuseStep(k, r + 1);
+  else
+    search.refusePose(k, r + 1);
+}
+
 // Whether a chain's parts and changes of hands keep the world's rule (its driver's drive asked
 // before), and its pair when they do; what the world refuses is taken out of the search.
 std::optional<ThrowPair> madeChain(const PullChain& c, const DriveCandidate& driver,
                                    const std::vector<TipReach>& tips, const NeedleDrive& d,
                                    ChainAnswers& world, PullSearch& search) {
   for (const Part& part : c.parts) {
-    const size_t r = world.reach(part.tip, part.from, part.to);
+    bool inside = false;
+    const size_t r = world.reach(part.tip, part.from, part.to, &inside);
     if (r == part.to) continue;
-    search.refusePose(part.tip, r + 1);  // r + 1 == from: its first pose
+    refuseFrom(search, part.tip, r, inside);
     return std::nullopt;
   }
   ThrowPair p;
@@ -505,18 +541,40 @@ std::string noTipTaker(const World& world, SceneQuery& query, const NeedleDrive&
     return why + ", and the world refuses them all there; the best, " + holderName(h) + ", " +
            world.check(query, s, true).describe();
   }
-  return why + "; none of the " + std::to_string(kDriversPerArm) +
-         " best drivers of each arm that keep the world's rule can hand the tip to the " +
-         std::to_string(within - refused) + " of them the world allows there, or re-grip to them";
+  return why + (refused > 0 ? ", the world refusing " + std::to_string(refused) + " there" : "") +
+         "; none of the " + std::to_string(kDriversPerArm) +
+         " best drivers of each arm that keep the world's rule can give the tip to the others "
+         "(a tip handoff, or the driver's own re-grip)";
+}
+
+// Why holder h does not go on to pull pose `next`: the world refuses it there or on the way
+// there, or IK does (out of its limits, or a jump).
+std::string whyNotOn(const World& world, SceneQuery& query, const NeedleDrive& d, const HeldBy& h,
+                     const Pose& next, bool refused, bool step_refused) {
+  if (step_refused) return "the step to the next pose leaves the clearance (inside the step)";
+  const IkResult ik = world.holdingJoints(h.arm, next, h.grasp);
+  if (!ik.ok())
+    return "it cannot hold the needle there within its joint limits (" + describe(ik) + ")";
+  if (!refused) return "its joints jump (an IK branch change)";
+  WorldSample s = world.holding(h, ik.q, next);
+  s.drive = &d;
+  s.lifting = true;
+  return world.check(query, s, true).describe();
 }
 
 // Where a psi_out's search stopped: the furthest pose its chains reach, and why the best holder
 // there goes no further.
 RegripRefusal stopped(const World& world, SceneQuery& query, const NeedleDrive& d,
                       const std::vector<TipReach>& tips, const PullSearch& search,
-                      bool out_of_questions) {
+                      bool out_of_questions, size_t hold_until) {
   RegripRefusal r;
   r.psi_out = d.psiOut();
+  if (out_of_questions) {
+    r.reached = RegripRefusal::kOutOfQuestions;
+    r.why = "the world refused every chain of holders it was asked of, up to the search's " +
+            std::to_string(kWorldTries) + " questions";
+    return r;
+  }
   const auto [m, k] = search.furthest();
   if (m == TipReach::kNone) {
     r.why = noTipTaker(world, query, d, &r.reached, tips, search);
@@ -525,33 +583,31 @@ RegripRefusal stopped(const World& world, SceneQuery& query, const NeedleDrive& 
   const std::vector<Pose> poses = d.pullPoses();
   r.reached = double(m) / double(poses.size() - 1);
   r.from_psi = d.pullPsi(m);
-  if (out_of_questions) {
-    r.out_of_questions = true;
-    r.why = std::to_string(kWorldTries) + " questions";
-    return r;
-  }
-  const HeldBy& h = tips[k].held;
-  std::string stop;
-  if (m + 1 >= poses.size()) {
-    stop = "only chains without a re-grip get there, and those were refused";
-  } else if (search.refusedAt(k, m + 1)) {
-    WorldSample s =
-        world.holding(h, world.holdingJoints(h.arm, poses[m + 1], h.grasp).q, poses[m + 1]);
-    s.drive = &d;
-    s.lifting = true;
-    stop = world.check(query, s, true).describe();
-  } else {
-    const IkResult ik = world.holdingJoints(h.arm, poses[m + 1], h.grasp);
-    stop = ik.ok()
-               ? "its joints jump (an IK branch change)"
-               : "it cannot hold the needle there within its joint limits (" + describe(ik) + ")";
-  }
-  r.why = "the best there, " + holderName(h) + ", going on: " + stop +
-          "; and no other grasp can take the needle over from it there";
+  r.why = "the best there, " + holderName(tips[k].held) + ", going on: " +
+          whyNotOn(world, query, d, tips[k].held, poses[m + 1], search.refusedAt(k, m + 1),
+                   search.stepRefusedAt(k, m + 1)) +
+          (m < hold_until ? "; and no other grasp can take the needle over from it there"
+                          : "; and past psi " + significant(d.pullPsi(hold_until)) +
+                                " rad the tissue holds too little of the needle for a re-grip");
   return r;
 }
 
 }  // namespace
+
+std::vector<DriveCandidate> ThrowChooser::bestDrivers(Holders& drivers, std::vector<int>* index) {
+  // The best few per arm that keep the world's rule, asked in rank order (kDriverTries per arm
+  // at most).
+  std::vector<DriveCandidate> out;
+  int kept[3] = {0, 0, 0}, asked[3] = {0, 0, 0};
+  for (int di : drivers.rankedMade()) {
+    const int a = drivers.candidate(di).held.arm;
+    if (kept[a] >= kDriversPerArm || asked[a]++ >= kDriverTries || !drivers.feasible(di)) continue;
+    ++kept[a];
+    index->push_back(di);
+    out.push_back(drivers.candidate(di));
+  }
+  return out;
+}
 
 std::optional<ThrowPair> ThrowChooser::withRegrips(const ThrowGoal& goal, const NeedleDrive& d,
                                                    unsigned seed, int max_regrips,
@@ -572,49 +628,45 @@ std::optional<ThrowPair> ThrowChooser::withRegrips(const ThrowGoal& goal, const 
   }
   const std::vector<TipReach> tips = tipReaches(mp_, d, poses, goal.puller_arm, hold_until);
   Holders drivers(drives_, d, DriveChecker::Motion::kDrive, goal.driver_arm, goal.driver_grasp);
-  // The search's drivers: the best few per arm that keep the world's rule, asked in rank order
-  // (kDriverTries per arm at most).
-  std::vector<int> driver_of;
-  std::vector<DriveCandidate> candidates;
-  int kept[3] = {0, 0, 0}, asked[3] = {0, 0, 0};
-  for (int di : drivers.rankedMade()) {
-    const int a = drivers.candidate(di).held.arm;
-    if (kept[a] >= kDriversPerArm || asked[a]++ >= kDriverTries || !drivers.feasible(di)) continue;
-    ++kept[a];
-    driver_of.push_back(di);
-    candidates.push_back(drivers.candidate(di));
-  }
   std::vector<char> first(tips.size(), 0);
   for (size_t i = 0; i < tips.size(); ++i)
     first[i] = tips[i].first_usable == 0 && tips[i].run_end[0] != TipReach::kNone &&
                (goal.puller_grasp < 0 || tips[i].held.grasp == goal.puller_grasp);
+  {
+    // By IK alone, with every driver IK makes: no chain here, none the world could let through.
+    std::vector<DriveCandidate> made;
+    for (int di : drivers.rankedMade()) made.push_back(drivers.candidate(di));
+    PullSearch ik(tips, made, first, last, hold_until, world_.grasps, max_regrips);
+    if (!ik.best()) {
+      if (why) *why = stopped(world_, query_, d, tips, ik, false, hold_until);
+      return std::nullopt;
+    }
+  }
+  std::vector<int> driver_of;
+  const std::vector<DriveCandidate> candidates = bestDrivers(drivers, &driver_of);
   PullSearch search(tips, candidates, first, last, hold_until, world_.grasps, max_regrips);
   ChainAnswers world(*this, d, poses, tips, seed);
-  // No chain by IK alone: none the world could let through.
-  if (!search.best()) {
-    if (why) *why = stopped(world_, query_, d, tips, search, false);
-    return std::nullopt;
-  }
   // Where the world lets each first puller pull from the start, asked first: most fail within
   // a few samples, at the pad. A run that ends in the lift is asked only as far as a re-grip
   // can take over.
   for (size_t i = 0; i < tips.size(); ++i) {
     if (!first[i]) continue;
     const size_t run = tips[i].run_end[0], b = run == last ? last : std::min(run, hold_until);
-    const size_t r = world.reach(int(i), 0, b);
-    if (r != b) search.refusePose(int(i), r + 1);
+    bool inside = false;
+    const size_t r = world.reach(int(i), 0, b, &inside);
+    if (r != b) refuseFrom(search, int(i), r, inside);
   }
   while (world.asked() < kWorldTries) {
     const std::optional<PullChain> c = search.best();
     if (!c) {
-      if (why) *why = stopped(world_, query_, d, tips, search, false);
+      if (why) *why = stopped(world_, query_, d, tips, search, false, hold_until);
       return std::nullopt;
     }
     std::optional<ThrowPair> p =
         madeChain(*c, drivers.candidate(driver_of[size_t(c->driver)]), tips, d, world, search);
     if (p) return p;
   }
-  if (why) *why = stopped(world_, query_, d, tips, search, true);
+  if (why) *why = stopped(world_, query_, d, tips, search, true, hold_until);
   return std::nullopt;
 }
 
