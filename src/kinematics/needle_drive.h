@@ -78,6 +78,10 @@ class NeedleDrive {
   bool usable(double grasp_arc) const { return grasp_arc + psiEnd() < kPi - kJawKeepOut; }
   // A tip grasp (for the pull) holds the protruding part, its jaws clear of the exit.
   bool usableTip(double grasp_arc) const { return grasp_arc > kPi - psi_out_ + kJawKeepOut; }
+  // The same at drive angle `psi` of the pull, the jaws `keep_out` rad of arc past the exit.
+  bool clearOfExit(double grasp_arc, double psi, double keep_out = kJawKeepOut) const {
+    return grasp_arc > kPi - (psi - beta_) + keep_out;
+  }
   // The pull's needle poses: on around the circle from psiEnd() to psiPull(), at most kMaxStep
   // apart, then up along the normal, at most kMaxLiftStep apart, to pulledPose(). `*turns`: how
   // many of them (from the first) are on the circle.

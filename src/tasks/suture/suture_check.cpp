@@ -66,8 +66,7 @@ std::string turnFault(const World& world, const std::vector<const Motion*>& ms,
       return "its pull skips the needle's turn from " + significant(psi) + " to " +
              significant(from) + " rad";
     const double arc = world.grasps[ms[i]->held.grasp].params.arc;
-    if (!(arc > NeedleDrive::kPi - (from - d.beta()) + NeedleDrive::kJawKeepOut))
-      return "a grasp of it would put its jaws in the tissue";
+    if (!d.clearOfExit(arc, from)) return "a grasp of it would put its jaws in the tissue";
     psi = to;
   }
   if (std::abs(psi - d.psiPull()) > kRounding) return "its pull stops short of psi_pull";

@@ -26,9 +26,7 @@ std::vector<HeldBy> holdersAt(const World& world, const ThrowGoal& goal, const N
     for (int g = 0; g < world.grasps.plannable(); ++g) {
       if (only >= 0 && g != only) continue;
       const double arc = world.grasps[g].params.arc;
-      const bool clear = in_pull
-                             ? arc > NeedleDrive::kPi - (psi - d.beta()) + NeedleDrive::kJawKeepOut
-                             : d.usable(arc);
+      const bool clear = in_pull ? d.clearOfExit(arc, psi) : d.usable(arc);
       if (clear) out.push_back({a, g});
     }
   }

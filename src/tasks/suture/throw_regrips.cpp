@@ -54,7 +54,7 @@ TipReach reachOf(const MotionPrimitives& mp, const NeedleDrive& d, const std::ve
   const double arc = world.grasps[h.grasp].params.arc;
   auto firstPast = [&](double keep_out) {
     for (size_t i = 0; i < n; ++i)
-      if (arc > NeedleDrive::kPi - (d.pullPsi(i) - d.beta()) + keep_out) return i;
+      if (d.clearOfExit(arc, d.pullPsi(i), keep_out)) return i;
     return n;
   };
   r.first_usable = firstPast(NeedleDrive::kJawKeepOut);
@@ -508,6 +508,15 @@ std::optional<ThrowPair> madeChain(const PullChain& c, const DriveCandidate& dri
   return p;
 }
 
+// What the world finds wrong with holder h at joints q holding the needle at pull pose `at`.
+std::string pullFault(const World& world, SceneQuery& query, const NeedleDrive& d, const HeldBy& h,
+                      const Joints& q, const Pose& at) {
+  WorldSample s = world.holding(h, q, at);
+  s.drive = &d;
+  s.lifting = true;
+  return world.check(query, s, true).describe();
+}
+
 // Why no chain takes the tip: the tip grasps that hold the needle at the pull's start within
 // their limits, and whether the world refuses them there (the best one's fault) or only their
 // tip handoffs and re-grips from the drivers.
@@ -535,11 +544,8 @@ std::string noTipTaker(const World& world, SceneQuery& query, const NeedleDrive&
                     " tip grasps hold the needle at the pull's start within their limits";
   if (refused == within) {
     const HeldBy& h = tips[best].held;
-    WorldSample s = world.holding(h, world.holdingJoints(h.arm, start, h.grasp).q, start);
-    s.drive = &d;
-    s.lifting = true;
     return why + ", and the world refuses them all there; the best, " + holderName(h) + ", " +
-           world.check(query, s, true).describe();
+           pullFault(world, query, d, h, world.holdingJoints(h.arm, start, h.grasp).q, start);
   }
   return why + (refused > 0 ? ", the world refusing " + std::to_string(refused) + " there" : "") +
          "; none of the " + std::to_string(kDriversPerArm) +
@@ -556,10 +562,7 @@ std::string whyNotOn(const World& world, SceneQuery& query, const NeedleDrive& d
   if (!ik.ok())
     return "it cannot hold the needle there within its joint limits (" + describe(ik) + ")";
   if (!refused) return "its joints jump (an IK branch change)";
-  WorldSample s = world.holding(h, ik.q, next);
-  s.drive = &d;
-  s.lifting = true;
-  return world.check(query, s, true).describe();
+  return pullFault(world, query, d, h, ik.q, next);
 }
 
 // Where a psi_out's search stopped: the furthest pose its chains reach, and why the best holder
