@@ -11,6 +11,7 @@
 #include "core/input_error.h"
 #include "core/number_text.h"
 #include "execution_options.h"
+#include "grasps/grasp_capture.h"
 #include "io/paths.h"
 #include "io/plan_file.h"
 #include "io/report_file.h"
@@ -912,6 +913,108 @@ TEST_F(RegripTest, ARefusedThrowSaysWhereAlongItsTurnNoHolderHoldsTheNeedle) {
   EXPECT_TRUE(says({x}, "tip grasps hold the needle at the pull's start within their limits")) << x;
   EXPECT_FALSE(says({x}, "no chain of holders covers the pull past")) << x;
   EXPECT_TRUE(says({x}, "some holder keeps the world's rule at every psi")) << x;
+}
+
+// Under noise the loop decides at every grasp taken in the tissue. Wound 46's re-grip, its grasp
+// seen 0.3 mm along the wire from where it was aimed: the task accepts it, and the pull's part
+// after it is made for the grasp seen, from where that grasp puts the needle. Not kept (as after a
+// grasp the task refuses), the rest first re-grips to the planned grasp, the tissue holding. A
+// grasp seen 2 mm the other way along the wire cannot make its part and the change of hands after
+// it, and is refused.
+TEST_F(RegripTest, UnderNoiseAGraspTakenInTheTissueIsPulledOnAsSeenOrTakenAgain) {
+  ASSERT_TRUE(run_->plan);
+  Plan plan = *run_->plan;
+  const Motion& regrip = first(plan, Motion::Type::kRegrip);
+  const Motion* part = &regrip + 1;
+  ASSERT_EQ(part->type, Motion::Type::kPull) << "the premise: a part of the pull after it";
+  const LoopPoint p{&plan, &regrip, false};
+  const HeldBy planned = plan.waypoints[static_cast<size_t>(regrip.to)].held;
+  const Joints& q = regrip.trajectory.back().joints(planned.arm);
+  GraspSet grasps = world().grasps;
+  const Pose aimed = grasps[planned.grasp].needle_in_tip;
+  const int slid = grasps.addExtra(offsetGrasp(aimed, 0.0003, 0));
+  const int far = grasps.addExtra(offsetGrasp(aimed, -0.002, 0));
+  const World believed(world().scene, grasps);
+  auto seen = [&](int grasp) {
+    return HybridState{believed.needleFromJoints(planned.arm, q, grasp),
+                       HeldBy{planned.arm, grasp}};
+  };
+  const SutureRun& task = sutureRun();
+  EXPECT_FALSE(task.accepts(believed, seen(far), p));
+  const HybridState b = seen(slid);
+  ASSERT_TRUE(task.accepts(believed, b, p));
+  RegraspPlanner planner(believed);
+  for (const bool keep : {true, false}) {
+    Plan rest;
+    const RestRequest request{believed, planner, b, p, keep, 5.0, 1, nullptr};
+    const RestResult made = task.rest(request, rest);
+    ASSERT_EQ(made.status, RestStatus::kMade) << made.why;
+    ASSERT_FALSE(rest.motions.empty());
+    const Motion& next = rest.motions.front();
+    EXPECT_EQ(translationDistance(rest.waypoints.front().needle, b.needle), 0);
+    if (keep) {
+      EXPECT_EQ(next.type, Motion::Type::kPull);
+      EXPECT_EQ(next.held, b.held);
+      EXPECT_EQ(next.psi_from, part->psi_from);
+      EXPECT_EQ(next.psi_to, part->psi_to);
+    } else {
+      EXPECT_EQ(next.type, Motion::Type::kRegrip);
+      EXPECT_EQ(next.giver, b.held);
+      EXPECT_EQ(next.receiver, planned);
+      EXPECT_EQ(rest.motions[1].psi_from, part->psi_from);
+    }
+    const PlanCheck check = checkPlan(believed, query(), rest);
+    EXPECT_TRUE(check.ok) << firstOf(check.failures);
+  }
+}
+
+// Refuses the first weld that closes while the tissue alone holds the needle: a re-grip's.
+class MissTheFirstRegrip : public FaultHook {
+ public:
+  void command(const mjData*, const SceneModel&, const TrajectorySample& planned,
+               ArmCommand*) override {
+    tissue_ = planned.holder() == 0 && planned.needle.has_value();
+  }
+  bool weldEngages(int, double) override {
+    if (!tissue_ || missed) return true;
+    missed = true;
+    return false;
+  }
+  bool missed = false;
+
+ private:
+  bool tissue_ = false;
+};
+
+// A re-grip whose jaws close on nothing while the tissue holds the needle: closed loop, the jaws
+// open, back out along their approach and close again; the throw verifies. Open loop, the arm
+// pulls on without the needle. Grasp noise 0.5 mm, 2.5 deg (seed 1; the oracle's looks).
+TEST_F(RegripTest, UnderNoiseARegripThatMissesInTheTissueIsBackedOutAndClosedAgain) {
+  auto noisy = [&](bool closed_loop, FaultHook* faults) {
+    NoiseSettings s;
+    s.on = true;
+    s.grasp_mm = 0.5;
+    s.grasp_deg = 2.5;
+    s.seed = 1;
+    s.closed_loop = closed_loop;
+    Pipeline pipeline(ctx(), PlannerConfig::defaults());
+    pipeline.setNoise(s);
+    PipelineHooks hooks;
+    hooks.faults = faults;
+    return pipeline.run(regripWound(kTrial), "suture_pad.xml", hooks);
+  };
+  MissTheFirstRegrip closed_miss;
+  const PipelineRun closed = noisy(true, &closed_miss);
+  EXPECT_TRUE(closed_miss.missed);
+  ASSERT_TRUE(closed.uncertainty.has_value());
+  EXPECT_EQ(closed.uncertainty->misses, 1);
+  EXPECT_TRUE(closed.uncertainty->gave_up.empty()) << closed.uncertainty->gave_up;
+  EXPECT_TRUE(closed.verified()) << closed.firstFailure();
+  MissTheFirstRegrip open_miss;
+  const PipelineRun open = noisy(false, &open_miss);
+  EXPECT_TRUE(open_miss.missed);
+  ASSERT_TRUE(open.verdict.has_value());
+  EXPECT_FALSE(open.verified());
 }
 
 }  // namespace

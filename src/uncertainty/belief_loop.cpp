@@ -50,7 +50,11 @@ const Plan* BeliefLoop::closed(int arm, Closure c, const Observation* o, const T
     fresh_ = true;
     tries_ = 0;
     detoured_ = 0;
-    return nullptr;
+    // A closure that ends its motion (a re-grip's) is decided now: that motion's end may have
+    // been passed already, and the next one is a pull that uses the grasp.
+    const Motion* m = motionAt(at.t);
+    const bool ends = m && at.t - t0_ >= m->trajectory.back().t - 1e-12;
+    return ends && active() ? afterMotion(at, t, false, view) : nullptr;
   }
   belief_.missed(arm);
   return active() ? afterMiss(arm, at, t, view) : nullptr;
@@ -136,11 +140,14 @@ const Plan* BeliefLoop::afterMotion(const TrajectorySample& at, double t, bool s
   LoopOutcome out = LoopOutcome::kGoOn;
   if (use == NextUse::kHandoff) {
     if (moved) out = replan(h, at.joints(h), p, false, {}, false, t);
-  } else if (accepted(h, at.joints(h), p) || corrections_ >= NoiseSettings::kCorrectiveCycles) {
+  } else if (const bool ok = accepted(h, at.joints(h), p);
+             ok || corrected_ >= NoiseSettings::kCorrectiveCycles) {
     // The believed grasp ends what comes next, where the task can take it so.
+    if (ok) corrected_ = 0;
     if (moved) out = replan(h, at.joints(h), p, true, {}, false, t);
   } else {
     ++corrections_;
+    ++corrected_;
     out = replan(h, at.joints(h), p, false, {}, false, t);
   }
   return out == LoopOutcome::kGoOn ? nullptr : take();
@@ -161,11 +168,11 @@ Plan BeliefLoop::retreatFrom(const Motion& m, int receiver, const HybridState& g
   // The giver holds throughout; the receiver comes and goes. A tip handoff's giver holds the
   // needle in the tissue, still: the retreat stays a motion in the tissue.
   back.type = m.inTissue() ? Motion::Type::kTipHandoff : Motion::Type::kTransfer;
-  if (m.inTissue()) {
-    // The needle as the giver's fresh look has it: on the track turned through it.
-    back.track_offset = Pose::Identity();
-    const NeedleDrive track = trackOf(back);
-    back.track_offset = track.needleAt(track.psiEnd()).inverse() * giver.needle;
+  if (m.inTissue() && current_) {
+    // The needle as the giver's fresh look has it: on the track turned through it, from where
+    // the plan had it when the hands changed (the tip, or further on in the pull).
+    const Pose& planned = current_->waypoints[static_cast<size_t>(m.from)].needle;
+    back.track_offset = m.track_offset * planned.inverse() * giver.needle;
   }
   back.from = 0;
   back.to = 1;
@@ -187,9 +194,82 @@ Plan BeliefLoop::retreatFrom(const Motion& m, int receiver, const HybridState& g
   return retreat;
 }
 
+Plan BeliefLoop::againInTissue(const Motion& m, int arm, double t_close) const {
+  const std::vector<TrajectorySample>& tr = m.trajectory;
+  size_t close = 0;
+  while (close + 1 < tr.size() && tr[close].t < t_close - 1e-9) ++close;
+  // The approach: back over the jaws closing, then along the tool axis with the jaws open, to
+  // where they had opened at the pre-grasp (going back, the jaws never narrow until there).
+  size_t in = close;
+  while (in > 0 && tr[in - 1].atNeedle(arm) && tr[in - 1].jawOf(arm) >= tr[in].jawOf(arm) - 1e-9)
+    --in;
+  if (tr[close].graspOf(arm) < 0 || in == close || tr[in].jawOf(arm) <= tr[close].jawOf(arm))
+    return {};
+  Motion again = m;
+  again.giver = again.held = again.receiver = m.receiver;
+  again.from = 0;
+  again.to = 1;
+  again.events.clear();
+  again.trajectory = {tr[close]};
+  again.trajectory.front().t = 0;
+  auto add = [&](size_t k, double dt) {
+    TrajectorySample s = tr[k];
+    s.t = again.trajectory.back().t + dt;
+    again.trajectory.push_back(s);
+  };
+  for (size_t k = close; k-- > in;) add(k, tr[k + 1].t - tr[k].t);            // out, opening
+  for (size_t k = in + 1; k < tr.size(); ++k) add(k, tr[k].t - tr[k - 1].t);  // in, closing
+  Plan plan;
+  plan.scene = setup_.scene_name;
+  plan.solved = true;
+  const HybridState& held = current_->waypoints[static_cast<size_t>(m.to)];
+  plan.waypoints = {held, held};
+  plan.motions.push_back(std::move(again));
+  return plan;
+}
+
+const Plan* BeliefLoop::retakeInTissue(int arm, const Motion& m, const TrajectorySample& at,
+                                       double t) {
+  if (++tries_ >= NoiseSettings::kTriesPerHandoff) {
+    gave_up_ = "PSM" + std::to_string(arm) + " missed the needle " + std::to_string(tries_) +
+               " times at one re-grip in the tissue";
+    return nullptr;
+  }
+  Plan rest = againInTissue(m, arm, at.t - t0_);
+  if (rest.motions.empty()) return nullptr;
+  // The grasp the re-grip aimed at, taken: the task's rest from there, as planned.
+  const auto t0 = std::chrono::steady_clock::now();
+  RegraspPlanner planner(world_, config_);
+  const RestRequest request{world_,
+                            planner,
+                            rest.waypoints.back(),
+                            LoopPoint{current_, &m, false},
+                            true,
+                            setup_.time_limit_s,
+                            setup_.plan_seed + static_cast<unsigned>(replans_ + 1),
+                            setup_.stop};
+  const RestResult made = task_.rest(request, rest);
+  replans_ += made.solves;
+  SceneQuery query(world_.scene);
+  const PlanCheck check =
+      made.status == RestStatus::kMade ? checkPlan(world_, query, rest) : PlanCheck{};
+  replan_time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (made.status != RestStatus::kMade || !check.ok) {
+    ++replans_failed_;
+    gave_up_ = made.status != RestStatus::kMade
+                   ? "no rest after a re-grip retried in the tissue: " + made.why
+                   : "a re-grip retried in the tissue failed its check: " + check.failures.front();
+    return nullptr;
+  }
+  follow(std::move(rest), t);
+  return take();
+}
+
 const Plan* BeliefLoop::afterMiss(int receiver, const TrajectorySample& at, double t,
                                   RunView& view) {
   const Motion* m = motionAt(at.t);
+  if (m && m->type == Motion::Type::kRegrip && m->holder_during == 0)
+    return retakeInTissue(receiver, *m, at, t);
   const int giver = otherArm(receiver);
   if (!m || at.graspOf(giver) < 0 || !belief_.of(giver)) return nullptr;
   // The receiver opens and backs off along its approach; the giver holds on, observed afresh (the

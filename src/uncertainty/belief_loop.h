@@ -4,15 +4,15 @@
 // the plan assumed, it replans the rest from the believed state; when the closure is the last
 // before the task uses the grasp (its goal, its drive, its pull), it makes the task's next step
 // with the believed grasp if the task accepts it (a regrasp's goal within tolerance, a feasible
-// drive), else regrasps again, at most twice; after a miss it backs the receiver off and replans
-// from a fresh look at the giver, at most 3 tries. A grasp about to be used in the tissue (a drive,
-// a pull) is looked at again until the belief pins the needle down to half the tissue tolerance.
-// A grasp not seen at a motion's end (the needle off the picture, or hidden) is looked at again; if
-// it is still not seen, the holder is taken to where the observer expects to see the needle and
-// back (view_detour.h), with a look at the far end; at most twice per closure.
-// What a rest is, the task says (loop_task.h).
-// Every rest is re-checked by the plan checker before it is followed. It never sees the
-// simulation, nor the truth.
+// drive), else regrasps again, at most twice in a row; after a miss it backs the receiver off and
+// replans from a fresh look at the giver, at most 3 tries; a re-grip that misses while the tissue
+// holds the needle backs out along its approach and closes again, at most 3 tries. A grasp about to
+// be used in the tissue (a drive, a pull) is looked at again until the belief pins the needle down
+// to half the tissue tolerance. A grasp not seen at a motion's end (the needle off the picture, or
+// hidden) is looked at again; if it is still not seen, the holder is taken to where the observer
+// expects to see the needle and back (view_detour.h), with a look at the far end; at most twice per
+// closure. What a rest is, the task says (loop_task.h). Every rest is re-checked by the plan
+// checker before it is followed. It never sees the simulation, nor the truth.
 #pragma once
 
 #include <atomic>
@@ -97,6 +97,13 @@ class BeliefLoop : public RunSupervisor {
   // ends (the grasp meant, as the belief has it); false when none is made.
   bool lookFromElsewhere(int arm, const TrajectorySample& at, const LoopPoint& p, double t);
   Plan retreatFrom(const Motion& m, int receiver, const HybridState& giver, double t_close) const;
+  // A re-grip in the tissue whose jaws closed on nothing: they open and back out along the
+  // approach and come in again to close where they aimed (no arm holds the needle, so no look
+  // can say better where it is), then the task's rest from the grasp taken.
+  const Plan* retakeInTissue(int arm, const Motion& m, const TrajectorySample& at, double t);
+  // Re-grip m's approach from its closure at local time t_close, out and in again: a plan of one
+  // motion from the grasp m takes back to it (none when m has no approach to back out along).
+  Plan againInTissue(const Motion& m, int arm, double t_close) const;
   const World& world_;
   PlannerConfig config_;
   const LoopTask& task_;
@@ -113,6 +120,7 @@ class BeliefLoop : public RunSupervisor {
   const Motion* look_after_ = nullptr;  // a detour's way out, at whose end the loop looks
   int detours_ = 0;
   int replans_ = 0, replans_failed_ = 0, corrections_ = 0;
+  int corrected_ = 0;  // corrections since a believed grasp was last accepted
   double replan_time_s_ = 0;
   std::string gave_up_;
 };

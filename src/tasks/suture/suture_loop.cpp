@@ -1,5 +1,6 @@
 // The running suture under a grasp-error model: what the closed loop may do with a belief at each
 // stage of a throw (tasks/suture/suture_task.h, SutureRun::accepts and SutureRun::rest).
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -14,11 +15,66 @@ namespace nr {
 
 namespace {
 
-// The throw's track turned rigidly through where the needle is believed to be now, at the end of
-// its drive: the needle in the tissue turns with it as it is.
-NeedleDrive throughNeedle(const NeedleDrive& track, const Pose& needle) {
+// The throw's track turned rigidly through where the needle is believed to be now, at angle `psi`
+// of its turn: the needle in the tissue turns with it as it is.
+NeedleDrive throughNeedle(const NeedleDrive& track, const Pose& needle, double psi) {
   return NeedleDrive(track.stitch(), track.radius(), track.psiOut(),
-                     track.needleAt(track.psiEnd()).inverse() * needle);
+                     track.offset() * track.needleAt(psi).inverse() * needle);
+}
+
+// The first of t's re-grips after `psi` (a part's start: the one there is made).
+size_t regripAfter(const ThrowPlan& t, double psi) {
+  size_t next = 0;
+  while (next < t.regrips.size() && t.regrips[next].psi <= psi) ++next;
+  return next;
+}
+
+// Who t has pulling the part before re-grip `next`, and where that part ends.
+HeldBy plannedHolder(const ThrowPlan& t, size_t next) {
+  return next == 0 ? t.puller : t.regrips[next - 1].to;
+}
+double partEnd(const ThrowPlan& t, size_t next) {
+  return next < t.regrips.size() ? t.regrips[next].psi : t.drive->psiPull();
+}
+
+// Where along its turn the needle changes hands at `p`, a change of hands in the tissue or the
+// pull's part after one: where the plan in force starts that part (psi_end for a whole pull).
+double psiAtChange(const LoopPoint& p, const NeedleDrive& track) {
+  const Motion* m = p.motion;
+  if (m->type != Motion::Type::kPull && p.plan)
+    for (const Motion& n : p.plan->motions)
+      if (&n > p.motion && n.type == Motion::Type::kPull && n.throw_number == m->throw_number) {
+        m = &n;
+        break;
+      }
+  return m->type == Motion::Type::kPull && !std::isnan(m->psi_from) ? m->psi_from : track.psiEnd();
+}
+
+// Whether `holder` can pull the needle on `here` from psi_from to psi_to in `world`: the whole
+// pull judged as the choice judges it, a part made and checked.
+bool pullPartMade(const World& world, const MotionResolution& res, const NeedleDrive& here,
+                  const HeldBy& holder, double psi_from, double psi_to) {
+  const DriveChecker checker(world, res);
+  if (psi_from == here.psiEnd() && psi_to == here.psiPull())
+    return checker.checkPull(here, holder).feasible;
+  std::vector<WorldSample> samples;
+  if (checker.primitives().pullPart(here, holder, psi_from, psi_to, &samples) !=
+      MotionFailure::kNone)
+    return false;
+  SceneQuery query(world.scene);
+  return checkMotion(world, query, samples).ok;
+}
+
+// Whether `holder` can hand the needle on at t's re-grip `r` as t does (a re-grip of its own arm,
+// or a handoff in the tissue to the other), the needle on `here`; `*r`'s free paths replanned for
+// `holder` when it can.
+bool changeMade(const World& world, const MotionResolution& res, const NeedleDrive& here,
+                const HeldBy& holder, unsigned seed, PullRegrip* r) {
+  ThrowChooser chooser(world, res);
+  const Pose at = here.needleAt(r->psi);
+  if (r->to.arm == holder.arm)
+    return chooser.regripClear(here, at, holder.arm, holder.grasp, r->to.grasp, seed, &r->route);
+  return chooser.handoffInTissue(here, at, holder, r->to, seed, &r->handoff);
 }
 
 // The tip handoff from `driver` (a believed grasp: its joints are not the planned driver's) to
@@ -72,33 +128,39 @@ SutureRun::Stage SutureRun::stageOf(const LoopPoint& p, const HybridState& b) co
   Stage s;
   if (!p.motion) return s;
   s.throw_index = static_cast<size_t>(std::max(1, p.motion->throw_number) - 1);
-  const bool hands =
-      p.motion->type == Motion::Type::kTipHandoff || p.motion->type == Motion::Type::kRegrip;
-  if (!hands || s.throw_index >= throw_plans_.size()) return s;
+  if (s.throw_index >= throw_plans_.size() || !p.motion->inTissue()) return s;
   const ThrowPlan& t = throw_plans_[s.throw_index];
-  if (!t.regrips.empty() || t.driver.arm == t.puller.arm) {
+  if (p.motion->type == Motion::Type::kDrive || !t.drive) {
     s.kind = Stage::kInTissue;
     return s;
   }
-  s.kind = b.held.arm == t.puller.arm ? Stage::kPull : Stage::kTipAgain;
+  s.psi = psiAtChange(p, *t.drive);
+  s.next = regripAfter(t, s.psi);
+  s.kind = b.held.arm == plannedHolder(t, s.next).arm ? Stage::kPull : Stage::kTipAgain;
   return s;
 }
 
 bool SutureRun::accepts(const World& world, const HybridState& b, const LoopPoint& p) const {
   const Stage s = stageOf(p, b);
   if (s.throw_index >= throw_plans_.size() || !throw_plans_[s.throw_index].drive) return false;
-  const NeedleDrive& track = *throw_plans_[s.throw_index].drive;
-  const DriveChecker checker(world, resolution_);
+  const ThrowPlan& t = throw_plans_[s.throw_index];
+  const NeedleDrive& track = *t.drive;
   switch (s.kind) {
     case Stage::kRegrasp: {
-      ThrowPlan t = throw_plans_[s.throw_index];
-      return checker.check(track, b.held).feasible &&
-             tipTaken(world, resolution_, track, &t, b.held);
+      ThrowPlan made = t;
+      return DriveChecker(world, resolution_).check(track, b.held).feasible &&
+             tipTaken(world, resolution_, track, &made, b.held);
     }
-    case Stage::kPull:
-      return checker.checkPull(throughNeedle(track, b.needle), b.held).feasible;
+    case Stage::kPull: {
+      // Its part of the pull from where the needle is seen, and the change of hands after it.
+      const NeedleDrive here = throughNeedle(track, b.needle, s.psi);
+      if (!pullPartMade(world, resolution_, here, b.held, s.psi, partEnd(t, s.next))) return false;
+      if (s.next == t.regrips.size()) return true;
+      PullRegrip change = t.regrips[s.next];
+      return changeMade(world, resolution_, here, b.held, 1, &change);
+    }
     case Stage::kInTissue:
-      return true;  // nothing is corrected there: the plan goes on, no correction spent
+      return true;  // nothing is corrected in a drive: the plan goes on, no correction spent
     case Stage::kTipAgain:
       return false;
   }
@@ -107,10 +169,9 @@ bool SutureRun::accepts(const World& world, const HybridState& b, const LoopPoin
 
 RestResult SutureRun::rest(const RestRequest& q, Plan& rest) const {
   const Stage s = stageOf(q.point, q.from);
-  if (s.throw_index >= throw_plans_.size() || !throw_plans_[s.throw_index].drive)
+  if (s.throw_index >= throw_plans_.size() || !throw_plans_[s.throw_index].drive ||
+      s.kind == Stage::kInTissue)
     return RestResult{};
-  // In the tissue nothing is corrected: the needle cannot be regrasped there.
-  if ((s.kind == Stage::kPull && !q.keep) || s.kind == Stage::kInTissue) return RestResult{};
   if (q.keep && !accepts(q.world, q.from, q.point)) return RestResult{};
   try {
     return restOfThrow(q, s, rest);
@@ -119,13 +180,49 @@ RestResult SutureRun::rest(const RestRequest& q, Plan& rest) const {
   }
 }
 
-RestResult SutureRun::restOfThrow(const RestRequest& q, const Stage& s, Plan& rest) const {
+std::string SutureRun::pullOn(const RestRequest& q, const Stage& s, Plan& rest) const {
+  ThrowPlan t = throw_plans_[s.throw_index];
+  const NeedleDrive here = throughNeedle(*t.drive, q.from.needle, s.psi);
   const MotionPrimitives& mp = q.planner.primitives();
+  const HeldBy planned = plannedHolder(t, s.next);
+  HeldBy holder = q.from.held;
+  if (s.kind == Stage::kTipAgain) {
+    // The giver holds on: the change of hands at psi again, at the needle as it is seen now.
+    if (s.next == 0) {
+      const std::optional<HandoffRoute> route = tipRoute(q.world, resolution_, here, t, holder);
+      if (!route) return "no tip handoff again from " + holderName(holder);
+      appendTipHandoff(rest, mp, here, holder, planned, *route);
+    } else {
+      HandoffRoute route;
+      if (!ThrowChooser(q.world, resolution_)
+               .handoffInTissue(here, q.from.needle, holder, planned, q.seed, &route))
+        return "no handoff in the tissue again from " + holderName(holder);
+      appendTipHandoffAt(rest, mp, here, q.from.needle, holder, planned, route);
+    }
+    holder = planned;
+  } else if (!q.keep) {
+    // The believed grasp cannot make its part: the arm lets go, the tissue holding, and takes the
+    // needle again as planned, where it is seen.
+    std::vector<Joints> route;
+    if (!ThrowChooser(q.world, resolution_)
+             .regripClear(here, q.from.needle, holder.arm, holder.grasp, planned.grasp, q.seed,
+                          &route))
+      return "no re-grip from the believed " + holderName(holder) + " to " + holderName(planned);
+    appendRegrip(rest, mp, here, q.from.needle, holder, planned, route);
+    holder = planned;
+  } else if (s.next < t.regrips.size() &&
+             !changeMade(q.world, resolution_, here, holder, q.seed, &t.regrips[s.next])) {
+    return "the believed " + holderName(holder) + " cannot hand the needle on as planned";
+  }
+  SuturePlanner::appendPullFrom(rest, mp, here, t, holder, s.psi, s.next);
+  return "";
+}
+
+RestResult SutureRun::restOfThrow(const RestRequest& q, const Stage& s, Plan& rest) const {
   ThrowPlan t = throw_plans_[s.throw_index];
   const int number = static_cast<int>(s.throw_index) + 1;
   const size_t first = rest.motions.size();
   RestResult r;
-  HybridState pulled;
   if (s.kind == Stage::kRegrasp) {
     // Into the pre-drive state, by the throw's driver or with the believed grasp, whose drive is
     // then made for it.
@@ -138,26 +235,16 @@ RestResult SutureRun::restOfThrow(const RestRequest& q, const Stage& s, Plan& re
     if (r.status != RestStatus::kMade) return r;
     ThrowPlanning times;
     SuturePlanner(q.planner).appendThrowMotions(rest, t, &times);
-    pulled = t.pulled();
   } else {
-    // From where the needle is believed to be in the tissue: the pull from the believed tip
-    // grasp, or the tip taken again at the driver's needle as it is seen now.
-    const NeedleDrive here = throughNeedle(*t.drive, q.from.needle);
+    // From where the needle is believed to be in the tissue.
     if (rest.waypoints.empty()) rest.waypoints.push_back(q.from);
-    const HeldBy puller = s.kind == Stage::kPull ? q.from.held : t.puller;
-    if (s.kind == Stage::kTipAgain) {
-      const std::optional<HandoffRoute> route =
-          tipRoute(q.world, resolution_, here, t, q.from.held);
-      if (!route) return failed("no tip handoff again from " + holderName(q.from.held), 0);
-      appendTipHandoff(rest, mp, here, q.from.held, puller, *route);
-    }
-    appendPull(rest, mp, here, puller);
-    pulled = HybridState{here.pulledPose(), puller};
+    const std::string why = pullOn(q, s, rest);
+    if (!why.empty()) return failed(why, 0);
   }
   SuturePlanner::numberThrow(rest, first, number);
   int solves = r.solves;
   const bool all = SuturePlanner(q.planner).appendThrows(
-      rest, pulled, throw_plans_, s.throw_index + 1, q.time_limit_s,
+      rest, rest.waypoints.back(), throw_plans_, s.throw_index + 1, q.time_limit_s,
       derivedSeed(q.seed, static_cast<unsigned>(number)), q.stop, nullptr, &solves);
   if (!all) return failed("no plan for the throws after throw " + std::to_string(number), solves);
   r.status = RestStatus::kMade;

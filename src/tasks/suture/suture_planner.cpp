@@ -116,9 +116,14 @@ void SuturePlanner::appendThrowMotions(Plan& plan, const ThrowPlan& t, ThrowPlan
     appendRegrip(plan, mp, d, d.needleAt(d.psiEnd()), t.driver, t.puller, t.tip_route);
   else
     appendTipHandoff(plan, mp, d, t.driver, t.puller, t.route);
-  double psi = d.psiEnd();
-  HeldBy holder = t.puller;
-  for (const PullRegrip& r : t.regrips) {
+  appendPullFrom(plan, mp, d, t, t.puller, d.psiEnd(), 0);
+  times->pull_time_s = secondsSince(t0);
+}
+
+void SuturePlanner::appendPullFrom(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& d,
+                                   const ThrowPlan& t, HeldBy holder, double psi, size_t next) {
+  for (size_t i = next; i < t.regrips.size(); ++i) {
+    const PullRegrip& r = t.regrips[i];
     appendPullPart(plan, mp, d, holder, psi, r.psi);
     const Pose at = plan.waypoints.back().needle;
     if (r.to.arm == holder.arm)
@@ -129,7 +134,6 @@ void SuturePlanner::appendThrowMotions(Plan& plan, const ThrowPlan& t, ThrowPlan
     holder = r.to;
   }
   appendPullPart(plan, mp, d, holder, psi, d.psiPull());
-  times->pull_time_s = secondsSince(t0);
 }
 
 void SuturePlanner::numberThrow(Plan& plan, size_t first, int number) {

@@ -85,6 +85,12 @@ class SuturePlanner {
   // them when it has any, to the plan, which ends at its pre-drive state; `*times`: what making
   // them took. std::runtime_error when one cannot be made.
   void appendThrowMotions(Plan& plan, const ThrowPlan& t, ThrowPlanning* times) const;
+  // Appends throw t's pull on from `psi`, the needle on `d` (t's track, or that track turned
+  // through where the needle is seen), to the plan, which ends there: `holder` pulls to the first
+  // of t's re-grips from `next` on, the needle changes hands there as t has it, and so on to the
+  // pull's end. std::runtime_error when a motion cannot be made.
+  static void appendPullFrom(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& d,
+                             const ThrowPlan& t, HeldBy holder, double psi, size_t next);
   // Motions [first, end) are throw `number`'s (from 1), their key frames NNN_throwK_<event>.
   static void numberThrow(Plan& plan, size_t first, int number);
 

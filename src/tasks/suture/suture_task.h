@@ -32,13 +32,16 @@ class SutureRun : public DriveRun {
   HybridState end(const Plan&) const override { return goal_; }
   void checkPlan(const World& world, const Plan& plan, PlanFaults& fail) const override;
   // Under a grasp-error model: a driver's believed grasp is accepted when it can drive its throw
-  // whole, a puller's when it can pull the needle out from where it is believed to be.
+  // whole; a grasp taken in the tissue (the tip, or a re-grip in the pull) when it can pull its
+  // part from where the needle is seen and hand the needle on after it as planned.
   bool accepts(const World& world, const HybridState& b, const LoopPoint& p) const override;
   // The rest of the suture from a believed state: into the throw's pre-drive state (by its
   // driver, or keeping the believed grasp, the drive then made for it) and its drive, tip
-  // handoff and pull; from the tip taken, the pull from the believed tip grasp; after a puller
-  // missed the tip, the tip handoff again at the driver's needle as it is seen now. Then every
-  // throw left, each from where the one before left the needle.
+  // handoff and pull. From a grasp taken in the tissue: its part of the pull from where the
+  // needle is seen (kept), or a re-grip to the planned grasp first (not kept); after a receiver
+  // missed, the change of hands again from the giver, at the needle as it is seen now. Then the
+  // rest of the pull as planned, and every throw left, each from where the one before left the
+  // needle.
   RestResult rest(const RestRequest& q, Plan& rest) const override;
   void report(const RunOutcome& outcome, Report& r) const override;
   void describe(const RunOutcome& outcome, std::ostream& out) const override;
@@ -48,16 +51,21 @@ class SutureRun : public DriveRun {
   std::vector<ThrowReport> throwReports(const RunOutcome& outcome) const;
 
  private:
-  // Where in the suture a loop point is: a throw's regrasp (from 0), the pull after its tip
-  // was taken, its tip handoff again after the puller missed, or a change of hands in the tissue
-  // of a throw made with re-grips (the plan goes on: nothing is corrected there).
+  // Where in the suture a loop point is: a throw's regrasp (from 0); the pull on from `psi`
+  // after the needle changed hands there (the tip taken, or a re-grip in the pull); that change
+  // of hands again after its receiver missed, the giver holding; or the drive (the plan goes
+  // on: nothing is corrected there).
   struct Stage {
     enum Kind { kRegrasp, kPull, kTipAgain, kInTissue } kind = kRegrasp;
     size_t throw_index = 0;
+    double psi = 0;   // kPull, kTipAgain: where along the throw's turn the hands change
+    size_t next = 0;  // kPull, kTipAgain: the first of the throw's re-grips after psi
   };
   Stage stageOf(const LoopPoint& p, const HybridState& b) const;
   // The rest's part from the stage: appended to `rest`, then the throws after it.
   RestResult restOfThrow(const RestRequest& q, const Stage& s, Plan& rest) const;
+  // The same from a change of hands in the tissue at s.psi: appended to `rest`, or why not.
+  std::string pullOn(const RestRequest& q, const Stage& s, Plan& rest) const;
   std::vector<ThrowGoal> throws_;
   std::vector<ThrowPlan> throw_plans_;  // how each throw is made, chosen or as the plan makes it
   MotionResolution resolution_;
