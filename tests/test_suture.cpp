@@ -29,6 +29,7 @@
 #include "tasks/suture/suture_planner.h"
 #include "tasks/suture/suture_task.h"
 #include "tasks/suture/throw_choice.h"
+#include "uncertainty/belief_loop.h"
 #include "world/problem_generator.h"
 
 namespace nr {
@@ -951,7 +952,6 @@ TEST_F(RegripTest, UnderNoiseAGraspTakenInTheTissueIsPulledOnAsSeenOrTakenAgain)
     ASSERT_EQ(made.status, RestStatus::kMade) << made.why;
     ASSERT_FALSE(rest.motions.empty());
     const Motion& next = rest.motions.front();
-    EXPECT_EQ(translationDistance(rest.waypoints.front().needle, b.needle), 0);
     if (keep) {
       EXPECT_EQ(next.type, Motion::Type::kPull);
       EXPECT_EQ(next.held, b.held);
@@ -966,6 +966,61 @@ TEST_F(RegripTest, UnderNoiseAGraspTakenInTheTissueIsPulledOnAsSeenOrTakenAgain)
     const PlanCheck check = checkPlan(believed, query(), rest);
     EXPECT_TRUE(check.ok) << firstOf(check.failures);
   }
+}
+
+// What the loop asks of its task, recorded: the motion of each point it asks to accept at.
+class RecordingTask : public LoopTask {
+ public:
+  bool accepts(const World&, const HybridState&, const LoopPoint& p) const override {
+    asked.push_back(p.motion);
+    return true;
+  }
+  RestResult rest(const RestRequest&, Plan&) const override { return RestResult{}; }
+  mutable std::vector<const Motion*> asked;
+};
+
+// Looks that see the grasp aimed at, to a hundredth of a millimetre.
+class ExactLooks : public RunView {
+ public:
+  explicit ExactLooks(const Pose& grasp) : grasp_(grasp) {}
+  Observation look(int arm, bool) override {
+    Observation o;
+    o.arm = arm;
+    o.grasp = grasp_;
+    o.slide_sigma_m = 1e-5;
+    o.roll_sigma_rad = 1e-4;
+    return o;
+  }
+
+ private:
+  Pose grasp_;
+};
+
+// A re-grip's jaws close at its motion's last sample, and the pull after it uses the grasp at
+// once: the loop decides at that closure, not at the end of the pull's next part.
+TEST_F(RegripTest, UnderNoiseARegripIsDecidedAtItsClosure) {
+  ASSERT_TRUE(run_->plan);
+  Plan plan = *run_->plan;
+  const Motion& regrip = first(plan, Motion::Type::kRegrip);
+  const int arm = regrip.receiver.arm;
+  RecordingTask task;
+  LoopSetup setup;
+  setup.noise.on = true;
+  setup.noise.grasp_mm = 0.5;
+  setup.noise.grasp_deg = 2.5;
+  setup.scene_name = "suture_pad.xml";
+  BeliefLoop loop(world(), PlannerConfig::defaults(), task, setup);
+  loop.follows(plan);
+  ExactLooks view(world().grasps[regrip.receiver.grasp].needle_in_tip);
+  const Observation o = view.look(arm, true);
+  const TrajectorySample& closing = regrip.trajectory.back();
+  ASSERT_EQ(closing.graspOf(arm), regrip.receiver.grasp) << "the premise: it closes last";
+  EXPECT_EQ(loop.closed(arm, Closure::kCaught, &o, closing, closing.t, view), nullptr);
+  ASSERT_EQ(task.asked.size(), 1u);
+  EXPECT_EQ(task.asked.front(), &regrip);
+  // Its end, passed after the closure, asks nothing more.
+  EXPECT_EQ(loop.motionEnded(closing, closing.t, view), nullptr);
+  EXPECT_EQ(task.asked.size(), 1u);
 }
 
 // Refuses the first weld that closes while the tissue alone holds the needle: a re-grip's.

@@ -140,10 +140,10 @@ const Plan* BeliefLoop::afterMotion(const TrajectorySample& at, double t, bool s
   LoopOutcome out = LoopOutcome::kGoOn;
   if (use == NextUse::kHandoff) {
     if (moved) out = replan(h, at.joints(h), p, false, {}, false, t);
-  } else if (const bool ok = accepted(h, at.joints(h), p);
-             ok || corrected_ >= NoiseSettings::kCorrectiveCycles) {
-    // The believed grasp ends what comes next, where the task can take it so.
-    if (ok) corrected_ = 0;
+  } else if (accepted(h, at.joints(h), p) || corrected_ >= NoiseSettings::kCorrectiveCycles) {
+    // The believed grasp ends what comes next, where the task can take it so; the next use of
+    // a grasp has its own corrective cycles.
+    corrected_ = 0;
     if (moved) out = replan(h, at.joints(h), p, true, {}, false, t);
   } else {
     ++corrections_;
@@ -194,10 +194,10 @@ Plan BeliefLoop::retreatFrom(const Motion& m, int receiver, const HybridState& g
   return retreat;
 }
 
-Plan BeliefLoop::againInTissue(const Motion& m, int arm, double t_close) const {
+Plan BeliefLoop::againInTissue(const Motion& m, const HybridState& held, int arm) const {
+  // The jaws close at the re-grip's last sample.
   const std::vector<TrajectorySample>& tr = m.trajectory;
-  size_t close = 0;
-  while (close + 1 < tr.size() && tr[close].t < t_close - 1e-9) ++close;
+  const size_t close = tr.size() - 1;
   // The approach: back over the jaws closing, then along the tool axis with the jaws open, to
   // where they had opened at the pre-grasp (going back, the jaws never narrow until there).
   size_t in = close;
@@ -222,21 +222,27 @@ Plan BeliefLoop::againInTissue(const Motion& m, int arm, double t_close) const {
   Plan plan;
   plan.scene = setup_.scene_name;
   plan.solved = true;
-  const HybridState& held = current_->waypoints[static_cast<size_t>(m.to)];
   plan.waypoints = {held, held};
   plan.motions.push_back(std::move(again));
   return plan;
 }
 
-const Plan* BeliefLoop::retakeInTissue(int arm, const Motion& m, const TrajectorySample& at,
-                                       double t) {
+const Plan* BeliefLoop::retakeInTissue(int arm, const Motion& m, double t) {
+  // Every try backs out along the re-grip's own approach (a try's motion goes out and in).
+  if (tries_ == 0) {
+    retake_ = m;
+    retake_held_ = current_->waypoints[static_cast<size_t>(m.to)];
+  }
   if (++tries_ >= NoiseSettings::kTriesPerHandoff) {
     gave_up_ = "PSM" + std::to_string(arm) + " missed the needle " + std::to_string(tries_) +
                " times at one re-grip in the tissue";
     return nullptr;
   }
-  Plan rest = againInTissue(m, arm, at.t - t0_);
-  if (rest.motions.empty()) return nullptr;
+  Plan rest = againInTissue(retake_, retake_held_, arm);
+  if (rest.motions.empty()) {
+    gave_up_ = "PSM" + std::to_string(arm) + " missed a re-grip with no approach to back out along";
+    return nullptr;
+  }
   // The grasp the re-grip aimed at, taken: the task's rest from there, as planned.
   const auto t0 = std::chrono::steady_clock::now();
   RegraspPlanner planner(world_, config_);
@@ -256,9 +262,11 @@ const Plan* BeliefLoop::retakeInTissue(int arm, const Motion& m, const Trajector
   replan_time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (made.status != RestStatus::kMade || !check.ok) {
     ++replans_failed_;
-    gave_up_ = made.status != RestStatus::kMade
+    gave_up_ = made.status == RestStatus::kMade
+                   ? "a re-grip retried in the tissue failed its check: " + check.failures.front()
+               : made.status == RestStatus::kFailed
                    ? "no rest after a re-grip retried in the tissue: " + made.why
-                   : "a re-grip retried in the tissue failed its check: " + check.failures.front();
+                   : "the task has no rest after a re-grip retried in the tissue";
     return nullptr;
   }
   follow(std::move(rest), t);
@@ -269,7 +277,7 @@ const Plan* BeliefLoop::afterMiss(int receiver, const TrajectorySample& at, doub
                                   RunView& view) {
   const Motion* m = motionAt(at.t);
   if (m && m->type == Motion::Type::kRegrip && m->holder_during == 0)
-    return retakeInTissue(receiver, *m, at, t);
+    return retakeInTissue(receiver, *m, t);
   const int giver = otherArm(receiver);
   if (!m || at.graspOf(giver) < 0 || !belief_.of(giver)) return nullptr;
   // The receiver opens and backs off along its approach; the giver holds on, observed afresh (the

@@ -4,15 +4,16 @@
 // the plan assumed, it replans the rest from the believed state; when the closure is the last
 // before the task uses the grasp (its goal, its drive, its pull), it makes the task's next step
 // with the believed grasp if the task accepts it (a regrasp's goal within tolerance, a feasible
-// drive), else regrasps again, at most twice in a row; after a miss it backs the receiver off and
-// replans from a fresh look at the giver, at most 3 tries; a re-grip that misses while the tissue
-// holds the needle backs out along its approach and closes again, at most 3 tries. A grasp about to
-// be used in the tissue (a drive, a pull) is looked at again until the belief pins the needle down
-// to half the tissue tolerance. A grasp not seen at a motion's end (the needle off the picture, or
-// hidden) is looked at again; if it is still not seen, the holder is taken to where the observer
-// expects to see the needle and back (view_detour.h), with a look at the far end; at most twice per
-// closure. What a rest is, the task says (loop_task.h). Every rest is re-checked by the plan
-// checker before it is followed. It never sees the simulation, nor the truth.
+// drive), else regrasps again, at most twice for each use of a grasp. A closure that ends its
+// motion (a re-grip's) is decided at once. After a miss it backs the receiver off and replans
+// from a fresh look at the giver, at most 3 tries; a re-grip that misses while the tissue holds
+// the needle backs out along its approach and closes again, at most 3 tries. A grasp about to be
+// used in the tissue (a drive, a pull) is looked at again until the belief pins the needle down
+// to half the tissue tolerance. A grasp not seen at a motion's end (the needle off the picture,
+// or hidden) is looked at again; if it is still not seen, the holder is taken to where the
+// observer expects to see the needle and back (view_detour.h), with a look at the far end; at
+// most twice per closure. What a rest is, the task says (loop_task.h). Every rest is re-checked
+// by the plan checker before it is followed. It never sees the simulation, nor the truth.
 #pragma once
 
 #include <atomic>
@@ -100,10 +101,11 @@ class BeliefLoop : public RunSupervisor {
   // A re-grip in the tissue whose jaws closed on nothing: they open and back out along the
   // approach and come in again to close where they aimed (no arm holds the needle, so no look
   // can say better where it is), then the task's rest from the grasp taken.
-  const Plan* retakeInTissue(int arm, const Motion& m, const TrajectorySample& at, double t);
-  // Re-grip m's approach from its closure at local time t_close, out and in again: a plan of one
-  // motion from the grasp m takes back to it (none when m has no approach to back out along).
-  Plan againInTissue(const Motion& m, int arm, double t_close) const;
+  const Plan* retakeInTissue(int arm, const Motion& m, double t);
+  // Re-grip m's approach from its closure (its last sample), out and in again: a plan of one
+  // motion from `held`, the grasp m takes, back to it (none when m has no approach to back out
+  // along).
+  Plan againInTissue(const Motion& m, const HybridState& held, int arm) const;
   const World& world_;
   PlannerConfig config_;
   const LoopTask& task_;
@@ -115,12 +117,14 @@ class BeliefLoop : public RunSupervisor {
   double t0_ = 0;               // when the plan in force began, in run time
   bool fresh_ = false;          // an observation not yet acted on
   int tries_ = 0;
+  Motion retake_;            // the re-grip whose closure missed, while it is being tried again
+  HybridState retake_held_;  // and the grasp it takes
   static constexpr int kDetoursPerClosure = 2;
   int detoured_ = 0;                    // detours since the last closure
   const Motion* look_after_ = nullptr;  // a detour's way out, at whose end the loop looks
   int detours_ = 0;
   int replans_ = 0, replans_failed_ = 0, corrections_ = 0;
-  int corrected_ = 0;  // corrections since a believed grasp was last accepted
+  int corrected_ = 0;  // corrective cycles spent on the grasp that is next used
   double replan_time_s_ = 0;
   std::string gave_up_;
 };

@@ -37,18 +37,20 @@ double partEnd(const ThrowPlan& t, size_t next) {
   return next < t.regrips.size() ? t.regrips[next].psi : t.drive->psiPull();
 }
 
-// Where along its turn the needle changes hands at `p`, a change of hands in the tissue or the
-// pull's part after one: where the plan in force starts that part (psi_end for a whole pull).
+// Where along its turn the needle changes hands at `p`, a change of hands in the tissue: where
+// the plan in force starts the pull's part after it (psi_end for a whole pull).
 double psiAtChange(const LoopPoint& p, const NeedleDrive& track) {
-  const Motion* m = p.motion;
-  if (m->type != Motion::Type::kPull && p.plan)
+  if (p.plan)
     for (const Motion& n : p.plan->motions)
-      if (&n > p.motion && n.type == Motion::Type::kPull && n.throw_number == m->throw_number) {
-        m = &n;
-        break;
-      }
-  return m->type == Motion::Type::kPull && !std::isnan(m->psi_from) ? m->psi_from : track.psiEnd();
+      if (&n > p.motion && n.type == Motion::Type::kPull &&
+          n.throw_number == p.motion->throw_number)
+        return std::isnan(n.psi_from) ? track.psiEnd() : n.psi_from;
+  return track.psiEnd();
 }
+
+// The seed of a change of hands' free paths when they must be planned: one for the check and
+// the rest made after it, so that what is accepted is what is made.
+constexpr unsigned kRouteSeed = 1;
 
 // Whether `holder` can pull the needle on `here` from psi_from to psi_to in `world`: the whole
 // pull judged as the choice judges it, a part made and checked.
@@ -128,9 +130,13 @@ SutureRun::Stage SutureRun::stageOf(const LoopPoint& p, const HybridState& b) co
   Stage s;
   if (!p.motion) return s;
   s.throw_index = static_cast<size_t>(std::max(1, p.motion->throw_number) - 1);
-  if (s.throw_index >= throw_plans_.size() || !p.motion->inTissue()) return s;
+  const Motion::Type type = p.motion->type;
+  if (s.throw_index >= throw_plans_.size() ||
+      (type != Motion::Type::kTipHandoff && type != Motion::Type::kRegrip &&
+       type != Motion::Type::kPull))
+    return s;
   const ThrowPlan& t = throw_plans_[s.throw_index];
-  if (p.motion->type == Motion::Type::kDrive || !t.drive) {
+  if (type == Motion::Type::kPull || !t.drive) {
     s.kind = Stage::kInTissue;
     return s;
   }
@@ -157,10 +163,10 @@ bool SutureRun::accepts(const World& world, const HybridState& b, const LoopPoin
       if (!pullPartMade(world, resolution_, here, b.held, s.psi, partEnd(t, s.next))) return false;
       if (s.next == t.regrips.size()) return true;
       PullRegrip change = t.regrips[s.next];
-      return changeMade(world, resolution_, here, b.held, 1, &change);
+      return changeMade(world, resolution_, here, b.held, kRouteSeed, &change);
     }
     case Stage::kInTissue:
-      return true;  // nothing is corrected in a drive: the plan goes on, no correction spent
+      return true;  // nothing is corrected within a pull's part: the plan goes on
     case Stage::kTipAgain:
       return false;
   }
@@ -211,7 +217,7 @@ std::string SutureRun::pullOn(const RestRequest& q, const Stage& s, Plan& rest) 
     appendRegrip(rest, mp, here, q.from.needle, holder, planned, route);
     holder = planned;
   } else if (s.next < t.regrips.size() &&
-             !changeMade(q.world, resolution_, here, holder, q.seed, &t.regrips[s.next])) {
+             !changeMade(q.world, resolution_, here, holder, kRouteSeed, &t.regrips[s.next])) {
     return "the believed " + holderName(holder) + " cannot hand the needle on as planned";
   }
   SuturePlanner::appendPullFrom(rest, mp, here, t, holder, s.psi, s.next);

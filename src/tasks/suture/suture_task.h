@@ -53,8 +53,8 @@ class SutureRun : public DriveRun {
  private:
   // Where in the suture a loop point is: a throw's regrasp (from 0); the pull on from `psi`
   // after the needle changed hands there (the tip taken, or a re-grip in the pull); that change
-  // of hands again after its receiver missed, the giver holding; or the drive (the plan goes
-  // on: nothing is corrected there).
+  // of hands again after its receiver missed, the giver holding; or within a part of the pull
+  // (the plan goes on: nothing is corrected there).
   struct Stage {
     enum Kind { kRegrasp, kPull, kTipAgain, kInTissue } kind = kRegrasp;
     size_t throw_index = 0;
