@@ -288,6 +288,7 @@ class PullSearch {
   bool stepRefusedAt(size_t k, size_t m) const { return bad_step_[k][m] != 0; }
   bool mayTakeTip(size_t k) const { return first_[k] != 0; }
   bool anyDriver() const { return !drivers_.empty(); }
+  size_t drivers() const { return drivers_.size(); }
 
  private:
   static constexpr double kNone = -std::numeric_limits<double>::infinity();
@@ -548,9 +549,12 @@ std::string noTipTaker(const World& world, SceneQuery& query, const NeedleDrive&
            pullFault(world, query, d, h, world.holdingJoints(h.arm, start, h.grasp).q, start);
   }
   return why + (refused > 0 ? ", the world refusing " + std::to_string(refused) + " there" : "") +
-         "; none of the " + std::to_string(kDriversPerArm) +
-         " best drivers of each arm that keep the world's rule can give the tip to the others "
-         "(a tip handoff, or the driver's own re-grip)";
+         "; none of the " + std::to_string(search.drivers()) +
+         " drivers searched (those that keep the world's rule among the " +
+         std::to_string(kDriverTries) + " best of each arm by margin, at most " +
+         std::to_string(kDriversPerArm) +
+         " of each arm) can give the tip to the others (a tip handoff, or the driver's own "
+         "re-grip)";
 }
 
 // Why holder h does not go on to pull pose `next`: the world refuses it there or on the way
