@@ -212,8 +212,12 @@ add_library(nr_tasks STATIC ${NR_TASK_SOURCES})
 target_include_directories(nr_tasks PUBLIC ${OMPL_INCLUDE_DIRS})
 target_link_libraries(nr_tasks PUBLIC nr_task_goals nr_uncertainty)
 
+# The suture thread: a rope driven by the executed needle, and its checks (a monitor).
+add_library(nr_thread STATIC src/thread/suture_thread.cpp src/thread/thread_monitor.cpp)
+target_link_libraries(nr_thread PUBLIC nr_simulation)
+
 add_library(nr_pipeline STATIC src/pipeline/pipeline.cpp src/pipeline/run_signals.cpp)
-target_link_libraries(nr_pipeline PUBLIC nr_tasks nr_perception)
+target_link_libraries(nr_pipeline PUBLIC nr_tasks nr_perception nr_thread)
 
 add_library(nr_benchmark STATIC
   src/benchmark/trial_runner.cpp

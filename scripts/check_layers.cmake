@@ -24,13 +24,14 @@ set(allow_planning ${core} scene world motion planning)
 set(allow_simulation ${core} scene simulation)
 set(allow_rendering ${core} io scene rendering)
 set(allow_perception ${core} io scene simulation rendering perception)
+set(allow_thread ${core} scene simulation thread)
 set(allow_uncertainty ${core} scene world motion plan_check planning simulation uncertainty)
 set(allow_tasks ${core} io scene world motion plan_check planning simulation uncertainty tasks)
-set(allow_pipeline ${core} io scene world motion plan_check planning simulation uncertainty tasks
+set(allow_pipeline ${core} io scene world motion plan_check planning simulation uncertainty tasks thread
     rendering perception pipeline)
 set(allow_benchmark ${core} io scene world motion plan_check planning simulation uncertainty
-    tasks rendering perception pipeline benchmark)
-set(allow_python ${core} io scene world motion plan_check planning simulation uncertainty tasks
+    tasks thread rendering perception pipeline benchmark)
+set(allow_python ${core} io scene world motion plan_check planning simulation uncertainty tasks thread
     rendering perception pipeline benchmark python)
 set(ext_io nlohmann/)
 set(ext_scene mujoco/)
@@ -39,6 +40,7 @@ set(ext_motion mujoco/)
 set(ext_plan_check mujoco/)
 set(ext_planning mujoco/ ompl/)
 set(ext_simulation mujoco/)
+set(ext_thread mujoco/)
 set(ext_rendering mujoco/ GL/ png.h)
 set(ext_perception mujoco/ opencv2/)
 set(ext_tasks mujoco/ ompl/)
@@ -48,7 +50,7 @@ set(ext_benchmark mujoco/ ompl/ nlohmann/)
 set(ext_python mujoco/ pybind11/)
 # Outside headers that only some layers may use; everything else (std, Eigen) is free.
 set(policed mujoco/ ompl/ nlohmann/ GL/ png.h CLI/ pybind11/ opencv2/)
-set(folders kinematics grasps core io scene world motion plan_check planning simulation
+set(folders kinematics grasps core io scene world motion plan_check planning simulation thread
     uncertainty tasks rendering perception pipeline benchmark python)
 
 # The files outside the task folders that may name one: the lists of tasks and of their goals.

@@ -31,6 +31,7 @@ nr_test(test_stitch)
 nr_test(test_suture)
 nr_test(test_uncertainty)
 nr_test(test_perception nr_perception nr_world)
+nr_test(test_thread)
 
 # Every include of src/ points down the layers; and the check does refuse a tree that does not.
 add_test(NAME layers_include_graph

@@ -46,6 +46,8 @@ struct Options {
   int width = 640, height = 480;
   NoiseFlags noise;
   NoiseSettings noise_settings;
+  bool thread = false;
+  double thread_length = ThreadSettings{}.length_m;
 };
 
 // "640x480": both even (H.264 halves the colour planes), neither zero; the renderer then
@@ -106,6 +108,11 @@ void addOptions(CLI::App& app, Options& o) {
       ->check(CLI::Range(0.01, 100.0));
   app.add_option("--size", o.size_text, "size of the frames and the video, WIDTHxHEIGHT")
       ->capture_default_str();
+  app.add_flag("--thread,!--no-thread", o.thread,
+               "simulate the suture thread from the needle's tail through every hole, drawn "
+               "violet, and verify it (scenes with a tissue pad; off by default)");
+  app.add_option("--thread-length", o.thread_length, "the thread's length in m, with --thread")
+      ->capture_default_str();
   addNoiseOptions(app, o.noise);
   app.footer(
       "Exit status: 0 verified, 1 executed but not verified, 2 bad input, 3 no plan within the "
@@ -123,6 +130,11 @@ void checkOptions(const CLI::App& app, Options& o) {
   o.noise_settings = noiseSettings(o.noise);
   if (o.time_limit && !validTimeLimit(*o.time_limit))
     throw InputError("--time-limit", "", kTimeLimitRule);
+  if (app.count("--thread-length") > 0) {
+    if (!o.thread) throw InputError("--thread-length", "", "only applies with --thread");
+    if (!(o.thread_length >= 0.02 && o.thread_length <= 1))
+      throw InputError("--thread-length", "", "must be a length in [0.02, 1] m");
+  }
   if (!o.video) {
     for (const char* f : {"--video-camera", "--video-speed"})
       if (app.count(f) > 0) throw InputError(f, "", "only applies with --video FILE.mp4");
@@ -295,6 +307,10 @@ PipelineHooks RunOutputs::hooks() {
       video_->step(d, planned);
     };
   h.planned = [this](const Plan& plan) { writePlan(plan); };
+  h.thread = [this](const std::vector<Eigen::Vector3d>& points) {
+    for (OffscreenRenderer* r : {renderer_.get(), cell_renderer_.get()})
+      if (r) r->setThread(points);
+  };
   return h;
 }
 
@@ -363,6 +379,11 @@ PipelineRun runPipeline(const Options& o, const Inputs& in, RunOutputs& outputs)
   // A given plan's draws come from the problem's seed, as a planned run's do.
   if (in.plan && in.problem && !noise.seed) noise.seed = in.problem->seed;
   pipeline.setNoise(noise);
+  if (o.thread) {
+    ThreadSettings thread;
+    thread.length_m = o.thread_length;
+    pipeline.setThread(thread);
+  }
   PipelineHooks hooks = outputs.hooks();
   if (in.plan)
     return pipeline.replay(*in.plan, in.problem ? &*in.problem : nullptr, hooks, &stopRequested());

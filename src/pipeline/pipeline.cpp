@@ -141,6 +141,7 @@ Report PipelineRun::report() const {
   if (task) task->report(*this, r);
   if (uncertainty)
     r.sections.emplace_back("uncertainty", UncertaintyReport::fields().write(*uncertainty));
+  if (thread) r.sections.emplace_back("thread", thread->record());
   if (verdict) {
     r.execution = *verdict;
     for (const std::string& f : verdict->failures) r.failures.push_back(f);
@@ -217,9 +218,13 @@ void Pipeline::checkAndExecute(PipelineRun& r, const PipelineHooks& hooks,
   // The step hook watches as a monitor does, and judges nothing.
   struct StepWatcher : Monitor {
     const std::function<void(const mjData*, const TrajectorySample&)>& hook;
+    std::function<void()> before;  // the thread shown to the hook
     explicit StepWatcher(const std::function<void(const mjData*, const TrajectorySample&)>& h)
         : hook(h) {}
-    void step(const StepView& v) override { hook(v.d, v.planned); }
+    void step(const StepView& v) override {
+      if (before) before();
+      hook(v.d, v.planned);
+    }
     void judge(Verdict&) const override {}
   } watcher(hooks.steps);
   ExecutionOptions o;
@@ -228,13 +233,28 @@ void Pipeline::checkAndExecute(PipelineRun& r, const PipelineHooks& hooks,
   o.stop = stop;
   o.tolerances = r.task->tolerances(noise_.on);
   o.monitors = r.task->monitors(plan, o.tolerances);
+  // The thread steps before the watchers, so that a frame or a video shows it where it is.
+  std::optional<ThreadMonitor> thread;
+  if (thread_ && world_.scene->tissuePad()) {
+    thread.emplace(plan, *thread_);
+    o.monitors.push_back(&*thread);
+    const std::function<void()> show = [&] {
+      if (hooks.thread && thread->thread()) hooks.thread(thread->thread()->points());
+    };
+    if (hooks.frames)
+      o.frames = [&hooks, show](const std::string& label, const mjData* d) {
+        show();
+        hooks.frames(label, d);
+      };
+    if (hooks.steps) watcher.before = show;
+  }
   o.monitors.insert(o.monitors.end(), hooks.watchers.begin(), hooks.watchers.end());
   if (hooks.steps) o.monitors.push_back(&watcher);
-  if (!noise_.on) {
+  if (!noise_.on)
     r.verdict = executeAndVerify(*executor_, plan, end, world_.grasps, o);
-    return;
-  }
-  executeUnderNoise(r, hooks, std::move(o));
+  else
+    executeUnderNoise(r, hooks, std::move(o));
+  if (thread) r.thread = thread->report();
 }
 
 std::unique_ptr<Observer> Pipeline::makeObserver(unsigned seed, const PipelineHooks& hooks) const {

@@ -20,6 +20,7 @@
 #include "rendering/stereo_camera.h"
 #include "simulation/verifier.h"
 #include "tasks/task.h"
+#include "thread/thread_monitor.h"
 
 namespace nr {
 
@@ -63,11 +64,14 @@ struct PipelineHooks {
   std::function<bool()> may_replan;
   // Tests only: what the endoscope's pictures go through before the tracker (an occluder).
   std::function<void(StereoPair&, const mjData*)> pictures;
+  // With the thread on: its points, before every key frame and every step hook (to draw it).
+  std::function<void(const std::vector<Eigen::Vector3d>&)> thread;
 };
 
 // A run, as far as it went, and the task's run that made it.
 struct PipelineRun : RunOutcome {
   std::unique_ptr<TaskRun> task;
+  std::optional<ThreadReport> thread;  // executed with the thread on, in a scene with a pad
   // The exit status this run earns.
   int exitCode() const;
   // The report as report.json holds it, the task's sections among it.
@@ -91,6 +95,9 @@ class Pipeline {
   // Executes every run under this grasp-error model (docs/INTERFACES.md, "Uncertainty");
   // settings with `on` false (the default) change nothing.
   void setNoise(const NoiseSettings& noise) { noise_ = noise; }
+  // Executes every run in a scene with a pad with the suture thread (docs/INTERFACES.md, "The
+  // suture thread"), its checks among the verifier's; none (the default) runs without it.
+  void setThread(std::optional<ThreadSettings> thread) { thread_ = thread; }
 
  private:
   TaskContext context() const;
@@ -105,6 +112,7 @@ class Pipeline {
   bool execute_;
   std::unique_ptr<Executor> executor_;
   NoiseSettings noise_;
+  std::optional<ThreadSettings> thread_;
   unsigned seed_ = 1;         // the run's problem seed (replay: 1)
   double time_limit_s_ = 60;  // the run's planning limit
 };

@@ -96,6 +96,20 @@ void OffscreenRenderer::addMarks() {
   }
 }
 
+void OffscreenRenderer::addThread() {
+  const float rgba[4] = {0.55f, 0.15f, 0.85f, 1.f};  // violet, as sutures are dyed
+  const mjtNum size[3] = {kThreadDrawRadius, kThreadDrawRadius, kThreadDrawRadius};
+  for (size_t k = 0; k + 1 < thread_.size(); ++k) {
+    if (scn_.ngeom >= scn_.maxgeom) return;
+    const Eigen::Vector3d &a = thread_[k], &b = thread_[k + 1];
+    mjvGeom* g = scn_.geoms + scn_.ngeom++;
+    mjv_initGeom(g, mjGEOM_CAPSULE, size, nullptr, nullptr, rgba);
+    mjv_makeConnector(g, mjGEOM_CAPSULE, kThreadDrawRadius, a.x(), a.y(), a.z(), b.x(), b.y(),
+                      b.z());
+    g->category = mjCAT_DECOR;
+  }
+}
+
 void OffscreenRenderer::draw(const mjData* d, const std::string& camera, bool segment,
                              const std::string& caption) {
   const int cam = mj_name2id(model_, mjOBJ_CAMERA, camera.c_str());
@@ -114,7 +128,10 @@ void OffscreenRenderer::draw(const mjData* d, const std::string& camera, bool se
   mj_comPos(model_, frame_);
   mj_camlight(model_, frame_);
   mjv_updateScene(model_, frame_, &opt_, nullptr, &cam_, mjCAT_ALL, &scn_);
-  if (!segment) addMarks();
+  if (!segment) {
+    addMarks();
+    addThread();
+  }
   const mjrRect viewport{0, 0, width_, height_};
   mjr_render(viewport, &scn_, &con_);
   if (!caption.empty() && !segment) {

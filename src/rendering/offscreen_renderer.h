@@ -55,6 +55,10 @@ class OffscreenRenderer {
   // segmentation: they are marks for the eye, not part of the world.
   void setMarks(std::vector<Eigen::Vector3d> points) { marks_ = std::move(points); }
   static constexpr double kMarkRadius = 0.0006;  // m
+  // The suture thread, drawn violet on every RGB frame through its points (none: no thread). It
+  // is our simulation's, not MuJoCo's, so segmentation does not see it.
+  void setThread(std::vector<Eigen::Vector3d> points) { thread_ = std::move(points); }
+  static constexpr double kThreadDrawRadius = 0.00015;  // m: a 3-0 suture, seen at all
   int width() const { return width_; }
   int height() const { return height_; }
 
@@ -67,8 +71,9 @@ class OffscreenRenderer {
   int width_, height_;
   Edges edges_;
   bool shadows_ = true;
-  std::vector<Eigen::Vector3d> marks_;
+  std::vector<Eigen::Vector3d> marks_, thread_;
   void addMarks();
+  void addThread();
   OSMesaContext gl_ = nullptr;
   std::vector<unsigned char> gl_buffer_;
   mjvScene scn_;

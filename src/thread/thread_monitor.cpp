@@ -1,0 +1,149 @@
+#include "thread/thread_monitor.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/number_text.h"
+#include "core/report.h"
+#include "grasps/grasp_set.h"
+
+namespace nr {
+
+namespace {
+
+// Where the knot lies when the suture has one pulled throw: this far from its exit, across the
+// bite, as a second throw's would be (spacing is drawn from 4 to 8 mm).
+constexpr double kOneThrowSpacingM = 0.006;
+
+Eigen::Vector3d tailOf(const Pose& needle) { return needle * Eigen::Vector3d(kNeedleRadius, 0, 0); }
+Eigen::Vector3d tipOf(const Pose& needle) { return needle * Eigen::Vector3d(-kNeedleRadius, 0, 0); }
+
+}  // namespace
+
+Record ThreadReport::record() const {
+  ValueList list;
+  for (const ThreadThrow& t : throws)
+    list.emplace_back(Record{{"throw", t.number},
+                             {"entry_crossing_mm", t.entry_crossing_mm},
+                             {"exit_crossing_mm", t.exit_crossing_mm},
+                             {"snug_ratio", t.snug_ratio}});
+  return {{"segments", segments},
+          {"length_m", length_m},
+          {"max_stretch", max_stretch},
+          {"peak_tension_n", peak_tension_n},
+          {"throws", std::move(list)}};
+}
+
+ThreadMonitor::ThreadMonitor(const Plan& plan, const ThreadSettings& settings)
+    : settings_(settings), stretches_(plan) {}
+
+std::vector<const TissueStretch*> ThreadMonitor::pulled() const {
+  std::vector<const TissueStretch*> out;
+  for (const TissueStretch& w : stretches_.list()) {
+    if (!w.pulled || !w.drive) continue;
+    if (!out.empty() && out.back()->throw_number == w.throw_number) continue;  // a staged drive
+    out.push_back(&w);
+  }
+  return out;
+}
+
+std::optional<Eigen::Vector3d> ThreadMonitor::anchor() const {
+  const std::vector<const TissueStretch*> p = pulled();
+  if (p.empty()) return std::nullopt;
+  const StitchSpec& first = p[0]->drive->stitch();
+  if (p.size() > 1) return first.exit - (p[1]->drive->stitch().exit - first.exit);
+  const Eigen::Vector3d across = first.normal.cross(first.exit - first.entry).normalized();
+  return first.exit - kOneThrowSpacingM * across;
+}
+
+void ThreadMonitor::start(const StepView& v) {
+  const std::optional<TissuePad>& pad = v.scene.tissuePad();
+  if (!pad) return;
+  const Pose needle = bodyPose(v.d, v.scene.needleBody());
+  thread_ = std::make_unique<SutureThread>(settings_, *pad, tailOf(needle), anchor());
+  thread_->tipAt(tipOf(needle));
+}
+
+void ThreadMonitor::step(const StepView& v) {
+  if (!thread_) return;
+  const Pose needle = bodyPose(v.d, v.scene.needleBody());
+  thread_->tipAt(tipOf(needle));
+  thread_->step(v.m->opt.timestep, tailOf(needle));
+  const double s = thread_->stretch(), t = thread_->tension();
+  if (s > max_stretch_) max_stretch_ = s, max_stretch_t_ = v.d->time;
+  if (t > peak_tension_) peak_tension_ = t, peak_tension_t_ = v.d->time;
+}
+
+void ThreadMonitor::finish(const StepView&) {
+  if (thread_) crossings_ = thread_->crossings();
+}
+
+ThreadReport ThreadMonitor::report() const {
+  ThreadReport r;
+  r.segments = settings_.segments;
+  r.length_m = settings_.length_m;
+  r.max_stretch = max_stretch_;
+  r.peak_tension_n = peak_tension_;
+  const std::vector<const TissueStretch*> p = pulled();
+  const std::optional<Eigen::Vector3d> knot = anchor();
+  for (size_t i = 0; i < p.size(); ++i) {
+    ThreadThrow t;
+    t.number = p[i]->throw_number;
+    const StitchSpec& s = p[i]->drive->stitch();
+    const size_t in = 2 * i, out = in + 1;
+    if (in < crossings_.size() && crossings_[in].entry)
+      t.entry_crossing_mm = (crossings_[in].point - s.entry).norm() * 1000;
+    if (out < crossings_.size() && !crossings_[out].entry)
+      t.exit_crossing_mm = (crossings_[out].point - s.exit).norm() * 1000;
+    // The loop into this entry: from the knot, or from the previous throw's exit crossing.
+    const Eigen::Vector3d from = i == 0 ? *knot : p[i - 1]->drive->stitch().exit;
+    const double from_arc =
+        i == 0 ? 0
+               : (in >= 1 && in - 1 < crossings_.size() ? crossings_[in - 1].arc
+                                                        : std::numeric_limits<double>::quiet_NaN());
+    if (in < crossings_.size())
+      t.snug_ratio = (crossings_[in].arc - from_arc) / (s.entry - from).norm();
+    r.throws.push_back(t);
+  }
+  return r;
+}
+
+void ThreadMonitor::judge(Verdict& v) const {
+  if (!thread_) return;
+  const ThreadReport r = report();
+  const size_t want = 2 * r.throws.size();
+  if (crossings_.size() != want)
+    v.failures.push_back("the thread crosses the pad's top " + std::to_string(crossings_.size()) +
+                         " times at the end, not the " + std::to_string(want) +
+                         " of its throws' entries and exits");
+  for (const ThreadThrow& t : r.throws) {
+    const std::string who = "throw " + std::to_string(t.number) + ": the thread ";
+    const double tol_mm = kCrossingToleranceM * 1000;
+    if (!(t.entry_crossing_mm <= tol_mm))
+      v.failures.push_back(who + "does not go in at the entry hole (" +
+                           (std::isnan(t.entry_crossing_mm)
+                                ? std::string("no crossing there")
+                                : "it crosses " + significant(t.entry_crossing_mm) + " mm off") +
+                           ", limit " + significant(tol_mm) + " mm)");
+    if (!(t.exit_crossing_mm <= tol_mm))
+      v.failures.push_back(who + "does not come out at the exit hole (" +
+                           (std::isnan(t.exit_crossing_mm)
+                                ? std::string("no crossing there")
+                                : "it crosses " + significant(t.exit_crossing_mm) + " mm off") +
+                           ", limit " + significant(tol_mm) + " mm)");
+    if (!(t.snug_ratio <= kSnugRatio))
+      v.failures.push_back(who + "loop into the entry is loose: " + significant(t.snug_ratio) +
+                           " times the straight distance (snug: at most " +
+                           significant(kSnugRatio) + ")");
+  }
+  if (max_stretch_ > kMaxStretch)
+    v.failures.push_back("the thread stretches " + significant(100 * max_stretch_) +
+                         "% at t = " + significant(max_stretch_t_, 4) + " s (limit " +
+                         significant(100 * kMaxStretch) + "%)");
+  if (peak_tension_ > kTearTensionN)
+    v.failures.push_back("the thread pulls " + significant(peak_tension_) +
+                         " N at t = " + significant(peak_tension_t_, 4) + " s (tear limit " +
+                         significant(kTearTensionN) + " N)");
+}
+
+}  // namespace nr

@@ -1,0 +1,69 @@
+// Owns the suture thread in an executed run and what it is judged by (docs/INTERFACES.md, "The
+// suture thread"): the thread (suture_thread.h) follows the needle's tail at every physics step,
+// its holes made where the executed tip passes the pad's top. At the end, the thread must cross
+// the pad's top only at the plan's holes, within the tolerance, entry then exit, throw by throw
+// in order from its knot; each loop from the previous exit (the knot, for the first throw) to a
+// throw's entry must lie snug; and over the run it must never stretch or pull harder than its
+// limits. The holes it is judged against are the drives' of the plan (and of any rest a
+// supervisor gives); only pulled throws draw the thread through.
+#pragma once
+
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/record.h"
+#include "simulation/monitor.h"
+#include "simulation/tissue_stretches.h"
+#include "thread/suture_thread.h"
+
+namespace nr {
+
+struct ThreadThrow {
+  int number = 0;  // the throw, from 1
+  double entry_crossing_mm = std::numeric_limits<double>::quiet_NaN();
+  double exit_crossing_mm = std::numeric_limits<double>::quiet_NaN();
+  // The loop's length above the pad over the straight distance from the previous exit (the
+  // knot) to this entry.
+  double snug_ratio = std::numeric_limits<double>::quiet_NaN();
+};
+
+struct ThreadReport {
+  int segments = 0;
+  double length_m = 0;
+  double max_stretch = 0;  // a fraction: 0.02 is 2%
+  double peak_tension_n = 0;
+  std::vector<ThreadThrow> throws;
+  Record record() const;  // report.json's "thread"
+};
+
+class ThreadMonitor : public Monitor {
+ public:
+  static constexpr double kMaxStretch = 0.02, kTearTensionN = 2, kSnugRatio = 1.2;
+  static constexpr double kCrossingToleranceM = 0.001;
+  ThreadMonitor(const Plan& plan, const ThreadSettings& settings);
+  void start(const StepView& v) override;
+  void step(const StepView& v) override;
+  void replanned(const Plan& rest, double t0) override { stretches_.replanned(rest, t0); }
+  void finish(const StepView& v) override;
+  void judge(Verdict& v) const override;
+  // None before the run starts, and in a scene with no pad.
+  const SutureThread* thread() const { return thread_.get(); }
+  ThreadReport report() const;
+  // Where the thread's far end is knotted: one throw's spacing before the first pulled throw's
+  // exit (the suture's first stitch), none when no throw is pulled.
+  std::optional<Eigen::Vector3d> anchor() const;
+
+ private:
+  // The pulled throws' holes, in order.
+  std::vector<const TissueStretch*> pulled() const;
+  ThreadSettings settings_;
+  TissueStretches stretches_;
+  std::unique_ptr<SutureThread> thread_;
+  double max_stretch_ = 0, max_stretch_t_ = 0, peak_tension_ = 0, peak_tension_t_ = 0;
+  std::vector<ThreadCrossing> crossings_;  // at the end
+};
+
+}  // namespace nr
