@@ -195,6 +195,10 @@ add_library(nr_perception STATIC
 target_include_directories(nr_perception PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(nr_perception PUBLIC nr_rendering nr_simulation PRIVATE opencv_core opencv_imgproc)
 
+# The suture thread: a rope driven by the executed needle, and its checks (a monitor).
+add_library(nr_thread STATIC src/thread/suture_thread.cpp src/thread/thread_monitor.cpp)
+target_link_libraries(nr_thread PUBLIC nr_simulation)
+
 add_library(nr_uncertainty STATIC
   src/uncertainty/belief.cpp
   src/uncertainty/belief_loop.cpp
@@ -210,11 +214,7 @@ file(GLOB NR_TASK_SOURCES CONFIGURE_DEPENDS
 list(REMOVE_ITEM NR_TASK_SOURCES ${NR_TASK_GOAL_SOURCES})
 add_library(nr_tasks STATIC ${NR_TASK_SOURCES})
 target_include_directories(nr_tasks PUBLIC ${OMPL_INCLUDE_DIRS})
-target_link_libraries(nr_tasks PUBLIC nr_task_goals nr_uncertainty)
-
-# The suture thread: a rope driven by the executed needle, and its checks (a monitor).
-add_library(nr_thread STATIC src/thread/suture_thread.cpp src/thread/thread_monitor.cpp)
-target_link_libraries(nr_thread PUBLIC nr_simulation)
+target_link_libraries(nr_tasks PUBLIC nr_task_goals nr_uncertainty nr_thread)
 
 add_library(nr_pipeline STATIC src/pipeline/pipeline.cpp src/pipeline/run_signals.cpp)
 target_link_libraries(nr_pipeline PUBLIC nr_tasks nr_perception nr_thread)

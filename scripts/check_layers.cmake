@@ -26,7 +26,8 @@ set(allow_rendering ${core} io scene rendering)
 set(allow_perception ${core} io scene simulation rendering perception)
 set(allow_thread ${core} scene simulation thread)
 set(allow_uncertainty ${core} scene world motion plan_check planning simulation uncertainty)
-set(allow_tasks ${core} io scene world motion plan_check planning simulation uncertainty tasks)
+set(allow_tasks ${core} io scene world motion plan_check planning simulation thread uncertainty
+    tasks)
 set(allow_pipeline ${core} io scene world motion plan_check planning simulation uncertainty tasks thread
     rendering perception pipeline)
 set(allow_benchmark ${core} io scene world motion plan_check planning simulation uncertainty

@@ -7,9 +7,13 @@
 
 #include "grasps/grasp_set.h"
 #include "io/paths.h"
+#include "io/plan_file.h"
+#include "kinematics/psm_kinematics.h"
 #include "pipeline/pipeline.h"
 #include "scene_fixture.h"
 #include "tasks/goals.h"
+#include "tasks/suture/suture_task.h"
+#include "tasks/task_bench.h"
 #include "thread/suture_thread.h"
 
 namespace nr {
@@ -75,8 +79,7 @@ TEST(SutureThreadTest, PassesThroughTheHolesTheTipMadeAndNowhereElse) {
   const double entry = -std::asin(0.005 / kNeedleRadius);
   ThreadSettings s;
   s.length_m = 0.05;
-  // The knot 6 mm across from the exit, the needle's tail above the pad.
-  SutureThread thread(s, flatPad(), c.at(entry - 0.3 - kPi), Eigen::Vector3d(0.005, -0.006, 0));
+  SutureThread thread(s, flatPad(), c.at(entry - 0.3 - kPi));
   turnAndLift(thread, c, entry - 0.3, kPi - entry + 0.15, 0.004);
   ASSERT_EQ(thread.channels().size(), 1u);
   EXPECT_TRUE(thread.channels()[0].complete);
@@ -98,8 +101,7 @@ TEST(SutureThreadTest, PassesThroughTheHolesTheTipMadeAndNowhereElse) {
 TEST(SutureThreadTest, ANeedleDrawnBackOutOfItsEntryLeavesNoPassage) {
   const Circle c = bite();
   const double entry = -std::asin(0.005 / kNeedleRadius);
-  SutureThread thread(ThreadSettings{}, flatPad(), c.at(entry - 0.3 - kPi),
-                      Eigen::Vector3d(0.005, -0.006, 0));
+  SutureThread thread(ThreadSettings{}, flatPad(), c.at(entry - 0.3 - kPi));
   const double da = 0.01 * kStep / kNeedleRadius;
   // In until the tail is 2 mm into the tissue, then back the way it came.
   const double deepest = kPi + entry + 0.002 / kNeedleRadius;
@@ -116,14 +118,13 @@ TEST(SutureThreadTest, ANeedleDrawnBackOutOfItsEntryLeavesNoPassage) {
   EXPECT_NEAR(thread.accounted(), ThreadSettings{}.length_m, 1e-9);
 }
 
-// A running suture's throws: bites of 10 mm across y, 5 mm apart in x, the knot one spacing
-// before the first exit; between throws the needle is lifted and carried to the next.
+// A running suture's throws: bites of 10 mm across y, 5 mm apart in x; between throws the needle
+// is lifted and carried to the next.
 TEST(SutureThreadTest, FollowsThrowAfterThrowThroughEveryHole) {
   const double half = 0.005, zc = std::sqrt(kNeedleRadius * kNeedleRadius - half * half);
   const double entry = -std::asin(half / kNeedleRadius), out = kPi - entry + 0.15;
   ThreadSettings s;
-  SutureThread thread(s, flatPad(), Eigen::Vector3d(0.01, -0.01, 0.01),
-                      Eigen::Vector3d(0.005, half, 0));
+  SutureThread thread(s, flatPad(), Eigen::Vector3d(0.01, -0.01, 0.01));
   Eigen::Vector3d tip(0.01, -0.02, 0.01), tail(0.01, -0.01, 0.01);
   for (int k = 0; k < 4; ++k) {
     const Circle c{Eigen::Vector3d(-0.005 * k, 0, zc), Eigen::Vector3d::UnitY()};
@@ -142,6 +143,32 @@ TEST(SutureThreadTest, FollowsThrowAfterThrowThroughEveryHole) {
   }
   EXPECT_LT(thread.stretch(), 0.02);
   EXPECT_NEAR(thread.accounted(), s.length_m, 1e-9);
+}
+
+// A needle carried far from the pad between two throws comes back with slack that the second
+// throw's pull leaves in its loop; drawing the needle away after the pull takes it up.
+TEST(SutureThreadTest, ALoopLeftLooseIsTakenUpByADrawAfterThePull) {
+  const double half = 0.005, zc = std::sqrt(kNeedleRadius * kNeedleRadius - half * half);
+  const double entry = -std::asin(half / kNeedleRadius), out = kPi - entry + 0.15;
+  SutureThread thread(ThreadSettings{}, flatPad(), Eigen::Vector3d(0.01, -0.01, 0.01));
+  Eigen::Vector3d tip(0.01, -0.02, 0.01), tail(0.01, -0.01, 0.01);
+  for (int k = 0; k < 2; ++k) {
+    const Circle c{Eigen::Vector3d(-0.005 * k, 0, zc), Eigen::Vector3d::UnitY()};
+    carry(thread, tip, tail, c.at(entry - 0.3), c.at(entry - 0.3 - kPi));
+    turnAndLift(thread, c, entry - 0.3, out, 0.003);
+    tip = c.at(out) + Eigen::Vector3d(0, 0, 0.003);
+    tail = c.at(out - kPi) + Eigen::Vector3d(0, 0, 0.003);
+    if (k == 0) {  // far up and back
+      const Eigen::Vector3d up(0, 0, 0.035);
+      carry(thread, tip, tail, tip + up, tail + up);
+      carry(thread, tip, tail, tip - up, tail - up);
+    }
+  }
+  ASSERT_EQ(thread.passages(), 2u);
+  EXPECT_GT(thread.loopRatio(), 1.2);
+  carry(thread, tip, tail, tip + Eigen::Vector3d(0, 0, 0.04), tail + Eigen::Vector3d(0, 0, 0.04));
+  EXPECT_LE(thread.loopRatio(), 1.2);
+  EXPECT_NEAR(thread.accounted(), ThreadSettings{}.length_m, 1e-9);
 }
 
 class ThreadRunTest : public SceneFixtureOf<sutureScenePath> {
@@ -174,22 +201,58 @@ TEST_F(ThreadRunTest, TheExampleThreadsEveryHoleInOrderWithinItsLength) {
     EXPECT_GT(t.exit_crossing_mm, 0);
     EXPECT_LE(t.exit_crossing_mm, 1.0);
   }
-  // The needle's moves after each pull draw the loops between throws snug.
+  // The pulls draw the loops between throws snug: the example needs no tighten.
   for (size_t i = 1; i < 4; ++i) EXPECT_LE(r.thread->throws[i].snug_ratio, 1.2) << i;
   EXPECT_LE(r.thread->max_stretch, 0.02);
   EXPECT_LE(r.thread->peak_tension_n, 2.0);
-  EXPECT_FALSE(says(*r.verdict, "stretches"));
-  EXPECT_FALSE(says(*r.verdict, "crosses the pad's top"));
+  EXPECT_TRUE(std::isnan(r.thread->throws[0].snug_ratio));  // no loop before the first throw
+  EXPECT_TRUE(r.verdict->verified) << r.firstFailure();
 }
 
-// The loop from the knot to the first entry is left as long as the needle's moves leave it:
-// loose, and the check says so.
-TEST_F(ThreadRunTest, ALoopLeftLooseFailsItsThrow) {
-  const PipelineRun r = run(0.10);
+// During [from, to], the holder's tool tip is moved `offset` (world, m) off its commanded place:
+// the needle goes into the tissue elsewhere than the plan's hole.
+class ShiftTheHolder : public FaultHook {
+ public:
+  ShiftTheHolder(const Eigen::Vector3d& offset, double from, double to)
+      : offset_(offset), from_(from), to_(to) {}
+  void command(const mjData* d, const SceneModel& scene, const TrajectorySample& planned,
+               ArmCommand* cmd) override {
+    const int h = planned.holder();
+    if (d->time < from_ || d->time > to_ || h == 0) return;
+    Eigen::Matrix<double, 6, 1> twist = Eigen::Matrix<double, 6, 1>::Zero();
+    twist.head<3>() = scene.arm(h).base.linear().transpose() * offset_;
+    const Jacobian j = PsmKinematics::jacobian(cmd[h - 1].q);
+    cmd[h - 1].q += j.colPivHouseholderQr().solve(twist);
+  }
+
+ private:
+  Eigen::Vector3d offset_;
+  double from_, to_;
+};
+
+// Throw 2's drive pushed 1.5 mm along the wound: its holes are not the plan's, and the thread's
+// crossings there say so.
+TEST_F(ThreadRunTest, AThrowWhoseThreadMissesItsHoleFails) {
+  const Problem p = readProblem(dataDir() + "/scenes/problems/running_suture_example.json");
+  Pipeline pipeline(ctx(), PlannerConfig::defaults());
+  pipeline.setThread(ThreadSettings{});
+  const PipelineRun clean = pipeline.run(p, "scenes/suture_pad.xml");
+  ASSERT_TRUE(clean.plan && clean.verdict);
+  ASSERT_TRUE(clean.verdict->verified) << clean.firstFailure();
+  double from = -1, to = -1;
+  for (const Motion& m : clean.plan->motions)
+    if (m.throw_number == 2 && m.type == Motion::Type::kDrive)
+      from = m.trajectory.front().t, to = m.trajectory.back().t;
+  ASSERT_GT(to, from);
+  ShiftTheHolder shift(Eigen::Vector3d(0.0015, 0, 0), from, to);
+  PipelineHooks hooks;
+  hooks.faults = &shift;
+  const PipelineRun r = pipeline.replay(*clean.plan, &p, hooks);
   ASSERT_TRUE(r.thread && r.verdict);
-  EXPECT_GT(r.thread->throws[0].snug_ratio, 1.2);
   EXPECT_FALSE(r.verdict->verified);
-  EXPECT_TRUE(says(*r.verdict, "throw 1: the thread loop into the entry is loose"));
+  EXPECT_GT(r.thread->throws[1].entry_crossing_mm, 1.0);
+  EXPECT_TRUE(says(*r.verdict, "throw 2: the thread does not go in at the entry hole"));
+  EXPECT_LE(r.thread->throws[0].entry_crossing_mm, 1.0);
 }
 
 // A thread too short for the suture is stretched by the pulls past its limit and its tear
@@ -201,6 +264,61 @@ TEST_F(ThreadRunTest, AThreadStretchedByThePullsFails) {
   EXPECT_FALSE(r.verdict->verified);
   EXPECT_TRUE(says(*r.verdict, "the thread stretches"));
   EXPECT_TRUE(says(*r.verdict, "the thread pulls"));
+}
+
+// Seed 1's wound 18 (regrasp-bench --suture --throws 4 --seed 1): the regrasps after throw 1
+// carry the needle far from the pad, so throws 2 and 3 leave loops the pulls alone do not draw
+// snug, and the plan tightens them.
+class TightenTest : public ThreadRunTest {
+ protected:
+  static Problem wound18(const World& world) {
+    BenchSettings s;
+    s.trials = 50;
+    s.seed = 1;
+    return sutureTask().trials(world, s)->trial(18).problem;
+  }
+};
+
+TEST_F(TightenTest, AThrowWhoseLoopThePullLeavesLooseIsTightenedInThePlan) {
+  Pipeline pipeline(ctx(), PlannerConfig::defaults());
+  pipeline.setThread(ThreadSettings{});
+  const PipelineRun r = pipeline.run(wound18(ctx()), "scenes/suture_pad.xml");
+  ASSERT_TRUE(r.plan && r.check && r.thread);
+  EXPECT_TRUE(r.check->ok) << (r.check->failures.empty() ? "" : r.check->failures[0]);
+  std::vector<int> tightened;
+  for (size_t i = 0; i < r.plan->motions.size(); ++i) {
+    const Motion& m = r.plan->motions[i];
+    if (m.type != Motion::Type::kTighten) continue;
+    tightened.push_back(m.throw_number);
+    // After its throw's pull, by the puller, back where the pull left the needle.
+    ASSERT_GT(i, 0u);
+    EXPECT_EQ(r.plan->motions[i - 1].type, Motion::Type::kPull);
+    EXPECT_EQ(m.held, r.plan->motions[i - 1].held);
+    EXPECT_LT(translationDistance(r.plan->waypoints[size_t(m.to)].needle,
+                                  r.plan->waypoints[size_t(m.from)].needle),
+              1e-9);
+  }
+  EXPECT_EQ(tightened, (std::vector<int>{2, 3}));
+  // Throw 3's loop is drawn snug. Throw 2's is not: its needle came back from 90 mm away with
+  // more slack than a draw within the instruments' reach takes up, and the check says so.
+  EXPECT_LE(r.thread->throws[2].snug_ratio, 1.2);
+  EXPECT_GT(r.thread->throws[1].snug_ratio, 1.2);
+  EXPECT_TRUE(says(*r.verdict, "throw 2: the thread loop into the entry is loose"));
+  // The tighten reads back from the plan file as it was written.
+  savePlan("tightened.json", *r.plan);
+  const Plan back = loadPlan("tightened.json", ctx().grasps.size());
+  ASSERT_EQ(back.motions.size(), r.plan->motions.size());
+  for (size_t i = 0; i < back.motions.size(); ++i)
+    EXPECT_EQ(back.motions[i].type, r.plan->motions[i].type) << i;
+}
+
+// Without the thread, the same wound's plan has no tighten: plans are as they were.
+TEST_F(TightenTest, WithoutTheThreadNoTightenIsPlanned) {
+  Pipeline pipeline(ctx(), PlannerConfig::defaults(), false);
+  const PipelineRun r = pipeline.run(wound18(ctx()), "scenes/suture_pad.xml");
+  ASSERT_TRUE(r.plan);
+  for (const Motion& m : r.plan->motions) EXPECT_NE(m.type, Motion::Type::kTighten);
+  EXPECT_FALSE(r.thread);
 }
 
 // Regrasp problems have no pad: no thread, whatever the setting.

@@ -47,6 +47,8 @@ struct Options : BenchOptions {
   bool noise_sweep_given = false;
   int tracking = 0;              // --tracking N: the needle tracker's benchmark instead of a task's
   std::vector<double> bites_mm;  // --bites MIN,MAX
+  bool thread = false;
+  double thread_length = ThreadSettings{}.length_m;
 };
 
 void addOptions(CLI::App& app, Options& o) {
@@ -66,6 +68,11 @@ void addOptions(CLI::App& app, Options& o) {
       ->check(CLI::IsMember({"paper", "default", "both"}));
   app.add_flag("--execute", s.execute, "also execute and verify every plan in simulation");
   addNoiseOptions(app, o.noise, "with --execute: ");
+  app.add_flag("--thread,!--no-thread", o.thread,
+               "with --execute: stitches and sutures with the suture thread, verified (off by "
+               "default)");
+  app.add_option("--thread-length", o.thread_length, "the thread's length in m, with --thread")
+      ->capture_default_str();
   app.add_option("--noise-sweep", o.noise_sweep,
                  "with --execute: LEVELS like 0,0.5,1,2,3 (x mm, 5x deg), closed and open loop");
   app.add_option("--out", o.out, "results JSON")->check(namesAPath());
@@ -173,6 +180,21 @@ void checkOutputFiles(const std::vector<std::pair<std::string, std::string>>& ou
   }
 }
 
+// --thread and its length: only with --execute (the thread is in execution).
+void checkThread(const CLI::App& app, Options& o) {
+  if (app.count("--thread-length") > 0) {
+    if (!o.thread) throw InputError("--thread-length", "", "only applies with --thread");
+    if (!(o.thread_length >= 0.02 && o.thread_length <= 1))
+      throw InputError("--thread-length", "", "must be a length in [0.02, 1] m");
+  }
+  if (!o.thread) return;
+  if (!o.s.execute)
+    throw InputError("--thread", "", "needs --execute (the thread is in execution)");
+  ThreadSettings t;
+  t.length_m = o.thread_length;
+  o.s.thread = t;
+}
+
 // Everything that can be refused is refused here, before the first trial: outputs that cannot
 // be written among it.
 void checkOptions(const CLI::App& app, Options& o, const Task& task) {
@@ -180,6 +202,7 @@ void checkOptions(const CLI::App& app, Options& o, const Task& task) {
     throw InputError("--throws", "", "does not apply with --problems (the files give the throws)");
   o.given = givenFlags(app, o);
   checkNoise(o);
+  checkThread(app, o);
   task.bench(o)->check(o);
   BenchSettings& s = o.s;
   if (!validTimeLimit(s.time_limit_s)) throw InputError("--time-limit", "", kTimeLimitRule);

@@ -64,29 +64,33 @@ def _noise(grasp_noise, observer, camera_size, camera_noise, noise_seed, open_lo
 
 def execute(problem, plan, frames=False, size=(640, 480), rate=10.0, images=None,
             camera="endoscope", scene=None, grasp_noise=None, observer=None, camera_size=None,
-            camera_noise=None, noise_seed=None, open_loop=False):
+            camera_noise=None, noise_seed=None, open_loop=False, thread=False,
+            thread_length=0.10):
     """Re-checks `plan` against `problem` (or its own waypoints when problem is None), executes
     it in MuJoCo and verifies it. The Report's trace is recorded at `rate` Hz; `images=(W, H)`
     adds a picture of `camera` per trace sample; `frames=True` the key frames at `size`.
     `grasp_noise=(mm, deg)` executes under the grasp-error model, closed loop unless
     `open_loop`; `observer` "camera" (the default under noise: the stereo endoscope and the
     needle tracker, pictures of `camera_size=(W, H)` with `camera_noise`) or "oracle"; as the
-    tools' flags of the same names."""
+    tools' flags of the same names. `thread=True` executes with the suture thread of
+    `thread_length` m (scenes with a tissue pad) and verifies it: the Report's "thread"."""
     rec = _recording(frames, size, rate, images, camera)
     noise = _noise(grasp_noise, observer, camera_size, camera_noise, noise_seed, open_loop)
-    return _core._execute(problem, plan, rec, _scene_for(problem, plan, scene), noise)
+    return _core._execute(problem, plan, rec, _scene_for(problem, plan, scene), noise,
+                          float(thread_length) if thread else None)
 
 
 def run(problem, seed=None, time_limit=None, threads=1, frames=False, size=(640, 480), rate=10.0,
         images=None, camera="endoscope", scene=None, grasp_noise=None, observer=None,
-        camera_size=None, camera_noise=None, noise_seed=None, open_loop=False):
+        camera_size=None, camera_noise=None, noise_seed=None, open_loop=False, thread=False,
+        thread_length=0.10):
     """The whole pipeline as simulate-and-verify runs it: plan, re-check, execute, verify (the
-    noise arguments as execute's). Returns the Report; raises NoPlan, InputError, or
-    VerificationFailed (with .report)."""
+    noise and thread arguments as execute's; with the thread, a suture's plan tightens it).
+    Returns the Report; raises NoPlan, InputError, or VerificationFailed (with .report)."""
     rec = _recording(frames, size, rate, images, camera)
     noise = _noise(grasp_noise, observer, camera_size, camera_noise, noise_seed, open_loop)
     rep = _core._run(problem, seed, time_limit, threads, rec, _scene_for(problem, scene=scene),
-                     noise)
+                     noise, float(thread_length) if thread else None)
     if not rep.verified:
         err = VerificationFailed(rep.failures[0] if rep.failures else "not verified")
         err.report = rep

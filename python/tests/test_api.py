@@ -246,3 +246,19 @@ def test_key_frames_are_the_tool_s_with_the_holes_marked(tmp_path):
     assert im.shape == (240, 320, 3)
     blue = (im[..., 2] > 150) & (im[..., 2] > im[..., 0] + 80) & (im[..., 2] > im[..., 1] + 40)
     assert blue.sum() >= 4  # two dots, each 1.2 mm across: a few pixels at this size
+
+
+def test_the_running_suture_runs_with_its_thread_and_a_bad_length_is_refused():
+    """thread=True: the report's "thread" measures every hole's crossing; a length outside
+    [0.02, 1] m is an InputError naming thread_length."""
+    prob = nr.Problem.load(source("scenes", "problems", "running_suture_example.json"))
+    rep = nr.run(prob, thread=True)
+    assert rep.verified, rep.failures
+    thread = rep.to_dict()["thread"]
+    assert thread["length_m"] == 0.10
+    assert [t["throw"] for t in thread["throws"]] == [1, 2, 3, 4]
+    assert all(0 < t["entry_crossing_mm"] <= 1 and 0 < t["exit_crossing_mm"] <= 1
+               for t in thread["throws"])
+    assert "thread" not in nr.execute(prob, nr.plan(prob)).to_dict()
+    with pytest.raises(nr.InputError, match="thread_length"):
+        nr.run(prob, thread=True, thread_length=5.0)

@@ -55,6 +55,7 @@ std::vector<Record> runTrials(const World& world, const Task& task, const BenchS
     for (const PlannerConfig& c : s.configs) {
       pipelines.push_back(std::make_unique<Pipeline>(world, c, s.execute));
       pipelines.back()->setNoise(s.noise);
+      pipelines.back()->setThread(s.thread);
     }
     return [&, pipelines = std::move(pipelines)](size_t k) {
       const Trial t = set->trial(which[k]);

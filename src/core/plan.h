@@ -79,10 +79,10 @@ struct Motion {
   // needle still in the tissue) and a pull (it turns the needle on out of the tissue and lifts
   // it) after the drive. A throw's pull may come in parts with a re-grip between them: one arm
   // lets go of the needle, which the tissue holds, and takes it again at another grasp.
-  enum class Type { kTransfer, kHandoff, kDrive, kTipHandoff, kPull, kRegrip };
+  enum class Type { kTransfer, kHandoff, kDrive, kTipHandoff, kPull, kRegrip, kTighten };
   Type type = Type::kTransfer;
   int from = 0, to = 1;  // waypoint indices
-  HeldBy held;           // transfer, drive, pull: the holder; (tip) handoff, re-grip: the receiver
+  HeldBy held;  // transfer, drive, pull, tighten: the holder; (tip) handoff, re-grip: the receiver
   HeldBy giver, receiver;  // handoff, tip handoff, re-grip (the same arm, two grasps)
   StitchSpec stitch;       // drive, tip handoff, pull: entry, exit, surface normal
   double psi_out = NeedleDrive::kExtraDrive;  // drive, tip handoff, pull: the tip's protrusion
@@ -114,6 +114,8 @@ struct Motion {
         return "pull";
       case Type::kRegrip:
         return "regrip";
+      case Type::kTighten:
+        return "tighten";
     }
     return "";
   }

@@ -204,12 +204,13 @@ Motion PlanReader::motion(const json& mj, const std::string& at, long waypoints)
   const std::map<std::string, Motion::Type> types{
       {"transfer", Motion::Type::kTransfer}, {"handoff", Motion::Type::kHandoff},
       {"drive", Motion::Type::kDrive},       {"tip_handoff", Motion::Type::kTipHandoff},
-      {"pull", Motion::Type::kPull},         {"regrip", Motion::Type::kRegrip}};
+      {"pull", Motion::Type::kPull},         {"regrip", Motion::Type::kRegrip},
+      {"tighten", Motion::Type::kTighten}};
   const auto it = types.find(type);
   if (it == types.end())
     r_.fail(at + ".type",
-            "must be \"transfer\", \"handoff\", \"drive\", \"tip_handoff\", \"pull\" or "
-            "\"regrip\"");
+            "must be \"transfer\", \"handoff\", \"drive\", \"tip_handoff\", \"pull\", "
+            "\"regrip\" or \"tighten\"");
   m.type = it->second;
   holders(mj, at, &m);
   if (m.inTissue()) stitch(mj, at, &m);

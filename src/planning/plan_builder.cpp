@@ -204,4 +204,33 @@ void appendRegrip(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& dri
     }
 }
 
+MotionFailure tightenSamples(const MotionPrimitives& mp, const Pose& at, const HeldBy& held,
+                             double draw_m, std::vector<WorldSample>* samples) {
+  const std::optional<TissuePad>& pad = mp.world().scene->tissuePad();
+  if (!pad) return MotionFailure::kIllegalHandoff;
+  Pose away = at;
+  away.translation() += draw_m * pad->normal;
+  std::vector<WorldSample> back;
+  samples->clear();
+  MotionFailure f = mp.transfer(at, away, held, samples);
+  if (f == MotionFailure::kNone) f = mp.transfer(away, at, held, &back);
+  if (f != MotionFailure::kNone) return f;
+  samples->insert(samples->end(), back.begin() + 1, back.end());
+  return f;
+}
+
+void appendTighten(Plan& plan, const HeldBy& held, const std::vector<WorldSample>& samples,
+                   const VelocityLimits& limits) {
+  Motion m;
+  m.type = Motion::Type::kTighten;
+  m.held = held;
+  m.from = static_cast<int>(plan.waypoints.size()) - 1;
+  m.to = m.from + 1;
+  plan.waypoints.push_back(HybridState{samples.back().needle, held});
+  m.trajectory = timeSamples(samples, endTime(plan), limits);
+  // The furthest sample: the draw's end, half way through.
+  m.events.emplace_back(m.trajectory[m.trajectory.size() / 2].t, "tightened");
+  plan.motions.push_back(std::move(m));
+}
+
 }  // namespace nr

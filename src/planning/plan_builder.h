@@ -61,6 +61,15 @@ void appendRegrip(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& dri
                   const std::vector<Joints>& route = {}, const VelocityLimits& limits = {});
 
 // When the plan's last motion ends (0 for none).
+// A tighten (docs/INTERFACES.md, "The suture thread"): `held`, holding the needle at `at`, draws
+// it `draw_m` straight away from the pad along its normal and brings it back, the thread left
+// snug by the tissue's grip. Its samples, or the failure of the holder's IK on the way.
+MotionFailure tightenSamples(const MotionPrimitives& mp, const Pose& at, const HeldBy& held,
+                             double draw_m, std::vector<WorldSample>* samples);
+// Appends a tighten made of `samples` (tightenSamples', from where the plan ends).
+void appendTighten(Plan& plan, const HeldBy& held, const std::vector<WorldSample>& samples,
+                   const VelocityLimits& limits = {});
+
 double endTime(const Plan& plan);
 
 // Adds time stamps to world samples, starting at t0; returns the samples as trajectory samples.

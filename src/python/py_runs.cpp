@@ -144,6 +144,26 @@ class NoiseFor {
   Pipeline& p_;
 };
 
+// A leased pipeline executes with the thread of `length_m` for one call (none: without), and
+// without it after.
+class ThreadFor {
+ public:
+  ThreadFor(Pipeline& p, std::optional<double> length_m) : p_(p) {
+    if (!length_m) return;
+    if (!(*length_m >= 0.02 && *length_m <= 1))
+      throw InputError("execute", "thread_length", "must be a length in [0.02, 1] m");
+    ThreadSettings t;
+    t.length_m = *length_m;
+    p_.setThread(t);
+  }
+  ~ThreadFor() { p_.setThread(std::nullopt); }
+  ThreadFor(const ThreadFor&) = delete;
+  ThreadFor& operator=(const ThreadFor&) = delete;
+
+ private:
+  Pipeline& p_;
+};
+
 void checkCamera(const Scene& scene, const std::string& camera) {
   for (const char* cam : camerasOf(camera))
     if (mj_name2id(scene.model->model(), mjOBJ_CAMERA, cam) < 0)
@@ -169,13 +189,15 @@ Plan planProblem(const Problem& problem, std::optional<unsigned> seed,
 
 std::shared_ptr<RunReport> executePlan(const std::optional<Problem>& problem, const Plan& plan,
                                        const Recording& rec, const SceneArg& given,
-                                       const std::optional<NoiseSettings>& noise) {
+                                       const std::optional<NoiseSettings>& noise,
+                                       std::optional<double> thread_length) {
   const SigintStop ctrl_c;
   pyb::gil_scoped_release release;
   const SceneArg scene = sceneOf(given, problem ? problem->scene : plan.scene);
   checkCamera(*scene, rec.camera);
   const Scene::Lease pipeline(*scene, PlannerConfig::defaults(), /*execute=*/true);
   const NoiseFor under(*pipeline, noise);
+  const ThreadFor with(*pipeline, thread_length);
   return recorded(*scene, rec, [&](const PipelineHooks& h) {
     return pipeline->replay(plan, problem ? &*problem : nullptr, h, ctrl_c.stop());
   });
@@ -184,7 +206,8 @@ std::shared_ptr<RunReport> executePlan(const std::optional<Problem>& problem, co
 std::shared_ptr<RunReport> runProblem(const Problem& problem, std::optional<unsigned> seed,
                                       std::optional<double> time_limit, int threads,
                                       const Recording& rec, const SceneArg& given,
-                                      const std::optional<NoiseSettings>& noise) {
+                                      const std::optional<NoiseSettings>& noise,
+                                      std::optional<double> thread_length) {
   const Problem p = withOverrides(problem, seed, time_limit);
   const PlannerConfig config = configWith(threads);
   std::shared_ptr<RunReport> out;
@@ -195,6 +218,7 @@ std::shared_ptr<RunReport> runProblem(const Problem& problem, std::optional<unsi
     checkCamera(*scene, rec.camera);
     const Scene::Lease pipeline(*scene, config, /*execute=*/true);
     const NoiseFor under(*pipeline, noise);
+    const ThreadFor with(*pipeline, thread_length);
     out = recorded(*scene, rec, [&](const PipelineHooks& h) {
       return pipeline->run(p, p.scene, h, ctrl_c.stop());
     });
@@ -260,9 +284,9 @@ void bindRuns(pyb::module_& m) {
   m.def("_noise", &noiseOf, arg("grasp_noise"), arg("observer"), arg("camera_size"),
         arg("camera_noise"), arg("noise_seed"), arg("open_loop"));
   m.def("_execute", &executePlan, arg("problem"), arg("plan"), arg("recording"), arg("scene"),
-        arg("noise"));
+        arg("noise"), arg("thread_length"));
   m.def("_run", &runProblem, arg("problem"), arg("seed"), arg("time_limit"), arg("threads"),
-        arg("recording"), arg("scene"), arg("noise"));
+        arg("recording"), arg("scene"), arg("noise"), arg("thread_length"));
   m.def(
       "_render",
       [](const SceneArg& scene, const PyState& state, const std::string& camera, Size size) {

@@ -20,6 +20,7 @@
 #include "plan_check/plan_checker.h"
 #include "planning/regrasp_planner.h"
 #include "simulation/monitors.h"
+#include "thread/suture_thread.h"
 #include "uncertainty/loop_task.h"
 #include "uncertainty/uncertainty_report.h"
 
@@ -32,6 +33,8 @@ struct TaskContext {
   const World& world;
   SceneQuery& query;
   MotionResolution resolution;
+  // Executed with the suture thread: a suture's plan tightens it after each pull.
+  std::optional<ThreadSettings> thread = std::nullopt;
 };
 
 // What planning a run is asked.

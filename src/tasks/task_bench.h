@@ -18,6 +18,7 @@
 #include "io/record_json.h"
 #include "simulation/grasp_noise.h"
 #include "tasks/task.h"
+#include "thread/suture_thread.h"
 
 namespace nr {
 
@@ -35,6 +36,7 @@ struct BenchSettings {
   // When not empty: these problems instead of drawn ones (`trials` and `seed` then do not apply).
   std::vector<Problem> problems;
   NoiseSettings noise;  // every executed trial under this grasp-error model (off: none)
+  std::optional<ThreadSettings> thread;  // every executed trial with a pad with the thread
 };
 
 // The flags of a benchmark run that shape its outputs, as regrasp-bench takes them.

@@ -61,37 +61,22 @@ Eigen::Vector3d closestOn(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
 double ThreadChannel::length() const { return lengthOf(path); }
 
 SutureThread::SutureThread(const ThreadSettings& s, const TissuePad& pad,
-                           const Eigen::Vector3d& tail, const std::optional<Eigen::Vector3d>& knot)
-    : s_(s), pad_(pad), knot_(knot), tail_(tail) {
-  layOut(tail, knot);
+                           const Eigen::Vector3d& tail)
+    : s_(s), pad_(pad), tail_(tail) {
+  layOut(tail);
 }
 
-void SutureThread::layOut(const Eigen::Vector3d& tail, const std::optional<Eigen::Vector3d>& knot) {
+void SutureThread::layOut(const Eigen::Vector3d& tail) {
   const Eigen::Vector3d& n = pad_.normal;
   const Eigen::Vector3d foot = tail - (pad_.height(tail) - s_.radius_m) * n;
-  const double rest = s_.length_m - (tail - foot).norm();
-  std::vector<Eigen::Vector3d> line{tail, foot};
-  if (knot) {
-    const Eigen::Vector3d k = *knot - (pad_.height(*knot) - s_.radius_m) * n;
-    const Eigen::Vector3d across = k - foot;
-    const double half = across.norm() / 2;
-    if (rest / 2 > half) {
-      // The slack as a V on the pad, its point off the line from the foot to the knot.
-      Eigen::Vector3d side = n.cross(across);
-      side = side.norm() > 1e-9 ? side.normalized() : pad_.axes.col(0);
-      line.push_back(foot + across / 2 + std::sqrt(rest * rest / 4 - half * half) * side);
-    }
-    line.push_back(*knot);
-  } else {
-    Eigen::Vector3d away = foot - pad_.top;
-    away -= away.dot(n) * n;
-    away = away.norm() > 1e-9 ? away.normalized() : pad_.axes.col(0);
-    line.push_back(foot + std::max(rest, 0.0) * away);
-  }
+  Eigen::Vector3d away = foot - pad_.top;
+  away -= away.dot(n) * n;
+  away = away.norm() > 1e-9 ? away.normalized() : pad_.axes.col(0);
+  const double rest = std::max(0.0, s_.length_m - (tail - foot).norm());
   Part p;
   p.length = s_.length_m;
-  p.free_end = !knot;
-  p.x = resampled(line, std::max(1, s_.segments));
+  p.free_end = true;
+  p.x = resampled({tail, foot, foot + rest * away}, std::max(1, s_.segments));
   p.px = p.x;
   p.a = p.x.front();
   p.b = p.x.back();
@@ -172,12 +157,7 @@ void SutureThread::placeEnds(const Eigen::Vector3d& tail) {
       p.a = channels_[size_t(passages_[i - 1])].entry();
     else
       p.a = partial_ >= 0 ? channels_[size_t(partial_)].entry() : tail;
-    if (i < passages_.size())
-      p.b = channels_[size_t(passages_[i])].exit();
-    else if (knot_)
-      p.b = *knot_;
-    else
-      p.b = p.x.back();
+    p.b = i < passages_.size() ? channels_[size_t(passages_[i])].exit() : p.x.back();
   }
 }
 
@@ -185,7 +165,7 @@ void SutureThread::drawThrough() {
   const size_t n = parts_.size();
   std::vector<double> straight(n);
   for (size_t i = 0; i < n; ++i)
-    straight[i] = parts_[i].free_end ? 0 : (parts_[i].b - parts_[i].a).norm();
+    straight[i] = parts_[i].free_end ? kKnotTailM : (parts_[i].b - parts_[i].a).norm();
   double lacking = 0;
   for (size_t i = 0; i < n; ++i) {
     double need = straight[i] - parts_[i].length;
@@ -248,6 +228,12 @@ void SutureThread::relax(Part& p, double h) const {
   }
 }
 
+double SutureThread::loopRatio() const {
+  if (passages_.size() < 2) return std::numeric_limits<double>::quiet_NaN();
+  const Part& loop = parts_[1];
+  return loop.length / (loop.b - loop.a).norm();
+}
+
 double SutureThread::accounted() const {
   double sum = partial_arc_;
   for (const Part& p : parts_) sum += p.length;
@@ -281,7 +267,7 @@ std::vector<Eigen::Vector3d> SutureThread::points() const {
 }
 
 std::vector<ThreadCrossing> SutureThread::crossings() const {
-  // From the knot (the last point) towards the needle, where the thread's height changes sign:
+  // From the far end (the last point) towards the needle, where the thread's height changes sign:
   // going down is an entry, coming up an exit.
   const std::vector<Eigen::Vector3d> x = points();
   std::vector<ThreadCrossing> out;

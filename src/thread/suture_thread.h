@@ -1,15 +1,15 @@
 // Owns the suture thread in a run (docs/DESIGN.md, "The suture thread"): a thread of fixed
 // length from the needle's tail (which drives it, one way: the thread never moves the needle)
-// to its knot on the pad. A hole is made where the needle's tip passes the pad's top, and its
-// channel is the tip's path below the top, from the entry to the exit. Once the tail has gone
-// through a channel, the thread passes through it: it lies along the channel and meets the top
-// only at its two holes, so it cannot leave it sideways. Between the holes (and from the last
-// exit to the needle, and from the first entry to the knot) it lies in parts outside the tissue,
-// each with the length of thread it holds, drawn as a rope of position-based dynamics pinned at
-// its ends, lying on the pad. The tissue grips the thread: it slides through the holes only as
-// the needle draws it, the slack of the parts nearer the knot taken up first where it is
-// nearest; when no part has any left, the thread stretches, and its tension is its axial
-// stiffness EA times that strain.
+// to its far end, lying on the pad with a stopper knot that no hole lets through. A hole is made
+// where the needle's tip passes the pad's top, and its channel is the tip's path below the top,
+// from the entry to the exit. Once the tail has gone through a channel, the thread passes through
+// it: it lies along the channel and meets the top only at its two holes, so it cannot leave it
+// sideways. Between the holes (and from the last exit to the needle, and from the first entry to
+// the knot) it lies in parts outside the tissue, each with the length of thread it holds, drawn as
+// a rope of position-based dynamics pinned at its ends, lying on the pad. The tissue grips the
+// thread: it slides through the holes only as the needle draws it, the slack nearest the needle
+// taken up first; when no part has any left (the knot at the first entry), the thread stretches,
+// and its tension is its axial stiffness EA times that strain.
 #pragma once
 
 #include <Eigen/Core>
@@ -21,7 +21,7 @@
 namespace nr {
 
 struct ThreadSettings {
-  double length_m = 0.10;  // from the knot (or free end) to the needle's tail
+  double length_m = 0.10;  // from the far end to the needle's tail
   int segments = 50;       // of the whole thread: its parts' points are this far apart
   // Axial stiffness (N): a 3-0 monofilament, E about 2 GPa over a 0.2 mm diameter.
   double axial_stiffness_n = 60;
@@ -38,27 +38,27 @@ struct ThreadChannel {
   double length() const;
 };
 
-// Where the thread crosses the pad's top, in order from the knot (or free end) to the needle.
+// Where the thread crosses the pad's top, in order from the far end to the needle.
 struct ThreadCrossing {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
   bool entry = false;  // going down into the pad (else coming up out of it)
-  double arc = 0;      // m of thread from the knot to it
+  double arc = 0;      // m of thread from the far end to it
 };
 
 class SutureThread {
  public:
-  // The thread laid from the needle's tail straight down to the pad and then along it to the
-  // knot (a V on the pad when it is longer than that), or, with no knot, away from the pad's
-  // centre.
-  SutureThread(const ThreadSettings& s, const TissuePad& pad, const Eigen::Vector3d& tail,
-               const std::optional<Eigen::Vector3d>& knot);
+  // The thread laid from the needle's tail straight down to the pad and along it away from the
+  // pad's centre.
+  SutureThread(const ThreadSettings& s, const TissuePad& pad, const Eigen::Vector3d& tail);
+  // What the knot leaves of the thread outside the first entry: it goes no further in.
+  static constexpr double kKnotTailM = 0.002;
   // The needle's tip is at `tip`: a channel opens where it passes below the top, grows along its
   // path and closes where it comes out.
   void tipAt(const Eigen::Vector3d& tip);
   // Advances the thread by `h` seconds with the needle's tail at `tail`.
   void step(double h, const Eigen::Vector3d& tail);
 
-  // The thread's points from the needle's tail to the knot (or free end).
+  // The thread's points from the needle's tail to the far end.
   std::vector<Eigen::Vector3d> points() const;
   const std::vector<ThreadChannel>& channels() const { return channels_; }
   // How many channels the thread passes through.
@@ -67,6 +67,9 @@ class SutureThread {
   double stretch() const { return stretch_; }
   double tension() const { return stretch_ * s_.axial_stiffness_n; }  // N
   std::vector<ThreadCrossing> crossings() const;
+  // The thread held between the newest channel's entry and the previous one's exit over the
+  // straight distance between them: how snug the last loop lies (NaN before two passages).
+  double loopRatio() const;
   double length() const { return s_.length_m; }
   // The thread its parts and passages hold: its length, whatever slides where.
   double accounted() const;
@@ -77,9 +80,9 @@ class SutureThread {
     double length = 0;                   // the thread it holds
     std::vector<Eigen::Vector3d> x, px;  // its shape now and a step ago, from a to b
     Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
-    bool free_end = false;  // b is the thread's free end, not a point it is held at
+    bool free_end = false;  // b is the thread's far end, not a point it is held at
   };
-  void layOut(const Eigen::Vector3d& tail, const std::optional<Eigen::Vector3d>& knot);
+  void layOut(const Eigen::Vector3d& tail);
   // The tail going into, through and out of the newest channel.
   void followTail(const Eigen::Vector3d& tail);
   void placeEnds(const Eigen::Vector3d& tail);
@@ -96,7 +99,6 @@ class SutureThread {
   std::vector<Part> parts_;    // passages_.size() + 1 of them, the needle's side first
   int partial_ = -1;           // the channel the tail is in, going through
   double partial_arc_ = 0;     // how far along it the tail is
-  std::optional<Eigen::Vector3d> knot_;
   bool tip_below_ = false, have_tip_ = false;
   Eigen::Vector3d last_tip_ = Eigen::Vector3d::Zero(), tail_ = Eigen::Vector3d::Zero();
   double stretch_ = 0;

@@ -11,10 +11,6 @@ namespace nr {
 
 namespace {
 
-// Where the knot lies when the suture has one pulled throw: this far from its exit, across the
-// bite, as a second throw's would be (spacing is drawn from 4 to 8 mm).
-constexpr double kOneThrowSpacingM = 0.006;
-
 Eigen::Vector3d tailOf(const Pose& needle) { return needle * Eigen::Vector3d(kNeedleRadius, 0, 0); }
 Eigen::Vector3d tipOf(const Pose& needle) { return needle * Eigen::Vector3d(-kNeedleRadius, 0, 0); }
 
@@ -47,20 +43,11 @@ std::vector<const TissueStretch*> ThreadMonitor::pulled() const {
   return out;
 }
 
-std::optional<Eigen::Vector3d> ThreadMonitor::anchor() const {
-  const std::vector<const TissueStretch*> p = pulled();
-  if (p.empty()) return std::nullopt;
-  const StitchSpec& first = p[0]->drive->stitch();
-  if (p.size() > 1) return first.exit - (p[1]->drive->stitch().exit - first.exit);
-  const Eigen::Vector3d across = first.normal.cross(first.exit - first.entry).normalized();
-  return first.exit - kOneThrowSpacingM * across;
-}
-
 void ThreadMonitor::start(const StepView& v) {
   const std::optional<TissuePad>& pad = v.scene.tissuePad();
   if (!pad) return;
   const Pose needle = bodyPose(v.d, v.scene.needleBody());
-  thread_ = std::make_unique<SutureThread>(settings_, *pad, tailOf(needle), anchor());
+  thread_ = std::make_unique<SutureThread>(settings_, *pad, tailOf(needle));
   thread_->tipAt(tipOf(needle));
 }
 
@@ -85,7 +72,6 @@ ThreadReport ThreadMonitor::report() const {
   r.max_stretch = max_stretch_;
   r.peak_tension_n = peak_tension_;
   const std::vector<const TissueStretch*> p = pulled();
-  const std::optional<Eigen::Vector3d> knot = anchor();
   for (size_t i = 0; i < p.size(); ++i) {
     ThreadThrow t;
     t.number = p[i]->throw_number;
@@ -95,14 +81,10 @@ ThreadReport ThreadMonitor::report() const {
       t.entry_crossing_mm = (crossings_[in].point - s.entry).norm() * 1000;
     if (out < crossings_.size() && !crossings_[out].entry)
       t.exit_crossing_mm = (crossings_[out].point - s.exit).norm() * 1000;
-    // The loop into this entry: from the knot, or from the previous throw's exit crossing.
-    const Eigen::Vector3d from = i == 0 ? *knot : p[i - 1]->drive->stitch().exit;
-    const double from_arc =
-        i == 0 ? 0
-               : (in >= 1 && in - 1 < crossings_.size() ? crossings_[in - 1].arc
-                                                        : std::numeric_limits<double>::quiet_NaN());
-    if (in < crossings_.size())
-      t.snug_ratio = (crossings_[in].arc - from_arc) / (s.entry - from).norm();
+    // The loop into this entry from the previous throw's exit (the first throw has none).
+    if (i > 0 && in < crossings_.size())
+      t.snug_ratio = (crossings_[in].arc - crossings_[in - 1].arc) /
+                     (s.entry - p[i - 1]->drive->stitch().exit).norm();
     r.throws.push_back(t);
   }
   return r;
@@ -131,7 +113,7 @@ void ThreadMonitor::judge(Verdict& v) const {
                                 ? std::string("no crossing there")
                                 : "it crosses " + significant(t.exit_crossing_mm) + " mm off") +
                            ", limit " + significant(tol_mm) + " mm)");
-    if (!(t.snug_ratio <= kSnugRatio))
+    if (t.number != r.throws.front().number && !(t.snug_ratio <= kSnugRatio))
       v.failures.push_back(who + "loop into the entry is loose: " + significant(t.snug_ratio) +
                            " times the straight distance (snug: at most " +
                            significant(kSnugRatio) + ")");

@@ -2,8 +2,8 @@
 // suture thread"): the thread (suture_thread.h) follows the needle's tail at every physics step,
 // its holes made where the executed tip passes the pad's top. At the end, the thread must cross
 // the pad's top only at the plan's holes, within the tolerance, entry then exit, throw by throw
-// in order from its knot; each loop from the previous exit (the knot, for the first throw) to a
-// throw's entry must lie snug; and over the run it must never stretch or pull harder than its
+// in order from its far end; each loop from one throw's exit to the next one's entry must lie
+// snug; and over the run it must never stretch or pull harder than its
 // limits. The holes it is judged against are the drives' of the plan (and of any rest a
 // supervisor gives); only pulled throws draw the thread through.
 #pragma once
@@ -25,8 +25,8 @@ struct ThreadThrow {
   int number = 0;  // the throw, from 1
   double entry_crossing_mm = std::numeric_limits<double>::quiet_NaN();
   double exit_crossing_mm = std::numeric_limits<double>::quiet_NaN();
-  // The loop's length above the pad over the straight distance from the previous exit (the
-  // knot) to this entry.
+  // The loop's length above the pad over the straight distance from the previous throw's exit
+  // to this entry (NaN for the first throw, which has none).
   double snug_ratio = std::numeric_limits<double>::quiet_NaN();
 };
 
@@ -52,9 +52,6 @@ class ThreadMonitor : public Monitor {
   // None before the run starts, and in a scene with no pad.
   const SutureThread* thread() const { return thread_.get(); }
   ThreadReport report() const;
-  // Where the thread's far end is knotted: one throw's spacing before the first pulled throw's
-  // exit (the suture's first stitch), none when no throw is pulled.
-  std::optional<Eigen::Vector3d> anchor() const;
 
  private:
   // The pulled throws' holes, in order.

@@ -6,7 +6,9 @@
 #include "core/input_error.h"
 #include "core/seeds.h"
 #include "motion/drive_check.h"
+#include "motion/motion_check.h"
 #include "planning/plan_builder.h"
+#include "tasks/suture/thread_draw.h"
 
 namespace nr {
 
@@ -136,6 +138,19 @@ void SuturePlanner::appendPullFrom(Plan& plan, const MotionPrimitives& mp, const
   appendPullPart(plan, mp, d, holder, psi, d.psiPull());
 }
 
+void SuturePlanner::appendTightenFor(Plan& plan) const {
+  const MotionPrimitives& mp = planner_.primitives();
+  const World& world = mp.world();
+  const ThreadDraw want = TightenPlanner::draw(world, plan, *thread_);
+  const HybridState at = plan.waypoints.back();
+  SceneQuery query(world.scene);
+  std::vector<WorldSample> samples;
+  for (double draw = want.draw_m; draw >= kMinDrawM; draw /= 2)
+    if (tightenSamples(mp, at.needle, at.held, draw, &samples) == MotionFailure::kNone &&
+        checkMotion(world, query, samples).ok)
+      return appendTighten(plan, at.held, samples);
+}
+
 void SuturePlanner::numberThrow(Plan& plan, size_t first, int number) {
   const std::string prefix = "throw" + std::to_string(number) + "_";
   for (size_t i = first; i < plan.motions.size(); ++i) {
@@ -163,6 +178,7 @@ bool SuturePlanner::appendThrows(Plan& plan, HybridState at, const std::vector<T
     const size_t first = plan.motions.size();
     appendRegrasp(plan, planner_.primitives(), t.regrasp);
     appendThrowMotions(plan, throws[j], &t);
+    if (thread_ && j > 0) appendTightenFor(plan);
     numberThrow(plan, first, static_cast<int>(j) + 1);
     at = throws[j].pulled();
   }

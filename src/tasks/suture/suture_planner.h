@@ -15,6 +15,7 @@
 #include "planning/regrasp_planner.h"
 #include "tasks/suture/suture_goal.h"
 #include "tasks/suture/throw_choice.h"
+#include "thread/suture_thread.h"
 
 namespace nr {
 
@@ -64,6 +65,9 @@ struct ThrowPlan {
 class SuturePlanner {
  public:
   explicit SuturePlanner(RegraspPlanner& planner) : planner_(planner) {}
+  // With the thread: after each throw's pull that leaves a loop (every throw but the first), a
+  // tighten that draws the needle away as far as the thread asks (tasks/suture/thread_draw.h).
+  void tightenWith(const std::optional<ThreadSettings>& thread) { thread_ = thread; }
   // The suture's plan from `start` through the throws `record->choices`, every throw after the
   // one before, what each cost in `record->throws`: the regrasps share the time limit, throw
   // k's (from 0) seeded with `seed` for k = 0 and derivedSeed(seed, k) after. None when a
@@ -95,7 +99,12 @@ class SuturePlanner {
   static void numberThrow(Plan& plan, size_t first, int number);
 
  private:
+  // The tighten after the plan's last pull, when the thread asks for one and its holder can
+  // make it in the world (shortened until it can, down to kMinDrawM; none below).
+  void appendTightenFor(Plan& plan) const;
+  static constexpr double kMinDrawM = 0.002;
   RegraspPlanner& planner_;
+  std::optional<ThreadSettings> thread_;
 };
 
 }  // namespace nr

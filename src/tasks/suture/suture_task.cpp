@@ -120,7 +120,7 @@ std::vector<ThrowReport> throwsChosen(const SuturePlanning& s) {
 }  // namespace
 
 SutureRun::SutureRun(const TaskContext& c, const Problem& p)
-    : resolution_(c.resolution), chosen_(true) {
+    : resolution_(c.resolution), chosen_(true), thread_(c.thread) {
   start_ = resolveState(c.world, c.query, p.start, p.file, "start");
   const SutureGoal& g = p.goalAs<SutureGoal>();
   throws_ = g.throws;
@@ -172,7 +172,9 @@ int SutureRun::handoffsNeeded(const GraspSet& grasps, const Plan* given) const {
 
 TaskPlanning SutureRun::plan(RegraspPlanner& planner, const PlanRequest& q) {
   TaskPlanning out;
-  out.plan = SuturePlanner(planner).plan(start_, q.time_limit_s, q.seed, q.scene, &record_, q.stop);
+  SuturePlanner suture(planner);
+  suture.tightenWith(thread_);
+  out.plan = suture.plan(start_, q.time_limit_s, q.seed, q.scene, &record_, q.stop);
   if (q.stop && q.stop->load()) throw Interrupted();
   out.planning = record_.regrasps();
   if (out.plan) handoffs_needed_ = out.plan->handoffs_needed;

@@ -71,7 +71,8 @@ class SutureRun : public DriveRun {
   MotionResolution resolution_;
   SuturePlanning record_;
   bool chosen_ = false;
-  int handoffs_needed_ = 0;  // the planned plan's
+  std::optional<ThreadSettings> thread_;  // executed with the thread: its plan tightens it
+  int handoffs_needed_ = 0;               // the planned plan's
   std::optional<Plan> given_;
 };
 

@@ -1,0 +1,46 @@
+#include "tasks/suture/thread_draw.h"
+
+#include <cmath>
+
+namespace nr {
+
+namespace {
+
+Pose needleOf(const World& world, const TrajectorySample& s) {
+  if (s.needle) return *s.needle;
+  const int arm = s.holder();
+  return world.needleFromJoints(arm, s.joints(arm), s.graspOf(arm));
+}
+
+Eigen::Vector3d tailOf(const Pose& needle) { return needle * Eigen::Vector3d(kNeedleRadius, 0, 0); }
+Eigen::Vector3d tipOf(const Pose& needle) { return needle * Eigen::Vector3d(-kNeedleRadius, 0, 0); }
+
+}  // namespace
+
+ThreadDraw TightenPlanner::draw(const World& world, const Plan& plan, const ThreadSettings& s) {
+  ThreadDraw out;
+  const std::optional<TissuePad>& pad = world.scene->tissuePad();
+  if (!pad || plan.motions.empty()) return out;
+  const Pose start = needleOf(world, plan.motions.front().trajectory.front());
+  SutureThread thread(s, *pad, tailOf(start));
+  double t = plan.motions.front().trajectory.front().t;
+  for (const Motion& m : plan.motions)
+    for (const TrajectorySample& x : m.trajectory) {
+      const Pose needle = needleOf(world, x);
+      thread.tipAt(tipOf(needle));
+      thread.step(std::max(x.t - t, 1e-4), tailOf(needle));
+      t = x.t;
+    }
+  const Pose end = needleOf(world, plan.motions.back().trajectory.back());
+  out.loop_ratio = thread.loopRatio();
+  while (!(out.loop_ratio <= kSnugAim) && thread.tension() < kTensionAimN &&
+         out.draw_m < kMaxDrawM && !std::isnan(out.loop_ratio)) {
+    out.draw_m += kDrawStepM;
+    const Eigen::Vector3d up = out.draw_m * pad->normal;
+    thread.step(0.01, tailOf(end) + up);
+    out.loop_ratio = thread.loopRatio();
+  }
+  return out;
+}
+
+}  // namespace nr
