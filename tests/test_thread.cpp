@@ -13,6 +13,7 @@
 #include "scene_fixture.h"
 #include "tasks/goals.h"
 #include "tasks/suture/suture_task.h"
+#include "tasks/suture/thread_draw.h"
 #include "tasks/task_bench.h"
 #include "thread/suture_thread.h"
 
@@ -92,7 +93,7 @@ TEST(SutureThreadTest, PassesThroughTheHolesTheTipMadeAndNowhereElse) {
   // Within a tenth of the 1 mm a run is judged by: the ring holds the crossing to the hole.
   EXPECT_LT((x[0].point - Eigen::Vector3d(-0.005, 0, 0)).norm(), 1e-4);
   EXPECT_LT((x[1].point - Eigen::Vector3d(0.005, 0, 0)).norm(), 1e-4);
-  EXPECT_LT(std::abs(thread.stretch()), 0.01);
+  EXPECT_EQ(thread.stretch(), 0);  // 50 mm of thread is slack for one throw
   for (const Eigen::Vector3d& p : thread.points()) EXPECT_GT(p.z(), -0.002);
 }
 
@@ -116,6 +117,19 @@ TEST(SutureThreadTest, ANeedleDrawnBackOutOfItsEntryLeavesNoPassage) {
   EXPECT_EQ(thread.passages(), 0u);
   EXPECT_TRUE(thread.crossings().empty());
   EXPECT_NEAR(thread.accounted(), ThreadSettings{}.length_m, 1e-9);
+}
+
+// A thread longer than the pad is wide hangs over its edge below the top's plane: that is no
+// crossing of the pad, and a needle that never went in has none.
+TEST(SutureThreadTest, AThreadHangingOverThePadsEdgeCrossesNothing) {
+  ThreadSettings s;
+  s.length_m = 0.3;
+  SutureThread thread(s, flatPad(), Eigen::Vector3d(0.02, 0, 0.05));
+  for (int i = 0; i < 4000; ++i) thread.step(kStep, Eigen::Vector3d(0.02, 0, 0.05));
+  double lowest = 0;
+  for (const Eigen::Vector3d& p : thread.points()) lowest = std::min(lowest, p.z());
+  EXPECT_LT(lowest, -0.01);  // the premise: it does hang below the plane, off the pad
+  EXPECT_TRUE(thread.crossings().empty());
 }
 
 // A running suture's throws: bites of 10 mm across y, 5 mm apart in x; between throws the needle
@@ -267,7 +281,7 @@ TEST_F(ThreadRunTest, AThreadStretchedByThePullsFails) {
 }
 
 // Seed 1's wound 18 (regrasp-bench --suture --throws 4 --seed 1): the regrasps after throw 1
-// carry the needle far from the pad, so throws 2 and 3 leave loops the pulls alone do not draw
+// carry the needle far from the pad, so throws 2 to 4 leave loops the pulls alone do not draw
 // snug, and the plan tightens them.
 class TightenTest : public ThreadRunTest {
  protected:
@@ -297,8 +311,20 @@ TEST_F(TightenTest, AThrowWhoseLoopThePullLeavesLooseIsTightenedInThePlan) {
     EXPECT_LT(translationDistance(r.plan->waypoints[size_t(m.to)].needle,
                                   r.plan->waypoints[size_t(m.from)].needle),
               1e-9);
+    // It draws the needle away: its key frame is at the furthest sample.
+    ASSERT_EQ(m.events.size(), 1u);
+    EXPECT_EQ(m.events[0].second, "throw" + std::to_string(m.throw_number) + "_tightened");
+    const Pose start =
+        ctx().needleFromJoints(m.held.arm, m.trajectory.front().joints(m.held.arm), m.held.grasp);
+    double furthest = 0;
+    for (const TrajectorySample& x : m.trajectory)
+      furthest = std::max(
+          furthest,
+          translationDistance(
+              ctx().needleFromJoints(m.held.arm, x.joints(m.held.arm), m.held.grasp), start));
+    EXPECT_GE(furthest, TightenPlanner::kDrawStepM - 1e-9);
   }
-  EXPECT_EQ(tightened, (std::vector<int>{2, 3}));
+  EXPECT_EQ(tightened, (std::vector<int>{2, 3, 4}));
   // Throw 3's loop is drawn snug. Throw 2's is not: its needle came back from 90 mm away with
   // more slack than a draw within the instruments' reach takes up, and the check says so.
   EXPECT_LE(r.thread->throws[2].snug_ratio, 1.2);
@@ -318,7 +344,6 @@ TEST_F(TightenTest, WithoutTheThreadNoTightenIsPlanned) {
   const PipelineRun r = pipeline.run(wound18(ctx()), "scenes/suture_pad.xml");
   ASSERT_TRUE(r.plan);
   for (const Motion& m : r.plan->motions) EXPECT_NE(m.type, Motion::Type::kTighten);
-  EXPECT_FALSE(r.thread);
 }
 
 // Regrasp problems have no pad: no thread, whatever the setting.

@@ -252,13 +252,13 @@ def test_the_running_suture_runs_with_its_thread_and_a_bad_length_is_refused():
     """thread=True: the report's "thread" measures every hole's crossing; a length outside
     [0.02, 1] m is an InputError naming thread_length."""
     prob = nr.Problem.load(source("scenes", "problems", "running_suture_example.json"))
-    rep = nr.run(prob, thread=True)
-    assert rep.verified, rep.failures
-    thread = rep.to_dict()["thread"]
-    assert thread["length_m"] == 0.10
+    thread = nr.run(prob, thread=True).to_dict()["thread"]  # VerificationFailed if not verified
     assert [t["throw"] for t in thread["throws"]] == [1, 2, 3, 4]
     assert all(0 < t["entry_crossing_mm"] <= 1 and 0 < t["exit_crossing_mm"] <= 1
                for t in thread["throws"])
+    assert thread["throws"][0]["snug_ratio"] is None  # no loop before the first throw
+    assert all(1 <= t["snug_ratio"] <= 1.2 for t in thread["throws"][1:])
+    assert thread["max_stretch"] <= 0.02
     assert "thread" not in nr.execute(prob, nr.plan(prob)).to_dict()
     with pytest.raises(nr.InputError, match="thread_length"):
         nr.run(prob, thread=True, thread_length=5.0)

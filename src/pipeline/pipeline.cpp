@@ -217,38 +217,36 @@ void Pipeline::checkAndExecute(PipelineRun& r, const PipelineHooks& hooks,
   if (!executor_) executor_ = std::make_unique<Executor>(world_.scene);
   // The step hook watches as a monitor does, and judges nothing.
   struct StepWatcher : Monitor {
-    const std::function<void(const mjData*, const TrajectorySample&)>& hook;
-    std::function<void()> before;  // the thread shown to the hook
-    explicit StepWatcher(const std::function<void(const mjData*, const TrajectorySample&)>& h)
-        : hook(h) {}
-    void step(const StepView& v) override {
-      if (before) before();
-      hook(v.d, v.planned);
-    }
+    std::function<void(const mjData*, const TrajectorySample&)> hook;
+    void step(const StepView& v) override { hook(v.d, v.planned); }
     void judge(Verdict&) const override {}
-  } watcher(hooks.steps);
+  } watcher, show_thread;
   ExecutionOptions o;
   o.frames = hooks.frames;
   o.faults = hooks.faults;
   o.stop = stop;
   o.tolerances = r.task->tolerances(noise_.on);
   o.monitors = r.task->monitors(plan, o.tolerances);
-  // The thread steps before the watchers, so that a frame or a video shows it where it is.
   std::optional<ThreadMonitor> thread;
   if (thread_ && world_.scene->tissuePad()) {
     thread.emplace(plan, *thread_);
     o.monitors.push_back(&*thread);
+    // Shown after every step of the thread, before the watchers, the video and the frames draw.
     const std::function<void()> show = [&] {
-      if (hooks.thread && thread->thread()) hooks.thread(thread->thread()->points());
+      if (thread->thread()) hooks.thread(thread->thread()->points());
     };
-    if (hooks.frames)
-      o.frames = [&hooks, show](const std::string& label, const mjData* d) {
-        show();
-        hooks.frames(label, d);
-      };
-    if (hooks.steps) watcher.before = show;
+    if (hooks.thread) {
+      show_thread.hook = [show](const mjData*, const TrajectorySample&) { show(); };
+      o.monitors.push_back(&show_thread);
+      if (hooks.frames)
+        o.frames = [&hooks, show](const std::string& label, const mjData* d) {
+          show();
+          hooks.frames(label, d);
+        };
+    }
   }
   o.monitors.insert(o.monitors.end(), hooks.watchers.begin(), hooks.watchers.end());
+  watcher.hook = hooks.steps;
   if (hooks.steps) o.monitors.push_back(&watcher);
   if (!noise_.on)
     r.verdict = executeAndVerify(*executor_, plan, end, world_.grasps, o);

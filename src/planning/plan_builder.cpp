@@ -207,7 +207,7 @@ void appendRegrip(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& dri
 MotionFailure tightenSamples(const MotionPrimitives& mp, const Pose& at, const HeldBy& held,
                              double draw_m, std::vector<WorldSample>* samples) {
   const std::optional<TissuePad>& pad = mp.world().scene->tissuePad();
-  if (!pad) return MotionFailure::kIllegalHandoff;
+  if (!pad) return MotionFailure::kUnreachable;  // no pad to draw away from
   Pose away = at;
   away.translation() += draw_m * pad->normal;
   std::vector<WorldSample> back;
@@ -228,8 +228,12 @@ void appendTighten(Plan& plan, const HeldBy& held, const std::vector<WorldSample
   m.to = m.from + 1;
   plan.waypoints.push_back(HybridState{samples.back().needle, held});
   m.trajectory = timeSamples(samples, endTime(plan), limits);
-  // The furthest sample: the draw's end, half way through.
-  m.events.emplace_back(m.trajectory[m.trajectory.size() / 2].t, "tightened");
+  size_t far = 0;  // the draw's end: the sample furthest from where it starts
+  for (size_t i = 1; i < samples.size(); ++i)
+    if ((samples[i].needle.translation() - samples[0].needle.translation()).norm() >
+        (samples[far].needle.translation() - samples[0].needle.translation()).norm())
+      far = i;
+  m.events.emplace_back(m.trajectory[far].t, "tightened");
   plan.motions.push_back(std::move(m));
 }
 

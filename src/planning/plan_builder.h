@@ -60,7 +60,6 @@ void appendRegrip(Plan& plan, const MotionPrimitives& mp, const NeedleDrive& dri
                   const Pose& needle, const HeldBy& from, const HeldBy& to,
                   const std::vector<Joints>& route = {}, const VelocityLimits& limits = {});
 
-// When the plan's last motion ends (0 for none).
 // A tighten (docs/INTERFACES.md, "The suture thread"): `held`, holding the needle at `at`, draws
 // it `draw_m` straight away from the pad along its normal and brings it back, the thread left
 // snug by the tissue's grip. Its samples, or the failure of the holder's IK on the way.
@@ -70,6 +69,7 @@ MotionFailure tightenSamples(const MotionPrimitives& mp, const Pose& at, const H
 void appendTighten(Plan& plan, const HeldBy& held, const std::vector<WorldSample>& samples,
                    const VelocityLimits& limits = {});
 
+// When the plan's last motion ends (0 for none).
 double endTime(const Plan& plan);
 
 // Adds time stamps to world samples, starting at t0; returns the samples as trajectory samples.

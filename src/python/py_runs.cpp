@@ -90,6 +90,10 @@ std::shared_ptr<RunReport> recorded(const Scene& scene, const Recording& rec, co
   });
   PipelineHooks hooks;
   hooks.watchers.push_back(&trace);
+  hooks.thread = [&](const std::vector<Eigen::Vector3d>& points) {
+    for (OffscreenRenderer* r : {framer.get(), sampler.get()})
+      if (r) r->setThread(points);
+  };
   if (framer) {
     hooks.planned = [&](const Plan& plan) { framer->setMarks(tissueHoles(plan)); };
     hooks.frames = [&](const std::string& label, const mjData* d) {

@@ -69,7 +69,8 @@ SutureThread::SutureThread(const ThreadSettings& s, const TissuePad& pad,
 void SutureThread::layOut(const Eigen::Vector3d& tail) {
   const Eigen::Vector3d& n = pad_.normal;
   const Eigen::Vector3d foot = tail - (pad_.height(tail) - s_.radius_m) * n;
-  Eigen::Vector3d away = foot - pad_.top;
+  // Towards and past the pad's centre: the most pad there is to lie on.
+  Eigen::Vector3d away = pad_.top - foot;
   away -= away.dot(n) * n;
   away = away.norm() > 1e-9 ? away.normalized() : pad_.axes.col(0);
   const double rest = std::max(0.0, s_.length_m - (tail - foot).norm());
@@ -231,7 +232,8 @@ void SutureThread::relax(Part& p, double h) const {
 double SutureThread::loopRatio() const {
   if (passages_.size() < 2) return std::numeric_limits<double>::quiet_NaN();
   const Part& loop = parts_[1];
-  return loop.length / (loop.b - loop.a).norm();
+  const double straight = (loop.b - loop.a).norm();
+  return straight > 1e-9 ? loop.length / straight : std::numeric_limits<double>::quiet_NaN();
 }
 
 double SutureThread::accounted() const {
@@ -275,9 +277,12 @@ std::vector<ThreadCrossing> SutureThread::crossings() const {
   for (size_t k = x.size() - 1; k > 0; --k) {
     const Eigen::Vector3d &a = x[k], &b = x[k - 1];
     const double ha = pad_.height(a), hb = pad_.height(b);
-    if ((ha < 0) != (hb < 0)) {
+    const Eigen::Vector3d at = crossingOf(a, b, ha, hb);
+    // Over the pad's edge the thread only hangs below its plane: no crossing of the pad.
+    auto over = [&](const Eigen::Vector3d& p, double h) { return pad_.onTop(p - h * pad_.normal); };
+    if ((ha < 0) != (hb < 0) && over(a, ha) && over(b, hb)) {
       ThreadCrossing c;
-      c.point = crossingOf(a, b, ha, hb);
+      c.point = at;
       c.entry = ha >= 0;
       c.arc = arc + (c.point - a).norm();
       out.push_back(c);

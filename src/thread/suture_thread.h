@@ -22,7 +22,7 @@ namespace nr {
 
 struct ThreadSettings {
   double length_m = 0.10;  // from the far end to the needle's tail
-  int segments = 50;       // of the whole thread: its parts' points are this far apart
+  int segments = 50;       // of the whole thread: its parts' points lie length_m / segments apart
   // Axial stiffness (N): a 3-0 monofilament, E about 2 GPa over a 0.2 mm diameter.
   double axial_stiffness_n = 60;
   double radius_m = 0.0001;
@@ -47,8 +47,8 @@ struct ThreadCrossing {
 
 class SutureThread {
  public:
-  // The thread laid from the needle's tail straight down to the pad and along it away from the
-  // pad's centre.
+  // The thread laid from the needle's tail straight down to the pad and along it towards and
+  // past the pad's centre.
   SutureThread(const ThreadSettings& s, const TissuePad& pad, const Eigen::Vector3d& tail);
   // What the knot leaves of the thread outside the first entry: it goes no further in.
   static constexpr double kKnotTailM = 0.002;

@@ -57,12 +57,34 @@ void ThreadMonitor::step(const StepView& v) {
   thread_->tipAt(tipOf(needle));
   thread_->step(v.m->opt.timestep, tailOf(needle));
   const double s = thread_->stretch(), t = thread_->tension();
+  if (!std::isfinite(s) && std::isnan(nonfinite_t_)) nonfinite_t_ = v.d->time;
   if (s > max_stretch_) max_stretch_ = s, max_stretch_t_ = v.d->time;
   if (t > peak_tension_) peak_tension_ = t, peak_tension_t_ = v.d->time;
 }
 
 void ThreadMonitor::finish(const StepView&) {
   if (thread_) crossings_ = thread_->crossings();
+}
+
+std::vector<int> ThreadMonitor::matched(const std::vector<const TissueStretch*>& p) const {
+  // In order from the far end, each planned hole (entry, exit, throw by throw) takes the nearest
+  // crossing of its kind after the one the hole before took: a crossing missing or extra does
+  // not shift the holes after it.
+  std::vector<int> out;
+  size_t next = 0;
+  for (const TissueStretch* w : p)
+    for (const bool entry : {true, false}) {
+      const Eigen::Vector3d& hole = entry ? w->drive->stitch().entry : w->drive->stitch().exit;
+      int best = -1;
+      for (size_t j = next; j < crossings_.size(); ++j)
+        if (crossings_[j].entry == entry &&
+            (best < 0 ||
+             (crossings_[j].point - hole).norm() < (crossings_[size_t(best)].point - hole).norm()))
+          best = static_cast<int>(j);
+      out.push_back(best);
+      if (best >= 0) next = size_t(best) + 1;
+    }
+  return out;
 }
 
 ThreadReport ThreadMonitor::report() const {
@@ -72,18 +94,18 @@ ThreadReport ThreadMonitor::report() const {
   r.max_stretch = max_stretch_;
   r.peak_tension_n = peak_tension_;
   const std::vector<const TissueStretch*> p = pulled();
+  const std::vector<int> at = matched(p);
   for (size_t i = 0; i < p.size(); ++i) {
     ThreadThrow t;
     t.number = p[i]->throw_number;
     const StitchSpec& s = p[i]->drive->stitch();
-    const size_t in = 2 * i, out = in + 1;
-    if (in < crossings_.size() && crossings_[in].entry)
-      t.entry_crossing_mm = (crossings_[in].point - s.entry).norm() * 1000;
-    if (out < crossings_.size() && !crossings_[out].entry)
-      t.exit_crossing_mm = (crossings_[out].point - s.exit).norm() * 1000;
+    const int in = at[2 * i], out = at[2 * i + 1];
+    if (in >= 0) t.entry_crossing_mm = (crossings_[size_t(in)].point - s.entry).norm() * 1000;
+    if (out >= 0) t.exit_crossing_mm = (crossings_[size_t(out)].point - s.exit).norm() * 1000;
     // The loop into this entry from the previous throw's exit (the first throw has none).
-    if (i > 0 && in < crossings_.size())
-      t.snug_ratio = (crossings_[in].arc - crossings_[in - 1].arc) /
+    const int before = i > 0 ? at[2 * i - 1] : -1;
+    if (before >= 0 && in > before)
+      t.snug_ratio = (crossings_[size_t(in)].arc - crossings_[size_t(before)].arc) /
                      (s.entry - p[i - 1]->drive->stitch().exit).norm();
     r.throws.push_back(t);
   }
@@ -118,6 +140,9 @@ void ThreadMonitor::judge(Verdict& v) const {
                            " times the straight distance (snug: at most " +
                            significant(kSnugRatio) + ")");
   }
+  if (!std::isnan(nonfinite_t_))
+    v.failures.push_back("the thread's state is not finite from t = " +
+                         significant(nonfinite_t_, 4) + " s (the needle's pose was)");
   if (max_stretch_ > kMaxStretch)
     v.failures.push_back("the thread stretches " + significant(100 * max_stretch_) +
                          "% at t = " + significant(max_stretch_t_, 4) + " s (limit " +

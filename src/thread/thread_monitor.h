@@ -56,11 +56,14 @@ class ThreadMonitor : public Monitor {
  private:
   // The pulled throws' holes, in order.
   std::vector<const TissueStretch*> pulled() const;
+  // For each pulled throw's entry and exit in turn, the crossing it is matched to (-1: none).
+  std::vector<int> matched(const std::vector<const TissueStretch*>& p) const;
   ThreadSettings settings_;
   TissueStretches stretches_;
   std::unique_ptr<SutureThread> thread_;
   double max_stretch_ = 0, max_stretch_t_ = 0, peak_tension_ = 0, peak_tension_t_ = 0;
-  std::vector<ThreadCrossing> crossings_;  // at the end
+  double nonfinite_t_ = std::numeric_limits<double>::quiet_NaN();  // when it first was
+  std::vector<ThreadCrossing> crossings_;                          // at the end
 };
 
 }  // namespace nr

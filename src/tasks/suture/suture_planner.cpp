@@ -145,7 +145,8 @@ void SuturePlanner::appendTightenFor(Plan& plan) const {
   const HybridState at = plan.waypoints.back();
   SceneQuery query(world.scene);
   std::vector<WorldSample> samples;
-  for (double draw = want.draw_m; draw >= kMinDrawM; draw /= 2)
+  // What the thread asks first, then half as much, down to kMinDrawM.
+  for (double draw = want.draw_m; draw > 0; draw = draw / 2 >= kMinDrawM ? draw / 2 : 0)
     if (tightenSamples(mp, at.needle, at.held, draw, &samples) == MotionFailure::kNone &&
         checkMotion(world, query, samples).ok)
       return appendTighten(plan, at.held, samples);

@@ -100,7 +100,7 @@ class SuturePlanner {
 
  private:
   // The tighten after the plan's last pull, when the thread asks for one and its holder can
-  // make it in the world (shortened until it can, down to kMinDrawM; none below).
+  // make it in the world (halved until it can, down to kMinDrawM; none below).
   void appendTightenFor(Plan& plan) const;
   static constexpr double kMinDrawM = 0.002;
   RegraspPlanner& planner_;

@@ -19,10 +19,10 @@ struct ThreadDraw {
 class TightenPlanner {
  public:
   static constexpr double kSnugAim = 1.1;       // below the check's 1.2
-  static constexpr double kTensionAimN = 1;     // the stop: a thread drawn tight
+  static constexpr double kTensionAimN = 1;     // a thread drawn tight: stop, whatever the loop
   static constexpr double kMaxDrawM = 0.04;     // what the instruments can reach above the pad
   static constexpr double kDrawStepM = 0.0005;  // the draw's resolution
-  // The draw after the plan's last motion, `held` holding the needle there.
+  // The draw after the plan's last motion, by whoever holds the needle there.
   static ThreadDraw draw(const World& world, const Plan& plan, const ThreadSettings& s);
 };
 
