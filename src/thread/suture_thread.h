@@ -16,6 +16,7 @@
 #include <optional>
 #include <vector>
 
+#include "grasps/grasp_set.h"
 #include "scene/scene_model.h"
 
 namespace nr {
@@ -57,6 +58,17 @@ class SutureThread {
   void tipAt(const Eigen::Vector3d& tip);
   // Advances the thread by `h` seconds with the needle's tail at `tail`.
   void step(double h, const Eigen::Vector3d& tail);
+  // Both of the above for the needle at pose `needle`: its tip and its tail (the swage).
+  void follow(double h, const Pose& needle) {
+    tipAt(tipOf(needle));
+    step(h, tailOf(needle));
+  }
+  static Eigen::Vector3d tipOf(const Pose& needle) {
+    return needle * Eigen::Vector3d(-kNeedleRadius, 0, 0);
+  }
+  static Eigen::Vector3d tailOf(const Pose& needle) {
+    return needle * Eigen::Vector3d(kNeedleRadius, 0, 0);
+  }
 
   // The thread's points from the needle's tail to the far end.
   std::vector<Eigen::Vector3d> points() const;

@@ -9,13 +9,6 @@
 
 namespace nr {
 
-namespace {
-
-Eigen::Vector3d tailOf(const Pose& needle) { return needle * Eigen::Vector3d(kNeedleRadius, 0, 0); }
-Eigen::Vector3d tipOf(const Pose& needle) { return needle * Eigen::Vector3d(-kNeedleRadius, 0, 0); }
-
-}  // namespace
-
 Record ThreadReport::record() const {
   ValueList list;
   for (const ThreadThrow& t : throws)
@@ -47,15 +40,14 @@ void ThreadMonitor::start(const StepView& v) {
   const std::optional<TissuePad>& pad = v.scene.tissuePad();
   if (!pad) return;
   const Pose needle = bodyPose(v.d, v.scene.needleBody());
-  thread_ = std::make_unique<SutureThread>(settings_, *pad, tailOf(needle));
-  thread_->tipAt(tipOf(needle));
+  thread_ = std::make_unique<SutureThread>(settings_, *pad, SutureThread::tailOf(needle));
+  thread_->tipAt(SutureThread::tipOf(needle));
 }
 
 void ThreadMonitor::step(const StepView& v) {
   if (!thread_) return;
   const Pose needle = bodyPose(v.d, v.scene.needleBody());
-  thread_->tipAt(tipOf(needle));
-  thread_->step(v.m->opt.timestep, tailOf(needle));
+  thread_->follow(v.m->opt.timestep, needle);
   const double s = thread_->stretch(), t = thread_->tension();
   if (!std::isfinite(s) && std::isnan(nonfinite_t_)) nonfinite_t_ = v.d->time;
   if (s > max_stretch_) max_stretch_ = s, max_stretch_t_ = v.d->time;
@@ -120,21 +112,18 @@ void ThreadMonitor::judge(Verdict& v) const {
     v.failures.push_back("the thread crosses the pad's top " + std::to_string(crossings_.size()) +
                          " times at the end, not the " + std::to_string(want) +
                          " of its throws' entries and exits");
+  const double tol_mm = kCrossingToleranceM * 1000;
   for (const ThreadThrow& t : r.throws) {
     const std::string who = "throw " + std::to_string(t.number) + ": the thread ";
-    const double tol_mm = kCrossingToleranceM * 1000;
-    if (!(t.entry_crossing_mm <= tol_mm))
-      v.failures.push_back(who + "does not go in at the entry hole (" +
-                           (std::isnan(t.entry_crossing_mm)
-                                ? std::string("no crossing there")
-                                : "it crosses " + significant(t.entry_crossing_mm) + " mm off") +
+    auto hole = [&](double off_mm, const std::string& misses) {
+      if (off_mm <= tol_mm) return;
+      v.failures.push_back(who + misses + " (" +
+                           (std::isnan(off_mm) ? std::string("no crossing there")
+                                               : "it crosses " + significant(off_mm) + " mm off") +
                            ", limit " + significant(tol_mm) + " mm)");
-    if (!(t.exit_crossing_mm <= tol_mm))
-      v.failures.push_back(who + "does not come out at the exit hole (" +
-                           (std::isnan(t.exit_crossing_mm)
-                                ? std::string("no crossing there")
-                                : "it crosses " + significant(t.exit_crossing_mm) + " mm off") +
-                           ", limit " + significant(tol_mm) + " mm)");
+    };
+    hole(t.entry_crossing_mm, "does not go in at the entry hole");
+    hole(t.exit_crossing_mm, "does not come out at the exit hole");
     if (t.number != r.throws.front().number && !(t.snug_ratio <= kSnugRatio))
       v.failures.push_back(who + "loop into the entry is loose: " + significant(t.snug_ratio) +
                            " times the straight distance (snug: at most " +

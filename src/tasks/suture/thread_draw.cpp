@@ -12,9 +12,6 @@ Pose needleOf(const World& world, const TrajectorySample& s) {
   return world.needleFromJoints(arm, s.joints(arm), s.graspOf(arm));
 }
 
-Eigen::Vector3d tailOf(const Pose& needle) { return needle * Eigen::Vector3d(kNeedleRadius, 0, 0); }
-Eigen::Vector3d tipOf(const Pose& needle) { return needle * Eigen::Vector3d(-kNeedleRadius, 0, 0); }
-
 }  // namespace
 
 ThreadDraw TightenPlanner::draw(const World& world, const Plan& plan, const ThreadSettings& s) {
@@ -22,13 +19,12 @@ ThreadDraw TightenPlanner::draw(const World& world, const Plan& plan, const Thre
   const std::optional<TissuePad>& pad = world.scene->tissuePad();
   if (!pad || plan.motions.empty()) return out;
   const Pose start = needleOf(world, plan.motions.front().trajectory.front());
-  SutureThread thread(s, *pad, tailOf(start));
+  SutureThread thread(s, *pad, SutureThread::tailOf(start));
   double t = plan.motions.front().trajectory.front().t;
   for (const Motion& m : plan.motions)
     for (const TrajectorySample& x : m.trajectory) {
       const Pose needle = needleOf(world, x);
-      thread.tipAt(tipOf(needle));
-      thread.step(std::max(x.t - t, 1e-4), tailOf(needle));
+      thread.follow(std::max(x.t - t, 1e-4), needle);
       t = x.t;
     }
   const Pose end = needleOf(world, plan.motions.back().trajectory.back());
@@ -37,7 +33,7 @@ ThreadDraw TightenPlanner::draw(const World& world, const Plan& plan, const Thre
          out.draw_m < kMaxDrawM && !std::isnan(out.loop_ratio)) {
     out.draw_m += kDrawStepM;
     const Eigen::Vector3d up = out.draw_m * pad->normal;
-    thread.step(0.01, tailOf(end) + up);
+    thread.step(0.01, SutureThread::tailOf(end) + up);
     out.loop_ratio = thread.loopRatio();
   }
   return out;
