@@ -431,6 +431,51 @@ TEST_F(PlanningTest, PaperExampleIsSolvedAndTheSameSeedGivesTheSamePlan) {
   EXPECT_EQ(a.tree_nodes, b.tree_nodes);
 }
 
+// A tether bounds every state of the path, and every sample between them to within the margin a
+// transfer bulges by (the suture's kTetherMarginM, 2 mm). The first of the seed-1 benchmark's
+// 3-handoff problems whose path, untethered, takes the needle's tail further from the midpoint
+// of its ends than the tether lets it go: tethered, it does not, and the next solve, untethered
+// again, is the first one.
+TEST_F(PlanningTest, ATetheredSolveKeepsTheNeedleWithinReach) {
+  const auto tail = [](const Pose& n) { return n * Eigen::Vector3d(kNeedleRadius, 0, 0); };
+  RegraspPlanner planner(ctx(), withoutTimeBudgets());
+  for (int trial = 0; trial < 10; ++trial) {
+    ProblemGenerator gen(ctx(), ProblemGenerator::trialSeed(1, 3, trial));
+    const Problem p = drawRegrasp(gen, 3);
+    const HybridState s = state(p.start), g = state(regraspGoalOf(p));
+    const Eigen::Vector3d anchor = 0.5 * (tail(s.needle) + tail(g.needle));
+    const double reach = (tail(g.needle) - anchor).norm() + 0.005;
+    const auto furthest = [&](const PlanningResult& r) {
+      double d = 0;
+      for (const HybridState& x : r.path) d = std::max(d, (tail(x.needle) - anchor).norm());
+      return d;
+    };
+    const PlanningResult free = planner.solve(s, g, 30.0, p.seed);
+    ASSERT_TRUE(free.solved);
+    if (furthest(free) <= reach) continue;
+    planner.setTether(NeedleTether{anchor, reach});
+    const PlanningResult held = planner.solve(s, g, 30.0, p.seed);
+    ASSERT_TRUE(held.solved) << "trial " << trial;
+    EXPECT_LE(furthest(held), reach);
+    const Plan plan = buildPlan(planner.primitives(), held, "s");
+    EXPECT_TRUE(checkPlan(ctx(), query(), plan).ok);
+    for (const Motion& m : plan.motions)
+      for (const TrajectorySample& x : m.trajectory) {
+        const int arm = x.holder();
+        const Pose n = ctx().needleFromJoints(arm, x.joints(arm), x.graspOf(arm));
+        EXPECT_LE((tail(n) - anchor).norm(), reach + 0.002) << "t = " << x.t;
+      }
+    planner.setTether(std::nullopt);
+    const PlanningResult again = planner.solve(s, g, 30.0, p.seed);
+    ASSERT_EQ(again.path.size(), free.path.size());
+    EXPECT_EQ(again.tree_nodes, free.tree_nodes);
+    std::printf("[ note ] trial %d: untethered %.1f mm, tethered %.1f mm, reach %.1f mm\n", trial,
+                furthest(free) * 1e3, furthest(held) * 1e3, reach * 1e3);
+    return;
+  }
+  FAIL() << "no problem's untethered path leaves its tether";
+}
+
 // A planner keeps its threads' spaces, checkers and validators from one solve to the next, so
 // nothing a solve found may reach the next: its hold and motion answers (which would spare the
 // next solve of the same problem its queries), its counts, its routes. The same problem solved

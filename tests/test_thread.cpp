@@ -185,6 +185,32 @@ TEST(SutureThreadTest, ALoopLeftLooseIsTakenUpByADrawAfterThePull) {
   EXPECT_NEAR(thread.accounted(), ThreadSettings{}.length_m, 1e-9);
 }
 
+// After a throw, the tail goes as far from the exit as the thread's reach before the thread
+// stretches (the free end drawn through to its knot), and no further.
+TEST(SutureThreadTest, TheTailGoesAsFarAsItsReachBeforeTheThreadStretches) {
+  const Circle c = bite();
+  const double entry = -std::asin(0.005 / kNeedleRadius);
+  SutureThread thread(ThreadSettings{}, flatPad(), c.at(entry - 0.3 - kPi));
+  EXPECT_FALSE(thread.reach()) << "no hole passed yet";
+  turnAndLift(thread, c, entry - 0.3, kPi - entry + 0.15, 0.003);
+  ASSERT_EQ(thread.passages(), 1u);
+  const std::optional<ThreadReach> r = thread.reach();
+  ASSERT_TRUE(r);
+  EXPECT_LT((r->from - thread.channels()[0].exit()).norm(), 1e-12);
+  // All but the channel and the knot's tail, to within the thread's radius it lies above the pad.
+  EXPECT_NEAR(r->length_m,
+              ThreadSettings{}.length_m - thread.channels()[0].length() - SutureThread::kKnotTailM,
+              1e-3);
+  Eigen::Vector3d tip = c.at(kPi - entry + 0.15) + Eigen::Vector3d(0, 0, 0.003);
+  Eigen::Vector3d tail = c.at(-entry + 0.15) + Eigen::Vector3d(0, 0, 0.003);
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  carry(thread, tip, tail, tip + (r->length_m - 0.001) * up, r->from + (r->length_m - 0.001) * up);
+  EXPECT_EQ(thread.stretch(), 0.0);
+  carry(thread, tip, tail, tip + 0.004 * up, tail + 0.004 * up);
+  EXPECT_GT(thread.stretch(), 0.02);
+  EXPECT_NEAR(thread.accounted(), ThreadSettings{}.length_m, 1e-9);
+}
+
 class ThreadRunTest : public SceneFixtureOf<sutureScenePath> {
  protected:
   // The running suture example planned, executed and verified with a thread of `length_m`.
@@ -269,10 +295,30 @@ TEST_F(ThreadRunTest, AThrowWhoseThreadMissesItsHoleFails) {
   EXPECT_LE(r.thread->throws[0].entry_crossing_mm, 1.0);
 }
 
-// A thread too short for the suture is stretched by the pulls past its limit and its tear
-// tension: both checks fail.
+// A thread too short for the suture is refused while planning, at the throw it cannot reach,
+// before anything is executed.
+TEST_F(ThreadRunTest, AThreadTooShortForTheSutureIsRefusedAtTheThrowItCannotReach) {
+  try {
+    run(0.07);
+    FAIL() << "a 70 mm thread was not refused";
+  } catch (const InfeasibleThrow& e) {
+    EXPECT_EQ(e.number(), 4);
+    EXPECT_NE(e.reason().find("a longer thread would reach"), std::string::npos) << e.reason();
+  }
+}
+
+// The example's plan, made for a 100 mm thread, executed with 70 mm: the pulls stretch it past
+// its limit and its tear tension, and both checks fail.
 TEST_F(ThreadRunTest, AThreadStretchedByThePullsFails) {
-  const PipelineRun r = run(0.07);
+  const Problem p = readProblem(dataDir() + "/scenes/problems/running_suture_example.json");
+  Pipeline pipeline(ctx(), PlannerConfig::defaults());
+  pipeline.setThread(ThreadSettings{});
+  const PipelineRun clean = pipeline.run(p, "scenes/suture_pad.xml");
+  ASSERT_TRUE(clean.plan);
+  ThreadSettings shorter;
+  shorter.length_m = 0.07;
+  pipeline.setThread(shorter);
+  const PipelineRun r = pipeline.replay(*clean.plan, &p);
   ASSERT_TRUE(r.thread && r.verdict);
   EXPECT_GT(r.thread->max_stretch, 0.05);
   EXPECT_FALSE(r.verdict->verified);
@@ -280,9 +326,9 @@ TEST_F(ThreadRunTest, AThreadStretchedByThePullsFails) {
   EXPECT_TRUE(says(*r.verdict, "the thread pulls"));
 }
 
-// Seed 1's wound 18 (regrasp-bench --suture --throws 4 --seed 1): the regrasps after throw 1
-// carry the needle far from the pad, so throws 2 to 4 leave loops the pulls alone do not draw
-// snug, and the plan tightens them.
+// Seed 1's wound 18 (regrasp-bench --suture --throws 4 --seed 1): untethered, its regrasps after
+// throw 1 carried the needle 90 mm from the pad, and came back with more slack than any tighten
+// takes up. Tethered to the thread's reach, its pulls leave loops that the plan tightens snug.
 class TightenTest : public ThreadRunTest {
  protected:
   static Problem wound18(const World& world) {
@@ -324,18 +370,40 @@ TEST_F(TightenTest, AThrowWhoseLoopThePullLeavesLooseIsTightenedInThePlan) {
               ctx().needleFromJoints(m.held.arm, x.joints(m.held.arm), m.held.grasp), start));
     EXPECT_GE(furthest, TightenPlanner::kDrawStepM - 1e-9);
   }
-  EXPECT_EQ(tightened, (std::vector<int>{2, 3, 4}));
-  // Throw 3's loop is drawn snug. Throw 2's is not: its needle came back from 90 mm away with
-  // more slack than a draw within the instruments' reach takes up, and the check says so.
-  EXPECT_LE(r.thread->throws[2].snug_ratio, 1.2);
-  EXPECT_GT(r.thread->throws[1].snug_ratio, 1.2);
-  EXPECT_TRUE(says(*r.verdict, "throw 2: the thread loop into the entry is loose"));
+  EXPECT_FALSE(tightened.empty());
+  ASSERT_TRUE(r.verdict);
+  EXPECT_TRUE(r.verdict->verified) << r.firstFailure();
+  for (size_t i = 1; i < r.thread->throws.size(); ++i)
+    EXPECT_LE(r.thread->throws[i].snug_ratio, 1.2) << "throw " << i + 1;
   // The tighten reads back from the plan file as it was written.
   savePlan("tightened.json", *r.plan);
   const Plan back = loadPlan("tightened.json", ctx().grasps.size());
   ASSERT_EQ(back.motions.size(), r.plan->motions.size());
   for (size_t i = 0; i < back.motions.size(); ++i)
     EXPECT_EQ(back.motions[i].type, r.plan->motions[i].type) << i;
+}
+
+// The same wound's plan made without the thread (untethered, no tightens) executed with it: the
+// needle carried far from the pad before throw 2 brings back slack that its pull leaves in the
+// loop, and the check says so.
+TEST_F(TightenTest, APlanMadeWithoutTheThreadLeavesALoopLoose) {
+  const Problem p = wound18(ctx());
+  Pipeline planner(ctx(), PlannerConfig::defaults(), false);
+  const PipelineRun planned = planner.run(p, "scenes/suture_pad.xml");
+  ASSERT_TRUE(planned.plan);
+  Pipeline pipeline(ctx(), PlannerConfig::defaults());
+  pipeline.setThread(ThreadSettings{});
+  const PipelineRun r = pipeline.replay(*planned.plan, &p);
+  ASSERT_TRUE(r.thread && r.verdict);
+  for (const std::string& f : r.verdict->failures) std::printf("[ note ] %s\n", f.c_str());
+  EXPECT_FALSE(r.verdict->verified);
+  EXPECT_GT(r.thread->throws[1].snug_ratio, 1.2);
+  EXPECT_TRUE(says(*r.verdict, "throw 2: the thread loop into the entry is loose"));
+  // The loose loop is throw 2's own failure: the throw does not count as verified.
+  const std::vector<ThrowReport> throws = dynamic_cast<const SutureRun&>(*r.task).throwReports(r);
+  ASSERT_GE(throws.size(), 2u);
+  EXPECT_EQ(throws[1].number, 2);
+  EXPECT_FALSE(throws[1].verified);
 }
 
 // Without the thread, the same wound's plan has no tighten: plans are as they were.

@@ -193,8 +193,14 @@ void HybridStateSampler::sampleUniform(ob::State* state) {
     arm = h.arm;
     grasp = h.grasp;
   }
-  HybridStateSpace::set(state, ctx.needleFromJoints(arm, uniformJoints(), grasp),
-                        HeldBy{arm, grasp});
+  Pose pose = ctx.needleFromJoints(arm, uniformJoints(), grasp);
+  // A tethered needle: joints drawn again (no scene query) until the tail is within reach, so
+  // that the trees grow where the thread lets the needle go; the checker refuses what is not.
+  constexpr int kTetherAttempts = 50;
+  const std::optional<NeedleTether>& tether = hybrid_->tether();
+  for (int i = 0; i < kTetherAttempts && tether && !tether->holds(pose); ++i)
+    pose = ctx.needleFromJoints(arm, uniformJoints(), grasp);
+  HybridStateSpace::set(state, pose, HeldBy{arm, grasp});
 }
 
 bool HybridStateSampler::sampleBridge(ob::State* state) {
@@ -210,6 +216,7 @@ bool HybridStateSampler::sampleBridge(ob::State* state) {
         steps[static_cast<size_t>(rng_.uniformInt(0, static_cast<int>(steps.size()) - 1))];
     const Joints q = uniformJoints();
     const Pose pose = ctx.needleFromJoints(step.first.arm, q, step.first.grasp);
+    if (hybrid_->tether() && !hybrid_->tether()->holds(pose)) continue;
     // The second holder first: whether it reaches at all is the cheap question (no query).
     if (!test(pose, step.second).value_or(false) || !test(pose, step.first).value_or(false))
       continue;

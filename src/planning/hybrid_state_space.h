@@ -58,6 +58,9 @@ class HybridStateSpace : public ompl::base::CompoundStateSpace {
   // Legal one-handoff steps between route holders, one level further from the start.
   const std::vector<std::pair<HeldBy, HeldBy>>& routeSteps() const { return route_steps_; }
   const HoldTest& holdTest() const { return hold_test_; }
+  // The solve's tether, if it has one: samples are drawn where it holds.
+  void setTether(const std::optional<NeedleTether>& tether) { tether_ = tether; }
+  const std::optional<NeedleTether>& tether() const { return tether_; }
   // Seeds the interpolation and every sampler allocated from now on: the same seed, the same plan.
   void setSeed(std::uint_fast32_t seed) {
     rng_.setLocalSeed(seed);
@@ -83,6 +86,7 @@ class HybridStateSpace : public ompl::base::CompoundStateSpace {
   const World& ctx_;
   HybridSpaceParams params_;
   HoldTest hold_test_;
+  std::optional<NeedleTether> tether_;
   bool has_route_ = false;
   HeldBy route_start_, route_goal_;
   std::vector<HeldBy> route_holders_;

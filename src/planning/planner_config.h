@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/plan.h"
+#include "grasps/grasp_set.h"
 #include "motion/motion_primitives.h"
 
 namespace nr {
@@ -26,6 +27,18 @@ struct HybridSpaceParams {
   // Goal-directed: the share of samples drawn where two consecutive holders of the route can
   // both hold the needle, i.e. where a handoff can happen.
   double bridge_probability = 0.0;
+};
+
+// A bound a solve may be given on top of the world's rule: the needle's tail (where a thread is
+// swaged) stays within `reach_m` of `anchor`. A running suture's thread, free from the last exit,
+// asks it of every regrasp after the first throw, so that no regrasp draws the thread through
+// the tissue or stretches it.
+struct NeedleTether {
+  Eigen::Vector3d anchor = Eigen::Vector3d::Zero();
+  double reach_m = 0;
+  bool holds(const Pose& needle) const {
+    return (needle * Eigen::Vector3d(kNeedleRadius, 0, 0) - anchor).norm() <= reach_m;
+  }
 };
 
 struct PlannerConfig {

@@ -48,7 +48,9 @@ bool RegraspStateValidityChecker::isValid(const ob::State* state) const {
 bool RegraspStateValidityChecker::isValid(const Pose& needle, const HeldBy& held) const {
   if (cancel_.cancelled()) return false;
   ++counters_.state_checks;
-  const double required = ends_.contains(needle, held) ? 0.0 : SceneModel::kPlanningClearance;
+  const bool end = ends_.contains(needle, held);
+  if (tether_ && !end && !tether_->holds(needle)) return false;
+  const double required = end ? 0.0 : SceneModel::kPlanningClearance;
   return mp_.world().checkState(query_, needle, held, false, nullptr, required).ok();
 }
 
@@ -67,6 +69,11 @@ bool RegraspMotionValidator::check(const Pose& a, const HeldBy& ha, const Pose& 
                                    const HeldBy& hb) const {
   if (cancel_.cancelled()) return false;  // not remembered: it was not checked
   ++counters_.motion_checks;
+  // The trees extend from the start without a state check of the new end: the tether's is here.
+  const auto tethered = [this](const Pose& p, const HeldBy& h) {
+    return !tether_ || ends_.contains(p, h) || tether_->holds(p);
+  };
+  if (!tethered(a, ha) || !tethered(b, hb)) return false;
   const MotionKey key = motionKey(a, ha, b, hb);
   MotionAnswer known;
   if (answers_->find(key, &known) && !(known.unrouted && handoffs_.routing())) {

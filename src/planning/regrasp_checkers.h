@@ -45,6 +45,9 @@ class RegraspStateValidityChecker : public ompl::base::StateValidityChecker {
   bool isValid(const Pose& needle, const HeldBy& held) const;
   // The problem's start and goal: they may lie inside the clearance (world/motion_check.h).
   void setEnds(const ProblemEnds& ends) { ends_ = ends; }
+  // A solve's tether (planner_config.h): a state outside it is invalid, but for its ends
+  // (the caller's to check: the solve starts where the thread leaves the needle).
+  void setTether(const std::optional<NeedleTether>& tether) { tether_ = tether; }
 
  private:
   const MotionPrimitives& mp_;
@@ -52,6 +55,7 @@ class RegraspStateValidityChecker : public ompl::base::StateValidityChecker {
   CheckCounters& counters_;
   const CancelToken& cancel_;
   ProblemEnds ends_;
+  std::optional<NeedleTether> tether_;
 };
 
 class RegraspMotionValidator : public ompl::base::MotionValidator {
@@ -83,6 +87,8 @@ class RegraspMotionValidator : public ompl::base::MotionValidator {
   }
   // The problem's start and goal: motions from or to them may begin inside the clearance.
   void setEnds(const ProblemEnds& ends) { ends_ = ends; }
+  // A solve's tether: a motion to or from a state outside it is invalid (its ends excepted).
+  void setTether(const std::optional<NeedleTether>& tether) { tether_ = tether; }
 
  private:
   MotionAnswer answer(const Pose& a, const HeldBy& ha, const Pose& b, const HeldBy& hb,
@@ -90,6 +96,7 @@ class RegraspMotionValidator : public ompl::base::MotionValidator {
   CheckCounters& counters_;
   const CancelToken& cancel_;
   ProblemEnds ends_;
+  std::optional<NeedleTether> tether_;
   std::shared_ptr<MotionAnswers> answers_ = std::make_shared<MotionAnswers>();
   TransferChecker transfers_;
   HandoffRouter handoffs_;

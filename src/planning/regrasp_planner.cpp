@@ -32,7 +32,7 @@ PlanningResult RegraspPlanner::solve(const HybridState& start, const HybridState
     throw std::invalid_argument("RegraspPlanner::solve: a time limit " +
                                 std::string(kTimeLimitRule));
   const auto t0 = std::chrono::steady_clock::now();
-  threads_->prepare(start, goal, seed);
+  threads_->prepare(start, goal, seed, tether_);
   PlanningResult r = search(*threads_, start, goal, time_limit_s, seed, stop, nullptr, true);
   // Wall time of the whole solve: preparing the threads counts.
   r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -44,7 +44,7 @@ PlanningResult RegraspPlanner::searchLeg(SolveThread& on, const HybridState& a,
                                          const HybridState& b, double time_limit_s, unsigned seed,
                                          const std::atomic<bool>* stop) {
   SolveThreads leg(ctx_, config_, primitives_, on);
-  leg.prepare(a, b, seed);
+  leg.prepare(a, b, seed, tether_);
   return search(leg, a, b, time_limit_s, seed, stop, &on.cancel, false);
 }
 

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 
 #include "planning/planner_config.h"
 
@@ -28,6 +29,8 @@ class RegraspPlanner {
   // when `stop` becomes true (Ctrl-C).
   PlanningResult solve(const HybridState& start, const HybridState& goal, double time_limit_s,
                        unsigned seed, const std::atomic<bool>* stop = nullptr);
+  // Every solve from now on keeps the needle within `tether` (none: the world's rule alone).
+  void setTether(const std::optional<NeedleTether>& tether) { tether_ = tether; }
   const MotionPrimitives& primitives() const { return primitives_; }
   const PlannerConfig& config() const { return config_; }
 
@@ -47,6 +50,7 @@ class RegraspPlanner {
   MotionPrimitives primitives_;
   std::unique_ptr<WorkerPool> pool_;
   std::unique_ptr<SolveThreads> threads_;
+  std::optional<NeedleTether> tether_;
 };
 
 // OMPL logs at INFO on every solve; the tools call this once, on their main thread, to keep

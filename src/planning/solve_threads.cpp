@@ -54,7 +54,8 @@ SolveThreads::SolveThreads(const World& world, const PlannerConfig& config,
   threads_.push_back(std::make_unique<SolveThread>(world, config, mp, on.query, on.cancel));
 }
 
-void SolveThreads::prepare(const HybridState& start, const HybridState& goal, unsigned seed) {
+void SolveThreads::prepare(const HybridState& start, const HybridState& goal, unsigned seed,
+                           const std::optional<NeedleTether>& tether) {
   const ProblemEnds ends{{start, goal}};
   // One set of motion answers for all threads, and one seed for the routes they plan: a
   // handoff's route is the same whichever thread checks it first.
@@ -75,8 +76,11 @@ void SolveThreads::prepare(const HybridState& start, const HybridState& goal, un
       if (!v) continue;
       v->startSolve(seed, answers);
       v->setEnds(ends);
+      v->setTether(tether);
     }
     t.checker->setEnds(ends);
+    t.checker->setTether(tether);
+    t.space->setTether(tether);
   }
   // A leg's token is its searching thread's, which the direct search re-arms.
   if (!tokens_.empty()) resetAll();

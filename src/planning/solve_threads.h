@@ -45,7 +45,8 @@ class SolveThreads {
 
   // Ready for a solve from `start` to `goal`: each thread's seed (the first the solve's own),
   // the route, fresh hold and motion answers shared by all, counts at zero, tokens re-armed.
-  void prepare(const HybridState& start, const HybridState& goal, unsigned seed);
+  void prepare(const HybridState& start, const HybridState& goal, unsigned seed,
+               const std::optional<NeedleTether>& tether);
   size_t size() const { return threads_.size(); }
   SolveThread& operator[](size_t i) { return *threads_[i]; }
   const SolveThread& operator[](size_t i) const { return *threads_[i]; }

@@ -194,7 +194,10 @@ void SutureThread::step(double h, const Eigen::Vector3d& tail) {
 void SutureThread::relax(Part& p, double h) const {
   // A taut part lies straight between its ends; a slack one drapes onto the pad.
   const double len = std::max(p.length, p.free_end ? 0.0 : (p.b - p.a).norm());
-  const int n = std::max(1, static_cast<int>(std::lround(len * s_.segments / s_.length_m)));
+  // No part has more points than the whole thread, however far a stretched one reaches (a
+  // dropped needle falling away).
+  const double drawn = std::min(len, s_.length_m);
+  const int n = std::max(1, static_cast<int>(std::lround(drawn * s_.segments / s_.length_m)));
   if (static_cast<int>(p.x.size()) != n + 1) {
     p.x = resampled(p.x, n);
     p.px = p.x;
@@ -234,6 +237,16 @@ double SutureThread::loopRatio() const {
   const Part& loop = parts_[1];
   const double straight = (loop.b - loop.a).norm();
   return straight > 1e-9 ? loop.length / straight : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::optional<ThreadReach> SutureThread::reach() const {
+  if (passages_.empty() || partial_ >= 0) return std::nullopt;
+  ThreadReach r{channels_[size_t(passages_.front())].exit(), parts_.front().length};
+  for (size_t i = 1; i < parts_.size(); ++i) {
+    const Part& p = parts_[i];
+    r.length_m += std::max(0.0, p.length - (p.free_end ? kKnotTailM : (p.b - p.a).norm()));
+  }
+  return r;
 }
 
 double SutureThread::accounted() const {

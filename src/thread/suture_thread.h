@@ -46,6 +46,14 @@ struct ThreadCrossing {
   double arc = 0;      // m of thread from the far end to it
 };
 
+// How far the needle's tail can go from where the thread last leaves the tissue before the
+// thread stretches: the thread outside that exit, and all the slack behind it that the tail can
+// draw through the holes (every loop drawn straight, the knot drawn to the first entry).
+struct ThreadReach {
+  Eigen::Vector3d from = Eigen::Vector3d::Zero();  // the newest exit it passes
+  double length_m = 0;
+};
+
 class SutureThread {
  public:
   // The thread laid from the needle's tail straight down to the pad and along it towards and
@@ -83,6 +91,8 @@ class SutureThread {
   // straight distance between them: how snug the last loop lies (NaN before two passages).
   double loopRatio() const;
   double length() const { return s_.length_m; }
+  // None before the thread passes a channel, or while the tail is in one.
+  std::optional<ThreadReach> reach() const;
   // The thread its parts and passages hold: its length, whatever slides where.
   double accounted() const;
 

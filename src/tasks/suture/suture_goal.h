@@ -32,6 +32,7 @@ struct SutureGoal : TaskGoal {
   std::optional<Wound> wound;  // when the throws were placed along one (kept to save it back)
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
   const char* task() const override { return kTask; }
+  bool threadedByDefault() const override { return true; }
 };
 // Throws' centres are this far apart, from one to the next (m).
 inline constexpr double kMinThrowSpacing = 0.003, kMaxThrowSpacing = 0.015;

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/input_error.h"
+#include "core/number_text.h"
 #include "core/seeds.h"
 #include "motion/drive_check.h"
 #include "motion/motion_check.h"
@@ -152,6 +153,30 @@ void SuturePlanner::appendTightenFor(Plan& plan) const {
       return appendTighten(plan, at.held, samples);
 }
 
+std::optional<NeedleTether> SuturePlanner::tetherFor(const Plan& plan, const ThrowPlan& t,
+                                                     int number) {
+  if (!thread_) return std::nullopt;
+  const std::optional<SutureThread> along =
+      threadAlong(planner_.primitives().world(), plan, *thread_);
+  const std::optional<ThreadReach> reach = along ? along->reach() : std::nullopt;
+  if (!reach) return std::nullopt;
+  const Pose pre = t.preDrive().needle;
+  const double need = (SutureThread::tailOf(pre) - reach->from).norm();
+  const double free = (SutureThread::tailOf(plan.waypoints.back().needle) - reach->from).norm();
+  // The slack a regrasp draws through ends up in this throw's loop, for the pull and the tighten
+  // to take up: no more than kTetherSlackM beyond what the needle's way there needs.
+  const NeedleTether tether{reach->from, std::min(reach->length_m - kTetherMarginM,
+                                                  std::max(need, free) + kTetherSlackM)};
+  if (!tether.holds(pre)) {
+    refusal_ = ThrowRefusal{
+        number, "the thread reaches " + significant(reach->length_m * 1000) + " mm from throw " +
+                    std::to_string(number - 1) +
+                    "'s exit, and this throw's pre-drive pose puts the needle's tail " +
+                    significant(need * 1000) + " mm from it: a longer thread would reach"};
+  }
+  return tether;
+}
+
 void SuturePlanner::numberThrow(Plan& plan, size_t first, int number) {
   const std::string prefix = "throw" + std::to_string(number) + "_";
   for (size_t i = first; i < plan.motions.size(); ++i) {
@@ -167,13 +192,18 @@ bool SuturePlanner::appendThrows(Plan& plan, HybridState at, const std::vector<T
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<ThrowPlanning> local;
   std::vector<ThrowPlanning>& times = record ? *record : local;
+  refusal_.reset();
   for (size_t j = k; j < throws.size(); ++j) {
     const double left = time_limit_s - secondsSince(t0);
     if (!(left > 0) || (stop && stop->load())) return false;
+    const std::optional<NeedleTether> tether = tetherFor(plan, throws[j], static_cast<int>(j) + 1);
+    if (refusal_) return false;
     times.emplace_back();
     ThrowPlanning& t = times.back();
+    planner_.setTether(tether);
     t.regrasp =
         planner_.solve(at, throws[j].preDrive(), left, j == k ? seed : derivedSeed(seed, j), stop);
+    planner_.setTether(std::nullopt);
     if (solves) ++*solves;
     if (!t.regrasp.solved) return false;
     const size_t first = plan.motions.size();

@@ -62,12 +62,24 @@ struct ThrowPlan {
   HybridState pulled() const { return HybridState{drive->pulledPose(), lastPuller()}; }
 };
 
+// A throw the suture cannot go on to, found while planning (not a search that ran out of time).
+struct ThrowRefusal {
+  int number = 0;  // from 1
+  std::string reason;
+};
+
 class SuturePlanner {
  public:
   explicit SuturePlanner(RegraspPlanner& planner) : planner_(planner) {}
   // With the thread: after each throw's pull that leaves a loop (every throw but the first), a
-  // tighten that draws the needle away as far as the thread asks (tasks/suture/thread_draw.h).
+  // tighten that draws the needle away as far as the thread asks (tasks/suture/thread_draw.h);
+  // and every regrasp after the first throw tethered (planner_config.h) to the thread's reach
+  // from the last exit (thread/suture_thread.h), less kTetherMarginM, so that no regrasp
+  // stretches it.
   void tightenWith(const std::optional<ThreadSettings>& thread) { thread_ = thread; }
+  // Why the last plan or appendThrows stopped without a search: a throw whose pre-drive pose the
+  // free thread cannot reach.
+  const std::optional<ThrowRefusal>& refusal() const { return refusal_; }
   // The suture's plan from `start` through the throws `record->choices`, every throw after the
   // one before, what each cost in `record->throws`: the regrasps share the time limit, throw
   // k's (from 0) seeded with `seed` for k = 0 and derivedSeed(seed, k) after. None when a
@@ -102,9 +114,16 @@ class SuturePlanner {
   // The tighten after the plan's last pull, when the thread asks for one and its holder can
   // make it in the world (halved until it can, down to kMinDrawM; none below).
   void appendTightenFor(Plan& plan) const;
+  // The tether of throw `number`'s regrasp (none without the thread or before it passes a hole),
+  // or a refusal when its pre-drive needle lies beyond it.
+  std::optional<NeedleTether> tetherFor(const Plan& plan, const ThrowPlan& t, int number);
   static constexpr double kMinDrawM = 0.002;
+  // What a transfer between two tethered states may bulge out, and the executed needle stray.
+  static constexpr double kTetherMarginM = 0.002;
+  static constexpr double kTetherSlackM = 0.015;
   RegraspPlanner& planner_;
   std::optional<ThreadSettings> thread_;
+  std::optional<ThrowRefusal> refusal_;
 };
 
 }  // namespace nr

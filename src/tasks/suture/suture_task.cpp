@@ -120,7 +120,7 @@ std::vector<ThrowReport> throwsChosen(const SuturePlanning& s) {
 }  // namespace
 
 SutureRun::SutureRun(const TaskContext& c, const Problem& p)
-    : resolution_(c.resolution), chosen_(true), thread_(c.thread) {
+    : resolution_(c.resolution), chosen_(true), thread_(c.thread), file_(p.file) {
   start_ = resolveState(c.world, c.query, p.start, p.file, "start");
   const SutureGoal& g = p.goalAs<SutureGoal>();
   throws_ = g.throws;
@@ -176,6 +176,8 @@ TaskPlanning SutureRun::plan(RegraspPlanner& planner, const PlanRequest& q) {
   suture.tightenWith(thread_);
   out.plan = suture.plan(start_, q.time_limit_s, q.seed, q.scene, &record_, q.stop);
   if (q.stop && q.stop->load()) throw Interrupted();
+  if (const std::optional<ThrowRefusal>& r = suture.refusal())
+    throw InfeasibleThrow(file_, r->number, r->reason);
   out.planning = record_.regrasps();
   if (out.plan) handoffs_needed_ = out.plan->handoffs_needed;
   return out;
@@ -201,7 +203,11 @@ std::vector<ThrowReport> SutureRun::throwReports(const RunOutcome& outcome) cons
     for (ThrowReport& t : out)
       if (t.number == m.number) {
         static_cast<DriveMeasure&>(t) = m;
-        t.verified = m.verified && !run_wide && !refused;
+        // A failure the monitors name this throw by (its thread, say) is its own.
+        const std::string own = "throw " + std::to_string(t.number) + ":";
+        const bool failed = std::any_of(
+            f.begin(), f.end(), [&own](const std::string& s) { return s.rfind(own, 0) == 0; });
+        t.verified = m.verified && !failed && !run_wide && !refused;
       }
   return out;
 }

@@ -72,6 +72,7 @@ class SutureRun : public DriveRun {
   SuturePlanning record_;
   bool chosen_ = false;
   std::optional<ThreadSettings> thread_;  // executed with the thread: its plan tightens it
+  std::string file_;                      // the problem's, for a throw refused while planning
   int handoffs_needed_ = 0;               // the planned plan's
   std::optional<Plan> given_;
 };

@@ -5,6 +5,8 @@
 // executed needle strays) the tighten's margin below the check's 1.2 covers.
 #pragma once
 
+#include <optional>
+
 #include "core/plan.h"
 #include "thread/suture_thread.h"
 #include "world/world.h"
@@ -15,6 +17,10 @@ struct ThreadDraw {
   double draw_m = 0;      // 0: the loop lies snug already (or there is none)
   double loop_ratio = 0;  // the last loop's after the draw (NaN with fewer than two passages)
 };
+
+// The thread as the executed run will lay it along `plan` (none without a pad or motions).
+std::optional<SutureThread> threadAlong(const World& world, const Plan& plan,
+                                        const ThreadSettings& s);
 
 class TightenPlanner {
  public:
