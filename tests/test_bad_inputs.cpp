@@ -363,6 +363,14 @@ TEST(BadInputTable, FlagsAndOutputDirectories) {
               std::string::npos)
         << limit << ": " << o.err;
   }
+  // The thread's length without the thread: turned off, or a regrasp goal (the default
+  // problem), which has none unless asked; and a length outside [0.02, 1] m.
+  for (const char* flags : {"--no-thread --thread-length 0.2", "--thread-length 0.2",
+                            "--thread --thread-length 5"}) {
+    const Outcome o = run(flags, "thread_length");
+    EXPECT_EQ(o.code, 2) << flags << ": " << o.err;
+    EXPECT_NE(o.err.find("--thread-length: "), std::string::npos) << flags << ": " << o.err;
+  }
   const Outcome empty_video = run("--video ''", "empty_video");
   EXPECT_EQ(empty_video.code, 2) << empty_video.err;
   EXPECT_NE(empty_video.err.find("--video: must name an .mp4 file"), std::string::npos)

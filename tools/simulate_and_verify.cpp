@@ -46,7 +46,8 @@ struct Options {
   int width = 640, height = 480;
   NoiseFlags noise;
   NoiseSettings noise_settings;
-  bool thread = false;
+  bool thread = false, thread_given = false;  // not given: by the goal (Pipeline)
+  bool thread_length_given = false;
   double thread_length = ThreadSettings{}.length_m;
 };
 
@@ -110,8 +111,9 @@ void addOptions(CLI::App& app, Options& o) {
       ->capture_default_str();
   app.add_flag("--thread,!--no-thread", o.thread,
                "simulate the suture thread from the needle's tail through every hole, drawn "
-               "violet, and verify it (scenes with a tissue pad; off by default)");
-  app.add_option("--thread-length", o.thread_length, "the thread's length in m, with --thread")
+               "violet, and verify it (scenes with a tissue pad; on by default for stitch and "
+               "suture goals, off otherwise)");
+  app.add_option("--thread-length", o.thread_length, "the thread's length in m, with the thread")
       ->capture_default_str();
   addNoiseOptions(app, o.noise);
   app.footer(
@@ -130,8 +132,11 @@ void checkOptions(const CLI::App& app, Options& o) {
   o.noise_settings = noiseSettings(o.noise);
   if (o.time_limit && !validTimeLimit(*o.time_limit))
     throw InputError("--time-limit", "", kTimeLimitRule);
-  if (app.count("--thread-length") > 0) {
-    if (!o.thread) throw InputError("--thread-length", "", "only applies with --thread");
+  o.thread_given = app.count("--thread") > 0;
+  o.thread_length_given = app.count("--thread-length") > 0;
+  if (o.thread_length_given) {
+    if (o.thread_given && !o.thread)
+      throw InputError("--thread-length", "", "does not apply with --no-thread");
     if (!(o.thread_length >= 0.02 && o.thread_length <= 1))
       throw InputError("--thread-length", "", "must be a length in [0.02, 1] m");
   }
@@ -194,6 +199,17 @@ Inputs loadInputs(const Options& o) {
     throw InputError(in.problem ? in.problem->file : o.plan_path, "scene", e.what());
   }
   return in;
+}
+
+// The thread, when neither --thread nor --no-thread says, as the goal (or the plan) has it.
+void resolveThread(Options& o, const Inputs& in) {
+  if (!o.thread_given)
+    o.thread = Pipeline::threadedByDefault(in.problem ? &*in.problem : nullptr,
+                                           in.plan ? &*in.plan : nullptr);
+  if (o.thread_length_given && !o.thread)
+    throw InputError("--thread-length", "",
+                     "applies only with the thread (on by default for stitch and suture goals; "
+                     "--thread for others)");
 }
 
 // Where the video goes: inside the run's folder it is one of the run's files, written into the
@@ -431,6 +447,7 @@ int run(int argc, char** argv) {
   }
   checkOptions(app, o);
   const Inputs in = loadInputs(o);
+  resolveThread(o, in);
   RunOutputs outputs(o, in);
   try {
     return runAndReport(o, in, outputs);

@@ -44,9 +44,13 @@ def _scene_for(problem, plan=None, scene=None):
     return None  # the plan names its scene; it is loaded for this call
 
 
-def plan(problem, seed=None, time_limit=None, threads=1, scene=None):
-    """Plans `problem` (its seed and time limit unless given); raises NoPlan, InputError."""
-    return _core._plan(problem, seed, time_limit, threads, _scene_for(problem, scene=scene))
+def plan(problem, seed=None, time_limit=None, threads=1, scene=None, thread=None,
+         thread_length=None):
+    """Plans `problem` (its seed and time limit unless given); raises NoPlan, InputError. With
+    the thread (`thread`, `thread_length` as execute's), a suture's regrasps keep the needle
+    within the thread's reach and its pulls are tightened."""
+    return _core._plan(problem, seed, time_limit, threads, _scene_for(problem, scene=scene),
+                       thread, thread_length)
 
 
 def _recording(frames, size, rate, images, camera):
@@ -64,8 +68,8 @@ def _noise(grasp_noise, observer, camera_size, camera_noise, noise_seed, open_lo
 
 def execute(problem, plan, frames=False, size=(640, 480), rate=10.0, images=None,
             camera="endoscope", scene=None, grasp_noise=None, observer=None, camera_size=None,
-            camera_noise=None, noise_seed=None, open_loop=False, thread=False,
-            thread_length=0.10):
+            camera_noise=None, noise_seed=None, open_loop=False, thread=None,
+            thread_length=None):
     """Re-checks `plan` against `problem` (or its own waypoints when problem is None), executes
     it in MuJoCo and verifies it. The Report's trace is recorded at `rate` Hz; `images=(W, H)`
     adds a picture of `camera` per trace sample; `frames=True` the key frames at `size`.
@@ -73,24 +77,26 @@ def execute(problem, plan, frames=False, size=(640, 480), rate=10.0, images=None
     `open_loop`; `observer` "camera" (the default under noise: the stereo endoscope and the
     needle tracker, pictures of `camera_size=(W, H)` with `camera_noise`) or "oracle"; as the
     tools' flags of the same names. `thread=True` executes with the suture thread of
-    `thread_length` m (scenes with a tissue pad) and verifies it: the Report's "thread"."""
+    `thread_length` m (0.10 when None; scenes with a tissue pad) and verifies it: the Report's
+    "thread". `thread=None` has it for stitch and suture goals (for a plan alone, one that
+    drives the needle into tissue), as the tools do; `thread=False` runs without it."""
     rec = _recording(frames, size, rate, images, camera)
     noise = _noise(grasp_noise, observer, camera_size, camera_noise, noise_seed, open_loop)
-    return _core._execute(problem, plan, rec, _scene_for(problem, plan, scene), noise,
-                          float(thread_length) if thread else None)
+    return _core._execute(problem, plan, rec, _scene_for(problem, plan, scene), noise, thread,
+                          thread_length)
 
 
 def run(problem, seed=None, time_limit=None, threads=1, frames=False, size=(640, 480), rate=10.0,
         images=None, camera="endoscope", scene=None, grasp_noise=None, observer=None,
-        camera_size=None, camera_noise=None, noise_seed=None, open_loop=False, thread=False,
-        thread_length=0.10):
+        camera_size=None, camera_noise=None, noise_seed=None, open_loop=False, thread=None,
+        thread_length=None):
     """The whole pipeline as simulate-and-verify runs it: plan, re-check, execute, verify (the
     noise and thread arguments as execute's; with the thread, a suture's plan tightens it).
     Returns the Report; raises NoPlan, InputError, or VerificationFailed (with .report)."""
     rec = _recording(frames, size, rate, images, camera)
     noise = _noise(grasp_noise, observer, camera_size, camera_noise, noise_seed, open_loop)
     rep = _core._run(problem, seed, time_limit, threads, rec, _scene_for(problem, scene=scene),
-                     noise, float(thread_length) if thread else None)
+                     noise, thread, thread_length)
     if not rep.verified:
         err = VerificationFailed(rep.failures[0] if rep.failures else "not verified")
         err.report = rep

@@ -249,16 +249,22 @@ def test_key_frames_are_the_tool_s_with_the_holes_marked(tmp_path):
 
 
 def test_the_running_suture_runs_with_its_thread_and_a_bad_length_is_refused():
-    """thread=True: the report's "thread" measures every hole's crossing; a length outside
-    [0.02, 1] m is an InputError naming thread_length."""
+    """A suture has the thread by default: the report's "thread" measures every hole's
+    crossing. thread=False runs without it; a regrasp has none unless asked, and a length
+    without the thread, or outside [0.02, 1] m, is an InputError naming thread_length."""
     prob = nr.Problem.load(source("scenes", "problems", "running_suture_example.json"))
-    thread = nr.run(prob, thread=True).to_dict()["thread"]  # VerificationFailed if not verified
+    thread = nr.run(prob).to_dict()["thread"]  # VerificationFailed if not verified
     assert [t["throw"] for t in thread["throws"]] == [1, 2, 3, 4]
     assert all(0 < t["entry_crossing_mm"] <= 1 and 0 < t["exit_crossing_mm"] <= 1
                for t in thread["throws"])
     assert thread["throws"][0]["snug_ratio"] is None  # no loop before the first throw
-    assert all(1 <= t["snug_ratio"] <= 1.2 for t in thread["throws"][1:])
+    assert all(0.9 <= t["snug_ratio"] <= 1.2 for t in thread["throws"][1:])
     assert thread["max_stretch"] <= 0.02
-    assert "thread" not in nr.execute(prob, nr.plan(prob)).to_dict()
+    plan = nr.plan(prob, thread=False)
+    assert "thread" not in nr.execute(prob, plan, thread=False).to_dict()
+    assert "thread" in nr.execute(prob, plan).to_dict()
+    regrasp = nr.Problem.load(source("scenes", "problems", "paper_example.json"))
     with pytest.raises(nr.InputError, match="thread_length"):
-        nr.run(prob, thread=True, thread_length=5.0)
+        nr.plan(regrasp, thread_length=0.2)
+    with pytest.raises(nr.InputError, match="thread_length"):
+        nr.run(prob, thread_length=5.0)

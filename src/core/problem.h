@@ -33,6 +33,9 @@ class TaskGoal {
   virtual ~TaskGoal() = default;
   // The name of the task it belongs to ("regrasp", "stitch", "suture").
   virtual const char* task() const = 0;
+  // Whether a run of it has the suture thread unless told otherwise: a needle through tissue
+  // (stitch and suture) does.
+  virtual bool threadedByDefault() const { return false; }
 };
 
 struct Problem {

@@ -149,6 +149,12 @@ Report PipelineRun::report() const {
   return r;
 }
 
+bool Pipeline::threadedByDefault(const Problem* problem, const Plan* plan) {
+  if (problem) return problem->goal && problem->goal->threadedByDefault();
+  return plan && std::any_of(plan->motions.begin(), plan->motions.end(),
+                             [](const Motion& m) { return m.type == Motion::Type::kDrive; });
+}
+
 Pipeline::Pipeline(const World& world, PlannerConfig config, bool execute)
     : world_(world),
       query_(std::make_unique<SceneQuery>(world.scene)),

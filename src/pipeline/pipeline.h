@@ -98,6 +98,9 @@ class Pipeline {
   // Executes every run in a scene with a pad with the suture thread (docs/INTERFACES.md, "The
   // suture thread"), its checks among the verifier's; none (the default) runs without it.
   void setThread(std::optional<ThreadSettings> thread) { thread_ = thread; }
+  // Whether a run has the thread when neither --thread nor --no-thread says: by the problem's
+  // goal, or, for a plan replayed alone, whether it drives the needle into tissue.
+  static bool threadedByDefault(const Problem* problem, const Plan* plan);
 
  private:
   TaskContext context() const;

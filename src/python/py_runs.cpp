@@ -148,16 +148,28 @@ class NoiseFor {
   Pipeline& p_;
 };
 
-// A leased pipeline executes with the thread of `length_m` for one call (none: without), and
-// without it after.
+// What Python asks of the thread: on, off, or (none) as the goal has it; and its length (none:
+// the default), which applies only with the thread.
+struct ThreadArg {
+  std::optional<bool> on;
+  std::optional<double> length_m;
+};
+
+// A leased pipeline runs with the thread for one call (Pipeline::threadedByDefault when `arg`
+// does not say), and without it after.
 class ThreadFor {
  public:
-  ThreadFor(Pipeline& p, std::optional<double> length_m) : p_(p) {
-    if (!length_m) return;
-    if (!(*length_m >= 0.02 && *length_m <= 1))
-      throw InputError("execute", "thread_length", "must be a length in [0.02, 1] m");
+  ThreadFor(Pipeline& p, const ThreadArg& arg, const Problem* problem, const Plan* plan) : p_(p) {
+    const bool on = arg.on.value_or(Pipeline::threadedByDefault(problem, plan));
+    if (arg.length_m && !on)
+      throw InputError("execute", "thread_length",
+                       "applies only with the thread (on by default for stitch and suture "
+                       "goals; thread=True for others)");
+    if (!on) return;
     ThreadSettings t;
-    t.length_m = *length_m;
+    t.length_m = arg.length_m.value_or(t.length_m);
+    if (!(t.length_m >= 0.02 && t.length_m <= 1))
+      throw InputError("execute", "thread_length", "must be a length in [0.02, 1] m");
     p_.setThread(t);
   }
   ~ThreadFor() { p_.setThread(std::nullopt); }
@@ -177,13 +189,15 @@ void checkCamera(const Scene& scene, const std::string& camera) {
 }
 
 Plan planProblem(const Problem& problem, std::optional<unsigned> seed,
-                 std::optional<double> time_limit, int threads, const SceneArg& given) {
+                 std::optional<double> time_limit, int threads, const SceneArg& given,
+                 std::optional<bool> thread, std::optional<double> thread_length) {
   const Problem p = withOverrides(problem, seed, time_limit);
   const PlannerConfig config = configWith(threads);
   const SigintStop ctrl_c;
   pyb::gil_scoped_release release;
   const SceneArg scene = sceneOf(given, p.scene);
   const Scene::Lease pipeline(*scene, config, /*execute=*/false);
+  const ThreadFor with(*pipeline, ThreadArg{thread, thread_length}, &p, nullptr);
   PipelineRun r = pipeline->run(p, p.scene, {}, ctrl_c.stop());
   if (ctrl_c.stop() && ctrl_c.stop()->load()) throw Interrupted();
   if (!r.plan)
@@ -194,6 +208,7 @@ Plan planProblem(const Problem& problem, std::optional<unsigned> seed,
 std::shared_ptr<RunReport> executePlan(const std::optional<Problem>& problem, const Plan& plan,
                                        const Recording& rec, const SceneArg& given,
                                        const std::optional<NoiseSettings>& noise,
+                                       std::optional<bool> thread,
                                        std::optional<double> thread_length) {
   const SigintStop ctrl_c;
   pyb::gil_scoped_release release;
@@ -201,7 +216,8 @@ std::shared_ptr<RunReport> executePlan(const std::optional<Problem>& problem, co
   checkCamera(*scene, rec.camera);
   const Scene::Lease pipeline(*scene, PlannerConfig::defaults(), /*execute=*/true);
   const NoiseFor under(*pipeline, noise);
-  const ThreadFor with(*pipeline, thread_length);
+  const ThreadFor with(*pipeline, ThreadArg{thread, thread_length}, problem ? &*problem : nullptr,
+                       &plan);
   return recorded(*scene, rec, [&](const PipelineHooks& h) {
     return pipeline->replay(plan, problem ? &*problem : nullptr, h, ctrl_c.stop());
   });
@@ -211,6 +227,7 @@ std::shared_ptr<RunReport> runProblem(const Problem& problem, std::optional<unsi
                                       std::optional<double> time_limit, int threads,
                                       const Recording& rec, const SceneArg& given,
                                       const std::optional<NoiseSettings>& noise,
+                                      std::optional<bool> thread,
                                       std::optional<double> thread_length) {
   const Problem p = withOverrides(problem, seed, time_limit);
   const PlannerConfig config = configWith(threads);
@@ -222,7 +239,7 @@ std::shared_ptr<RunReport> runProblem(const Problem& problem, std::optional<unsi
     checkCamera(*scene, rec.camera);
     const Scene::Lease pipeline(*scene, config, /*execute=*/true);
     const NoiseFor under(*pipeline, noise);
-    const ThreadFor with(*pipeline, thread_length);
+    const ThreadFor with(*pipeline, ThreadArg{thread, thread_length}, &p, nullptr);
     out = recorded(*scene, rec, [&](const PipelineHooks& h) {
       return pipeline->run(p, p.scene, h, ctrl_c.stop());
     });
@@ -283,14 +300,14 @@ void bindRuns(pyb::module_& m) {
            pyb::kw_only(), arg("rate") = 10.0, arg("images") = pyb::none(),
            arg("camera") = "endoscope", arg("frames") = false, arg("size") = Size{640, 480});
   m.def("_plan", &planProblem, arg("problem"), arg("seed"), arg("time_limit"), arg("threads"),
-        arg("scene"));
+        arg("scene"), arg("thread"), arg("thread_length"));
   pyb::class_<NoiseSettings>(m, "_Noise", "Grasp noise and who observes it, as the flags say");
   m.def("_noise", &noiseOf, arg("grasp_noise"), arg("observer"), arg("camera_size"),
         arg("camera_noise"), arg("noise_seed"), arg("open_loop"));
   m.def("_execute", &executePlan, arg("problem"), arg("plan"), arg("recording"), arg("scene"),
-        arg("noise"), arg("thread_length"));
+        arg("noise"), arg("thread"), arg("thread_length"));
   m.def("_run", &runProblem, arg("problem"), arg("seed"), arg("time_limit"), arg("threads"),
-        arg("recording"), arg("scene"), arg("noise"), arg("thread_length"));
+        arg("recording"), arg("scene"), arg("noise"), arg("thread"), arg("thread_length"));
   m.def(
       "_render",
       [](const SceneArg& scene, const PyState& state, const std::string& camera, Size size) {

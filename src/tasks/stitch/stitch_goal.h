@@ -18,6 +18,7 @@ struct StitchGoal : TaskGoal {
   int arm = 0;     // 0: either
   int grasp = -1;  // -1: any
   const char* task() const override { return kTask; }
+  bool threadedByDefault() const override { return true; }
 };
 
 GoalCodec stitchGoalCodec();
