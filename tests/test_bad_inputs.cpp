@@ -365,8 +365,8 @@ TEST(BadInputTable, FlagsAndOutputDirectories) {
   }
   // The thread's length without the thread: turned off, or a regrasp goal (the default
   // problem), which has none unless asked; and a length outside [0.02, 1] m.
-  for (const char* flags : {"--no-thread --thread-length 0.2", "--thread-length 0.2",
-                            "--thread --thread-length 5"}) {
+  for (const char* flags :
+       {"--no-thread --thread-length 0.2", "--thread-length 0.2", "--thread --thread-length 5"}) {
     const Outcome o = run(flags, "thread_length");
     EXPECT_EQ(o.code, 2) << flags << ": " << o.err;
     EXPECT_NE(o.err.find("--thread-length: "), std::string::npos) << flags << ": " << o.err;
