@@ -54,6 +54,8 @@ def demo_arrays(trace, camera="endoscope"):
     actions = np.concatenate([targets[1:], targets[-1:]], axis=0)
     obs = {"psm1_joints": q[:, 0], "psm2_joints": q[:, 1], "psm1_jaw": jaw[:, :1],
            "psm2_jaw": jaw[:, 1:], "needle_pose": needle, "holder": trace["holder"]}
+    if "thread" in trace:  # a stitch's or suture's: the thread's points, tail to far end
+        obs["thread_points"] = trace["thread"]
     for name in cameras_of(camera):
         key = "image_" + name if camera == "stereo" else "image"
         if key in trace:

@@ -253,7 +253,15 @@ def test_the_running_suture_runs_with_its_thread_and_a_bad_length_is_refused():
     crossing. thread=False runs without it; a regrasp has none unless asked, and a length
     without the thread, or outside [0.02, 1] m, is an InputError naming thread_length."""
     prob = nr.Problem.load(source("scenes", "problems", "running_suture_example.json"))
-    thread = nr.run(prob).to_dict()["thread"]  # VerificationFailed if not verified
+    rep = nr.run(prob)  # VerificationFailed if not verified
+    thread = rep.to_dict()["thread"]
+    # The trace holds the thread's points per sample, the first at the needle's tail (the swage,
+    # 12 mm from the needle's centre); the first sample's, before the thread's first step, are
+    # those after it.
+    points = rep.trace["thread"]
+    assert points.shape == (len(rep.trace["t"]), 51, 3) and np.isfinite(points).all()
+    tail = np.linalg.norm(points[1:, 0] - rep.trace["needle"][1:, :3], axis=1)
+    assert np.allclose(tail, 0.012, atol=5e-4)
     assert [t["throw"] for t in thread["throws"]] == [1, 2, 3, 4]
     assert all(0 < t["entry_crossing_mm"] <= 1 and 0 < t["exit_crossing_mm"] <= 1
                for t in thread["throws"])
@@ -261,7 +269,8 @@ def test_the_running_suture_runs_with_its_thread_and_a_bad_length_is_refused():
     assert all(0.9 <= t["snug_ratio"] <= 1.2 for t in thread["throws"][1:])
     assert thread["max_stretch"] <= 0.02
     plan = nr.plan(prob, thread=False)
-    assert "thread" not in nr.execute(prob, plan, thread=False).to_dict()
+    unthreaded = nr.execute(prob, plan, thread=False)
+    assert "thread" not in unthreaded.to_dict() and "thread" not in unthreaded.trace
     assert "thread" in nr.execute(prob, plan).to_dict()
     regrasp = nr.Problem.load(source("scenes", "problems", "paper_example.json"))
     with pytest.raises(nr.InputError, match="thread_length"):

@@ -314,3 +314,22 @@ def test_demos_on_a_full_disk_exit_five_and_leave_nothing(tmp_path):
     assert r.returncode == 5, r.stderr[-2000:]
     assert "could not write %s: File too large" % (tmp_path / "d.hdf5") in r.stderr, r.stderr
     assert os.listdir(tmp_path) == []
+
+
+def test_stitch_demonstrations_record_the_thread_s_points(tmp_path):
+    """A stitch has the suture thread: each sample's 51 points, from the needle's tail (12 mm
+    from the needle's centre, the swage) to the far end."""
+    out = tmp_path / "stitch.hdf5"
+    r = module("needle_regrasp.demos", "--n", 1, "--case", "stitch", "--seed", 1, "--rate", 5,
+               "--out", out, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out, "r") as f:
+        d = f["data/demo_0"]
+        n = d.attrs["num_samples"]
+        points, needle = d["obs/thread_points"][()], d["obs/needle_pose"][()]
+        assert points.shape == (n, 51, 3) and np.isfinite(points).all()
+        tail = np.linalg.norm(points[1:, 0] - needle[1:, :3], axis=1)  # [0]: as after a step
+        assert np.allclose(tail, 0.012, atol=5e-4)
+        along = np.linalg.norm(np.diff(points, axis=1), axis=2).sum(axis=1)
+        # The whole 100 mm, to within what 50 chords cut off its curves and its 2% stretch limit.
+        assert ((along >= 0.095) & (along <= 0.103)).all()

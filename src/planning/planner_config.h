@@ -30,9 +30,9 @@ struct HybridSpaceParams {
 };
 
 // A bound a solve may be given on top of the world's rule: the needle's tail (where a thread is
-// swaged) stays within `reach_m` of `anchor`. A running suture's thread, free from the last exit,
-// asks it of every regrasp after the first throw, so that no regrasp draws the thread through
-// the tissue or stretches it.
+// swaged) stays within `reach_m` of `anchor`. A running suture's thread asks it of every regrasp
+// after the first throw, anchored at the last exit, so that no regrasp stretches the thread or
+// brings back more slack than the pull and a tighten take up.
 struct NeedleTether {
   Eigen::Vector3d anchor = Eigen::Vector3d::Zero();
   double reach_m = 0;

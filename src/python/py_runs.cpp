@@ -18,6 +18,7 @@
 #include "simulation/grasp_noise.h"
 #include "tasks/task_bench.h"
 #include "tasks/tasks.h"
+#include "thread/suture_thread.h"
 #include "world/problem_states.h"
 
 namespace nr::py {
@@ -84,13 +85,19 @@ std::shared_ptr<RunReport> recorded(const Scene& scene, const Recording& rec, co
   if (rec.frames) framer = renderer(scene, rec.size, "execute", "size", Edges::kSmoothed);
   for (const char* cam : camerasOf(rec.camera))
     out->trace_images.emplace_back(cam, std::vector<Image>{});
+  // The thread as its last step left it (shown before the watchers, the trace among them).
+  std::vector<Eigen::Vector3d> thread;
+  bool threaded = false;
   TraceRecorder trace(rec.rate, [&](const mjData* d) {
+    out->trace_thread.push_back(resampledLine(thread, kTraceThreadSegments));
     if (!sampler) return;
     for (auto& [cam, pictures] : out->trace_images) pictures.push_back(sampler->render(d, cam));
   });
   PipelineHooks hooks;
   hooks.watchers.push_back(&trace);
   hooks.thread = [&](const std::vector<Eigen::Vector3d>& points) {
+    thread = points;
+    threaded = true;
     for (OffscreenRenderer* r : {framer.get(), sampler.get()})
       if (r) r->setThread(points);
   };
@@ -104,6 +111,12 @@ std::shared_ptr<RunReport> recorded(const Scene& scene, const Recording& rec, co
   out->report = run.report();
   out->verified = run.verified();
   out->trace = trace.samples();
+  if (!threaded) out->trace_thread.clear();
+  // Before its first step (the trace's first sample) the thread lies as after it.
+  const auto first = std::find_if(out->trace_thread.begin(), out->trace_thread.end(),
+                                  [](const auto& points) { return !points.empty(); });
+  for (auto it = out->trace_thread.begin(); it != first && first != out->trace_thread.end(); ++it)
+    *it = *first;
   return out;
 }
 

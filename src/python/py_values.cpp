@@ -2,6 +2,8 @@
 
 #include <pybind11/stl.h>
 
+#include <limits>
+
 #include "core/input_error.h"
 #include "grasps/grasp_set.h"
 #include "io/plan_file.h"
@@ -93,6 +95,17 @@ pyb::dict traceDict(const RunReport& r) {
     o[0] = s.target_jaw[0];
     o[1] = s.target_jaw[1];
   });
+  if (!r.trace_thread.empty() && r.trace_thread.size() == tr.size()) {
+    pyb::array_t<double> thread(
+        {static_cast<ssize_t>(tr.size()), ssize_t{kTraceThreadSegments + 1}, ssize_t{3}});
+    double* out = thread.mutable_data();
+    for (const std::vector<Eigen::Vector3d>& points : r.trace_thread)
+      for (int k = 0; k <= kTraceThreadSegments; ++k)
+        for (int i = 0; i < 3; ++i)
+          *out++ = size_t(k) < points.size() ? points[size_t(k)][i]
+                                             : std::numeric_limits<double>::quiet_NaN();
+    d["thread"] = thread;
+  }
   for (const auto& [camera, pictures] : r.trace_images) {
     if (pictures.empty()) continue;
     const Image& first = pictures.front();

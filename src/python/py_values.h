@@ -82,8 +82,13 @@ struct RunReport {
   bool verified = false;
   std::vector<TraceSample> trace;
   std::vector<std::pair<std::string, std::vector<Image>>> trace_images;  // by camera
+  // With the thread, per trace sample: its points from the needle's tail to the far end,
+  // kTraceThreadSegments + 1 of them evenly along it (the first samples, before the thread's
+  // first step, as after it).
+  std::vector<std::vector<Eigen::Vector3d>> trace_thread;
   std::map<std::string, Image> frames;
 };
+inline constexpr int kTraceThreadSegments = 50;
 
 // The errors the tools exit with, as Python exceptions: InputError (exit 2), NoPlan (exit 3),
 // VerificationFailed (exit 1, from run() only).

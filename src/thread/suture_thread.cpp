@@ -32,8 +32,17 @@ double lengthOf(const std::vector<Eigen::Vector3d>& line) {
   return len;
 }
 
-// The polyline's points, `n` + 1 of them, spread evenly along its length.
-std::vector<Eigen::Vector3d> resampled(const std::vector<Eigen::Vector3d>& line, int n) {
+Eigen::Vector3d closestOn(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                          const Eigen::Vector3d& p) {
+  const Eigen::Vector3d d = b - a;
+  const double dd = d.squaredNorm();
+  return a + (dd > 0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0) * d;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> resampledLine(const std::vector<Eigen::Vector3d>& line, int n) {
+  if (line.empty()) return {};
   if (line.size() < 2) return std::vector<Eigen::Vector3d>(size_t(n) + 1, line.front());
   std::vector<double> at(line.size(), 0);
   for (size_t i = 1; i < line.size(); ++i) at[i] = at[i - 1] + (line[i] - line[i - 1]).norm();
@@ -48,15 +57,6 @@ std::vector<Eigen::Vector3d> resampled(const std::vector<Eigen::Vector3d>& line,
   }
   return out;
 }
-
-Eigen::Vector3d closestOn(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                          const Eigen::Vector3d& p) {
-  const Eigen::Vector3d d = b - a;
-  const double dd = d.squaredNorm();
-  return a + (dd > 0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0) * d;
-}
-
-}  // namespace
 
 double ThreadChannel::length() const { return lengthOf(path); }
 
@@ -77,7 +77,7 @@ void SutureThread::layOut(const Eigen::Vector3d& tail) {
   Part p;
   p.length = s_.length_m;
   p.free_end = true;
-  p.x = resampled({tail, foot, foot + rest * away}, std::max(1, s_.segments));
+  p.x = resampledLine({tail, foot, foot + rest * away}, std::max(1, s_.segments));
   p.px = p.x;
   p.a = p.x.front();
   p.b = p.x.back();
@@ -199,7 +199,7 @@ void SutureThread::relax(Part& p, double h) const {
   const double drawn = std::min(len, s_.length_m);
   const int n = std::max(1, static_cast<int>(std::lround(drawn * s_.segments / s_.length_m)));
   if (static_cast<int>(p.x.size()) != n + 1) {
-    p.x = resampled(p.x, n);
+    p.x = resampledLine(p.x, n);
     p.px = p.x;
   }
   const double rest = len / n;

@@ -54,6 +54,9 @@ struct ThreadReach {
   double length_m = 0;
 };
 
+// The polyline's points, `n` + 1 of them (n >= 1), spread evenly along its length (none of none).
+std::vector<Eigen::Vector3d> resampledLine(const std::vector<Eigen::Vector3d>& line, int n);
+
 class SutureThread {
  public:
   // The thread laid from the needle's tail straight down to the pad and along it towards and
