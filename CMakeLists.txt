@@ -196,7 +196,8 @@ target_include_directories(nr_perception PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(nr_perception PUBLIC nr_rendering nr_simulation PRIVATE opencv_core opencv_imgproc)
 
 # The suture thread: a rope driven by the executed needle, and its checks (a monitor).
-add_library(nr_thread STATIC src/thread/suture_thread.cpp src/thread/thread_monitor.cpp)
+add_library(nr_thread STATIC src/thread/suture_thread.cpp src/thread/thread_monitor.cpp
+                             src/thread/instrument_touch.cpp)
 target_link_libraries(nr_thread PUBLIC nr_simulation)
 
 add_library(nr_uncertainty STATIC

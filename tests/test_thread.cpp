@@ -15,6 +15,7 @@
 #include "tasks/suture/suture_task.h"
 #include "tasks/suture/thread_draw.h"
 #include "tasks/task_bench.h"
+#include "thread/instrument_touch.h"
 #include "thread/suture_thread.h"
 
 namespace nr {
@@ -246,6 +247,7 @@ TEST_F(ThreadRunTest, TheExampleThreadsEveryHoleInOrderWithinItsLength) {
   EXPECT_LE(r.thread->max_stretch, 0.02);
   EXPECT_LE(r.thread->peak_tension_n, 2.0);
   EXPECT_TRUE(std::isnan(r.thread->throws[0].snug_ratio));  // no loop before the first throw
+  EXPECT_TRUE(std::isnan(r.thread->instrument_touch_t)) << r.thread->instrument_touched;
   EXPECT_TRUE(r.verdict->verified) << r.firstFailure();
 }
 
@@ -269,6 +271,56 @@ class ShiftTheHolder : public FaultHook {
   Eigen::Vector3d offset_;
   double from_, to_;
 };
+
+// The distance to an instrument's capsule and box is to their surfaces, and a thread through a
+// jaw touches it unless that jaw's arm holds the needle or the jaw is on the needle's wire (it
+// is closing on it); one 5 mm clear touches nothing.
+TEST_F(ThreadRunTest, AThreadThroughAJawTouchesItUnlessItsArmHolds) {
+  const mjModel* m = ctx().scene->model();
+  OwnedData data = makeData(m);
+  mj_forward(m, data.get());
+  const mjData* d = data.get();
+  const int shaft = mj_name2id(m, mjOBJ_GEOM, "psm1_shaft");
+  const int jaw = mj_name2id(m, mjOBJ_GEOM, "psm1_jaw1");
+  ASSERT_GE(shaft, 0);
+  ASSERT_GE(jaw, 0);
+  const auto centre = [d](int g) {
+    return Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(d->geom_xpos + 3 * g));
+  };
+  const auto axis = [d](int g, int k) {
+    return Eigen::Vector3d(d->geom_xmat[9 * g + k], d->geom_xmat[9 * g + 3 + k],
+                           d->geom_xmat[9 * g + 6 + k]);
+  };
+  // 3 mm off the shaft's axis, sideways: 3 mm less its radius.
+  EXPECT_NEAR(distanceToGeom(m, d, shaft, centre(shaft) + 0.003 * axis(shaft, 0)),
+              0.003 - m->geom_size[3 * shaft], 1e-9);
+  // Inside the jaw's box by its smallest half-size, and 1 mm past its face along its x.
+  EXPECT_NEAR(distanceToGeom(m, d, jaw, centre(jaw)), -m->geom_size[3 * jaw], 1e-9);
+  EXPECT_NEAR(
+      distanceToGeom(m, d, jaw, centre(jaw) + (m->geom_size[3 * jaw] + 0.001) * axis(jaw, 0)),
+      0.001, 1e-9);
+  const InstrumentGeoms instruments(*ctx().scene);
+  const Eigen::Vector3d tail = centre(jaw) + 0.02 * axis(jaw, 2);
+  std::vector<Eigen::Vector3d> through, clear;
+  for (int k = 0; k <= 40; ++k) {
+    through.push_back(tail + (centre(jaw) - tail) * k / 20.0);
+    clear.push_back(through.back() + 0.005 * axis(jaw, 0));
+  }
+  const Eigen::Isometry3d away(Eigen::Translation3d(1, 1, 1));  // a needle far from every jaw
+  const std::optional<InstrumentTouch> touch =
+      instruments.touch(m, d, through, 0.00035, {false, false}, away);
+  ASSERT_TRUE(touch);
+  EXPECT_EQ(ctx().scene->jawArmOfGeom(touch->geom), 1);
+  const auto jawFree = [&](const std::optional<InstrumentTouch>& t) {
+    return !t || ctx().scene->jawArmOfGeom(t->geom) == 0;
+  };
+  EXPECT_TRUE(jawFree(instruments.touch(m, d, through, 0.00035, {true, false}, away)));
+  // The needle's middle (arc pi/2, at (0, R, 0) in its frame) at the jaw's centre: on the wire.
+  const Eigen::Isometry3d on_jaw(
+      Eigen::Translation3d(centre(jaw) - Eigen::Vector3d(0, kNeedleRadius, 0)));
+  EXPECT_TRUE(jawFree(instruments.touch(m, d, through, 0.00035, {false, false}, on_jaw)));
+  EXPECT_FALSE(instruments.touch(m, d, clear, 0.00035, {false, false}, away));
+}
 
 // Throw 2's drive pushed 1.5 mm along the wound: its holes are not the plan's, and the thread's
 // crossings there say so.

@@ -20,11 +20,31 @@ Record ThreadReport::record() const {
           {"length_m", length_m},
           {"max_stretch", max_stretch},
           {"peak_tension_n", peak_tension_n},
+          {"instrument_touch_t", instrument_touch_t},
           {"throws", std::move(list)}};
 }
 
 ThreadMonitor::ThreadMonitor(const Plan& plan, const ThreadSettings& settings)
-    : settings_(settings), stretches_(plan) {}
+    : settings_(settings), stretches_(plan) {
+  addSpans(plan, 0);
+}
+
+void ThreadMonitor::replanned(const Plan& rest, double t0) {
+  stretches_.replanned(rest, t0);
+  while (!spans_.empty() && spans_.back().end_t > t0) spans_.pop_back();
+  addSpans(rest, t0);
+}
+
+void ThreadMonitor::addSpans(const Plan& plan, double t0) {
+  for (const Motion& m : plan.motions)
+    if (!m.trajectory.empty()) spans_.push_back({t0 + m.trajectory.back().t, m.throw_number});
+}
+
+int ThreadMonitor::throwAt(double t) const {
+  for (const MotionSpan& s : spans_)
+    if (t <= s.end_t + 1e-12) return s.throw_number;
+  return spans_.empty() ? 0 : spans_.back().throw_number;
+}
 
 std::vector<const TissueStretch*> ThreadMonitor::pulled() const {
   std::vector<const TissueStretch*> out;
@@ -42,6 +62,20 @@ void ThreadMonitor::start(const StepView& v) {
   const Pose needle = bodyPose(v.d, v.scene.needleBody());
   thread_ = std::make_unique<SutureThread>(settings_, *pad, SutureThread::tailOf(needle));
   thread_->tipAt(SutureThread::tipOf(needle));
+  instruments_.emplace(v.scene);
+}
+
+void ThreadMonitor::checkTouch(const StepView& v) {
+  if (!std::isnan(touch_t_) || ++steps_ % kTouchEverySteps != 0) return;
+  const std::array<bool, 2> holding{v.welds.on(1), v.welds.on(2)};
+  const std::optional<InstrumentTouch> touch =
+      instruments_->touch(v.m, v.d, thread_->points(), settings_.radius_m + kTouchMarginM, holding,
+                          bodyPose(v.d, v.scene.needleBody()));
+  if (!touch) return;
+  touch_t_ = v.d->time;
+  touch_throw_ = throwAt(touch_t_);
+  const char* name = mj_id2name(v.m, mjOBJ_GEOM, touch->geom);
+  touched_ = name ? name : "geom " + std::to_string(touch->geom);
 }
 
 void ThreadMonitor::step(const StepView& v) {
@@ -52,6 +86,7 @@ void ThreadMonitor::step(const StepView& v) {
   if (!std::isfinite(s) && std::isnan(nonfinite_t_)) nonfinite_t_ = v.d->time;
   if (s > max_stretch_) max_stretch_ = s, max_stretch_t_ = v.d->time;
   if (t > peak_tension_) peak_tension_ = t, peak_tension_t_ = v.d->time;
+  checkTouch(v);
 }
 
 void ThreadMonitor::finish(const StepView&) {
@@ -85,6 +120,8 @@ ThreadReport ThreadMonitor::report() const {
   r.length_m = settings_.length_m;
   r.max_stretch = max_stretch_;
   r.peak_tension_n = peak_tension_;
+  r.instrument_touch_t = touch_t_;
+  r.instrument_touched = touched_;
   const std::vector<const TissueStretch*> p = pulled();
   const std::vector<int> at = matched(p);
   for (size_t i = 0; i < p.size(); ++i) {
@@ -129,6 +166,11 @@ void ThreadMonitor::judge(Verdict& v) const {
                            " times the straight distance (snug: at most " +
                            significant(kSnugRatio) + ")");
   }
+  if (!std::isnan(touch_t_))
+    v.failures.push_back(
+        (touch_throw_ > 0 ? "throw " + std::to_string(touch_throw_) + ": " : std::string()) +
+        "the thread touches " + touched_ + " at t = " + significant(touch_t_, 4) +
+        " s (it may touch only the jaws that hold the needle)");
   if (!std::isnan(nonfinite_t_))
     v.failures.push_back("the thread's state is not finite from t = " +
                          significant(nonfinite_t_, 4) + " s (the needle's pose was)");
