@@ -92,6 +92,8 @@ if(NR_BUILD_BENCHMARKS)
   target_link_libraries(bench_render PRIVATE nr_rendering nr_world benchmark::benchmark)
   add_executable(bench_step bench_step.cpp)
   target_link_libraries(bench_step PRIVATE nr_benchmark benchmark::benchmark)
+  add_executable(bench_thread bench_thread.cpp)
+  target_link_libraries(bench_thread PRIVATE nr_benchmark benchmark::benchmark)
 endif()
 
 nr_test(test_tools)
