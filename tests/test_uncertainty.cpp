@@ -50,6 +50,20 @@ TEST(Capture, AWireJustOutsideTheWindowIsAMiss) {
   EXPECT_FALSE(capturedGrasp(g, crossed).has_value());
 }
 
+// The needle turned 10 deg in its plane about its tail (the swage, arc angle 0): the base stays,
+// the tip (arc angle pi, the far end of the 24 mm chord) moves 2 x 24 mm x sin 5 deg.
+TEST(Capture, ATurnAboutTheTailMovesTheTipAndNotTheBase) {
+  const Eigen::Vector3d tail(kNeedleRadius, 0, 0);
+  const Pose turned = Eigen::Translation3d(tail) *
+                      Eigen::AngleAxisd(10 * kDeg, Eigen::Vector3d::UnitZ()) *
+                      Eigen::Translation3d(-tail);
+  const NeedlePointErrors e = needlePointErrors(Pose::Identity(), turned);
+  EXPECT_NEAR(e.base_m, 0, 1e-12);
+  EXPECT_NEAR(e.tip_m, 2 * 2 * kNeedleRadius * std::sin(5 * kDeg), 1e-12);
+  EXPECT_GT(e.middle_m, 0);
+  EXPECT_LT(e.middle_m, e.tip_m);
+}
+
 TEST(Capture, TheCaughtGraspIsTheWireStraightenedIntoTheJaws) {
   const Grasp& g = GraspSet::paper()[10];
   const Eigen::Vector3d jaw = jawPoint(g);

@@ -70,7 +70,7 @@ Eigen::Isometry3d offsetGrasp(const Eigen::Isometry3d& grasp, double slide_m, do
 
 NeedlePointErrors needlePointErrors(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   auto at = [&](double arc) { return (a * wirePoint(arc) - b * wirePoint(arc)).norm(); };
-  return {at(0), at(0.5 * kPi), at(kPi)};
+  return {at(kPi), at(0.5 * kPi), at(0)};
 }
 
 GraspDifference graspDifference(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {

@@ -36,8 +36,9 @@ std::optional<Eigen::Isometry3d> capturedGrasp(const Grasp& aimed,
 // jaws by `roll_rad`. The jaw point stays on the needle: the slide stops at the arc's ends.
 Eigen::Isometry3d offsetGrasp(const Eigen::Isometry3d& grasp, double slide_m, double roll_rad);
 
-// How far two poses of the needle (in any one frame) put its tip (arc angle 0), its middle
-// (pi / 2) and its base (pi): the points a needle tracker is scored at (AMBF's SRC).
+// How far two poses of the needle (in any one frame) put its tip (arc angle pi), its middle
+// (pi / 2) and its base, the tail the thread is swaged on (arc angle 0): the points a needle
+// tracker is scored at (AMBF's SRC).
 struct NeedlePointErrors {
   double tip_m = 0, middle_m = 0, base_m = 0;
 };

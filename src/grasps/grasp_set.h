@@ -16,6 +16,15 @@ namespace nr {
 constexpr double kNeedleRadius = 0.012;
 constexpr double kNeedleWireRadius = 0.0005;
 
+// The needle's ends, for the needle at pose `needle` (models/needle.xml: arc angle pi is the
+// tip, 0 the tail, where a thread is swaged on).
+inline Eigen::Vector3d needleTip(const Eigen::Isometry3d& needle) {
+  return needle * Eigen::Vector3d(-kNeedleRadius, 0, 0);
+}
+inline Eigen::Vector3d needleTail(const Eigen::Isometry3d& needle) {
+  return needle * Eigen::Vector3d(kNeedleRadius, 0, 0);
+}
+
 struct GraspParams {
   double depth = 0.003;  // m behind the tip where the wire sits
   double tilt = 0.0;     // a: tilt in the tip x-z plane

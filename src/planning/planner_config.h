@@ -36,9 +36,7 @@ struct HybridSpaceParams {
 struct NeedleTether {
   Eigen::Vector3d anchor = Eigen::Vector3d::Zero();
   double reach_m = 0;
-  bool holds(const Pose& needle) const {
-    return (needle * Eigen::Vector3d(kNeedleRadius, 0, 0) - anchor).norm() <= reach_m;
-  }
+  bool holds(const Pose& needle) const { return (needleTail(needle) - anchor).norm() <= reach_m; }
 };
 
 struct PlannerConfig {

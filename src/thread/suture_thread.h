@@ -74,12 +74,8 @@ class SutureThread {
     tipAt(tipOf(needle));
     step(h, tailOf(needle));
   }
-  static Eigen::Vector3d tipOf(const Pose& needle) {
-    return needle * Eigen::Vector3d(-kNeedleRadius, 0, 0);
-  }
-  static Eigen::Vector3d tailOf(const Pose& needle) {
-    return needle * Eigen::Vector3d(kNeedleRadius, 0, 0);
-  }
+  static Eigen::Vector3d tipOf(const Pose& needle) { return needleTip(needle); }
+  static Eigen::Vector3d tailOf(const Pose& needle) { return needleTail(needle); }
 
   // The thread's points from the needle's tail to the far end.
   std::vector<Eigen::Vector3d> points() const;

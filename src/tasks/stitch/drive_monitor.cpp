@@ -18,7 +18,7 @@ void DriveMonitor::measureInTissue(const TissueStretch& w, Measured& m, const Po
                                    const TissuePad& pad, double t) const {
   const bool driving = t <= w.drive_to;
   if (driving) {
-    const Eigen::Vector3d tip = needle * Eigen::Vector3d(-kNeedleRadius, 0, 0);
+    const Eigen::Vector3d tip = needleTip(needle);
     m.entry = std::min(m.entry, (tip - w.drive->stitch().entry).norm());
     m.exit = std::min(m.exit, (tip - w.drive->stitch().exit).norm());
   }
