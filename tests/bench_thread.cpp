@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -121,7 +122,7 @@ class ChainWatch : public Monitor {
   void judge(Verdict&) const override {}
   bool finite() const { return finite_; }
   double fastest() const { return fastest_; }
-  double deepestMm() const { return std::isfinite(deepest_) ? deepest_ * 1000 : 0.0; }
+  double sunkMm() const { return -deepest_ * 1000; }
   // How many of its points lie under the pad at the end: gone through the box.
   int underThePad() const {
     int n = 0;
@@ -164,9 +165,15 @@ class ChainWatch : public Monitor {
   int first_ = -1;
   std::optional<TissuePad> pad_;
   bool finite_ = true;
-  double fastest_ = 0, deepest_ = std::numeric_limits<double>::infinity();
+  double fastest_ = 0, deepest_ = 0;  // the lowest height over the pad: 0 never below its top
   std::vector<Eigen::Vector3d> last_;
 };
+
+// Planned once for every benchmark of the file.
+const SutureExample& example() {
+  static const SutureExample made;
+  return made;
+}
 
 void report(benchmark::State& state, const Verdict& v, double steps) {
   state.counters["step"] =
@@ -178,7 +185,7 @@ void report(benchmark::State& state, const Verdict& v, double steps) {
 
 // No thread (arg 0) or the project's (arg 1).
 void BM_SutureExampleWithoutAChain(benchmark::State& state) {
-  static const SutureExample example;
+  const SutureExample& example = nr::example();
   Executor executor(example.scene);
   for (auto _ : state) {
     ThreadMonitor thread(example.plan, ThreadSettings{});
@@ -187,7 +194,13 @@ void BM_SutureExampleWithoutAChain(benchmark::State& state) {
     const Verdict v = executeAndVerify(executor, example.plan, example.plan.waypoints.back().held,
                                        example.world.grasps, options);
     report(state, v, v.sim_time_s / example.scene->model()->opt.timestep);
-    if (state.range(0) == 1) state.counters["stretch_pct"] = thread.report().max_stretch * 100;
+    if (state.range(0) != 1) continue;
+    const ThreadReport r = thread.report();
+    double worst = 0;  // the crossing farthest from its hole, mm
+    for (const ThreadThrow& t : r.throws)
+      worst = std::max({worst, t.entry_crossing_mm, t.exit_crossing_mm});
+    state.counters["stretch_pct"] = r.max_stretch * 100;
+    state.counters["worst_crossing_mm"] = worst;
   }
   state.SetLabel(state.range(0) == 1 ? "the rope beside MuJoCo" : "no thread");
 }
@@ -201,7 +214,7 @@ BENCHMARK(BM_SutureExampleWithoutAChain)
 // A chain of 25 bodies: 0.1 g links with armature, touching the pad (arg 0) or not (arg 1);
 // links of a real thread's mass, 7 mg for the whole 100 mm (arg 2).
 void BM_SutureExampleWithAChain(benchmark::State& state) {
-  static const SutureExample example;
+  const SutureExample& example = nr::example();
   static const ChainModel kModels[] = {{1e-4, 1e-6, true, "chain, 0.1 g links, on the pad"},
                                        {1e-4, 1e-6, false, "chain, 0.1 g links, through the pad"},
                                        {2.8e-7, 0, true, "chain, a real thread's mass"}};
@@ -218,7 +231,7 @@ void BM_SutureExampleWithAChain(benchmark::State& state) {
     const auto [all, far] = watch.crossings();
     state.counters["finite"] = watch.finite();
     state.counters["fastest_m_s"] = watch.fastest();
-    state.counters["sunk_mm"] = -watch.deepestMm();
+    state.counters["sunk_mm"] = watch.sunkMm();
     state.counters["crossings"] = all;
     state.counters["off_holes"] = far;
     state.counters["under_pad"] = watch.underThePad();

@@ -144,9 +144,8 @@ TEST_F(PerceptionTest, ANeedleMovedOneMillimetreIsSeenOneMillimetreAway) {
   const GraspEstimate b =
       tracker.estimate(camera.take(moved.d.get()), moved.sample, moved.arm, moved.expected);
   ASSERT_TRUE(a.seen && b.seen) << a.why_not << b.why_not;
-  // The tip (arc angle 0 of the needle frame) moves 1 mm along the wire.
-  const Eigen::Vector3d tip(kNeedleRadius, 0, 0);
-  EXPECT_NEAR((b.needle * tip - a.needle * tip).norm(), 0.001, 0.0002);
+  // The tail (arc angle 0 of the needle frame), as every point of the wire, moves 1 mm along it.
+  EXPECT_NEAR((needleTail(b.needle) - needleTail(a.needle)).norm(), 0.001, 0.0002);
   EXPECT_NEAR(b.slide_m - a.slide_m, 0.001, 0.0002);
 }
 

@@ -437,17 +437,16 @@ TEST_F(PlanningTest, PaperExampleIsSolvedAndTheSameSeedGivesTheSamePlan) {
 // of its ends than the tether lets it go: tethered, it does not, and the next solve, untethered
 // again, is the first one.
 TEST_F(PlanningTest, ATetheredSolveKeepsTheNeedleWithinReach) {
-  const auto tail = [](const Pose& n) { return n * Eigen::Vector3d(kNeedleRadius, 0, 0); };
   RegraspPlanner planner(ctx(), withoutTimeBudgets());
   for (int trial = 0; trial < 10; ++trial) {
     ProblemGenerator gen(ctx(), ProblemGenerator::trialSeed(1, 3, trial));
     const Problem p = drawRegrasp(gen, 3);
     const HybridState s = state(p.start), g = state(regraspGoalOf(p));
-    const Eigen::Vector3d anchor = 0.5 * (tail(s.needle) + tail(g.needle));
-    const double reach = (tail(g.needle) - anchor).norm() + 0.005;
+    const Eigen::Vector3d anchor = 0.5 * (needleTail(s.needle) + needleTail(g.needle));
+    const double reach = (needleTail(g.needle) - anchor).norm() + 0.005;
     const auto furthest = [&](const PlanningResult& r) {
       double d = 0;
-      for (const HybridState& x : r.path) d = std::max(d, (tail(x.needle) - anchor).norm());
+      for (const HybridState& x : r.path) d = std::max(d, (needleTail(x.needle) - anchor).norm());
       return d;
     };
     const PlanningResult free = planner.solve(s, g, 30.0, p.seed);
@@ -463,7 +462,7 @@ TEST_F(PlanningTest, ATetheredSolveKeepsTheNeedleWithinReach) {
       for (const TrajectorySample& x : m.trajectory) {
         const int arm = x.holder();
         const Pose n = ctx().needleFromJoints(arm, x.joints(arm), x.graspOf(arm));
-        EXPECT_LE((tail(n) - anchor).norm(), reach + 0.002) << "t = " << x.t;
+        EXPECT_LE((needleTail(n) - anchor).norm(), reach + 0.002) << "t = " << x.t;
       }
     planner.setTether(std::nullopt);
     const PlanningResult again = planner.solve(s, g, 30.0, p.seed);

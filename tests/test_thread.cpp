@@ -274,7 +274,8 @@ class ShiftTheHolder : public FaultHook {
 
 // The distance to an instrument's capsule and box is to their surfaces, and a thread through a
 // jaw touches it unless that jaw's arm holds the needle or the jaw is on the needle's wire (it
-// is closing on it); one 5 mm clear touches nothing.
+// is closing on it); one 5 mm clear touches nothing; one whose points straddle the jaw touches
+// it between them.
 TEST_F(ThreadRunTest, AThreadThroughAJawTouchesItUnlessItsArmHolds) {
   const mjModel* m = ctx().scene->model();
   OwnedData data = makeData(m);
@@ -320,6 +321,17 @@ TEST_F(ThreadRunTest, AThreadThroughAJawTouchesItUnlessItsArmHolds) {
       Eigen::Translation3d(centre(jaw) - Eigen::Vector3d(0, kNeedleRadius, 0)));
   EXPECT_TRUE(jawFree(instruments.touch(m, d, through, 0.00035, {false, false}, on_jaw)));
   EXPECT_FALSE(instruments.touch(m, d, clear, 0.00035, {false, false}, away));
+  // Two points 3 mm apart either side of the jaw, 1 mm thick across its x: each 1 mm clear of
+  // it, the thread between them through it.
+  const double half = m->geom_size[3 * jaw];
+  ASSERT_LT(half, 0.0009);
+  const std::vector<Eigen::Vector3d> across{centre(jaw) - 0.02 * axis(jaw, 0),
+                                            centre(jaw) - 0.0015 * axis(jaw, 0),
+                                            centre(jaw) + 0.0015 * axis(jaw, 0)};
+  const std::optional<InstrumentTouch> between =
+      instruments.touch(m, d, across, 0.00035, {false, false}, away);
+  ASSERT_TRUE(between);
+  EXPECT_EQ(ctx().scene->jawArmOfGeom(between->geom), 1);
 }
 
 // Throw 2's drive pushed 1.5 mm along the wound: its holes are not the plan's, and the thread's

@@ -19,7 +19,7 @@ Eigen::Vector3d wireTangent(double arc) {
 
 double nearestArc(const Eigen::Vector3d& p) {
   const double a = std::atan2(p.y(), p.x());
-  // Below the arc's chord: the nearer end (angles past -pi/2 are nearer the tail at pi).
+  // Below the arc's chord: the nearer end (angles past -pi/2 are nearer the tip at pi).
   return a >= 0 ? a : a < -kPi / 2 ? kPi : 0.0;
 }
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "grasps/grasp_set.h"
+#include "grasps/grasp_capture.h"
 
 namespace nr {
 
@@ -33,31 +33,69 @@ double distanceToGeom(const mjModel* m, const mjData* d, int g, const Eigen::Vec
 
 namespace {
 
-// Whether geom `g` lies within `reach` of the needle's wire: its arc sampled every half
-// millimetre, finer than the reach.
-bool onWire(const mjModel* m, const mjData* d, int g, const Eigen::Isometry3d& needle,
-            double reach) {
-  constexpr double kPi = 3.14159265358979323846;
-  constexpr int kSamples = 76;  // pi x 12 mm of arc
-  for (int i = 0; i <= kSamples; ++i) {
-    const double arc = kPi * i / kSamples;
-    const Eigen::Vector3d wire = kNeedleRadius * Eigen::Vector3d(std::cos(arc), std::sin(arc), 0);
-    if (distanceToGeom(m, d, g, needle * wire) < reach) return true;
+// Distance from `p` to the segment from `a` to `b`.
+double toSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-18), 0.0, 1.0);
+  return (a + t * ab - p).norm();
+}
+
+// The thread through `points` sampled at most `step` apart along it, from `from` (m along it
+// from the first point) on.
+std::vector<Eigen::Vector3d> sampled(const std::vector<Eigen::Vector3d>& points, double from,
+                                     double step) {
+  std::vector<Eigen::Vector3d> out;
+  double along = 0;
+  for (size_t k = 0; k + 1 < points.size(); ++k) {
+    const Eigen::Vector3d &a = points[k], &b = points[k + 1];
+    const double len = (b - a).norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(len / step)));
+    for (int i = 0; i < n; ++i)
+      if (along + len * i / n >= from) out.push_back(a + (b - a) * (static_cast<double>(i) / n));
+    along += len;
   }
-  return false;
+  if (!points.empty() && along >= from) out.push_back(points.back());
+  return out;
 }
 
 }  // namespace
 
 InstrumentGeoms::InstrumentGeoms(const SceneModel& scene) {
-  for (int arm = 1; arm <= 2; ++arm) {
-    std::vector<int> ids = scene.arm(arm).carried_geoms[0];
-    for (const std::vector<int>& jaw : scene.arm(arm).jaw_carried_geoms)
-      ids.insert(ids.end(), jaw.begin(), jaw.end());
-    std::sort(ids.begin(), ids.end());
-    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-    for (int g : ids) geoms_.push_back(Geom{g, scene.jawArmOfGeom(g)});
+  const mjModel* m = scene.model();
+  const int pad = mj_name2id(m, mjOBJ_BODY, "tissue_pad");
+  for (const CollisionPart& part : scene.collisionParts()) {
+    // The arms' links and the static scene's instruments (the endoscope); the thread lies on the
+    // pad, and the needle is where it is attached.
+    if (part.arm < 0 || part.body == pad) continue;
+    for (int g : part.geoms) {
+      if (!m->geom_contype[g] && !m->geom_conaffinity[g]) continue;  // planning's bounds
+      const int arm = scene.jawArmOfGeom(g);
+      geoms_.push_back(Geom{g, arm});
+      if (arm > 0)  // a jaw box's length is its largest extent
+        jaw_length_[size_t(arm - 1)] =
+            std::max(jaw_length_[size_t(arm - 1)],
+                     2 * *std::max_element(m->geom_size + 3 * g, m->geom_size + 3 * g + 3));
+    }
   }
+  for (int arm : {1, 2}) tip_site_[size_t(arm - 1)] = scene.arm(arm).tip_site;
+}
+
+bool InstrumentGeoms::jawsAtTheWire(const mjData* d, int arm,
+                                    const Eigen::Isometry3d& needle) const {
+  constexpr double kPi = 3.14159265358979323846;
+  constexpr int kSamples = 76;  // every half millimetre of the 12 mm radius's half circle
+  const int s = tip_site_[size_t(arm - 1)];
+  const Eigen::Vector3d tip(Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * s));
+  const Eigen::Vector3d out(d->site_xmat[9 * s + 2], d->site_xmat[9 * s + 5],
+                            d->site_xmat[9 * s + 8]);  // the tip frame's z, out of the jaws
+  const Eigen::Vector3d back = tip - jaw_length_[size_t(arm - 1)] * out;
+  const double reach = CaptureWindow{}.reach_m;
+  for (int i = 0; i <= kSamples; ++i) {
+    const double arc = kPi * i / kSamples;
+    const Eigen::Vector3d wire = kNeedleRadius * Eigen::Vector3d(std::cos(arc), std::sin(arc), 0);
+    if (toSegment(needle * wire, tip, back) <= reach) return true;
+  }
+  return false;
 }
 
 std::optional<InstrumentTouch> InstrumentGeoms::touch(const mjModel* m, const mjData* d,
@@ -65,13 +103,12 @@ std::optional<InstrumentTouch> InstrumentGeoms::touch(const mjModel* m, const mj
                                                       double reach,
                                                       const std::array<bool, 2>& holding,
                                                       const Eigen::Isometry3d& needle) const {
-  if (points.empty()) return std::nullopt;
-  const Eigen::Vector3d& tail = points.front();
+  const std::vector<Eigen::Vector3d> thread = sampled(points, kSwageM, kSampleM);
+  const std::array<bool, 2> exempt{holding[0] || jawsAtTheWire(d, 1, needle),
+                                   holding[1] || jawsAtTheWire(d, 2, needle)};
   for (const Geom& g : geoms_) {
-    if (g.jaw_arm > 0 && holding[size_t(g.jaw_arm - 1)]) continue;
-    if (g.jaw_arm > 0 && onWire(m, d, g.id, needle, kOnWireM + kNeedleWireRadius)) continue;
-    for (const Eigen::Vector3d& p : points) {
-      if ((p - tail).norm() < kSwageM) continue;
+    if (g.jaw_arm > 0 && exempt[size_t(g.jaw_arm - 1)]) continue;
+    for (const Eigen::Vector3d& p : thread) {
       const double dist = distanceToGeom(m, d, g.id, p);
       if (dist < reach) return InstrumentTouch{g.id, dist};
     }

@@ -1,12 +1,13 @@
-// Owns whether the suture thread touches an instrument: the thread's points against the
-// instruments' collision geoms (capsules, boxes, spheres and cylinders exactly; another shape by
-// its bounding sphere) where a step's data puts them. A real thread catches on what it touches;
-// ours passes through, so touching is a failure of the plan, not something the thread survives.
-// The jaws that hold the needle, and the thread within kSwageM of the needle's tail, are where
-// the thread is held, and exempt: the swage is stiff, and jaws taking the needle by its tail end
-// close around the wire a couple of millimetres from it. Jaws hold the needle from the moment
-// they close on its wire (within kOnWireM of it), before their arm's weld switches on: a
-// receiving arm's jaws closing near the swage close on the thread too, as a surgeon's do.
+// Owns whether the suture thread touches an instrument: the thread, sampled every half
+// millimetre along it, against the instruments' collision geoms (both arms' links and the
+// endoscope; capsules, boxes, spheres and cylinders by their true distance, another shape by its
+// bounding sphere) where a step's data puts them. A real thread catches on what it touches; ours
+// passes through, so touching is a failure of the plan, not something the thread survives.
+// Exempt, as the rule has it, are the jaws that hold the needle: an arm's whose weld
+// holds it, and jaws at the needle's wire (its axis within the capture window's reach of the
+// line along the jaws, from the tool tip back by their length), which are taking or letting go
+// of it while their weld is off; a receiving arm's jaws closing near the swage close on the
+// thread too, as a surgeon's do. So is the thread's first kSwageM along it, the stiff swage.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -32,23 +33,26 @@ struct InstrumentTouch {
 class InstrumentGeoms {
  public:
   static constexpr double kSwageM = 0.003;
-  // The capture window's reach (grasp_capture.h) beyond the wire's radius.
-  static constexpr double kOnWireM = 0.002;
+  static constexpr double kSampleM = 0.0005;  // along the thread, between its points
   explicit InstrumentGeoms(const SceneModel& scene);
-  // The first instrument geom within `reach` of a point of the thread (from the needle's tail,
-  // points().front(), to its far end), the jaws of an arm with `holding[arm - 1]` skipped, and
-  // jaws on the wire of the needle at `needle` as well.
+  // The first instrument geom within `reach` of the thread through `points` (from the needle's
+  // tail, points().front(), to its far end), the jaws of an arm with `holding[arm - 1]` skipped,
+  // and jaws at the wire of the needle at pose `needle` as well.
   std::optional<InstrumentTouch> touch(const mjModel* m, const mjData* d,
                                        const std::vector<Eigen::Vector3d>& points, double reach,
                                        const std::array<bool, 2>& holding,
                                        const Eigen::Isometry3d& needle) const;
 
  private:
+  // Whether `arm`'s jaws are at the wire of the needle at pose `needle`.
+  bool jawsAtTheWire(const mjData* d, int arm, const Eigen::Isometry3d& needle) const;
   struct Geom {
     int id = -1;
     int jaw_arm = 0;  // 1 or 2 for a jaw of that arm
   };
   std::vector<Geom> geoms_;
+  std::array<int, 2> tip_site_{-1, -1};
+  std::array<double, 2> jaw_length_{0, 0};
 };
 
 }  // namespace nr

@@ -21,6 +21,7 @@ Record ThreadReport::record() const {
           {"max_stretch", max_stretch},
           {"peak_tension_n", peak_tension_n},
           {"instrument_touch_t", instrument_touch_t},
+          {"instrument_touched", instrument_touched.empty() ? Value() : Value(instrument_touched)},
           {"throws", std::move(list)}};
 }
 

@@ -47,9 +47,9 @@ class ThreadMonitor : public Monitor {
  public:
   static constexpr double kMaxStretch = 0.02, kTearTensionN = 2, kSnugRatio = 1.2;
   static constexpr double kCrossingToleranceM = 0.001;
-  // The thread is checked against the instruments every this many steps (5 ms at 0.5 ms: the
-  // thread moves far less than its touch margin meanwhile), within kTouchMarginM of its axis
-  // beyond its radius (its points lie 2 mm apart, so a touch between two is seen late).
+  // The thread is checked against the instruments every this many steps (10 ms at 1 ms: at the
+  // instruments' few millimetres a second, far less than the touch margin), within
+  // kTouchMarginM of its axis beyond its radius.
   static constexpr int kTouchEverySteps = 10;
   static constexpr double kTouchMarginM = 0.00025;
   ThreadMonitor(const Plan& plan, const ThreadSettings& settings);
