@@ -8,14 +8,15 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-Eigen::Vector3d wirePoint(double arc) {
-  return kNeedleRadius * Eigen::Vector3d(std::cos(arc), std::sin(arc), 0);
-}
 Eigen::Vector3d wireTangent(double arc) {
   return Eigen::Vector3d(-std::sin(arc), std::cos(arc), 0);
 }
 
 }  // namespace
+
+Eigen::Vector3d wirePoint(double arc) {
+  return kNeedleRadius * Eigen::Vector3d(std::cos(arc), std::sin(arc), 0);
+}
 
 double nearestArc(const Eigen::Vector3d& p) {
   const double a = std::atan2(p.y(), p.x());

@@ -17,6 +17,9 @@ struct CaptureWindow {
   double angle_rad = 0.523598775598299;  // 30 deg
 };
 
+// The wire's axis at arc angle `arc` (0 the tail, pi the tip), in the needle's frame.
+Eigen::Vector3d wirePoint(double arc);
+
 // The arc angle, in [0, pi], of the needle point nearest `p` (in the needle's frame).
 double nearestArc(const Eigen::Vector3d& p);
 

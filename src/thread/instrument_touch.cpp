@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "grasps/grasp_capture.h"
+#include "thread/suture_thread.h"
 
 namespace nr {
 
@@ -32,13 +33,6 @@ double distanceToGeom(const mjModel* m, const mjData* d, int g, const Eigen::Vec
 }
 
 namespace {
-
-// Distance from `p` to the segment from `a` to `b`.
-double toSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  const Eigen::Vector3d ab = b - a;
-  const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-18), 0.0, 1.0);
-  return (a + t * ab - p).norm();
-}
 
 // The thread through `points` sampled at most `step` apart along it, from `from` (m along it
 // from the first point) on.
@@ -78,24 +72,23 @@ InstrumentGeoms::InstrumentGeoms(const SceneModel& scene) {
     }
   }
   for (int arm : {1, 2}) tip_site_[size_t(arm - 1)] = scene.arm(arm).tip_site;
+  constexpr double kPi = 3.14159265358979323846;
+  constexpr int kSamples = 76;  // every half millimetre of the 12 mm radius's half circle
+  for (int i = 0; i <= kSamples; ++i) wire_.push_back(wirePoint(kPi * i / kSamples));
 }
 
 bool InstrumentGeoms::jawsAtTheWire(const mjData* d, int arm,
                                     const Eigen::Isometry3d& needle) const {
-  constexpr double kPi = 3.14159265358979323846;
-  constexpr int kSamples = 76;  // every half millimetre of the 12 mm radius's half circle
   const int s = tip_site_[size_t(arm - 1)];
   const Eigen::Vector3d tip(Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * s));
   const Eigen::Vector3d out(d->site_xmat[9 * s + 2], d->site_xmat[9 * s + 5],
                             d->site_xmat[9 * s + 8]);  // the tip frame's z, out of the jaws
   const Eigen::Vector3d back = tip - jaw_length_[size_t(arm - 1)] * out;
   const double reach = CaptureWindow{}.reach_m;
-  for (int i = 0; i <= kSamples; ++i) {
-    const double arc = kPi * i / kSamples;
-    const Eigen::Vector3d wire = kNeedleRadius * Eigen::Vector3d(std::cos(arc), std::sin(arc), 0);
-    if (toSegment(needle * wire, tip, back) <= reach) return true;
-  }
-  return false;
+  return std::any_of(wire_.begin(), wire_.end(), [&](const Eigen::Vector3d& w) {
+    const Eigen::Vector3d p = needle * w;
+    return (closestOn(tip, back, p) - p).norm() <= reach;
+  });
 }
 
 std::optional<InstrumentTouch> InstrumentGeoms::touch(const mjModel* m, const mjData* d,

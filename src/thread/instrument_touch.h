@@ -53,6 +53,7 @@ class InstrumentGeoms {
   std::vector<Geom> geoms_;
   std::array<int, 2> tip_site_{-1, -1};
   std::array<double, 2> jaw_length_{0, 0};
+  std::vector<Eigen::Vector3d> wire_;  // the wire's axis in the needle's frame, 0.5 mm apart
 };
 
 }  // namespace nr

@@ -32,14 +32,14 @@ double lengthOf(const std::vector<Eigen::Vector3d>& line) {
   return len;
 }
 
+}  // namespace
+
 Eigen::Vector3d closestOn(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                           const Eigen::Vector3d& p) {
   const Eigen::Vector3d d = b - a;
   const double dd = d.squaredNorm();
   return a + (dd > 0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0) * d;
 }
-
-}  // namespace
 
 std::vector<Eigen::Vector3d> resampledLine(const std::vector<Eigen::Vector3d>& line, int n) {
   if (line.empty()) return {};

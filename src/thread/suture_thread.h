@@ -57,6 +57,10 @@ struct ThreadReach {
 // The polyline's points, `n` + 1 of them (n >= 1), spread evenly along its length (none of none).
 std::vector<Eigen::Vector3d> resampledLine(const std::vector<Eigen::Vector3d>& line, int n);
 
+// The point of the segment from `a` to `b` nearest `p`.
+Eigen::Vector3d closestOn(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                          const Eigen::Vector3d& p);
+
 class SutureThread {
  public:
   // The thread laid from the needle's tail straight down to the pad and along it towards and
