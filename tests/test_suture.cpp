@@ -916,6 +916,77 @@ TEST_F(RegripTest, ARefusedThrowSaysWhereAlongItsTurnNoHolderHoldsTheNeedle) {
   EXPECT_TRUE(says({x}, "some holder keeps the world's rule at every psi")) << x;
 }
 
+TEST_F(RegripTest, ThePullSearchStartsOnlyWhereSomeTipGraspHoldsAtThePullsStart) {
+  // The search's first question at a psi_out, before its tip holders' IK over the whole pull:
+  // does some tip grasp hold the needle at the pull's start and keep the world's rule there? It
+  // must answer as that question asked of every holder does (pullPartReach from pose 0).
+  ThrowChooser chooser(world());
+  auto anyHolds = [&](const NeedleDrive& d) {
+    for (int a : kArmNumbers)
+      for (int g = 0; g < world().grasps.plannable(); ++g)
+        if (d.clearOfExit(world().grasps[g].params.arc, d.pullPsi(0)) &&
+            chooser.pullPartReach(d, HeldBy{a, g}, 0, 0) == 0)
+          return true;
+    return false;
+  };
+  // Seed 1's wound 25 (along x) at psi_out 0.7: the tip protrudes so little that every tip
+  // grasp's jaws come within the pad's clearance.
+  const ThrowGoal along_x =
+      sutureOf(drawSuture(world(), ProblemGenerator::trialSeed(1, 4, 25))).throws.front();
+  const NeedleDrive short_out(along_x.spec, kNeedleRadius, ThrowChooser::psiOut(2));
+  ASSERT_FALSE(anyHolds(short_out)) << "the premise: no tip grasp holds there";
+  const std::optional<RegripRefusal> r = chooser.tipUntaken(short_out, along_x);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->reached, RegripRefusal::kTipRefused);
+  EXPECT_DOUBLE_EQ(r->psi_out, ThrowChooser::psiOut(2));
+  EXPECT_TRUE(says({r->why}, "and the world refuses them all there; the best, PSM")) << r->why;
+  // The running suture's first throw at the psi_out it is made at: some tip grasp holds.
+  const ThrowGoal ex = sutureOf(example()).throws.front();
+  const NeedleDrive made(ex.spec, kNeedleRadius, 1.0);
+  ASSERT_TRUE(anyHolds(made)) << "the premise: a tip grasp holds there";
+  EXPECT_FALSE(chooser.tipUntaken(made, ex).has_value());
+  // Limited to a grasp whose jaws do not clear the exit there, none takes the tip.
+  ThrowGoal limited = ex;
+  limited.puller_grasp = 0;
+  ASSERT_FALSE(made.clearOfExit(world().grasps[0].params.arc, made.pullPsi(0)));
+  const std::optional<RegripRefusal> none = chooser.tipUntaken(made, limited);
+  ASSERT_TRUE(none.has_value());
+  EXPECT_EQ(none->reached, RegripRefusal::kNoTipTaker);
+}
+
+TEST_F(RegripTest, TheChainKeptHasTheRoutesItsMotionsAreMadeFrom) {
+  // The search asks only whether a re-grip has a way round (the planner's route as found) and
+  // shortens the routes of the chain it keeps: each must be the route regripClear gives a
+  // motion, shortened.
+  ThrowChooser chooser(world());
+  constexpr unsigned kSeed = 7;
+  int routed = 0;
+  for (int trial : {3, kTrial}) {
+    const ThrowGoal goal = sutureOf(regripWound(trial)).throws.front();
+    const ThrowChoice c = chooser.choose(goal, 1, kSeed, "suture.json");
+    const ThrowPair& p = c.chosen();
+    const NeedleDrive& d = *c.drive;
+    auto expectShortened = [&](const Pose& at, int arm, int from, int to,
+                               const std::vector<Joints>& route) {
+      std::vector<Joints> want;
+      ASSERT_TRUE(chooser.regripClear(d, at, arm, from, to, kSeed, &want));
+      ASSERT_EQ(route.size(), want.size()) << "wound " << trial;
+      for (size_t i = 0; i < want.size(); ++i) EXPECT_EQ(route[i], want[i]) << "wound " << trial;
+      routed += !route.empty();
+    };
+    if (p.tipByRegrip())
+      expectShortened(d.needleAt(d.psiEnd()), p.driver.held.arm, p.driver.held.grasp,
+                      p.puller.held.grasp, p.tip_route);
+    HeldBy holder = p.puller.held;
+    for (const PullRegrip& g : p.regrips) {
+      if (g.to.arm == holder.arm)
+        expectShortened(d.needleAt(g.psi), holder.arm, holder.grasp, g.to.grasp, g.route);
+      holder = g.to;
+    }
+  }
+  EXPECT_GT(routed, 0) << "the premise: some re-grip needs a way round";
+}
+
 // Under noise the loop decides at every grasp taken in the tissue. Wound 46's re-grip, its grasp
 // seen 0.3 mm along the wire from where it was aimed: the task accepts it, and the pull's part
 // after it is made for the grasp seen, from where that grasp puts the needle. Not kept (as after a

@@ -115,6 +115,13 @@ std::optional<std::vector<Joints>> ArmPathPlanner::plan(int arm, const Joints& t
 std::optional<std::vector<Joints>> ArmPathPlanner::plan(int arm, const Joints& from,
                                                         const Joints& to, const WorldSample& others,
                                                         unsigned seed) const {
+  const std::optional<std::vector<Joints>> via = found(arm, from, to, others, seed);
+  if (!via) return std::nullopt;
+  return simplified(arm, from, to, *via, others, seed);
+}
+
+ob::SpaceInformationPtr ArmPathPlanner::space(int arm, const WorldSample& others,
+                                              unsigned seed) const {
   auto space = std::make_shared<ob::RealVectorStateSpace>(6);
   ob::RealVectorBounds bounds(6);
   for (int j = 0; j < 6; ++j) {
@@ -129,8 +136,15 @@ std::optional<std::vector<Joints>> ArmPathPlanner::plan(int arm, const Joints& f
       std::make_shared<ArmStateChecker>(si, mp_.world(), query_, others, arm));
   si->setMotionValidator(std::make_shared<ArmMotionChecker>(si, mp_, query_, others, arm));
   si->setup();
+  return si;
+}
 
-  ob::ScopedState<> start(space), goal(space);
+std::optional<std::vector<Joints>> ArmPathPlanner::found(int arm, const Joints& from,
+                                                         const Joints& to,
+                                                         const WorldSample& others,
+                                                         unsigned seed) const {
+  const ob::SpaceInformationPtr si = space(arm, others, seed);
+  ob::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
   setJoints(start.get(), from);
   setJoints(goal.get(), to);
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
@@ -144,14 +158,32 @@ std::optional<std::vector<Joints>> ArmPathPlanner::plan(int arm, const Joints& f
   const ob::PlannerTerminationCondition ptc([&] { return ++evaluations > budget_.iterations; });
   if (rrt.solve(ptc) != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution())
     return std::nullopt;
-  og::PathGeometric path = *pdef->getSolutionPath()->as<og::PathGeometric>();
+  const auto& path = *pdef->getSolutionPath()->as<og::PathGeometric>();
+  std::vector<Joints> via;
+  for (size_t i = 1; i + 1 < path.getStateCount(); ++i) via.push_back(jointsOf(path.getState(i)));
+  return via;
+}
+
+std::vector<Joints> ArmPathPlanner::simplified(int arm, const Joints& from, const Joints& to,
+                                               const std::vector<Joints>& via,
+                                               const WorldSample& others, unsigned seed) const {
+  const ob::SpaceInformationPtr si = space(arm, others, seed);
+  og::PathGeometric path(si);
+  ob::ScopedState<> q(si->getStateSpace());
+  auto append = [&](const Joints& j) {
+    setJoints(q.get(), j);
+    path.append(q.get());
+  };
+  append(from);
+  for (const Joints& v : via) append(v);
+  append(to);
   SeededSimplifier simplifier(si, seed);
   simplifier.shortcutPath(path, static_cast<unsigned>(budget_.shortcut_steps),
                           static_cast<unsigned>(budget_.shortcut_steps));
   simplifier.reduceVertices(path, static_cast<unsigned>(budget_.shortcut_steps));
-  std::vector<Joints> via;
-  for (size_t i = 1; i + 1 < path.getStateCount(); ++i) via.push_back(jointsOf(path.getState(i)));
-  return via;
+  std::vector<Joints> out;
+  for (size_t i = 1; i + 1 < path.getStateCount(); ++i) out.push_back(jointsOf(path.getState(i)));
+  return out;
 }
 
 }  // namespace nr

@@ -8,10 +8,15 @@
 // afterwards.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "motion/motion_primitives.h"
+
+namespace ompl::base {
+class SpaceInformation;
+}
 
 namespace nr {
 
@@ -33,8 +38,20 @@ class ArmPathPlanner {
   // The same between `from` and `to` (a re-grip's, from one pre-grasp to the other).
   std::optional<std::vector<Joints>> plan(int arm, const Joints& from, const Joints& to,
                                           const WorldSample& others, unsigned seed) const;
+  // plan()'s two halves. found(): RRT-Connect's waypoints as it found them; simplified(): those
+  // shortened by the PathSimplifier. plan() is simplified(found()), so a caller that only asks
+  // whether a way exists, as a search does of many, can leave the shortening to the one it
+  // keeps and get the route plan() would have given.
+  std::optional<std::vector<Joints>> found(int arm, const Joints& from, const Joints& to,
+                                           const WorldSample& others, unsigned seed) const;
+  std::vector<Joints> simplified(int arm, const Joints& from, const Joints& to,
+                                 const std::vector<Joints>& via, const WorldSample& others,
+                                 unsigned seed) const;
 
  private:
+  // The joint space with `others` as the obstacles, sampled from `seed`.
+  std::shared_ptr<ompl::base::SpaceInformation> space(int arm, const WorldSample& others,
+                                                      unsigned seed) const;
   const MotionPrimitives& mp_;
   SceneQuery& query_;
   ArmPathBudget budget_;

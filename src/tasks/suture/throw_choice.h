@@ -126,9 +126,16 @@ class ThrowChooser {
   bool handoffInTissue(const NeedleDrive& d, const Pose& at, const HeldBy& giver,
                        const HeldBy& receiver, unsigned seed, HandoffRoute* route);
   // Whether `arm` can re-grip from grasp `from` to `to` at needle pose `at` (d's), in the world,
-  // its free path planned where the straight one is blocked (`*route`).
+  // its free path planned where the straight one is blocked (`*route`): shortened, the route a
+  // motion is made from; or as the planner found it, which says as well whether a way exists.
+  // A search asks that of many re-grips and shortens only those it keeps (shortenRegrip).
+  enum class Route { kShortened, kFound };
   bool regripClear(const NeedleDrive& d, const Pose& at, int arm, int from, int to, unsigned seed,
-                   std::vector<Joints>* route);
+                   std::vector<Joints>* route, Route made = Route::kShortened);
+  // A route regripClear(..., Route::kFound) gave, shortened as regripClear(..., kShortened) would
+  // have; left as found if the shortened one does not keep the world's rule.
+  void shortenRegrip(const NeedleDrive& d, const Pose& at, int arm, int from, int to, unsigned seed,
+                     std::vector<Joints>* route);
   // How far from pull pose a holder's samples over poses [a, b] keep the world's rule: the last
   // pose that does (b: all), a - 1 when not even a's. b < the pull's turns (NeedleDrive::
   // pullPsi names no lift pose), or the pull's last pose (the whole lift with it).
@@ -136,6 +143,11 @@ class ThrowChooser {
   // at the next pose itself.
   size_t pullPartReach(const NeedleDrive& d, const HeldBy& h, size_t a, size_t b,
                        bool* inside = nullptr);
+  // Whether some tip grasp `goal` allows holds the needle at d's pull's start within its limits
+  // and keeps the world's rule there, where its jaws come nearest the pad: a chain of re-grips
+  // needs one, and at a short psi_out none does. The search asks this first, before its tip
+  // holders' IK over the whole pull. None when one does, else the refusal (the psi_out's).
+  std::optional<RegripRefusal> tipUntaken(const NeedleDrive& d, const ThrowGoal& goal);
   const DriveChecker& checker() const { return drives_; }
 
  private:
@@ -209,6 +221,21 @@ class ThrowChooser {
   };
   Cover coverAt(const ThrowGoal& goal, const NeedleDrive& d, const Pose& pose, double psi,
                 bool in_pull);
+
+  // A re-grip's straight samples, and what its free path between the pre-grasps is planned from
+  // (regripClear, shortenRegrip).
+  struct RegripAcross {
+    std::vector<WorldSample> samples;
+    RegripLayout layout;
+    const Joints& fromPre(int arm) const { return samples[layout.across_begin - 1].joints(arm); }
+    const Joints& toPre(int arm) const { return samples[layout.across_end - 1].joints(arm); }
+    const WorldSample& others() const { return samples[layout.across_begin]; }
+  };
+  bool straightRegrip(const NeedleDrive& d, const Pose& at, int arm, int from, int to,
+                      RegripAcross* out) const;
+  // Whether a re-grip made along `route` keeps the world's rule.
+  bool regripAlong(const NeedleDrive& d, const Pose& at, int arm, int from, int to,
+                   const std::vector<Joints>& route);
 
   // Why no pair was found (`first_handoff_why`: the first failed tip handoff's, if any;
   // `drivers` null only when no puller keeps the rule).

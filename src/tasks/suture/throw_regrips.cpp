@@ -80,38 +80,57 @@ TipReach reachOf(const MotionPrimitives& mp, const NeedleDrive& d, const std::ve
 
 }  // namespace
 
-bool ThrowChooser::regripClear(const NeedleDrive& d, const Pose& at, int arm, int from, int to,
-                               unsigned seed, std::vector<Joints>* route) {
+bool ThrowChooser::straightRegrip(const NeedleDrive& d, const Pose& at, int arm, int from, int to,
+                                  RegripAcross* out) const {
+  out->samples.clear();
+  return mp_.regrip(d, at, arm, from, to, &out->samples, {}, &out->layout) == MotionFailure::kNone;
+}
+
+bool ThrowChooser::regripAlong(const NeedleDrive& d, const Pose& at, int arm, int from, int to,
+                               const std::vector<Joints>& route) {
   std::vector<WorldSample> s;
-  RegripLayout layout;
+  return mp_.regrip(d, at, arm, from, to, &s, route) == MotionFailure::kNone &&
+         checkMotion(world_, query_, s, false).ok;
+}
+
+bool ThrowChooser::regripClear(const NeedleDrive& d, const Pose& at, int arm, int from, int to,
+                               unsigned seed, std::vector<Joints>* route, Route made) {
+  RegripAcross r;
   route->clear();
-  if (mp_.regrip(d, at, arm, from, to, &s, {}, &layout) != MotionFailure::kNone) return false;
+  if (!straightRegrip(d, at, arm, from, to, &r)) return false;
   // From the first sample on: where the first fault lies says whether a route can help.
-  const MotionCheck straight = checkMotion(world_, query_, s, false, MotionEnds{}, false);
+  const MotionCheck straight = checkMotion(world_, query_, r.samples, false, MotionEnds{}, false);
   if (straight.ok) return true;
   // Blocked between the pre-grasps only (the step from the first one on): the arm path
   // planner's way round.
-  if (straight.step + 1 < layout.across_begin || straight.step + 1 >= layout.across_end)
+  if (straight.step + 1 < r.layout.across_begin || straight.step + 1 >= r.layout.across_end)
     return false;
-  const Joints& from_pre = s[layout.across_begin - 1].joints(arm);
-  const Joints& to_pre = s[layout.across_end - 1].joints(arm);
   // The planner's ends must keep its rule (jaws closed, away from the needle): OMPL waits for a
   // valid goal otherwise.
-  WorldSample others = s[layout.across_begin];
-  for (const Joints* q : {&from_pre, &to_pre}) {
-    WorldSample end = others;
+  for (const Joints* q : {&r.fromPre(arm), &r.toPre(arm)}) {
+    WorldSample end = r.others();
     end.joints(arm) = *q;
     if (!world_.check(query_, end).ok()) return false;
   }
-  const std::optional<std::vector<Joints>> via =
-      ArmPathPlanner(mp_, query_).plan(arm, from_pre, to_pre, others, seed);
+  const ArmPathPlanner planner(mp_, query_);
+  std::optional<std::vector<Joints>> via =
+      planner.found(arm, r.fromPre(arm), r.toPre(arm), r.others(), seed);
   if (!via) return false;
-  s.clear();
-  if (mp_.regrip(d, at, arm, from, to, &s, *via) != MotionFailure::kNone ||
-      !checkMotion(world_, query_, s, false).ok)
-    return false;
+  if (made == Route::kShortened)
+    via = planner.simplified(arm, r.fromPre(arm), r.toPre(arm), *via, r.others(), seed);
+  if (!regripAlong(d, at, arm, from, to, *via)) return false;
   *route = *via;
   return true;
+}
+
+void ThrowChooser::shortenRegrip(const NeedleDrive& d, const Pose& at, int arm, int from, int to,
+                                 unsigned seed, std::vector<Joints>* route) {
+  RegripAcross r;
+  if (route->empty() || !straightRegrip(d, at, arm, from, to, &r)) return;  // straight: as short
+  const std::vector<Joints> shorter =
+      ArmPathPlanner(mp_, query_)
+          .simplified(arm, r.fromPre(arm), r.toPre(arm), *route, r.others(), seed);
+  if (regripAlong(d, at, arm, from, to, shorter)) *route = shorter;
 }
 
 size_t ThrowChooser::pullPartReach(const NeedleDrive& d, const HeldBy& h, size_t a, size_t b,
@@ -141,17 +160,27 @@ std::vector<TipReach> tipReaches(const MotionPrimitives& mp, const NeedleDrive& 
   return tips;
 }
 
-// Whether some tip grasp the goal allows holds the needle at the pull's start (`at`) within its
-// joint limits, its jaws clear of the exit: IK alone.
-bool anyTipTaker(const World& world, const NeedleDrive& d, const Pose& at, const ThrowGoal& goal) {
+// A tip grasp the goal allows that holds the needle at the pull's start within its joint limits,
+// its jaws clear of the exit (IK alone), and its margin there.
+struct TipTaker {
+  HeldBy held;
+  double margin;
+};
+
+std::vector<TipTaker> tipTakers(const World& world, const NeedleDrive& d, const Pose& at,
+                                const ThrowGoal& goal) {
+  std::vector<TipTaker> out;
   for (int a : kArmNumbers) {
     if (goal.puller_arm != 0 && a != goal.puller_arm) continue;
-    for (int g = 0; g < world.grasps.plannable(); ++g)
-      if ((goal.puller_grasp < 0 || g == goal.puller_grasp) &&
-          d.usableTip(world.grasps[g].params.arc) && world.holdingJoints(a, at, g).ok())
-        return true;
+    for (int g = 0; g < world.grasps.plannable(); ++g) {
+      if ((goal.puller_grasp >= 0 && g != goal.puller_grasp) ||
+          !d.clearOfExit(world.grasps[g].params.arc, d.pullPsi(0)))
+        continue;
+      const IkResult ik = world.holdingJoints(a, at, g);
+      if (ik.ok()) out.push_back({HeldBy{a, g}, jointLimitMargin(ik.q)});
+    }
   }
-  return false;
+  return out;
 }
 
 // The world's answers for one psi_out's chains, each asked once: `asked` counts the questions.
@@ -187,8 +216,14 @@ class ChainAnswers {
                [&] { return chooser_.handoffInTissue(d_, poses_[m], from, to, seed_, route); });
   }
   bool regrip(size_t m, int arm, int from, int to, std::vector<Joints>* route) {
-    return ask(regrips_, std::make_tuple(arm, from, to, m), route,
-               [&] { return chooser_.regripClear(d_, poses_[m], arm, from, to, seed_, route); });
+    return ask(regrips_, std::make_tuple(arm, from, to, m), route, [&] {
+      return chooser_.regripClear(d_, poses_[m], arm, from, to, seed_, route,
+                                  ThrowChooser::Route::kFound);
+    });
+  }
+  // A re-grip's route from regrip(), shortened for the chain kept.
+  void shorten(size_t m, int arm, int from, int to, std::vector<Joints>* route) {
+    chooser_.shortenRegrip(d_, poses_[m], arm, from, to, seed_, route);
   }
   int asked() const { return asked_; }
 
@@ -506,6 +541,15 @@ std::optional<ThrowPair> madeChain(const PullChain& c, const DriveCandidate& dri
     p.regrips.push_back(std::move(mid));
     p.regrip_margin = std::min(p.regrip_margin, tips[size_t(part.tip)].least(part.from, part.to));
   }
+  // The search asked only whether each re-grip has a way; the chain kept gets the routes its
+  // motions are made from.
+  if (p.tipByRegrip())
+    world.shorten(0, first.held.arm, driver.held.grasp, first.held.grasp, &p.tip_route);
+  for (size_t i = 1; i < c.parts.size(); ++i) {
+    const HeldBy &from = tips[size_t(c.parts[i - 1].tip)].held, &to = p.regrips[i - 1].to;
+    if (from.arm == to.arm)
+      world.shorten(c.parts[i].from, to.arm, from.grasp, to.grasp, &p.regrips[i - 1].route);
+  }
   return p;
 }
 
@@ -518,6 +562,19 @@ std::string pullFault(const World& world, SceneQuery& query, const NeedleDrive& 
   return world.check(query, s, true).describe();
 }
 
+// Why no chain takes the tip when the world refuses each of the `within` tip grasps that hold the
+// needle at the pull's start within their limits there; `best`, the one with the largest margin.
+std::string everyTakerRefused(const World& world, SceneQuery& query, const NeedleDrive& d,
+                              size_t within, const HeldBy& best) {
+  const Pose start = d.needleAt(d.psiEnd());
+  return std::to_string(within) +
+         " tip grasps hold the needle at the pull's start within their limits, and the world "
+         "refuses them all there; the best, " +
+         holderName(best) + ", " +
+         pullFault(world, query, d, best, world.holdingJoints(best.arm, start, best.grasp).q,
+                   start);
+}
+
 // Why no chain takes the tip: the tip grasps that hold the needle at the pull's start within
 // their limits, and whether the world refuses them there (the best one's fault) or only their
 // tip handoffs and re-grips from the drivers.
@@ -528,7 +585,6 @@ std::string noTipTaker(const World& world, SceneQuery& query, const NeedleDrive&
     return "no driver the goal allows makes the whole drive within its joint limits and the "
            "world's rule (the " +
            std::to_string(kDriverTries) + " best of each arm by margin asked)";
-  const Pose start = d.needleAt(d.psiEnd());
   size_t within = 0, refused = 0, best = tips.size();
   for (size_t k = 0; k < tips.size(); ++k) {
     if (!search.mayTakeTip(k)) continue;
@@ -541,14 +597,10 @@ std::string noTipTaker(const World& world, SceneQuery& query, const NeedleDrive&
   if (within == 0)
     return "no tip grasp clear of the exit holds the needle at the pull's start within its "
            "joint limits";
-  std::string why = std::to_string(within) +
-                    " tip grasps hold the needle at the pull's start within their limits";
-  if (refused == within) {
-    const HeldBy& h = tips[best].held;
-    return why + ", and the world refuses them all there; the best, " + holderName(h) + ", " +
-           pullFault(world, query, d, h, world.holdingJoints(h.arm, start, h.grasp).q, start);
-  }
-  return why + (refused > 0 ? ", the world refusing " + std::to_string(refused) + " there" : "") +
+  if (refused == within) return everyTakerRefused(world, query, d, within, tips[best].held);
+  return std::to_string(within) +
+         " tip grasps hold the needle at the pull's start within their limits" +
+         (refused > 0 ? ", the world refusing " + std::to_string(refused) + " there" : "") +
          "; none of the " + std::to_string(search.drivers()) +
          " drivers searched (those that keep the world's rule among the " +
          std::to_string(kDriverTries) + " best of each arm by margin, at most " +
@@ -616,21 +668,38 @@ std::vector<DriveCandidate> ThrowChooser::bestDrivers(Holders& drivers, std::vec
   return out;
 }
 
+std::optional<RegripRefusal> ThrowChooser::tipUntaken(const NeedleDrive& d, const ThrowGoal& goal) {
+  const Pose start = d.needleAt(d.pullPsi(0));
+  const std::vector<TipTaker> takers = tipTakers(world_, d, start, goal);
+  RegripRefusal r;
+  r.psi_out = d.psiOut();
+  if (takers.empty()) {
+    r.reached = RegripRefusal::kNoTipTaker;
+    r.why =
+        "no tip grasp clear of the exit holds the needle at the pull's start within its joint "
+        "limits";
+    return r;
+  }
+  // The world's question the search would ask first of each (pullPartReach from pose 0), asked
+  // of its first pose alone.
+  const TipTaker* best = nullptr;
+  for (const TipTaker& t : takers) {
+    if (pullPartReach(d, t.held, 0, 0) == 0) return std::nullopt;
+    if (!best || t.margin > best->margin) best = &t;
+  }
+  r.reached = RegripRefusal::kTipRefused;
+  r.why = everyTakerRefused(world_, query_, d, takers.size(), best->held);
+  return r;
+}
+
 std::optional<ThrowPair> ThrowChooser::withRegrips(const ThrowGoal& goal, const NeedleDrive& d,
                                                    unsigned seed, int max_regrips,
                                                    RegripRefusal* why) {
   const std::vector<Pose> poses = d.pullPoses();
   const size_t last = poses.size() - 1;
   const size_t hold_until = d.pullIndex(NeedleDrive::kPi + d.beta() - kTissueHoldsRad);
-  if (!anyTipTaker(world_, d, poses.front(), goal)) {
-    // Cheaply first: no chain without someone to take the tip.
-    if (why) {
-      why->psi_out = d.psiOut();
-      why->reached = RegripRefusal::kNoTipTaker;
-      why->why =
-          "no tip grasp clear of the exit holds the needle at the pull's start within "
-          "its joint limits";
-    }
+  if (std::optional<RegripRefusal> none = tipUntaken(d, goal)) {
+    if (why) *why = *none;
     return std::nullopt;
   }
   const std::vector<TipReach> tips = tipReaches(mp_, d, poses, goal.puller_arm, hold_until);
