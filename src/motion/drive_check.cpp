@@ -84,17 +84,22 @@ std::string sampleName(const NeedleDrive& d, DriveChecker::Motion m, size_t i) {
          std::to_string(i + 1) + " of " + std::to_string(n);
 }
 
-// Why `held` may not make the motion at all: its jaws would reach the tissue ("" when they
-// would not).
+// Whether `held` may make the motion at all: its jaws would not reach the tissue.
+bool graspRuleHolds(const World& world, const NeedleDrive& d, DriveChecker::Motion m,
+                    const HeldBy& held) {
+  const double arc = world.grasps[held.grasp].params.arc;
+  return m == DriveChecker::Motion::kDrive ? d.usable(arc) : d.usableTip(arc);
+}
+
+// Why it may not ("" when it may). A probe asks the rule of every holder, most of which keep it:
+// the words are made only for a failure.
 std::string graspRuleBroken(const World& world, const NeedleDrive& d, DriveChecker::Motion m,
                             const HeldBy& held) {
+  if (graspRuleHolds(world, d, m, held)) return "";
   const double arc = world.grasps[held.grasp].params.arc;
-  if (m == DriveChecker::Motion::kDrive) {
-    if (d.usable(arc)) return "";
+  if (m == DriveChecker::Motion::kDrive)
     return holderName(held) + ": its jaws would reach the tissue (grasp arc " + rad(arc) +
            " + drive " + rad(d.psiEnd()) + " is not below pi - 0.15)";
-  }
-  if (d.usableTip(arc)) return "";
   return holderName(held) + ": not a tip grasp, its jaws would reach the tissue (grasp arc " +
          rad(arc) + " is not above pi - psi_out + 0.15 = " +
          rad(NeedleDrive::kPi - d.psiOut() + NeedleDrive::kJawKeepOut) + ")";
@@ -108,7 +113,7 @@ std::vector<Pose> DriveChecker::poses(const NeedleDrive& d, Motion m) {
 
 size_t DriveChecker::probe(const NeedleDrive& d, const HeldBy& held, Motion m,
                            const std::vector<Pose>& poses) const {
-  if (!graspRuleBroken(world_, d, m, held).empty()) return 0;
+  if (!graspRuleHolds(world_, d, m, held)) return 0;
   if (poses.empty()) return kProbePassed;  // nothing to probe: made() says
   for (size_t i = kProbeStride;; i += kProbeStride) {
     i = std::min(i, poses.size() - 1);
