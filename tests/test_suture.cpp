@@ -921,13 +921,27 @@ TEST_F(RegripTest, ThePullSearchStartsOnlyWhereSomeTipGraspHoldsAtThePullsStart)
   // does some tip grasp hold the needle at the pull's start and keep the world's rule there? It
   // must answer as that question asked of every holder does (pullPartReach from pose 0).
   ThrowChooser chooser(world());
+  // The question cut to pose 0 answers as the part the search asks first does (from pose 0 on,
+  // here 5 poses): refused at pose 0 exactly when that part is.
+  constexpr size_t kPart = 5;
+  int compared = 0;
   auto anyHolds = [&](const NeedleDrive& d) {
+    bool any = false;
     for (int a : kArmNumbers)
-      for (int g = 0; g < world().grasps.plannable(); ++g)
-        if (d.clearOfExit(world().grasps[g].params.arc, d.pullPsi(0)) &&
-            chooser.pullPartReach(d, HeldBy{a, g}, 0, 0) == 0)
-          return true;
-    return false;
+      for (int g = 0; g < world().grasps.plannable(); ++g) {
+        const HeldBy h{a, g};
+        if (!d.clearOfExit(world().grasps[g].params.arc, d.pullPsi(0))) continue;
+        const bool holds = chooser.pullPartReach(d, h, 0, 0) == 0;
+        any = any || holds;
+        std::vector<WorldSample> s;
+        if (chooser.checker().primitives().pullPart(d, h, d.pullPsi(0), d.pullPsi(kPart), &s) !=
+            MotionFailure::kNone)
+          continue;  // IK alone ends the longer part
+        EXPECT_EQ(holds, chooser.pullPartReach(d, h, 0, kPart) != static_cast<size_t>(-1))
+            << holderName(h);
+        ++compared;
+      }
+    return any;
   };
   // Seed 1's wound 25 (along x) at psi_out 0.7: the tip protrudes so little that every tip
   // grasp's jaws come within the pad's clearance.
@@ -952,12 +966,14 @@ TEST_F(RegripTest, ThePullSearchStartsOnlyWhereSomeTipGraspHoldsAtThePullsStart)
   const std::optional<RegripRefusal> none = chooser.tipUntaken(made, limited);
   ASSERT_TRUE(none.has_value());
   EXPECT_EQ(none->reached, RegripRefusal::kNoTipTaker);
+  EXPECT_GT(compared, 10) << "the premise: tip grasps whose IK makes the longer part";
 }
 
 TEST_F(RegripTest, TheChainKeptHasTheRoutesItsMotionsAreMadeFrom) {
-  // The search asks only whether a re-grip has a way round (the planner's route as found) and
-  // shortens the routes of the chain it keeps: each must be the route regripClear gives a
-  // motion, shortened.
+  // The search takes a re-grip's way round as the planner found it and shortens the routes of
+  // the chain it keeps: each must be the route regripClear gives a motion, shortened. (A re-grip
+  // whose shortened route fails the whole re-grip's check, and whose found one passes, keeps the
+  // found one; neither wound here has one.)
   ThrowChooser chooser(world());
   constexpr unsigned kSeed = 7;
   int routed = 0;

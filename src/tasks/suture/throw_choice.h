@@ -127,8 +127,10 @@ class ThrowChooser {
                        const HeldBy& receiver, unsigned seed, HandoffRoute* route);
   // Whether `arm` can re-grip from grasp `from` to `to` at needle pose `at` (d's), in the world,
   // its free path planned where the straight one is blocked (`*route`): shortened, the route a
-  // motion is made from; or as the planner found it, which says as well whether a way exists.
-  // A search asks that of many re-grips and shortens only those it keeps (shortenRegrip).
+  // motion is made from; or (kFound) as the planner found it. A search asks kFound of many
+  // re-grips, since shortening is most of a route's cost, and shortens only those it keeps
+  // (shortenRegrip). The whole re-grip is checked again around the route (its steps at the
+  // pre-grasps, the samples between waypoints), so the two can be judged apart either way.
   enum class Route { kShortened, kFound };
   bool regripClear(const NeedleDrive& d, const Pose& at, int arm, int from, int to, unsigned seed,
                    std::vector<Joints>* route, Route made = Route::kShortened);

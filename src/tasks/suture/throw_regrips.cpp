@@ -167,19 +167,23 @@ struct TipTaker {
   double margin;
 };
 
+// Whether the goal lets tip grasp h take the tip, its jaws clear of the exit at the pull's start
+// (the search's first pullers, and tipTakers, before IK).
+bool mayTakeTip(const World& world, const NeedleDrive& d, const ThrowGoal& goal, const HeldBy& h) {
+  return (goal.puller_arm == 0 || h.arm == goal.puller_arm) &&
+         (goal.puller_grasp < 0 || h.grasp == goal.puller_grasp) &&
+         d.clearOfExit(world.grasps[h.grasp].params.arc, d.pullPsi(0));
+}
+
 std::vector<TipTaker> tipTakers(const World& world, const NeedleDrive& d, const Pose& at,
                                 const ThrowGoal& goal) {
   std::vector<TipTaker> out;
-  for (int a : kArmNumbers) {
-    if (goal.puller_arm != 0 && a != goal.puller_arm) continue;
+  for (int a : kArmNumbers)
     for (int g = 0; g < world.grasps.plannable(); ++g) {
-      if ((goal.puller_grasp >= 0 && g != goal.puller_grasp) ||
-          !d.clearOfExit(world.grasps[g].params.arc, d.pullPsi(0)))
-        continue;
+      if (!mayTakeTip(world, d, goal, HeldBy{a, g})) continue;
       const IkResult ik = world.holdingJoints(a, at, g);
       if (ik.ok()) out.push_back({HeldBy{a, g}, jointLimitMargin(ik.q)});
     }
-  }
   return out;
 }
 
@@ -706,8 +710,7 @@ std::optional<ThrowPair> ThrowChooser::withRegrips(const ThrowGoal& goal, const 
   Holders drivers(drives_, d, DriveChecker::Motion::kDrive, goal.driver_arm, goal.driver_grasp);
   std::vector<char> first(tips.size(), 0);
   for (size_t i = 0; i < tips.size(); ++i)
-    first[i] = tips[i].first_usable == 0 && tips[i].run_end[0] != TipReach::kNone &&
-               (goal.puller_grasp < 0 || tips[i].held.grasp == goal.puller_grasp);
+    first[i] = mayTakeTip(world_, d, goal, tips[i].held) && tips[i].run_end[0] != TipReach::kNone;
   {
     // By IK alone, with every driver IK makes: no chain here, none the world could let through.
     std::vector<DriveCandidate> made;
