@@ -105,6 +105,12 @@ bool ThrowChooser::regripClear(const NeedleDrive& d, const Pose& at, int arm, in
   // planner's way round.
   if (straight.step + 1 < r.layout.across_begin || straight.step + 1 >= r.layout.across_end)
     return false;
+  // The way in to the new grasp, from its pre-grasp on, is the same whatever the route: a sample
+  // of it the world refuses (its open jaws at the pad, most often) condemns every route.
+  const std::vector<WorldSample> way_in(
+      r.samples.begin() + static_cast<long>(r.layout.across_end - 1), r.samples.end());
+  const MotionCheck in = checkMotion(world_, query_, way_in, false, MotionEnds{}, false);
+  if (!in.ok && !in.inside) return false;
   // The planner's ends must keep its rule (jaws closed, away from the needle): OMPL waits for a
   // valid goal otherwise.
   for (const Joints* q : {&r.fromPre(arm), &r.toPre(arm)}) {
