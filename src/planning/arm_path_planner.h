@@ -39,9 +39,9 @@ class ArmPathPlanner {
   std::optional<std::vector<Joints>> plan(int arm, const Joints& from, const Joints& to,
                                           const WorldSample& others, unsigned seed) const;
   // plan()'s two halves. found(): RRT-Connect's waypoints as it found them; simplified(): those
-  // shortened by the PathSimplifier. plan() is simplified(found()), so a caller that only asks
-  // whether a way exists, as a search does of many, can leave the shortening to the one it
-  // keeps and get the route plan() would have given.
+  // shortened by the PathSimplifier. plan() is simplified(found()), so a caller that asks for
+  // many routes and keeps few, as a search does, can shorten only those it keeps and get the
+  // routes plan() would have given them.
   std::optional<std::vector<Joints>> found(int arm, const Joints& from, const Joints& to,
                                            const WorldSample& others, unsigned seed) const;
   std::vector<Joints> simplified(int arm, const Joints& from, const Joints& to,
