@@ -115,9 +115,11 @@ std::optional<std::vector<Joints>> ArmPathPlanner::plan(int arm, const Joints& t
 std::optional<std::vector<Joints>> ArmPathPlanner::plan(int arm, const Joints& from,
                                                         const Joints& to, const WorldSample& others,
                                                         unsigned seed) const {
-  const std::optional<std::vector<Joints>> via = found(arm, from, to, others, seed);
+  // One space for both halves, as each half alone would make it.
+  const ob::SpaceInformationPtr si = space(arm, others, seed);
+  const std::optional<std::vector<Joints>> via = foundIn(si, from, to);
   if (!via) return std::nullopt;
-  return simplified(arm, from, to, *via, others, seed);
+  return simplifiedIn(si, from, to, *via, seed);
 }
 
 ob::SpaceInformationPtr ArmPathPlanner::space(int arm, const WorldSample& others,
@@ -143,7 +145,18 @@ std::optional<std::vector<Joints>> ArmPathPlanner::found(int arm, const Joints& 
                                                          const Joints& to,
                                                          const WorldSample& others,
                                                          unsigned seed) const {
-  const ob::SpaceInformationPtr si = space(arm, others, seed);
+  return foundIn(space(arm, others, seed), from, to);
+}
+
+std::vector<Joints> ArmPathPlanner::simplified(int arm, const Joints& from, const Joints& to,
+                                               const std::vector<Joints>& via,
+                                               const WorldSample& others, unsigned seed) const {
+  return simplifiedIn(space(arm, others, seed), from, to, via, seed);
+}
+
+std::optional<std::vector<Joints>> ArmPathPlanner::foundIn(const ob::SpaceInformationPtr& si,
+                                                           const Joints& from,
+                                                           const Joints& to) const {
   ob::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
   setJoints(start.get(), from);
   setJoints(goal.get(), to);
@@ -164,10 +177,10 @@ std::optional<std::vector<Joints>> ArmPathPlanner::found(int arm, const Joints& 
   return via;
 }
 
-std::vector<Joints> ArmPathPlanner::simplified(int arm, const Joints& from, const Joints& to,
-                                               const std::vector<Joints>& via,
-                                               const WorldSample& others, unsigned seed) const {
-  const ob::SpaceInformationPtr si = space(arm, others, seed);
+std::vector<Joints> ArmPathPlanner::simplifiedIn(const ob::SpaceInformationPtr& si,
+                                                 const Joints& from, const Joints& to,
+                                                 const std::vector<Joints>& via,
+                                                 unsigned seed) const {
   og::PathGeometric path(si);
   ob::ScopedState<> q(si->getStateSpace());
   auto append = [&](const Joints& j) {

@@ -52,6 +52,13 @@ class ArmPathPlanner {
   // The joint space with `others` as the obstacles, sampled from `seed`.
   std::shared_ptr<ompl::base::SpaceInformation> space(int arm, const WorldSample& others,
                                                       unsigned seed) const;
+  // found() and simplified() in a space already made.
+  std::optional<std::vector<Joints>> foundIn(
+      const std::shared_ptr<ompl::base::SpaceInformation>& si, const Joints& from,
+      const Joints& to) const;
+  std::vector<Joints> simplifiedIn(const std::shared_ptr<ompl::base::SpaceInformation>& si,
+                                   const Joints& from, const Joints& to,
+                                   const std::vector<Joints>& via, unsigned seed) const;
   const MotionPrimitives& mp_;
   SceneQuery& query_;
   ArmPathBudget budget_;

@@ -119,11 +119,11 @@ bool ThrowChooser::regripClear(const NeedleDrive& d, const Pose& at, int arm, in
     if (!world_.check(query_, end).ok()) return false;
   }
   const ArmPathPlanner planner(mp_, query_);
-  std::optional<std::vector<Joints>> via =
-      planner.found(arm, r.fromPre(arm), r.toPre(arm), r.others(), seed);
+  const std::optional<std::vector<Joints>> via =
+      made == Route::kShortened
+          ? planner.plan(arm, r.fromPre(arm), r.toPre(arm), r.others(), seed)
+          : planner.found(arm, r.fromPre(arm), r.toPre(arm), r.others(), seed);
   if (!via) return false;
-  if (made == Route::kShortened)
-    via = planner.simplified(arm, r.fromPre(arm), r.toPre(arm), *via, r.others(), seed);
   if (!regripAlong(d, at, arm, from, to, *via)) return false;
   *route = *via;
   return true;
